@@ -1,0 +1,7 @@
+# lobefx_bench(NAME src...): one Google Benchmark program (not run by CTest).
+function(lobefx_bench name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE lobefx_core benchmark::benchmark)
+endfunction()
+
+lobefx_bench(bench_reference bench_reference.cpp)

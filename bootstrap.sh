@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# One entry point for set-up on a fresh Debian machine (as root):
+#   bash bootstrap.sh run    install what is missing, build, run the main job
+#   bash bootstrap.sh test   install what is missing, build, run the whole test suite
+#   bash bootstrap.sh sanitize   the same tests in an ASan+UBSan build (CI runs it too)
+set -euo pipefail
+cd "$(dirname "$0")"
+
+# Every Debian package the build, the tests and the reports use; see README "Dependencies".
+packages=(
+  g++ cmake ninja-build pkg-config
+  libgtest-dev libbenchmark-dev
+  libboost-dev libcli11-dev nlohmann-json3-dev libmpfr-dev libgmp-dev
+)
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "bootstrap: installing ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  fi
+}
+
+build() { # build DIR [cmake args...]
+  local dir=$1; shift
+  cmake -S . -B "$dir" -G Ninja "$@" >/dev/null
+  cmake --build "$dir"
+}
+
+jobs=$(nproc)
+case "${1:-run}" in
+  run)
+    install_missing
+    build build -DCMAKE_BUILD_TYPE=Release
+    ./build/sim/lobefx paper
+    ;;
+  test)
+    install_missing
+    build build -DCMAKE_BUILD_TYPE=Release
+    ctest --test-dir build --output-on-failure -j "$jobs"
+    ;;
+  sanitize)
+    install_missing
+    build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLOBEFX_SANITIZE=ON
+    ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE slow
+    ;;
+  *)
+    echo "usage: bash bootstrap.sh [run|test|sanitize]" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,42 @@
+#include "domain.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <numbers>
+
+namespace lobefx {
+
+std::string format_double(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+DomainError::DomainError(std::string field, double value, std::string allowed)
+    : std::invalid_argument(field + " = " + format_double(value) + " is out of range; allowed: " +
+                            allowed),
+      field_(std::move(field)),
+      value_(value),
+      allowed_(std::move(allowed)) {}
+
+void check_n(double n) {
+  if (!std::isfinite(n) || n < 1) throw DomainError("n", n, "finite n >= 1");
+}
+
+void check_k(double k, double n) {
+  if (!std::isfinite(k) || k != std::floor(k)) throw DomainError("k", k, "a whole number");
+  if (k < 1) throw DomainError("k", k, "k >= 1");
+  if (k >= n) throw DomainError("k", k, "k < n (n = " + format_double(n) + ")");
+}
+
+void check_x(double x) {
+  if (!(x >= 0 && x <= std::numbers::pi)) throw DomainError("x", x, "0 <= x <= pi (radians)");
+}
+
+void check_a(double a) {
+  if (!std::isfinite(a) || a <= 0) throw DomainError("a", a, "finite a > 0");
+}
+
+}  // namespace lobefx

@@ -1,0 +1,35 @@
+#pragma once
+// Energy-conserving normalisation of F_mod (DESIGN.md section 1) and its peers.
+#include <string_view>
+
+namespace lobefx {
+
+// Int(n,k) = integral_0^gran cos(sqrt(0.95 n/k) t)^k cos t sin t dt, by
+// adaptive Gauss-Kronrod quadrature (Boost.Math), relative error ~1e-13 for
+// n up to 1e6 and k up to 999. The upper limit is min(gran, pi/2): past the
+// horizon (possible only when 0.95 n < k) light does not reach the surface.
+double lobe_integral(double n, int k);
+// The exact normalising coefficient 1 / (2 pi Int(n,k)).
+double coef(double n, int k);
+
+// The paper's fitted closed forms of coef: linear in n, for hardware.
+enum class CoefFit { published, unrounded };
+std::string_view name(CoefFit fit);
+double coef_fit(CoefFit fit, double n, int k);
+// Delta = |coef_fit * 2 pi Int - 1|: how far the fit misses energy conservation.
+double fit_delta(CoefFit fit, double n, int k);
+
+struct MaxFitDelta {
+  double delta;
+  int n, k;
+};
+// Maximum of fit_delta over whole k in [k_lo, k_hi], whole n in [k+1, n_hi].
+// Parallel over k on `threads` threads (0: hardware concurrency).
+MaxFitDelta max_fit_delta(CoefFit fit, int k_lo, int k_hi, int n_hi, unsigned threads = 0);
+
+// Peers (DESIGN.md section 5).
+double coef_phong(double n);             // (n+2)/(2 pi)
+double coef_blinn_phong_exact(double n); // (n+2)(n+4) / (8 pi (2^(-n/2) + n))
+double coef_blinn_phong_approx(double n);// (n+8)/(8 pi)
+
+}  // namespace lobefx
