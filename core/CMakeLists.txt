@@ -2,6 +2,10 @@ add_library(lobefx_core
   domain.cpp
   models.cpp
   normalisation.cpp
+  unit_config.cpp
+  tables.cpp
+  unit_model.cpp
+  quant_error.cpp
 )
 target_include_directories(lobefx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lobefx_core PUBLIC Boost::headers Threads::Threads)
+target_link_libraries(lobefx_core PUBLIC Boost::headers Threads::Threads PkgConfig::MPFR)

@@ -1,0 +1,132 @@
+#include "quant_error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "models.hpp"
+#include "normalisation.hpp"
+#include "unit_model.hpp"
+
+namespace lobefx {
+namespace {
+
+// splitmix64: tiny, fast, identical everywhere.
+struct Rng {
+  std::uint64_t s;
+  std::uint64_t next() {
+    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+};
+
+Vec3 unit(const Vec3& v) { return (1 / norm(v)) * v; }
+
+Vec3 random_unit(Rng& r) {
+  const double z = 2 * r.uniform() - 1, phi = 2 * std::numbers::pi * r.uniform();
+  const double s = std::sqrt(std::max(0.0, 1 - z * z));
+  return {s * std::cos(phi), s * std::sin(phi), z};
+}
+
+// A unit vector at angle x from unit N, in a random direction.
+Vec3 at_angle(const Vec3& N, double x, Rng& r) {
+  Vec3 p;
+  do {
+    const Vec3 a = random_unit(r);
+    p = a - dot(a, N) * N;
+  } while (norm(p) < 1e-3);
+  p = unit(p);
+  return unit(std::cos(x) * N + std::sin(x) * p);
+}
+
+void note(Worst& w, double e, const VectorPair& v) {
+  if (e > w.ulp) w = {e, v};
+}
+
+}  // namespace
+
+std::vector<VectorPair> lobe_samples(double n, int k, std::size_t count, std::uint64_t seed) {
+  Rng r{seed * 0x2545f4914f6cdd1dULL + 12345};
+  const double g = gran(n, k);
+  std::vector<VectorPair> out;
+  out.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    Vec3 N = random_unit(r);
+    double x;
+    switch (i % 16) {
+      case 0: x = 0; break;
+      case 1:
+      case 2: x = std::min(g * (1 + 1e-3 * (2 * r.uniform() - 1)), std::numbers::pi); break;
+      case 3: x = std::numbers::pi / 2 + r.uniform() * std::numbers::pi / 2; break;
+      case 4: {
+        const int axis = static_cast<int>(r.next() % 3);
+        const double sgn = (r.next() & 1) ? 1.0 : -1.0;
+        N = {axis == 0 ? sgn : 0.0, axis == 1 ? sgn : 0.0, axis == 2 ? sgn : 0.0};
+        x = std::min(1.05 * g * r.uniform(), std::numbers::pi);
+        break;
+      }
+      default: x = std::min(1.05 * g * r.uniform(), std::numbers::pi);
+    }
+    const Vec3 H = x == 0 ? N : at_angle(N, x, r);
+    out.push_back({N, H});
+  }
+  return out;
+}
+
+QuantStats analyse(const UnitConfig& cfg_in, double n, int k, std::size_t samples,
+                   std::uint64_t seed) {
+  UnitConfig cfg = cfg_in;
+  cfg.materials.clear();
+  UnitModel model(cfg);
+  const std::uint32_t mi = model.add_material(n, k);
+  const double ulp = std::ldexp(1.0, -cfg.y_frac);
+  const double c_exact = cfg.normalise ? coef(n, k) : 0;
+
+  QuantStats s;
+  s.n = n;
+  s.k = k;
+  s.samples = samples;
+  s.model_max_rel = max_epicenter_delta(n, k, kModA).delta;
+  double sa = 0, sd = 0, se = 0;
+  for (const VectorPair& v : lobe_samples(n, k, samples, seed)) {
+    const InputCodes codes = model.quantize(v.N, v.H);
+    const UnitOutput o = model.eval(codes, mi);
+    const double y = model.y_value(o.y);
+    const Vec3 Nq = model.component_values(codes, false), Hq = model.component_values(codes, true);
+    const double ref_e2e = f_mod(angle_between(v.N, v.H), n, k);
+    const double ea = std::fabs(y - f_mod(angle_between(Nq, Hq), n, k)) / ulp;
+    const double ed = std::fabs(y - f_mod(model.implied_angle(codes), n, k)) / ulp;
+    const double ee = std::fabs(y - ref_e2e) / ulp;
+    sa += ea * ea, sd += ed * ed, se += ee * ee;
+    s.arith_max_ulp = std::max(s.arith_max_ulp, ea);
+    s.datapath_max_ulp = std::max(s.datapath_max_ulp, ed);
+    s.e2e_max_ulp = std::max(s.e2e_max_ulp, ee);
+    note(s.worst_arith, ea, v);
+    note(s.worst_datapath, ed, v);
+    note(s.worst_e2e, ee, v);
+    if (cfg.normalise) {
+      const double exact = c_exact * y, got = model.out_value(o.out);
+      s.norm_max_rel = std::max(s.norm_max_rel, std::fabs(got - exact) / c_exact);
+      if (y >= 1.0 / 256) s.norm_max_rel_y = std::max(s.norm_max_rel_y, std::fabs(got - exact) / exact);
+    }
+  }
+  const double m = samples ? static_cast<double>(samples) : 1.0;
+  s.arith_rms_ulp = std::sqrt(sa / m);
+  s.datapath_rms_ulp = std::sqrt(sd / m);
+  s.e2e_rms_ulp = std::sqrt(se / m);
+  return s;
+}
+
+std::vector<MaterialSpec> quant_grid() {
+  std::vector<MaterialSpec> g;
+  for (double n : {2.0, 3.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0, 5000.0,
+                   10000.0})
+    for (int k = 1; k <= 5; ++k)
+      if (k < n && kModA * n >= k) g.push_back({n, k});
+  return g;
+}
+
+}  // namespace lobefx

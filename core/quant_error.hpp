@@ -1,0 +1,66 @@
+#pragma once
+// Quantization-error analysis of the unit model (DESIGN.md section 4), the
+// three kinds kept apart. y errors are in ulps of y_fmt() (2^-y_frac of the
+// un-normalised lobe y in [0, 1]):
+//   arith     fixed y against double F_mod of the angle between the quantized
+//             vectors the unit received (angle_between, atan2 form). It
+//             includes the effect of their length error, which the unit
+//             cannot see.
+//   datapath  fixed y against double F_mod of the angle the unit's exact q
+//             implies, 2 asin(sqrt(q)/2) with q = |Nq-Hq|^2 (chord) or
+//             2 - 2 Nq.Hq (dot) computed exactly: the datapath alone. In dot
+//             mode it differs most from arith: there the length error enters
+//             q additively.
+//   e2e       fixed y against double F_mod of the exact (unquantized) vectors.
+//   model     F_mod against Blinn: the paper's max epicenter delta (relative).
+//   normalise out = coef * y against coef(n,k) * y_fixed, both exact in
+//             double: relative to coef (full scale) and relative to coef * y
+//             for y >= 2^-8.
+#include <cstdint>
+#include <vector>
+
+#include "unit_config.hpp"
+#include "vec3.hpp"
+
+namespace lobefx {
+
+// A pair of exact unit vectors N, H with the angle between them.
+struct VectorPair {
+  Vec3 N, H;
+};
+
+// Sample pairs for material (n, k), reproducible from seed (own generator,
+// same on every platform). Of every 16: one x = 0 (H = N), two within 1e-3
+// relative of the cutoff gran(n,k), one with t = cos x <= 0, one with N on a
+// coordinate axis (the +1 corner saturates to 1 - ulp), the rest x uniform
+// in [0, 1.05 gran]; N uniform on the sphere.
+std::vector<VectorPair> lobe_samples(double n, int k, std::size_t count, std::uint64_t seed);
+
+struct Worst {
+  double ulp = -1;  // the error it reached (-1: none recorded yet)
+  VectorPair v;
+};
+
+struct QuantStats {
+  double n = 0;
+  int k = 0;
+  std::size_t samples = 0;
+  double arith_max_ulp = 0, arith_rms_ulp = 0;
+  double datapath_max_ulp = 0, datapath_rms_ulp = 0;
+  double e2e_max_ulp = 0, e2e_rms_ulp = 0;
+  double model_max_rel = 0;     // max epicenter |F_mod - F_B| / F_B
+  double norm_max_rel = 0;      // max |out - coef y| / coef
+  double norm_max_rel_y = 0;    // max |out - coef y| / (coef y), y >= 2^-8
+  Worst worst_arith, worst_datapath, worst_e2e;
+};
+
+// Analyse the configuration cfg (its material table is ignored) for one
+// material on lobe_samples(n, k, samples, seed).
+QuantStats analyse(const UnitConfig& cfg, double n, int k, std::size_t samples,
+                   std::uint64_t seed);
+
+// The (n, k) grid of `lobefx quant --grid`: n in {2, 3, 5, 10, 20, 50, 100,
+// 200, 500, 1000, 2000, 5000, 10000}, k in 1..5 with k < n and 0.95 n >= k.
+std::vector<MaterialSpec> quant_grid();
+
+}  // namespace lobefx

@@ -1,0 +1,153 @@
+#include "tables.hpp"
+
+#include <mpfr.h>
+
+#include <cstdio>
+#include <ostream>
+
+namespace lobefx {
+namespace {
+
+constexpr mpfr_prec_t kPrec = 256;
+
+struct Mp {
+  mpfr_t v;
+  Mp() { mpfr_init2(v, kPrec); }
+  ~Mp() { mpfr_clear(v); }
+  Mp(const Mp&) = delete;
+  Mp& operator=(const Mp&) = delete;
+};
+
+// round_half_up(v * 2^frac) as an integer; v is consumed.
+std::int64_t round_scaled(Mp& v, int frac) {
+  mpfr_mul_2si(v.v, v.v, frac, MPFR_RNDN);  // exact
+  Mp h;
+  mpfr_set_d(h.v, 0.5, MPFR_RNDN);
+  mpfr_add(v.v, v.v, h.v, MPFR_RNDN);  // exact at 256 bits for |v| < 2^200
+  return mpfr_get_si(v.v, MPFR_RNDD);
+}
+
+// R(q) into r: q = num * 2^-sh exactly.
+void r_value(Mp& r, long num, int sh) {
+  if (num == 0) {
+    mpfr_set_ui(r.v, 1, MPFR_RNDN);
+    return;
+  }
+  Mp q;
+  mpfr_set_si_2exp(q.v, num, -sh, MPFR_RNDN);
+  mpfr_sqrt(r.v, q.v, MPFR_RNDN);
+  mpfr_div_2ui(r.v, r.v, 1, MPFR_RNDN);
+  mpfr_asin(r.v, r.v, MPFR_RNDN);
+  mpfr_mul_2ui(r.v, r.v, 1, MPFR_RNDN);
+  mpfr_sqr(r.v, r.v, MPFR_RNDN);
+  mpfr_div(r.v, r.v, q.v, MPFR_RNDN);
+}
+
+void c_value(Mp& c, long num, int sh) {
+  mpfr_set_si_2exp(c.v, num, -sh, MPFR_RNDN);
+  mpfr_sqrt(c.v, c.v, MPFR_RNDN);
+  mpfr_cos(c.v, c.v, MPFR_RNDN);
+}
+
+std::string formula(const char* fmt, int v) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+}  // namespace
+
+std::int64_t w_cut_code(const UnitConfig& cfg) {
+  Mp v;
+  mpfr_const_pi(v.v, MPFR_RNDN);
+  mpfr_div_2ui(v.v, v.v, 1, MPFR_RNDN);
+  mpfr_sqr(v.v, v.v, MPFR_RNDN);
+  return round_scaled(v, cfg.w_frac);
+}
+
+Table make_r_table(const UnitConfig& cfg) {
+  cfg.validate();
+  Table t;
+  t.name = "R";
+  t.formula = formula("R(q) = (2 asin(sqrt(q)/2))^2 / q, q = i * 2^-%d", cfg.r_addr_bits - 1);
+  t.fmt = cfg.r_fmt();
+  t.addr_bits = cfg.r_addr_bits;
+  t.step = std::ldexp(1.0, 1 - cfg.r_addr_bits);
+  const long count = (1L << cfg.r_addr_bits) + 1;
+  t.entries.reserve(count);
+  for (long i = 0; i < count; ++i) {
+    Mp r;
+    r_value(r, i, cfg.r_addr_bits - 1);
+    t.entries.push_back(round_scaled(r, cfg.r_frac));
+  }
+  return t;
+}
+
+Table make_c_table(const UnitConfig& cfg) {
+  cfg.validate();
+  Table t;
+  t.name = "C";
+  t.formula = formula("C(w) = cos(sqrt(w)), w = i * 2^-%d", cfg.c_addr_bits - 2);
+  t.fmt = cfg.c_entry_fmt();
+  t.addr_bits = cfg.c_addr_bits;
+  t.step = std::ldexp(1.0, 2 - cfg.c_addr_bits);
+  const int cs = cfg.w_frac + 2 - cfg.c_addr_bits;
+  const long last = static_cast<long>((w_cut_code(cfg) - 1) >> cs);
+  for (long i = 0; i <= last + 1; ++i) {
+    Mp c;
+    c_value(c, i, cfg.c_addr_bits - 2);
+    t.entries.push_back(round_scaled(c, cfg.c_frac));
+  }
+  return t;
+}
+
+double r_exact(double q) {
+  Mp r, x;
+  if (q == 0) return 1;
+  mpfr_set_d(x.v, q, MPFR_RNDN);
+  mpfr_sqrt(r.v, x.v, MPFR_RNDN);
+  mpfr_div_2ui(r.v, r.v, 1, MPFR_RNDN);
+  mpfr_asin(r.v, r.v, MPFR_RNDN);
+  mpfr_mul_2ui(r.v, r.v, 1, MPFR_RNDN);
+  mpfr_sqr(r.v, r.v, MPFR_RNDN);
+  mpfr_div(r.v, r.v, x.v, MPFR_RNDN);
+  return mpfr_get_d(r.v, MPFR_RNDN);
+}
+
+double c_exact(double w) {
+  Mp c;
+  mpfr_set_d(c.v, w, MPFR_RNDN);
+  mpfr_sqrt(c.v, c.v, MPFR_RNDN);
+  mpfr_cos(c.v, c.v, MPFR_RNDN);
+  return mpfr_get_d(c.v, MPFR_RNDN);
+}
+
+std::string hex_word(fx::i128 v, int width) {
+  using u128 = unsigned __int128;
+  const u128 u = static_cast<u128>(v) & ((u128{1} << width) - 1);
+  const int digits = (width + 3) / 4;
+  std::string s(digits, '0');
+  for (int d = 0; d < digits; ++d) s[digits - 1 - d] = "0123456789abcdef"[(u >> (4 * d)) & 0xf];
+  return s;
+}
+
+void write_readmemh(std::ostream& os, const Table& t) {
+  os << "// lobefx table " << t.name << ": " << t.formula << "\n"
+     << "// " << t.entries.size() << " entries, format " << t.fmt.str()
+     << " (two's complement), rounded half-up once from 256-bit MPFR\n";
+  for (auto e : t.entries) os << hex_word(e, t.fmt.width) << "\n";
+}
+
+void write_material_readmemh(std::ostream& os, const UnitConfig& cfg,
+                             const std::vector<MaterialConsts>& mats) {
+  const int kb = cfg.k_bits(), sb = cfg.s2_fmt().width, cb = cfg.coef_fmt().width;
+  os << "// lobefx material table: {k u" << kb << ", s2 " << cfg.s2_fmt().str() << ", coef "
+     << cfg.coef_fmt().str() << "}, MSB first, " << (kb + sb + cb) << " bits\n";
+  for (const auto& m : mats) {
+    os << "// n = " << m.n << ", k = " << m.k << "\n";
+    const fx::i128 word = (((fx::i128{m.k} << sb) | m.s2) << cb) | m.coef;
+    os << hex_word(word, kb + sb + cb) << "\n";
+  }
+}
+
+}  // namespace lobefx

@@ -1,0 +1,54 @@
+#pragma once
+// The unit's two function tables, generated from a UnitConfig. Each entry is
+// computed with MPFR at 256 bits and rounded once (half-up) into its format,
+// so every entry is the correctly rounded value (ties up). The RTL loads the
+// very same bits from the $readmemh files write_readmemh() produces.
+//
+//   R table: R(q) = (2 asin(sqrt(q)/2))^2 / q, R(0) = 1, at q_i = i * 2^(1 - r_addr_bits),
+//            i = 0 .. 2^r_addr_bits (the last entry is q = 2), format r_fmt().
+//   C table: C(w) = cos(sqrt(w)) at w_i = i * 2^(2 - c_addr_bits),
+//            i = 0 .. i_last + 1 where i_last is the interval holding the
+//            largest w the unit lets through (w_cut - 1); the last entry lies
+//            past (pi/2)^2 and is slightly negative, so interpolation in the
+//            last interval stays exact. Format c_entry_fmt() (signed).
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "fixed_point.hpp"
+#include "unit_config.hpp"
+
+namespace lobefx {
+
+struct Table {
+  const char* name = "";  // "R" or "C"
+  std::string formula;  // what an entry holds, for file headers
+  fx::Format fmt;       // format of one entry
+  int addr_bits = 0;    // interval index bits
+  double step = 0;      // spacing of the abscissae
+  std::vector<std::int64_t> entries;
+};
+
+Table make_r_table(const UnitConfig& cfg);
+Table make_c_table(const UnitConfig& cfg);
+
+// w_cut = round_half_up((pi/2)^2 * 2^w_frac): w >= w_cut means the lobe is 0.
+std::int64_t w_cut_code(const UnitConfig& cfg);
+
+// High-precision (MPFR) values of the tabulated functions, for tests and error
+// analysis: R(q) and C(w) rounded to double.
+double r_exact(double q);
+double c_exact(double w);
+
+// $readmemh text: "//" comment lines naming the table and format, then one
+// entry per line, fmt.width bits in two's complement, ceil(width/4) hex digits.
+void write_readmemh(std::ostream& os, const Table& t);
+// The material table for $readmemh: one line per material, the fields packed
+// MSB first as {k (k_bits), s2 (s2_fmt().width), coef (coef_fmt().width)}.
+void write_material_readmemh(std::ostream& os, const UnitConfig& cfg,
+                             const std::vector<MaterialConsts>& mats);
+// Hex text of the low `width` bits of v, zero-padded to ceil(width/4) digits.
+std::string hex_word(fx::i128 v, int width);
+
+}  // namespace lobefx

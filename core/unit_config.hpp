@@ -1,0 +1,110 @@
+#pragma once
+// UnitConfig: the single source of truth for the specular unit's widths,
+// switches, tables and material constants. The C++ model (unit_model.hpp)
+// and the RTL are both built from one of these. Field names below are the
+// names the datapath description in unit_model.hpp uses.
+//
+// Notation: uW.F is an unsigned W-bit value with F fraction bits, sW.F a
+// signed (two's-complement) one; the value is raw * 2^-F.
+//
+// The default configuration (default_config()):
+//   input_bits  B = 24     N, H components s24.23, range [-1, 1 - 2^-23]
+//   mode          chord    q = |N-H|^2
+//   q_frac        34       q     u35.34 in [0, 2)
+//   r_addr_bits   9        R(q): 512 intervals over [0, 2), 513 entries u29.28
+//   r_frac        28
+//   theta2_frac   34       theta2 u36.34 in [0, 2.47)
+//   s2_int, s2_frac 14, 22 s2 = 0.95 n / k, u36.22 (s2 < 16384)
+//   w_frac        32       w u34.32 in [0, (pi/2)^2)
+//   c_addr_bits   10       C(w): 1024 intervals over [0, 4); entries s30.28,
+//                          only those up to the first one past (pi/2)^2 are stored
+//   c_frac        28       c and the power chain u29.28 in [0, 1]
+//   y_frac        16       y = c^k u17.16 in [0, 1]: the output lobe; its ulp is 2^-16
+//   k_max         5
+//   normalise     on       out = coef * y, coef u32.20 (coef < 4096), out u28.16
+//   coef_int, coef_frac 12, 20
+//   out_frac      16
+//   rounding      half_up  at every rounding point
+//   n range       [k / 0.95, 1e4]: s2 >= 1 so that t <= 0 (q >= 2) is always 0,
+//                 as it is in double F_mod
+//   materials     (20,1) (100,2) (1000,3) (10000,5): an example table
+// Measured errors of this configuration: README / `lobefx quant --grid`.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fixed_point.hpp"
+
+namespace lobefx {
+
+enum class AngleMode : std::uint8_t { chord, dot };
+const char* name(AngleMode m);
+AngleMode parse_angle_mode(const std::string& s);  // "chord" | "dot", else DomainError
+
+// A material as a scene gives it.
+struct MaterialSpec {
+  double n = 100;  // shininess
+  int k = 1;       // power of the angle-based lobe, 1 <= k <= k_max, k < n
+};
+
+struct UnitConfig {
+  int input_bits = 24;
+  AngleMode mode = AngleMode::chord;
+  int q_frac = 34;
+  int r_addr_bits = 9;
+  int r_frac = 28;
+  int theta2_frac = 34;
+  int s2_int = 14;
+  int s2_frac = 22;
+  int w_frac = 32;
+  int c_addr_bits = 10;
+  int c_frac = 28;
+  int y_frac = 16;
+  int k_max = 5;
+  bool normalise = true;
+  int coef_int = 12;
+  int coef_frac = 20;
+  int out_frac = 16;
+  fx::Rounding rounding = fx::Rounding::half_up;
+  double n_max = 1e4;
+  std::vector<MaterialSpec> materials;
+
+  // Formats derived from the fields above (see unit_model.hpp for the stages).
+  fx::Format input_fmt() const { return fx::sfmt(input_bits, input_bits - 1); }
+  int qfull_frac() const { return 2 * (input_bits - 1); }
+  fx::Format q_fmt() const { return fx::ufmt(q_frac + 1, q_frac); }
+  fx::Format r_fmt() const { return fx::ufmt(r_frac + 1, r_frac); }
+  fx::Format theta2_fmt() const { return fx::ufmt(theta2_frac + 2, theta2_frac); }
+  fx::Format s2_fmt() const { return fx::ufmt(s2_int + s2_frac, s2_frac); }
+  fx::Format w_fmt() const { return fx::ufmt(w_frac + 2, w_frac); }
+  fx::Format c_entry_fmt() const { return fx::sfmt(c_frac + 2, c_frac); }
+  fx::Format c_fmt() const { return fx::ufmt(c_frac + 1, c_frac); }
+  fx::Format y_fmt() const { return fx::ufmt(y_frac + 1, y_frac); }
+  fx::Format coef_fmt() const { return fx::ufmt(coef_int + coef_frac, coef_frac); }
+  fx::Format out_fmt() const { return fx::ufmt(coef_int + out_frac, out_frac); }
+  int k_bits() const;  // bits of the per-material k field: ceil(log2(k_max + 1))
+
+  // Throws DomainError naming the first inconsistent field.
+  void validate() const;
+  // The configuration as "name = value" lines, for reports and RTL headers.
+  std::string describe() const;
+};
+
+UnitConfig default_config();
+
+// A material's constants, each rounded once (half-up) from a high-precision value.
+struct MaterialConsts {
+  double n = 0;
+  int k = 1;
+  std::int64_t s2 = 0;    // s2_fmt(): 0.95 n / k
+  std::int64_t coef = 0;  // coef_fmt(): coef(n, k); 0 when normalise is off
+};
+
+// Checks n and k against the configuration (n in [k/0.95, n_max], k in
+// 1..k_max, k < n) and quantizes the constants; s2 is computed with MPFR,
+// coef from normalisation.hpp (relative error ~1e-13) before its one rounding.
+MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k);
+// The same check without the (slow) quantization.
+void check_material(const UnitConfig& cfg, double n, int k);
+
+}  // namespace lobefx

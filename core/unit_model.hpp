@@ -1,0 +1,161 @@
+#pragma once
+// Bit-accurate model of the specular unit: the golden model of the RTL.
+//
+// ============================== THE DATAPATH ==============================
+// Everything below is integer arithmetic on raw two's-complement values; the
+// names of widths are fields of UnitConfig (unit_config.hpp). uW.F / sW.F is
+// an unsigned / signed W-bit value with F fraction bits (value = raw * 2^-F).
+// rnd(v, s) drops s low bits of v with the configured rounding:
+//   half_up (default): (v + 2^(s-1)) >>> s    (>>> is an arithmetic shift: floor)
+//   truncate:          v >>> s
+// for s <= 0 it is the exact left shift v << -s. Every product below is exact
+// (full width) before its one rounding. Symbols: B = input_bits, F = B - 1,
+// QF = q_frac, RA = r_addr_bits, RF = r_frac, TF = theta2_frac,
+// SI/SF = s2_int/s2_frac, WF = w_frac, CA = c_addr_bits, CF = c_frac,
+// YF = y_frac, KI/KF = coef_int/coef_frac, OF = out_frac.
+//
+// Inputs (per sample): N = (nx, ny, nz), H = (hx, hy, hz), each sB.F in
+//   [-1, 1 - 2^-F]; material index m selecting {k, s2, coef} from the
+//   material table (k: 1..k_max, s2: u(SI+SF).SF, coef: u(KI+KF).KF).
+//
+// Stage 1, chord mode:
+//   d_i    = N_i - H_i                        s(B+1).F     exact
+//   sq_i   = d_i * d_i                        u(2B).2F     exact (< 4)
+//   q_full = sq_x + sq_y + sq_z               u(2B+2).2F   exact (< 12)
+// Stage 1, dot mode:
+//   p_i    = N_i * H_i                        s(2B).2F     exact
+//   p      = p_x + p_y + p_z                  s(2B+2).2F   exact
+//   q_full = max(0, 2^(2F+1) - 2 p)           u(2B+3).2F   (2 - 2 N.H; negative -> 0)
+// Both modes:
+//   t_le0  = q_full >= 2^(2F+1)               flag: q >= 2 (N.H <= 0): output 0
+//   q      = sat(rnd(q_full, 2F - QF))        u(QF+1).QF   saturated to 2^(QF+1) - 1
+// Stage 2, angle, theta2 = q * R(q):
+//   rs     = QF + 1 - RA
+//   i_r    = q >> rs  (RA bits),  f_r = q & (2^rs - 1)  (rs bits)
+//   r0, r1 = R[i_r], R[i_r + 1]               u(RF+1).RF   (R table, tables.hpp)
+//   r      = r0 + rnd((r1 - r0) * f_r, rs)    u(RF+1).RF   (between r0 and r1: no overflow)
+//   theta2 = sat(rnd(q * r, QF + RF - TF))    u(TF+2).TF   (< 2.47: never saturates)
+// Stage 3, scale, w = s2 * theta2:
+//   w_r    = rnd(s2 * theta2, SF + TF - WF)   u(SI+2+WF).WF  (product u(SI+SF+TF+2) exact)
+//   cut    = w_r >= W_CUT                     flag: output 0; W_CUT = rnd((pi/2)^2 2^WF)
+//   w      = cut ? 0 : w_r                    u(WF+2).WF   (< (pi/2)^2)
+// Stage 4, cos, c = C(w) = cos(sqrt(w)):
+//   cs     = WF + 2 - CA
+//   i_c    = w >> cs,  f_c = w & (2^cs - 1)   (cs bits)
+//   c0, c1 = C[i_c], C[i_c + 1]               s(CF+2).CF   (C table, tables.hpp)
+//   c_i    = c0 + rnd((c1 - c0) * f_c, cs)    s(CF+2).CF
+//   c      = clamp(c_i, 0, 2^CF)              u(CF+1).CF   (clamp to [0, 1])
+// Stage 5, power, y = c^k, K_MAX - 1 multiplier stages j = 2..K_MAX:
+//   p_1    = c
+//   p_j    = j <= k ? rnd(p_(j-1) * c, CF) : p_(j-1)    u(CF+1).CF  (stays <= 1)
+//   y_pre  = rnd(p_K_MAX, CF - YF)            u(YF+1).YF   (<= 2^YF: 1.0 is exact)
+//   y      = (t_le0 | cut) ? 0 : y_pre        u(YF+1).YF   THE OUTPUT LOBE
+// Stage 6, normalise (normalise = on only):
+//   out    = sat(rnd(coef * y, KF + YF - OF)) u(KI+OF).OF  saturated to 2^(KI+OF) - 1
+//
+// Defaults (B = 24): N, H s24.23; d s25.23; sq u48.46; q_full u50.46; q u35.34;
+// R 513 x u29.28, rs = 26; theta2 u36.34 (q*r product u64.62); s2 u36.22;
+// w_r from a u72.56 product to u48.32, W_CUT = 0x277a79937 (u34.32);
+// C 634 x s30.28 (1024 intervals over [0,4), i_c < 632), cs = 24; c u29.28;
+// p_j u29.28 (products u58.56); y u17.16; coef u32.20; out u28.16 from u49.36.
+// ==========================================================================
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "fixed_point.hpp"
+#include "tables.hpp"
+#include "unit_config.hpp"
+#include "vec3.hpp"
+
+namespace lobefx {
+
+// One sample's input codes: nx, ny, nz, hx, hy, hz, each in input_fmt().
+using InputCodes = std::array<std::int64_t, 6>;
+
+// Every stage's integer, as the datapath description above names it.
+struct StageTrace {
+  InputCodes in{};
+  std::uint32_t material = 0;
+  int k = 0;
+  int k_max = 0;
+  std::array<std::int64_t, 3> d{};  // chord: d_i; dot: p_i
+  std::int64_t q_full = 0;
+  bool t_le0 = false;
+  std::int64_t q = 0;
+  std::int64_t i_r = 0, f_r = 0, r0 = 0, r1 = 0, r = 0, theta2 = 0;
+  std::int64_t s2 = 0, w_r = 0;
+  bool cut = false;
+  std::int64_t w = 0;
+  std::int64_t i_c = 0, f_c = 0, c0 = 0, c1 = 0, c_i = 0, c = 0;
+  std::array<std::int64_t, 16> p{};  // p[j-1] = p_j, j = 1..k_max
+  std::int64_t y_pre = 0, y = 0;
+  std::int64_t coef = 0, out = 0;
+};
+// "name = value" per line, decimal and hex.
+std::string to_string(const StageTrace& t);
+
+// Structure-of-arrays batch input: codes per component, a material index each.
+struct InputBatch {
+  const std::int32_t* nx = nullptr;
+  const std::int32_t* ny = nullptr;
+  const std::int32_t* nz = nullptr;
+  const std::int32_t* hx = nullptr;
+  const std::int32_t* hy = nullptr;
+  const std::int32_t* hz = nullptr;
+  const std::uint16_t* material = nullptr;
+  std::size_t size = 0;
+};
+
+struct UnitOutput {
+  std::int64_t y = 0;    // y_fmt()
+  std::int64_t out = 0;  // out_fmt(); equals 0 when normalise is off
+};
+
+class UnitModel {
+ public:
+  // Validates cfg, builds the tables and quantizes cfg.materials.
+  explicit UnitModel(UnitConfig cfg);
+
+  const UnitConfig& config() const { return cfg_; }
+  const Table& r_table() const { return r_; }
+  const Table& c_table() const { return c_; }
+  std::int64_t w_cut() const { return w_cut_; }
+  const std::vector<MaterialConsts>& materials() const { return mats_; }
+  // Appends a material (checked and quantized); returns its index.
+  std::uint32_t add_material(double n, int k);
+
+  // Upstream quantization: round half-up to input_fmt(), saturate to its range.
+  // Finite values only (DomainError otherwise).
+  std::int64_t quantize_component(double v) const;
+  InputCodes quantize(const Vec3& N, const Vec3& H) const;
+  Vec3 component_values(const InputCodes& c, bool h) const;  // h: the H half
+
+  UnitOutput eval(const InputCodes& in, std::uint32_t material) const;
+  StageTrace trace(const InputCodes& in, std::uint32_t material) const;
+  // y[i] (and out[i] if out != nullptr) for every sample of the batch.
+  // Codes must lie in input_fmt() and material indices be valid (checked).
+  void eval_batch(const InputBatch& in, std::int64_t* y, std::int64_t* out = nullptr) const;
+
+  double y_value(std::int64_t y) const { return fx::to_double(y, cfg_.y_frac); }
+  double out_value(std::int64_t out) const { return fx::to_double(out, cfg_.out_frac); }
+  // The exact q of the quantized inputs, as a double (exact: < 2^53 raw), and
+  // the angle it implies, 2 asin(sqrt(q)/2) (q clamped to [0, 4]).
+  double q_exact(const InputCodes& in) const;
+  double implied_angle(const InputCodes& in) const;
+
+ private:
+  template <bool kTrace>
+  UnitOutput run(const std::int64_t* in, const MaterialConsts& m, StageTrace* t) const;
+  void check_codes(const InputCodes& in) const;
+
+  UnitConfig cfg_;
+  Table r_, c_;
+  std::int64_t w_cut_ = 0;
+  std::vector<MaterialConsts> mats_;
+};
+
+}  // namespace lobefx

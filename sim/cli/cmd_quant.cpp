@@ -1,0 +1,160 @@
+// lobefx quant: quantization-error analysis of the fixed-point unit model
+// (core/quant_error.hpp) for one material or over the (n, k) grid.
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <sstream>
+
+#include "context.hpp"
+#include "domain.hpp"
+#include "quant_error.hpp"
+#include "unit_config.hpp"
+
+namespace lobefx::cli {
+namespace {
+
+struct QuantArgs {
+  double n = 0;
+  int k = 0;
+  bool grid = false;
+  std::string mode = "chord";
+  int input_bits = 0;  // 0: the default configuration's
+  std::size_t samples = 100000;
+  std::uint64_t seed = 1;
+  bool json = false;
+};
+
+nlohmann::json pair_json(const Worst& w, double n, int k) {
+  const auto& v = w.v;
+  return {{"nx", v.N.x}, {"ny", v.N.y}, {"nz", v.N.z}, {"hx", v.H.x}, {"hy", v.H.y},
+          {"hz", v.H.z}, {"n", n},      {"k", k},      {"ulp", w.ulp}};
+}
+
+nlohmann::json stats_json(const QuantStats& s, const UnitConfig& cfg, std::uint64_t seed) {
+  return {{"n", s.n},
+          {"k", s.k},
+          {"mode", name(cfg.mode)},
+          {"input_bits", cfg.input_bits},
+          {"y_frac", cfg.y_frac},
+          {"samples", s.samples},
+          {"seed", seed},
+          {"arith_max_ulp", s.arith_max_ulp},
+          {"arith_rms_ulp", s.arith_rms_ulp},
+          {"datapath_max_ulp", s.datapath_max_ulp},
+          {"datapath_rms_ulp", s.datapath_rms_ulp},
+          {"e2e_max_ulp", s.e2e_max_ulp},
+          {"e2e_rms_ulp", s.e2e_rms_ulp},
+          {"model_max_rel", s.model_max_rel},
+          {"norm_max_rel", s.norm_max_rel},
+          {"norm_max_rel_y", s.norm_max_rel_y},
+          {"worst", pair_json(s.worst_e2e, s.n, s.k)},
+          {"worst_arith", pair_json(s.worst_arith, s.n, s.k)},
+          {"worst_datapath", pair_json(s.worst_datapath, s.n, s.k)}};
+}
+
+std::string csv_row(const Worst& w, double n, int k) {
+  const auto& v = w.v;
+  std::ostringstream o;
+  o << format_double(v.N.x) << ',' << format_double(v.N.y) << ',' << format_double(v.N.z) << ','
+    << format_double(v.H.x) << ',' << format_double(v.H.y) << ',' << format_double(v.H.z) << ','
+    << format_double(n) << ',' << k;
+  return o.str();
+}
+
+void run_quant(Context& ctx, const QuantArgs& a) {
+  UnitConfig cfg = default_config();
+  cfg.materials.clear();
+  cfg.mode = parse_angle_mode(a.mode);
+  if (a.input_bits) cfg.input_bits = a.input_bits;
+  cfg.validate();
+  if (a.samples < 1) throw DomainError("--samples", static_cast<double>(a.samples), ">= 1");
+
+  std::vector<MaterialSpec> points;
+  if (a.grid) {
+    points = quant_grid();
+  } else {
+    check_material(cfg, a.n, a.k);
+    points = {{a.n, a.k}};
+  }
+  std::vector<QuantStats> stats;
+  for (const auto& p : points) stats.push_back(analyse(cfg, p.n, p.k, a.samples, a.seed));
+
+  if (a.json) {
+    if (a.grid) {
+      nlohmann::json arr = nlohmann::json::array();
+      for (const auto& s : stats) arr.push_back(stats_json(s, cfg, a.seed));
+      ctx.out << arr.dump(2) << "\n";
+    } else {
+      ctx.out << stats_json(stats[0], cfg, a.seed).dump(2) << "\n";
+    }
+    return;
+  }
+  ctx.out << "lobefx quant: mode " << name(cfg.mode) << ", input " << cfg.input_fmt().str()
+          << ", y u" << (cfg.y_frac + 1) << "." << cfg.y_frac << " (errors in ulps of 2^-"
+          << cfg.y_frac << "), " << a.samples << " samples per (n,k), seed " << a.seed << "\n";
+  ctx.out << "arith: vs F_mod(angle of the quantized vectors); datapath: vs F_mod(angle of the "
+             "unit's exact q); e2e: vs F_mod(exact vectors)\n";
+  ctx.out << std::setw(7) << "n" << std::setw(3) << "k" << std::setw(11) << "arith_max"
+          << std::setw(11) << "arith_rms" << std::setw(11) << "dpath_max" << std::setw(11)
+          << "e2e_max" << std::setw(11) << "e2e_rms" << std::setw(12) << "model_rel"
+          << std::setw(12) << "norm_rel" << "\n";
+  ctx.out << std::fixed;
+  for (const auto& s : stats) {
+    ctx.out << std::setw(7) << std::setprecision(0) << s.n << std::setw(3) << s.k
+            << std::setprecision(4) << std::setw(11) << s.arith_max_ulp << std::setw(11)
+            << s.arith_rms_ulp << std::setw(11) << s.datapath_max_ulp << std::setw(11)
+            << s.e2e_max_ulp << std::setw(11) << s.e2e_rms_ulp << std::scientific
+            << std::setprecision(3) << std::setw(12) << s.model_max_rel << std::setw(12)
+            << s.norm_max_rel << std::fixed << "\n";
+  }
+  ctx.out.unsetf(std::ios::floatfield);
+  // The worst e2e and arith inputs, replayable through eval --fixed.
+  const QuantStats* we = &stats[0];
+  const QuantStats* wa = &stats[0];
+  for (const auto& s : stats) {
+    if (s.worst_e2e.ulp > we->worst_e2e.ulp) we = &s;
+    if (s.worst_arith.ulp > wa->worst_arith.ulp) wa = &s;
+  }
+  ctx.out << "worst e2e " << we->worst_e2e.ulp << " ulp at: " << csv_row(we->worst_e2e, we->n, we->k)
+          << "\nworst arith " << wa->worst_arith.ulp
+          << " ulp at: " << csv_row(wa->worst_arith, wa->n, wa->k) << "\n"
+          << "replay: printf 'nx,ny,nz,hx,hy,hz,n,k\\n" << csv_row(we->worst_e2e, we->n, we->k)
+          << "\\n' | lobefx eval --fixed\n";
+}
+
+}  // namespace
+
+void register_quant(CLI::App& app, Context& ctx) {
+  auto* cmd = app.add_subcommand(
+      "quant", "Quantization error of the fixed-point unit (arith, datapath, e2e, model)");
+  auto args = std::make_shared<QuantArgs>();
+  auto* on = cmd->add_option("--n", args->n, "shininess n (with --k)");
+  auto* ok = cmd->add_option("--k", args->k, "power k, 1..k_max (with --n)");
+  auto* og = cmd->add_flag("--grid", args->grid, "n in 2..1e4 (13 values), k in 1..5");
+  on->needs(ok);
+  ok->needs(on);
+  og->excludes(on);
+  og->excludes(ok);
+  cmd->add_option("--mode", args->mode, "angle stage: chord (default) or dot")
+      ->check(CLI::IsMember({"chord", "dot"}));
+  cmd->add_option("--input-bits", args->input_bits,
+                  "width B of each N, H component (sB.(B-1)); default 24")
+      ->check(CLI::Range(4, 30));
+  cmd->add_option("--samples", args->samples, "samples per (n, k); default 100000")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", args->seed, "seed of the sample generator; default 1");
+  cmd->add_flag("--json", args->json, "JSON: one object, or an array with --grid");
+  cmd->footer(
+      "Errors in ulps of y = c^k (2^-y_frac). arith: against double F_mod of the angle between "
+      "the quantized vectors; datapath: of the angle the unit's exact q implies; e2e: of the "
+      "exact vectors. model_max_rel: max epicenter |F_mod - F_B| / F_B. worst: the input of "
+      "the largest e2e error (worst_arith, worst_datapath likewise), replayable with eval --fixed.");
+  cmd->callback([&ctx, args, cmd, on, og] {
+    if (!on->count() && !og->count())
+      throw CLI::RequiredError("quant needs --n N --k K or --grid");
+    (void)cmd;
+    run_quant(ctx, *args);
+  });
+}
+
+}  // namespace lobefx::cli
