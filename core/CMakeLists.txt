@@ -2,6 +2,7 @@ add_library(lobefx_core
   domain.cpp
   models.cpp
   normalisation.cpp
+  paper.cpp
   unit_config.cpp
   tables.cpp
   unit_model.cpp

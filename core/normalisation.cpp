@@ -20,10 +20,17 @@ double lobe_integral(double n, int k) {
   // Substituting u = s t moves the lobe to the fixed interval [0, pi/2] and
   // turns cos t sin t into sin(2t)/2, so the integrand is bounded and smooth
   // for every n: Int = 1/(2s) integral_0^{min(pi/2, s pi/2)} cos(u)^k sin(2u/s) du.
-  const double upper = std::min(kPi / 2, s * kPi / 2);
+  // Past cos(u)^k = 1e-20 the integrand adds under 1e-16 of Int for every k
+  // <= 999; cutting there keeps the adaptive rule on the lobe, where without
+  // it some (n, k) chase round-off in the flat tail down to the depth limit.
+  const double tail = std::acos(std::exp(-46.0 / k));
+  const double upper = std::min({kPi / 2, s * kPi / 2, tail});
   auto f = [&](double u) { return std::pow(std::cos(u), k) * std::sin(2 * u / s); };
-  const double v = boost::math::quadrature::gauss_kronrod<double, 31>::integrate(
-      f, 0.0, upper, 15, 1e-13);
+  // A 61-point rule resolves the lobe on this interval almost at once; a small
+  // depth limit matters because Boost halves the tolerance at each level, so a
+  // tight tolerance would otherwise recurse on round-off to the limit.
+  const double v = boost::math::quadrature::gauss_kronrod<double, 61>::integrate(
+      f, 0.0, upper, 6, 1e-12);
   return v / (2 * s);
 }
 
@@ -44,26 +51,35 @@ double fit_delta(CoefFit fit, double n, int k) {
   return std::abs(coef_fit(fit, n, k) * 2 * kPi * lobe_integral(n, k) - 1);
 }
 
-MaxFitDelta max_fit_delta(CoefFit fit, int k_lo, int k_hi, int n_hi, unsigned threads) {
+std::vector<MaxFitDelta> max_fit_delta(std::span<const CoefFit> fits, int k_lo, int k_hi,
+                                       int n_hi, unsigned threads) {
   if (k_lo < 1) throw DomainError("k_lo", k_lo, "k_lo >= 1");
   if (k_hi < k_lo) throw DomainError("k_hi", k_hi, "k_hi >= k_lo");
   if (n_hi <= k_hi) throw DomainError("n_hi", n_hi, "n_hi > k_hi");
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<MaxFitDelta> best(threads, MaxFitDelta{-1, 0, 0});
+  std::vector<std::vector<MaxFitDelta>> best(threads);
+  for (auto& b : best)
+    for (CoefFit f : fits) b.push_back({f, -1, 0, 0});
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < threads; ++t) {
     pool.emplace_back([&, t] {
       // Interleaved k so that each thread gets long and short n ranges alike.
       for (int k = k_lo + static_cast<int>(t); k <= k_hi; k += static_cast<int>(threads))
         for (int n = k + 1; n <= n_hi; ++n) {
-          const double d = fit_delta(fit, n, k);
-          if (d > best[t].delta) best[t] = {d, n, k};
+          const double two_pi_int = 2 * kPi * lobe_integral(n, k);
+          for (auto& b : best[t]) {
+            const double d = std::abs(coef_fit(b.fit, n, k) * two_pi_int - 1);
+            if (d > b.delta) b = {b.fit, d, n, k};
+          }
         }
     });
   }
   for (auto& th : pool) th.join();
-  return *std::max_element(best.begin(), best.end(),
-                           [](const auto& a, const auto& b) { return a.delta < b.delta; });
+  std::vector<MaxFitDelta> out = best[0];
+  for (unsigned t = 1; t < threads; ++t)
+    for (std::size_t i = 0; i < out.size(); ++i)
+      if (best[t][i].delta > out[i].delta) out[i] = best[t][i];
+  return out;
 }
 
 double coef_phong(double n) {

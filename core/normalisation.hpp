@@ -1,6 +1,8 @@
 #pragma once
 // Energy-conserving normalisation of F_mod (DESIGN.md section 1) and its peers.
+#include <span>
 #include <string_view>
+#include <vector>
 
 namespace lobefx {
 
@@ -20,12 +22,15 @@ double coef_fit(CoefFit fit, double n, int k);
 double fit_delta(CoefFit fit, double n, int k);
 
 struct MaxFitDelta {
+  CoefFit fit;
   double delta;
   int n, k;
 };
-// Maximum of fit_delta over whole k in [k_lo, k_hi], whole n in [k+1, n_hi].
+// Maximum of fit_delta over whole k in [k_lo, k_hi], whole n in [k+1, n_hi],
+// for each fit in `fits` (one quadrature per (n,k) serves them all).
 // Parallel over k on `threads` threads (0: hardware concurrency).
-MaxFitDelta max_fit_delta(CoefFit fit, int k_lo, int k_hi, int n_hi, unsigned threads = 0);
+std::vector<MaxFitDelta> max_fit_delta(std::span<const CoefFit> fits, int k_lo, int k_hi,
+                                       int n_hi, unsigned threads = 0);
 
 // Peers (DESIGN.md section 5).
 double coef_phong(double n);             // (n+2)/(2 pi)

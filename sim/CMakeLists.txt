@@ -1,4 +1,15 @@
-add_executable(lobefx
-  main.cpp
+# The command line, as a library so that tests drive it in-process.
+add_library(lobefx_cli
+  cli/run.cpp
+  cli/csv_input.cpp
+  cli/cmd_paper.cpp
+  cli/cmd_coef.cpp
+  cli/cmd_eval.cpp
+  cli/cmd_eval_fixed.cpp
+  cli/cmd_quant.cpp
 )
+target_include_directories(lobefx_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lobefx_cli PUBLIC lobefx_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(lobefx main.cpp)
 target_link_libraries(lobefx PRIVATE lobefx_cli)

@@ -1,0 +1,30 @@
+#pragma once
+// What every lobefx subcommand receives: its streams and the exit code it sets.
+// Streams are injected so that tests run the real command line in-process.
+#include <CLI/CLI.hpp>
+#include <iosfwd>
+
+namespace lobefx::cli {
+
+struct Context {
+  std::istream& in;
+  std::ostream& out;
+  std::ostream& err;
+  int exit_code = 0;
+};
+
+// Each subcommand lives in its own cmd_*.cpp and registers itself here.
+void register_paper(CLI::App& app, Context& ctx);
+void register_coef(CLI::App& app, Context& ctx);
+void register_eval(CLI::App& app, Context& ctx);
+void register_quant(CLI::App& app, Context& ctx);
+
+// eval --fixed (cmd_eval_fixed.cpp): the bit-accurate unit model on CSV rows
+// nx,ny,nz,hx,hy,hz,n,k from ctx.in; sets ctx.exit_code on the first bad row.
+void eval_fixed(Context& ctx);
+
+// Parse argv and run the chosen subcommand; returns the process exit code.
+int run(int argc, const char* const* argv, std::istream& in, std::ostream& out,
+        std::ostream& err);
+
+}  // namespace lobefx::cli
