@@ -11,6 +11,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   libgtest-dev libbenchmark-dev
   libboost-dev libcli11-dev nlohmann-json3-dev libmpfr-dev libgmp-dev
+  libsystemc-dev
 )
 
 install_missing() {

@@ -64,7 +64,8 @@ constexpr Format sfmt(int width, int frac) { return {width, frac, true}; }
 constexpr Format ufmt(int width, int frac) { return {width, frac, false}; }
 
 // v * 2^-shift, rounded: shift > 0 drops `shift` bits with rounding r;
-// shift <= 0 scales up exactly (no bits lost).
+// shift <= 0 scales up exactly (no bits lost; the caller keeps v * 2^-shift
+// within 127 bits, as convert() does).
 constexpr i128 shift_round(i128 v, int shift, Rounding r) {
   if (shift <= 0) return v * (i128{1} << -shift);
   if (r == Rounding::half_up) v += i128{1} << (shift - 1);
@@ -87,9 +88,23 @@ constexpr std::int64_t fit(i128 v, Format f, Overflow o) {
 
 constexpr bool overflows(i128 v, Format f) { return v > f.max_raw() || v < f.min_raw(); }
 
-// raw with from_frac fraction bits, requantized into `to`.
+// raw with from_frac fraction bits, requantized into `to`. Scaling up is
+// checked against the range before it is done, so no intermediate overflows.
 constexpr std::int64_t convert(i128 raw, int from_frac, Format to, Rounding r, Overflow o) {
-  return fit(shift_round(raw, from_frac - to.frac, r), to, o);
+  const int shift = from_frac - to.frac;
+  if (shift > 0) return fit(shift_round(raw, shift, r), to, o);
+  const int s = -shift;
+  if (raw == 0) return 0;
+  if (o == Overflow::saturate) {
+    const i128 hi = s >= 126 ? 0 : i128{to.max_raw()} >> s;
+    const i128 lo = s >= 126 ? 0 : -((-i128{to.min_raw()}) >> s);
+    if (raw > hi) return to.max_raw();
+    if (raw < lo) return to.min_raw();
+    return fit(raw * (i128{1} << s), to, o);
+  }
+  using u128 = unsigned __int128;
+  const u128 u = s >= 128 ? 0 : static_cast<u128>(raw) << s;
+  return fit(static_cast<i128>(u), to, o);
 }
 
 // a * b (fraction bits fa, fb), exact product then one rounding into `to`.

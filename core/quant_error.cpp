@@ -80,7 +80,13 @@ QuantStats analyse(const UnitConfig& cfg_in, double n, int k, std::size_t sample
                    std::uint64_t seed) {
   UnitConfig cfg = cfg_in;
   cfg.materials.clear();
-  UnitModel model(cfg);
+  return analyse(UnitModel(cfg), n, k, samples, seed);
+}
+
+QuantStats analyse(const UnitModel& base, double n, int k, std::size_t samples,
+                   std::uint64_t seed) {
+  UnitModel model = base;
+  const UnitConfig& cfg = model.config();
   const std::uint32_t mi = model.add_material(n, k);
   const double ulp = std::ldexp(1.0, -cfg.y_frac);
   const double c_exact = cfg.normalise ? coef(n, k) : 0;

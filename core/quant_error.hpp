@@ -24,6 +24,8 @@
 
 namespace lobefx {
 
+class UnitModel;
+
 // A pair of exact unit vectors N, H with the angle between them.
 struct VectorPair {
   Vec3 N, H;
@@ -57,6 +59,10 @@ struct QuantStats {
 // Analyse the configuration cfg (its material table is ignored) for one
 // material on lobe_samples(n, k, samples, seed).
 QuantStats analyse(const UnitConfig& cfg, double n, int k, std::size_t samples,
+                   std::uint64_t seed);
+// The same on an already built model (its tables; material (n, k) is added
+// to a copy): use it when sweeping many materials over one configuration.
+QuantStats analyse(const UnitModel& model, double n, int k, std::size_t samples,
                    std::uint64_t seed);
 
 // The (n, k) grid of `lobefx quant --grid`: n in {2, 3, 5, 10, 20, 50, 100,

@@ -76,6 +76,11 @@ namespace {
 
 inline i128 rnd(i128 v, int s, fx::Rounding r) { return fx::shift_round(v, s, r); }
 
+// e0 + rnd((e1 - e0) * f, s): linear interpolation between two table entries.
+inline std::int64_t interp(std::int64_t e0, std::int64_t e1, std::int64_t f, int s, fx::Rounding r) {
+  return e0 + static_cast<std::int64_t>(rnd(i128{e1 - e0} * f, s, r));
+}
+
 }  // namespace
 
 template <bool kTrace>
@@ -106,7 +111,7 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
   const int rs = c.q_frac + 1 - c.r_addr_bits;
   const std::int64_t i_r = q >> rs, f_r = q & ((std::int64_t{1} << rs) - 1);
   const std::int64_t r0 = r_.entries[i_r], r1 = r_.entries[i_r + 1];
-  const std::int64_t r = r0 + static_cast<std::int64_t>(rnd(i128{r1 - r0} * f_r, rs, rm));
+  const std::int64_t r = interp(r0, r1, f_r, rs, rm);
   const i128 theta2_r = rnd(i128{q} * r, c.q_frac + c.r_frac - c.theta2_frac, rm);
   const std::int64_t theta2 = fx::fit(theta2_r, c.theta2_fmt(), fx::Overflow::saturate);
 
@@ -120,7 +125,7 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
   const int cs = c.w_frac + 2 - c.c_addr_bits;
   const std::int64_t i_c = w >> cs, f_c = w & ((std::int64_t{1} << cs) - 1);
   const std::int64_t c0 = c_.entries[i_c], c1 = c_.entries[i_c + 1];
-  const std::int64_t c_i = c0 + static_cast<std::int64_t>(rnd(i128{c1 - c0} * f_c, cs, rm));
+  const std::int64_t c_i = interp(c0, c1, f_c, cs, rm);
   const std::int64_t one = std::int64_t{1} << c.c_frac;
   const std::int64_t cc = c_i < 0 ? 0 : (c_i > one ? one : c_i);
 
@@ -152,6 +157,22 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
     t->y_pre = y_pre, t->y = y, t->coef = m.coef, t->out = out;
   }
   return {y, out};
+}
+
+std::int64_t UnitModel::r_interp(std::int64_t q) const {
+  if (q < 0 || q > cfg_.q_fmt().max_raw()) throw DomainError("q code", static_cast<double>(q), cfg_.q_fmt().str());
+  const int rs = cfg_.q_frac + 1 - cfg_.r_addr_bits;
+  const std::int64_t i = q >> rs, f = q & ((std::int64_t{1} << rs) - 1);
+  return interp(r_.entries[i], r_.entries[i + 1], f, rs, cfg_.rounding);
+}
+
+std::int64_t UnitModel::c_interp(std::int64_t w) const {
+  if (w < 0 || w >= w_cut_) throw DomainError("w code", static_cast<double>(w), "0 <= w < w_cut");
+  const int cs = cfg_.w_frac + 2 - cfg_.c_addr_bits;
+  const std::int64_t i = w >> cs, f = w & ((std::int64_t{1} << cs) - 1);
+  const std::int64_t c = interp(c_.entries[i], c_.entries[i + 1], f, cs, cfg_.rounding);
+  const std::int64_t one = std::int64_t{1} << cfg_.c_frac;
+  return c < 0 ? 0 : (c > one ? one : c);
 }
 
 UnitOutput UnitModel::eval(const InputCodes& in, std::uint32_t material) const {

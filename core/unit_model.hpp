@@ -140,6 +140,11 @@ class UnitModel {
   // Codes must lie in input_fmt() and material indices be valid (checked).
   void eval_batch(const InputBatch& in, std::int64_t* y, std::int64_t* out = nullptr) const;
 
+  // Stages 2 and 4 alone (table lookup with interpolation), for exhaustive
+  // tests: r from q (q_fmt() code) and c (clamped to [0, 1]) from w (< w_cut()).
+  std::int64_t r_interp(std::int64_t q) const;
+  std::int64_t c_interp(std::int64_t w) const;
+
   double y_value(std::int64_t y) const { return fx::to_double(y, cfg_.y_frac); }
   double out_value(std::int64_t out) const { return fx::to_double(out, cfg_.out_frac); }
   // The exact q of the quantized inputs, as a double (exact: < 2^53 raw), and

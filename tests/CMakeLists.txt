@@ -8,3 +8,15 @@ function(lobefx_test name)
 endfunction()
 
 lobefx_test(test_models test_models.cpp)
+
+lobefx_test(test_fixed_point test_fixed_point.cpp)
+target_link_libraries(test_fixed_point PRIVATE systemc)
+# Debian's libsystemc is built as C++17; its API-version symbol must match.
+target_compile_definitions(test_fixed_point PRIVATE SC_CPLUSPLUS=201703L)
+lobefx_test(test_tables test_tables.cpp)
+lobefx_test(test_unit_model test_unit_model.cpp)
+# test_quant: the *Slow* tests (large samples) are registered apart, label `slow`.
+add_executable(test_quant test_quant.cpp)
+target_link_libraries(test_quant PRIVATE lobefx_core GTest::gtest_main)
+gtest_discover_tests(test_quant DISCOVERY_TIMEOUT 60 TEST_FILTER "-QuantSlow.*")
+gtest_discover_tests(test_quant DISCOVERY_TIMEOUT 60 TEST_FILTER "QuantSlow.*" PROPERTIES LABELS slow)

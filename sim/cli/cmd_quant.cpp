@@ -9,6 +9,7 @@
 #include "domain.hpp"
 #include "quant_error.hpp"
 #include "unit_config.hpp"
+#include "unit_model.hpp"
 
 namespace lobefx::cli {
 namespace {
@@ -76,8 +77,9 @@ void run_quant(Context& ctx, const QuantArgs& a) {
     check_material(cfg, a.n, a.k);
     points = {{a.n, a.k}};
   }
+  const UnitModel model(cfg);
   std::vector<QuantStats> stats;
-  for (const auto& p : points) stats.push_back(analyse(cfg, p.n, p.k, a.samples, a.seed));
+  for (const auto& p : points) stats.push_back(analyse(model, p.n, p.k, a.samples, a.seed));
 
   if (a.json) {
     if (a.grid) {
