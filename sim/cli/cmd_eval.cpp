@@ -1,4 +1,5 @@
 // lobefx eval: the double reference on CSV rows n,k,x from standard input.
+#include <memory>
 #include <ostream>
 
 #include "context.hpp"
@@ -36,7 +37,12 @@ void register_eval(CLI::App& app, Context& ctx) {
       "Double mode: header n,k,x (x in radians); writes "
       "n,k,x,blinn,schlick,far,fmod,coef,fmod_norm.\n"
       "The first bad row stops the run with an error naming it; rows before it are kept.");
-  cmd->callback([&ctx] {
+  auto fixed = std::make_shared<bool>(false);
+  cmd->add_flag("--fixed", *fixed,
+                "Bit-accurate fixed-point unit (default configuration): header "
+                "nx,ny,nz,hx,hy,hz,n,k; writes nx,ny,nz,hx,hy,hz,n,k,x,fmod_exact,fixed,fixed_raw");
+  cmd->callback([&ctx, fixed] {
+    if (*fixed) return eval_fixed(ctx);
     try {
       eval_double(ctx);
     } catch (const RowError& e) {
