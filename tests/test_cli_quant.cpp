@@ -1,0 +1,184 @@
+// The command line of the fixed-point unit, in-process: `lobefx quant` and
+// `lobefx eval --fixed`, their public keys and headers, and their bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "cli/context.hpp"
+#include "domain.hpp"
+#include "quant_error.hpp"
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result run(std::vector<std::string> args, const std::string& in = "") {
+  args.insert(args.begin(), "lobefx");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::istringstream is(in);
+  std::ostringstream os, es;
+  const int code = lobefx::cli::run(static_cast<int>(argv.size()), argv.data(), is, os, es);
+  return {code, os.str(), es.str()};
+}
+
+const char* kKeys[] = {"n", "k", "arith_max_ulp", "arith_rms_ulp", "e2e_max_ulp", "e2e_rms_ulp",
+                       "model_max_rel", "worst", "datapath_max_ulp", "norm_max_rel"};
+const char* kWorstKeys[] = {"nx", "ny", "nz", "hx", "hy", "hz", "n", "k"};
+
+void expect_stats_object(const nlohmann::json& j) {
+  for (const char* key : kKeys) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : kWorstKeys) EXPECT_TRUE(j["worst"].contains(key)) << key;
+  EXPECT_GE(j["arith_max_ulp"].get<double>(), j["arith_rms_ulp"].get<double>());
+  EXPECT_GE(j["e2e_max_ulp"].get<double>(), j["e2e_rms_ulp"].get<double>());
+}
+
+TEST(CliQuant, SingleJsonHasTheIssueKeys) {
+  const Result r = run({"quant", "--n", "1000", "--k", "2", "--samples", "3000", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.is_object());
+  expect_stats_object(j);
+  EXPECT_EQ(j["n"].get<double>(), 1000);
+  EXPECT_EQ(j["k"].get<int>(), 2);
+  EXPECT_EQ(j["mode"], "chord");
+  EXPECT_EQ(j["input_bits"], 24);
+  EXPECT_EQ(j["samples"], 3000);
+  EXPECT_LE(j["arith_max_ulp"].get<double>(), 1.0);
+}
+
+TEST(CliQuant, GridJsonIsAnArrayOverTheGrid) {
+  const Result r = run({"quant", "--grid", "--samples", "300", "--json", "--mode", "dot", "--input-bits", "16"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), lobefx::quant_grid().size());
+  double nmin = 1e9, nmax = 0;
+  for (const auto& o : j) {
+    expect_stats_object(o);
+    EXPECT_EQ(o["mode"], "dot");
+    EXPECT_EQ(o["input_bits"], 16);
+    nmin = std::min(nmin, o["n"].get<double>());
+    nmax = std::max(nmax, o["n"].get<double>());
+    EXPECT_GE(o["k"].get<int>(), 1);
+    EXPECT_LE(o["k"].get<int>(), 5);
+  }
+  EXPECT_EQ(nmin, 2);
+  EXPECT_EQ(nmax, 10000);
+}
+
+TEST(CliQuant, TextReportsAndPrintsAReplayableWorstInput) {
+  const Result r = run({"quant", "--n", "200", "--k", "1", "--samples", "2000"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* s : {"arith_max", "e2e_max", "model_rel", "worst e2e", "replay:", "eval --fixed"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+}
+
+TEST(CliQuant, SeedMakesRunsReproducible) {
+  const auto a = run({"quant", "--n", "500", "--k", "3", "--samples", "1000", "--seed", "5", "--json"});
+  const auto b = run({"quant", "--n", "500", "--k", "3", "--samples", "1000", "--seed", "5", "--json"});
+  const auto c = run({"quant", "--n", "500", "--k", "3", "--samples", "1000", "--seed", "6", "--json"});
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NE(a.out, c.out);
+}
+
+// The worst input of a quant run, fed back through eval --fixed, shows the
+// same error.
+TEST(CliQuant, WorstInputReplaysThroughEvalFixed) {
+  const auto q = nlohmann::json::parse(run({"quant", "--n", "10000", "--k", "1", "--samples", "4000", "--json"}).out);
+  const auto& w = q["worst"];
+  std::ostringstream csv;
+  csv << "nx,ny,nz,hx,hy,hz,n,k\n";
+  for (const char* key : {"nx", "ny", "nz", "hx", "hy", "hz", "n"})
+    csv << lobefx::format_double(w[key].get<double>()) << ",";
+  csv << w["k"].get<int>() << "\n";
+  const Result r = run({"eval", "--fixed"}, csv.str());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream is(r.out);
+  std::string header, row;
+  std::getline(is, header);
+  std::getline(is, row);
+  std::vector<std::string> f;
+  std::stringstream ss(row);
+  for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+  ASSERT_EQ(f.size(), 12u);
+  const double err = std::fabs(std::stod(f[10]) - std::stod(f[9])) * 65536;
+  EXPECT_NEAR(err, q["e2e_max_ulp"].get<double>(), 1e-9);
+}
+
+TEST(CliQuant, BadArgumentsFail) {
+  EXPECT_NE(run({"quant"}).code, 0);
+  EXPECT_NE(run({"quant", "--n", "100"}).code, 0);
+  EXPECT_NE(run({"quant", "--grid", "--n", "100", "--k", "1"}).code, 0);
+  EXPECT_NE(run({"quant", "--n", "100", "--k", "1", "--mode", "acos"}).code, 0);
+  EXPECT_NE(run({"quant", "--n", "100", "--k", "1", "--input-bits", "40"}).code, 0);
+  EXPECT_NE(run({"quant", "--n", "100", "--k", "1", "--samples", "0"}).code, 0);
+  const Result k = run({"quant", "--n", "5", "--k", "6"});
+  EXPECT_NE(k.code, 0);
+  EXPECT_NE(k.err.find("k"), std::string::npos) << k.err;
+  const Result n = run({"quant", "--n", "20000", "--k", "1"});
+  EXPECT_NE(n.code, 0);
+  EXPECT_NE(n.err.find("n = 20000"), std::string::npos) << n.err;
+}
+
+const char* kHeader = "nx,ny,nz,hx,hy,hz,n,k\n";
+const char* kOutHeader = "nx,ny,nz,hx,hy,hz,n,k,x,fmod_exact,fixed,fixed_raw";
+
+TEST(CliEvalFixed, WritesTheIssueColumns) {
+  const Result r = run({"eval", "--fixed"}, std::string(kHeader) +
+                                                "0,0,1,0,0,1,100,2\n"
+                                                "0,0,1,0.01,0,1,10000,1\n"
+                                                "0,0,3,0,2,0,5,1\n");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream is(r.out);
+  std::string line;
+  std::getline(is, line);
+  EXPECT_EQ(line, kOutHeader);
+  std::getline(is, line);
+  EXPECT_EQ(line, "0,0,1,0,0,1,100,2,0,1,1,65536");  // x = 0: y is exactly 1
+  std::getline(is, line);
+  EXPECT_EQ(line.rfind("0,0,1,0.01,0,1,10000,1,", 0), 0u) << line;
+  std::getline(is, line);
+  EXPECT_EQ(line, "0,0,3,0,2,0,5,1,1.5707963267948966,0,0,0");  // unnormalised input, t = 0
+}
+
+struct BadRow {
+  const char* row;
+  const char* field;
+};
+
+TEST(CliEvalFixed, BadRowsStopWithRowFieldValueAndRange) {
+  const BadRow bad[] = {
+      {"0,0,0,0,0,1,100,2", "|N|"},  {"0,0,1,0,0,0,100,2", "|H|"},  {"nan,0,1,0,0,1,100,2", "nx"},
+      {"0,0,1,0,nan,1,100,2", "hy"}, {"0,0,1,0,0,inf,100,2", "hz"}, {"0,0,1,0,0,1,nan,2", "n"},
+      {"0,0,1,0,0,1,0.5,1", "n"},    {"0,0,1,0,0,1,20000,1", "n"},  {"0,0,1,0,0,1,5.2,5", "n"},
+      {"0,0,1,0,0,1,100,0", "k"},    {"0,0,1,0,0,1,100,1.5", "k"},  {"0,0,1,0,0,1,100,6", "k"},
+      {"0,0,1,0,0,1,3,3", "k"},      {"0,0,1,0,0,1,100,x", "k"},    {"0,0,1,0,0,1,100", ""},
+  };
+  for (const BadRow& b : bad) {
+    const Result r = run({"eval", "--fixed"}, std::string(kHeader) + "0,0,1,0,0,1,10,1\n" + b.row +
+                                                  "\n0,0,1,0,0,1,10,1\n");
+    EXPECT_EQ(r.code, 1) << b.row;
+    // The good row before is written, the one after is not.
+    EXPECT_EQ(r.out, std::string(kOutHeader) + "\n0,0,1,0,0,1,10,1,0,1,1,65536\n") << b.row;
+    EXPECT_NE(r.err.find("row 2"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(std::string(b.field)), std::string::npos) << r.err;
+    if (*b.field) {
+      EXPECT_NE(r.err.find("allowed"), std::string::npos) << r.err;
+    }
+  }
+}
+
+TEST(CliEvalFixed, WrongHeaderFails) {
+  const Result r = run({"eval", "--fixed"}, "n,k,x\n100,2,0.1\n");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("nx,ny,nz,hx,hy,hz,n,k"), std::string::npos) << r.err;
+}
+
+}  // namespace
