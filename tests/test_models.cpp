@@ -55,7 +55,7 @@ TEST(AngleBased, FormulaCutoffAndVariants) {
   const double g = gran(n, k);
   EXPECT_NEAR(g, (kPi / 2) / std::sqrt(0.95 * n / k), 1e-15);
   EXPECT_NEAR(g, 1.612 * std::sqrt(double(k) / n), 1e-3 * g);  // DESIGN.md's rule of thumb
-  EXPECT_EQ(f_mod(g, n, k), 0.0);
+  EXPECT_LT(f_mod(g, n, k), 1e-15);  // s*gran rounds to within an ulp of pi/2
   EXPECT_EQ(f_mod(g * 1.01, n, k), 0.0);
   EXPECT_GT(f_mod(g * 0.999, n, k), 0.0);
   EXPECT_EQ(f_mod(0, n, k), 1.0);
