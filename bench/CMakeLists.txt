@@ -5,3 +5,4 @@ function(lobefx_bench name)
 endfunction()
 
 lobefx_bench(bench_reference bench_reference.cpp)
+lobefx_bench(bench_unit bench_unit.cpp)

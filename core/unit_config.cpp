@@ -49,7 +49,9 @@ void UnitConfig::validate() const {
   need(s2_int + 2 + w_frac <= 62, "w_frac", w_frac, "s2_int + 2 + w_frac <= 62 (w_r width)");
   need(c_addr_bits >= 3 && c_addr_bits <= 16 && c_addr_bits <= w_frac + 1, "c_addr_bits",
        c_addr_bits, "3..16 and <= w_frac + 1");
-  need(c_frac >= 8 && c_frac <= 60, "c_frac", c_frac, "8..60");
+  need(c_frac >= 8 && c_frac <= 30, "c_frac", c_frac, "8..30 (the power chain multiplies in 64 bits)");
+  need(theta2_frac <= q_frac + r_frac, "theta2_frac", theta2_frac, "<= q_frac + r_frac");
+  need(w_frac <= s2_frac + theta2_frac, "w_frac", w_frac, "<= s2_frac + theta2_frac");
   need(y_frac >= 1 && y_frac <= c_frac, "y_frac", y_frac, "1..c_frac");
   need(k_max >= 1 && k_max <= 15, "k_max", k_max, "1..15");
   need(coef_int >= 1 && coef_frac >= 1 && coef_int + coef_frac <= 62, "coef_frac", coef_frac,

@@ -1,6 +1,8 @@
 #include "unit_model.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "domain.hpp"
@@ -9,11 +11,16 @@ namespace lobefx {
 
 using fx::i128;
 
+namespace {
+detail::Kernel make_kernel(const UnitConfig& c, const Table& r, const Table& ct, std::int64_t w_cut);
+}  // namespace
+
 UnitModel::UnitModel(UnitConfig cfg) : cfg_(std::move(cfg)) {
   cfg_.validate();
   r_ = make_r_table(cfg_);
   c_ = make_c_table(cfg_);
   w_cut_ = w_cut_code(cfg_);
+  k_ = make_kernel(cfg_, r_, c_, w_cut_);
   for (const auto& m : cfg_.materials) mats_.push_back(quantize_material(cfg_, m.n, m.k));
 }
 
@@ -74,86 +81,172 @@ double UnitModel::implied_angle(const InputCodes& in) const {
 
 namespace {
 
-inline i128 rnd(i128 v, int s, fx::Rounding r) { return fx::shift_round(v, s, r); }
+using u128 = unsigned __int128;
+using detail::Kernel;
 
-// e0 + rnd((e1 - e0) * f, s): linear interpolation between two table entries.
-inline std::int64_t interp(std::int64_t e0, std::int64_t e1, std::int64_t f, int s, fx::Rounding r) {
-  return e0 + static_cast<std::int64_t>(rnd(i128{e1 - e0} * f, s, r));
+// The stages of unit_model.hpp's description. Every rounding is
+// (v + half) >> s with half = 2^(s-1) (half_up) or 0 (truncate); >> on signed
+// values is arithmetic (floor), as C++20 defines it.
+inline std::int64_t stage1(const Kernel& K, std::int64_t n0, std::int64_t n1, std::int64_t n2,
+                           std::int64_t h0, std::int64_t h1, std::int64_t h2) {
+  if (K.chord) {
+    const std::int64_t d0 = n0 - h0, d1 = n1 - h1, d2 = n2 - h2;
+    return d0 * d0 + d1 * d1 + d2 * d2;
+  }
+  const std::int64_t q = K.two - 2 * (n0 * h0 + n1 * h1 + n2 * h2);
+  return q < 0 ? 0 : q;
+}
+inline std::int64_t stage_q(const Kernel& K, std::int64_t q_full) {
+  const std::int64_t q = K.qs >= 0 ? (q_full + K.q_half) >> K.qs : q_full << -K.qs;
+  return q > K.q_max ? K.q_max : q;
+}
+inline std::int64_t interp(std::int64_t e0, std::int64_t e1, std::int64_t f, int s,
+                           std::int64_t half) {
+  return e0 + (((e1 - e0) * f + half) >> s);
+}
+inline std::int64_t stage_r(const Kernel& K, const std::int64_t* R, std::int64_t q) {
+  const std::int64_t i = q >> K.rs;
+  return interp(R[i], R[i + 1], q & K.r_mask, K.rs, K.r_half);
+}
+// The 128-bit products are shifted by less than 64 (make_kernel checks it);
+// telling the compiler so spares a branch per shift.
+inline void assume_small(int s) {
+  if (s < 0 || s > 63) __builtin_unreachable();
+}
+inline std::int64_t stage_theta2(const Kernel& K, std::int64_t q, std::int64_t r) {
+  assume_small(K.ts);
+  const auto t = static_cast<std::int64_t>((static_cast<u128>(q) * static_cast<u128>(r) + K.t_half) >> K.ts);
+  return t > K.t_max ? K.t_max : t;
+}
+inline std::int64_t stage_w(const Kernel& K, std::int64_t s2, std::int64_t theta2) {
+  assume_small(K.ws);
+  return static_cast<std::int64_t>((static_cast<u128>(s2) * static_cast<u128>(theta2) + K.w_half) >> K.ws);
+}
+inline std::int64_t stage_c_interp(const Kernel& K, const std::int64_t* C, std::int64_t w) {
+  const std::int64_t i = w >> K.cs;
+  return interp(C[i], C[i + 1], w & K.c_mask, K.cs, K.c_half);
+}
+inline std::int64_t clamp_c(const Kernel& K, std::int64_t c) { return c < 0 ? 0 : (c > K.one ? K.one : c); }
+inline std::int64_t power_step(const Kernel& K, std::int64_t p, std::int64_t c) {
+  return (p * c + K.p_half) >> K.pf;
+}
+inline std::int64_t stage_y(const Kernel& K, std::int64_t p) { return (p + K.y_half) >> K.ys; }
+inline std::int64_t stage_out(const Kernel& K, std::int64_t coef, std::int64_t y) {
+  assume_small(K.os);
+  const auto o = static_cast<std::int64_t>((static_cast<u128>(coef) * static_cast<u128>(y) + K.o_half) >> K.os);
+  return o > K.o_max ? K.o_max : o;
+}
+
+std::int64_t max_step(const Table& t) {
+  std::int64_t m = 0;
+  for (std::size_t i = 1; i < t.entries.size(); ++i) m = std::max(m, std::abs(t.entries[i] - t.entries[i - 1]));
+  return m;
+}
+
+constexpr std::int64_t half_c(int s, bool half_up) { return (half_up && s > 0) ? std::int64_t{1} << (s - 1) : 0; }
+
+// The kernel's constants from the configuration's widths (constexpr, so the
+// default configuration's kernel exists at compile time too).
+constexpr Kernel kernel_of(int input_bits, bool chord, int q_frac, int r_addr_bits, int r_frac,
+                           int theta2_frac, int s2_frac, int w_frac, int c_addr_bits, int c_frac,
+                           int y_frac, bool normalise, int coef_int, int coef_frac, int out_frac,
+                           bool half_up, int k_max, std::int64_t w_cut) {
+  Kernel K;
+  const int f2 = 2 * (input_bits - 1);
+  K.chord = chord;
+  K.two = std::int64_t{1} << (f2 + 1);
+  K.qs = f2 - q_frac;
+  K.q_half = half_c(K.qs, half_up);
+  K.q_max = (std::int64_t{1} << (q_frac + 1)) - 1;
+  K.rs = q_frac + 1 - r_addr_bits;
+  K.r_mask = (std::int64_t{1} << K.rs) - 1;
+  K.r_half = half_c(K.rs, half_up);
+  K.ts = q_frac + r_frac - theta2_frac;
+  K.t_half = static_cast<std::uint64_t>(half_c(K.ts, half_up));
+  K.t_max = (std::int64_t{1} << (theta2_frac + 2)) - 1;
+  K.ws = s2_frac + theta2_frac - w_frac;
+  K.w_half = static_cast<std::uint64_t>(half_c(K.ws, half_up));
+  K.w_cut = w_cut;
+  K.cs = w_frac + 2 - c_addr_bits;
+  K.c_mask = (std::int64_t{1} << K.cs) - 1;
+  K.c_half = half_c(K.cs, half_up);
+  K.one = std::int64_t{1} << c_frac;
+  K.pf = c_frac;
+  K.p_half = half_c(K.pf, half_up);
+  K.ys = c_frac - y_frac;
+  K.y_half = half_c(K.ys, half_up);
+  K.normalise = normalise;
+  K.os = coef_frac + y_frac - out_frac;
+  K.o_half = static_cast<std::uint64_t>(half_c(K.os, half_up));
+  K.o_max = (std::int64_t{1} << (coef_int + out_frac)) - 1;
+  K.k_max = k_max;
+  return K;
+}
+
+// default_config()'s kernel (W_CUT = rnd((pi/2)^2 2^32) = 0x277a79938). The
+// constructor compares, so a change of the defaults only loses speed.
+constexpr Kernel kDefaultKernel =
+    kernel_of(24, true, 34, 9, 28, 34, 22, 32, 10, 28, 16, true, 12, 20, 16, true, 5, 0x277a79938);
+
+Kernel make_kernel(const UnitConfig& c, const Table& r, const Table& ct, std::int64_t w_cut) {
+  const Kernel K = kernel_of(c.input_bits, c.mode == AngleMode::chord, c.q_frac, c.r_addr_bits,
+                             c.r_frac, c.theta2_frac, c.s2_frac, c.w_frac, c.c_addr_bits, c.c_frac,
+                             c.y_frac, c.normalise, c.coef_int, c.coef_frac, c.out_frac,
+                             c.rounding == fx::Rounding::half_up, c.k_max, w_cut);
+  if (K.ts > 63 || K.ws > 63 || K.os > 63)
+    throw DomainError("theta2_frac/w_frac/out_frac", std::max({K.ts, K.ws, K.os}),
+                      "every product's rounding shift < 64");
+  // The interpolation products are formed in 64 bits: check they fit.
+  if (max_step(r) >= (std::int64_t{1} << (62 - K.rs)))
+    throw DomainError("r_addr_bits", c.r_addr_bits, "an R table whose steps times 2^rs fit 62 bits");
+  if (max_step(ct) >= (std::int64_t{1} << (62 - K.cs)))
+    throw DomainError("c_addr_bits", c.c_addr_bits, "a C table whose steps times 2^cs fit 62 bits");
+  return K;
 }
 
 }  // namespace
 
 template <bool kTrace>
 UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, StageTrace* t) const {
-  const UnitConfig& c = cfg_;
-  const fx::Rounding rm = c.rounding;
-  const int f2 = 2 * (c.input_bits - 1);
-
-  // Stage 1.
-  std::int64_t q_full;
-  if (c.mode == AngleMode::chord) {
-    const std::int64_t d0 = in[0] - in[3], d1 = in[1] - in[4], d2 = in[2] - in[5];
-    q_full = d0 * d0 + d1 * d1 + d2 * d2;
-    if constexpr (kTrace) t->d = {d0, d1, d2};
-  } else {
-    const std::int64_t p0 = in[0] * in[3], p1 = in[1] * in[4], p2 = in[2] * in[5];
-    const std::int64_t p = p0 + p1 + p2;
-    q_full = (std::int64_t{1} << (f2 + 1)) - 2 * p;
-    if (q_full < 0) q_full = 0;
-    if constexpr (kTrace) t->d = {p0, p1, p2};
-  }
-  const bool t_le0 = q_full >= (std::int64_t{1} << (f2 + 1));
-  std::int64_t q = static_cast<std::int64_t>(rnd(q_full, f2 - c.q_frac, rm));
-  const std::int64_t q_max = (std::int64_t{1} << (c.q_frac + 1)) - 1;
-  if (q > q_max) q = q_max;
-
-  // Stage 2.
-  const int rs = c.q_frac + 1 - c.r_addr_bits;
-  const std::int64_t i_r = q >> rs, f_r = q & ((std::int64_t{1} << rs) - 1);
-  const std::int64_t r0 = r_.entries[i_r], r1 = r_.entries[i_r + 1];
-  const std::int64_t r = interp(r0, r1, f_r, rs, rm);
-  const i128 theta2_r = rnd(i128{q} * r, c.q_frac + c.r_frac - c.theta2_frac, rm);
-  const std::int64_t theta2 = fx::fit(theta2_r, c.theta2_fmt(), fx::Overflow::saturate);
-
-  // Stage 3.
-  const std::int64_t w_r =
-      static_cast<std::int64_t>(rnd(i128{m.s2} * theta2, c.s2_frac + c.theta2_frac - c.w_frac, rm));
-  const bool cut = w_r >= w_cut_;
+  const Kernel& K = k_;
+  const std::int64_t* R = r_.entries.data();
+  const std::int64_t* C = c_.entries.data();
+  const std::int64_t q_full = stage1(K, in[0], in[1], in[2], in[3], in[4], in[5]);
+  const bool t_le0 = q_full >= K.two;
+  const std::int64_t q = stage_q(K, q_full);
+  const std::int64_t r = stage_r(K, R, q);
+  const std::int64_t theta2 = stage_theta2(K, q, r);
+  const std::int64_t w_r = stage_w(K, m.s2, theta2);
+  const bool cut = w_r >= K.w_cut;
   const std::int64_t w = cut ? 0 : w_r;
-
-  // Stage 4.
-  const int cs = c.w_frac + 2 - c.c_addr_bits;
-  const std::int64_t i_c = w >> cs, f_c = w & ((std::int64_t{1} << cs) - 1);
-  const std::int64_t c0 = c_.entries[i_c], c1 = c_.entries[i_c + 1];
-  const std::int64_t c_i = interp(c0, c1, f_c, cs, rm);
-  const std::int64_t one = std::int64_t{1} << c.c_frac;
-  const std::int64_t cc = c_i < 0 ? 0 : (c_i > one ? one : c_i);
-
-  // Stage 5.
-  std::int64_t p = cc;
+  const std::int64_t c_i = stage_c_interp(K, C, w);
+  const std::int64_t c = clamp_c(K, c_i);
+  std::int64_t p = c;
   if constexpr (kTrace) t->p[0] = p;
-  for (int j = 2; j <= c.k_max; ++j) {
-    if (j <= m.k) p = static_cast<std::int64_t>(rnd(i128{p} * cc, c.c_frac, rm));
+  for (int j = 2; j <= K.k_max; ++j) {
+    if (j <= m.k) p = power_step(K, p, c);
     if constexpr (kTrace) t->p[j - 1] = p;
   }
-  const std::int64_t y_pre = static_cast<std::int64_t>(rnd(p, c.c_frac - c.y_frac, rm));
+  const std::int64_t y_pre = stage_y(K, p);
   const std::int64_t y = (t_le0 || cut) ? 0 : y_pre;
-
-  // Stage 6.
-  std::int64_t out = 0;
-  if (c.normalise)
-    out = fx::fit(rnd(i128{m.coef} * y, c.coef_frac + c.y_frac - c.out_frac, rm), c.out_fmt(),
-                  fx::Overflow::saturate);
+  const std::int64_t out = K.normalise ? stage_out(K, m.coef, y) : 0;
 
   if constexpr (kTrace) {
     t->k = m.k;
-    t->k_max = c.k_max;
+    t->k_max = cfg_.k_max;
+    if (K.chord) {
+      for (int i = 0; i < 3; ++i) t->d[i] = in[i] - in[i + 3];
+    } else {
+      for (int i = 0; i < 3; ++i) t->d[i] = in[i] * in[i + 3];
+    }
     t->q_full = q_full;
     t->t_le0 = t_le0;
     t->q = q;
-    t->i_r = i_r, t->f_r = f_r, t->r0 = r0, t->r1 = r1, t->r = r, t->theta2 = theta2;
+    t->i_r = q >> K.rs, t->f_r = q & K.r_mask;
+    t->r0 = R[t->i_r], t->r1 = R[t->i_r + 1], t->r = r, t->theta2 = theta2;
     t->s2 = m.s2, t->w_r = w_r, t->cut = cut, t->w = w;
-    t->i_c = i_c, t->f_c = f_c, t->c0 = c0, t->c1 = c1, t->c_i = c_i, t->c = cc;
+    t->i_c = w >> K.cs, t->f_c = w & K.c_mask;
+    t->c0 = C[t->i_c], t->c1 = C[t->i_c + 1], t->c_i = c_i, t->c = c;
     t->y_pre = y_pre, t->y = y, t->coef = m.coef, t->out = out;
   }
   return {y, out};
@@ -161,18 +254,12 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
 
 std::int64_t UnitModel::r_interp(std::int64_t q) const {
   if (q < 0 || q > cfg_.q_fmt().max_raw()) throw DomainError("q code", static_cast<double>(q), cfg_.q_fmt().str());
-  const int rs = cfg_.q_frac + 1 - cfg_.r_addr_bits;
-  const std::int64_t i = q >> rs, f = q & ((std::int64_t{1} << rs) - 1);
-  return interp(r_.entries[i], r_.entries[i + 1], f, rs, cfg_.rounding);
+  return stage_r(k_, r_.entries.data(), q);
 }
 
 std::int64_t UnitModel::c_interp(std::int64_t w) const {
   if (w < 0 || w >= w_cut_) throw DomainError("w code", static_cast<double>(w), "0 <= w < w_cut");
-  const int cs = cfg_.w_frac + 2 - cfg_.c_addr_bits;
-  const std::int64_t i = w >> cs, f = w & ((std::int64_t{1} << cs) - 1);
-  const std::int64_t c = interp(c_.entries[i], c_.entries[i + 1], f, cs, cfg_.rounding);
-  const std::int64_t one = std::int64_t{1} << cfg_.c_frac;
-  return c < 0 ? 0 : (c > one ? one : c);
+  return clamp_c(k_, stage_c_interp(k_, c_.entries.data(), w));
 }
 
 UnitOutput UnitModel::eval(const InputCodes& in, std::uint32_t material) const {
@@ -193,24 +280,93 @@ StageTrace UnitModel::trace(const InputCodes& in, std::uint32_t material) const 
   return t;
 }
 
-void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* out) const {
-  const fx::Format f = cfg_.input_fmt();
-  const std::int64_t lo = f.min_raw(), hi = f.max_raw();
-  const std::size_t nm = mats_.size();
-  for (std::size_t i = 0; i < b.size; ++i) {
-    const std::int64_t in[6] = {b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]};
-    const std::uint16_t mi = b.material[i];
-    bool ok = mi < nm;
-    for (int j = 0; j < 6; ++j) ok &= in[j] >= lo && in[j] <= hi;
-    if (!ok) {
-      InputCodes c;
-      for (int j = 0; j < 6; ++j) c[j] = in[j];
-      check_codes(c);
-      throw DomainError("material", mi, "an index below " + std::to_string(nm));
+namespace {
+
+// Stage by stage over blocks of samples: the same stage functions as run(),
+// but each loop's iterations are independent, so the CPU overlaps them.
+// Inlined once with the run-time kernel and once with kDefaultKernel, whose
+// constants the compiler then folds.
+[[gnu::always_inline]] inline void batch_run(const Kernel& K, const std::int64_t* R,
+                                             const std::int64_t* C,
+                                             const std::vector<MaterialConsts>& mats,
+                                             const InputBatch& b, std::size_t base, std::size_t n,
+                                             std::int64_t* y, std::int64_t* out) {
+  constexpr std::size_t kBlock = 128;
+  std::int64_t q[kBlock], v[kBlock], s2[kBlock];
+  int kk[kBlock];
+  bool zero[kBlock];
+  const std::int32_t *nx = b.nx + base, *ny = b.ny + base, *nz = b.nz + base;
+  const std::int32_t *hx = b.hx + base, *hy = b.hy + base, *hz = b.hz + base;
+  const std::uint16_t* mi = b.material + base;
+  for (std::size_t i = 0; i < n; ++i) {
+    const MaterialConsts& m = mats[mi[i]];
+    s2[i] = m.s2;
+    kk[i] = m.k;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t qf = stage1(K, nx[i], ny[i], nz[i], hx[i], hy[i], hz[i]);
+    zero[i] = qf >= K.two;
+    q[i] = stage_q(K, qf);
+  }
+  for (std::size_t i = 0; i < n; ++i) v[i] = stage_theta2(K, q[i], stage_r(K, R, q[i]));
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t w_r = stage_w(K, s2[i], v[i]);
+    const bool cut = w_r >= K.w_cut;
+    zero[i] |= cut;
+    q[i] = cut ? 0 : w_r;  // q now holds w
+  }
+  for (std::size_t i = 0; i < n; ++i) v[i] = clamp_c(K, stage_c_interp(K, C, q[i]));  // v: c
+  for (std::size_t i = 0; i < n; ++i) {
+    // K_MAX - 1 multiplier stages, each bypassed once j > k (as in hardware).
+    const std::int64_t c = v[i];
+    std::int64_t p = c;
+    for (int j = 2; j <= K.k_max; ++j) {
+      const std::int64_t next = power_step(K, p, c);
+      p = j <= kk[i] ? next : p;
     }
-    const UnitOutput o = run<false>(in, mats_[mi], nullptr);
-    y[i] = o.y;
-    if (out) out[i] = o.out;
+    y[base + i] = zero[i] ? 0 : stage_y(K, p);
+  }
+  if (out) {
+    for (std::size_t i = 0; i < n; ++i)
+      out[base + i] = K.normalise ? stage_out(K, mats[mi[i]].coef, y[base + i]) : 0;
+  }
+}
+
+}  // namespace
+
+void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* out) const {
+  constexpr std::size_t kBlock = 128;
+  const std::int64_t* R = r_.entries.data();
+  const std::int64_t* C = c_.entries.data();
+  const fx::Format f = cfg_.input_fmt();
+  const auto lo32 = static_cast<std::int32_t>(f.min_raw());
+  const auto span = static_cast<std::uint32_t>(f.max_raw() - f.min_raw());
+  const std::size_t nm = mats_.size();
+  const bool is_default = k_ == kDefaultKernel;
+  for (std::size_t base = 0; base < b.size; base += kBlock) {
+    const std::size_t n = std::min(kBlock, b.size - base);
+    // One unsigned compare per code: (x - lo) > hi - lo iff x is outside [lo, hi].
+    std::uint32_t bad = 0;
+    for (std::size_t i = base; i < base + n; ++i) {
+      bad |= static_cast<std::uint32_t>(b.material[i] >= nm);
+      bad |= (static_cast<std::uint32_t>(b.nx[i] - lo32) > span) |
+             (static_cast<std::uint32_t>(b.ny[i] - lo32) > span) |
+             (static_cast<std::uint32_t>(b.nz[i] - lo32) > span) |
+             (static_cast<std::uint32_t>(b.hx[i] - lo32) > span) |
+             (static_cast<std::uint32_t>(b.hy[i] - lo32) > span) |
+             (static_cast<std::uint32_t>(b.hz[i] - lo32) > span);
+    }
+    if (bad) {
+      for (std::size_t i = base; i < base + n; ++i) {
+        check_codes({b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]});
+        if (b.material[i] >= nm)
+          throw DomainError("material", b.material[i], "an index below " + std::to_string(nm));
+      }
+    }
+    if (is_default)
+      batch_run(kDefaultKernel, R, C, mats_, b, base, n, y, out);
+    else
+      batch_run(k_, R, C, mats_, b, base, n, y, out);
   }
 }
 

@@ -55,8 +55,8 @@
 //
 // Defaults (B = 24): N, H s24.23; d s25.23; sq u48.46; q_full u50.46; q u35.34;
 // R 513 x u29.28, rs = 26; theta2 u36.34 (q*r product u64.62); s2 u36.22;
-// w_r from a u72.56 product to u48.32, W_CUT = 0x277a79937 (u34.32);
-// C 634 x s30.28 (1024 intervals over [0,4), i_c < 632), cs = 24; c u29.28;
+// w_r from a u72.56 product to u48.32, W_CUT = 0x277a79938 (u34.32);
+// C 633 x s30.28 (1024 intervals over [0,4), i_c <= 631), cs = 24; c u29.28;
 // p_j u29.28 (products u58.56); y u17.16; coef u32.20; out u28.16 from u49.36.
 // ==========================================================================
 #include <array>
@@ -115,6 +115,37 @@ struct UnitOutput {
   std::int64_t out = 0;  // out_fmt(); equals 0 when normalise is off
 };
 
+namespace detail {
+// The datapath's shifts, rounding constants and limits, precomputed from a
+// UnitConfig so that the scalar, trace and batch paths share one definition.
+struct Kernel {
+  bool chord = true;
+  std::int64_t two = 0;  // 2.0 in q_full's format: 2^(2F+1)
+  int qs = 0;            // q = rnd(q_full, qs); qs < 0: exact left shift
+  std::int64_t q_half = 0, q_max = 0;
+  int rs = 0;
+  std::int64_t r_mask = 0, r_half = 0;
+  int ts = 0;
+  std::uint64_t t_half = 0;
+  std::int64_t t_max = 0;
+  int ws = 0;
+  std::uint64_t w_half = 0;
+  std::int64_t w_cut = 0;
+  int cs = 0;
+  std::int64_t c_mask = 0, c_half = 0, one = 0;
+  int pf = 0;
+  std::int64_t p_half = 0;
+  int ys = 0;
+  std::int64_t y_half = 0;
+  bool normalise = false;
+  int os = 0;
+  std::uint64_t o_half = 0;
+  std::int64_t o_max = 0;
+  int k_max = 5;
+  friend constexpr bool operator==(const Kernel&, const Kernel&) = default;
+};
+}  // namespace detail
+
 class UnitModel {
  public:
   // Validates cfg, builds the tables and quantizes cfg.materials.
@@ -161,6 +192,7 @@ class UnitModel {
   Table r_, c_;
   std::int64_t w_cut_ = 0;
   std::vector<MaterialConsts> mats_;
+  detail::Kernel k_;
 };
 
 }  // namespace lobefx
