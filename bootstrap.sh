@@ -10,7 +10,7 @@ cd "$(dirname "$0")"
 packages=(
   g++ cmake ninja-build pkg-config
   libgtest-dev libbenchmark-dev
-  libboost-dev libcli11-dev nlohmann-json3-dev libmpfr-dev libgmp-dev
+  libboost-dev libcli11-dev nlohmann-json3-dev libmpfr-dev libgmp-dev libtomlplusplus-dev
   libsystemc-dev
 )
 

@@ -3,10 +3,12 @@ add_library(lobefx_core
   models.cpp
   normalisation.cpp
   paper.cpp
+  scene.cpp
   unit_config.cpp
   tables.cpp
   unit_model.cpp
   quant_error.cpp
 )
 target_include_directories(lobefx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lobefx_core PUBLIC Boost::headers Threads::Threads PkgConfig::MPFR)
+target_link_libraries(lobefx_core PUBLIC Boost::headers Threads::Threads PkgConfig::MPFR
+  PRIVATE tomlplusplus::tomlplusplus)

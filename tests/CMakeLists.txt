@@ -29,3 +29,6 @@ lobefx_test(test_cli_reference test_cli_reference.cpp)
 target_link_libraries(test_cli_reference PRIVATE lobefx_cli)
 lobefx_test(test_cli_quant test_cli_quant.cpp)
 target_link_libraries(test_cli_quant PRIVATE lobefx_cli)
+
+lobefx_test(test_scene test_scene.cpp)
+target_compile_definitions(test_scene PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")

@@ -1,0 +1,292 @@
+#include "scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "domain.hpp"
+
+namespace lobefx {
+
+SceneError::SceneError(const std::string& file, int line, const std::string& key,
+                       const std::string& value, const std::string& allowed)
+    : std::runtime_error(file + ":" + std::to_string(line) + ": " + key + " = " + value + ": " +
+                         allowed),
+      key_(key),
+      line_(line) {}
+
+SceneError::SceneError(const std::string& file, int line, const std::string& syntax)
+    : std::runtime_error(file + ":" + std::to_string(line) + ": not valid TOML: " + syntax),
+      key_("(syntax)"),
+      line_(line) {}
+
+namespace {
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// Reads one table, knowing its allowed keys; every error carries the place.
+class Reader {
+ public:
+  Reader(const std::string& file, const toml::table& t, std::string prefix,
+         std::vector<std::string> allowed)
+      : file_(file), t_(t), prefix_(std::move(prefix)) {
+    for (const auto& [key, node] : t_) {
+      const std::string k(key.str());
+      if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
+      std::string list, best;
+      std::size_t best_d = 3;  // suggest only close misspellings
+      for (std::size_t i = 0; i < allowed.size(); ++i) {
+        list += (i ? ", " : "") + allowed[i];
+        const std::size_t d = edit_distance(k, allowed[i]);
+        if (d < best_d) best_d = d, best = allowed[i];
+      }
+      const std::string hint = "unknown key; " +
+                               (best.empty() ? "" : "did you mean '" + best + "'? ") +
+                               "allowed: " + list;
+      throw SceneError(file_, line_of(node), full(k), text(node), hint);
+    }
+  }
+
+  const toml::node* find(const std::string& key) const { return t_.get(key); }
+  int line() const { return static_cast<int>(t_.source().begin.line); }
+  int line_of(const toml::node& n) const {
+    const int l = static_cast<int>(n.source().begin.line);
+    return l > 0 ? l : line();
+  }
+  std::string full(const std::string& key) const { return prefix_ + key; }
+
+  [[noreturn]] void fail(const std::string& key, const toml::node& n,
+                         const std::string& allowed) const {
+    throw SceneError(file_, line_of(n), full(key), text(n), allowed);
+  }
+  [[noreturn]] void missing(const std::string& key, const std::string& allowed) const {
+    throw SceneError(file_, line(), full(key), "(missing)", "required; " + allowed);
+  }
+
+  template <class Int>
+  std::optional<Int> integer(const std::string& key, long long lo, long long hi) const {
+    const toml::node* n = find(key);
+    if (!n) return std::nullopt;
+    const std::string allowed =
+        "a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    const auto v = n->value_exact<long long>();
+    if (!v || *v < lo || *v > hi) fail(key, *n, allowed);
+    return static_cast<Int>(*v);
+  }
+
+  std::optional<double> number(const std::string& key, double lo, double hi,
+                               bool lo_open = false) const {
+    const toml::node* n = find(key);
+    if (!n) return std::nullopt;
+    return number_of(key, *n, lo, hi, lo_open);
+  }
+
+  double number_of(const std::string& key, const toml::node& n, double lo, double hi,
+                   bool lo_open = false) const {
+    const std::string allowed = "a number in " + std::string(lo_open ? "(" : "[") +
+                                format_double(lo) + ", " + format_double(hi) + "]";
+    std::optional<double> v;
+    if (n.is_floating_point() || n.is_integer()) v = n.value<double>();
+    if (!v || !std::isfinite(*v) || *v > hi || *v < lo || (lo_open && *v == lo))
+      fail(key, n, allowed);
+    return *v;
+  }
+
+  std::optional<std::string> string(const std::string& key) const {
+    const toml::node* n = find(key);
+    if (!n) return std::nullopt;
+    if (!n->is_string()) fail(key, *n, "a quoted string");
+    return n->value<std::string>();
+  }
+
+  std::optional<bool> boolean(const std::string& key) const {
+    const toml::node* n = find(key);
+    if (!n) return std::nullopt;
+    if (!n->is_boolean()) fail(key, *n, "true or false");
+    return n->value<bool>();
+  }
+
+  static std::string text(const toml::node& n) {
+    std::ostringstream ss;
+    if (n.is_string())
+      ss << '"' << *n.value<std::string>() << '"';
+    else if (n.is_table())
+      ss << "{...}";
+    else if (n.is_array())
+      ss << *n.as_array();
+    else
+      n.visit([&](const auto& v) { ss << v; });
+    return ss.str();
+  }
+
+ private:
+  const std::string& file_;
+  const toml::table& t_;
+  std::string prefix_;
+};
+
+const toml::table& table_at(const std::string& file, const toml::table& root,
+                            const std::string& key) {
+  const toml::node* n = root.get(key);
+  if (!n->is_table())
+    throw SceneError(file, static_cast<int>(n->source().begin.line), key, Reader::text(*n),
+                     "a table [" + key + "]");
+  return *n->as_table();
+}
+
+SceneMaterial read_material(const std::string& file, const toml::table& t, std::size_t index) {
+  const std::string prefix = "material[" + std::to_string(index + 1) + "].";
+  Reader r(file, t, prefix, {"name", "n", "k", "max_delta", "normalise"});
+  SceneMaterial m;
+  m.line = r.line();
+  const auto name = r.string("name");
+  if (!name) r.missing("name", "a quoted string naming the material");
+  if (name->empty()) r.fail("name", *r.find("name"), "a non-empty string");
+  m.name = *name;
+
+  const toml::node* n = r.find("n");
+  if (!n) r.missing("n", "a number, or { per_pixel = [lo, hi] }");
+  constexpr double lo = SceneLimits::kNMin, hi = SceneLimits::kNMax;
+  if (const toml::table* pp = n->as_table()) {
+    Reader rp(file, *pp, prefix + "n.", {"per_pixel"});
+    const toml::node* range = rp.find("per_pixel");
+    if (!range) rp.missing("per_pixel", "[lo, hi], the range of n in the gloss map");
+    const toml::array* a = range->as_array();
+    if (!a || a->size() != 2) rp.fail("per_pixel", *range, "two numbers [lo, hi] with lo < hi");
+    m.n_lo = rp.number_of("per_pixel[1]", *a->get(0), lo, hi);
+    m.n = rp.number_of("per_pixel[2]", *a->get(1), lo, hi);
+    if (!(m.n_lo < m.n)) rp.fail("per_pixel", *range, "two numbers [lo, hi] with lo < hi");
+    m.per_pixel = true;
+  } else {
+    m.n = m.n_lo = r.number_of("n", *n, lo, hi);
+  }
+
+  const toml::node* k = r.find("k");
+  if (!k) r.missing("k", "a whole number, or \"auto\" with max_delta");
+  const auto max_delta = r.number("max_delta", 0, 1, true);
+  if (k->is_string()) {
+    if (*k->value<std::string>() != "auto") r.fail("k", *k, "a whole number, or \"auto\"");
+    if (!max_delta) r.missing("max_delta", "with k = \"auto\": a number in (0, 1]");
+    m.max_delta = *max_delta;
+  } else {
+    const std::string allowed = "a whole number in [1, " + std::to_string(SceneLimits::kKMax) +
+                                "] below n (n >= " + format_double(m.n_lo) + ")";
+    const auto kv = k->value_exact<long long>();
+    if (!kv || *kv < 1 || *kv > SceneLimits::kKMax || *kv >= m.n_lo) r.fail("k", *k, allowed);
+    m.k = static_cast<int>(*kv);
+    if (max_delta) r.fail("max_delta", *r.find("max_delta"), "only with k = \"auto\"");
+  }
+  m.normalise = r.boolean("normalise").value_or(true);
+  return m;
+}
+
+}  // namespace
+
+Scene parse_scene(std::string_view text, const std::string& file) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw SceneError(file, static_cast<int>(e.source().begin.line), std::string(e.description()));
+  }
+  Scene s;
+  s.file = file;
+  Reader top(file, root, "", {"unit", "frame", "material"});
+
+  if (root.get("unit")) {
+    Reader u(file, table_at(file, root, "unit"), "unit.",
+             {"output_bits", "accuracy_ulps", "input_bits", "angle"});
+    s.output_bits = u.integer<int>("output_bits", SceneLimits::kOutputBitsMin,
+                                   SceneLimits::kOutputBitsMax)
+                        .value_or(s.output_bits);
+    s.accuracy_ulps =
+        u.number("accuracy_ulps", SceneLimits::kAccuracyMin, SceneLimits::kAccuracyMax)
+            .value_or(s.accuracy_ulps);
+    s.input_bits =
+        u.integer<int>("input_bits", SceneLimits::kInputBitsMin, SceneLimits::kInputBitsMax);
+    s.angle = u.string("angle").value_or(s.angle);
+    if (s.angle != "chord" && s.angle != "dot")
+      u.fail("angle", *u.find("angle"), "\"chord\" or \"dot\"");
+  }
+  if (root.get("frame")) {
+    Reader f(file, table_at(file, root, "frame"), "frame.", {"width", "height", "lights"});
+    s.width = f.integer<int>("width", 1, SceneLimits::kFrameMax).value_or(s.width);
+    s.height = f.integer<int>("height", 1, SceneLimits::kFrameMax).value_or(s.height);
+    s.lights = f.integer<int>("lights", 1, SceneLimits::kLightsMax).value_or(s.lights);
+  }
+
+  const toml::node* mats = root.get("material");
+  if (!mats) throw SceneError(file, 1, "material", "(missing)", "at least one [[material]]");
+  const toml::array* arr = mats->as_array();
+  if (!arr || !arr->is_array_of_tables() || arr->empty())
+    throw SceneError(file, static_cast<int>(mats->source().begin.line), "material",
+                     Reader::text(*mats), "one or more [[material]] tables");
+  if (arr->size() > SceneLimits::kMaterialsMax)
+    throw SceneError(file, static_cast<int>(mats->source().begin.line), "material",
+                     std::to_string(arr->size()) + " materials",
+                     "at most " + std::to_string(SceneLimits::kMaterialsMax));
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    SceneMaterial m = read_material(file, *arr->get(i)->as_table(), i);
+    if (!names.insert(m.name).second)
+      throw SceneError(file, m.line, "material[" + std::to_string(i + 1) + "].name",
+                       '"' + m.name + '"', "a name not used by another material");
+    s.materials.push_back(std::move(m));
+  }
+  return s;
+}
+
+Scene load_scene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path, 0, "(file)", path, "a readable scene file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_scene(ss.str(), path);
+}
+
+std::string_view default_scene_text() {
+  return R"(# lobefx built-in default scene: two glossy materials at 1080p, one light.
+[unit]
+output_bits = 16
+accuracy_ulps = 1
+angle = "chord"
+
+[frame]
+width = 1920
+height = 1080
+lights = 1
+
+[[material]]
+name = "lacquer"
+n = 300
+k = 3
+normalise = true
+
+[[material]]
+name = "satin"
+n = 40
+k = "auto"
+max_delta = 0.02
+normalise = true
+)";
+}
+
+Scene default_scene() { return parse_scene(default_scene_text(), "<built-in>"); }
+
+}  // namespace lobefx

@@ -1,0 +1,71 @@
+#pragma once
+// Scene files (TOML): what materials, frame and accuracy a scene needs, so that
+// the unit can be built for it and nothing more. Parsing only checks and
+// records; deriving a plan from a scene lives elsewhere.
+//
+//   [unit]   output_bits, accuracy_ulps, input_bits (optional), angle
+//   [frame]  width, height, lights
+//   [[material]] name, n (number, or { per_pixel = [lo, hi] }),
+//                k (whole number, or "auto" with max_delta), normalise
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lobefx {
+
+// A bad scene file: the message names the file, line, key, value and what is allowed.
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(const std::string& file, int line, const std::string& key, const std::string& value,
+             const std::string& allowed);
+  // A TOML syntax error: key() is "(syntax)".
+  SceneError(const std::string& file, int line, const std::string& syntax);
+  const std::string& key() const { return key_; }
+  int line() const { return line_; }
+
+ private:
+  std::string key_;
+  int line_;
+};
+
+struct SceneMaterial {
+  std::string name;
+  double n = 0;           // fixed n; for per-pixel n, the upper end n_hi
+  double n_lo = 0;        // lower end of n (== n when fixed)
+  bool per_pixel = false; // n arrives with each pixel (gloss map) in [n_lo, n]
+  int k = 0;              // 0 when k = "auto"
+  double max_delta = 0;   // epicenter budget for k = "auto"
+  bool normalise = true;
+  int line = 0;           // where the material starts in its file
+};
+
+struct Scene {
+  std::string file = "<built-in>";
+  int output_bits = 16;
+  double accuracy_ulps = 1;
+  std::optional<int> input_bits;
+  std::string angle = "chord";
+  int width = 1920, height = 1080, lights = 1;
+  std::vector<SceneMaterial> materials;
+};
+
+// Allowed ranges, shared by the parser, its messages and the tests.
+struct SceneLimits {
+  static constexpr int kOutputBitsMin = 4, kOutputBitsMax = 24;
+  static constexpr int kInputBitsMin = 8, kInputBitsMax = 31;
+  static constexpr double kAccuracyMin = 0.5, kAccuracyMax = 1e6;
+  static constexpr int kFrameMax = 16384, kLightsMax = 64;
+  static constexpr double kNMin = 1.5, kNMax = 1e6;  // n strictly above 1, as k < n needs
+  static constexpr int kKMax = 16;
+  static constexpr std::size_t kMaterialsMax = 256;
+};
+
+Scene parse_scene(std::string_view text, const std::string& file = "<string>");
+Scene load_scene(const std::string& path);
+// The built-in default scene, used when none is given (its TOML text too).
+std::string_view default_scene_text();
+Scene default_scene();
+
+}  // namespace lobefx

@@ -1,0 +1,152 @@
+// Scene files: the examples and the built-in scene parse; every kind of bad
+// file gets an error naming file, line, key, value and what is allowed.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "scene.hpp"
+
+#ifndef LOBEFX_SCENE_DIR
+#error "LOBEFX_SCENE_DIR must name sim/scenes"
+#endif
+
+namespace lobefx {
+namespace {
+
+const std::string kDir = LOBEFX_SCENE_DIR;
+
+TEST(Scene, BuiltInDefault) {
+  const Scene s = default_scene();
+  EXPECT_EQ(s.file, "<built-in>");
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_EQ(s.materials[0].name, "lacquer");
+  EXPECT_EQ(s.materials[0].k, 3);
+  EXPECT_EQ(s.materials[1].k, 0);  // auto
+  EXPECT_DOUBLE_EQ(s.materials[1].max_delta, 0.02);
+  EXPECT_EQ(s.width * s.height, 1920 * 1080);
+}
+
+TEST(Scene, Examples) {
+  const Scene g = load_scene(kDir + "/glossy.toml");
+  EXPECT_EQ(g.lights, 2);
+  ASSERT_EQ(g.materials.size(), 1u);
+  EXPECT_EQ(g.materials[0].line, 12);  // the [[material]] header
+
+  const Scene m = load_scene(kDir + "/mixed.toml");
+  ASSERT_EQ(m.materials.size(), 4u);
+  EXPECT_FALSE(m.materials[3].normalise);
+  EXPECT_EQ(m.output_bits, 14);
+
+  const Scene p = load_scene(kDir + "/glossmap.toml");
+  ASSERT_TRUE(p.materials[0].per_pixel);
+  EXPECT_EQ(p.materials[0].n_lo, 8);
+  EXPECT_EQ(p.materials[0].n, 512);
+
+  const Scene x = load_scene(kDir + "/extreme.toml");
+  EXPECT_EQ(x.materials[0].n, 40000);
+}
+
+struct Bad {
+  const char* text;
+  int line;
+  const char* key;
+  const char* message;  // a piece the message must contain
+};
+
+class BadScene : public testing::TestWithParam<Bad> {};
+
+TEST_P(BadScene, NamesTheProblem) {
+  const Bad& b = GetParam();
+  try {
+    parse_scene(b.text, "bad.toml");
+    FAIL() << "accepted: " << b.text;
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.line(), b.line) << e.what();
+    EXPECT_EQ(e.key(), b.key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(b.message), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("bad.toml:", 0), 0u) << e.what();
+  }
+}
+
+constexpr const char* kMat = "\n[[material]]\nname = \"m\"\nn = 100\nk = 2\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryKind, BadScene,
+    testing::Values(
+        Bad{"[unit\n", 1, "(syntax)", "bad.toml:1: not valid TOML: "},
+        Bad{"[unit]\nouput_bits = 16\n", 2, "unit.ouput_bits", "did you mean 'output_bits'?"},
+        Bad{"[unti]\n", 1, "unti", "did you mean 'unit'?"},
+        Bad{"[unit]\ncolour = 1\n", 2, "unit.colour", "unknown key; allowed: output_bits, accuracy_ulps"},
+        Bad{"[unit]\noutput_bits = 40\n", 2, "unit.output_bits",
+            "40: a whole number in [4, 24]"},
+        Bad{"[unit]\noutput_bits = 16.5\n", 2, "unit.output_bits", "a whole number"},
+        Bad{"[unit]\noutput_bits = \"16\"\n", 2, "unit.output_bits", "a whole number"},
+        Bad{"[unit]\naccuracy_ulps = 0\n", 2, "unit.accuracy_ulps", "a number in [0.5, 1e+06]"},
+        Bad{"[unit]\naccuracy_ulps = nan\n", 2, "unit.accuracy_ulps", "a number in"},
+        Bad{"[unit]\ninput_bits = 4\n", 2, "unit.input_bits", "[8, 31]"},
+        Bad{"[unit]\nangle = \"acos\"\n", 2, "unit.angle", "\"chord\" or \"dot\""},
+        Bad{"unit = 3\n", 1, "unit", "a table [unit]"},
+        Bad{"[frame]\nwidth = 0\n", 2, "frame.width", "[1, 16384]"},
+        Bad{"[frame]\nlights = 1000\n", 2, "frame.lights", "[1, 64]"},
+        Bad{"[frame]\nwidht = 10\n", 2, "frame.widht", "did you mean 'width'?"},
+        Bad{"[unit]\n", 1, "material", "at least one [[material]]"},
+        Bad{"material = 5\n", 1, "material", "one or more [[material]] tables"},
+        Bad{"[[material]]\nn = 100\nk = 2\n", 1, "material[1].name", "required"},
+        Bad{"[[material]]\nname = \"\"\nn = 100\nk = 2\n", 2, "material[1].name", "non-empty"},
+        Bad{"[[material]]\nname = \"m\"\nk = 2\n", 1, "material[1].n", "required"},
+        Bad{"[[material]]\nname = \"m\"\nn = 1\nk = 1\n", 3, "material[1].n",
+            "a number in [1.5, 1e+06]"},
+        Bad{"[[material]]\nname = \"m\"\nn = inf\nk = 1\n", 3, "material[1].n", "a number in"},
+        Bad{"[[material]]\nname = \"m\"\nn = 2e6\nk = 1\n", 3, "material[1].n", "1e+06"},
+        Bad{"[[material]]\nname = \"m\"\nn = \"shiny\"\nk = 1\n", 3, "material[1].n",
+            "a number in"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\n", 1, "material[1].k", "required"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 0\n", 4, "material[1].k",
+            "a whole number in [1, 16] below n"},
+        Bad{"[[material]]\nname = \"m\"\nn = 5\nk = 5\n", 4, "material[1].k", "below n (n >= 5)"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2.5\n", 4, "material[1].k", "whole number"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = \"best\"\n", 4, "material[1].k",
+            "or \"auto\""},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = \"auto\"\n", 1, "material[1].max_delta",
+            "required"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = \"auto\"\nmax_delta = 0\n", 5,
+            "material[1].max_delta", "(0, 1]"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\nmax_delta = 0.1\n", 5,
+            "material[1].max_delta", "only with k = \"auto\""},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\nnormalise = 1\n", 5,
+            "material[1].normalise", "true or false"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\nnormalize = true\n", 5,
+            "material[1].normalize", "did you mean 'normalise'?"},
+        Bad{"[[material]]\nname = \"m\"\nn = { per_pixel = [600, 8] }\nk = 2\n", 3,
+            "material[1].n.per_pixel", "lo < hi"},
+        Bad{"[[material]]\nname = \"m\"\nn = { per_pixel = [8] }\nk = 2\n", 3,
+            "material[1].n.per_pixel", "two numbers"},
+        Bad{"[[material]]\nname = \"m\"\nn = { per_pixel = [1, 8] }\nk = 2\n", 3,
+            "material[1].n.per_pixel[1]", "[1.5, 1e+06]"},
+        Bad{"[[material]]\nname = \"m\"\nn = { perpixel = [1, 8] }\nk = 2\n", 3,
+            "material[1].n.perpixel", "did you mean 'per_pixel'?"},
+        Bad{"[[material]]\nname = \"m\"\nn = { per_pixel = [8, 512] }\nk = 8\n", 4,
+            "material[1].k", "below n (n >= 8)"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\n[[material]]\nname = \"m\"\nn = 9\n"
+            "k = 1\n",
+            5, "material[2].name", "not used by another material"}));
+
+TEST(Scene, MissingFile) {
+  try {
+    load_scene("/nonexistent/scene.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.toml"), std::string::npos);
+  }
+}
+
+TEST(Scene, DefaultsFillMissingTables) {
+  const Scene s = parse_scene(kMat);
+  EXPECT_EQ(s.output_bits, 16);
+  EXPECT_EQ(s.angle, "chord");
+  EXPECT_FALSE(s.input_bits.has_value());
+  EXPECT_TRUE(s.materials[0].normalise);
+}
+
+}  // namespace
+}  // namespace lobefx
