@@ -1,6 +1,9 @@
 #include "unit_model.hpp"
 
+#include <immintrin.h>
+
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -13,7 +16,13 @@ using fx::i128;
 
 namespace {
 detail::Kernel make_kernel(const UnitConfig& c, const Table& r, const Table& ct, std::int64_t w_cut);
+bool simd_fits(const detail::Kernel& K, const UnitConfig& c, const Table& r, const Table& ct);
 }  // namespace
+
+void UnitModel::add_material_arrays(const MaterialConsts& m) {
+  mat_s2k_.push_back(m.s2 | (static_cast<std::int64_t>(m.k) << 56));
+  mat_coef_.push_back(m.coef);
+}
 
 UnitModel::UnitModel(UnitConfig cfg) : cfg_(std::move(cfg)) {
   cfg_.validate();
@@ -21,12 +30,22 @@ UnitModel::UnitModel(UnitConfig cfg) : cfg_(std::move(cfg)) {
   c_ = make_c_table(cfg_);
   w_cut_ = w_cut_code(cfg_);
   k_ = make_kernel(cfg_, r_, c_, w_cut_);
-  for (const auto& m : cfg_.materials) mats_.push_back(quantize_material(cfg_, m.n, m.k));
+  simd_ok_ = simd_fits(k_, cfg_, r_, c_);
+  for (std::size_t i = 0; i + 1 < r_.entries.size(); ++i)
+    r_pair_.push_back((r_.entries[i] << 32) | (r_.entries[i + 1] - r_.entries[i]));
+  for (std::size_t i = 0; i + 1 < c_.entries.size(); ++i)
+    c_pair_.push_back(((c_.entries[i] + (std::int64_t{1} << 30)) << 32) |
+                      static_cast<std::uint32_t>(c_.entries[i + 1] - c_.entries[i]));
+  for (const auto& m : cfg_.materials) {
+    mats_.push_back(quantize_material(cfg_, m.n, m.k));
+    add_material_arrays(mats_.back());
+  }
 }
 
 std::uint32_t UnitModel::add_material(double n, int k) {
   if (mats_.size() >= 65535) throw DomainError("materials", mats_.size(), "at most 65535");
   mats_.push_back(quantize_material(cfg_, n, k));
+  add_material_arrays(mats_.back());
   return static_cast<std::uint32_t>(mats_.size() - 1);
 }
 
@@ -204,6 +223,173 @@ Kernel make_kernel(const UnitConfig& c, const Table& r, const Table& ct, std::in
   return K;
 }
 
+
+// ---- AVX2 batch path ------------------------------------------------------
+// The same integers as the stage functions above, four samples per step. Each
+// 64-bit product is formed from 32 x 32 -> 64 lane multiplies; simd_fits()
+// checks, once per configuration, that every operand fits them, so that no
+// result differs from the scalar path (test_unit_model checks batch == scalar).
+bool simd_fits(const Kernel& K, const UnitConfig& c, const Table& r, const Table& ct) {
+  if (!__builtin_cpu_supports("avx2")) return false;
+  using U = unsigned __int128;
+  const U two32 = U{1} << 32, two64 = U{1} << 64;
+  if (K.qs < 0 || K.rs > 32 || K.cs > 31 || K.ws < 1 || K.ws > 32 || K.ts > 63) return false;
+  std::int64_t rmax = 0;
+  for (std::size_t i = 0; i < r.entries.size(); ++i) {
+    if (r.entries[i] < 0 || r.entries[i] >= (std::int64_t{1} << 32)) return false;
+    if (i && (r.entries[i] < r.entries[i - 1] || r.entries[i] - r.entries[i - 1] >= (std::int64_t{1} << 31))) return false;
+    rmax = std::max(rmax, r.entries[i]);
+  }
+  for (std::size_t i = 1; i < ct.entries.size(); ++i)
+    if (std::abs(ct.entries[i] - ct.entries[i - 1]) >= (std::int64_t{1} << 31)) return false;
+  for (auto e : ct.entries)
+    if (e < -(std::int64_t{1} << 30) || e >= (std::int64_t{1} << 31)) return false;
+  if (c.s2_int + c.s2_frac > 56) return false;
+  const U qmax = static_cast<U>(K.q_max);
+  if ((qmax >> 32) * static_cast<U>(rmax) >= two32) return false;      // qh * r in 32 bits
+  if (qmax * static_cast<U>(rmax) + K.t_half >= two64) return false;   // q * r in 64 bits
+  const U s2max = U{1} << (c.s2_int + c.s2_frac), tmax = static_cast<U>(K.t_max) + 1;
+  if ((s2max >> 32) * two32 + (tmax >> 32) * two32 >= two64) return false;  // the middle term
+  if (c.coef_int + c.coef_frac > 32 || c.c_frac > 30 || c.y_frac > 30) return false;
+  return true;
+}
+
+}  // namespace
+
+namespace {
+
+#define LFX_AVX2 __attribute__((target("avx2")))
+
+LFX_AVX2 inline __m256i set1(std::int64_t v) { return _mm256_set1_epi64x(v); }
+LFX_AVX2 inline __m256i sel(__m256i a, __m256i b, __m256i m) { return _mm256_blendv_epi8(a, b, m); }
+LFX_AVX2 inline __m256i srl(__m256i v, int s) { return _mm256_srl_epi64(v, _mm_cvtsi32_si128(s)); }
+LFX_AVX2 inline __m256i sll(__m256i v, int s) { return _mm256_sll_epi64(v, _mm_cvtsi32_si128(s)); }
+// Four table reads at the lanes' indices. Plain loads: on the AMD cores this
+// was measured on they beat vpgatherqq.
+LFX_AVX2 inline __m256i lookup4(const long long* t, __m256i idx) {
+  alignas(32) long long i[4];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(i), idx);
+  return _mm256_set_epi64x(t[i[3]], t[i[2]], t[i[1]], t[i[0]]);
+}
+LFX_AVX2 inline __m256i load4(const std::int32_t* p) {
+  return _mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+
+LFX_AVX2 void batch_avx2(const Kernel& K, const std::int64_t* RP, const std::int64_t* CP,
+                         const std::int64_t* ms2k, const std::int64_t* mcoef,
+                         const InputBatch& b, std::size_t base, std::size_t n, std::int64_t* y,
+                         std::int64_t* out) {
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i two_m1 = set1(K.two - 1), two = set1(K.two), q_half = set1(K.q_half), q_max = set1(K.q_max);
+  const __m256i r_mask = set1(K.r_mask), r_half = set1(K.r_half);
+  const __m256i t_half = set1(static_cast<std::int64_t>(K.t_half)), t_max = set1(K.t_max);
+  const __m256i w_half = set1(static_cast<std::int64_t>(K.w_half)), w_cut_m1 = set1(K.w_cut - 1);
+  const __m256i c_mask = set1(K.c_mask), c_half = set1(K.c_half), one = set1(K.one);
+  const __m256i bias = set1(std::int64_t{1} << 62), unbias = set1(std::int64_t{1} << (62 - K.cs));
+  const __m256i p_half = set1(K.p_half), y_half = set1(K.y_half);
+  const __m256i o_half = set1(static_cast<std::int64_t>(K.o_half)), o_max = set1(K.o_max);
+  const auto* R64 = reinterpret_cast<const long long*>(RP);
+  const auto* C64 = reinterpret_cast<const long long*>(CP);
+  const __m256i low56 = set1((std::int64_t{1} << 56) - 1), c_off = set1(std::int64_t{1} << 30);
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const std::size_t at = base + i;
+    const __m256i n0 = load4(b.nx + at), n1 = load4(b.ny + at), n2 = load4(b.nz + at);
+    const __m256i h0 = load4(b.hx + at), h1 = load4(b.hy + at), h2 = load4(b.hz + at);
+    std::uint64_t m4;
+    std::memcpy(&m4, b.material + at, sizeof m4);
+    const __m256i mi = _mm256_cvtepu16_epi64(_mm_cvtsi64_si128(static_cast<long long>(m4)));
+    // Stage 1.
+    __m256i qf;
+    if (K.chord) {
+      const __m256i d0 = _mm256_sub_epi64(n0, h0), d1 = _mm256_sub_epi64(n1, h1), d2 = _mm256_sub_epi64(n2, h2);
+      qf = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(d0, d0), _mm256_mul_epi32(d1, d1)),
+                            _mm256_mul_epi32(d2, d2));
+    } else {
+      const __m256i p = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(n0, h0), _mm256_mul_epi32(n1, h1)),
+                                         _mm256_mul_epi32(n2, h2));
+      qf = _mm256_sub_epi64(two, _mm256_add_epi64(p, p));
+      qf = sel(qf, zero, _mm256_cmpgt_epi64(zero, qf));
+    }
+    __m256i zmask = _mm256_cmpgt_epi64(qf, two_m1);
+    __m256i q = srl(_mm256_add_epi64(qf, q_half), K.qs);
+    q = sel(q, q_max, _mm256_cmpgt_epi64(q, q_max));
+    // Stage 2.
+    const __m256i ir = srl(q, K.rs), fr = _mm256_and_si256(q, r_mask);
+    const __m256i rp = lookup4(R64, ir);  // {r0, r1 - r0}
+    const __m256i r = _mm256_add_epi64(_mm256_srli_epi64(rp, 32),
+                                       srl(_mm256_add_epi64(_mm256_mul_epu32(rp, fr), r_half), K.rs));
+    const __m256i qr = _mm256_add_epi64(_mm256_mul_epu32(q, r), _mm256_slli_epi64(_mm256_mul_epu32(_mm256_srli_epi64(q, 32), r), 32));
+    __m256i th = srl(_mm256_add_epi64(qr, t_half), K.ts);
+    th = sel(th, t_max, _mm256_cmpgt_epi64(th, t_max));
+    // Stage 3: s2 * theta2 from 32-bit halves; (H 2^64 + M 2^32 + P + half) >> ws.
+    const __m256i s2k = lookup4(reinterpret_cast<const long long*>(ms2k), mi);
+    const __m256i s2 = _mm256_and_si256(s2k, low56);
+    const __m256i sh = _mm256_srli_epi64(s2, 32), thh = _mm256_srli_epi64(th, 32);
+    const __m256i P = _mm256_mul_epu32(s2, th);
+    const __m256i M = _mm256_add_epi64(_mm256_mul_epu32(sh, th), _mm256_mul_epu32(s2, thh));
+    const __m256i H = _mm256_mul_epu32(sh, thh);
+    const __m256i wr = _mm256_add_epi64(_mm256_add_epi64(sll(H, 64 - K.ws), sll(M, 32 - K.ws)),
+                                        srl(_mm256_add_epi64(P, w_half), K.ws));
+    const __m256i cut = _mm256_cmpgt_epi64(wr, w_cut_m1);
+    zmask = _mm256_or_si256(zmask, cut);
+    const __m256i w = _mm256_andnot_si256(cut, wr);
+    // Stage 4: floor shift of a signed value as a logical shift of value + 2^62.
+    const __m256i ic = srl(w, K.cs), fc = _mm256_and_si256(w, c_mask);
+    const __m256i cp = lookup4(C64, ic);  // {c0 + 2^30, c1 - c0}
+    const __m256i c0 = _mm256_sub_epi64(_mm256_srli_epi64(cp, 32), c_off);
+    const __m256i t = _mm256_add_epi64(_mm256_mul_epi32(cp, fc), c_half);
+    __m256i c = _mm256_add_epi64(c0, _mm256_sub_epi64(srl(_mm256_add_epi64(t, bias), K.cs), unbias));
+    c = sel(c, zero, _mm256_cmpgt_epi64(zero, c));
+    c = sel(c, one, _mm256_cmpgt_epi64(c, one));
+    // Stage 5.
+    const __m256i k = _mm256_srli_epi64(s2k, 56);
+    __m256i p = c;
+    for (int j = 2; j <= K.k_max; ++j) {
+      const __m256i next = srl(_mm256_add_epi64(_mm256_mul_epu32(p, c), p_half), K.pf);
+      p = sel(p, next, _mm256_cmpgt_epi64(k, set1(j - 1)));
+    }
+    const __m256i yy = _mm256_andnot_si256(zmask, srl(_mm256_add_epi64(p, y_half), K.ys));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(y + at), yy);
+    if (out) {
+      __m256i o = zero;
+      if (K.normalise) {
+        const __m256i cf = lookup4(reinterpret_cast<const long long*>(mcoef), mi);
+        o = srl(_mm256_add_epi64(_mm256_mul_epu32(cf, yy), o_half), K.os);
+        o = sel(o, o_max, _mm256_cmpgt_epi64(o, o_max));
+      }
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + at), o);
+    }
+  }
+}
+
+// True when every code of samples [base, base + n) lies in [lo, hi] and every
+// material index is below nm: eight 32-bit lanes per compare.
+LFX_AVX2 bool codes_ok_avx2(const InputBatch& b, std::size_t base, std::size_t n, std::int32_t lo,
+                            std::int32_t hi, std::size_t nm) {
+  const __m256i vlo = _mm256_set1_epi32(lo - 1), vhi = _mm256_set1_epi32(hi);
+  const __m256i mmax = _mm256_set1_epi32(static_cast<std::int32_t>(nm) - 1);
+  __m256i bad = _mm256_setzero_si256();
+  const std::int32_t* comp[6] = {b.nx, b.ny, b.nz, b.hx, b.hy, b.hz};
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    for (const std::int32_t* c : comp) {
+      const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + base + i));
+      bad = _mm256_or_si256(bad, _mm256_or_si256(_mm256_cmpgt_epi32(v, vhi), _mm256_cmpgt_epi32(vlo, v)));
+    }
+    const __m256i m = _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(b.material + base + i)));
+    bad = _mm256_or_si256(bad, _mm256_cmpgt_epi32(m, mmax));
+  }
+  bool ok = _mm256_testz_si256(bad, bad);
+  for (; i < n; ++i) {
+    for (const std::int32_t* c : comp) ok &= c[base + i] >= lo && c[base + i] <= hi;
+    ok &= b.material[base + i] < nm;
+  }
+  return ok;
+}
+
+#undef LFX_AVX2
+
 }  // namespace
 
 template <bool kTrace>
@@ -347,7 +533,10 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
     const std::size_t n = std::min(kBlock, b.size - base);
     // One unsigned compare per code: (x - lo) > hi - lo iff x is outside [lo, hi].
     std::uint32_t bad = 0;
-    for (std::size_t i = base; i < base + n; ++i) {
+    if (simd_ok_) {
+      bad = !codes_ok_avx2(b, base, n, lo32, static_cast<std::int32_t>(f.max_raw()), nm);
+    } else {
+      for (std::size_t i = base; i < base + n; ++i) {
       bad |= static_cast<std::uint32_t>(b.material[i] >= nm);
       bad |= (static_cast<std::uint32_t>(b.nx[i] - lo32) > span) |
              (static_cast<std::uint32_t>(b.ny[i] - lo32) > span) |
@@ -355,6 +544,7 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
              (static_cast<std::uint32_t>(b.hx[i] - lo32) > span) |
              (static_cast<std::uint32_t>(b.hy[i] - lo32) > span) |
              (static_cast<std::uint32_t>(b.hz[i] - lo32) > span);
+      }
     }
     if (bad) {
       for (std::size_t i = base; i < base + n; ++i) {
@@ -363,10 +553,17 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
           throw DomainError("material", b.material[i], "an index below " + std::to_string(nm));
       }
     }
-    if (is_default)
-      batch_run(kDefaultKernel, R, C, mats_, b, base, n, y, out);
-    else
-      batch_run(k_, R, C, mats_, b, base, n, y, out);
+    std::size_t done = 0;
+    if (simd_ok_) {
+      done = n & ~std::size_t{3};
+      batch_avx2(k_, r_pair_.data(), c_pair_.data(), mat_s2k_.data(), mat_coef_.data(), b, base, done, y, out);
+    }
+    if (done < n) {
+      if (is_default)
+        batch_run(kDefaultKernel, R, C, mats_, b, base + done, n - done, y, out);
+      else
+        batch_run(k_, R, C, mats_, b, base + done, n - done, y, out);
+    }
   }
 }
 

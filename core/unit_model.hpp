@@ -169,7 +169,11 @@ class UnitModel {
   StageTrace trace(const InputCodes& in, std::uint32_t material) const;
   // y[i] (and out[i] if out != nullptr) for every sample of the batch.
   // Codes must lie in input_fmt() and material indices be valid (checked).
+  // On a bad code or material it throws DomainError; y and out are then
+  // partly written.
   void eval_batch(const InputBatch& in, std::int64_t* y, std::int64_t* out = nullptr) const;
+  // Whether eval_batch runs its AVX2 path (same integers, 4 samples a step).
+  bool batch_uses_avx2() const { return simd_ok_; }
 
   // Stages 2 and 4 alone (table lookup with interpolation), for exhaustive
   // tests: r from q (q_fmt() code) and c (clamped to [0, 1]) from w (< w_cut()).
@@ -193,6 +197,14 @@ class UnitModel {
   std::int64_t w_cut_ = 0;
   std::vector<MaterialConsts> mats_;
   detail::Kernel k_;
+  // The batch's AVX2 path (4 samples per step, same integers) when the CPU
+  // has AVX2 and every product of this configuration fits its 32x32 -> 64
+  // lanes; the material constants as flat arrays for its gathers.
+  bool simd_ok_ = false;
+  // r_pair_[i] = {R[i] (high 32), R[i+1] - R[i] (low 32)}, c_pair_[i] =
+  // {C[i] + 2^30, C[i+1] - C[i] (signed)}, mat_s2k_[m] = {k (bits 56+), s2}.
+  std::vector<std::int64_t> r_pair_, c_pair_, mat_s2k_, mat_coef_;
+  void add_material_arrays(const MaterialConsts& m);
 };
 
 }  // namespace lobefx

@@ -184,6 +184,41 @@ TEST(UnitModel, MatchesTheWrittenSpecificationInEveryMode) {
     }
 }
 
+// Batch (its AVX2 path where the CPU and the widths allow it, the scalar
+// block path otherwise) against scalar eval, in several configurations.
+TEST(UnitModel, BatchEqualsScalarInEveryConfiguration) {
+  std::vector<UnitConfig> cfgs;
+  for (AngleMode mode : {AngleMode::chord, AngleMode::dot})
+    for (fx::Rounding r : {fx::Rounding::half_up, fx::Rounding::truncate}) cfgs.push_back(config_with_materials(mode, r));
+  UnitConfig narrow = config_with_materials(AngleMode::chord);
+  narrow.input_bits = 16;  // q_full has fewer fraction bits than q: exact left shift
+  cfgs.push_back(narrow);
+  UnitConfig wide_coef = config_with_materials(AngleMode::chord);
+  wide_coef.coef_frac = 24;  // coef u36.24: too wide for the AVX2 lanes
+  cfgs.push_back(wide_coef);
+  for (const UnitConfig& c : cfgs) {
+    const UnitModel m(c);
+    if (__builtin_cpu_supports("avx2")) {
+      EXPECT_EQ(m.batch_uses_avx2(), c.coef_frac == 20) << name(c.mode);
+    }
+    const auto codes = random_codes(m, 1003, 21);
+    std::vector<std::int32_t> a[6];
+    std::vector<std::uint16_t> mats;
+    for (std::size_t i = 0; i < codes.size(); ++i) {
+      for (int j = 0; j < 6; ++j) a[j].push_back(static_cast<std::int32_t>(codes[i][j]));
+      mats.push_back(static_cast<std::uint16_t>((i * 7) % m.materials().size()));
+    }
+    InputBatch b{a[0].data(), a[1].data(), a[2].data(), a[3].data(), a[4].data(), a[5].data(), mats.data(), codes.size()};
+    std::vector<std::int64_t> y(codes.size()), out(codes.size());
+    m.eval_batch(b, y.data(), out.data());
+    for (std::size_t i = 0; i < codes.size(); ++i) {
+      const UnitOutput o = m.eval(codes[i], mats[i]);
+      ASSERT_EQ(o.y, y[i]) << name(c.mode) << " B " << c.input_bits << " sample " << i;
+      ASSERT_EQ(o.out, out[i]) << name(c.mode) << " B " << c.input_bits << " sample " << i;
+    }
+  }
+}
+
 TEST(UnitModel, TraceScalarAndBatchAgree) {
   const UnitModel m(config_with_materials(AngleMode::chord));
   const auto codes = random_codes(m, 5000, 11);
