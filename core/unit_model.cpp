@@ -233,7 +233,7 @@ bool simd_fits(const Kernel& K, const UnitConfig& c, const Table& r, const Table
   if (!__builtin_cpu_supports("avx2")) return false;
   using U = unsigned __int128;
   const U two32 = U{1} << 32, two64 = U{1} << 64;
-  if (K.qs < 0 || K.rs > 32 || K.cs > 31 || K.ws < 1 || K.ws > 32 || K.ts > 63) return false;
+  if (K.qs < -62 || K.rs > 32 || K.cs > 31 || K.ws < 1 || K.ws > 32 || K.ts > 63) return false;
   std::int64_t rmax = 0;
   for (std::size_t i = 0; i < r.entries.size(); ++i) {
     if (r.entries[i] < 0 || r.entries[i] >= (std::int64_t{1} << 32)) return false;
@@ -312,7 +312,7 @@ LFX_AVX2 void batch_avx2(const Kernel& K, const std::int64_t* RP, const std::int
       qf = sel(qf, zero, _mm256_cmpgt_epi64(zero, qf));
     }
     __m256i zmask = _mm256_cmpgt_epi64(qf, two_m1);
-    __m256i q = srl(_mm256_add_epi64(qf, q_half), K.qs);
+    __m256i q = K.qs >= 0 ? srl(_mm256_add_epi64(qf, q_half), K.qs) : sll(qf, -K.qs);
     q = sel(q, q_max, _mm256_cmpgt_epi64(q, q_max));
     // Stage 2.
     const __m256i ir = srl(q, K.rs), fr = _mm256_and_si256(q, r_mask);
