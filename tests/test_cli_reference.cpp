@@ -87,7 +87,8 @@ INSTANTIATE_TEST_SUITE_P(
                     BadRow{"10,two,0.1", "field k = 'two' is invalid; allowed: a decimal number"},
                     BadRow{"10,,0.1", "field k = '' is invalid"},
                     BadRow{"10,2,0.1x", "field x = '0.1x'"},
-                    BadRow{"1e999,2,0.1", "within double range"}));
+                    BadRow{"1e999,2,0.1", "within double range"}),
+    [](const testing::TestParamInfo<BadRow>& info) { return "case" + std::to_string(info.index); });
 
 TEST(CliEval, BadHeaderIsAnError) {
   const Result r = run({"eval"}, "n,x,k\n10,0.1,2\n");

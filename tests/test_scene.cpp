@@ -129,7 +129,8 @@ INSTANTIATE_TEST_SUITE_P(
             "material[1].k", "below n (n >= 8)"},
         Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\n[[material]]\nname = \"m\"\nn = 9\n"
             "k = 1\n",
-            5, "material[2].name", "not used by another material"}));
+            5, "material[2].name", "not used by another material"}),
+    [](const testing::TestParamInfo<Bad>& info) { return "case" + std::to_string(info.index); });
 
 TEST(Scene, MissingFile) {
   try {
