@@ -35,7 +35,7 @@ void need(bool ok, const char* field, double value, const std::string& allowed) 
 
 void UnitConfig::validate() const {
   need(input_bits >= 4 && input_bits <= 30, "input_bits", input_bits, "4..30");
-  need(q_frac >= 8 && q_frac <= 60, "q_frac", q_frac, "8..60");
+  need(q_frac >= 8 && q_frac <= 58, "q_frac", q_frac, "8..58");
   need(r_addr_bits >= 2 && r_addr_bits <= 16 && r_addr_bits <= q_frac, "r_addr_bits", r_addr_bits,
        "2..16 and <= q_frac");
   need(r_frac >= 8 && r_frac <= 60, "r_frac", r_frac, "8..60");

@@ -28,7 +28,23 @@
 //   n range       [k / 0.95, 1e4]: s2 >= 1 so that t <= 0 (q >= 2) is always 0,
 //                 as it is in double F_mod
 //   materials     (20,1) (100,2) (1000,3) (10000,5): an example table
-// Measured errors of this configuration: README / `lobefx quant --grid`.
+//
+// Measured (lobefx quant --grid, 20000 samples per (n,k), seed 1; errors in
+// ulps of y, 2^-16): chord mode, B = 24, n in [2, 1e4], k in 1..5:
+//   arith (vs F_mod of the quantized vectors' angle)  max 0.555, rms <= 0.255
+//   datapath (vs F_mod of the angle the exact q implies) max 0.555
+//   e2e (vs F_mod of the exact vectors)  max 0.51 (n = 2) .. 1.32 (n = 1e4, k = 1)
+// Of the 0.055 ulp above the final rounding's 0.5, most is the C table's
+// linear interpolation (<= 1.6e-7, times k).
+// Dot mode, B = 24: datapath still <= 0.555, but e2e = arith reaches 147 ulp
+// at n = 1e4 (1.6 at n = 100): the length error of the quantized vectors
+// lands on q additively.
+//
+// Input width B for an end-to-end error (max over k = 1..5) of at most 1 ulp
+// (2 ulp), chord mode; roughly B = 19 + log2(sqrt(n)):
+//   n <= 3: 19 (18)   n <= 5: 20 (18)   n <= 50: 21 (19..20)   n <= 100: 22 (20)
+//   n <= 500: 23 (21..22)   n <= 2000: 24 (22..23)   n <= 1e4: 25 (23..24)
+// Each bit less doubles the e2e error (B = 16: 4 ulp at n = 2, 238 at n = 1e4).
 #include <cstdint>
 #include <string>
 #include <vector>
