@@ -148,6 +148,15 @@ TEST(CliEvalFixed, WritesTheIssueColumns) {
   EXPECT_EQ(line, "0,0,3,0,2,0,5,1,1.5707963267948966,0,0,0");  // unnormalised input, t = 0
 }
 
+TEST(CliEvalFixed, TinyAndLongVectorsAreNormalisedFirst) {
+  const Result r = run({"eval", "--fixed"}, std::string(kHeader) +
+                                                "0,0,1e-310,0,0,5e-310,100,2\n"
+                                                "0,0,1e300,0,0,3,100,2\n");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, std::string(kOutHeader) + "\n0,0,1e-310,0,0,5e-310,100,2,0,1,1,65536\n" +
+                       "0,0,1e+300,0,0,3,100,2,0,1,1,65536\n");
+}
+
 struct BadRow {
   const char* row;
   const char* field;

@@ -55,7 +55,9 @@ void eval_fixed(Context& ctx) {
       if (it == mats.end()) it = mats.emplace(std::pair{n, k}, model.add_material(n, k)).first;
       const double x = angle_between(N, H);
       const double fm = f_mod(x, n, k);
-      const InputCodes codes = model.quantize((1 / norm(N)) * N, (1 / norm(H)) * H);
+      const double ln = norm(N), lh = norm(H);  // divide, not multiply by 1/len: tiny vectors
+      const InputCodes codes =
+          model.quantize({N.x / ln, N.y / ln, N.z / ln}, {H.x / lh, H.y / lh, H.z / lh});
       const UnitOutput o = model.eval(codes, it->second);
       ctx.out << format_double(N.x) << ',' << format_double(N.y) << ',' << format_double(N.z)
               << ',' << format_double(H.x) << ',' << format_double(H.y) << ','
