@@ -291,14 +291,15 @@ LFX_AVX2 void batch_avx2(const Kernel& K, const std::int64_t* RP, const std::int
   const auto* R64 = reinterpret_cast<const long long*>(RP);
   const auto* C64 = reinterpret_cast<const long long*>(CP);
   const __m256i low56 = set1((std::int64_t{1} << 56) - 1), c_off = set1(std::int64_t{1} << 30);
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    const std::size_t at = base + i;
+  // Three passes over the block, each with short dependency chains, so that
+  // many independent lanes are in flight (one pass per two stages).
+  constexpr std::size_t kMax = 128 / 4;
+  __m256i TH[kMax], Z[kMax], S[kMax], W[kMax];
+  const std::size_t steps = n / 4;  // n <= 128, a multiple of 4
+  for (std::size_t j = 0; j < steps; ++j) {
+    const std::size_t at = base + 4 * j;
     const __m256i n0 = load4(b.nx + at), n1 = load4(b.ny + at), n2 = load4(b.nz + at);
     const __m256i h0 = load4(b.hx + at), h1 = load4(b.hy + at), h2 = load4(b.hz + at);
-    std::uint64_t m4;
-    std::memcpy(&m4, b.material + at, sizeof m4);
-    const __m256i mi = _mm256_cvtepu16_epi64(_mm_cvtsi64_si128(static_cast<long long>(m4)));
     // Stage 1.
     __m256i qf;
     if (K.chord) {
@@ -311,7 +312,7 @@ LFX_AVX2 void batch_avx2(const Kernel& K, const std::int64_t* RP, const std::int
       qf = _mm256_sub_epi64(two, _mm256_add_epi64(p, p));
       qf = sel(qf, zero, _mm256_cmpgt_epi64(zero, qf));
     }
-    __m256i zmask = _mm256_cmpgt_epi64(qf, two_m1);
+    Z[j] = _mm256_cmpgt_epi64(qf, two_m1);
     __m256i q = K.qs >= 0 ? srl(_mm256_add_epi64(qf, q_half), K.qs) : sll(qf, -K.qs);
     q = sel(q, q_max, _mm256_cmpgt_epi64(q, q_max));
     // Stage 2.
@@ -320,10 +321,18 @@ LFX_AVX2 void batch_avx2(const Kernel& K, const std::int64_t* RP, const std::int
     const __m256i r = _mm256_add_epi64(_mm256_srli_epi64(rp, 32),
                                        srl(_mm256_add_epi64(_mm256_mul_epu32(rp, fr), r_half), K.rs));
     const __m256i qr = _mm256_add_epi64(_mm256_mul_epu32(q, r), _mm256_slli_epi64(_mm256_mul_epu32(_mm256_srli_epi64(q, 32), r), 32));
-    __m256i th = srl(_mm256_add_epi64(qr, t_half), K.ts);
-    th = sel(th, t_max, _mm256_cmpgt_epi64(th, t_max));
+    const __m256i th = srl(_mm256_add_epi64(qr, t_half), K.ts);
+    TH[j] = sel(th, t_max, _mm256_cmpgt_epi64(th, t_max));
+  }
+  for (std::size_t j = 0; j < steps; ++j) {
+    const std::size_t at = base + 4 * j;
+    std::uint64_t m4;
+    std::memcpy(&m4, b.material + at, sizeof m4);
+    const __m256i mi = _mm256_cvtepu16_epi64(_mm_cvtsi64_si128(static_cast<long long>(m4)));
     // Stage 3: s2 * theta2 from 32-bit halves; (H 2^64 + M 2^32 + P + half) >> ws.
+    const __m256i th = TH[j];
     const __m256i s2k = lookup4(reinterpret_cast<const long long*>(ms2k), mi);
+    S[j] = s2k;
     const __m256i s2 = _mm256_and_si256(s2k, low56);
     const __m256i sh = _mm256_srli_epi64(s2, 32), thh = _mm256_srli_epi64(th, 32);
     const __m256i P = _mm256_mul_epu32(s2, th);
@@ -332,9 +341,13 @@ LFX_AVX2 void batch_avx2(const Kernel& K, const std::int64_t* RP, const std::int
     const __m256i wr = _mm256_add_epi64(_mm256_add_epi64(sll(H, 64 - K.ws), sll(M, 32 - K.ws)),
                                         srl(_mm256_add_epi64(P, w_half), K.ws));
     const __m256i cut = _mm256_cmpgt_epi64(wr, w_cut_m1);
-    zmask = _mm256_or_si256(zmask, cut);
-    const __m256i w = _mm256_andnot_si256(cut, wr);
+    Z[j] = _mm256_or_si256(Z[j], cut);
+    W[j] = _mm256_andnot_si256(cut, wr);
+  }
+  for (std::size_t j = 0; j < steps; ++j) {
+    const std::size_t at = base + 4 * j;
     // Stage 4: floor shift of a signed value as a logical shift of value + 2^62.
+    const __m256i w = W[j];
     const __m256i ic = srl(w, K.cs), fc = _mm256_and_si256(w, c_mask);
     const __m256i cp = lookup4(C64, ic);  // {c0 + 2^30, c1 - c0}
     const __m256i c0 = _mm256_sub_epi64(_mm256_srli_epi64(cp, 32), c_off);
@@ -343,18 +356,25 @@ LFX_AVX2 void batch_avx2(const Kernel& K, const std::int64_t* RP, const std::int
     c = sel(c, zero, _mm256_cmpgt_epi64(zero, c));
     c = sel(c, one, _mm256_cmpgt_epi64(c, one));
     // Stage 5.
-    const __m256i k = _mm256_srli_epi64(s2k, 56);
+    const __m256i k = _mm256_srli_epi64(S[j], 56);
     __m256i p = c;
-    for (int j = 2; j <= K.k_max; ++j) {
+    for (int jj = 2; jj <= K.k_max; ++jj) {
       const __m256i next = srl(_mm256_add_epi64(_mm256_mul_epu32(p, c), p_half), K.pf);
-      p = sel(p, next, _mm256_cmpgt_epi64(k, set1(j - 1)));
+      p = sel(p, next, _mm256_cmpgt_epi64(k, set1(jj - 1)));
     }
-    const __m256i yy = _mm256_andnot_si256(zmask, srl(_mm256_add_epi64(p, y_half), K.ys));
+    const __m256i yy = _mm256_andnot_si256(Z[j], srl(_mm256_add_epi64(p, y_half), K.ys));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(y + at), yy);
-    if (out) {
+  }
+  if (out) {
+    for (std::size_t j = 0; j < steps; ++j) {
+      const std::size_t at = base + 4 * j;
       __m256i o = zero;
       if (K.normalise) {
+        std::uint64_t m4;
+        std::memcpy(&m4, b.material + at, sizeof m4);
+        const __m256i mi = _mm256_cvtepu16_epi64(_mm_cvtsi64_si128(static_cast<long long>(m4)));
         const __m256i cf = lookup4(reinterpret_cast<const long long*>(mcoef), mi);
+        const __m256i yy = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(y + at));
         o = srl(_mm256_add_epi64(_mm256_mul_epu32(cf, yy), o_half), K.os);
         o = sel(o, o_max, _mm256_cmpgt_epi64(o, o_max));
       }
