@@ -4,6 +4,8 @@ add_library(lobefx_core
   normalisation.cpp
   paper.cpp
   scene.cpp
+  plan.cpp
+  cost_model.cpp
   unit_config.cpp
   tables.cpp
   unit_model.cpp

@@ -58,7 +58,7 @@ struct SceneLimits {
   static constexpr double kAccuracyMin = 0.5, kAccuracyMax = 1e6;
   static constexpr int kFrameMax = 16384, kLightsMax = 64;
   static constexpr double kNMin = 1.5, kNMax = 1e6;  // n strictly above 1, as k < n needs
-  static constexpr int kKMax = 16;
+  static constexpr int kKMax = 15;  // UnitConfig::k_max limit
   static constexpr std::size_t kMaterialsMax = 256;
 };
 

@@ -7,6 +7,7 @@ add_library(lobefx_cli
   cli/cmd_eval.cpp
   cli/cmd_eval_fixed.cpp
   cli/cmd_quant.cpp
+  cli/cmd_plan.cpp
 )
 target_include_directories(lobefx_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lobefx_cli PUBLIC lobefx_core CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -32,3 +32,9 @@ target_link_libraries(test_cli_quant PRIVATE lobefx_cli)
 
 lobefx_test(test_scene test_scene.cpp)
 target_compile_definitions(test_scene PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
+
+lobefx_test(test_plan test_plan.cpp)
+target_compile_definitions(test_plan PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
+lobefx_test(test_cli_plan test_cli_plan.cpp)
+target_link_libraries(test_cli_plan PRIVATE lobefx_cli)
+target_compile_definitions(test_cli_plan PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")

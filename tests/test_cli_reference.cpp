@@ -7,27 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "cli/context.hpp"
+#include "cli_runner.hpp"
 #include "models.hpp"
 #include "normalisation.hpp"
 
 namespace lobefx {
 namespace {
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result run(std::vector<std::string> args, const std::string& input = "") {
-  args.insert(args.begin(), "lobefx");
-  std::vector<const char*> argv;
-  for (auto& a : args) argv.push_back(a.c_str());
-  std::istringstream in(input);
-  std::ostringstream out, err;
-  const int code = cli::run(static_cast<int>(argv.size()), argv.data(), in, out, err);
-  return {code, out.str(), err.str()};
-}
+using testing_cli::Result;
+using testing_cli::run;
 
 std::vector<std::string> lines(const std::string& s) {
   std::vector<std::string> v;

@@ -102,7 +102,7 @@ INSTANTIATE_TEST_SUITE_P(
             "a number in"},
         Bad{"[[material]]\nname = \"m\"\nn = 100\n", 1, "material[1].k", "required"},
         Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 0\n", 4, "material[1].k",
-            "a whole number in [1, 16] below n"},
+            "a whole number in [1, 15] below n"},
         Bad{"[[material]]\nname = \"m\"\nn = 5\nk = 5\n", 4, "material[1].k", "below n (n >= 5)"},
         Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2.5\n", 4, "material[1].k", "whole number"},
         Bad{"[[material]]\nname = \"m\"\nn = 100\nk = \"best\"\n", 4, "material[1].k",

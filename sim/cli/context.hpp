@@ -18,6 +18,7 @@ void register_paper(CLI::App& app, Context& ctx);
 void register_coef(CLI::App& app, Context& ctx);
 void register_eval(CLI::App& app, Context& ctx);
 void register_quant(CLI::App& app, Context& ctx);
+void register_plan(CLI::App& app, Context& ctx);
 
 // eval --fixed (cmd_eval_fixed.cpp): the bit-accurate unit model on CSV rows
 // nx,ny,nz,hx,hy,hz,n,k from ctx.in; sets ctx.exit_code on the first bad row.

@@ -1,0 +1,25 @@
+#pragma once
+// Hardware cost of a unit configuration, counted from the datapath description
+// in unit_model.hpp: multipliers by operand width, table and constant bits.
+#include <string>
+#include <vector>
+
+#include "unit_config.hpp"
+
+namespace lobefx {
+
+struct Multiplier {
+  std::string stage;  // where it sits, e.g. "chord square x"
+  int a_bits, b_bits; // operand widths
+};
+
+struct UnitCost {
+  std::vector<Multiplier> multipliers;
+  long long r_table_bits = 0, c_table_bits = 0, material_bits = 0;
+  long long table_bits() const { return r_table_bits + c_table_bits + material_bits; }
+};
+
+// materials: how many the unit's table holds (1: constants, no table).
+UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials);
+
+}  // namespace lobefx

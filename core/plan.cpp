@@ -1,0 +1,201 @@
+#include "plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "domain.hpp"
+#include "models.hpp"
+#include "normalisation.hpp"
+#include "unit_model.hpp"
+
+namespace lobefx {
+namespace {
+
+constexpr int kGuardMax = 12;
+
+int bits_for(double v) {  // integer bits so that v < 2^bits
+  int b = 1;
+  while (std::ldexp(1.0, b) <= v) ++b;
+  return b;
+}
+
+}  // namespace
+
+int auto_k(double n, double max_delta, const std::string& material) {
+  double best = INFINITY;
+  for (int k = 1; k <= 15 && k < n && kModA * n >= k; ++k) {
+    const double d = max_epicenter_delta(n, k, kModA).delta;
+    if (d <= max_delta) return k;
+    best = std::min(best, d);
+  }
+  throw PlanError("material \"" + material + "\": no k in 1..15 meets max_delta = " +
+                  format_double(max_delta) + " at n = " + format_double(n) +
+                  " (best F_mod epicenter delta " + format_double(best) + ")");
+}
+
+UnitConfig sized_config(int output_bits, int guard, int input_bits, AngleMode mode, int k_max,
+                        bool normalise, double n_max, double coef_max) {
+  UnitConfig c;
+  c.input_bits = input_bits;
+  c.mode = mode;
+  c.k_max = k_max;
+  c.normalise = normalise;
+  c.n_max = n_max;
+  c.y_frac = output_bits;
+  const int f = output_bits + guard;  // precision carried through the datapath
+  c.s2_int = bits_for(kModA * n_max);
+  // w = s2 * theta2 magnifies theta2's rounding by s2: carry log2(s2) more bits.
+  c.w_frac = f;
+  c.theta2_frac = f + c.s2_int;
+  c.q_frac = c.theta2_frac;
+  c.r_frac = f + 2;
+  c.s2_frac = std::max(4, f + 2 - c.s2_int);  // s2 relative precision 2^-(f+2)
+  c.c_frac = std::min(30, f);
+  c.r_addr_bits = std::clamp((f + 3) / 2, 4, 12);  // linear interpolation: error ~ step^2
+  c.c_addr_bits = std::clamp((f + 5) / 2, 5, 12);
+  c.coef_int = bits_for(coef_max);
+  c.coef_frac = std::max(1, std::min(62 - c.coef_int, f + 2));
+  c.out_frac = output_bits;
+  return c;
+}
+
+Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
+  Plan p;
+  p.scene = scene;
+  const AngleMode mode = parse_angle_mode(scene.angle);
+  int k_max = 1;
+  bool any_normalise = false;
+  double n_max = 2, coef_max = 1;
+  for (const SceneMaterial& sm : scene.materials) {
+    if (sm.per_pixel)
+      throw PlanError(scene.file + ":" + std::to_string(sm.line) + ": material \"" + sm.name +
+                      "\": per-pixel n (gloss map) needs the in-unit s2/coef stage, which the "
+                      "unit does not have yet; give a fixed n");
+    PlannedMaterial m;
+    m.name = sm.name;
+    m.n = sm.n;
+    m.k_auto = sm.k == 0;
+    m.k = m.k_auto ? auto_k(sm.n, sm.max_delta, sm.name) : sm.k;
+    if (kModA * m.n < m.k)
+      throw PlanError(scene.file + ":" + std::to_string(sm.line) + ": material \"" + sm.name +
+                      "\": n = " + format_double(m.n) + " with k = " + std::to_string(m.k) +
+                      " has 0.95 n < k; allowed: n >= k / 0.95");
+    m.model_max_delta = max_epicenter_delta(m.n, m.k, kModA).delta;
+    m.normalise = sm.normalise;
+    m.gran = gran(m.n, m.k);
+    const double h = std::sin(std::min(m.gran, std::acos(-1.0) / 2) / 2);
+    m.q_max = 4 * h * h;
+    k_max = std::max(k_max, m.k);
+    any_normalise |= m.normalise;
+    n_max = std::max(n_max, m.n);
+    coef_max = std::max(coef_max, coef(m.n, m.k));  // every material gets a coef slot
+    p.q_max = std::max(p.q_max, m.q_max);
+    p.materials.push_back(m);
+  }
+
+  // Width search: the smallest guard that meets the target for every
+  // material. The target is the datapath's own error (against F_mod of the
+  // angle the unit's exact q implies): the length error of quantized inputs is
+  // the upstream's, and no internal width can remove it. With the input width
+  // free, also the smallest input width whose end-to-end error stays within
+  // twice the target (half of the budget for the inputs).
+  const double target = scene.accuracy_ulps;
+  struct Widths {
+    int in_bits, guard, r_addr, c_addr;
+  };
+  auto config_for = [&](const Widths& w) {
+    UnitConfig c = sized_config(scene.output_bits, w.guard, w.in_bits, mode, k_max,
+                                any_normalise, n_max, coef_max);
+    if (w.r_addr > 0) c.r_addr_bits = w.r_addr;
+    if (w.c_addr > 0) c.c_addr_bits = w.c_addr;
+    return c;
+  };
+  std::size_t samples = opt.samples;
+  std::uint64_t seed = opt.seed;
+  auto trial = [&](const Widths& w) {
+    const UnitConfig c = config_for(w);
+    c.validate();
+    const UnitModel model(c);
+    WidthTrial t{w.in_bits, w.guard, c.r_addr_bits, c.c_addr_bits, 0, 0, 0, true};
+    std::vector<QuantStats> stats;
+    for (const auto& m : p.materials) {
+      stats.push_back(analyse(model, m.n, m.k, samples, seed));
+      t.datapath_max_ulp = std::max(t.datapath_max_ulp, stats.back().datapath_max_ulp);
+      t.arith_max_ulp = std::max(t.arith_max_ulp, stats.back().arith_max_ulp);
+      t.e2e_max_ulp = std::max(t.e2e_max_ulp, stats.back().e2e_max_ulp);
+    }
+    t.meets = t.datapath_max_ulp <= target;
+    if (!scene.input_bits) t.meets = t.meets && t.e2e_max_ulp <= 2 * target;
+    p.trials.push_back(t);
+    if (t.meets) p.stats = std::move(stats);
+    return t.meets;
+  };
+
+  // In order: the guard bits at the widest input allowed, then the narrowest
+  // input that keeps the target, then the smallest R and C tables that do.
+  const int in_lo = scene.input_bits.value_or(SceneLimits::kInputBitsMin);
+  const int in_hi = scene.input_bits.value_or(30);
+  Widths w{in_hi, 0, 0, 0};
+  while (!trial(w))
+    if (++w.guard > kGuardMax)
+      throw PlanError(scene.file + ": no internal width meets accuracy_ulps = " +
+                      format_double(target) + " with output_bits = " +
+                      std::to_string(scene.output_bits) + " (tried guard bits 0.." +
+                      std::to_string(kGuardMax) + " at input_bits = " + std::to_string(in_hi) +
+                      ")");
+  for (int b = in_lo; b < in_hi; ++b)
+    if (Widths t{b, w.guard, 0, 0}; trial(t)) {
+      w = t;
+      break;
+    }
+  const UnitConfig base = config_for(w);
+  w.r_addr = base.r_addr_bits;
+  w.c_addr = base.c_addr_bits;
+  for (Widths t = w; --t.r_addr >= 2 && trial(t);) w.r_addr = t.r_addr;
+  for (Widths t = w; --t.c_addr >= 3 && trial(t);) w.c_addr = t.c_addr;
+  // Confirm on eight times the samples, fresh ones. A datapath miss costs a
+  // guard bit, an end-to-end miss an input bit.
+  samples = kConfirmFactor * opt.samples;
+  seed = opt.seed + 1;
+  while (!trial(w)) {
+    if (p.trials.back().datapath_max_ulp > target)
+      ++w.guard;
+    else
+      ++w.in_bits;
+    if (w.guard > kGuardMax || w.in_bits > in_hi)
+      throw PlanError(scene.file + ": the widths found do not hold on fresh samples (guard " +
+                      std::to_string(w.guard) + ", input_bits " + std::to_string(w.in_bits) + ")");
+  }
+
+  const int guard = w.guard;
+  p.guard_bits = guard;
+  p.cfg = config_for(w);
+  for (const auto& m : p.materials) p.cfg.materials.push_back({m.n, m.k});
+  p.cfg.validate();
+  p.cost = unit_cost(p.cfg, p.materials.size());
+
+  const bool one = p.materials.size() == 1;
+  p.stages = {
+      {mode == AngleMode::chord ? "chord |N-H|^2" : "dot 2-2N.H", true, "always"},
+      {"angle q*R(q)", true, "always"},
+      {"scale s2*theta2", true, "always"},
+      {"cos C(w)", true, "always"},
+      {"power c^k", k_max > 1,
+       k_max > 1 ? "k up to " + std::to_string(k_max) + ": " + std::to_string(k_max - 1) +
+                       " multiplier(s)"
+                 : "every material has k = 1: no multiplier"},
+      {"normalise coef*y", any_normalise,
+       !any_normalise ? "no material asks for energy conservation"
+       : std::all_of(p.materials.begin(), p.materials.end(),
+                     [](const PlannedMaterial& m) { return m.normalise; })
+           ? "every material asks for energy conservation"
+           : "some materials ask for energy conservation; the others are scaled by their "
+             "coef too (the unit has no per-material bypass yet)"},
+      {"material table", !one,
+       one ? "one material: its k, s2, coef are constants" : std::to_string(p.materials.size()) +
+                                                                 " materials"},
+  };
+  return p;
+}
+
+}  // namespace lobefx

@@ -1,0 +1,75 @@
+#pragma once
+// A plan: the unit built for one scene and nothing more. Derived from the
+// scene's materials and accuracy target; its UnitConfig drives both the C++
+// model and the RTL.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cost_model.hpp"
+#include "quant_error.hpp"
+#include "scene.hpp"
+#include "unit_config.hpp"
+
+namespace lobefx {
+
+// A scene the unit cannot be built for (names the material and the reason).
+class PlanError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct PlannedMaterial {
+  std::string name;
+  double n = 0;
+  int k = 0;
+  bool k_auto = false;        // k chosen here as the smallest meeting max_delta
+  double model_max_delta = 0; // F_mod vs Blinn, max over the epicenter zone
+  bool normalise = true;
+  double gran = 0;            // cutoff angle, radians
+  double q_max = 0;           // largest q = |N-H|^2 that reaches a non-zero output
+};
+
+struct StageDecision {
+  std::string stage;
+  bool kept = true;
+  std::string why;
+};
+
+struct WidthTrial {
+  int input_bits, guard_bits, r_addr_bits, c_addr_bits;
+  double datapath_max_ulp, arith_max_ulp, e2e_max_ulp;
+  bool meets;
+};
+
+struct Plan {
+  Scene scene;
+  UnitConfig cfg;                 // materials in scene order
+  std::vector<PlannedMaterial> materials;
+  std::vector<StageDecision> stages;
+  double q_max = 0;               // over all materials
+  int guard_bits = 0;             // internal fraction bits beyond output_bits
+  std::vector<WidthTrial> trials; // the width search, in order tried
+  std::vector<QuantStats> stats;  // per material, at the chosen widths
+  UnitCost cost;
+};
+
+struct PlanOptions {
+  std::size_t samples = 2000;  // per material and width trial
+  std::uint64_t seed = 1;      // the search's; seed + 1 for the confirmation
+};
+// The chosen widths are confirmed on this many times opt.samples, fresh samples.
+inline constexpr std::size_t kConfirmFactor = 8;
+
+// Smallest k in 1..15 (k < n, 0.95 n >= k) whose max epicenter delta of F_mod
+// is <= max_delta; PlanError if none is.
+int auto_k(double n, double max_delta, const std::string& material);
+
+// Internal widths for output_bits fraction bits and `guard` more inside, sized
+// so that s2 up to 0.95 n_max does not eat the guard (DESIGN.md section 2).
+UnitConfig sized_config(int output_bits, int guard, int input_bits, AngleMode mode, int k_max,
+                        bool normalise, double n_max, double coef_max);
+
+Plan derive_plan(const Scene& scene, const PlanOptions& opt = {});
+
+}  // namespace lobefx

@@ -1,0 +1,136 @@
+// lobefx plan [SCENE]: the unit built for a scene, what it left out and what it costs.
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "context.hpp"
+#include "plan.hpp"
+
+namespace lobefx::cli {
+namespace {
+
+nlohmann::ordered_json cost_json(const UnitCost& c) {
+  nlohmann::ordered_json j;
+  std::map<std::string, int> by_width;  // "AxB" -> count
+  for (const auto& m : c.multipliers)
+    ++by_width[std::to_string(std::max(m.a_bits, m.b_bits)) + "x" +
+               std::to_string(std::min(m.a_bits, m.b_bits))];
+  j["multipliers"] = c.multipliers.size();
+  for (const auto& [w, n] : by_width) j["multipliers_by_width"][w] = n;
+  for (const auto& m : c.multipliers)
+    j["multiplier_list"].push_back({{"stage", m.stage}, {"a_bits", m.a_bits}, {"b_bits", m.b_bits}});
+  j["table_bits"] = c.table_bits();
+  j["r_table_bits"] = c.r_table_bits;
+  j["c_table_bits"] = c.c_table_bits;
+  j["material_bits"] = c.material_bits;
+  return j;
+}
+
+nlohmann::ordered_json plan_json(const Plan& p) {
+  nlohmann::ordered_json j;
+  j["scene"] = p.scene.file;
+  j["k_max"] = p.cfg.k_max;
+  j["angle"] = name(p.cfg.mode);
+  j["q_max"] = p.q_max;
+  j["guard_bits"] = p.guard_bits;
+  j["input_bits"] = p.cfg.input_bits;
+  j["output_bits"] = p.cfg.y_frac;
+  j["accuracy_ulps"] = p.scene.accuracy_ulps;
+  for (std::size_t i = 0; i < p.materials.size(); ++i) {
+    const auto& m = p.materials[i];
+    const auto& s = p.stats[i];
+    j["materials"].push_back({{"name", m.name},
+                              {"n", m.n},
+                              {"k", m.k},
+                              {"k_auto", m.k_auto},
+                              {"normalise", m.normalise},
+                              {"model_max_delta", m.model_max_delta},
+                              {"gran", m.gran},
+                              {"q_max", m.q_max},
+                              {"datapath_max_ulp", s.datapath_max_ulp},
+                              {"arith_max_ulp", s.arith_max_ulp},
+                              {"e2e_max_ulp", s.e2e_max_ulp}});
+  }
+  for (const auto& s : p.stages)
+    j["stages"].push_back({{"stage", s.stage}, {"kept", s.kept}, {"why", s.why}});
+  for (const auto& t : p.trials)
+    j["width_search"].push_back({{"input_bits", t.input_bits},
+                                 {"guard_bits", t.guard_bits},
+                                 {"r_addr_bits", t.r_addr_bits},
+                                 {"c_addr_bits", t.c_addr_bits},
+                                 {"datapath_max_ulp", t.datapath_max_ulp},
+                                 {"arith_max_ulp", t.arith_max_ulp},
+                                 {"e2e_max_ulp", t.e2e_max_ulp},
+                                 {"meets", t.meets}});
+  j["config"] = p.cfg.describe();
+  j["cost"] = cost_json(p.cost);
+  UnitConfig def = default_config();
+  j["default_unit_cost"] = cost_json(unit_cost(def, def.materials.size()));
+  return j;
+}
+
+void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
+  char b[256];
+  o << "Plan for " << j["scene"].get<std::string>() << "\n\nMaterials\n";
+  o << "  name              n    k      F_mod delta  datapath ulp  arith ulp  e2e ulp\n";
+  for (const auto& m : j["materials"]) {
+    std::snprintf(b, sizeof b, "  %-12s %8g %4d%-5s %11.4f %13.3f %10.3f %8.3f\n",
+                  m["name"].get<std::string>().c_str(), m["n"].get<double>(), m["k"].get<int>(),
+                  m["k_auto"].get<bool>() ? " auto" : "", m["model_max_delta"].get<double>(),
+                  m["datapath_max_ulp"].get<double>(), m["arith_max_ulp"].get<double>(), m["e2e_max_ulp"].get<double>());
+    o << b;
+  }
+  o << "\nStages\n";
+  for (const auto& s : j["stages"])
+    o << "  " << (s["kept"].get<bool>() ? "kept      " : "left out  ") << s["stage"].get<std::string>()
+      << ": " << s["why"].get<std::string>() << "\n";
+  std::snprintf(b, sizeof b,
+                "\nK_MAX = %d, largest q reached = %.6g (of 4), input_bits = %d, output_bits = %d, "
+                "guard bits = %d\n",
+                j["k_max"].get<int>(), j["q_max"].get<double>(), j["input_bits"].get<int>(),
+                j["output_bits"].get<int>(), j["guard_bits"].get<int>());
+  o << b << "\nCost                 this plan   default unit\n";
+  const auto &c = j["cost"], &d = j["default_unit_cost"];
+  std::snprintf(b, sizeof b, "  multipliers        %9d   %12d\n  table bits         %9lld   %12lld\n",
+                c["multipliers"].get<int>(), d["multipliers"].get<int>(),
+                c["table_bits"].get<long long>(), d["table_bits"].get<long long>());
+  o << b << "  multipliers by width (this plan):";
+  for (const auto& [w, n] : c["multipliers_by_width"].items()) o << " " << n.get<int>() << "@" << w;
+  o << "\n\nConfiguration\n" << j["config"].get<std::string>();
+}
+
+}  // namespace
+
+void register_plan(CLI::App& app, Context& ctx) {
+  auto* cmd = app.add_subcommand("plan", "Derive the unit for a scene: stages, widths, cost");
+  struct Args {
+    std::string scene;
+    bool json = false;
+    std::size_t samples = 2000;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("scene", args->scene, "scene file (TOML); the built-in scene if omitted");
+  cmd->add_option("--samples", args->samples, "samples per material in the width search")
+      ->check(CLI::Range(std::size_t{16}, std::size_t{1000000}));
+  cmd->add_flag("--json", args->json, "JSON output");
+  cmd->callback([&ctx, args] {
+    try {
+      const Scene s = args->scene.empty() ? default_scene() : load_scene(args->scene);
+      const Plan p = derive_plan(s, {args->samples, 1});
+      const auto j = plan_json(p);
+      if (args->json)
+        ctx.out << j.dump(2) << "\n";
+      else
+        print_text(j, ctx.out);
+    } catch (const SceneError& e) {
+      ctx.err << "lobefx plan: " << e.what() << "\n";
+      ctx.exit_code = 1;
+    } catch (const PlanError& e) {
+      ctx.err << "lobefx plan: " << e.what() << "\n";
+      ctx.exit_code = 1;
+    }
+  });
+}
+
+}  // namespace lobefx::cli
