@@ -12,6 +12,8 @@ packages=(
   libgtest-dev libbenchmark-dev
   libboost-dev libcli11-dev nlohmann-json3-dev libmpfr-dev libgmp-dev libtomlplusplus-dev
   libsystemc-dev
+  clang libclang-rt-14-dev
+  verilator yosys zlib1g-dev
 )
 
 install_missing() {
@@ -27,10 +29,12 @@ install_missing() {
   fi
 }
 
-build() { # build DIR [cmake args...]
+build() { # build DIR [cmake args...] [--target T]
   local dir=$1; shift
+  local target=()
+  if [[ "${*: -2:1}" == --target ]]; then target=(--target "${*: -1}"); set -- "${@:1:$#-2}"; fi
   cmake -S . -B "$dir" -G Ninja "$@" >/dev/null
-  cmake --build "$dir"
+  cmake --build "$dir" "${target[@]}"
 }
 
 jobs=$(nproc)
@@ -50,8 +54,17 @@ case "${1:-run}" in
     build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLOBEFX_SANITIZE=ON
     ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE slow
     ;;
+  fuzz)  # a bounded libFuzzer run of the scene parser, seeded with the example scenes
+    install_missing
+    build build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DLOBEFX_FUZZ=ON --target fuzz_scene
+    mkdir -p build-fuzz/corpus
+    cp sim/scenes/*.toml build-fuzz/corpus/
+    ./build-fuzz/tests/fuzz/fuzz_scene -max_total_time="${LOBEFX_FUZZ_SECONDS:-60}" \
+      -rss_limit_mb=2048 -print_final_stats=1 build-fuzz/corpus
+    ;;
   *)
-    echo "usage: bash bootstrap.sh [run|test|sanitize]" >&2
+    echo "usage: bash bootstrap.sh [run|test|sanitize|fuzz]" >&2
     exit 2
     ;;
 esac

@@ -1,5 +1,9 @@
 include(GoogleTest)
 
+if(LOBEFX_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # lobefx_test(NAME src...): one GoogleTest executable, each TEST registered with CTest.
 function(lobefx_test name)
   add_executable(${name} ${ARGN})
