@@ -6,6 +6,7 @@ add_library(lobefx_core
   scene.cpp
   plan.cpp
   cost_model.cpp
+  stability.cpp
   unit_config.cpp
   tables.cpp
   unit_model.cpp

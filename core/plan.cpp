@@ -49,7 +49,7 @@ UnitConfig sized_config(int output_bits, int guard, int input_bits, AngleMode mo
   c.theta2_frac = f + c.s2_int;
   c.q_frac = c.theta2_frac;
   c.r_frac = f + 2;
-  c.s2_frac = std::max(4, f + 2 - c.s2_int);  // s2 relative precision 2^-(f+2)
+  c.s2_frac = f + 2;  // s2 >= 1: relative precision 2^-(f+2) at the smallest s2
   c.c_frac = std::min(30, f);
   c.r_addr_bits = std::clamp((f + 3) / 2, 4, 12);  // linear interpolation: error ~ step^2
   c.c_addr_bits = std::clamp((f + 5) / 2, 5, 12);

@@ -42,3 +42,4 @@ target_compile_definitions(test_plan PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_
 lobefx_test(test_cli_plan test_cli_plan.cpp)
 target_link_libraries(test_cli_plan PRIVATE lobefx_cli)
 target_compile_definitions(test_cli_plan PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
+lobefx_test(test_stability test_stability.cpp)
