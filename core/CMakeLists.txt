@@ -11,6 +11,7 @@ add_library(lobefx_core
   tables.cpp
   unit_model.cpp
   quant_error.cpp
+  rtl_emit.cpp
 )
 target_include_directories(lobefx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lobefx_core PUBLIC Boost::headers Threads::Threads PkgConfig::MPFR

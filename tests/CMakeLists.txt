@@ -43,3 +43,11 @@ lobefx_test(test_cli_plan test_cli_plan.cpp)
 target_link_libraries(test_cli_plan PRIVATE lobefx_cli)
 target_compile_definitions(test_cli_plan PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
 lobefx_test(test_stability test_stability.cpp)
+# Co-simulation of the verilated RTL (sim/verilator). The *Slow* tests (the
+# narrow sweep with every material) are registered apart, label `slow`.
+add_executable(test_cosim test_cosim.cpp)
+target_link_libraries(test_cosim PRIVATE lobefx_cosim GTest::gtest_main)
+gtest_discover_tests(test_cosim DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow*" PROPERTIES LABELS rtl)
+gtest_discover_tests(test_cosim DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow*" PROPERTIES LABELS slow)
+lobefx_test(test_cli_cosim test_cli_cosim.cpp)
+target_link_libraries(test_cli_cosim PRIVATE lobefx_cli)

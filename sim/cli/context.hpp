@@ -18,6 +18,8 @@ void register_paper(CLI::App& app, Context& ctx);
 void register_coef(CLI::App& app, Context& ctx);
 void register_eval(CLI::App& app, Context& ctx);
 void register_quant(CLI::App& app, Context& ctx);
+void register_emit_rtl(CLI::App& app, Context& ctx);  // cmd_emit_rtl.cpp
+void register_cosim(CLI::App& app, Context& ctx);     // cmd_cosim.cpp
 void register_plan(CLI::App& app, Context& ctx);
 
 // eval --fixed (cmd_eval_fixed.cpp): the bit-accurate unit model on CSV rows

@@ -14,6 +14,8 @@ int run(int argc, const char* const* argv, std::istream& in, std::ostream& out,
   register_coef(app, ctx);
   register_eval(app, ctx);
   register_quant(app, ctx);
+  register_emit_rtl(app, ctx);
+  register_cosim(app, ctx);
   register_plan(app, ctx);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,77 @@
+// lobefx cosim: the verilated RTL against the C++ golden model, bit for bit
+// (sim/verilator/cosim.hpp). Prints vectors, mismatches, lost, extra,
+// latency_cycles, cycles, throughput (results per cycle) and
+// vectors_per_second; --json gives the same keys. Exit code 1 when the RTL
+// and the model disagree (the first mismatch's report goes to stderr).
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "context.hpp"
+#include "cosim.hpp"
+
+namespace lobefx::cli {
+
+void register_cosim(CLI::App& app, Context& ctx) {
+  auto* cmd = app.add_subcommand("cosim", "co-simulate the verilated RTL against the C++ fixed-point model");
+  auto o = std::make_shared<cosim::CosimOptions>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("--config", o->config, "configuration: default | narrow | minimal")
+      ->capture_default_str();
+  cmd->add_option("--vectors", o->vectors, "random vectors (all jobs together)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", o->seed, "seed of the vectors and the driver (job j: seed + j)")
+      ->capture_default_str();
+  cmd->add_option("--stall", o->stall, "probability that out_ready is low in a cycle (back-pressure)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.99));
+  cmd->add_option("--gap", o->gap, "probability of no input offered in a cycle")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.99));
+  cmd->add_option("--jobs", o->jobs, "independent models on this many threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  cmd->add_option("--trace", o->trace_file, "FST waveform of the whole run (job 0)");
+  cmd->add_option("--mismatch-trace", o->mismatch_trace,
+                  "FST written around the first mismatch (default lobefx_cosim_<config>_mismatch.fst)");
+  cmd->add_flag("--json", *json, "one JSON object with the same keys");
+  cmd->callback([&ctx, o, json] {
+    const cosim::CosimResult r = cosim::run_cosim(*o);
+    if (*json) {
+      nlohmann::json j = {{"config", r.config},
+                          {"seed", r.seed},
+                          {"jobs", r.jobs},
+                          {"vectors", r.vectors},
+                          {"mismatches", r.mismatches},
+                          {"lost", r.lost},
+                          {"extra", r.extra},
+                          {"latency_cycles", r.latency_cycles},
+                          {"cycles", r.cycles},
+                          {"throughput", r.throughput},
+                          {"vectors_per_second", r.vectors_per_second}};
+      if (r.first) {
+        j["first_mismatch"] = {{"vector", r.first->index},
+                               {"cycle", r.first->cycle},
+                               {"trace", r.first->trace_file},
+                               {"report", r.first->report()}};
+      }
+      ctx.out << j.dump(2) << "\n";
+    } else {
+      ctx.out << "config = " << r.config << "\n"
+              << "seed = " << r.seed << "  (replay: --seed " << r.seed << " --jobs " << r.jobs << ")\n"
+              << "vectors = " << r.vectors << "\n"
+              << "mismatches = " << r.mismatches << "\n"
+              << "lost = " << r.lost << "\n"
+              << "extra = " << r.extra << "\n"
+              << "latency_cycles = " << r.latency_cycles << "\n"
+              << "cycles = " << r.cycles << "\n"
+              << "throughput = " << r.throughput << "\n"
+              << "vectors_per_second = " << r.vectors_per_second << "\n";
+    }
+    if (r.first) ctx.err << r.first->report();
+    if (!r.ok()) ctx.exit_code = 1;
+  });
+}
+
+}  // namespace lobefx::cli

@@ -1,0 +1,152 @@
+#pragma once
+// Co-simulation of the verilated RTL (hdl/) against the C++ golden model
+// (core/unit_model.hpp), bit for bit, on every vector.
+//
+// A Harness owns one verilated model of a named configuration (each verilated
+// with its own prefix, Vlobefx_<name>). Its driver presents vectors on a
+// valid/ready input with gaps at a settable probability and random garbage on
+// the payload while valid is low; its sink drops out_ready at a settable
+// probability (back-pressure); zero_delay turns both off. The in-order
+// scoreboard computes each accepted vector's expected output with the
+// reference (by default UnitModel::eval) and fails on a mismatch, on an
+// output with nothing expected (extra) and on expected outputs still missing
+// when the run ends (lost). A reset in mid-stream drops what is in flight:
+// the scoreboard forgets it too (counted in `flushed`).
+//
+// Waveforms: RunOptions::trace_file records the whole run as FST; on the
+// first mismatch, the run is replayed (it is deterministic in its seeds) with
+// an FST written around that mismatch (mismatch_trace), and the RTL's stage
+// outputs for the failing vector are captured for the report.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "unit_model.hpp"
+
+namespace lobefx::cosim {
+
+struct Vector {
+  InputCodes in{};
+  std::uint32_t material = 0;
+};
+
+// Fills v with vector number i; returns false when there are no more.
+using VectorSource = std::function<bool(std::uint64_t i, Vector& v)>;
+// The expected output of a vector.
+using Reference = std::function<UnitOutput(const Vector& v)>;
+
+struct RunOptions {
+  std::uint64_t seed = 1;  // the driver's RNG: gaps, back-pressure, garbage
+  double stall = 0;        // P(out_ready low) per cycle
+  double gap = 0;          // P(no new input offered) per cycle
+  bool zero_delay = false; // no gaps, no back-pressure
+  bool garbage = true;     // random payload while in_valid is low
+  int rand_reset = 0;      // Verilator +verilator+rand+reset+N: 0 zeros, 2 random initial state
+  std::uint32_t rand_seed = 0;  // +verilator+seed+N (rand_reset = 2)
+  int reset_cycles = 2;         // synchronous reset at the start
+  // Reset in mid-stream: assert reset for reset_cycles just after the input
+  // handshake of each of these vector indices.
+  std::vector<std::uint64_t> reset_after;
+  std::string trace_file;       // FST of the whole run ("" none)
+  std::string mismatch_trace;   // FST around the first mismatch ("" none)
+  int trace_window = 40;        // cycles before and after it
+  std::uint64_t max_idle_cycles = 10000;  // drain limit after the last input
+};
+
+// Both sides' values of one vector, stage by stage.
+struct Mismatch {
+  std::uint64_t index = 0;  // vector number
+  std::uint64_t cycle = 0;  // cycle of its output handshake
+  Vector v;
+  UnitOutput rtl, model;
+  std::string model_stages;  // UnitModel::trace of the vector
+  std::string rtl_stages;    // the RTL's stage outputs for the vector (replay)
+  std::string trace_file;    // FST written around it ("" none)
+  std::string report() const;
+};
+
+struct RunResult {
+  std::uint64_t vectors = 0;     // accepted by the RTL
+  std::uint64_t outputs = 0;     // output handshakes
+  std::uint64_t mismatches = 0;
+  std::uint64_t lost = 0;
+  std::uint64_t extra = 0;
+  std::uint64_t flushed = 0;     // dropped by a mid-stream reset
+  std::uint64_t latency_min = 0, latency_max = 0;  // input to output handshake
+  std::uint64_t cycles = 0;
+  double seconds = 0;
+  std::optional<Mismatch> first;
+  bool ok() const { return mismatches == 0 && lost == 0 && extra == 0; }
+};
+
+class Harness {
+ public:
+  virtual ~Harness() = default;
+  // The golden model of this configuration (rtl_config(name)).
+  const UnitModel& model() const { return *model_; }
+  const std::string& config() const { return config_; }
+  virtual int latency() const = 0;  // lobefx_cfg_pkg::LATENCY as verilated
+  // Runs a fresh model instance over the vectors of src.
+  virtual RunResult run(const VectorSource& src, const Reference& ref, const RunOptions& o) = 0;
+  RunResult run(const VectorSource& src, const RunOptions& o);  // ref = model().eval
+  // The bare verilated model: vectors in, clock, no checking; returns cycles.
+  virtual std::uint64_t run_bare(const std::vector<Vector>& vs) = 0;
+
+ protected:
+  Harness(std::string config, std::shared_ptr<const UnitModel> m)
+      : config_(std::move(config)), model_(std::move(m)) {}
+  std::string config_;
+  std::shared_ptr<const UnitModel> model_;
+};
+
+// The verilated configurations, in build order: default, narrow, minimal.
+const std::vector<std::string>& configs();
+// A harness for a named configuration (DomainError for an unknown name). The
+// golden model is built once per configuration and shared.
+std::unique_ptr<Harness> make_harness(const std::string& config);
+std::shared_ptr<const UnitModel> golden_model(const std::string& config);
+
+// Seeded random vectors: unit N, H at an angle spread around each material's
+// cutoff (most), any angle (some), raw random codes (some); materials uniform.
+// Vector i depends on (seed, i) only, so any vector is replayable.
+VectorSource random_source(const UnitModel& m, std::uint64_t seed, std::uint64_t count);
+Vector random_vector(const UnitModel& m, std::uint64_t seed, std::uint64_t i);
+// The directed corners: x = 0, around the cutoff, t <= 0 (N.H = 0 and
+// opposite), the largest |N-H|, extreme codes; each for every material (so
+// every k), and saturation of the normalise stage where a material reaches it.
+std::vector<Vector> directed_vectors(const UnitModel& m);
+VectorSource list_source(std::vector<Vector> vs);
+
+// lobefx cosim: J jobs of `vectors / J` random vectors each, job j seeded
+// seed + j, on independent models in parallel threads.
+struct CosimOptions {
+  std::string config = "default";
+  std::uint64_t vectors = 100000;
+  std::uint64_t seed = 1;
+  double stall = 0;
+  double gap = 0;
+  int jobs = 1;
+  std::string trace_file;      // job 0 only
+  std::string mismatch_trace;  // default: lobefx_cosim_<config>_mismatch.fst
+  int rand_reset = 0;
+  std::uint32_t rand_seed = 0;
+};
+struct CosimResult {
+  std::string config;
+  std::uint64_t seed = 0;
+  int jobs = 1;
+  std::uint64_t vectors = 0, mismatches = 0, lost = 0, extra = 0;
+  std::uint64_t latency_cycles = 0;  // measured minimum (no stall: the pipeline depth)
+  std::uint64_t cycles = 0;          // summed over jobs
+  double throughput = 0;             // results per cycle
+  double vectors_per_second = 0;     // wall clock, all jobs
+  double seconds = 0;
+  std::optional<Mismatch> first;
+  bool ok() const { return mismatches == 0 && lost == 0 && extra == 0; }
+};
+CosimResult run_cosim(const CosimOptions& o, const Reference* ref = nullptr);
+
+}  // namespace lobefx::cosim

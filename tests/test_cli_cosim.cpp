@@ -1,0 +1,93 @@
+// `lobefx cosim` and `lobefx emit-rtl`, in-process: their public keys, flags
+// and files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "cli/context.hpp"
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result run(std::vector<std::string> args) {
+  args.insert(args.begin(), "lobefx");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::istringstream is;
+  std::ostringstream os, es;
+  const int code = lobefx::cli::run(static_cast<int>(argv.size()), argv.data(), is, os, es);
+  return {code, os.str(), es.str()};
+}
+
+const char* kKeys[] = {"vectors", "mismatches", "lost", "extra", "latency_cycles",
+                       "cycles", "throughput", "vectors_per_second"};
+
+TEST(CliCosim, JsonKeys) {
+  const Result r = run({"cosim", "--config", "narrow", "--vectors", "3000", "--seed", "9",
+                        "--stall", "0.2", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : kKeys) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["vectors"], 3000);
+  EXPECT_EQ(j["mismatches"], 0);
+  EXPECT_EQ(j["lost"], 0);
+  EXPECT_EQ(j["extra"], 0);
+  EXPECT_EQ(j["latency_cycles"], 7);  // narrow: 4 + (k_max - 1) + normalise
+  EXPECT_EQ(j["seed"], 9);
+  EXPECT_GT(j["throughput"].get<double>(), 0.5);
+  EXPECT_LT(j["throughput"].get<double>(), 1.0);
+}
+
+TEST(CliCosim, TextKeysAndJobs) {
+  const Result r = run({"cosim", "--config", "minimal", "--vectors", "4000", "--jobs", "2"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* k : kKeys) EXPECT_NE(r.out.find(std::string(k) + " = "), std::string::npos) << k;
+  EXPECT_NE(r.out.find("vectors = 4000\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("latency_cycles = 5\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("seed = 1"), std::string::npos) << r.out;
+}
+
+TEST(CliCosim, TraceFile) {
+  const auto f = (std::filesystem::temp_directory_path() / "lobefx_cli_cosim.fst").string();
+  std::filesystem::remove(f);
+  const Result r = run({"cosim", "--config", "narrow", "--vectors", "200", "--trace", f});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(std::filesystem::exists(f));
+  EXPECT_GT(std::filesystem::file_size(f), 100u);
+  std::filesystem::remove(f);
+}
+
+TEST(CliCosim, BadInput) {
+  EXPECT_NE(run({"cosim", "--config", "nosuch", "--vectors", "10"}).code, 0);
+  EXPECT_NE(run({"cosim", "--stall", "1.5"}).code, 0);
+  EXPECT_NE(run({"cosim", "--jobs", "0"}).code, 0);
+  EXPECT_NE(run({"cosim", "--vectors", "0"}).code, 0);
+}
+
+TEST(CliEmitRtl, WritesPackageAndTables) {
+  const auto d = std::filesystem::temp_directory_path() / "lobefx_cli_emit_rtl";
+  std::filesystem::remove_all(d);
+  const Result r = run({"emit-rtl", "--config", "minimal", "--out", d.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"lobefx_cfg_pkg.sv", "lobefx_r.memh", "lobefx_c.memh", "lobefx_mat.memh"})
+    EXPECT_TRUE(std::filesystem::exists(d / f)) << f;
+  std::ifstream p(d / "lobefx_cfg_pkg.sv");
+  std::stringstream s;
+  s << p.rdbuf();
+  EXPECT_NE(s.str().find("package lobefx_cfg_pkg;"), std::string::npos);
+  EXPECT_NE(s.str().find("localparam bit NORMALISE = 1'b0;"), std::string::npos);
+  EXPECT_NE(s.str().find("localparam bit CHORD = 1'b0;"), std::string::npos);
+  EXPECT_NE(s.str().find("localparam int LATENCY = 5;"), std::string::npos);
+  EXPECT_NE(run({"emit-rtl", "--config", "nosuch", "--out", d.string()}).code, 0);
+  std::filesystem::remove_all(d);
+}
+
+}  // namespace
