@@ -13,7 +13,8 @@ packages=(
   libboost-dev libcli11-dev nlohmann-json3-dev libmpfr-dev libgmp-dev libtomlplusplus-dev
   libsystemc-dev
   clang libclang-rt-14-dev
-  verilator yosys zlib1g-dev
+  gnuplot-nox
+  verilator yosys zlib1g-dev libpng-dev
 )
 
 install_missing() {
@@ -42,7 +43,7 @@ case "${1:-run}" in
   run)
     install_missing
     build build -DCMAKE_BUILD_TYPE=Release
-    ./build/sim/lobefx paper
+    ./build/sim/lobefx run
     ;;
   test)
     install_missing

@@ -7,6 +7,8 @@ add_library(lobefx_core
   plan.cpp
   cost_model.cpp
   stability.cpp
+  peer_lut.cpp
+  error_runtime.cpp
   unit_config.cpp
   tables.cpp
   unit_model.cpp

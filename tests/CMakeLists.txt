@@ -51,3 +51,5 @@ gtest_discover_tests(test_cosim DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow*" PROPE
 gtest_discover_tests(test_cosim DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow*" PROPERTIES LABELS slow)
 lobefx_test(test_cli_cosim test_cli_cosim.cpp)
 target_link_libraries(test_cli_cosim PRIVATE lobefx_cli)
+lobefx_test(test_run test_run.cpp)
+target_link_libraries(test_run PRIVATE lobefx_cli)

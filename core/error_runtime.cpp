@@ -1,0 +1,148 @@
+#include "error_runtime.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <ostream>
+#include <set>
+
+#include "domain.hpp"
+#include "models.hpp"
+#include "peer_lut.hpp"
+#include "quant_error.hpp"
+#include "unit_model.hpp"
+
+namespace lobefx {
+namespace {
+
+volatile double g_sink;  // keeps timed results alive
+
+template <class F>
+double ns_per_eval(std::size_t evals, std::size_t period, F f) {
+  double acc = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < evals; ++i) acc += f(i % period);
+  const auto t1 = std::chrono::steady_clock::now();
+  g_sink = acc;
+  return std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(evals);
+}
+
+}  // namespace
+
+std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeOptions& opt) {
+  std::vector<ErrorRuntimeRow> rows;
+  const UnitCost cost = plan.cost;
+  for (const PlannedMaterial& m : plan.materials) {
+    const auto pairs = lobe_samples(m.n, m.k, opt.samples, 7);
+    std::vector<double> xs, fb, fm;
+    for (const auto& p : pairs) {
+      xs.push_back(angle_between(p.N, p.H));
+      fb.push_back(blinn(xs.back(), m.n));
+      fm.push_back(f_mod(xs.back(), m.n, m.k));
+    }
+    auto row = [&](std::string ev, std::string variant, const std::function<double(std::size_t)>& f,
+                   double cycles, long long bits) {
+      ErrorRuntimeRow r;
+      r.material = m.name;
+      r.n = m.n;
+      r.k = m.k;
+      r.evaluator = std::move(ev);
+      r.variant = std::move(variant);
+      for (std::size_t i = 0; i < xs.size(); ++i) {
+        const double v = f(i);
+        r.max_err_blinn = std::max(r.max_err_blinn, std::abs(v - fb[i]));
+        r.max_err_fmod = std::max(r.max_err_fmod, std::abs(v - fm[i]));
+      }
+      r.cpu_ns = ns_per_eval(opt.timing_evals, xs.size(), f);
+      r.cycles_per_eval = cycles;
+      r.table_bits = bits;
+      rows.push_back(std::move(r));
+    };
+    const double n = m.n;
+    const int k = m.k;
+    row("blinn", "double", [&](std::size_t i) { return blinn(xs[i], n); }, 0, 0);
+    row("F_ar", "double", [&](std::size_t i) { return f_ar(xs[i], n, k); }, 0, 0);
+    row("F_mod", "double", [&](std::size_t i) { return f_mod(xs[i], n, k); }, 0, 0);
+    row("schlick", "double", [&](std::size_t i) { return schlick(std::cos(xs[i]), n); }, 0, 0);
+
+    // The unit at the plan's internal widths, several input widths, both modes.
+    for (AngleMode mode : {AngleMode::chord, AngleMode::dot})
+      for (int b : opt.input_bits) {
+        UnitConfig c = plan.cfg;
+        c.mode = mode;
+        c.input_bits = b;
+        c.materials = {{n, k}};
+        const UnitModel unit(c);
+        std::vector<InputCodes> codes;
+        for (const auto& p : pairs) codes.push_back(unit.quantize(p.N, p.H));
+        row("fixed", std::string(name(mode)) + " B=" + std::to_string(b),
+            [&](std::size_t i) { return unit.y_value(unit.eval(codes[i], 0).y); }, 1,
+            cost.r_table_bits + cost.c_table_bits);
+      }
+
+    // The peer: cos^n by N.H with 12-bit entries, as shipped (256 entries) and
+    // with as many entries as the unit's R and C tables have bits.
+    const long long unit_bits = cost.r_table_bits + cost.c_table_bits;
+    const int equal = static_cast<int>(std::max<long long>(2, unit_bits / 12));
+    for (auto [e, w] : {std::pair{256, 12}, std::pair{equal, 12}}) {
+      const CosPowerLut lut(n, e, w, plan.cfg.input_bits);
+      UnitConfig c = plan.cfg;
+      const UnitModel q(c);  // for the same input quantization
+      std::vector<InputCodes> codes;
+      for (const auto& p : pairs) codes.push_back(q.quantize(p.N, p.H));
+      row("lut", std::to_string(e) + "x" + std::to_string(w) + " by N.H",
+          [&](std::size_t i) { return lut.value(lut.eval(codes[i])); }, 1, lut.table_bits());
+    }
+  }
+  // Pareto front per material: no other row both faster and more accurate.
+  for (auto& r : rows) {
+    r.pareto = std::none_of(rows.begin(), rows.end(), [&](const ErrorRuntimeRow& o) {
+      return o.material == r.material && &o != &r && o.cpu_ns <= r.cpu_ns &&
+             o.max_err_blinn <= r.max_err_blinn &&
+             (o.cpu_ns < r.cpu_ns || o.max_err_blinn < r.max_err_blinn);
+    });
+  }
+  return rows;
+}
+
+void write_error_runtime_csv(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows) {
+  os << "material,n,k,evaluator,variant,max_err_blinn,max_err_fmod,cpu_ns,cycles_per_eval,"
+        "table_bits,pareto\n";
+  for (const auto& r : rows)
+    os << r.material << ',' << format_double(r.n) << ',' << r.k << ',' << r.evaluator << ','
+       << r.variant << ',' << format_double(r.max_err_blinn) << ','
+       << format_double(r.max_err_fmod) << ',' << format_double(r.cpu_ns) << ','
+       << format_double(r.cycles_per_eval) << ',' << r.table_bits << ',' << r.pareto << '\n';
+}
+
+void write_error_runtime_gnuplot(std::ostream& os, const std::string& csv_file,
+                                 const std::string& png_file,
+                                 const std::vector<ErrorRuntimeRow>& rows) {
+  std::set<std::string> materials;
+  for (const auto& r : rows) materials.insert(r.material);
+  os << "set terminal pngcairo size 1100,700\nset output '" << png_file << "'\n"
+     << "set datafile separator ','\nset logscale xy\nset grid\n"
+     << "set xlabel 'CPU time per evaluation (ns), this machine'\n"
+     << "set ylabel 'max |value - Blinn| (lobe units)'\n"
+     << "set title 'Error against run time; filled = Pareto front of its material'\n"
+     << "set key outside right\n";
+  os << "plot ";
+  bool first = true;
+  int i = 1;
+  for (const auto& m : materials) {
+    if (!first) os << ", \\\n     ";
+    first = false;
+    // Column 8 is cpu_ns, 6 the error (floored at 1e-7 so that Blinn itself,
+    // error 0, shows on the log axis), 11 the Pareto flag; the front is filled.
+    const std::string sel = "(strcol(1) eq '" + m + "'";
+    os << "'" << csv_file << "' using (" << sel << " ? $8 : 1/0)):($6 > 1e-7 ? $6 : 1e-7) "
+       << "with points pt 6 lc " << i << " title '" << m << "', '" << csv_file << "' using ("
+       << sel << " && $11 == 1) ? $8 : 1/0):($6 > 1e-7 ? $6 : 1e-7) with points pt 7 ps 1.5 lc "
+       << i << " notitle";
+    ++i;
+  }
+  os << "\n";
+}
+
+}  // namespace lobefx

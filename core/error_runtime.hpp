@@ -1,0 +1,41 @@
+#pragma once
+// Error against run time (the main job, item 2): every evaluator a user could
+// put in silicon or run on a CPU, its error against Blinn and against double
+// F_mod on the same exact vector pairs, its measured CPU time per evaluation
+// in this process, and its hardware cycles per evaluation.
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "plan.hpp"
+
+namespace lobefx {
+
+struct ErrorRuntimeRow {
+  std::string material;
+  double n = 0;
+  int k = 0;
+  std::string evaluator;  // blinn, F_ar, F_mod, schlick, fixed, lut
+  std::string variant;    // e.g. "chord B=16", "256x14"
+  double max_err_blinn = 0;  // max |value - Blinn(x)|, lobe units ([0, 1])
+  double max_err_fmod = 0;   // max |value - F_mod(x)|
+  double cpu_ns = 0;         // measured per evaluation on this CPU
+  double cycles_per_eval = 0;  // hardware, at one result per clock (0: not hardware)
+  long long table_bits = 0;    // hardware tables for this material (0: none)
+  bool pareto = false;         // on the front of (cpu_ns, max_err_blinn) for its material
+};
+
+struct ErrorRuntimeOptions {
+  std::size_t samples = 4000;       // vector pairs per material
+  std::size_t timing_evals = 200000;  // evaluations timed per row
+  std::vector<int> input_bits = {12, 16, 20, 24};
+};
+
+std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeOptions& opt = {});
+void write_error_runtime_csv(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows);
+// A gnuplot script plotting every material's rows, log-log, Pareto front marked.
+void write_error_runtime_gnuplot(std::ostream& os, const std::string& csv_file,
+                                 const std::string& png_file,
+                                 const std::vector<ErrorRuntimeRow>& rows);
+
+}  // namespace lobefx

@@ -1,0 +1,163 @@
+// lobefx run [SCENE] [--out DIR]: the main job. Plan the unit for the scene,
+// measure its quantization error, its error against run time next to the
+// double models and the table peer, its stability on stiff cases and its
+// cost, print a one-screen summary and write the report directory.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "context.hpp"
+#include "error_runtime.hpp"
+#include "plan.hpp"
+#include "stability.hpp"
+
+namespace lobefx::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::ofstream open_report(const fs::path& p) {
+  std::ofstream f(p);
+  if (!f) throw std::runtime_error("cannot write " + p.string());
+  return f;
+}
+
+struct RunArgs {
+  std::string scene, out = "reports";
+  std::size_t samples = 2000;
+  bool json = false;
+};
+
+void run_job(Context& ctx, const RunArgs& a) {
+  auto& log = ctx.err;
+  const fs::path dir(a.out);
+  fs::create_directories(dir);
+  const Scene scene = a.scene.empty() ? default_scene() : load_scene(a.scene);
+
+  log << "lobefx run: [1/4] planning the unit for " << scene.file << " ...\n";
+  const Plan plan = derive_plan(scene, {a.samples, 1});
+  nlohmann::ordered_json summary;
+  summary["scene"] = scene.file;
+  summary["k_max"] = plan.cfg.k_max;
+  summary["input_bits"] = plan.cfg.input_bits;
+  summary["output_bits"] = plan.cfg.y_frac;
+  open_report(dir / "config.txt") << plan.cfg.describe();
+
+  log << "lobefx run: [2/4] quantization error per material ...\n";
+  {
+    auto f = open_report(dir / "quant.csv");
+    f << "material,n,k,datapath_max_ulp,arith_max_ulp,arith_rms_ulp,e2e_max_ulp,e2e_rms_ulp,"
+         "model_max_rel,norm_max_rel\n";
+    for (std::size_t i = 0; i < plan.materials.size(); ++i) {
+      const auto& m = plan.materials[i];
+      const auto& s = plan.stats[i];
+      f << m.name << ',' << m.n << ',' << m.k << ',' << s.datapath_max_ulp << ','
+        << s.arith_max_ulp << ',' << s.arith_rms_ulp << ',' << s.e2e_max_ulp << ','
+        << s.e2e_rms_ulp << ',' << s.model_max_rel << ',' << s.norm_max_rel << '\n';
+      summary["materials"].push_back({{"name", m.name},
+                                      {"n", m.n},
+                                      {"k", m.k},
+                                      {"datapath_max_ulp", s.datapath_max_ulp},
+                                      {"arith_max_ulp", s.arith_max_ulp},
+                                      {"e2e_max_ulp", s.e2e_max_ulp},
+                                      {"model_max_rel", s.model_max_rel}});
+    }
+  }
+
+  log << "lobefx run: [3/4] error against run time (timed on this CPU) ...\n";
+  const auto er = error_runtime(plan);
+  {
+    auto f = open_report(dir / "error_runtime.csv");
+    write_error_runtime_csv(f, er);
+    auto g = open_report(dir / "error_runtime.gp");
+    write_error_runtime_gnuplot(g, (dir / "error_runtime.csv").string(),
+                                (dir / "error_runtime.png").string(), er);
+  }
+  const std::string plot = "gnuplot " + (dir / "error_runtime.gp").string() + " 2>/dev/null";
+  summary["plot"] = std::system(plot.c_str()) == 0 ? (dir / "error_runtime.png").string() : "";
+
+  log << "lobefx run: [4/4] stability on stiff and extreme cases ...\n";
+  const auto st = stability_table(std::max(5, plan.cfg.k_max), plan.cfg.y_frac);
+  {
+    auto f = open_report(dir / "stability.csv");
+    write_stability_csv(f, st);
+  }
+  std::size_t failed = 0, unexplained = 0;
+  for (const auto& r : st) failed += !r.passed(), unexplained += !r.passed() && r.note.empty();
+  summary["stability"] = {{"rows", st.size()}, {"failed", failed}, {"unexplained", unexplained}};
+
+  const UnitCost& c = plan.cost;
+  const long long pixels = static_cast<long long>(scene.width) * scene.height;
+  summary["cost"] = {{"multipliers", c.multipliers.size()},
+                     {"table_bits", c.table_bits()},
+                     {"evaluations_per_frame", pixels * scene.lights}};
+  open_report(dir / "summary.json") << summary.dump(2) << "\n";
+
+  if (a.json) {
+    ctx.out << summary.dump(2) << "\n";
+    return;
+  }
+  auto& o = ctx.out;
+  char b[256];
+  o << "lobefx run: " << scene.file << " -> " << dir.string() << "/\n\n";
+  std::snprintf(b, sizeof b, "unit: K_MAX %d, input %d bits, output %d bits, %zu multipliers, %lld table bits\n",
+                plan.cfg.k_max, plan.cfg.input_bits, plan.cfg.y_frac, c.multipliers.size(),
+                c.table_bits());
+  o << b;
+  for (const auto& s : plan.stages)
+    if (!s.kept) o << "  left out: " << s.stage << " (" << s.why << ")\n";
+  o << "\nmaterial          n    k   datapath ulp  arith ulp  e2e ulp  F_mod vs Blinn\n";
+  for (const auto& m : summary["materials"]) {
+    std::snprintf(b, sizeof b, "%-12s %7g %4d %13.3f %10.3f %8.3f %14.4f\n",
+                  m["name"].get<std::string>().c_str(), m["n"].get<double>(), m["k"].get<int>(),
+                  m["datapath_max_ulp"].get<double>(), m["arith_max_ulp"].get<double>(),
+                  m["e2e_max_ulp"].get<double>(), m["model_max_rel"].get<double>());
+    o << b;
+  }
+  o << "\nerror against run time (max |value - Blinn|, CPU ns/eval), Pareto front:\n";
+  for (const auto& r : er)
+    if (r.pareto) {
+      std::snprintf(b, sizeof b, "  %-12s %-8s %-18s %10.3g  %8.1f ns\n", r.material.c_str(),
+                    r.evaluator.c_str(), r.variant.c_str(), r.max_err_blinn, r.cpu_ns);
+      o << b;
+    }
+  std::snprintf(b, sizeof b, "\nstability: %zu cases, %zu failed checks, all explained: %s\n",
+                st.size(), failed, unexplained ? "NO" : "yes");
+  o << b;
+  std::snprintf(b, sizeof b, "frame: %lld pixels x %d lights = %lld evaluations\n", pixels,
+                scene.lights, pixels * scene.lights);
+  o << b << "\nreports: config.txt quant.csv error_runtime.csv"
+    << (summary["plot"].get<std::string>().empty() ? "" : " error_runtime.png")
+    << " stability.csv summary.json\n";
+}
+
+}  // namespace
+
+void register_run(CLI::App& app, Context& ctx) {
+  auto* cmd = app.add_subcommand("run", "The main job: plan, measure, cost, report");
+  auto args = std::make_shared<RunArgs>();
+  cmd->add_option("scene", args->scene, "scene file (TOML); the built-in scene if omitted");
+  cmd->add_option("--out", args->out, "report directory (created)");
+  cmd->add_option("--samples", args->samples, "samples per material in the width search")
+      ->check(CLI::Range(std::size_t{16}, std::size_t{1000000}));
+  cmd->add_flag("--json", args->json, "print the summary as JSON");
+  cmd->callback([&ctx, args] {
+    try {
+      run_job(ctx, *args);
+    } catch (const SceneError& e) {
+      ctx.err << "lobefx run: " << e.what() << "\n";
+      ctx.exit_code = 1;
+    } catch (const PlanError& e) {
+      ctx.err << "lobefx run: " << e.what() << "\n";
+      ctx.exit_code = 1;
+    } catch (const std::runtime_error& e) {
+      ctx.err << "lobefx run: " << e.what() << "\n";
+      ctx.exit_code = 1;
+    }
+  });
+}
+
+}  // namespace lobefx::cli

@@ -1,0 +1,76 @@
+// The main job on the built-in scene writes every report file; the table peer
+// is exact at its nodes; error against run time covers every evaluator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "domain.hpp"
+#include "error_runtime.hpp"
+#include "peer_lut.hpp"
+
+namespace lobefx {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(PeerLut, ExactAtNodesAndZeroBelowHorizon) {
+  const CosPowerLut lut(50, 256, 12, 16);
+  EXPECT_EQ(lut.table_bits(), 256 * 12);
+  const std::int64_t one = 1 << 15;  // 1.0 in s16.15
+  // t = (1 - 2^-15)^2: in the top interval, interpolated to t^50 within 2 codes.
+  const double t = std::pow(1 - std::ldexp(1.0, -15), 2);
+  EXPECT_NEAR(lut.eval({0, 0, one - 1, 0, 0, one - 1}), std::ldexp(std::pow(t, 50), 12), 2);
+  EXPECT_EQ(lut.eval({one - 1, 0, 0, 0, one - 1, 0}), 0);              // t = 0: cos^n = 0
+  EXPECT_EQ(lut.eval({one - 1, 0, 0, -(one - 1), 0, 0}), 0);           // t < 0 clamps to 0
+  EXPECT_THROW(CosPowerLut(50, 1, 12, 16), DomainError);
+  EXPECT_THROW(CosPowerLut(50, 256, 40, 16), DomainError);
+}
+
+TEST(ErrorRuntime, EveryEvaluatorAndAParetoFront) {
+  const Plan p = derive_plan(default_scene(), {300, 1});
+  ErrorRuntimeOptions opt;
+  opt.samples = 500;
+  opt.timing_evals = 2000;
+  opt.input_bits = {12, 20};
+  const auto rows = error_runtime(p, opt);
+  // Per material: 4 double models, 2 widths x 2 modes of the unit, 2 table peers.
+  EXPECT_EQ(rows.size(), p.materials.size() * (4 + 4 + 2));
+  for (const auto& r : rows) {
+    EXPECT_GT(r.cpu_ns, 0) << r.evaluator;
+    if (r.evaluator == "blinn") {
+      EXPECT_EQ(r.max_err_blinn, 0);
+    } else if (r.evaluator == "F_mod") {
+      EXPECT_EQ(r.max_err_fmod, 0);
+    } else if (r.evaluator == "fixed" && r.variant == "chord B=20") {
+      EXPECT_LT(r.max_err_fmod, 1e-4);
+    }
+  }
+  EXPECT_TRUE(std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.pareto; }));
+}
+
+TEST(CliRun, BuiltInSceneWritesEveryReport) {
+  const fs::path dir = fs::temp_directory_path() / "lobefx_test_run";
+  fs::remove_all(dir);
+  const auto r = testing_cli::run({"run", "--out", dir.string(), "--samples", "300", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"config.txt", "quant.csv", "error_runtime.csv", "error_runtime.gp",
+                        "stability.csv", "summary.json"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+    EXPECT_GT(fs::file_size(dir / f), 10u) << f;
+  }
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["stability"]["unexplained"], 0);
+  EXPECT_EQ(j["materials"].size(), 2u);
+  EXPECT_NE(r.err.find("[4/4]"), std::string::npos);  // progress shown
+  const auto bad = testing_cli::run({"run", "/nonexistent.toml", "--out", dir.string()});
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("/nonexistent.toml"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace lobefx
