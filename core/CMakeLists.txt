@@ -13,8 +13,11 @@ add_library(lobefx_core
   tables.cpp
   unit_model.cpp
   quant_error.cpp
+  png_image.cpp
+  sphere_render.cpp
   rtl_emit.cpp
 )
 target_include_directories(lobefx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lobefx_core PUBLIC Boost::headers Threads::Threads PkgConfig::MPFR
   PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(lobefx_core PRIVATE PNG::PNG)

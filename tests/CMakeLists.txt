@@ -43,6 +43,8 @@ lobefx_test(test_cli_plan test_cli_plan.cpp)
 target_link_libraries(test_cli_plan PRIVATE lobefx_cli)
 target_compile_definitions(test_cli_plan PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
 lobefx_test(test_stability test_stability.cpp)
+lobefx_test(test_sphere_render test_sphere_render.cpp)
+target_link_libraries(test_sphere_render PRIVATE PNG::PNG)
 # Co-simulation of the verilated RTL (sim/verilator). The *Slow* tests (the
 # narrow sweep with every material) are registered apart, label `slow`.
 add_executable(test_cosim test_cosim.cpp)
