@@ -12,6 +12,7 @@ add_library(lobefx_cli
   cli/cmd_cosim.cpp
   cli/cmd_plan.cpp
   cli/cmd_run.cpp
+  cli/plan_report.cpp
 )
 target_include_directories(lobefx_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lobefx_cli PUBLIC lobefx_core CLI11::CLI11 nlohmann_json::nlohmann_json)

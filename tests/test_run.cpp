@@ -57,7 +57,7 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   fs::remove_all(dir);
   const auto r = testing_cli::run({"run", "--out", dir.string(), "--samples", "300", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"config.txt", "quant.csv", "error_runtime.csv", "error_runtime.gp",
+  for (const char* f : {"plan.json", "config.txt", "quant.csv", "error_runtime.csv", "error_runtime.gp",
                         "stability.csv", "summary.json"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
     EXPECT_GT(fs::file_size(dir / f), 10u) << f;

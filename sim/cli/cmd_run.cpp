@@ -10,6 +10,7 @@
 #include <ostream>
 
 #include "context.hpp"
+#include "plan_report.hpp"
 #include "error_runtime.hpp"
 #include "plan.hpp"
 #include "stability.hpp"
@@ -39,12 +40,12 @@ void run_job(Context& ctx, const RunArgs& a) {
 
   log << "lobefx run: [1/4] planning the unit for " << scene.file << " ...\n";
   const Plan plan = derive_plan(scene, {a.samples, 1});
+  const nlohmann::ordered_json pj = plan_json(plan);
+  open_report(dir / "plan.json") << pj.dump(2) << "\n";
+  open_report(dir / "config.txt") << plan.cfg.describe();
   nlohmann::ordered_json summary;
   summary["scene"] = scene.file;
-  summary["k_max"] = plan.cfg.k_max;
-  summary["input_bits"] = plan.cfg.input_bits;
-  summary["output_bits"] = plan.cfg.y_frac;
-  open_report(dir / "config.txt") << plan.cfg.describe();
+  for (const char* key : {"k_max", "input_bits", "output_bits"}) summary[key] = pj[key];
 
   log << "lobefx run: [2/4] quantization error per material ...\n";
   {
@@ -57,15 +58,9 @@ void run_job(Context& ctx, const RunArgs& a) {
       f << m.name << ',' << m.n << ',' << m.k << ',' << s.datapath_max_ulp << ','
         << s.arith_max_ulp << ',' << s.arith_rms_ulp << ',' << s.e2e_max_ulp << ','
         << s.e2e_rms_ulp << ',' << s.model_max_rel << ',' << s.norm_max_rel << '\n';
-      summary["materials"].push_back({{"name", m.name},
-                                      {"n", m.n},
-                                      {"k", m.k},
-                                      {"datapath_max_ulp", s.datapath_max_ulp},
-                                      {"arith_max_ulp", s.arith_max_ulp},
-                                      {"e2e_max_ulp", s.e2e_max_ulp},
-                                      {"model_max_rel", s.model_max_rel}});
     }
   }
+  summary["materials"] = pj["materials"];
 
   log << "lobefx run: [3/4] error against run time (timed on this CPU) ...\n";
   const auto er = error_runtime(plan);
@@ -109,12 +104,12 @@ void run_job(Context& ctx, const RunArgs& a) {
   o << b;
   for (const auto& s : plan.stages)
     if (!s.kept) o << "  left out: " << s.stage << " (" << s.why << ")\n";
-  o << "\nmaterial          n    k   datapath ulp  arith ulp  e2e ulp  F_mod vs Blinn\n";
+  o << "\nmaterial          n    k   datapath ulp  arith ulp  e2e ulp  F_mod epicenter delta\n";
   for (const auto& m : summary["materials"]) {
     std::snprintf(b, sizeof b, "%-12s %7g %4d %13.3f %10.3f %8.3f %14.4f\n",
                   m["name"].get<std::string>().c_str(), m["n"].get<double>(), m["k"].get<int>(),
                   m["datapath_max_ulp"].get<double>(), m["arith_max_ulp"].get<double>(),
-                  m["e2e_max_ulp"].get<double>(), m["model_max_rel"].get<double>());
+                  m["e2e_max_ulp"].get<double>(), m["model_max_delta"].get<double>());
     o << b;
   }
   o << "\nerror against run time (max |value - Blinn|, CPU ns/eval), Pareto front:\n";
@@ -129,7 +124,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   o << b;
   std::snprintf(b, sizeof b, "frame: %lld pixels x %d lights = %lld evaluations\n", pixels,
                 scene.lights, pixels * scene.lights);
-  o << b << "\nreports: config.txt quant.csv error_runtime.csv"
+  o << b << "\nreports: plan.json config.txt quant.csv error_runtime.csv"
     << (summary["plot"].get<std::string>().empty() ? "" : " error_runtime.png")
     << " stability.csv summary.json\n";
 }

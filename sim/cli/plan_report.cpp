@@ -1,0 +1,67 @@
+#include "plan_report.hpp"
+
+#include <map>
+
+namespace lobefx::cli {
+
+nlohmann::ordered_json cost_json(const UnitCost& c) {
+  nlohmann::ordered_json j;
+  std::map<std::string, int> by_width;  // "AxB" -> count
+  for (const auto& m : c.multipliers)
+    ++by_width[std::to_string(std::max(m.a_bits, m.b_bits)) + "x" +
+               std::to_string(std::min(m.a_bits, m.b_bits))];
+  j["multipliers"] = c.multipliers.size();
+  for (const auto& [w, n] : by_width) j["multipliers_by_width"][w] = n;
+  for (const auto& m : c.multipliers)
+    j["multiplier_list"].push_back({{"stage", m.stage}, {"a_bits", m.a_bits}, {"b_bits", m.b_bits}});
+  j["table_bits"] = c.table_bits();
+  j["r_table_bits"] = c.r_table_bits;
+  j["c_table_bits"] = c.c_table_bits;
+  j["material_bits"] = c.material_bits;
+  return j;
+}
+
+nlohmann::ordered_json plan_json(const Plan& p) {
+  nlohmann::ordered_json j;
+  j["scene"] = p.scene.file;
+  j["k_max"] = p.cfg.k_max;
+  j["angle"] = name(p.cfg.mode);
+  j["q_max"] = p.q_max;
+  j["guard_bits"] = p.guard_bits;
+  j["input_bits"] = p.cfg.input_bits;
+  j["output_bits"] = p.cfg.y_frac;
+  j["accuracy_ulps"] = p.scene.accuracy_ulps;
+  for (std::size_t i = 0; i < p.materials.size(); ++i) {
+    const auto& m = p.materials[i];
+    const auto& s = p.stats[i];
+    j["materials"].push_back({{"name", m.name},
+                              {"n", m.n},
+                              {"k", m.k},
+                              {"k_auto", m.k_auto},
+                              {"normalise", m.normalise},
+                              {"model_max_delta", m.model_max_delta},
+                              {"gran", m.gran},
+                              {"q_max", m.q_max},
+                              {"datapath_max_ulp", s.datapath_max_ulp},
+                              {"arith_max_ulp", s.arith_max_ulp},
+                              {"e2e_max_ulp", s.e2e_max_ulp}});
+  }
+  for (const auto& s : p.stages)
+    j["stages"].push_back({{"stage", s.stage}, {"kept", s.kept}, {"why", s.why}});
+  for (const auto& t : p.trials)
+    j["width_search"].push_back({{"input_bits", t.input_bits},
+                                 {"guard_bits", t.guard_bits},
+                                 {"r_addr_bits", t.r_addr_bits},
+                                 {"c_addr_bits", t.c_addr_bits},
+                                 {"datapath_max_ulp", t.datapath_max_ulp},
+                                 {"arith_max_ulp", t.arith_max_ulp},
+                                 {"e2e_max_ulp", t.e2e_max_ulp},
+                                 {"meets", t.meets}});
+  j["config"] = p.cfg.describe();
+  j["cost"] = cost_json(p.cost);
+  UnitConfig def = default_config();
+  j["default_unit_cost"] = cost_json(unit_cost(def, def.materials.size()));
+  return j;
+}
+
+}  // namespace lobefx::cli
