@@ -124,8 +124,9 @@ int main(int argc, char** argv) {
   RatioReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
   benchmark::Shutdown();
-  auto get = [&](const char* name) {
+  auto get = [&](const std::string& name) {  // a plain run, else the median of repetitions
     auto it = rep.rate.find(name);
+    if (it == rep.rate.end()) it = rep.rate.find(name + "_median");
     return it == rep.rate.end() ? 0.0 : it->second;
   };
   const double fa = get("BM_FmodDouble_Angle"), fv = get("BM_FmodDouble_Vectors");
