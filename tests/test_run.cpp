@@ -58,14 +58,14 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   const auto r = testing_cli::run({"run", "--out", dir.string(), "--samples", "300", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"plan.json", "config.txt", "quant.csv", "error_runtime.csv", "error_runtime.gp",
-                        "stability.csv", "summary.json"}) {
+                        "stability.csv", "spheres.png", "summary.json"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
     EXPECT_GT(fs::file_size(dir / f), 10u) << f;
   }
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["stability"]["unexplained"], 0);
   EXPECT_EQ(j["materials"].size(), 2u);
-  EXPECT_NE(r.err.find("[4/4]"), std::string::npos);  // progress shown
+  EXPECT_NE(r.err.find("[5/5]"), std::string::npos);  // progress shown
   const auto bad = testing_cli::run({"run", "/nonexistent.toml", "--out", dir.string()});
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.err.find("/nonexistent.toml"), std::string::npos);

@@ -11,9 +11,11 @@
 
 #include "context.hpp"
 #include "plan_report.hpp"
+#include "sphere_render.hpp"
 #include "error_runtime.hpp"
 #include "plan.hpp"
 #include "stability.hpp"
+#include "unit_model.hpp"
 
 namespace lobefx::cli {
 namespace {
@@ -38,7 +40,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   fs::create_directories(dir);
   const Scene scene = a.scene.empty() ? default_scene() : load_scene(a.scene);
 
-  log << "lobefx run: [1/4] planning the unit for " << scene.file << " ...\n";
+  log << "lobefx run: [1/5] planning the unit for " << scene.file << " ...\n";
   const Plan plan = derive_plan(scene, {a.samples, 1});
   const nlohmann::ordered_json pj = plan_json(plan);
   open_report(dir / "plan.json") << pj.dump(2) << "\n";
@@ -47,7 +49,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   summary["scene"] = scene.file;
   for (const char* key : {"k_max", "input_bits", "output_bits"}) summary[key] = pj[key];
 
-  log << "lobefx run: [2/4] quantization error per material ...\n";
+  log << "lobefx run: [2/5] quantization error per material ...\n";
   {
     auto f = open_report(dir / "quant.csv");
     f << "material,n,k,datapath_max_ulp,arith_max_ulp,arith_rms_ulp,e2e_max_ulp,e2e_rms_ulp,"
@@ -62,7 +64,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   }
   summary["materials"] = pj["materials"];
 
-  log << "lobefx run: [3/4] error against run time (timed on this CPU) ...\n";
+  log << "lobefx run: [3/5] error against run time (timed on this CPU) ...\n";
   const auto er = error_runtime(plan);
   {
     auto f = open_report(dir / "error_runtime.csv");
@@ -74,7 +76,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   const std::string plot = "gnuplot " + (dir / "error_runtime.gp").string() + " 2>/dev/null";
   summary["plot"] = std::system(plot.c_str()) == 0 ? (dir / "error_runtime.png").string() : "";
 
-  log << "lobefx run: [4/4] stability on stiff and extreme cases ...\n";
+  log << "lobefx run: [4/5] stability on stiff and extreme cases ...\n";
   const auto st = stability_table(std::max(5, plan.cfg.k_max), plan.cfg.y_frac);
   {
     auto f = open_report(dir / "stability.csv");
@@ -83,6 +85,18 @@ void run_job(Context& ctx, const RunArgs& a) {
   std::size_t failed = 0, unexplained = 0;
   for (const auto& r : st) failed += !r.passed(), unexplained += !r.passed() && r.note.empty();
   summary["stability"] = {{"rows", st.size()}, {"failed", failed}, {"unexplained", unexplained}};
+
+  log << "lobefx run: [5/5] rendering the sphere picture ...\n";
+  {
+    const UnitModel unit(plan.cfg);
+    const RenderedSpheres pic = render_spheres(unit, sphere_materials(plan), 192);
+    write_png((dir / "spheres.png").string(), pic.image);
+    for (const auto& st : pic.stats)
+      summary["picture"].push_back({{"material", st.name},
+                                    {"fixed_max_ulp", st.fixed_max_ulp},
+                                    {"fixed_mean_ulp", st.fixed_mean_ulp},
+                                    {"model_max_ulp", st.model_max_ulp}});
+  }
 
   const UnitCost& c = plan.cost;
   const long long pixels = static_cast<long long>(scene.width) * scene.height;
@@ -126,7 +140,7 @@ void run_job(Context& ctx, const RunArgs& a) {
                 scene.lights, pixels * scene.lights);
   o << b << "\nreports: plan.json config.txt quant.csv error_runtime.csv"
     << (summary["plot"].get<std::string>().empty() ? "" : " error_runtime.png")
-    << " stability.csv summary.json\n";
+    << " stability.csv spheres.png summary.json\n";
 }
 
 }  // namespace
