@@ -89,7 +89,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   log << "lobefx run: [5/5] rendering the sphere picture ...\n";
   {
     const UnitModel unit(plan.cfg);
-    const RenderedSpheres pic = render_spheres(unit, sphere_materials(plan), 192);
+    const RenderedSpheres pic = render_spheres(unit, sphere_materials(plan), 256);
     write_png((dir / "spheres.png").string(), pic.image);
     for (const auto& st : pic.stats)
       summary["picture"].push_back({{"material", st.name},
