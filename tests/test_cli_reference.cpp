@@ -78,6 +78,19 @@ INSTANTIATE_TEST_SUITE_P(
                     BadRow{"1e999,2,0.1", "within double range"}),
     [](const testing::TestParamInfo<BadRow>& info) { return "case" + std::to_string(info.index); });
 
+TEST(CliEval, JsonKeepsRowsBeforeABadOne) {
+  const Result r = run({"eval", "--json"}, "n,k,x\n300,3,0.02\n300,3,nan\n");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("field x = nan"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0]["fmod"], f_mod(0.02, 300, 3));
+  EXPECT_EQ(j[0]["coef"], coef(300, 3));
+  const Result fixed = run({"eval", "--fixed", "--json"}, "nx,ny,nz,hx,hy,hz,n,k\n0,0,1,0,0,1,40,2\n");
+  ASSERT_EQ(fixed.code, 0) << fixed.err;
+  EXPECT_EQ(nlohmann::json::parse(fixed.out)[0]["fixed"], 1.0);
+}
+
 TEST(CliEval, BadHeaderIsAnError) {
   const Result r = run({"eval"}, "n,x,k\n10,0.1,2\n");
   EXPECT_NE(r.code, 0);

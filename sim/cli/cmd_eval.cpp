@@ -1,6 +1,10 @@
 // lobefx eval: the double reference on CSV rows n,k,x from standard input.
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "context.hpp"
 #include "csv_input.hpp"
@@ -29,6 +33,28 @@ void eval_double(Context& ctx) {
   });
 }
 
+// CSV text with a header line into [{column: number}...].
+nlohmann::ordered_json csv_to_json(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  std::vector<std::string> header;
+  auto fields = [](const std::string& l) {
+    std::vector<std::string> v;
+    std::istringstream ss(l);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(c);
+    return v;
+  };
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  if (std::getline(in, line)) header = fields(line);
+  while (std::getline(in, line)) {
+    const auto v = fields(line);
+    nlohmann::ordered_json row;
+    for (std::size_t i = 0; i < header.size() && i < v.size(); ++i) row[header[i]] = std::stod(v[i]);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 }  // namespace
 
 void register_eval(CLI::App& app, Context& ctx) {
@@ -41,15 +67,27 @@ void register_eval(CLI::App& app, Context& ctx) {
   cmd->add_flag("--fixed", *fixed,
                 "Bit-accurate fixed-point unit (default configuration): header "
                 "nx,ny,nz,hx,hy,hz,n,k; writes nx,ny,nz,hx,hy,hz,n,k,x,fmod_exact,fixed,fixed_raw");
-  cmd->callback([&ctx, fixed] {
-    if (*fixed) return eval_fixed(ctx);
-    try {
-      eval_double(ctx);
-    } catch (const RowError& e) {
-      ctx.out.flush();
-      ctx.err << "lobefx eval: " << e.what() << "\n";
-      ctx.exit_code = 1;
+  auto json = std::make_shared<bool>(false);
+  cmd->add_flag("--json", *json,
+                "JSON array of row objects (the CSV columns as keys) instead of CSV");
+  cmd->callback([&ctx, fixed, json] {
+    // --json: the same rows as CSV, converted once the run ends, so that the
+    // good rows before a bad one are still written.
+    std::ostringstream csv;
+    Context inner{ctx.in, *json ? csv : ctx.out, ctx.err};
+    if (*fixed) {
+      eval_fixed(inner);
+    } else {
+      try {
+        eval_double(inner);
+      } catch (const RowError& e) {
+        inner.out.flush();
+        ctx.err << "lobefx eval: " << e.what() << "\n";
+        inner.exit_code = 1;
+      }
     }
+    ctx.exit_code = inner.exit_code;
+    if (*json) ctx.out << csv_to_json(csv.str()).dump(2) << "\n";
   });
 }
 
