@@ -7,26 +7,14 @@
 #include <sstream>
 #include <vector>
 
-#include "cli/context.hpp"
+#include "cli_runner.hpp"
 #include "domain.hpp"
 #include "quant_error.hpp"
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result run(std::vector<std::string> args, const std::string& in = "") {
-  args.insert(args.begin(), "lobefx");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::istringstream is(in);
-  std::ostringstream os, es;
-  const int code = lobefx::cli::run(static_cast<int>(argv.size()), argv.data(), is, os, es);
-  return {code, os.str(), es.str()};
-}
+using lobefx::testing_cli::Result;
+using lobefx::testing_cli::run;
 
 const char* kKeys[] = {"n", "k", "arith_max_ulp", "arith_rms_ulp", "e2e_max_ulp", "e2e_rms_ulp",
                        "model_max_rel", "worst", "datapath_max_ulp", "norm_max_rel"};
