@@ -6,3 +6,5 @@ endfunction()
 
 lobefx_bench(bench_reference bench_reference.cpp)
 lobefx_bench(bench_unit bench_unit.cpp)
+lobefx_bench(bench_cosim bench_cosim.cpp)
+target_link_libraries(bench_cosim PRIVATE lobefx_cosim)

@@ -40,8 +40,7 @@ std::unique_ptr<Harness> make_harness(const std::string& config) {
 }
 
 RunResult Harness::run(const VectorSource& src, const RunOptions& o) {
-  const UnitModel* m = model_.get();
-  return run(src, [m](const Vector& v) { return m->eval(v.in, v.material); }, o);
+  return run(src, Reference{}, o);  // empty: the golden model, in batch
 }
 
 std::string Mismatch::report() const {
@@ -112,7 +111,17 @@ Vector random_vector(const UnitModel& m, std::uint64_t seed, std::uint64_t i) {
   if (kind < 25) x = M_PI * uniform(r);               // any angle
   else if (kind < 30) x = g * 1e-3 * uniform(r);      // very near x = 0
   else x = 1.25 * g * uniform(r);                     // the lobe and its cutoff
-  v.in = m.quantize(n, rotate_towards(n, a, x));
+  // Upstream quantization, half-up and saturating like UnitModel::quantize
+  // (a cheaper form of it: these are test inputs, any code is a valid one).
+  const Vec3 h = rotate_towards(n, a, x);
+  const double sc = std::ldexp(1.0, f.frac);
+  const double comps[6] = {n.x, n.y, n.z, h.x, h.y, h.z};
+  for (int j = 0; j < 6; ++j) {
+    const double t = std::floor(comps[j] * sc + 0.5);
+    v.in[j] = t >= static_cast<double>(f.max_raw()) ? f.max_raw()
+              : t <= static_cast<double>(f.min_raw()) ? f.min_raw()
+                                                        : static_cast<std::int64_t>(t);
+  }
   return v;
 }
 

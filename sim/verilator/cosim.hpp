@@ -33,7 +33,9 @@ struct Vector {
   std::uint32_t material = 0;
 };
 
-// Fills v with vector number i; returns false when there are no more.
+// Fills v with vector number i; returns false when there are no more. A
+// source must be a function of i (the harness fetches ahead, and re-reads a
+// failing vector for its report).
 using VectorSource = std::function<bool(std::uint64_t i, Vector& v)>;
 // The expected output of a vector.
 using Reference = std::function<UnitOutput(const Vector& v)>;
@@ -89,9 +91,11 @@ class Harness {
   const UnitModel& model() const { return *model_; }
   const std::string& config() const { return config_; }
   virtual int latency() const = 0;  // lobefx_cfg_pkg::LATENCY as verilated
-  // Runs a fresh model instance over the vectors of src.
+  // Runs a fresh model instance over the vectors of src, checked against
+  // ref; an empty ref is the golden model (UnitModel::eval_batch, the same
+  // bits as eval).
   virtual RunResult run(const VectorSource& src, const Reference& ref, const RunOptions& o) = 0;
-  RunResult run(const VectorSource& src, const RunOptions& o);  // ref = model().eval
+  RunResult run(const VectorSource& src, const RunOptions& o);  // the golden model
   // The bare verilated model: vectors in, clock, no checking; returns cycles.
   virtual std::uint64_t run_bare(const std::vector<Vector>& vs) = 0;
 

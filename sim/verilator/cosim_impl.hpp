@@ -39,7 +39,30 @@ struct Expected {
   std::uint64_t index;
   std::uint64_t cycle;
   UnitOutput out;
-  Vector v;
+};
+
+// The scoreboard's in-order queue: a ring that grows when full (it never
+// holds more than the pipeline's register stages).
+class Ring {
+ public:
+  Ring() : buf_(64) {}
+  bool empty() const { return head_ == tail_; }
+  std::size_t size() const { return static_cast<std::size_t>(tail_ - head_); }
+  const Expected& front() const { return buf_[head_ & (buf_.size() - 1)]; }
+  void pop_front() { ++head_; }
+  void clear() { head_ = tail_; }
+  void push_back(const Expected& e) {
+    if (size() == buf_.size()) {
+      std::vector<Expected> b(2 * buf_.size());
+      for (std::uint64_t i = head_; i != tail_; ++i) b[i & (b.size() - 1)] = buf_[i & (buf_.size() - 1)];
+      buf_.swap(b);
+    }
+    buf_[tail_++ & (buf_.size() - 1)] = e;
+  }
+
+ private:
+  std::vector<Expected> buf_;
+  std::uint64_t head_ = 0, tail_ = 0;
 };
 
 // What the replay captures of the RTL for one vector, stage by stage.
@@ -61,6 +84,27 @@ struct RtlStages {
     line("c", c_seen, c);
     line("y (power stage)", y_seen, y5);
     return o.str();
+  }
+};
+
+// SoA buffers for UnitModel::eval_batch.
+struct Batch {
+  std::vector<std::int32_t> c[6];
+  std::vector<std::uint16_t> mat;
+  std::vector<std::int64_t> y, out;
+  void eval(const UnitModel& m, const std::vector<Vector>& vs, std::size_t n,
+            std::vector<UnitOutput>& res) {
+    for (auto& a : c) a.resize(n);
+    mat.resize(n);
+    y.resize(n);
+    out.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int j = 0; j < 6; ++j) c[j][i] = static_cast<std::int32_t>(vs[i].in[j]);
+      mat[i] = static_cast<std::uint16_t>(vs[i].material);
+    }
+    InputBatch b{c[0].data(), c[1].data(), c[2].data(), c[3].data(), c[4].data(), c[5].data(), mat.data(), n};
+    m.eval_batch(b, y.data(), out.data());
+    for (std::size_t i = 0; i < n; ++i) res[i] = UnitOutput{y[i], out[i]};
   }
 };
 
@@ -167,10 +211,29 @@ class HarnessT final : public Harness {
     const double p_stall = o.zero_delay ? 0 : o.stall, p_gap = o.zero_delay ? 0 : o.gap;
 
     RunResult r;
-    std::deque<Expected> q;
+    Ring q;
     std::uint64_t cycle = 0, next_index = 0, idle = 0, empty = 0;
     bool have = false, src_done = false;
-    Vector cur;
+    // Vectors are fetched from src and their expected outputs computed in
+    // chunks ahead of the driver (the golden model in batch when ref is
+    // empty): the scoreboard's per-vector cost is a ring push and a compare.
+    constexpr std::size_t kChunk = 256;
+    std::vector<Vector> cv(kChunk);
+    std::vector<UnitOutput> ce(kChunk);
+    std::size_t cpos = 0, clen = 0;
+    bool exhausted = false;
+    Batch batch;
+    auto refill = [&] {
+      cpos = 0;
+      clen = 0;
+      while (clen < kChunk && src(next_index + clen, cv[clen])) ++clen;
+      exhausted = clen < kChunk;
+      if (ref) {
+        for (std::size_t i = 0; i < clen; ++i) ce[i] = ref(cv[i]);
+      } else {
+        batch.eval(*model_, cv, clen, ce);
+      }
+    };
     int reset_left = o.reset_cycles;
     std::size_t next_reset = 0;
     // Replay shadow: which vector each stage register holds.
@@ -187,12 +250,14 @@ class HarnessT final : public Harness {
       top.rst = in_reset ? 1 : 0;
       // Driver: offer a vector (held until accepted) or garbage.
       if (!have && !src_done && !in_reset && !rng.chance(p_gap, t_gap)) {
-        if (src(next_index, cur)) {
+        if (cpos == clen && !exhausted) refill();
+        if (cpos < clen) {
           have = true;
         } else {
           src_done = true;
         }
       }
+      const Vector& cur = cv[cpos < clen ? cpos : 0];
       top.in_valid = have ? 1 : 0;
       if (have) {
         set_payload(top, cur, mask);
@@ -265,8 +330,8 @@ class HarnessT final : public Harness {
         in_power.clear();
       }
       if (in_fire) {
-        Expected e{next_index, cycle, ref ? ref(cur) : UnitOutput{}, cur};
-        q.push_back(e);
+        q.push_back(Expected{next_index, cycle, ce[cpos]});
+        ++cpos;
         ++r.vectors;
         have = false;
         if (next_reset < o.reset_after.size() && o.reset_after[next_reset] == next_index) {
@@ -284,15 +349,15 @@ class HarnessT final : public Harness {
           const std::uint64_t lat = cycle - e.cycle;
           if (r.outputs == 1 || lat < r.latency_min) r.latency_min = lat;
           if (lat > r.latency_max) r.latency_max = lat;
-          if (ref && (got.y != e.out.y || got.out != e.out.out)) {
+          if (got.y != e.out.y || got.out != e.out.out) {
             if (!r.first) {
               Mismatch m;
               m.index = e.index;
               m.cycle = cycle;
-              m.v = e.v;
+              src(e.index, m.v);  // sources are functions of the index
               m.rtl = got;
               m.model = e.out;
-              m.model_stages = to_string(model_->trace(e.v.in, e.v.material));
+              m.model_stages = to_string(model_->trace(m.v.in, m.v.material));
               r.first = m;
             }
             ++r.mismatches;
