@@ -23,11 +23,12 @@ set(LOBEFX_HDL_SOURCES
 set(LOBEFX_RTL_CONFIGS default narrow minimal)
 
 # Verilated code is built by Verilator's own make (one job: the machine is
-# shared), with its warnings off; under LOBEFX_SANITIZE it gets the same
-# sanitizers as our code.
+# shared), with its warnings off; under LOBEFX_SANITIZE it gets ASan but not
+# UBSan: Verilator's trace emitters (verilated_trace.h) load 64-bit words from
+# 4-byte aligned buffers by design.
 set(_vl_cflags "-fPIC")
 if(LOBEFX_SANITIZE)
-  string(APPEND _vl_cflags " -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer")
+  string(APPEND _vl_cflags " -fsanitize=address -fno-omit-frame-pointer")
 endif()
 
 set(_vl_archives)
@@ -78,7 +79,13 @@ endforeach()
 # The Verilator runtime, compiled once for all models (its own warnings off).
 set(VL_INC ${VERILATOR_ROOT}/include)
 set(_vl_runtime ${VL_INC}/verilated.cpp ${VL_INC}/verilated_threads.cpp ${VL_INC}/verilated_fst_c.cpp)
-set_source_files_properties(${_vl_runtime} PROPERTIES COMPILE_OPTIONS "-w")
+# Its FST writer (gtkwave's fstapi.c) stores to misaligned addresses, which
+# UBSan rejects: under LOBEFX_SANITIZE the runtime keeps ASan but not UBSan.
+if(LOBEFX_SANITIZE)
+  set_source_files_properties(${_vl_runtime} PROPERTIES COMPILE_OPTIONS "-w;-fno-sanitize=undefined")
+else()
+  set_source_files_properties(${_vl_runtime} PROPERTIES COMPILE_OPTIONS "-w")
+endif()
 
 add_library(lobefx_cosim
   cosim.cpp
