@@ -55,7 +55,8 @@ TEST(ErrorRuntime, EveryEvaluatorAndAParetoFront) {
 TEST(CliRun, BuiltInSceneWritesEveryReport) {
   const fs::path dir = fs::temp_directory_path() / "lobefx_test_run";
   fs::remove_all(dir);
-  const auto r = testing_cli::run({"run", "--out", dir.string(), "--samples", "300", "--json"});
+  const auto r = testing_cli::run(
+      {"run", "--out", dir.string(), "--samples", "300", "--cosim-vectors", "2000", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"plan.json", "config.txt", "quant.csv", "error_runtime.csv", "error_runtime.gp",
                         "stability.csv", "spheres.png", "summary.json"}) {
@@ -65,7 +66,9 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["stability"]["unexplained"], 0);
   EXPECT_EQ(j["materials"].size(), 2u);
-  EXPECT_NE(r.err.find("[5/5]"), std::string::npos);  // progress shown
+  EXPECT_EQ(j["cosim"]["mismatches"], 0);
+  EXPECT_EQ(j["cosim"]["vectors"], 2000);
+  EXPECT_NE(r.err.find("[6/6]"), std::string::npos);  // progress shown
   const auto bad = testing_cli::run({"run", "/nonexistent.toml", "--out", dir.string()});
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.err.find("/nonexistent.toml"), std::string::npos);

@@ -10,6 +10,7 @@
 #include <ostream>
 
 #include "context.hpp"
+#include "cosim.hpp"
 #include "plan_report.hpp"
 #include "sphere_render.hpp"
 #include "error_runtime.hpp"
@@ -31,6 +32,7 @@ std::ofstream open_report(const fs::path& p) {
 struct RunArgs {
   std::string scene, out = "reports";
   std::size_t samples = 2000;
+  std::uint64_t cosim_vectors = 20000;
   bool json = false;
 };
 
@@ -40,7 +42,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   fs::create_directories(dir);
   const Scene scene = a.scene.empty() ? default_scene() : load_scene(a.scene);
 
-  log << "lobefx run: [1/5] planning the unit for " << scene.file << " ...\n";
+  log << "lobefx run: [1/6] planning the unit for " << scene.file << " ...\n";
   const Plan plan = derive_plan(scene, {a.samples, 1});
   const nlohmann::ordered_json pj = plan_json(plan);
   open_report(dir / "plan.json") << pj.dump(2) << "\n";
@@ -49,7 +51,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   summary["scene"] = scene.file;
   for (const char* key : {"k_max", "input_bits", "output_bits"}) summary[key] = pj[key];
 
-  log << "lobefx run: [2/5] quantization error per material ...\n";
+  log << "lobefx run: [2/6] quantization error per material ...\n";
   {
     auto f = open_report(dir / "quant.csv");
     f << "material,n,k,datapath_max_ulp,arith_max_ulp,arith_rms_ulp,e2e_max_ulp,e2e_rms_ulp,"
@@ -64,7 +66,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   }
   summary["materials"] = pj["materials"];
 
-  log << "lobefx run: [3/5] error against run time (timed on this CPU) ...\n";
+  log << "lobefx run: [3/6] error against run time (timed on this CPU) ...\n";
   const auto er = error_runtime(plan);
   {
     auto f = open_report(dir / "error_runtime.csv");
@@ -76,7 +78,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   const std::string plot = "gnuplot " + (dir / "error_runtime.gp").string() + " 2>/dev/null";
   summary["plot"] = std::system(plot.c_str()) == 0 ? (dir / "error_runtime.png").string() : "";
 
-  log << "lobefx run: [4/5] stability on stiff and extreme cases ...\n";
+  log << "lobefx run: [4/6] stability on stiff and extreme cases ...\n";
   const auto st = stability_table(std::max(5, plan.cfg.k_max), plan.cfg.y_frac);
   {
     auto f = open_report(dir / "stability.csv");
@@ -86,7 +88,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   for (const auto& r : st) failed += !r.passed(), unexplained += !r.passed() && r.note.empty();
   summary["stability"] = {{"rows", st.size()}, {"failed", failed}, {"unexplained", unexplained}};
 
-  log << "lobefx run: [5/5] rendering the sphere picture ...\n";
+  log << "lobefx run: [5/6] rendering the sphere picture ...\n";
   {
     const UnitModel unit(plan.cfg);
     const RenderedSpheres pic = render_spheres(unit, sphere_materials(plan), 256);
@@ -96,6 +98,25 @@ void run_job(Context& ctx, const RunArgs& a) {
                                     {"fixed_max_ulp", st.fixed_max_ulp},
                                     {"fixed_mean_ulp", st.fixed_mean_ulp},
                                     {"model_max_ulp", st.model_max_ulp}});
+  }
+
+  // The RTL verilated at build time is the default configuration; the
+  // scene's own unit is not yet verilated at run time (issue 5).
+  log << "lobefx run: [6/6] co-simulating the RTL (default configuration) ...\n";
+  {
+    cosim::CosimOptions co;
+    co.config = "default";
+    co.vectors = a.cosim_vectors;
+    co.stall = 0.1;
+    co.seed = 1;
+    co.mismatch_trace = (dir / "cosim_mismatch.fst").string();
+    const cosim::CosimResult r = cosim::run_cosim(co);
+    summary["cosim"] = {{"config", r.config},       {"vectors", r.vectors},
+                        {"mismatches", r.mismatches}, {"lost", r.lost},
+                        {"extra", r.extra},          {"latency_cycles", r.latency_cycles},
+                        {"cycles", r.cycles},        {"throughput", r.throughput},
+                        {"vectors_per_second", r.vectors_per_second}};
+    if (r.first) open_report(dir / "cosim_mismatch.txt") << r.first->report();
   }
 
   const UnitCost& c = plan.cost;
@@ -133,6 +154,15 @@ void run_job(Context& ctx, const RunArgs& a) {
                     r.evaluator.c_str(), r.variant.c_str(), r.max_err_blinn, r.cpu_ns);
       o << b;
     }
+  const auto& cs = summary["cosim"];
+  std::snprintf(b, sizeof b,
+                "\nRTL co-simulation (%s configuration, 10%% back-pressure): %llu vectors, "
+                "%llu mismatches, %llu lost, %llu extra; latency %llu cycles, %.3f results/cycle\n",
+                cs["config"].get<std::string>().c_str(), cs["vectors"].get<unsigned long long>(),
+                cs["mismatches"].get<unsigned long long>(), cs["lost"].get<unsigned long long>(),
+                cs["extra"].get<unsigned long long>(),
+                cs["latency_cycles"].get<unsigned long long>(), cs["throughput"].get<double>());
+  o << b;
   std::snprintf(b, sizeof b, "\nstability: %zu cases, %zu failed checks, all explained: %s\n",
                 st.size(), failed, unexplained ? "NO" : "yes");
   o << b;
@@ -152,6 +182,8 @@ void register_run(CLI::App& app, Context& ctx) {
   cmd->add_option("--out", args->out, "report directory (created)");
   cmd->add_option("--samples", args->samples, "samples per material in the width search")
       ->check(CLI::Range(std::size_t{16}, std::size_t{1000000}));
+  cmd->add_option("--cosim-vectors", args->cosim_vectors, "random vectors for the co-simulation")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100000000}));
   cmd->add_flag("--json", args->json, "print the summary as JSON");
   cmd->callback([&ctx, args] {
     try {
