@@ -1,5 +1,6 @@
 #include "cost_model.hpp"
 
+#include "rtl_emit.hpp"
 #include "tables.hpp"
 
 namespace lobefx {
@@ -29,6 +30,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   c.c_table_bits = static_cast<long long>(ct.entries.size()) * ct.fmt.width;
   const int word = cfg.k_bits() + cfg.s2_fmt().width + (cfg.normalise ? cfg.coef_fmt().width : 0);
   c.material_bits = static_cast<long long>(materials) * word;
+  c.latency_cycles = rtl_latency(cfg);
   return c;
 }
 

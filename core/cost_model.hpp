@@ -17,6 +17,11 @@ struct UnitCost {
   std::vector<Multiplier> multipliers;
   long long r_table_bits = 0, c_table_bits = 0, material_bits = 0;
   long long table_bits() const { return r_table_bits + c_table_bits + material_bits; }
+  int latency_cycles = 0;       // input to output handshake, no stall (rtl_latency)
+  int initiation_interval = 1;  // the pipeline takes one input per clock
+  // Cycles for `evaluations` back to back with no stall: the last result
+  // leaves latency cycles after the last input.
+  long long cycles_for(long long evaluations) const { return evaluations + latency_cycles; }
 };
 
 // materials: how many the unit's table holds (1: constants, no table).

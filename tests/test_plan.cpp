@@ -103,6 +103,7 @@ normalise = false
   EXPECT_FALSE(stage(p, "power").kept);
   EXPECT_FALSE(stage(p, "normalise").kept);
   EXPECT_FALSE(p.cfg.normalise);
+  EXPECT_EQ(p.cost.latency_cycles, 4 + 1);  // four stages, one power register, no normalise
   EXPECT_EQ(p.cost.multipliers.size(), 3u + 4u);  // 3 squares, 2 interpolations, q*R, s2*theta2
   UnitConfig def = default_config();
   EXPECT_LT(p.cost.multipliers.size(), unit_cost(def, def.materials.size()).multipliers.size());

@@ -33,9 +33,12 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
                 j["output_bits"].get<int>(), j["guard_bits"].get<int>());
   o << b << "\nCost                 this plan   default unit\n";
   const auto &c = j["cost"], &d = j["default_unit_cost"];
-  std::snprintf(b, sizeof b, "  multipliers        %9d   %12d\n  table bits         %9lld   %12lld\n",
+  std::snprintf(b, sizeof b,
+                "  multipliers        %9d   %12d\n  table bits         %9lld   %12lld\n"
+                "  latency (cycles)   %9d   %12d\n",
                 c["multipliers"].get<int>(), d["multipliers"].get<int>(),
-                c["table_bits"].get<long long>(), d["table_bits"].get<long long>());
+                c["table_bits"].get<long long>(), d["table_bits"].get<long long>(),
+                c["latency_cycles"].get<int>(), d["latency_cycles"].get<int>());
   o << b << "  multipliers by width (this plan):";
   for (const auto& [w, n] : c["multipliers_by_width"].items()) o << " " << n.get<int>() << "@" << w;
   o << "\n\nConfiguration\n" << j["config"].get<std::string>();

@@ -123,7 +123,10 @@ void run_job(Context& ctx, const RunArgs& a) {
   const long long pixels = static_cast<long long>(scene.width) * scene.height;
   summary["cost"] = {{"multipliers", c.multipliers.size()},
                      {"table_bits", c.table_bits()},
-                     {"evaluations_per_frame", pixels * scene.lights}};
+                     {"latency_cycles", c.latency_cycles},
+                     {"initiation_interval", c.initiation_interval},
+                     {"evaluations_per_frame", pixels * scene.lights},
+                     {"frame_cycles_no_stall", c.cycles_for(pixels * scene.lights)}};
   open_report(dir / "summary.json") << summary.dump(2) << "\n";
 
   if (a.json) {
@@ -166,8 +169,11 @@ void run_job(Context& ctx, const RunArgs& a) {
   std::snprintf(b, sizeof b, "\nstability: %zu cases, %zu failed checks, all explained: %s\n",
                 st.size(), failed, unexplained ? "NO" : "yes");
   o << b;
-  std::snprintf(b, sizeof b, "frame: %lld pixels x %d lights = %lld evaluations\n", pixels,
-                scene.lights, pixels * scene.lights);
+  std::snprintf(b, sizeof b,
+                "frame: %lld pixels x %d lights = %lld evaluations = %lld cycles at one per clock "
+                "plus %d of latency (no stall)\n",
+                pixels, scene.lights, pixels * scene.lights, c.cycles_for(pixels * scene.lights),
+                c.latency_cycles);
   o << b << "\nreports: plan.json config.txt quant.csv error_runtime.csv"
     << (summary["plot"].get<std::string>().empty() ? "" : " error_runtime.png")
     << " stability.csv spheres.png summary.json\n";

@@ -18,6 +18,8 @@ nlohmann::ordered_json cost_json(const UnitCost& c) {
   j["r_table_bits"] = c.r_table_bits;
   j["c_table_bits"] = c.c_table_bits;
   j["material_bits"] = c.material_bits;
+  j["latency_cycles"] = c.latency_cycles;
+  j["initiation_interval"] = c.initiation_interval;
   return j;
 }
 
