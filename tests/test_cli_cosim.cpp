@@ -8,24 +8,12 @@
 #include <sstream>
 #include <vector>
 
-#include "cli/context.hpp"
+#include "cli_runner.hpp"
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result run(std::vector<std::string> args) {
-  args.insert(args.begin(), "lobefx");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::istringstream is;
-  std::ostringstream os, es;
-  const int code = lobefx::cli::run(static_cast<int>(argv.size()), argv.data(), is, os, es);
-  return {code, os.str(), es.str()};
-}
+using lobefx::testing_cli::Result;
+using lobefx::testing_cli::run;
 
 const char* kKeys[] = {"vectors", "mismatches", "lost", "extra", "latency_cycles",
                        "cycles", "throughput", "vectors_per_second"};
