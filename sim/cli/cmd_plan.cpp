@@ -67,10 +67,7 @@ void register_plan(CLI::App& app, Context& ctx) {
         ctx.out << j.dump(2) << "\n";
       else
         print_text(j, ctx.out);
-    } catch (const SceneError& e) {
-      ctx.err << "lobefx plan: " << e.what() << "\n";
-      ctx.exit_code = 1;
-    } catch (const PlanError& e) {
+    } catch (const std::exception& e) {  // a bad or unplannable scene
       ctx.err << "lobefx plan: " << e.what() << "\n";
       ctx.exit_code = 1;
     }

@@ -75,7 +75,7 @@ void run_job(Context& ctx, const RunArgs& a) {
     write_error_runtime_gnuplot(g, (dir / "error_runtime.csv").string(),
                                 (dir / "error_runtime.png").string(), er);
   }
-  const std::string plot = "gnuplot " + (dir / "error_runtime.gp").string() + " 2>/dev/null";
+  const std::string plot = "gnuplot '" + (dir / "error_runtime.gp").string() + "' 2>/dev/null";
   summary["plot"] = std::system(plot.c_str()) == 0 ? (dir / "error_runtime.png").string() : "";
 
   log << "lobefx run: [4/6] stability on stiff and extreme cases ...\n";
@@ -194,13 +194,7 @@ void register_run(CLI::App& app, Context& ctx) {
   cmd->callback([&ctx, args] {
     try {
       run_job(ctx, *args);
-    } catch (const SceneError& e) {
-      ctx.err << "lobefx run: " << e.what() << "\n";
-      ctx.exit_code = 1;
-    } catch (const PlanError& e) {
-      ctx.err << "lobefx run: " << e.what() << "\n";
-      ctx.exit_code = 1;
-    } catch (const std::runtime_error& e) {
+    } catch (const std::exception& e) {  // bad scene, unplannable scene, unwritable report
       ctx.err << "lobefx run: " << e.what() << "\n";
       ctx.exit_code = 1;
     }
