@@ -20,3 +20,17 @@ target_link_libraries(lobefx_cli PUBLIC lobefx_cosim)
 
 add_executable(lobefx main.cpp)
 target_link_libraries(lobefx PRIVATE lobefx_cli)
+target_compile_definitions(lobefx_cli PRIVATE LOBEFX_HDL_DIR="${PROJECT_SOURCE_DIR}/hdl")
+
+# The RTL emitted for each example scene's plan lints clean (lobefx emit-rtl SCENE).
+foreach(scene builtin glossy mixed extreme)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/emitted/${scene})
+  if(scene STREQUAL "builtin")
+    set(arg "")
+  else()
+    set(arg ${CMAKE_CURRENT_SOURCE_DIR}/scenes/${scene}.toml)
+  endif()
+  add_test(NAME rtl_lint_scene_${scene}
+    COMMAND bash -c "set -e; rm -rf '${dir}'; '$<TARGET_FILE:lobefx>' emit-rtl ${arg} --out '${dir}' >/dev/null; '${VERILATOR_BIN}' --lint-only -Wall --top-module lobefx_top '${dir}'/lobefx_cfg_pkg.sv '${dir}'/lobefx_round.sv '${dir}'/lobefx_stage_*.sv '${dir}'/lobefx_top.sv")
+  set_tests_properties(rtl_lint_scene_${scene} PROPERTIES LABELS rtl)
+endforeach()

@@ -1,25 +1,55 @@
-// lobefx emit-rtl: write the generated SystemVerilog package and the $readmemh
-// tables of a named configuration (core/rtl_emit.hpp) for hdl/.
+// lobefx emit-rtl [SCENE] [--config NAME] --out DIR: write the RTL (hdl/*.sv),
+// the generated SystemVerilog package and the $readmemh tables
+// (core/rtl_emit.hpp) of the unit planned for a scene (the built-in scene when
+// none is given), or of a named configuration, for a user's own flow.
+#include <filesystem>
 #include <memory>
 #include <ostream>
 #include <string>
 
 #include "context.hpp"
+#include "plan.hpp"
 #include "rtl_emit.hpp"
+
+#ifndef LOBEFX_HDL_DIR
+#error "LOBEFX_HDL_DIR must name the hdl/ sources"
+#endif
 
 namespace lobefx::cli {
 
 void register_emit_rtl(CLI::App& app, Context& ctx) {
-  auto* cmd = app.add_subcommand("emit-rtl", "write lobefx_cfg_pkg.sv and the .memh tables of a configuration");
-  auto config = std::make_shared<std::string>("default");
+  auto* cmd = app.add_subcommand(
+      "emit-rtl", "write the RTL, lobefx_cfg_pkg.sv and the .memh tables of a scene's unit");
+  auto scene = std::make_shared<std::string>();
+  auto config = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  cmd->add_option("--config", *config, "configuration: default | narrow | minimal")
-      ->capture_default_str();
+  cmd->add_option("scene", *scene, "scene file (TOML); the built-in scene if omitted");
+  cmd->add_option("--config", *config, "a named configuration instead: default | narrow | minimal");
   cmd->add_option("--out", *out, "output directory (created if missing)")->required();
-  cmd->callback([&ctx, config, out] {
-    const UnitModel model(rtl_config(*config));
-    const RtlFiles f = emit_rtl(model, *config, *out);
-    ctx.out << f.package << "\n" << f.r_memh << "\n" << f.c_memh << "\n" << f.mat_memh << "\n";
+  cmd->callback([&ctx, scene, config, out] {
+    try {
+      if (!scene->empty() && !config->empty())
+        throw std::invalid_argument("give a scene or --config, not both");
+      std::string name = *config;
+      UnitConfig cfg;
+      if (config->empty()) {
+        name = "scene";
+        cfg = derive_plan(scene->empty() ? default_scene() : load_scene(*scene)).cfg;
+      } else {
+        cfg = rtl_config(*config);
+      }
+      const UnitModel model(cfg);
+      const RtlFiles f = emit_rtl(model, name, *out);
+      namespace fs = std::filesystem;
+      for (const auto& e : fs::directory_iterator(LOBEFX_HDL_DIR))
+        if (e.path().extension() == ".sv")
+          fs::copy_file(e.path(), fs::path(*out) / e.path().filename(),
+                        fs::copy_options::overwrite_existing);
+      ctx.out << f.package << "\n" << f.r_memh << "\n" << f.c_memh << "\n" << f.mat_memh << "\n";
+    } catch (const std::exception& e) {
+      ctx.err << "lobefx emit-rtl: " << e.what() << "\n";
+      ctx.exit_code = 1;
+    }
   });
 }
 
