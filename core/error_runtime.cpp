@@ -33,6 +33,7 @@ double ns_per_eval(std::size_t evals, std::size_t period, F f) {
 std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeOptions& opt) {
   std::vector<ErrorRuntimeRow> rows;
   const UnitCost cost = plan.cost;
+  const UnitModel planned(plan.cfg);  // built once: its tables take MPFR time
   for (const PlannedMaterial& m : plan.materials) {
     const auto pairs = lobe_samples(m.n, m.k, opt.samples, 7);
     std::vector<double> xs, fb, fm;
@@ -85,12 +86,10 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
     // with as many entries as the unit's R and C tables have bits.
     const long long unit_bits = cost.r_table_bits + cost.c_table_bits;
     const int equal = static_cast<int>(std::max<long long>(2, unit_bits / 12));
+    std::vector<InputCodes> codes;  // the plan's input quantization, as the unit gets it
+    for (const auto& p : pairs) codes.push_back(planned.quantize(p.N, p.H));
     for (auto [e, w] : {std::pair{256, 12}, std::pair{equal, 12}}) {
       const CosPowerLut lut(n, e, w, plan.cfg.input_bits);
-      UnitConfig c = plan.cfg;
-      const UnitModel q(c);  // for the same input quantization
-      std::vector<InputCodes> codes;
-      for (const auto& p : pairs) codes.push_back(q.quantize(p.N, p.H));
       row("lut", std::to_string(e) + "x" + std::to_string(w) + " by N.H",
           [&](std::size_t i) { return lut.value(lut.eval(codes[i])); }, 1, lut.table_bits());
     }
