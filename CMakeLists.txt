@@ -22,6 +22,11 @@ if(LOBEFX_SANITIZE OR LOBEFX_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Executables export their symbols: a unit verilated at run time
+# (sim/verilator/runtime_verilate.hpp) is a shared object that binds to the
+# golden model and Verilator's runtime in the executable that loads it.
+set(CMAKE_ENABLE_EXPORTS ON)
+
 find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)

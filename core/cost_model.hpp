@@ -19,9 +19,13 @@ struct UnitCost {
   long long table_bits() const { return r_table_bits + c_table_bits + material_bits; }
   int latency_cycles = 0;       // input to output handshake, no stall (rtl_latency)
   int initiation_interval = 1;  // the pipeline takes one input per clock
-  // Cycles for `evaluations` back to back with no stall: the last result
-  // leaves latency cycles after the last input.
-  long long cycles_for(long long evaluations) const { return evaluations + latency_cycles; }
+  // Cycles from the first input to the last result (both counted) for
+  // `evaluations` offered back to back: one per clock, the last result
+  // latency cycles after the last input, and one more for every cycle the
+  // downstream refuses a result (the pipeline is full then, so it all waits).
+  long long cycles_for(long long evaluations, long long refused_cycles = 0) const {
+    return evaluations + latency_cycles + refused_cycles;
+  }
 };
 
 // materials: how many the unit's table holds (1: constants, no table).

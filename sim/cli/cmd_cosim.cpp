@@ -1,5 +1,7 @@
 // lobefx cosim: the verilated RTL against the C++ golden model, bit for bit
-// (sim/verilator/cosim.hpp). Prints vectors, mismatches, lost, extra,
+// (sim/verilator/cosim.hpp). --config names a configuration verilated at build
+// time; --scene SCENE plans the scene's unit and verilates it at run time into
+// a cached build directory (sim/verilator/runtime_verilate.hpp). Prints vectors, mismatches, lost, extra,
 // latency_cycles, cycles, throughput (results per cycle) and
 // vectors_per_second; --json gives the same keys. Exit code 1 when the RTL
 // and the model disagree (the first mismatch's report goes to stderr).
@@ -9,6 +11,8 @@
 
 #include "context.hpp"
 #include "cosim.hpp"
+#include "plan.hpp"
+#include "runtime_verilate.hpp"
 
 namespace lobefx::cli {
 
@@ -16,8 +20,16 @@ void register_cosim(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand("cosim", "co-simulate the verilated RTL against the C++ fixed-point model");
   auto o = std::make_shared<cosim::CosimOptions>();
   auto json = std::make_shared<bool>(false);
-  cmd->add_option("--config", o->config, "configuration: default | narrow | minimal")
+  auto scene = std::make_shared<std::string>();
+  auto cache_dir = std::make_shared<std::string>();
+  auto* config_opt = cmd->add_option("--config", o->config, "configuration: default | narrow | minimal")
       ->capture_default_str();
+  cmd->add_option("--scene", *scene,
+                  "co-simulate the unit planned for this scene file (verilated at run time)")
+      ->excludes(config_opt);
+  cmd->add_option("--cache-dir", *cache_dir,
+                  "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
+  cmd->add_flag("--directed", o->directed, "run the directed corners ahead of the random vectors");
   cmd->add_option("--vectors", o->vectors, "random vectors (all jobs together)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -36,8 +48,29 @@ void register_cosim(CLI::App& app, Context& ctx) {
   cmd->add_option("--mismatch-trace", o->mismatch_trace,
                   "FST written around the first mismatch (default lobefx_cosim_<config>_mismatch.fst)");
   cmd->add_flag("--json", *json, "one JSON object with the same keys");
-  cmd->callback([&ctx, o, json] {
-    const cosim::CosimResult r = cosim::run_cosim(*o);
+  cmd->callback([&ctx, o, json, scene, cache_dir] {
+    cosim::CosimResult r;
+    try {
+      cosim::CosimOptions run = *o;
+      if (!scene->empty()) {
+        const Plan plan = derive_plan(load_scene(*scene));
+        cosim::VerilateOptions vo;
+        vo.cache_dir = *cache_dir;
+        vo.progress = [&ctx](const std::string& line) { ctx.err << "lobefx cosim: " << line << "\n"; };
+        const auto unit = cosim::verilate_unit(std::make_shared<const UnitModel>(plan.cfg), vo);
+        ctx.err << "lobefx cosim: unit " << unit->dir() << (unit->from_cache() ? " (cached)" : " (built)")
+                << "\n";
+        cosim::CosimOptions u = cosim::cosim_options_for(unit);
+        run.config = u.config;
+        run.model = u.model;
+        run.make_harness = u.make_harness;
+      }
+      r = cosim::run_cosim(run);
+    } catch (const std::exception& e) {  // bad scene, unplannable scene, a tool that failed
+      ctx.err << "lobefx cosim: " << e.what() << "\n";
+      ctx.exit_code = 1;
+      return;
+    }
     if (*json) {
       nlohmann::json j = {{"config", r.config},
                           {"seed", r.seed},
@@ -48,8 +81,11 @@ void register_cosim(CLI::App& app, Context& ctx) {
                           {"extra", r.extra},
                           {"latency_cycles", r.latency_cycles},
                           {"cycles", r.cycles},
+                          {"busy_cycles", r.busy_cycles},
+                          {"blocked_cycles", r.blocked_cycles},
                           {"throughput", r.throughput},
                           {"vectors_per_second", r.vectors_per_second}};
+      if (!scene->empty()) j["scene"] = *scene;
       if (r.first) {
         j["first_mismatch"] = {{"vector", r.first->index},
                                {"cycle", r.first->cycle},
@@ -66,6 +102,8 @@ void register_cosim(CLI::App& app, Context& ctx) {
               << "extra = " << r.extra << "\n"
               << "latency_cycles = " << r.latency_cycles << "\n"
               << "cycles = " << r.cycles << "\n"
+              << "busy_cycles = " << r.busy_cycles << "\n"
+              << "blocked_cycles = " << r.blocked_cycles << "\n"
               << "throughput = " << r.throughput << "\n"
               << "vectors_per_second = " << r.vectors_per_second << "\n";
     }

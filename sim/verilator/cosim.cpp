@@ -198,14 +198,16 @@ CosimResult run_cosim(const CosimOptions& o, const Reference* ref) {
   if (o.jobs < 1) throw DomainError("jobs", o.jobs, ">= 1");
   if (!(o.stall >= 0 && o.stall < 1)) throw DomainError("stall", o.stall, "0 <= P < 1");
   if (!(o.gap >= 0 && o.gap < 1)) throw DomainError("gap", o.gap, "0 <= P < 1");
-  auto model = golden_model(o.config);
+  if (!o.model != !o.make_harness) throw std::invalid_argument("run_cosim: model and make_harness go together");
+  auto model = o.model ? o.model : golden_model(o.config);
+  const std::vector<Vector> corners = o.directed ? directed_vectors(*model) : std::vector<Vector>{};
   const int J = o.jobs;
   std::vector<RunResult> rs(J);
   std::vector<std::string> errors(J);
   const auto t0 = std::chrono::steady_clock::now();
   auto job = [&](int j) {
     try {
-      auto h = make_harness(o.config);
+      auto h = o.make_harness ? o.make_harness() : make_harness(o.config);
       const std::uint64_t n = o.vectors / J + (static_cast<std::uint64_t>(j) < o.vectors % J ? 1 : 0);
       RunOptions ro;
       ro.seed = o.seed + j;
@@ -218,7 +220,17 @@ CosimResult run_cosim(const CosimOptions& o, const Reference* ref) {
                               ? "lobefx_cosim_" + o.config + "_mismatch.fst"
                               : o.mismatch_trace;
       if (j > 0) ro.mismatch_trace += ".job" + std::to_string(j) + ".fst";
-      const VectorSource src = random_source(*model, o.seed + j, n);
+      VectorSource src = random_source(*model, o.seed + j, n);
+      if (j == 0 && !corners.empty()) {
+        const std::uint64_t d = corners.size();
+        src = [&corners, d, rnd = std::move(src)](std::uint64_t i, Vector& v) {
+          if (i < d) {
+            v = corners[i];
+            return true;
+          }
+          return rnd(i - d, v);
+        };
+      }
       rs[j] = ref ? h->run(src, *ref, ro) : h->run(src, ro);
     } catch (const std::exception& e) {
       errors[j] = e.what();
@@ -245,6 +257,8 @@ CosimResult run_cosim(const CosimOptions& o, const Reference* ref) {
     c.lost += r.lost;
     c.extra += r.extra;
     c.cycles += r.cycles;
+    c.busy_cycles += r.busy_cycles();
+    c.blocked_cycles += r.blocked_cycles;
     if (r.outputs > 0 && (first_lat || r.latency_min < c.latency_cycles)) {
       c.latency_cycles = r.latency_min;
       first_lat = false;

@@ -78,7 +78,15 @@ struct RunResult {
   std::uint64_t extra = 0;
   std::uint64_t flushed = 0;     // dropped by a mid-stream reset
   std::uint64_t latency_min = 0, latency_max = 0;  // input to output handshake
-  std::uint64_t cycles = 0;
+  std::uint64_t cycles = 0;      // simulated, including reset and the drain's watch
+  // The workload's own span: from the first input handshake to the last
+  // output handshake, both counted (what the cost model's cycles_for gives).
+  std::uint64_t first_input_cycle = 0, last_output_cycle = 0;
+  std::uint64_t busy_cycles() const {
+    return outputs ? last_output_cycle - first_input_cycle + 1 : 0;
+  }
+  // Cycles with a result offered and refused (out_valid && !out_ready).
+  std::uint64_t blocked_cycles = 0;
   double seconds = 0;
   std::optional<Mismatch> first;
   bool ok() const { return mismatches == 0 && lost == 0 && extra == 0; }
@@ -137,6 +145,11 @@ struct CosimOptions {
   std::string mismatch_trace;  // default: lobefx_cosim_<config>_mismatch.fst
   int rand_reset = 0;
   std::uint32_t rand_seed = 0;
+  bool directed = false;  // job 0 runs directed_vectors() ahead of its random ones
+  // A unit that is not a named configuration (runtime_verilate.hpp): its
+  // golden model and a factory of harnesses; unset: `config` names it.
+  std::shared_ptr<const UnitModel> model;
+  std::function<std::unique_ptr<Harness>()> make_harness;
 };
 struct CosimResult {
   std::string config;
@@ -145,6 +158,8 @@ struct CosimResult {
   std::uint64_t vectors = 0, mismatches = 0, lost = 0, extra = 0;
   std::uint64_t latency_cycles = 0;  // measured minimum (no stall: the pipeline depth)
   std::uint64_t cycles = 0;          // summed over jobs
+  std::uint64_t busy_cycles = 0;     // first input to last output, summed over jobs
+  std::uint64_t blocked_cycles = 0;  // results refused by the sink, summed over jobs
   double throughput = 0;             // results per cycle
   double vectors_per_second = 0;     // wall clock, all jobs
   double seconds = 0;

@@ -294,6 +294,7 @@ class HarnessT final : public Harness {
         if (root->lobefx_top__DOT__v1 && root->lobefx_top__DOT__r1) id1 = -1;
         if (in_fire) id1 = static_cast<std::int64_t>(next_index);
       }
+      if (top.out_valid && !top.out_ready && !in_reset) ++r.blocked_cycles;
       UnitOutput got{};
       if (out_fire) {
         got.y = static_cast<std::int64_t>(top.out_y);
@@ -330,6 +331,7 @@ class HarnessT final : public Harness {
         in_power.clear();
       }
       if (in_fire) {
+        if (r.vectors == 0) r.first_input_cycle = cycle;
         q.push_back(Expected{next_index, cycle, ce[cpos]});
         ++cpos;
         ++r.vectors;
@@ -342,6 +344,7 @@ class HarnessT final : public Harness {
       }
       if (out_fire) {
         ++r.outputs;
+        r.last_output_cycle = cycle;
         if (q.empty()) {
           ++r.extra;
         } else {

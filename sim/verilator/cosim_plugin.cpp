@@ -1,0 +1,13 @@
+// The harness of a unit verilated at run time (runtime_verilate.cpp), built
+// into a shared object next to its verilated model. The model's prefix and
+// headers come in as macros; everything else (the golden model, Verilator's
+// runtime) resolves against the lobefx executable that loads it.
+#include LOBEFX_VL_HEADER
+#include LOBEFX_VL_ROOT_HEADER
+#include "cosim_impl.hpp"
+
+extern "C" __attribute__((visibility("default"))) lobefx::cosim::Harness* lobefx_cosim_make_harness(
+    const std::shared_ptr<const lobefx::UnitModel>* model, const char* name) {
+  const int latency = lobefx::rtl_latency((*model)->config());
+  return new lobefx::cosim::detail::HarnessT<LOBEFX_VL_PREFIX>(name, *model, latency);
+}
