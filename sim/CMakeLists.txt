@@ -34,3 +34,13 @@ foreach(scene builtin glossy mixed extreme)
     COMMAND bash -c "set -e; rm -rf '${dir}'; '$<TARGET_FILE:lobefx>' emit-rtl ${arg} --out '${dir}' >/dev/null; '${VERILATOR_BIN}' --lint-only -Wall --top-module lobefx_top '${dir}'/lobefx_cfg_pkg.sv '${dir}'/lobefx_round.sv '${dir}'/lobefx_stage_*.sv '${dir}'/lobefx_top.sv")
   set_tests_properties(rtl_lint_scene_${scene} PROPERTIES LABELS rtl)
 endforeach()
+
+# Bit-exact co-simulation of specialised plans, verilated at run time into the
+# build tree's cache (lobefx cosim --scene): directed corners, then random
+# vectors under input gaps and back-pressure. Exit code 1 on any mismatch.
+foreach(scene glossy mixed extreme)
+  add_test(NAME cosim_scene_${scene}
+    COMMAND lobefx cosim --scene ${CMAKE_CURRENT_SOURCE_DIR}/scenes/${scene}.toml --directed
+            --vectors 50000 --stall 0.2 --gap 0.1 --seed 7)
+  set_tests_properties(cosim_scene_${scene} PROPERTIES LABELS rtl TIMEOUT 900)
+endforeach()

@@ -55,3 +55,8 @@ lobefx_test(test_cli_cosim test_cli_cosim.cpp)
 target_link_libraries(test_cli_cosim PRIVATE lobefx_cli)
 lobefx_test(test_run test_run.cpp)
 target_link_libraries(test_run PRIVATE lobefx_cli)
+# Units verilated at run time (the first run of a plan builds it: label rtl).
+add_executable(test_runtime_verilate test_runtime_verilate.cpp)
+target_link_libraries(test_runtime_verilate PRIVATE lobefx_cosim GTest::gtest_main)
+target_compile_definitions(test_runtime_verilate PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
+gtest_discover_tests(test_runtime_verilate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 900)

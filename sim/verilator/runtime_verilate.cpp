@@ -195,7 +195,7 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
                            (entry / "rtl" / "lobefx_c.memh").string(),
                            (entry / "rtl" / "lobefx_mat.memh").string()};
       write_file(emitted.package, rtl_package_text(*model, o.name, final_paths));
-      std::vector<std::string> vl = {LOBEFX_RT_VERILATOR, "--cc", "--build", "-j", "1",
+      std::vector<std::string> vl = {o.verilator.empty() ? LOBEFX_RT_VERILATOR : o.verilator, "--cc", "--build", "-j", "1",
                                      "--prefix", prefix, "--Mdir", (tmp / "vl").string(),
                                      "--top-module", "lobefx_top", "--trace-fst",
                                      "--x-assign", "unique", "--x-initial", "unique", "-O3",

@@ -18,6 +18,7 @@ namespace lobefx::cosim {
 struct VerilateOptions {
   std::string cache_dir;  // "" : default_cache_dir()
   std::string name = "scene";
+  std::string verilator;  // "" : the one this build used
   std::function<void(const std::string&)> progress;  // a line per long step
 };
 
