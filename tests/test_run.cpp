@@ -67,8 +67,18 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   EXPECT_EQ(j["stability"]["unexplained"], 0);
   EXPECT_EQ(j["materials"].size(), 2u);
   EXPECT_EQ(j["cosim"]["mismatches"], 0);
-  EXPECT_EQ(j["cosim"]["vectors"], 2000);
-  EXPECT_NE(r.err.find("[6/6]"), std::string::npos);  // progress shown
+  EXPECT_GT(j["cosim"]["vectors"], 2000);  // the directed corners, then 2000 random
+  EXPECT_EQ(j["cosim"]["config"], "scene");  // the scene's own unit, verilated at run time
+  // The frame (1920 x 1080, one light) on the RTL: Verilator's cycles equal the estimate.
+  EXPECT_TRUE(j["cost"]["frame_cycles_match"].get<bool>());
+  ASSERT_EQ(j["cost"]["frame_on_rtl"].size(), 2u);
+  for (const auto& f : j["cost"]["frame_on_rtl"]) {
+    EXPECT_EQ(f["evaluations"], 1920 * 1080);
+    EXPECT_EQ(f["cycles_estimated"], f["cycles_verilator"]);
+  }
+  EXPECT_EQ(j["cost"]["frame_on_rtl"][0]["cycles_verilator"], j["cost"]["frame_cycles_no_stall"]);
+  EXPECT_GT(j["cost"]["frame_on_rtl"][1]["refused_cycles"], 0);
+  EXPECT_NE(r.err.find("[7/7]"), std::string::npos);  // progress shown
   const auto bad = testing_cli::run({"run", "/nonexistent.toml", "--out", dir.string()});
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.err.find("/nonexistent.toml"), std::string::npos);

@@ -11,6 +11,7 @@
 
 #include "context.hpp"
 #include "cosim.hpp"
+#include "runtime_verilate.hpp"
 #include "plan_report.hpp"
 #include "sphere_render.hpp"
 #include "error_runtime.hpp"
@@ -33,6 +34,7 @@ struct RunArgs {
   std::string scene, out = "reports";
   std::size_t samples = 2000;
   std::uint64_t cosim_vectors = 20000;
+  std::string cache_dir;  // units verilated at run time ("" default)
   bool json = false;
 };
 
@@ -42,7 +44,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   fs::create_directories(dir);
   const Scene scene = a.scene.empty() ? default_scene() : load_scene(a.scene);
 
-  log << "lobefx run: [1/6] planning the unit for " << scene.file << " ...\n";
+  log << "lobefx run: [1/7] planning the unit for " << scene.file << " ...\n";
   const Plan plan = derive_plan(scene, {a.samples, 1});
   const nlohmann::ordered_json pj = plan_json(plan);
   open_report(dir / "plan.json") << pj.dump(2) << "\n";
@@ -51,7 +53,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   summary["scene"] = scene.file;
   for (const char* key : {"k_max", "input_bits", "output_bits"}) summary[key] = pj[key];
 
-  log << "lobefx run: [2/6] quantization error per material ...\n";
+  log << "lobefx run: [2/7] quantization error per material ...\n";
   {
     auto f = open_report(dir / "quant.csv");
     f << "material,n,k,datapath_max_ulp,arith_max_ulp,arith_rms_ulp,e2e_max_ulp,e2e_rms_ulp,"
@@ -66,7 +68,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   }
   summary["materials"] = pj["materials"];
 
-  log << "lobefx run: [3/6] error against run time (timed on this CPU) ...\n";
+  log << "lobefx run: [3/7] error against run time (timed on this CPU) ...\n";
   const auto er = error_runtime(plan);
   {
     auto f = open_report(dir / "error_runtime.csv");
@@ -78,7 +80,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   const std::string plot = "gnuplot '" + (dir / "error_runtime.gp").string() + "' 2>/dev/null";
   summary["plot"] = std::system(plot.c_str()) == 0 ? (dir / "error_runtime.png").string() : "";
 
-  log << "lobefx run: [4/6] stability on stiff and extreme cases ...\n";
+  log << "lobefx run: [4/7] stability on stiff and extreme cases ...\n";
   const auto st = stability_table(std::max(5, plan.cfg.k_max), plan.cfg.y_frac);
   {
     auto f = open_report(dir / "stability.csv");
@@ -88,7 +90,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   for (const auto& r : st) failed += !r.passed(), unexplained += !r.passed() && r.note.empty();
   summary["stability"] = {{"rows", st.size()}, {"failed", failed}, {"unexplained", unexplained}};
 
-  log << "lobefx run: [5/6] rendering the sphere picture ...\n";
+  log << "lobefx run: [5/7] rendering the sphere picture ...\n";
   {
     const UnitModel unit(plan.cfg);
     const RenderedSpheres pic = render_spheres(unit, sphere_materials(plan), 256);
@@ -100,18 +102,23 @@ void run_job(Context& ctx, const RunArgs& a) {
                                     {"model_max_ulp", st.model_max_ulp}});
   }
 
-  // The RTL verilated at build time is the default configuration; the
-  // scene's own unit is not yet verilated at run time (issue 5).
-  log << "lobefx run: [6/6] co-simulating the RTL (default configuration) ...\n";
+  log << "lobefx run: [6/7] co-simulating the scene's unit (RTL verilated at run time) ...\n";
+  cosim::VerilateOptions vo;
+  vo.cache_dir = a.cache_dir;
+  vo.progress = [&log](const std::string& line) { log << "lobefx run:       " << line << "\n"; };
+  const auto unit = cosim::verilate_unit(std::make_shared<const UnitModel>(plan.cfg), vo);
   {
-    cosim::CosimOptions co;
-    co.config = "default";
+    cosim::CosimOptions co = cosim::cosim_options_for(unit);
     co.vectors = a.cosim_vectors;
+    co.directed = true;
     co.stall = 0.1;
+    co.gap = 0.05;
     co.seed = 1;
     co.mismatch_trace = (dir / "cosim_mismatch.fst").string();
     const cosim::CosimResult r = cosim::run_cosim(co);
-    summary["cosim"] = {{"config", r.config},       {"vectors", r.vectors},
+    summary["cosim"] = {{"config", r.config},       {"unit_dir", unit->dir()},
+                        {"from_cache", unit->from_cache()},
+                        {"vectors", r.vectors},
                         {"mismatches", r.mismatches}, {"lost", r.lost},
                         {"extra", r.extra},          {"latency_cycles", r.latency_cycles},
                         {"cycles", r.cycles},        {"throughput", r.throughput},
@@ -119,14 +126,43 @@ void run_job(Context& ctx, const RunArgs& a) {
     if (r.first) open_report(dir / "cosim_mismatch.txt") << r.first->report();
   }
 
+  // The frame's workload on the RTL: every evaluation offered back to back,
+  // once with the downstream always ready and once refusing 10 % of cycles;
+  // Verilator's count of cycles from the first input to the last result
+  // against the cost model's estimate for the same workload.
   const UnitCost& c = plan.cost;
   const long long pixels = static_cast<long long>(scene.width) * scene.height;
+  const long long evals = pixels * scene.lights;
+  log << "lobefx run: [7/7] the frame on the RTL: " << evals << " evaluations, cycles counted ...\n";
+  nlohmann::ordered_json frame = nlohmann::ordered_json::array();
+  bool frame_ok = true;
+  for (double stall : {0.0, 0.1}) {
+    auto h = unit->make_harness();
+    cosim::RunOptions ro;
+    ro.stall = stall;
+    ro.seed = 11;
+    const auto rr = h->run(cosim::random_source(h->model(), 11, static_cast<std::uint64_t>(evals)), ro);
+    const long long est = c.cycles_for(evals, static_cast<long long>(rr.blocked_cycles));
+    const bool match = rr.ok() && static_cast<long long>(rr.busy_cycles()) == est;
+    frame_ok = frame_ok && match;
+    frame.push_back({{"stall", stall},
+                     {"evaluations", rr.outputs},
+                     {"refused_cycles", rr.blocked_cycles},
+                     {"cycles_estimated", est},
+                     {"cycles_verilator", rr.busy_cycles()},
+                     {"mismatches", rr.mismatches + rr.lost + rr.extra},
+                     {"match", match},
+                     {"sim_seconds", rr.seconds}});
+  }
+
   summary["cost"] = {{"multipliers", c.multipliers.size()},
                      {"table_bits", c.table_bits()},
                      {"latency_cycles", c.latency_cycles},
                      {"initiation_interval", c.initiation_interval},
                      {"evaluations_per_frame", pixels * scene.lights},
-                     {"frame_cycles_no_stall", c.cycles_for(pixels * scene.lights)}};
+                     {"frame_cycles_no_stall", c.cycles_for(evals)},
+                     {"frame_on_rtl", frame},
+                     {"frame_cycles_match", frame_ok}};
   open_report(dir / "summary.json") << summary.dump(2) << "\n";
 
   if (a.json) {
@@ -159,7 +195,7 @@ void run_job(Context& ctx, const RunArgs& a) {
     }
   const auto& cs = summary["cosim"];
   std::snprintf(b, sizeof b,
-                "\nRTL co-simulation (%s configuration, 10%% back-pressure): %llu vectors, "
+                "\nRTL co-simulation (the %s's unit, 10%% back-pressure, 5%% input gaps): %llu vectors, "
                 "%llu mismatches, %llu lost, %llu extra; latency %llu cycles, %.3f results/cycle\n",
                 cs["config"].get<std::string>().c_str(), cs["vectors"].get<unsigned long long>(),
                 cs["mismatches"].get<unsigned long long>(), cs["lost"].get<unsigned long long>(),
@@ -174,7 +210,17 @@ void run_job(Context& ctx, const RunArgs& a) {
                 "plus %d of latency (no stall)\n",
                 pixels, scene.lights, pixels * scene.lights, c.cycles_for(pixels * scene.lights),
                 c.latency_cycles);
-  o << b << "\nreports: plan.json config.txt quant.csv error_runtime.csv"
+  o << b;
+  for (const auto& f : frame) {
+    std::snprintf(b, sizeof b,
+                  "  on the RTL, %s: %lld cycles estimated, %lld counted by Verilator: %s\n",
+                  f["stall"].get<double>() == 0 ? "downstream always ready"
+                                                : "downstream refusing 10% of cycles",
+                  f["cycles_estimated"].get<long long>(), f["cycles_verilator"].get<long long>(),
+                  f["match"].get<bool>() ? "equal" : "DIFFERENT");
+    o << b;
+  }
+  o << "\nreports: plan.json config.txt quant.csv error_runtime.csv"
     << (summary["plot"].get<std::string>().empty() ? "" : " error_runtime.png")
     << " stability.csv spheres.png summary.json\n";
 }
@@ -190,6 +236,8 @@ void register_run(CLI::App& app, Context& ctx) {
       ->check(CLI::Range(std::size_t{16}, std::size_t{1000000}));
   cmd->add_option("--cosim-vectors", args->cosim_vectors, "random vectors for the co-simulation")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100000000}));
+  cmd->add_option("--cache-dir", args->cache_dir,
+                  "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
   cmd->add_flag("--json", args->json, "print the summary as JSON");
   cmd->callback([&ctx, args] {
     try {
