@@ -88,7 +88,8 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     k_max = std::max(k_max, m.k);
     any_normalise |= m.normalise;
     n_max = std::max(n_max, m.n);
-    coef_max = std::max(coef_max, coef(m.n, m.k));  // every material gets a coef slot
+    // Every material gets a coef slot: its coef, or 1 when it is not normalised.
+    coef_max = std::max(coef_max, m.normalise ? coef(m.n, m.k) : 1.0);
     p.q_max = std::max(p.q_max, m.q_max);
     p.materials.push_back(m);
   }
@@ -119,7 +120,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     WidthTrial t{w.in_bits, w.guard, c.r_addr_bits, c.c_addr_bits, 0, 0, 0, true};
     std::vector<QuantStats> stats;
     for (const auto& m : p.materials) {
-      stats.push_back(analyse(model, m.n, m.k, samples, seed));
+      stats.push_back(analyse(model, m.n, m.k, samples, seed, m.normalise));
       t.datapath_max_ulp = std::max(t.datapath_max_ulp, stats.back().datapath_max_ulp);
       t.arith_max_ulp = std::max(t.arith_max_ulp, stats.back().arith_max_ulp);
       t.e2e_max_ulp = std::max(t.e2e_max_ulp, stats.back().e2e_max_ulp);
@@ -170,7 +171,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   const int guard = w.guard;
   p.guard_bits = guard;
   p.cfg = config_for(w);
-  for (const auto& m : p.materials) p.cfg.materials.push_back({m.n, m.k});
+  for (const auto& m : p.materials) p.cfg.materials.push_back({m.n, m.k, m.normalise});
   p.cfg.validate();
   p.cost = unit_cost(p.cfg, p.materials.size());
 
@@ -189,8 +190,8 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
        : std::all_of(p.materials.begin(), p.materials.end(),
                      [](const PlannedMaterial& m) { return m.normalise; })
            ? "every material asks for energy conservation"
-           : "some materials ask for energy conservation; the others are scaled by their "
-             "coef too (the unit has no per-material bypass yet)"},
+           : "some materials ask for energy conservation; the others pass through it "
+             "with coef = 1 (exact)"},
       {"material table", !one,
        one ? "one material: its k, s2, coef are constants" : std::to_string(p.materials.size()) +
                                                                  " materials"},

@@ -77,19 +77,19 @@ std::vector<VectorPair> lobe_samples(double n, int k, std::size_t count, std::ui
 }
 
 QuantStats analyse(const UnitConfig& cfg_in, double n, int k, std::size_t samples,
-                   std::uint64_t seed) {
+                   std::uint64_t seed, bool normalise) {
   UnitConfig cfg = cfg_in;
   cfg.materials.clear();
-  return analyse(UnitModel(cfg), n, k, samples, seed);
+  return analyse(UnitModel(cfg), n, k, samples, seed, normalise);
 }
 
 QuantStats analyse(const UnitModel& base, double n, int k, std::size_t samples,
-                   std::uint64_t seed) {
+                   std::uint64_t seed, bool normalise) {
   UnitModel model = base;
   const UnitConfig& cfg = model.config();
-  const std::uint32_t mi = model.add_material(n, k);
+  const std::uint32_t mi = model.add_material(n, k, normalise);
   const double ulp = std::ldexp(1.0, -cfg.y_frac);
-  const double c_exact = cfg.normalise ? coef(n, k) : 0;
+  const double c_exact = cfg.normalise ? (normalise ? coef(n, k) : 1.0) : 0;
 
   QuantStats s;
   s.n = n;

@@ -58,12 +58,13 @@ struct QuantStats {
 
 // Analyse the configuration cfg (its material table is ignored) for one
 // material on lobe_samples(n, k, samples, seed).
+// normalise = false: the material's coef is 1 (MaterialSpec::normalise).
 QuantStats analyse(const UnitConfig& cfg, double n, int k, std::size_t samples,
-                   std::uint64_t seed);
+                   std::uint64_t seed, bool normalise = true);
 // The same on an already built model (its tables; material (n, k) is added
 // to a copy): use it when sweeping many materials over one configuration.
 QuantStats analyse(const UnitModel& model, double n, int k, std::size_t samples,
-                   std::uint64_t seed);
+                   std::uint64_t seed, bool normalise = true);
 
 // The (n, k) grid of `lobefx quant --grid`: n in {2, 3, 5, 10, 20, 50, 100,
 // 200, 500, 1000, 2000, 5000, 10000}, k in 1..5 with k < n and 0.95 n >= k.

@@ -102,7 +102,7 @@ void check_material(const UnitConfig& cfg, double n, int k) {
     throw DomainError("n", n, "n <= n_max = " + format_double(cfg.n_max));
 }
 
-MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k) {
+MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool normalise) {
   check_material(cfg, n, k);
   MaterialConsts m;
   m.n = n;
@@ -120,7 +120,7 @@ MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k) {
     mpfr_clear(v);
   }
   if (cfg.normalise) {
-    const double c = coef(n, k);
+    const double c = normalise ? coef(n, k) : 1.0;
     const fx::Format f = cfg.coef_fmt();
     if (!(c < std::ldexp(1.0, cfg.coef_int)))
       throw DomainError("coef(n, k)", c, "< 2^coef_int = " + format_double(std::ldexp(1.0, cfg.coef_int)));

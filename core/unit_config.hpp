@@ -61,6 +61,9 @@ AngleMode parse_angle_mode(const std::string& s);  // "chord" | "dot", else Doma
 struct MaterialSpec {
   double n = 100;  // shininess
   int k = 1;       // power of the angle-based lobe, 1 <= k <= k_max, k < n
+  // false: the material's coef is exactly 1, so a unit with the normalise
+  // stage passes its y through unscaled (a per-material bypass, no mux).
+  bool normalise = true;
 };
 
 struct UnitConfig {
@@ -113,13 +116,14 @@ struct MaterialConsts {
   double n = 0;
   int k = 1;
   std::int64_t s2 = 0;    // s2_fmt(): 0.95 n / k
-  std::int64_t coef = 0;  // coef_fmt(): coef(n, k); 0 when normalise is off
+  std::int64_t coef = 0;  // coef_fmt(): coef(n, k), 1 for a material without
+                          // normalisation, 0 when the unit has no normalise stage
 };
 
 // Checks n and k against the configuration (n in [k/0.95, n_max], k in
 // 1..k_max, k < n) and quantizes the constants; s2 is computed with MPFR,
 // coef from normalisation.hpp (relative error ~1e-13) before its one rounding.
-MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k);
+MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool normalise = true);
 // The same check without the (slow) quantization.
 void check_material(const UnitConfig& cfg, double n, int k);
 

@@ -37,14 +37,14 @@ UnitModel::UnitModel(UnitConfig cfg) : cfg_(std::move(cfg)) {
     c_pair_.push_back(((c_.entries[i] + (std::int64_t{1} << 30)) << 32) |
                       static_cast<std::uint32_t>(c_.entries[i + 1] - c_.entries[i]));
   for (const auto& m : cfg_.materials) {
-    mats_.push_back(quantize_material(cfg_, m.n, m.k));
+    mats_.push_back(quantize_material(cfg_, m.n, m.k, m.normalise));
     add_material_arrays(mats_.back());
   }
 }
 
-std::uint32_t UnitModel::add_material(double n, int k) {
+std::uint32_t UnitModel::add_material(double n, int k, bool normalise) {
   if (mats_.size() >= 65535) throw DomainError("materials", mats_.size(), "at most 65535");
-  mats_.push_back(quantize_material(cfg_, n, k));
+  mats_.push_back(quantize_material(cfg_, n, k, normalise));
   add_material_arrays(mats_.back());
   return static_cast<std::uint32_t>(mats_.size() - 1);
 }

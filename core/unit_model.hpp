@@ -157,7 +157,7 @@ class UnitModel {
   std::int64_t w_cut() const { return w_cut_; }
   const std::vector<MaterialConsts>& materials() const { return mats_; }
   // Appends a material (checked and quantized); returns its index.
-  std::uint32_t add_material(double n, int k);
+  std::uint32_t add_material(double n, int k, bool normalise = true);
 
   // Upstream quantization: round half-up to input_fmt(), saturate to its range.
   // Finite values only (DomainError otherwise).

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "models.hpp"
+#include "quant_error.hpp"
 #include "plan.hpp"
 #include "unit_model.hpp"
 
@@ -27,7 +28,7 @@ const StageDecision& stage(const Plan& p, const std::string& name) {
 void expect_meets_target(const Plan& p) {
   const UnitModel model(p.cfg);
   for (const auto& m : p.materials) {
-    const QuantStats s = analyse(model, m.n, m.k, kConfirmFactor * kOpt.samples, 12345);
+    const QuantStats s = analyse(model, m.n, m.k, kConfirmFactor * kOpt.samples, 12345, m.normalise);
     EXPECT_LE(s.datapath_max_ulp, p.scene.accuracy_ulps) << m.name;
     if (!p.scene.input_bits) {
       EXPECT_LE(s.e2e_max_ulp, 2 * p.scene.accuracy_ulps) << m.name;
@@ -72,6 +73,30 @@ TEST(Plan, MixedSceneKMaxAndAuto) {
   // q_max comes from the widest lobe: the rubber, n = 8, k = 1.
   EXPECT_EQ(p.q_max, p.materials[0].q_max);
   expect_meets_target(p);
+}
+
+// A material with normalise = false in a unit that keeps the stage: its coef
+// is exactly 1, so out is y itself; the others are scaled by their coef.
+TEST(Plan, MaterialWithoutNormalisationPassesThrough) {
+  const Plan p = derive_plan(load_scene(kDir + "/mixed.toml"), kOpt);
+  ASSERT_EQ(p.materials[3].name, "chrome-trim");
+  ASSERT_FALSE(p.materials[3].normalise);
+  ASSERT_TRUE(p.cfg.normalise);
+  const UnitModel model(p.cfg);
+  EXPECT_EQ(model.materials()[3].coef, std::int64_t{1} << p.cfg.coef_frac);
+  EXPECT_GT(model.materials()[2].coef, std::int64_t{1} << p.cfg.coef_frac);  // lacquer: coef > 1
+  const int shift = p.cfg.out_frac - p.cfg.y_frac;
+  ASSERT_GE(shift, 0);
+  int lit = 0;
+  for (const auto& v : lobe_samples(2000, 4, 500, 3)) {
+    const UnitOutput o = model.eval(model.quantize(v.N, v.H), 3);
+    EXPECT_EQ(o.out, o.y << shift);
+    lit += o.y > 0;
+  }
+  EXPECT_GT(lit, 100);  // the check saw the lobe, not just zeros
+  // Its normalise error is measured against y (coef 1), not coef(n, k) y.
+  EXPECT_EQ(p.stats[3].norm_max_rel, 0);
+  EXPECT_NE(stage(p, "normalise").why.find("coef = 1"), std::string::npos);
 }
 
 TEST(Plan, ExtremeNeedsWideInputs) {
