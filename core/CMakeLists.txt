@@ -20,4 +20,4 @@ add_library(lobefx_core
 target_include_directories(lobefx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lobefx_core PUBLIC Boost::headers Threads::Threads PkgConfig::MPFR
   PRIVATE tomlplusplus::tomlplusplus)
-target_link_libraries(lobefx_core PRIVATE PNG::PNG)
+target_link_libraries(lobefx_core PRIVATE PNG::PNG nlohmann_json::nlohmann_json)

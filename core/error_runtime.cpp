@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <set>
 
@@ -28,14 +29,27 @@ double ns_per_eval(std::size_t evals, std::size_t period, F f) {
   return std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(evals);
 }
 
+constexpr std::uint64_t kSampleSeed = 7;
+
 }  // namespace
+
+std::vector<InputCodes> error_runtime_codes(const Plan& plan, std::size_t material,
+                                            const ErrorRuntimeOptions& opt) {
+  const UnitModel planned(plan.cfg);
+  const PlannedMaterial& m = plan.materials.at(material);
+  std::vector<InputCodes> codes;
+  for (const auto& p : lobe_samples(m.n, m.k, opt.samples, kSampleSeed))
+    codes.push_back(planned.quantize(p.N, p.H));
+  return codes;
+}
 
 std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeOptions& opt) {
   std::vector<ErrorRuntimeRow> rows;
   const UnitCost cost = plan.cost;
   const UnitModel planned(plan.cfg);  // built once: its tables take MPFR time
-  for (const PlannedMaterial& m : plan.materials) {
-    const auto pairs = lobe_samples(m.n, m.k, opt.samples, 7);
+  for (std::size_t mi = 0; mi < plan.materials.size(); ++mi) {
+    const PlannedMaterial& m = plan.materials[mi];
+    const auto pairs = lobe_samples(m.n, m.k, opt.samples, kSampleSeed);
     std::vector<double> xs, fb, fm;
     for (const auto& p : pairs) {
       xs.push_back(angle_between(p.N, p.H));
@@ -93,7 +107,24 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
       row("lut", std::to_string(e) + "x" + std::to_string(w) + " by N.H",
           [&](std::size_t i) { return lut.value(lut.eval(codes[i])); }, 1, lut.table_bits());
     }
+
+    // The plan's own unit (its material table, this material's slot), and
+    // the RTL of it: the same bits, at the simulator's speed.
+    const auto mat = static_cast<std::uint32_t>(mi);
+    row("fixed", "plan " + std::string(name(plan.cfg.mode)) + " B=" + std::to_string(plan.cfg.input_bits),
+        [&](std::size_t i) { return planned.y_value(planned.eval(codes[i], mat).y); }, 1, unit_bits);
+    if (opt.rtl_ns_per_eval > 0) {
+      ErrorRuntimeRow r = rows.back();
+      r.evaluator = "rtl";
+      r.variant = "verilated plan, bit-exact";
+      r.cpu_ns = opt.rtl_ns_per_eval;
+      rows.push_back(r);
+    }
   }
+  // The hardware rows at the estimated clock (one result per cycle).
+  if (opt.clock_mhz > 0)
+    for (auto& r : rows)
+      if (r.cycles_per_eval > 0) r.hw_ns = r.cycles_per_eval * 1e3 / opt.clock_mhz;
   // Pareto front per material: no other row both faster and more accurate.
   for (auto& r : rows) {
     r.pareto = std::none_of(rows.begin(), rows.end(), [&](const ErrorRuntimeRow& o) {
@@ -107,12 +138,24 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
 
 void write_error_runtime_csv(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows) {
   os << "material,n,k,evaluator,variant,max_err_blinn,max_err_fmod,cpu_ns,cycles_per_eval,"
-        "table_bits,pareto\n";
+        "table_bits,pareto,hw_ns\n";
   for (const auto& r : rows)
     os << r.material << ',' << format_double(r.n) << ',' << r.k << ',' << r.evaluator << ','
        << r.variant << ',' << format_double(r.max_err_blinn) << ','
        << format_double(r.max_err_fmod) << ',' << format_double(r.cpu_ns) << ','
-       << format_double(r.cycles_per_eval) << ',' << r.table_bits << ',' << r.pareto << '\n';
+       << format_double(r.cycles_per_eval) << ',' << r.table_bits << ',' << r.pareto << ','
+       << format_double(r.hw_ns) << '\n';
+}
+
+void write_error_runtime_json(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const auto& r : rows)
+    a.push_back({{"material", r.material}, {"n", r.n}, {"k", r.k}, {"evaluator", r.evaluator},
+                 {"variant", r.variant}, {"max_err_blinn", r.max_err_blinn},
+                 {"max_err_fmod", r.max_err_fmod}, {"cpu_ns", r.cpu_ns},
+                 {"cycles_per_eval", r.cycles_per_eval}, {"table_bits", r.table_bits},
+                 {"pareto", r.pareto}, {"hw_ns", r.hw_ns}});
+  os << a.dump(2) << "\n";
 }
 
 void write_error_runtime_gnuplot(std::ostream& os, const std::string& csv_file,

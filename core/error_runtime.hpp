@@ -2,12 +2,16 @@
 // Error against run time (the main job, item 2): every evaluator a user could
 // put in silicon or run on a CPU, its error against Blinn and against double
 // F_mod on the same exact vector pairs, its measured CPU time per evaluation
-// in this process, and its hardware cycles per evaluation.
+// in this process, and its hardware cycles per evaluation and time at the
+// estimated clock. The RTL's row is the verilated unit of the plan: its
+// outputs are the plan's model's bits (the caller co-simulates the very
+// samples to make sure), its CPU time the simulator's, measured by the caller.
 #include <iosfwd>
 #include <string>
 #include <vector>
 
 #include "plan.hpp"
+#include "unit_model.hpp"
 
 namespace lobefx {
 
@@ -15,7 +19,7 @@ struct ErrorRuntimeRow {
   std::string material;
   double n = 0;
   int k = 0;
-  std::string evaluator;  // blinn, F_ar, F_mod, schlick, fixed, lut
+  std::string evaluator;  // blinn, F_ar, F_mod, schlick, fixed, lut, rtl
   std::string variant;    // e.g. "chord B=16", "256x14"
   double max_err_blinn = 0;  // max |value - Blinn(x)|, lobe units ([0, 1])
   double max_err_fmod = 0;   // max |value - F_mod(x)|
@@ -23,16 +27,28 @@ struct ErrorRuntimeRow {
   double cycles_per_eval = 0;  // hardware, at one result per clock (0: not hardware)
   long long table_bits = 0;    // hardware tables for this material (0: none)
   bool pareto = false;         // on the front of (cpu_ns, max_err_blinn) for its material
+  double hw_ns = 0;            // cycles_per_eval at the estimated clock (0: no estimate)
 };
 
 struct ErrorRuntimeOptions {
   std::size_t samples = 4000;       // vector pairs per material
   std::size_t timing_evals = 200000;  // evaluations timed per row
   std::vector<int> input_bits = {12, 16, 20, 24};
+  // > 0: a row "rtl" per material, the verilated unit simulated at this many
+  // ns per evaluation on this CPU (its errors are the plan's model's).
+  double rtl_ns_per_eval = 0;
+  double clock_mhz = 0;  // > 0: hw_ns of every hardware row
 };
+
+// The samples error_runtime uses for a material, as the plan's unit receives
+// them (quantized input codes), so that a caller can co-simulate exactly them.
+std::vector<InputCodes> error_runtime_codes(const Plan& plan, std::size_t material,
+                                            const ErrorRuntimeOptions& opt = {});
 
 std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeOptions& opt = {});
 void write_error_runtime_csv(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows);
+// The same rows as a JSON array of objects with the CSV's keys.
+void write_error_runtime_json(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows);
 // A gnuplot script plotting every material's rows, log-log, Pareto front marked.
 void write_error_runtime_gnuplot(std::ostream& os, const std::string& csv_file,
                                  const std::string& png_file,

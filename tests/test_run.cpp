@@ -36,9 +36,12 @@ TEST(ErrorRuntime, EveryEvaluatorAndAParetoFront) {
   opt.samples = 500;
   opt.timing_evals = 2000;
   opt.input_bits = {12, 20};
+  opt.rtl_ns_per_eval = 123;
+  opt.clock_mhz = 50;
   const auto rows = error_runtime(p, opt);
-  // Per material: 4 double models, 2 widths x 2 modes of the unit, 2 table peers.
-  EXPECT_EQ(rows.size(), p.materials.size() * (4 + 4 + 2));
+  // Per material: 4 double models, 2 widths x 2 modes of the unit, 2 table
+  // peers, the plan's own unit and its RTL.
+  EXPECT_EQ(rows.size(), p.materials.size() * (4 + 4 + 2 + 2));
   for (const auto& r : rows) {
     EXPECT_GT(r.cpu_ns, 0) << r.evaluator;
     if (r.evaluator == "blinn") {
@@ -48,7 +51,17 @@ TEST(ErrorRuntime, EveryEvaluatorAndAParetoFront) {
     } else if (r.evaluator == "fixed" && r.variant == "chord B=20") {
       EXPECT_LT(r.max_err_fmod, 1e-4);
     }
+    // Hardware rows at 50 MHz, one result per cycle: 20 ns.
+    EXPECT_EQ(r.hw_ns, r.cycles_per_eval > 0 ? 20.0 : 0.0) << r.evaluator;
   }
+  // The RTL row carries the plan's unit's errors and the caller's timing.
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (rows[i].evaluator == "rtl") {
+      ASSERT_GT(i, 0u);
+      EXPECT_EQ(rows[i - 1].variant.rfind("plan ", 0), 0u);
+      EXPECT_EQ(rows[i].max_err_blinn, rows[i - 1].max_err_blinn);
+      EXPECT_EQ(rows[i].cpu_ns, 123);
+    }
   EXPECT_TRUE(std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.pareto; }));
 }
 
@@ -58,7 +71,7 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   const auto r = testing_cli::run(
       {"run", "--out", dir.string(), "--samples", "300", "--cosim-vectors", "2000", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"plan.json", "config.txt", "quant.csv", "error_runtime.csv", "error_runtime.gp",
+  for (const char* f : {"plan.json", "config.txt", "quant.csv", "error_runtime.csv", "error_runtime.json", "error_runtime.gp",
                         "stability.csv", "spheres.png", "summary.json"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
     EXPECT_GT(fs::file_size(dir / f), 10u) << f;

@@ -2,6 +2,7 @@
 // measure its quantization error, its error against run time next to the
 // double models and the table peer, its stability on stiff cases and its
 // cost, print a one-screen summary and write the report directory.
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -68,41 +69,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   }
   summary["materials"] = pj["materials"];
 
-  log << "lobefx run: [3/7] error against run time (timed on this CPU) ...\n";
-  const auto er = error_runtime(plan);
-  {
-    auto f = open_report(dir / "error_runtime.csv");
-    write_error_runtime_csv(f, er);
-    auto g = open_report(dir / "error_runtime.gp");
-    write_error_runtime_gnuplot(g, (dir / "error_runtime.csv").string(),
-                                (dir / "error_runtime.png").string(), er);
-  }
-  const std::string plot = "gnuplot '" + (dir / "error_runtime.gp").string() + "' 2>/dev/null";
-  summary["plot"] = std::system(plot.c_str()) == 0 ? (dir / "error_runtime.png").string() : "";
-
-  log << "lobefx run: [4/7] stability on stiff and extreme cases ...\n";
-  const auto st = stability_table(std::max(5, plan.cfg.k_max), plan.cfg.y_frac);
-  {
-    auto f = open_report(dir / "stability.csv");
-    write_stability_csv(f, st);
-  }
-  std::size_t failed = 0, unexplained = 0;
-  for (const auto& r : st) failed += !r.passed(), unexplained += !r.passed() && r.note.empty();
-  summary["stability"] = {{"rows", st.size()}, {"failed", failed}, {"unexplained", unexplained}};
-
-  log << "lobefx run: [5/7] rendering the sphere picture ...\n";
-  {
-    const UnitModel unit(plan.cfg);
-    const RenderedSpheres pic = render_spheres(unit, sphere_materials(plan), 256);
-    write_png((dir / "spheres.png").string(), pic.image);
-    for (const auto& st : pic.stats)
-      summary["picture"].push_back({{"material", st.name},
-                                    {"fixed_max_ulp", st.fixed_max_ulp},
-                                    {"fixed_mean_ulp", st.fixed_mean_ulp},
-                                    {"model_max_ulp", st.model_max_ulp}});
-  }
-
-  log << "lobefx run: [6/7] co-simulating the scene's unit (RTL verilated at run time) ...\n";
+  log << "lobefx run: [3/7] co-simulating the scene's unit (RTL verilated at run time) ...\n";
   cosim::VerilateOptions vo;
   vo.cache_dir = a.cache_dir;
   vo.progress = [&log](const std::string& line) { log << "lobefx run:       " << line << "\n"; };
@@ -133,7 +100,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   const UnitCost& c = plan.cost;
   const long long pixels = static_cast<long long>(scene.width) * scene.height;
   const long long evals = pixels * scene.lights;
-  log << "lobefx run: [7/7] the frame on the RTL: " << evals << " evaluations, cycles counted ...\n";
+  log << "lobefx run: [4/7] the frame on the RTL: " << evals << " evaluations, cycles counted ...\n";
   nlohmann::ordered_json frame = nlohmann::ordered_json::array();
   bool frame_ok = true;
   for (double stall : {0.0, 0.1}) {
@@ -153,6 +120,61 @@ void run_job(Context& ctx, const RunArgs& a) {
                      {"mismatches", rr.mismatches + rr.lost + rr.extra},
                      {"match", match},
                      {"sim_seconds", rr.seconds}});
+  }
+
+  log << "lobefx run: [5/7] error against run time (timed on this CPU) ...\n";
+  ErrorRuntimeOptions eo;
+  {
+    // The RTL's row: the very samples of every material through the verilated
+    // unit, checked bit for bit, then timed bare (no scoreboard).
+    std::vector<cosim::Vector> vs;
+    for (std::size_t i = 0; i < plan.materials.size(); ++i)
+      for (const auto& c : error_runtime_codes(plan, i, eo))
+        vs.push_back({c, static_cast<std::uint32_t>(i)});
+    auto h = unit->make_harness();
+    const auto rr = h->run(cosim::list_source(vs), cosim::RunOptions{});
+    if (!rr.ok())
+      throw std::runtime_error("the RTL differs from the model on the error-against-run-time samples" +
+                               (rr.first ? ":\n" + rr.first->report() : std::string()));
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::uint64_t cycles = h->run_bare(vs);
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    eo.rtl_ns_per_eval = 1e9 * sec / static_cast<double>(vs.size());
+    summary["rtl_sim"] = {{"vectors", vs.size()}, {"cycles", cycles}, {"ns_per_eval", eo.rtl_ns_per_eval}};
+  }
+  const auto er = error_runtime(plan, eo);
+  {
+    auto f = open_report(dir / "error_runtime.csv");
+    write_error_runtime_csv(f, er);
+    auto j = open_report(dir / "error_runtime.json");
+    write_error_runtime_json(j, er);
+    auto g = open_report(dir / "error_runtime.gp");
+    write_error_runtime_gnuplot(g, (dir / "error_runtime.csv").string(),
+                                (dir / "error_runtime.png").string(), er);
+  }
+  const std::string plot = "gnuplot '" + (dir / "error_runtime.gp").string() + "' 2>/dev/null";
+  summary["plot"] = std::system(plot.c_str()) == 0 ? (dir / "error_runtime.png").string() : "";
+
+  log << "lobefx run: [6/7] stability on stiff and extreme cases ...\n";
+  const auto st = stability_table(std::max(5, plan.cfg.k_max), plan.cfg.y_frac);
+  {
+    auto f = open_report(dir / "stability.csv");
+    write_stability_csv(f, st);
+  }
+  std::size_t failed = 0, unexplained = 0;
+  for (const auto& r : st) failed += !r.passed(), unexplained += !r.passed() && r.note.empty();
+  summary["stability"] = {{"rows", st.size()}, {"failed", failed}, {"unexplained", unexplained}};
+
+  log << "lobefx run: [7/7] rendering the sphere picture ...\n";
+  {
+    const UnitModel unit(plan.cfg);
+    const RenderedSpheres pic = render_spheres(unit, sphere_materials(plan), 256);
+    write_png((dir / "spheres.png").string(), pic.image);
+    for (const auto& st : pic.stats)
+      summary["picture"].push_back({{"material", st.name},
+                                    {"fixed_max_ulp", st.fixed_max_ulp},
+                                    {"fixed_mean_ulp", st.fixed_mean_ulp},
+                                    {"model_max_ulp", st.model_max_ulp}});
   }
 
   summary["cost"] = {{"multipliers", c.multipliers.size()},
@@ -220,7 +242,7 @@ void run_job(Context& ctx, const RunArgs& a) {
                   f["match"].get<bool>() ? "equal" : "DIFFERENT");
     o << b;
   }
-  o << "\nreports: plan.json config.txt quant.csv error_runtime.csv"
+  o << "\nreports: plan.json config.txt quant.csv error_runtime.csv error_runtime.json"
     << (summary["plot"].get<std::string>().empty() ? "" : " error_runtime.png")
     << " stability.csv spheres.png summary.json\n";
 }
