@@ -20,7 +20,11 @@ bool simd_fits(const detail::Kernel& K, const UnitConfig& c, const Table& r, con
 }  // namespace
 
 void UnitModel::add_material_arrays(const MaterialConsts& m) {
-  mat_s2k_.push_back(m.s2 | (static_cast<std::int64_t>(m.k) << 56));
+  // {k flags, s2 2^(32 - ws)}: see the AVX2 path below.
+  std::uint64_t e = static_cast<std::uint64_t>(m.s2) << (32 - k_.ws);
+  for (int j = 2; j <= k_.k_max; ++j)
+    if (j <= m.k) e |= std::uint64_t{1} << (63 - (j - 2));
+  mat_s2k_.push_back(static_cast<std::int64_t>(e));
   mat_coef_.push_back(m.coef);
 }
 
@@ -31,11 +35,15 @@ UnitModel::UnitModel(UnitConfig cfg) : cfg_(std::move(cfg)) {
   w_cut_ = w_cut_code(cfg_);
   k_ = make_kernel(cfg_, r_, c_, w_cut_);
   simd_ok_ = simd_fits(k_, cfg_, r_, c_);
-  for (std::size_t i = 0; i + 1 < r_.entries.size(); ++i)
-    r_pair_.push_back((r_.entries[i] << 32) | (r_.entries[i + 1] - r_.entries[i]));
-  for (std::size_t i = 0; i + 1 < c_.entries.size(); ++i)
-    c_pair_.push_back(((c_.entries[i] + (std::int64_t{1} << 30)) << 32) |
-                      static_cast<std::uint32_t>(c_.entries[i + 1] - c_.entries[i]));
+  if (simd_ok_) {
+    const int rsh = 32 - k_.rs - (32 - k_.ts), csh = 32 - k_.cs;  // simd_shape()
+    for (std::size_t i = 0; i + 1 < r_.entries.size(); ++i)
+      r_pair_.push_back((r_.entries[i] << 32) | ((r_.entries[i + 1] - r_.entries[i]) << rsh));
+    for (std::size_t i = 0; i + 1 < c_.entries.size(); ++i)
+      c_pair_.push_back(static_cast<std::int64_t>(
+          (static_cast<std::uint64_t>(c_.entries[i]) << 32) |
+          static_cast<std::uint32_t>((c_.entries[i + 1] - c_.entries[i]) * (std::int64_t{1} << csh))));
+  }
   for (const auto& m : cfg_.materials) {
     mats_.push_back(quantize_material(cfg_, m.n, m.k));
     add_material_arrays(mats_.back());
@@ -225,32 +233,61 @@ Kernel make_kernel(const UnitConfig& c, const Table& r, const Table& ct, std::in
 
 
 // ---- AVX2 batch path ------------------------------------------------------
-// The same integers as the stage functions above, four samples per step. Each
-// 64-bit product is formed from 32 x 32 -> 64 lane multiplies; simd_fits()
-// checks, once per configuration, that every operand fits them, so that no
-// result differs from the scalar path (test_unit_model checks batch == scalar).
+// The same integers as the stage functions above, four samples per step. On
+// the cores this runs on, 64-bit vector shifts, vpmuludq, vpcmpgtq and
+// vpblendvb share few ports, while 32-bit min/max, dword shuffles, adds and
+// vblendvpd (which selects by the sign bit) are cheap. So each rounding
+// product is scaled to 2^32, where the rounded value is the high dword
+// (read with a shuffle instead of a shift), and every compare is a sign test.
+//   Q = q 2^a with a = 32 - ts:  theta2 = Qh r + hi32(Ql r + t_half 2^a)
+//   R pair {R[i] (high), (R[i+1] - R[i]) 2^(32-rs-a) (low)}, fr 2^a = Q & ..:
+//       r = hi32(R[i] 2^32 + lo fr_a + r_half 2^(32-rs))
+//   material {k flags (top k_max - 1 bits), s2 2^b (low)} with b = 32 - ws:
+//       w_r = sh th 2^32 + sh tl + sl th + hi32(sl tl + w_half 2^b)
+//   C pair {C[i] (high), (C[i+1] - C[i]) 2^(32-cs) (low, signed)}:
+//       c_i = hi32(C[i] 2^32 + lo f_c + c_half 2^(32-cs))
+// Bit j of the k flags, from the top, is set when j + 2 <= k: the power
+// stage multiplies by 1.0 (exact) instead of c once j > k. simd_fits()
+// checks, once per configuration, that every operand fits these lanes, so
+// that no result differs from the scalar path (test_unit_model checks it).
+struct SimdShape {
+  int a = 0, b = 0;  // the scalings of q and s2
+};
+SimdShape simd_shape(const Kernel& K) { return {32 - K.ts, 32 - K.ws}; }
+
 bool simd_fits(const Kernel& K, const UnitConfig& c, const Table& r, const Table& ct) {
   if (!__builtin_cpu_supports("avx2")) return false;
   using U = unsigned __int128;
-  const U two32 = U{1} << 32, two64 = U{1} << 64;
-  if (K.qs < -62 || K.rs > 32 || K.cs > 31 || K.ws < 1 || K.ws > 32 || K.ts > 63) return false;
+  const U two32 = U{1} << 32, two62 = U{1} << 62;
+  const SimdShape S = simd_shape(K);
+  if (K.ts > 32 || K.ws > 32 || K.ws < 1 || K.rs + S.a > 32 || K.cs > 31 || K.cs < 1) return false;
+  if (K.qs - S.a < -62 || K.qs - S.a > 62 || K.k_max > 16) return false;
+  if (c.input_bits > 30 || K.two >= (std::int64_t{1} << 61)) return false;  // q_full, d in the lanes
+  const U qmax = static_cast<U>(K.q_max) << S.a;
+  if (qmax >= two62) return false;
   std::int64_t rmax = 0;
   for (std::size_t i = 0; i < r.entries.size(); ++i) {
     if (r.entries[i] < 0 || r.entries[i] >= (std::int64_t{1} << 32)) return false;
-    if (i && (r.entries[i] < r.entries[i - 1] || r.entries[i] - r.entries[i - 1] >= (std::int64_t{1} << 31))) return false;
+    if (i && (r.entries[i] < r.entries[i - 1] ||
+              static_cast<U>(r.entries[i] - r.entries[i - 1]) << (32 - K.rs - S.a) >= two32))
+      return false;
     rmax = std::max(rmax, r.entries[i]);
   }
-  for (std::size_t i = 1; i < ct.entries.size(); ++i)
-    if (std::abs(ct.entries[i] - ct.entries[i - 1]) >= (std::int64_t{1} << 31)) return false;
-  for (auto e : ct.entries)
-    if (e < -(std::int64_t{1} << 30) || e >= (std::int64_t{1} << 31)) return false;
-  if (c.s2_int + c.s2_frac > 56) return false;
-  const U qmax = static_cast<U>(K.q_max);
-  if ((qmax >> 32) * static_cast<U>(rmax) >= two32) return false;      // qh * r in 32 bits
-  if (qmax * static_cast<U>(rmax) + K.t_half >= two64) return false;   // q * r in 64 bits
-  const U s2max = U{1} << (c.s2_int + c.s2_frac), tmax = static_cast<U>(K.t_max) + 1;
-  if ((s2max >> 32) * two32 + (tmax >> 32) * two32 >= two64) return false;  // the middle term
-  if (c.coef_int + c.coef_frac > 32 || c.c_frac > 30 || c.y_frac > 30) return false;
+  // theta2 never saturates, and its high dword times s2's fits the lanes.
+  const U tmax = ((qmax * static_cast<U>(rmax) + (static_cast<U>(K.t_half) << S.a)) >> 32);
+  if (tmax > static_cast<U>(K.t_max)) return false;
+  const U s2max = (U{1} << (c.s2_int + c.s2_frac)) << S.b;
+  if (s2max >= (U{1} << (64 - std::max(K.k_max - 1, 2)))) return false;
+  if ((s2max >> 32) * (tmax >> 32) >= two32) return false;                // sh th
+  if ((s2max >> 32) * two32 + two32 * ((tmax >> 32) + 1) >= U{1} << 64) return false;  // sh tl + sl th
+  if ((s2max * (tmax + 1)) >> 32 >= two62 || static_cast<U>(K.w_cut) >= two62) return false;  // w_r
+  for (std::size_t i = 0; i < ct.entries.size(); ++i) {
+    if (ct.entries[i] < -(std::int64_t{1} << 31) || ct.entries[i] >= (std::int64_t{1} << 31)) return false;
+    if (i && std::abs(ct.entries[i] - ct.entries[i - 1]) >= (std::int64_t{1} << (31 - (32 - K.cs))))
+      return false;
+  }
+  if (c.c_frac > 30 || c.y_frac > 31) return false;  // c, p, y in one dword; 1.0 < 2^31
+  if (c.coef_int + c.coef_frac > 32 || K.os > 63) return false;
   return true;
 }
 
@@ -261,9 +298,17 @@ namespace {
 #define LFX_AVX2 __attribute__((target("avx2")))
 
 LFX_AVX2 inline __m256i set1(std::int64_t v) { return _mm256_set1_epi64x(v); }
-LFX_AVX2 inline __m256i sel(__m256i a, __m256i b, __m256i m) { return _mm256_blendv_epi8(a, b, m); }
+// a where m's sign bit is clear, b where it is set (one cheap blend per lane).
+LFX_AVX2 inline __m256i sel_neg(__m256i a, __m256i b, __m256i m) {
+  return _mm256_castpd_si256(
+      _mm256_blendv_pd(_mm256_castsi256_pd(a), _mm256_castsi256_pd(b), _mm256_castsi256_pd(m)));
+}
 LFX_AVX2 inline __m256i srl(__m256i v, int s) { return _mm256_srl_epi64(v, _mm_cvtsi32_si128(s)); }
 LFX_AVX2 inline __m256i sll(__m256i v, int s) { return _mm256_sll_epi64(v, _mm_cvtsi32_si128(s)); }
+// The high dword of each lane in both dwords (a shuffle, not a shift).
+LFX_AVX2 inline __m256i hi_both(__m256i v) { return _mm256_shuffle_epi32(v, 0xf5); }
+// The high dword of each lane, zero-extended.
+LFX_AVX2 inline __m256i hi32(__m256i v) { return _mm256_blend_epi32(hi_both(v), _mm256_setzero_si256(), 0xaa); }
 // Four table reads at the lanes' indices. Plain loads: on the AMD cores this
 // was measured on they beat vpgatherqq.
 LFX_AVX2 inline __m256i lookup4(const long long* t, __m256i idx) {
@@ -275,32 +320,38 @@ LFX_AVX2 inline __m256i load4(const std::int32_t* p) {
   return _mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
 }
 
-LFX_AVX2 void batch_avx2(const Kernel& K, const std::int64_t* RP, const std::int64_t* CP,
-                         const std::int64_t* ms2k, const std::int64_t* mcoef,
-                         const InputBatch& b, std::size_t base, std::size_t n, std::int64_t* y,
-                         std::int64_t* out) {
+struct SimdArgs {
+  const Kernel* K;
+  SimdShape S;
+  const long long *R, *C, *mat, *coef;
+};
+
+LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t base, std::size_t n,
+                         std::int64_t* y, std::int64_t* out) {
+  const Kernel& K = *A.K;
   const __m256i zero = _mm256_setzero_si256();
-  const __m256i two_m1 = set1(K.two - 1), two = set1(K.two), q_half = set1(K.q_half), q_max = set1(K.q_max);
-  const __m256i r_mask = set1(K.r_mask), r_half = set1(K.r_half);
-  const __m256i t_half = set1(static_cast<std::int64_t>(K.t_half)), t_max = set1(K.t_max);
-  const __m256i w_half = set1(static_cast<std::int64_t>(K.w_half)), w_cut_m1 = set1(K.w_cut - 1);
-  const __m256i c_mask = set1(K.c_mask), c_half = set1(K.c_half), one = set1(K.one);
-  const __m256i bias = set1(std::int64_t{1} << 62), unbias = set1(std::int64_t{1} << (62 - K.cs));
-  const __m256i p_half = set1(K.p_half), y_half = set1(K.y_half);
+  const __m256i two = set1(K.two), q_half = set1(K.q_half);
+  const __m256i q_low = set1(~((std::int64_t{1} << A.S.a) - 1)), q_max = set1(K.q_max << A.S.a);
+  const int q_shift = K.qs - A.S.a, r_shift = K.rs + A.S.a;
+  const __m256i r_mask = set1((std::int64_t{1} << r_shift) - 1);
+  const __m256i r_half = set1(K.r_half << (32 - K.rs)), hi_mask = set1(~std::int64_t{0xffffffff});
+  const __m256i t_half = set1(static_cast<std::int64_t>(K.t_half << A.S.a));
+  const __m256i w_half = set1(static_cast<std::int64_t>(K.w_half << A.S.b)), w_cut = set1(K.w_cut);
+  const __m256i sh_mask = set1(K.k_max > 1 ? (std::int64_t{1} << (33 - K.k_max)) - 1 : 0xffffffff);
+  const __m256i c_mask = set1(K.c_mask), c_half = set1(K.c_half << (32 - K.cs));
+  const __m256i one = set1(K.one), one32 = _mm256_set1_epi32(static_cast<std::int32_t>(K.one));
+  const __m256i p_half = set1(K.p_half), y_half = set1(K.y_half), low32 = set1(0xffffffff);
   const __m256i o_half = set1(static_cast<std::int64_t>(K.o_half)), o_max = set1(K.o_max);
-  const auto* R64 = reinterpret_cast<const long long*>(RP);
-  const auto* C64 = reinterpret_cast<const long long*>(CP);
-  const __m256i low56 = set1((std::int64_t{1} << 56) - 1), c_off = set1(std::int64_t{1} << 30);
-  // Three passes over the block, each with short dependency chains, so that
-  // many independent lanes are in flight (one pass per two stages).
+  // Three passes over the block (stages 1-2, 3-4, 5), each with short
+  // dependency chains, so that many independent groups are in flight.
   constexpr std::size_t kMax = 128 / 4;
-  __m256i TH[kMax], Z[kMax], S[kMax], W[kMax];
+  __m256i TH[kMax], OK[kMax], CV[kMax], MAT[kMax];
   const std::size_t steps = n / 4;  // n <= 128, a multiple of 4
   for (std::size_t j = 0; j < steps; ++j) {
     const std::size_t at = base + 4 * j;
     const __m256i n0 = load4(b.nx + at), n1 = load4(b.ny + at), n2 = load4(b.nz + at);
     const __m256i h0 = load4(b.hx + at), h1 = load4(b.hy + at), h2 = load4(b.hz + at);
-    // Stage 1.
+    // Stage 1; OK: sign set while the sample is neither behind (t_le0) nor cut.
     __m256i qf;
     if (K.chord) {
       const __m256i d0 = _mm256_sub_epi64(n0, h0), d1 = _mm256_sub_epi64(n1, h1), d2 = _mm256_sub_epi64(n2, h2);
@@ -310,73 +361,57 @@ LFX_AVX2 void batch_avx2(const Kernel& K, const std::int64_t* RP, const std::int
       const __m256i p = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(n0, h0), _mm256_mul_epi32(n1, h1)),
                                          _mm256_mul_epi32(n2, h2));
       qf = _mm256_sub_epi64(two, _mm256_add_epi64(p, p));
-      qf = sel(qf, zero, _mm256_cmpgt_epi64(zero, qf));
+      qf = sel_neg(qf, zero, qf);
     }
-    Z[j] = _mm256_cmpgt_epi64(qf, two_m1);
-    __m256i q = K.qs >= 0 ? srl(_mm256_add_epi64(qf, q_half), K.qs) : sll(qf, -K.qs);
-    q = sel(q, q_max, _mm256_cmpgt_epi64(q, q_max));
+    OK[j] = _mm256_sub_epi64(qf, two);
+    // Q = q 2^a (q's rounding, then a zero bits), saturated.
+    const __m256i qr = _mm256_add_epi64(qf, q_half);
+    __m256i Q = _mm256_and_si256(q_shift >= 0 ? srl(qr, q_shift) : sll(qr, -q_shift), q_low);
+    Q = sel_neg(Q, q_max, _mm256_sub_epi64(q_max, Q));
     // Stage 2.
-    const __m256i ir = srl(q, K.rs), fr = _mm256_and_si256(q, r_mask);
-    const __m256i rp = lookup4(R64, ir);  // {r0, r1 - r0}
-    const __m256i r = _mm256_add_epi64(_mm256_srli_epi64(rp, 32),
-                                       srl(_mm256_add_epi64(_mm256_mul_epu32(rp, fr), r_half), K.rs));
-    const __m256i qr = _mm256_add_epi64(_mm256_mul_epu32(q, r), _mm256_slli_epi64(_mm256_mul_epu32(_mm256_srli_epi64(q, 32), r), 32));
-    const __m256i th = srl(_mm256_add_epi64(qr, t_half), K.ts);
-    TH[j] = sel(th, t_max, _mm256_cmpgt_epi64(th, t_max));
+    const __m256i rp = lookup4(A.R, srl(Q, r_shift));
+    const __m256i rv = _mm256_add_epi64(_mm256_and_si256(rp, hi_mask),
+                                        _mm256_add_epi64(_mm256_mul_epu32(rp, _mm256_and_si256(Q, r_mask)), r_half));
+    const __m256i r = hi_both(rv);
+    TH[j] = _mm256_add_epi64(_mm256_mul_epu32(hi_both(Q), r), hi32(_mm256_add_epi64(_mm256_mul_epu32(Q, r), t_half)));
   }
   for (std::size_t j = 0; j < steps; ++j) {
-    const std::size_t at = base + 4 * j;
-    std::uint64_t m4;
-    std::memcpy(&m4, b.material + at, sizeof m4);
-    const __m256i mi = _mm256_cvtepu16_epi64(_mm_cvtsi64_si128(static_cast<long long>(m4)));
-    // Stage 3: s2 * theta2 from 32-bit halves; (H 2^64 + M 2^32 + P + half) >> ws.
+    const std::uint16_t* mi = b.material + base + 4 * j;
+    const __m256i mat = _mm256_set_epi64x(A.mat[mi[3]], A.mat[mi[2]], A.mat[mi[1]], A.mat[mi[0]]);
+    MAT[j] = mat;
+    // Stage 3.
     const __m256i th = TH[j];
-    const __m256i s2k = lookup4(reinterpret_cast<const long long*>(ms2k), mi);
-    S[j] = s2k;
-    const __m256i s2 = _mm256_and_si256(s2k, low56);
-    const __m256i sh = _mm256_srli_epi64(s2, 32), thh = _mm256_srli_epi64(th, 32);
-    const __m256i P = _mm256_mul_epu32(s2, th);
-    const __m256i M = _mm256_add_epi64(_mm256_mul_epu32(sh, th), _mm256_mul_epu32(s2, thh));
+    const __m256i thh = hi_both(th), sh = _mm256_and_si256(hi_both(mat), sh_mask);
     const __m256i H = _mm256_mul_epu32(sh, thh);
-    const __m256i wr = _mm256_add_epi64(_mm256_add_epi64(sll(H, 64 - K.ws), sll(M, 32 - K.ws)),
-                                        srl(_mm256_add_epi64(P, w_half), K.ws));
-    const __m256i cut = _mm256_cmpgt_epi64(wr, w_cut_m1);
-    Z[j] = _mm256_or_si256(Z[j], cut);
-    W[j] = _mm256_andnot_si256(cut, wr);
+    const __m256i M = _mm256_add_epi64(_mm256_mul_epu32(sh, th), _mm256_mul_epu32(mat, thh));
+    const __m256i wr = _mm256_add_epi64(_mm256_add_epi64(_mm256_bslli_epi128(H, 4), M),
+                                        hi32(_mm256_add_epi64(_mm256_mul_epu32(mat, th), w_half)));
+    const __m256i live = _mm256_sub_epi64(wr, w_cut);  // sign set: not cut
+    OK[j] = _mm256_and_si256(OK[j], live);
+    const __m256i w = sel_neg(zero, wr, live);
+    // Stage 4 up to the interpolation; c_i ends in the high dword.
+    const __m256i cp = lookup4(A.C, srl(w, K.cs));
+    CV[j] = _mm256_add_epi64(_mm256_and_si256(cp, hi_mask),
+                             _mm256_add_epi64(_mm256_mul_epi32(cp, _mm256_and_si256(w, c_mask)), c_half));
   }
   for (std::size_t j = 0; j < steps; ++j) {
     const std::size_t at = base + 4 * j;
-    // Stage 4: floor shift of a signed value as a logical shift of value + 2^62.
-    const __m256i w = W[j];
-    const __m256i ic = srl(w, K.cs), fc = _mm256_and_si256(w, c_mask);
-    const __m256i cp = lookup4(C64, ic);  // {c0 + 2^30, c1 - c0}
-    const __m256i c0 = _mm256_sub_epi64(_mm256_srli_epi64(cp, 32), c_off);
-    const __m256i t = _mm256_add_epi64(_mm256_mul_epi32(cp, fc), c_half);
-    __m256i c = _mm256_add_epi64(c0, _mm256_sub_epi64(srl(_mm256_add_epi64(t, bias), K.cs), unbias));
-    c = sel(c, zero, _mm256_cmpgt_epi64(zero, c));
-    c = sel(c, one, _mm256_cmpgt_epi64(c, one));
-    // Stage 5.
-    const __m256i k = _mm256_srli_epi64(S[j], 56);
-    __m256i p = c;
+    // The clamp on dwords, then stage 5: times c while j <= k, else times 1.0.
+    const __m256i c = _mm256_min_epi32(_mm256_max_epi32(hi_both(CV[j]), zero), one32);
+    __m256i p = _mm256_and_si256(c, low32), kf = MAT[j];
     for (int jj = 2; jj <= K.k_max; ++jj) {
-      const __m256i next = srl(_mm256_add_epi64(_mm256_mul_epu32(p, c), p_half), K.pf);
-      p = sel(p, next, _mm256_cmpgt_epi64(k, set1(jj - 1)));
+      p = srl(_mm256_add_epi64(_mm256_mul_epu32(p, sel_neg(one, c, kf)), p_half), K.pf);
+      kf = _mm256_add_epi64(kf, kf);
     }
-    const __m256i yy = _mm256_andnot_si256(Z[j], srl(_mm256_add_epi64(p, y_half), K.ys));
+    const __m256i yy = sel_neg(zero, srl(_mm256_add_epi64(p, y_half), K.ys), OK[j]);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(y + at), yy);
-  }
-  if (out) {
-    for (std::size_t j = 0; j < steps; ++j) {
-      const std::size_t at = base + 4 * j;
+    if (out) {
       __m256i o = zero;
       if (K.normalise) {
-        std::uint64_t m4;
-        std::memcpy(&m4, b.material + at, sizeof m4);
-        const __m256i mi = _mm256_cvtepu16_epi64(_mm_cvtsi64_si128(static_cast<long long>(m4)));
-        const __m256i cf = lookup4(reinterpret_cast<const long long*>(mcoef), mi);
-        const __m256i yy = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(y + at));
+        const std::uint16_t* mi = b.material + at;
+        const __m256i cf = _mm256_set_epi64x(A.coef[mi[3]], A.coef[mi[2]], A.coef[mi[1]], A.coef[mi[0]]);
         o = srl(_mm256_add_epi64(_mm256_mul_epu32(cf, yy), o_half), K.os);
-        o = sel(o, o_max, _mm256_cmpgt_epi64(o, o_max));
+        o = sel_neg(o, o_max, _mm256_sub_epi64(o_max, o));
       }
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + at), o);
     }
@@ -576,7 +611,11 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
     std::size_t done = 0;
     if (simd_ok_) {
       done = n & ~std::size_t{3};
-      batch_avx2(k_, r_pair_.data(), c_pair_.data(), mat_s2k_.data(), mat_coef_.data(), b, base, done, y, out);
+      const SimdArgs A{&k_, simd_shape(k_), reinterpret_cast<const long long*>(r_pair_.data()),
+                       reinterpret_cast<const long long*>(c_pair_.data()),
+                       reinterpret_cast<const long long*>(mat_s2k_.data()),
+                       reinterpret_cast<const long long*>(mat_coef_.data())};
+      batch_avx2(A, b, base, done, y, out);
     }
     if (done < n) {
       if (is_default)
