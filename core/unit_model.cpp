@@ -343,41 +343,59 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
   const __m256i p_half = set1(K.p_half), y_half = set1(K.y_half), low32 = set1(0xffffffff);
   const __m256i o_half = set1(static_cast<std::int64_t>(K.o_half)), o_max = set1(K.o_max);
   // Three passes over the block (stages 1-2, 3-4, 5), each with short
-  // dependency chains, so that many independent groups are in flight.
+  // dependency chains, so that many independent groups are in flight. Eight
+  // samples enter as 32-bit lanes: group 2g holds the even samples of the
+  // g-th eight, group 2g + 1 the odd ones (dwords moved down by a shuffle).
   constexpr std::size_t kMax = 128 / 4;
   __m256i TH[kMax], OK[kMax], CV[kMax], MAT[kMax];
-  const std::size_t steps = n / 4;  // n <= 128, a multiple of 4
-  for (std::size_t j = 0; j < steps; ++j) {
-    const std::size_t at = base + 4 * j;
-    const __m256i n0 = load4(b.nx + at), n1 = load4(b.ny + at), n2 = load4(b.nz + at);
-    const __m256i h0 = load4(b.hx + at), h1 = load4(b.hy + at), h2 = load4(b.hz + at);
-    // Stage 1; OK: sign set while the sample is neither behind (t_le0) nor cut.
-    __m256i qf;
+  const std::size_t steps = n / 4;  // n <= 128, a multiple of 8
+  auto ld8 = [&](const std::int32_t* p) LFX_AVX2 __attribute__((always_inline)) {
+    return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+  };
+  for (std::size_t g = 0; g < steps / 2; ++g) {
+    const std::size_t at = base + 8 * g;
+    const __m256i n0 = ld8(b.nx + at), n1 = ld8(b.ny + at), n2 = ld8(b.nz + at);
+    const __m256i h0 = ld8(b.hx + at), h1 = ld8(b.hy + at), h2 = ld8(b.hz + at);
+    __m256i QF[2];
     if (K.chord) {
-      const __m256i d0 = _mm256_sub_epi64(n0, h0), d1 = _mm256_sub_epi64(n1, h1), d2 = _mm256_sub_epi64(n2, h2);
-      qf = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(d0, d0), _mm256_mul_epi32(d1, d1)),
-                            _mm256_mul_epi32(d2, d2));
+      // Stage 1: d_i in 32 bits (|d| < 2^B), squared from the low dwords.
+      const __m256i d0 = _mm256_sub_epi32(n0, h0), d1 = _mm256_sub_epi32(n1, h1), d2 = _mm256_sub_epi32(n2, h2);
+      const __m256i e0 = hi_both(d0), e1 = hi_both(d1), e2 = hi_both(d2);
+      QF[0] = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(d0, d0), _mm256_mul_epi32(d1, d1)),
+                               _mm256_mul_epi32(d2, d2));
+      QF[1] = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(e0, e0), _mm256_mul_epi32(e1, e1)),
+                               _mm256_mul_epi32(e2, e2));
     } else {
-      const __m256i p = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(n0, h0), _mm256_mul_epi32(n1, h1)),
-                                         _mm256_mul_epi32(n2, h2));
-      qf = _mm256_sub_epi64(two, _mm256_add_epi64(p, p));
-      qf = sel_neg(qf, zero, qf);
+      const __m256i p0 = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(n0, h0), _mm256_mul_epi32(n1, h1)),
+                                          _mm256_mul_epi32(n2, h2));
+      const __m256i p1 = _mm256_add_epi64(
+          _mm256_add_epi64(_mm256_mul_epi32(hi_both(n0), hi_both(h0)), _mm256_mul_epi32(hi_both(n1), hi_both(h1))),
+          _mm256_mul_epi32(hi_both(n2), hi_both(h2)));
+      for (int e = 0; e < 2; ++e) {
+        QF[e] = _mm256_sub_epi64(two, _mm256_add_epi64(e ? p1 : p0, e ? p1 : p0));
+        QF[e] = sel_neg(QF[e], zero, QF[e]);
+      }
     }
-    OK[j] = _mm256_sub_epi64(qf, two);
-    // Q = q 2^a (q's rounding, then a zero bits), saturated.
-    const __m256i qr = _mm256_add_epi64(qf, q_half);
-    __m256i Q = _mm256_and_si256(q_shift >= 0 ? srl(qr, q_shift) : sll(qr, -q_shift), q_low);
-    Q = sel_neg(Q, q_max, _mm256_sub_epi64(q_max, Q));
-    // Stage 2.
-    const __m256i rp = lookup4(A.R, srl(Q, r_shift));
-    const __m256i rv = _mm256_add_epi64(_mm256_and_si256(rp, hi_mask),
-                                        _mm256_add_epi64(_mm256_mul_epu32(rp, _mm256_and_si256(Q, r_mask)), r_half));
-    const __m256i r = hi_both(rv);
-    TH[j] = _mm256_add_epi64(_mm256_mul_epu32(hi_both(Q), r), hi32(_mm256_add_epi64(_mm256_mul_epu32(Q, r), t_half)));
+    for (int e = 0; e < 2; ++e) {
+      const std::size_t j = 2 * g + e;
+      const __m256i qf = QF[e];
+      // OK: sign set while the sample is neither behind (t_le0) nor cut.
+      OK[j] = _mm256_sub_epi64(qf, two);
+      // Q = q 2^a (q's rounding, then a zero bits), saturated.
+      const __m256i qr = _mm256_add_epi64(qf, q_half);
+      __m256i Q = _mm256_and_si256(q_shift >= 0 ? srl(qr, q_shift) : sll(qr, -q_shift), q_low);
+      Q = sel_neg(Q, q_max, _mm256_sub_epi64(q_max, Q));
+      // Stage 2.
+      const __m256i rp = lookup4(A.R, srl(Q, r_shift));
+      const __m256i rv = _mm256_add_epi64(_mm256_and_si256(rp, hi_mask),
+                                          _mm256_add_epi64(_mm256_mul_epu32(rp, _mm256_and_si256(Q, r_mask)), r_half));
+      const __m256i r = hi_both(rv);
+      TH[j] = _mm256_add_epi64(_mm256_mul_epu32(hi_both(Q), r), hi32(_mm256_add_epi64(_mm256_mul_epu32(Q, r), t_half)));
+    }
   }
   for (std::size_t j = 0; j < steps; ++j) {
-    const std::uint16_t* mi = b.material + base + 4 * j;
-    const __m256i mat = _mm256_set_epi64x(A.mat[mi[3]], A.mat[mi[2]], A.mat[mi[1]], A.mat[mi[0]]);
+    const std::uint16_t* mi = b.material + base + 8 * (j / 2) + (j & 1);  // every other sample
+    const __m256i mat = _mm256_set_epi64x(A.mat[mi[6]], A.mat[mi[4]], A.mat[mi[2]], A.mat[mi[0]]);
     MAT[j] = mat;
     // Stage 3.
     const __m256i th = TH[j];
@@ -394,26 +412,41 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
     CV[j] = _mm256_add_epi64(_mm256_and_si256(cp, hi_mask),
                              _mm256_add_epi64(_mm256_mul_epi32(cp, _mm256_and_si256(w, c_mask)), c_half));
   }
-  for (std::size_t j = 0; j < steps; ++j) {
-    const std::size_t at = base + 4 * j;
-    // The clamp on dwords, then stage 5: times c while j <= k, else times 1.0.
-    const __m256i c = _mm256_min_epi32(_mm256_max_epi32(hi_both(CV[j]), zero), one32);
-    __m256i p = _mm256_and_si256(c, low32), kf = MAT[j];
-    for (int jj = 2; jj <= K.k_max; ++jj) {
-      p = srl(_mm256_add_epi64(_mm256_mul_epu32(p, sel_neg(one, c, kf)), p_half), K.pf);
-      kf = _mm256_add_epi64(kf, kf);
-    }
-    const __m256i yy = sel_neg(zero, srl(_mm256_add_epi64(p, y_half), K.ys), OK[j]);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(y + at), yy);
-    if (out) {
-      __m256i o = zero;
-      if (K.normalise) {
-        const std::uint16_t* mi = b.material + at;
-        const __m256i cf = _mm256_set_epi64x(A.coef[mi[3]], A.coef[mi[2]], A.coef[mi[1]], A.coef[mi[0]]);
-        o = srl(_mm256_add_epi64(_mm256_mul_epu32(cf, yy), o_half), K.os);
-        o = sel_neg(o, o_max, _mm256_sub_epi64(o_max, o));
+  // Even and odd lanes back in sample order: {0 2 4 6}, {1 3 5 7} -> {0 1 2 3}, {4 5 6 7}.
+  auto store8 = [&](std::int64_t* dst, __m256i ev, __m256i od) LFX_AVX2 __attribute__((always_inline)) {
+    const __m256i lo = _mm256_unpacklo_epi64(ev, od), hi = _mm256_unpackhi_epi64(ev, od);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), _mm256_permute2x128_si256(lo, hi, 0x20));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + 4), _mm256_permute2x128_si256(lo, hi, 0x31));
+  };
+  for (std::size_t g = 0; g < steps / 2; ++g) {
+    const std::size_t at = base + 8 * g;
+    __m256i YY[2];
+    for (int e = 0; e < 2; ++e) {
+      const std::size_t j = 2 * g + e;
+      // The clamp on dwords, then stage 5: times c while j <= k, else times 1.0.
+      const __m256i c = _mm256_min_epi32(_mm256_max_epi32(hi_both(CV[j]), zero), one32);
+      __m256i p = _mm256_and_si256(c, low32), kf = MAT[j];
+      // Unrolled to the largest k_max (one predictable branch a stage).
+#pragma GCC unroll 16
+      for (int jj = 2; jj <= 16; ++jj) {
+        if (jj > K.k_max) break;
+        p = srl(_mm256_add_epi64(_mm256_mul_epu32(p, sel_neg(one, c, kf)), p_half), K.pf);
+        kf = _mm256_add_epi64(kf, kf);
       }
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + at), o);
+      YY[e] = sel_neg(zero, srl(_mm256_add_epi64(p, y_half), K.ys), OK[j]);
+    }
+    store8(y + at, YY[0], YY[1]);
+    if (out) {
+      __m256i O[2] = {zero, zero};
+      if (K.normalise) {
+        for (int e = 0; e < 2; ++e) {
+          const std::uint16_t* mi = b.material + at + e;
+          const __m256i cf = _mm256_set_epi64x(A.coef[mi[6]], A.coef[mi[4]], A.coef[mi[2]], A.coef[mi[0]]);
+          const __m256i o = srl(_mm256_add_epi64(_mm256_mul_epu32(cf, YY[e]), o_half), K.os);
+          O[e] = sel_neg(o, o_max, _mm256_sub_epi64(o_max, o));
+        }
+      }
+      store8(out + at, O[0], O[1]);
     }
   }
 }
@@ -610,7 +643,7 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
     }
     std::size_t done = 0;
     if (simd_ok_) {
-      done = n & ~std::size_t{3};
+      done = n & ~std::size_t{7};
       const SimdArgs A{&k_, simd_shape(k_), reinterpret_cast<const long long*>(r_pair_.data()),
                        reinterpret_cast<const long long*>(c_pair_.data()),
                        reinterpret_cast<const long long*>(mat_s2k_.data()),
