@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -347,7 +348,8 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
   // samples enter as 32-bit lanes: group 2g holds the even samples of the
   // g-th eight, group 2g + 1 the odd ones (dwords moved down by a shuffle).
   constexpr std::size_t kMax = 128 / 4;
-  __m256i TH[kMax], OK[kMax], CV[kMax], MAT[kMax];
+  __m256i TH[kMax], CV[kMax];
+  const __m256i sign = set1(std::numeric_limits<std::int64_t>::min());
   const std::size_t steps = n / 4;  // n <= 128, a multiple of 8
   auto ld8 = [&](const std::int32_t* p) LFX_AVX2 __attribute__((always_inline)) {
     return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
@@ -379,8 +381,8 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
     for (int e = 0; e < 2; ++e) {
       const std::size_t j = 2 * g + e;
       const __m256i qf = QF[e];
-      // OK: sign set while the sample is neither behind (t_le0) nor cut.
-      OK[j] = _mm256_sub_epi64(qf, two);
+      // Sign set while the sample is not behind (t_le0).
+      const __m256i front = _mm256_sub_epi64(qf, two);
       // Q = q 2^a (q's rounding, then a zero bits), saturated.
       const __m256i qr = _mm256_add_epi64(qf, q_half);
       __m256i Q = _mm256_and_si256(q_shift >= 0 ? srl(qr, q_shift) : sll(qr, -q_shift), q_low);
@@ -390,27 +392,30 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
       const __m256i rv = _mm256_add_epi64(_mm256_and_si256(rp, hi_mask),
                                           _mm256_add_epi64(_mm256_mul_epu32(rp, _mm256_and_si256(Q, r_mask)), r_half));
       const __m256i r = hi_both(rv);
-      TH[j] = _mm256_add_epi64(_mm256_mul_epu32(hi_both(Q), r), hi32(_mm256_add_epi64(_mm256_mul_epu32(Q, r), t_half)));
+      const __m256i th = _mm256_add_epi64(_mm256_mul_epu32(hi_both(Q), r), hi32(_mm256_add_epi64(_mm256_mul_epu32(Q, r), t_half)));
+      TH[j] = _mm256_or_si256(th, _mm256_andnot_si256(front, sign));  // theta2, and t_le0 as the sign bit
     }
   }
   for (std::size_t j = 0; j < steps; ++j) {
     const std::uint16_t* mi = b.material + base + 8 * (j / 2) + (j & 1);  // every other sample
     const __m256i mat = _mm256_set_epi64x(A.mat[mi[6]], A.mat[mi[4]], A.mat[mi[2]], A.mat[mi[0]]);
-    MAT[j] = mat;
     // Stage 3.
-    const __m256i th = TH[j];
-    const __m256i thh = hi_both(th), sh = _mm256_and_si256(hi_both(mat), sh_mask);
+    const __m256i th = _mm256_andnot_si256(sign, TH[j]);
+    const __m256i mhi = hi_both(mat);  // the k flags at the top of the low dword
+    const __m256i thh = hi_both(th), sh = _mm256_and_si256(mhi, sh_mask);
     const __m256i H = _mm256_mul_epu32(sh, thh);
     const __m256i M = _mm256_add_epi64(_mm256_mul_epu32(sh, th), _mm256_mul_epu32(mat, thh));
     const __m256i wr = _mm256_add_epi64(_mm256_add_epi64(_mm256_bslli_epi128(H, 4), M),
                                         hi32(_mm256_add_epi64(_mm256_mul_epu32(mat, th), w_half)));
     const __m256i live = _mm256_sub_epi64(wr, w_cut);  // sign set: not cut
-    OK[j] = _mm256_and_si256(OK[j], live);
+    const __m256i ok = _mm256_andnot_si256(TH[j], live);  // sign set: neither behind nor cut
     const __m256i w = sel_neg(zero, wr, live);
-    // Stage 4 up to the interpolation; c_i ends in the high dword.
+    // Stage 4 up to the interpolation: CV = {c_i (high dword), k flags (low)},
+    // or 0 where y is 0 (c = 0 gives y = 0 exactly).
     const __m256i cp = lookup4(A.C, srl(w, K.cs));
-    CV[j] = _mm256_add_epi64(_mm256_and_si256(cp, hi_mask),
-                             _mm256_add_epi64(_mm256_mul_epi32(cp, _mm256_and_si256(w, c_mask)), c_half));
+    const __m256i cv = _mm256_add_epi64(_mm256_and_si256(cp, hi_mask),
+                                        _mm256_add_epi64(_mm256_mul_epi32(cp, _mm256_and_si256(w, c_mask)), c_half));
+    CV[j] = sel_neg(zero, _mm256_blend_epi32(cv, mhi, 0x55), ok);
   }
   // Even and odd lanes back in sample order: {0 2 4 6}, {1 3 5 7} -> {0 1 2 3}, {4 5 6 7}.
   auto store8 = [&](std::int64_t* dst, __m256i ev, __m256i od) LFX_AVX2 __attribute__((always_inline)) {
@@ -425,15 +430,17 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
       const std::size_t j = 2 * g + e;
       // The clamp on dwords, then stage 5: times c while j <= k, else times 1.0.
       const __m256i c = _mm256_min_epi32(_mm256_max_epi32(hi_both(CV[j]), zero), one32);
-      __m256i p = _mm256_and_si256(c, low32), kf = MAT[j];
+      __m256i p = _mm256_and_si256(c, low32), kf = CV[j];
       // Unrolled to the largest k_max (one predictable branch a stage).
 #pragma GCC unroll 16
       for (int jj = 2; jj <= 16; ++jj) {
         if (jj > K.k_max) break;
-        p = srl(_mm256_add_epi64(_mm256_mul_epu32(p, sel_neg(one, c, kf)), p_half), K.pf);
-        kf = _mm256_add_epi64(kf, kf);
+        const __m256i m = _mm256_castps_si256(
+            _mm256_blendv_ps(_mm256_castsi256_ps(one), _mm256_castsi256_ps(c), _mm256_castsi256_ps(kf)));
+        p = srl(_mm256_add_epi64(_mm256_mul_epu32(p, m), p_half), K.pf);
+        kf = _mm256_add_epi32(kf, kf);
       }
-      YY[e] = sel_neg(zero, srl(_mm256_add_epi64(p, y_half), K.ys), OK[j]);
+      YY[e] = srl(_mm256_add_epi64(p, y_half), K.ys);
     }
     store8(y + at, YY[0], YY[1]);
     if (out) {
