@@ -11,6 +11,7 @@
 #include "domain.hpp"
 #include "models.hpp"
 #include "normalisation.hpp"
+#include "rtl_emit.hpp"
 #include "unit_model.hpp"
 
 namespace {
@@ -215,6 +216,50 @@ TEST(UnitModel, BatchEqualsScalarInEveryConfiguration) {
       const UnitOutput o = m.eval(codes[i], mats[i]);
       ASSERT_EQ(o.y, y[i]) << name(c.mode) << " B " << c.input_bits << " sample " << i;
       ASSERT_EQ(o.out, out[i]) << name(c.mode) << " B " << c.input_bits << " sample " << i;
+    }
+  }
+}
+
+// Every named configuration: batch against scalar over random codes and a
+// corner grid (extreme, zero and unit codes in every component), for batch
+// lengths that leave every tail size of the AVX2 path, from an unaligned start.
+TEST(UnitModel, BatchEqualsScalarForNamedConfigurationsAndLengths) {
+  for (const std::string& name : rtl_config_names()) {
+    const UnitModel m(rtl_config(name));
+    if (name == "default" && __builtin_cpu_supports("avx2")) {
+      EXPECT_TRUE(m.batch_uses_avx2());
+    }
+    std::vector<InputCodes> codes = random_codes(m, 20000, 97);
+    const fx::Format f = m.config().input_fmt();
+    const std::int64_t v[5] = {f.min_raw(), -1, 0, 1, f.max_raw()};
+    for (int i = 0; i < 5 * 5 * 5 * 5 * 5 * 5; ++i) {
+      InputCodes c;
+      for (int j = 0, r = i; j < 6; ++j, r /= 5) c[j] = v[r % 5];
+      codes.push_back(c);
+    }
+    std::vector<std::int32_t> a[6];
+    std::vector<std::uint16_t> mats;
+    for (std::size_t i = 0; i < codes.size(); ++i) {
+      for (int j = 0; j < 6; ++j) a[j].push_back(static_cast<std::int32_t>(codes[i][j]));
+      mats.push_back(static_cast<std::uint16_t>((i * 5 + i / 3) % m.materials().size()));
+    }
+    std::vector<UnitOutput> want(codes.size());
+    for (std::size_t i = 0; i < codes.size(); ++i) want[i] = m.eval(codes[i], mats[i]);
+    for (std::size_t len : {std::size_t{1}, std::size_t{3}, std::size_t{5}, std::size_t{7}, std::size_t{8},
+                            std::size_t{9}, std::size_t{15}, std::size_t{127}, std::size_t{128}, std::size_t{129},
+                            std::size_t{1001}, codes.size() - 1}) {
+      const std::size_t at = 1;  // odd start: no alignment assumed
+      const std::size_t n = std::min(len, codes.size() - at);
+      InputBatch b{a[0].data() + at, a[1].data() + at, a[2].data() + at, a[3].data() + at,
+                   a[4].data() + at, a[5].data() + at, mats.data() + at, n};
+      std::vector<std::int64_t> y(n + 1, -7), out(n + 1, -7);
+      m.eval_batch(b, y.data(), out.data());
+      for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_EQ(y[i], want[at + i].y) << name << " length " << n << " sample " << at + i;
+        ASSERT_EQ(out[i], want[at + i].out) << name << " length " << n << " sample " << at + i;
+      }
+      EXPECT_EQ(y[n], -7);  // nothing written past the end
+      EXPECT_EQ(out[n], -7);
     }
   }
 }
