@@ -201,8 +201,9 @@ class UnitModel {
   // has AVX2 and every product of this configuration fits its 32x32 -> 64
   // lanes; the material constants as flat arrays for its gathers.
   bool simd_ok_ = false;
-  // r_pair_[i] = {R[i] (high 32), R[i+1] - R[i] (low 32)}, c_pair_[i] =
-  // {C[i] + 2^30, C[i+1] - C[i] (signed)}, mat_s2k_[m] = {k (bits 56+), s2}.
+  // Value and scaled slope side by side (unit_model.cpp, AVX2 path):
+  // r_pair_[i] = {R[i], (R[i+1] - R[i]) 2^(32-rs-a)}, c_pair_[i] = {C[i],
+  // (C[i+1] - C[i]) 2^(32-cs)}, mat_s2k_[m] = {k flags (top bits), s2 2^(32-ws)}.
   std::vector<std::int64_t> r_pair_, c_pair_, mat_s2k_, mat_coef_;
   void add_material_arrays(const MaterialConsts& m);
 };
