@@ -104,9 +104,14 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   struct Widths {
     int in_bits, guard, r_addr, c_addr;
   };
+  // The R table's range cut to the largest q any material reaches (with 5 %
+  // to spare: past it every lobe is well beyond its cutoff): q < 2^(1-e).
+  int r_range = 0;
+  while (std::ldexp(1.0, -r_range) >= 1.05 * p.q_max) ++r_range;  // 2^(1-(e+1)) still covers
   auto config_for = [&](const Widths& w) {
     UnitConfig c = sized_config(scene.output_bits, w.guard, w.in_bits, mode, k_max,
                                 any_normalise, n_max, coef_max);
+    c.r_range_bits = std::min(r_range, c.q_frac - c.r_addr_bits);
     if (w.r_addr > 0) c.r_addr_bits = w.r_addr;
     if (w.c_addr > 0) c.c_addr_bits = w.c_addr;
     return c;

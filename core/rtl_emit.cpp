@@ -153,7 +153,8 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
   p("RA", c.r_addr_bits, "r_addr_bits");
   p("RF", c.r_frac, "r_frac");
   p("R_W", c.r_frac + 1, "R entries and r uR_W.RF");
-  p("RS", c.q_frac + 1 - c.r_addr_bits, "rs: f_r bits");
+  p("RE", c.r_range_bits, "r_range_bits: the R table covers q < 2^(1-RE)");
+  p("RS", c.q_frac + 1 - c.r_range_bits - c.r_addr_bits, "rs: f_r bits");
   p("R_ENTRIES", static_cast<long long>(model.r_table().entries.size()), "2^RA + 1");
   p("TF", c.theta2_frac, "theta2_frac");
   p("T_W", c.theta2_frac + 2, "theta2 uT_W.TF");

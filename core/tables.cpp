@@ -69,15 +69,16 @@ Table make_r_table(const UnitConfig& cfg) {
   cfg.validate();
   Table t;
   t.name = "R";
-  t.formula = formula("R(q) = (2 asin(sqrt(q)/2))^2 / q, q = i * 2^-%d", cfg.r_addr_bits - 1);
+  const int sh = cfg.r_addr_bits + cfg.r_range_bits - 1;  // q_i = i * 2^-sh
+  t.formula = formula("R(q) = (2 asin(sqrt(q)/2))^2 / q, q = i * 2^-%d", sh);
   t.fmt = cfg.r_fmt();
   t.addr_bits = cfg.r_addr_bits;
-  t.step = std::ldexp(1.0, 1 - cfg.r_addr_bits);
+  t.step = std::ldexp(1.0, -sh);
   const long count = (1L << cfg.r_addr_bits) + 1;
   t.entries.reserve(count);
   for (long i = 0; i < count; ++i) {
     Mp r;
-    r_value(r, i, cfg.r_addr_bits - 1);
+    r_value(r, i, sh);
     t.entries.push_back(round_scaled(r, cfg.r_frac));
   }
   return t;

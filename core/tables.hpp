@@ -4,8 +4,9 @@
 // so every entry is the correctly rounded value (ties up). The RTL loads the
 // very same bits from the $readmemh files write_readmemh() produces.
 //
-//   R table: R(q) = (2 asin(sqrt(q)/2))^2 / q, R(0) = 1, at q_i = i * 2^(1 - r_addr_bits),
-//            i = 0 .. 2^r_addr_bits (the last entry is q = 2), format r_fmt().
+//   R table: R(q) = (2 asin(sqrt(q)/2))^2 / q, R(0) = 1, at
+//            q_i = i * 2^(1 - r_addr_bits - r_range_bits), i = 0 .. 2^r_addr_bits
+//            (the last entry is q = 2^(1 - r_range_bits)), format r_fmt().
 //   C table: C(w) = cos(sqrt(w)) at w_i = i * 2^(2 - c_addr_bits),
 //            i = 0 .. i_last + 1 where i_last is the interval holding the
 //            largest w the unit lets through (w_cut - 1); the last entry lies

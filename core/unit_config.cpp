@@ -38,6 +38,8 @@ void UnitConfig::validate() const {
   need(q_frac >= 8 && q_frac <= 58, "q_frac", q_frac, "8..58");
   need(r_addr_bits >= 2 && r_addr_bits <= 16 && r_addr_bits <= q_frac, "r_addr_bits", r_addr_bits,
        "2..16 and <= q_frac");
+  need(r_range_bits >= 0 && r_addr_bits + r_range_bits <= q_frac, "r_range_bits", r_range_bits,
+       ">= 0 and r_addr_bits + r_range_bits <= q_frac");
   need(r_frac >= 8 && r_frac <= 60, "r_frac", r_frac, "8..60");
   need(theta2_frac >= 8 && theta2_frac <= 60, "theta2_frac", theta2_frac, "8..60");
   need(s2_frac >= 4 && s2_int >= 1 && s2_int + s2_frac <= 62, "s2_frac", s2_frac,
@@ -68,6 +70,7 @@ std::string UnitConfig::describe() const {
     << "q_frac = " << q_frac << "  (q " << q_fmt().str() << ")\n"
     << "r_addr_bits = " << r_addr_bits << "  (R table " << ((1 << r_addr_bits) + 1)
     << " entries " << r_fmt().str() << ")\n"
+    << "r_range_bits = " << r_range_bits << "  (R table over q < 2^" << 1 - r_range_bits << ")\n"
     << "r_frac = " << r_frac << "\n"
     << "theta2_frac = " << theta2_frac << "  (theta2 " << theta2_fmt().str() << ")\n"
     << "s2 = " << s2_fmt().str() << "\n"

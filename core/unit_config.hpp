@@ -71,6 +71,9 @@ struct UnitConfig {
   AngleMode mode = AngleMode::chord;
   int q_frac = 34;
   int r_addr_bits = 9;
+  // R table range cut: the table covers q < 2^(1 - r_range_bits); a larger q
+  // (no material's lobe reaches it) is clamped and its output forced to 0.
+  int r_range_bits = 0;
   int r_frac = 28;
   int theta2_frac = 34;
   int s2_int = 14;

@@ -35,7 +35,8 @@ UnitModel::UnitModel(UnitConfig cfg) : cfg_(std::move(cfg)) {
   c_ = make_c_table(cfg_);
   w_cut_ = w_cut_code(cfg_);
   k_ = make_kernel(cfg_, r_, c_, w_cut_);
-  simd_ok_ = simd_fits(k_, cfg_, r_, c_);
+  // The AVX2 path has no R range cut (yet): such units run the scalar path.
+  simd_ok_ = cfg_.r_range_bits == 0 && simd_fits(k_, cfg_, r_, c_);
   if (simd_ok_) {
     const int rsh = 32 - k_.rs - (32 - k_.ts), csh = 32 - k_.cs;  // simd_shape()
     for (std::size_t i = 0; i + 1 < r_.entries.size(); ++i)
@@ -128,6 +129,12 @@ inline std::int64_t stage_q(const Kernel& K, std::int64_t q_full) {
   const std::int64_t q = K.qs >= 0 ? (q_full + K.q_half) >> K.qs : q_full << -K.qs;
   return q > K.q_max ? K.q_max : q;
 }
+// q past the R table's range (r_range_bits > 0): clamped to it; returns the flag.
+inline bool clamp_q_range(const Kernel& K, std::int64_t& q) {
+  const bool hi = q > K.q_lim;
+  if (hi) q = K.q_lim;
+  return hi;
+}
 inline std::int64_t interp(std::int64_t e0, std::int64_t e1, std::int64_t f, int s,
                            std::int64_t half) {
   return e0 + (((e1 - e0) * f + half) >> s);
@@ -175,7 +182,8 @@ constexpr std::int64_t half_c(int s, bool half_up) { return (half_up && s > 0) ?
 
 // The kernel's constants from the configuration's widths (constexpr, so the
 // default configuration's kernel exists at compile time too).
-constexpr Kernel kernel_of(int input_bits, bool chord, int q_frac, int r_addr_bits, int r_frac,
+constexpr Kernel kernel_of(int input_bits, bool chord, int q_frac, int r_addr_bits, int r_range_bits,
+                           int r_frac,
                            int theta2_frac, int s2_frac, int w_frac, int c_addr_bits, int c_frac,
                            int y_frac, bool normalise, int coef_int, int coef_frac, int out_frac,
                            bool half_up, int k_max, std::int64_t w_cut) {
@@ -186,7 +194,8 @@ constexpr Kernel kernel_of(int input_bits, bool chord, int q_frac, int r_addr_bi
   K.qs = f2 - q_frac;
   K.q_half = half_c(K.qs, half_up);
   K.q_max = (std::int64_t{1} << (q_frac + 1)) - 1;
-  K.rs = q_frac + 1 - r_addr_bits;
+  K.q_lim = (std::int64_t{1} << (q_frac + 1 - r_range_bits)) - 1;
+  K.rs = q_frac + 1 - r_range_bits - r_addr_bits;
   K.r_mask = (std::int64_t{1} << K.rs) - 1;
   K.r_half = half_c(K.rs, half_up);
   K.ts = q_frac + r_frac - theta2_frac;
@@ -214,10 +223,11 @@ constexpr Kernel kernel_of(int input_bits, bool chord, int q_frac, int r_addr_bi
 // default_config()'s kernel (W_CUT = rnd((pi/2)^2 2^32) = 0x277a79938). The
 // constructor compares, so a change of the defaults only loses speed.
 constexpr Kernel kDefaultKernel =
-    kernel_of(24, true, 34, 9, 28, 34, 22, 32, 10, 28, 16, true, 12, 20, 16, true, 5, 0x277a79938);
+    kernel_of(24, true, 34, 9, 0, 28, 34, 22, 32, 10, 28, 16, true, 12, 20, 16, true, 5, 0x277a79938);
 
 Kernel make_kernel(const UnitConfig& c, const Table& r, const Table& ct, std::int64_t w_cut) {
   const Kernel K = kernel_of(c.input_bits, c.mode == AngleMode::chord, c.q_frac, c.r_addr_bits,
+                             c.r_range_bits,
                              c.r_frac, c.theta2_frac, c.s2_frac, c.w_frac, c.c_addr_bits, c.c_frac,
                              c.y_frac, c.normalise, c.coef_int, c.coef_frac, c.out_frac,
                              c.rounding == fx::Rounding::half_up, c.k_max, w_cut);
@@ -494,7 +504,8 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
   const std::int64_t* C = c_.entries.data();
   const std::int64_t q_full = stage1(K, in[0], in[1], in[2], in[3], in[4], in[5]);
   const bool t_le0 = q_full >= K.two;
-  const std::int64_t q = stage_q(K, q_full);
+  std::int64_t q = stage_q(K, q_full);
+  const bool q_hi = clamp_q_range(K, q);  // output 0
   const std::int64_t r = stage_r(K, R, q);
   const std::int64_t theta2 = stage_theta2(K, q, r);
   const std::int64_t w_r = stage_w(K, m.s2, theta2);
@@ -509,7 +520,7 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
     if constexpr (kTrace) t->p[j - 1] = p;
   }
   const std::int64_t y_pre = stage_y(K, p);
-  const std::int64_t y = (t_le0 || cut) ? 0 : y_pre;
+  const std::int64_t y = (t_le0 || q_hi || cut) ? 0 : y_pre;
   const std::int64_t out = K.normalise ? stage_out(K, m.coef, y) : 0;
 
   if constexpr (kTrace) {
@@ -522,6 +533,7 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
     }
     t->q_full = q_full;
     t->t_le0 = t_le0;
+    t->q_hi = q_hi;
     t->q = q;
     t->i_r = q >> K.rs, t->f_r = q & K.r_mask;
     t->r0 = R[t->i_r], t->r1 = R[t->i_r + 1], t->r = r, t->theta2 = theta2;
@@ -534,7 +546,8 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
 }
 
 std::int64_t UnitModel::r_interp(std::int64_t q) const {
-  if (q < 0 || q > cfg_.q_fmt().max_raw()) throw DomainError("q code", static_cast<double>(q), cfg_.q_fmt().str());
+  if (q < 0 || q > k_.q_lim)
+    throw DomainError("q code", static_cast<double>(q), "0.." + std::to_string(k_.q_lim) + " (the R table's range)");
   return stage_r(k_, r_.entries.data(), q);
 }
 
@@ -586,8 +599,8 @@ namespace {
   }
   for (std::size_t i = 0; i < n; ++i) {
     const std::int64_t qf = stage1(K, nx[i], ny[i], nz[i], hx[i], hy[i], hz[i]);
-    zero[i] = qf >= K.two;
     q[i] = stage_q(K, qf);
+    zero[i] = (qf >= K.two) | clamp_q_range(K, q[i]);
   }
   for (std::size_t i = 0; i < n; ++i) v[i] = stage_theta2(K, q[i], stage_r(K, R, q[i]));
   for (std::size_t i = 0; i < n; ++i) {
@@ -679,6 +692,7 @@ std::string to_string(const StageTrace& t) {
   line("d2", t.d[2]);
   line("q_full", t.q_full);
   o << "t_le0 = " << t.t_le0 << "\n";
+  o << "q_hi = " << t.q_hi << "\n";
   line("q", t.q);
   line("i_r", t.i_r);
   line("f_r", t.f_r);

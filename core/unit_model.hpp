@@ -29,8 +29,9 @@
 // Both modes:
 //   t_le0  = q_full >= 2^(2F+1)               flag: q >= 2 (N.H <= 0): output 0
 //   q      = sat(rnd(q_full, 2F - QF))        u(QF+1).QF   saturated to 2^(QF+1) - 1
-// Stage 2, angle, theta2 = q * R(q):
-//   rs     = QF + 1 - RA
+// Stage 2, angle, theta2 = q * R(q), the R table over q < 2^(1-RE), RE = r_range_bits:
+//   q_hi   = q > 2^(QF+1-RE) - 1              flag (RE > 0 only): output 0; q clamped to it
+//   rs     = QF + 1 - RE - RA
 //   i_r    = q >> rs  (RA bits),  f_r = q & (2^rs - 1)  (rs bits)
 //   r0, r1 = R[i_r], R[i_r + 1]               u(RF+1).RF   (R table, tables.hpp)
 //   r      = r0 + rnd((r1 - r0) * f_r, rs)    u(RF+1).RF   (between r0 and r1: no overflow)
@@ -49,7 +50,7 @@
 //   p_1    = c
 //   p_j    = j <= k ? rnd(p_(j-1) * c, CF) : p_(j-1)    u(CF+1).CF  (stays <= 1)
 //   y_pre  = rnd(p_K_MAX, CF - YF)            u(YF+1).YF   (<= 2^YF: 1.0 is exact)
-//   y      = (t_le0 | cut) ? 0 : y_pre        u(YF+1).YF   THE OUTPUT LOBE
+//   y      = (t_le0 | q_hi | cut) ? 0 : y_pre u(YF+1).YF   THE OUTPUT LOBE
 // Stage 6, normalise (normalise = on only):
 //   out    = sat(rnd(coef * y, KF + YF - OF)) u(KI+OF).OF  saturated to 2^(KI+OF) - 1
 //
@@ -85,6 +86,7 @@ struct StageTrace {
   std::array<std::int64_t, 3> d{};  // chord: d_i; dot: p_i
   std::int64_t q_full = 0;
   bool t_le0 = false;
+  bool q_hi = false;  // q past the R table's range (clamped to it): output 0
   std::int64_t q = 0;
   std::int64_t i_r = 0, f_r = 0, r0 = 0, r1 = 0, r = 0, theta2 = 0;
   std::int64_t s2 = 0, w_r = 0;
@@ -123,6 +125,7 @@ struct Kernel {
   std::int64_t two = 0;  // 2.0 in q_full's format: 2^(2F+1)
   int qs = 0;            // q = rnd(q_full, qs); qs < 0: exact left shift
   std::int64_t q_half = 0, q_max = 0;
+  std::int64_t q_lim = 0;  // the largest q the R table covers (q_max when not cut)
   int rs = 0;
   std::int64_t r_mask = 0, r_half = 0;
   int ts = 0;

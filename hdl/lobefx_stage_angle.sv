@@ -35,7 +35,7 @@ module lobefx_stage_angle (
 
   logic [RA:0] i_r, i_r1;
   logic [RS-1:0] f_r;
-  assign i_r = {1'b0, q[Q_W-1:RS]};
+  assign i_r = {1'b0, q[RS+RA-1:RS]};  // q < 2^(RS+RA): stage 1 clamps it to the table's range
   assign i_r1 = i_r + 1'b1;
   assign f_r = q[RS-1:0];
 

@@ -1,6 +1,7 @@
 // Stage 1 (core/unit_model.hpp): q = |N-H|^2 (chord) or 2 - 2 N.H (dot),
 // exact, then rounded (or exactly left-shifted) to uQ_W.QF and saturated;
-// the flag t_le0 (q >= 2, N.H <= 0) and the material's {k, s2, coef}, read
+// the flag t_le0 (q >= 2, N.H <= 0, or q past the R table's range) and the
+// material's {k, s2, coef}, read
 // from the generated material table, travel with it. One register stage.
 module lobefx_stage_q (
     input  logic                                   clk,
@@ -82,8 +83,21 @@ module lobefx_stage_q (
       assign q_r = {q_full, {(-QS) {1'b0}}};  // exact left shift
     end
   endgenerate
-  logic [Q_W-1:0] q_next;
-  assign q_next = (|q_r[QR_W-1:Q_W]) ? '1 : q_r[Q_W-1:0];
+  logic [Q_W-1:0] q_sat, q_next;
+  assign q_sat = (|q_r[QR_W-1:Q_W]) ? '1 : q_r[Q_W-1:0];
+  // R table range cut (RE > 0): q past the table's range is clamped to its
+  // end and flagged with t_le0 (output 0: no material's lobe reaches it).
+  localparam int RE = lobefx_cfg_pkg::RE;
+  logic q_hi;
+  generate
+    if (RE > 0) begin : g_range
+      assign q_hi = |q_sat[Q_W-1-:RE];
+      assign q_next = q_hi ? {{RE{1'b0}}, {(Q_W - RE) {1'b1}}} : q_sat;
+    end else begin : g_full
+      assign q_hi = 1'b0;
+      assign q_next = q_sat;
+    end
+  endgenerate
 
   logic [MAT_W-1:0] mat_rom[N_MAT];
   initial $readmemh(lobefx_cfg_pkg::MAT_FILE, mat_rom);
@@ -100,7 +114,7 @@ module lobefx_stage_q (
   always_ff @(posedge clk) begin
     if (in_valid && in_ready) begin
       q <= q_next;
-      t_le0 <= t_le0_next;
+      t_le0 <= t_le0_next | q_hi;
       k <= mword[MAT_W-1-:K_BITS];
       s2 <= mword[COEF_W+:S2_W];
       coef <= mword[COEF_W-1:0];

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "models.hpp"
 #include "quant_error.hpp"
@@ -73,6 +74,57 @@ TEST(Plan, MixedSceneKMaxAndAuto) {
   // q_max comes from the widest lobe: the rubber, n = 8, k = 1.
   EXPECT_EQ(p.q_max, p.materials[0].q_max);
   expect_meets_target(p);
+}
+
+// The R table's range is cut to the largest q any material reaches: a unit
+// with the cut gives the very bits of the same unit with a full-range table
+// of the same step (2^r_range_bits times the entries), on lobe samples and on
+// vectors at any angle; past the range the flag q_hi forces 0.
+TEST(Plan, RTableRangeCutLosesNothing) {
+  for (const char* scene : {"glossy", "mixed"}) {
+    const Plan p = derive_plan(load_scene(kDir + "/" + scene + ".toml"), kOpt);
+    const int e = p.cfg.r_range_bits;
+    ASSERT_GT(e, 0) << scene;
+    EXPECT_GE(std::ldexp(1.0, 1 - e), p.q_max) << scene;       // covers every lobe
+    EXPECT_LT(std::ldexp(1.0, -e), 1.05 * p.q_max) << scene;   // and is the tightest such cut
+    const UnitModel cut(p.cfg);
+    UnitConfig full_cfg = p.cfg;
+    full_cfg.r_range_bits = 0;
+    full_cfg.r_addr_bits += e;
+    const UnitModel full(full_cfg);
+    EXPECT_EQ(cut.r_table().entries.size(), (std::size_t{1} << p.cfg.r_addr_bits) + 1);
+    for (std::size_t i = 0; i < cut.r_table().entries.size(); ++i)
+      ASSERT_EQ(cut.r_table().entries[i], full.r_table().entries[i]) << scene << " entry " << i;
+    std::uint64_t s = 99, hi = 0;
+    auto u = [&s] {  // splitmix64 in [-1, 1)
+      s += 0x9e3779b97f4a7c15ULL;
+      std::uint64_t z = s;
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+      return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-52 - 1;
+    };
+    for (std::uint32_t mi = 0; mi < p.materials.size(); ++mi) {
+      std::vector<InputCodes> codes;
+      for (const auto& v : lobe_samples(p.materials[mi].n, p.materials[mi].k, 2000, 5))
+        codes.push_back(cut.quantize(v.N, v.H));
+      for (int i = 0; i < 2000; ++i) {
+        const Vec3 a{u(), u(), u()}, b{u(), u(), u()};
+        const Vec3 N = (1 / norm(a)) * a, H = (1 / norm(b)) * b;
+        codes.push_back(cut.quantize(N, H));
+      }
+      for (const auto& c : codes) {
+        const UnitOutput a = cut.eval(c, mi), b = full.eval(c, mi);
+        ASSERT_EQ(a.y, b.y) << scene << " material " << mi;
+        ASSERT_EQ(a.out, b.out) << scene << " material " << mi;
+        const StageTrace t = cut.trace(c, mi);
+        if (t.q_hi) {
+          ++hi;
+          EXPECT_EQ(t.y, 0);
+        }
+      }
+    }
+    EXPECT_GT(hi, 1000u) << scene;  // the random angles did go past the range
+  }
 }
 
 // A material with normalise = false in a unit that keeps the stage: its coef

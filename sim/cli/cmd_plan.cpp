@@ -27,9 +27,10 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
     o << "  " << (s["kept"].get<bool>() ? "kept      " : "left out  ") << s["stage"].get<std::string>()
       << ": " << s["why"].get<std::string>() << "\n";
   std::snprintf(b, sizeof b,
-                "\nK_MAX = %d, largest q reached = %.6g (of 4), input_bits = %d, output_bits = %d, "
-                "guard bits = %d\n",
-                j["k_max"].get<int>(), j["q_max"].get<double>(), j["input_bits"].get<int>(),
+                "\nK_MAX = %d, largest q reached = %.6g (of 4): R table cut to q < 2^%d "
+                "(%d intervals), input_bits = %d, output_bits = %d, guard bits = %d\n",
+                j["k_max"].get<int>(), j["q_max"].get<double>(), 1 - j["r_range_bits"].get<int>(),
+                1 << j["r_addr_bits"].get<int>(), j["input_bits"].get<int>(),
                 j["output_bits"].get<int>(), j["guard_bits"].get<int>());
   o << b << "\nCost                 this plan   default unit\n";
   const auto &c = j["cost"], &d = j["default_unit_cost"];

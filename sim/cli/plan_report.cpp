@@ -29,6 +29,9 @@ nlohmann::ordered_json plan_json(const Plan& p) {
   j["k_max"] = p.cfg.k_max;
   j["angle"] = name(p.cfg.mode);
   j["q_max"] = p.q_max;
+  j["r_range_bits"] = p.cfg.r_range_bits;  // the R table covers q < 2^(1 - r_range_bits)
+  j["r_addr_bits"] = p.cfg.r_addr_bits;
+  j["c_addr_bits"] = p.cfg.c_addr_bits;
   j["guard_bits"] = p.guard_bits;
   j["input_bits"] = p.cfg.input_bits;
   j["output_bits"] = p.cfg.y_frac;
