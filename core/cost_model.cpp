@@ -15,9 +15,16 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
     else
       add(std::string("dot product ") + axis, b, b);
   }
-  const int rs = cfg.q_frac + 1 - cfg.r_addr_bits;
+  if (cfg.per_pixel_n) {  // stage 1, beside the chord: s2 and coef from the pixel's n
+    const int nb = cfg.n_fmt().width;
+    add("per-pixel s2 = n * s2_slope", nb, cfg.s2_slope_fmt().width);
+    if (cfg.normalise) add("per-pixel coef = n * coef_slope", nb, cfg.coef_slope_fmt().width);
+  }
+  // With the R table's range cut, q's top r_range_bits are 0 past stage 1.
+  const int q_bits = cfg.q_frac + 1 - cfg.r_range_bits;
+  const int rs = q_bits - cfg.r_addr_bits;
   add("R interpolation", cfg.r_frac + 2, rs);  // (r1 - r0) signed by f_r
-  add("theta2 = q * R", cfg.q_frac + 1, cfg.r_frac + 1);
+  add("theta2 = q * R", q_bits, cfg.r_frac + 1);
   add("w = s2 * theta2", cfg.s2_int + cfg.s2_frac, cfg.theta2_frac + 2);
   const int cs = cfg.w_frac + 2 - cfg.c_addr_bits;
   add("C interpolation", cfg.c_frac + 3, cs);  // (c1 - c0) signed by f_c
@@ -28,7 +35,10 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   const Table r = make_r_table(cfg), ct = make_c_table(cfg);
   c.r_table_bits = static_cast<long long>(r.entries.size()) * r.fmt.width;
   c.c_table_bits = static_cast<long long>(ct.entries.size()) * ct.fmt.width;
-  const int word = cfg.k_bits() + cfg.s2_fmt().width + (cfg.normalise ? cfg.coef_fmt().width : 0);
+  int word = cfg.k_bits() + cfg.s2_fmt().width + (cfg.normalise ? cfg.coef_fmt().width : 0);
+  if (cfg.per_pixel_n)
+    word += 1 + cfg.s2_slope_fmt().width +
+            (cfg.normalise ? cfg.coef_slope_fmt().width + cfg.coef_offset_fmt().width : 0);
   c.material_bits = static_cast<long long>(materials) * word;
   c.latency_cycles = rtl_latency(cfg);
   return c;

@@ -96,3 +96,74 @@ double coef_blinn_phong_approx(double n) {
 }
 
 }  // namespace lobefx
+
+namespace lobefx {
+
+LinearCoefFit fit_coef_linear(int k, double n_lo, double n_hi) {
+  if (!(std::isfinite(n_lo) && std::isfinite(n_hi) && n_lo < n_hi))
+    throw DomainError("n range", n_hi, "finite n_lo < n_hi");
+  // A dense grid, geometric (coef bends most at small n), with both ends.
+  constexpr int kGrid = 400;
+  std::vector<double> xs(kGrid), cs(kGrid);
+  for (int i = 0; i < kGrid; ++i) {
+    xs[i] = n_lo * std::pow(n_hi / n_lo, static_cast<double>(i) / (kGrid - 1));
+    cs[i] = coef(xs[i], k);
+  }
+  // Remez exchange for a line under relative weight: on a reference of three
+  // grid points solve slope x_i + offset - c_i = (-1)^i E c_i, then swap in
+  // the grid point of largest error keeping the signs alternating.
+  int ref[3] = {0, kGrid / 2, kGrid - 1};
+  LinearCoefFit f;
+  for (int iter = 0; iter < 60; ++iter) {
+    double a[3][4];
+    for (int r = 0; r < 3; ++r) {
+      const int i = ref[r];
+      a[r][0] = xs[i];
+      a[r][1] = 1;
+      a[r][2] = -((r % 2) ? -1.0 : 1.0) * cs[i];
+      a[r][3] = cs[i];
+    }
+    for (int c = 0; c < 3; ++c) {  // Gauss-Jordan with partial pivoting
+      int p = c;
+      for (int r = c + 1; r < 3; ++r)
+        if (std::abs(a[r][c]) > std::abs(a[p][c])) p = r;
+      for (int j = 0; j < 4; ++j) std::swap(a[c][j], a[p][j]);
+      for (int r = 0; r < 3; ++r)
+        if (r != c) {
+          const double m = a[r][c] / a[c][c];
+          for (int j = 0; j < 4; ++j) a[r][j] -= m * a[c][j];
+        }
+    }
+    f.slope = a[0][3] / a[0][0];
+    f.offset = a[1][3] / a[1][1];
+    const double e_ref = std::abs(a[2][3] / a[2][2]);
+    int worst = 0;
+    double emax = -1;
+    auto err = [&](int i) { return (f.slope * xs[i] + f.offset) / cs[i] - 1; };
+    for (int i = 0; i < kGrid; ++i)
+      if (std::abs(err(i)) > emax) emax = std::abs(err(i)), worst = i;
+    f.max_rel = emax;
+    f.where = xs[worst];
+    if (emax <= e_ref * (1 + 1e-9)) break;
+    // Exchange: the new point replaces the reference point whose sign it
+    // shares among its neighbours, so that signs keep alternating.
+    const double sw = err(worst) > 0 ? 1 : -1;
+    auto sgn = [&](int r) { return err(ref[r]) > 0 ? 1.0 : -1.0; };
+    if (worst < ref[0]) {
+      if (sgn(0) == sw) ref[0] = worst;
+      else ref[2] = ref[1], ref[1] = ref[0], ref[0] = worst;
+    } else if (worst > ref[2]) {
+      if (sgn(2) == sw) ref[2] = worst;
+      else ref[0] = ref[1], ref[1] = ref[2], ref[2] = worst;
+    } else if (worst < ref[1]) {
+      if (sgn(0) == sw) ref[0] = worst;
+      else ref[1] = worst;
+    } else {
+      if (sgn(1) == sw) ref[1] = worst;
+      else ref[2] = worst;
+    }
+  }
+  return f;
+}
+
+}  // namespace lobefx

@@ -21,6 +21,16 @@ double coef_fit(CoefFit fit, double n, int k);
 // Delta = |coef_fit * 2 pi Int - 1|: how far the fit misses energy conservation.
 double fit_delta(CoefFit fit, double n, int k);
 
+// The minimax linear form of coef over n in [n_lo, n_hi] for one k, by
+// relative error: coef ~ slope * n + offset with max |fit / coef - 1| =
+// max_rel (at n = where), found by Remez exchange on a dense grid. What a
+// unit with per-pixel n computes in hardware (one multiply-add).
+struct LinearCoefFit {
+  double slope = 0, offset = 0;
+  double max_rel = 0, where = 0;
+};
+LinearCoefFit fit_coef_linear(int k, double n_lo, double n_hi);
+
 struct MaxFitDelta {
   CoefFit fit;
   double delta;

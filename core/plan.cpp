@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "domain.hpp"
 #include "models.hpp"
@@ -59,6 +60,20 @@ UnitConfig sized_config(int output_bits, int guard, int input_bits, AngleMode mo
   return c;
 }
 
+namespace {
+std::string per_pixel_names(const std::vector<PlannedMaterial>& ms) {
+  std::string s;
+  for (const auto& m : ms)
+    if (m.per_pixel) {
+      char b[160];
+      std::snprintf(b, sizeof b, "%s%s in [%g, %g], fit error %.3g %%", s.empty() ? "" : "; ",
+                    m.name.c_str(), m.n_lo, m.n, 100 * m.fit_max_rel);
+      s += b;
+    }
+  return s;
+}
+}  // namespace
+
 Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   Plan p;
   p.scene = scene;
@@ -66,30 +81,42 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   int k_max = 1;
   bool any_normalise = false;
   double n_max = 2, coef_max = 1;
+  double n_pp_max = 0;  // the largest per-pixel n (0: none)
   for (const SceneMaterial& sm : scene.materials) {
-    if (sm.per_pixel)
-      throw PlanError(scene.file + ":" + std::to_string(sm.line) + ": material \"" + sm.name +
-                      "\": per-pixel n (gloss map) needs the in-unit s2/coef stage, which the "
-                      "unit does not have yet; give a fixed n");
     PlannedMaterial m;
     m.name = sm.name;
     m.n = sm.n;
+    m.per_pixel = sm.per_pixel;
+    m.n_lo = sm.per_pixel ? sm.n_lo : sm.n;
     m.k_auto = sm.k == 0;
-    m.k = m.k_auto ? auto_k(sm.n, sm.max_delta, sm.name) : sm.k;
-    if (kModA * m.n < m.k)
+    // Per pixel: the k that meets max_delta at both ends of the n range.
+    m.k = !m.k_auto ? sm.k
+          : std::max(auto_k(sm.n, sm.max_delta, sm.name), auto_k(m.n_lo, sm.max_delta, sm.name));
+    if (kModA * m.n_lo < m.k)
       throw PlanError(scene.file + ":" + std::to_string(sm.line) + ": material \"" + sm.name +
-                      "\": n = " + format_double(m.n) + " with k = " + std::to_string(m.k) +
+                      "\": n = " + format_double(m.n_lo) + " with k = " + std::to_string(m.k) +
                       " has 0.95 n < k; allowed: n >= k / 0.95");
     m.model_max_delta = max_epicenter_delta(m.n, m.k, kModA).delta;
+    if (m.per_pixel)
+      m.model_max_delta = std::max(m.model_max_delta, max_epicenter_delta(m.n_lo, m.k, kModA).delta);
     m.normalise = sm.normalise;
-    m.gran = gran(m.n, m.k);
+    m.gran = gran(m.n_lo, m.k);
     const double h = std::sin(std::min(m.gran, std::acos(-1.0) / 2) / 2);
     m.q_max = 4 * h * h;
     k_max = std::max(k_max, m.k);
     any_normalise |= m.normalise;
     n_max = std::max(n_max, m.n);
-    // Every material gets a coef slot: its coef, or 1 when it is not normalised.
+    // Every material gets a coef slot: its coef, or 1 when it is not normalised;
+    // per pixel, the top of its fitted line too.
     coef_max = std::max(coef_max, m.normalise ? coef(m.n, m.k) : 1.0);
+    if (m.per_pixel && m.normalise) {
+      const LinearCoefFit f = fit_coef_linear(m.k, m.n_lo, m.n);
+      m.fit_max_rel = f.max_rel;
+      coef_max = std::max(coef_max, f.slope * m.n + f.offset);
+      n_pp_max = std::max(n_pp_max, m.n);
+    } else if (m.per_pixel) {
+      n_pp_max = std::max(n_pp_max, m.n);
+    }
     p.q_max = std::max(p.q_max, m.q_max);
     p.materials.push_back(m);
   }
@@ -112,6 +139,11 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     UnitConfig c = sized_config(scene.output_bits, w.guard, w.in_bits, mode, k_max,
                                 any_normalise, n_max, coef_max);
     c.r_range_bits = std::min(r_range, c.q_frac - c.r_addr_bits);
+    if (n_pp_max > 0) {  // the n input: integers up to the largest per-pixel n
+      c.per_pixel_n = true;
+      c.n_int_bits = bits_for(n_pp_max + 1);
+      c.n_frac_bits = 0;
+    }
     if (w.r_addr > 0) c.r_addr_bits = w.r_addr;
     if (w.c_addr > 0) c.c_addr_bits = w.c_addr;
     return c;
@@ -125,7 +157,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     WidthTrial t{w.in_bits, w.guard, c.r_addr_bits, c.c_addr_bits, 0, 0, 0, true};
     std::vector<QuantStats> stats;
     for (const auto& m : p.materials) {
-      stats.push_back(analyse(model, m.n, m.k, samples, seed, m.normalise));
+      stats.push_back(analyse(model, m.spec(), samples, seed));
       t.datapath_max_ulp = std::max(t.datapath_max_ulp, stats.back().datapath_max_ulp);
       t.arith_max_ulp = std::max(t.arith_max_ulp, stats.back().arith_max_ulp);
       t.e2e_max_ulp = std::max(t.e2e_max_ulp, stats.back().e2e_max_ulp);
@@ -176,7 +208,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   const int guard = w.guard;
   p.guard_bits = guard;
   p.cfg = config_for(w);
-  for (const auto& m : p.materials) p.cfg.materials.push_back({m.n, m.k, m.normalise});
+  for (const auto& m : p.materials) p.cfg.materials.push_back(m.spec());
   p.cfg.validate();
   p.cost = unit_cost(p.cfg, p.materials.size());
 
@@ -197,6 +229,11 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
            ? "every material asks for energy conservation"
            : "some materials ask for energy conservation; the others pass through it "
              "with coef = 1 (exact)"},
+      {"per-pixel s2, coef from n", n_pp_max > 0,
+       n_pp_max > 0 ? "n arrives with each pixel (" + per_pixel_names(p.materials) +
+                          "): s2 = n * 0.95/k and coef = a n + b (minimax line) in stage 1, "
+                          "2 multipliers, no extra cycle"
+                    : "every n is fixed: s2 and coef come from the material table"},
       {"material table", !one,
        one ? "one material: its k, s2, coef are constants" : std::to_string(p.materials.size()) +
                                                                  " materials"},

@@ -28,6 +28,13 @@ struct PlannedMaterial {
   bool normalise = true;
   double gran = 0;            // cutoff angle, radians
   double q_max = 0;           // largest q = |N-H|^2 that reaches a non-zero output
+  // Per-pixel n (a gloss map): n in [n_lo, n] arrives with each pixel; gran
+  // and q_max are those of n_lo (the widest lobe); fit_max_rel is the
+  // relative error of the unit's linear coef over the range.
+  bool per_pixel = false;
+  double n_lo = 0;
+  double fit_max_rel = 0;
+  MaterialSpec spec() const { return {n, k, normalise, per_pixel, per_pixel ? n_lo : n}; }
 };
 
 struct StageDecision {

@@ -83,30 +83,32 @@ QuantStats analyse(const UnitConfig& cfg_in, double n, int k, std::size_t sample
   return analyse(UnitModel(cfg), n, k, samples, seed, normalise);
 }
 
-QuantStats analyse(const UnitModel& base, double n, int k, std::size_t samples,
-                   std::uint64_t seed, bool normalise) {
-  UnitModel model = base;
-  const UnitConfig& cfg = model.config();
-  const std::uint32_t mi = model.add_material(n, k, normalise);
-  const double ulp = std::ldexp(1.0, -cfg.y_frac);
-  const double c_exact = cfg.normalise ? (normalise ? coef(n, k) : 1.0) : 0;
+namespace {
 
-  QuantStats s;
-  s.n = n;
-  s.k = k;
-  s.samples = samples;
-  s.model_max_rel = max_epicenter_delta(n, k, kModA).delta;
-  double sa = 0, sd = 0, se = 0;
+// Running sums of squares beside the maxima in s.
+struct Sums {
+  double a = 0, d = 0, e = 0;
+  std::size_t count = 0;
+};
+
+// One n: material mi of model (n_code its per-pixel n, ignored otherwise)
+// against the double references at n; accumulates into s.
+void analyse_at(const UnitModel& model, std::uint32_t mi, double n, int k, std::int64_t n_code,
+                double c_exact, std::size_t samples, std::uint64_t seed, QuantStats& s, Sums& sum) {
+  const UnitConfig& cfg = model.config();
+  const double ulp = std::ldexp(1.0, -cfg.y_frac);
+  s.model_max_rel = std::max(s.model_max_rel, max_epicenter_delta(n, k, kModA).delta);
   for (const VectorPair& v : lobe_samples(n, k, samples, seed)) {
     const InputCodes codes = model.quantize(v.N, v.H);
-    const UnitOutput o = model.eval(codes, mi);
+    const UnitOutput o = model.eval(codes, mi, n_code);
     const double y = model.y_value(o.y);
     const Vec3 Nq = model.component_values(codes, false), Hq = model.component_values(codes, true);
     const double ref_e2e = f_mod(angle_between(v.N, v.H), n, k);
     const double ea = std::fabs(y - f_mod(angle_between(Nq, Hq), n, k)) / ulp;
     const double ed = std::fabs(y - f_mod(model.implied_angle(codes), n, k)) / ulp;
     const double ee = std::fabs(y - ref_e2e) / ulp;
-    sa += ea * ea, sd += ed * ed, se += ee * ee;
+    sum.a += ea * ea, sum.d += ed * ed, sum.e += ee * ee;
+    ++sum.count;
     s.arith_max_ulp = std::max(s.arith_max_ulp, ea);
     s.datapath_max_ulp = std::max(s.datapath_max_ulp, ed);
     s.e2e_max_ulp = std::max(s.e2e_max_ulp, ee);
@@ -119,10 +121,52 @@ QuantStats analyse(const UnitModel& base, double n, int k, std::size_t samples,
       if (y >= 1.0 / 256) s.norm_max_rel_y = std::max(s.norm_max_rel_y, std::fabs(got - exact) / exact);
     }
   }
-  const double m = samples ? static_cast<double>(samples) : 1.0;
-  s.arith_rms_ulp = std::sqrt(sa / m);
-  s.datapath_rms_ulp = std::sqrt(sd / m);
-  s.e2e_rms_ulp = std::sqrt(se / m);
+}
+
+void finish(QuantStats& s, const Sums& sum) {
+  const double m = sum.count ? static_cast<double>(sum.count) : 1.0;
+  s.arith_rms_ulp = std::sqrt(sum.a / m);
+  s.datapath_rms_ulp = std::sqrt(sum.d / m);
+  s.e2e_rms_ulp = std::sqrt(sum.e / m);
+}
+
+}  // namespace
+
+QuantStats analyse(const UnitModel& base, double n, int k, std::size_t samples,
+                   std::uint64_t seed, bool normalise) {
+  UnitModel model = base;
+  const std::uint32_t mi = model.add_material(n, k, normalise);
+  const double c_exact = model.config().normalise ? (normalise ? coef(n, k) : 1.0) : 0;
+  QuantStats s;
+  s.n = n;
+  s.k = k;
+  s.samples = samples;
+  Sums sum;
+  analyse_at(model, mi, n, k, 0, c_exact, samples, seed, s, sum);
+  finish(s, sum);
+  return s;
+}
+
+QuantStats analyse(const UnitModel& base, const MaterialSpec& m, std::size_t samples,
+                   std::uint64_t seed) {
+  if (!m.per_pixel) return analyse(base, m.n, m.k, samples, seed, m.normalise);
+  UnitModel model = base;
+  const std::uint32_t mi = model.add_material(m);
+  QuantStats s;
+  s.n = m.n;
+  s.k = m.k;
+  Sums sum;
+  // The ends of the range and points between (geometric): the n codes the
+  // unit receives, the references at the n those codes carry.
+  for (int j = 0; j < kPerPixelPoints; ++j) {
+    const double nj = m.n_lo * std::pow(m.n / m.n_lo, static_cast<double>(j) / (kPerPixelPoints - 1));
+    const std::int64_t code = model.quantize_n(nj);
+    const double nv = model.n_value(code);
+    const double c_exact = model.config().normalise ? (m.normalise ? coef(nv, m.k) : 1.0) : 0;
+    analyse_at(model, mi, nv, m.k, code, c_exact, samples, seed + static_cast<std::uint64_t>(j), s, sum);
+  }
+  s.samples = sum.count;
+  finish(s, sum);
   return s;
 }
 

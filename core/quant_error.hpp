@@ -66,6 +66,14 @@ QuantStats analyse(const UnitConfig& cfg, double n, int k, std::size_t samples,
 QuantStats analyse(const UnitModel& model, double n, int k, std::size_t samples,
                    std::uint64_t seed, bool normalise = true);
 
+// A material as a unit holds it: a fixed one as above; a per-pixel one at
+// kPerPixelPoints values of n across [n_lo, n] (geometric, ends included),
+// `samples` each, its s2 and coef computed in the unit from n; the
+// normalise error then includes the linear fit's. Maxima over all points.
+inline constexpr int kPerPixelPoints = 5;
+QuantStats analyse(const UnitModel& model, const MaterialSpec& m, std::size_t samples,
+                   std::uint64_t seed);
+
 // The (n, k) grid of `lobefx quant --grid`: n in {2, 3, 5, 10, 20, 50, 100,
 // 200, 500, 1000, 2000, 5000, 10000}, k in 1..5 with k < n and 0.95 n >= k.
 std::vector<MaterialSpec> quant_grid();

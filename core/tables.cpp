@@ -4,6 +4,9 @@
 
 #include <cstdio>
 #include <ostream>
+#include <vector>
+
+#include "domain.hpp"
 
 namespace lobefx {
 namespace {
@@ -142,12 +145,37 @@ void write_readmemh(std::ostream& os, const Table& t) {
 void write_material_readmemh(std::ostream& os, const UnitConfig& cfg,
                              const std::vector<MaterialConsts>& mats) {
   const int kb = cfg.k_bits(), sb = cfg.s2_fmt().width, cb = cfg.coef_fmt().width;
-  os << "// lobefx material table: {k u" << kb << ", s2 " << cfg.s2_fmt().str() << ", coef "
-     << cfg.coef_fmt().str() << "}, MSB first, " << (kb + sb + cb) << " bits\n";
+  const int pb = cfg.s2_slope_fmt().width, csb = cfg.coef_slope_fmt().width, cob = cfg.coef_offset_fmt().width;
+  os << "// lobefx material table: {k u" << kb;
+  if (cfg.per_pixel_n)
+    os << ", pp u1, s2_slope " << cfg.s2_slope_fmt().str() << ", coef_slope " << cfg.coef_slope_fmt().str()
+       << ", coef_offset " << cfg.coef_offset_fmt().str();
+  os << ", s2 " << cfg.s2_fmt().str() << ", coef " << cfg.coef_fmt().str() << "}, MSB first, "
+     << cfg.material_word_bits() << " bits\n";
   for (const auto& m : mats) {
-    os << "// n = " << m.n << ", k = " << m.k << "\n";
-    const fx::i128 word = (((fx::i128{m.k} << sb) | m.s2) << cb) | m.coef;
-    os << hex_word(word, kb + sb + cb) << "\n";
+    // The word can pass 128 bits (per-pixel fields): built as bits, MSB first.
+    std::vector<bool> bits;
+    auto put = [&bits](std::int64_t v, int width) {
+      for (int i = width - 1; i >= 0; --i) bits.push_back((static_cast<std::uint64_t>(v) >> i) & 1);
+    };
+    put(m.k, kb);
+    if (cfg.per_pixel_n) {
+      os << "// n = " << (m.per_pixel ? "per pixel in [" + format_double(m.n_lo) + ", " : "")
+         << m.n << (m.per_pixel ? "]" : "") << ", k = " << m.k << "\n";
+      put(m.per_pixel ? 1 : 0, 1);
+      put(m.s2_slope, pb);
+      put(m.coef_slope, csb);
+      put(m.coef_offset, cob);  // two's complement, its low cob bits
+    } else {
+      os << "// n = " << m.n << ", k = " << m.k << "\n";
+    }
+    put(m.s2, sb);
+    put(m.coef, cb);
+    while (bits.size() % 4) bits.insert(bits.begin(), false);
+    static const char* hex = "0123456789abcdef";
+    for (std::size_t i = 0; i < bits.size(); i += 4)
+      os << hex[bits[i] * 8 + bits[i + 1] * 4 + bits[i + 2] * 2 + bits[i + 3]];
+    os << "\n";
   }
 }
 

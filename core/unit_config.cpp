@@ -60,7 +60,16 @@ void UnitConfig::validate() const {
        "coef_int, coef_frac >= 1 and coef_int + coef_frac <= 62");
   need(out_frac >= 1 && out_frac <= y_frac + coef_frac && coef_int + out_frac <= 62, "out_frac",
        out_frac, "1..y_frac + coef_frac and coef_int + out_frac <= 62");
-  for (const auto& m : materials) check_material(*this, m.n, m.k);
+  if (per_pixel_n)
+    need(n_int_bits >= 1 && n_frac_bits >= 0 && n_int_bits + n_frac_bits <= 24, "n_int_bits", n_int_bits,
+         "n_int_bits >= 1, n_frac_bits >= 0, n_int_bits + n_frac_bits <= 24");
+  for (const auto& m : materials) {
+    check_material(*this, m.n, m.k);
+    if (m.per_pixel) {
+      need(per_pixel_n, "per_pixel", 1, "per_pixel_n on for a per-pixel material");
+      check_material(*this, m.n_lo, m.k);
+    }
+  }
 }
 
 std::string UnitConfig::describe() const {
@@ -84,7 +93,15 @@ std::string UnitConfig::describe() const {
     << "rounding = " << fx::name(rounding) << "\n"
     << "n_max = " << format_double(n_max) << "\n"
     << "materials = " << materials.size() << "\n";
-  for (const auto& m : materials) o << "  n = " << format_double(m.n) << ", k = " << m.k << "\n";
+  if (per_pixel_n)
+    o << "per_pixel_n = on  (n input " << n_fmt().str() << "; s2_slope " << s2_slope_fmt().str()
+      << ", coef_slope " << coef_slope_fmt().str() << ", coef_offset " << coef_offset_fmt().str() << ")\n";
+  for (const auto& m : materials) {
+    if (m.per_pixel)
+      o << "  n = per pixel in [" << format_double(m.n_lo) << ", " << format_double(m.n) << "], k = " << m.k << "\n";
+    else
+      o << "  n = " << format_double(m.n) << ", k = " << m.k << "\n";
+  }
   return o.str();
 }
 
@@ -105,23 +122,68 @@ void check_material(const UnitConfig& cfg, double n, int k) {
     throw DomainError("n", n, "n <= n_max = " + format_double(cfg.n_max));
 }
 
+namespace {
+
+// 95 n 2^frac / (100 k), rounded half-up once (MPFR: exact up to the rounding).
+std::int64_t scaled_s2(double n, int k, int frac) {
+  mpfr_t v;
+  mpfr_init2(v, 160);
+  mpfr_set_d(v, n, MPFR_RNDN);  // exact
+  mpfr_mul_ui(v, v, 95, MPFR_RNDN);
+  mpfr_div_ui(v, v, 100UL * static_cast<unsigned long>(k), MPFR_RNDN);
+  mpfr_mul_2si(v, v, frac, MPFR_RNDN);
+  mpfr_add_d(v, v, 0.5, MPFR_RNDN);
+  const std::int64_t r = mpfr_get_si(v, MPFR_RNDD);
+  mpfr_clear(v);
+  return r;
+}
+
+}  // namespace
+
+int UnitConfig::material_word_bits() const {
+  int w = k_bits() + s2_fmt().width + coef_fmt().width;
+  if (per_pixel_n)
+    w += 1 + s2_slope_fmt().width + coef_slope_fmt().width + coef_offset_fmt().width;
+  return w;
+}
+
+MaterialConsts quantize_material(const UnitConfig& cfg, const MaterialSpec& spec) {
+  if (!spec.per_pixel) return quantize_material(cfg, spec.n, spec.k, spec.normalise);
+  if (!cfg.per_pixel_n)
+    throw DomainError("per_pixel", 1, "a unit with per_pixel_n (an n input) for a per-pixel material");
+  check_material(cfg, spec.n_lo, spec.k);
+  check_material(cfg, spec.n, spec.k);
+  if (!(spec.n_lo < spec.n)) throw DomainError("n_lo", spec.n_lo, "< n = " + format_double(spec.n));
+  const double n_top = std::ldexp(static_cast<double>(cfg.n_fmt().max_raw()), -cfg.n_frac_bits);
+  if (!(spec.n <= n_top))
+    throw DomainError("n", spec.n, "<= " + format_double(n_top) + " (the n input, " + cfg.n_fmt().str() + ")");
+  MaterialConsts m;
+  m.n = spec.n;
+  m.n_lo = spec.n_lo;
+  m.k = spec.k;
+  m.per_pixel = true;
+  m.s2_slope = scaled_s2(1, spec.k, cfg.s2_slope_fmt().frac);
+  if (cfg.normalise) {
+    LinearCoefFit f{1.0, 0.0, 0.0, spec.n_lo};  // normalise = false: coef = 1
+    if (spec.normalise) f = fit_coef_linear(spec.k, spec.n_lo, spec.n);
+    const double top = f.slope * spec.n + f.offset;
+    if (!(f.slope >= 0 && f.slope < 1))
+      throw DomainError("coef slope", f.slope, "0 <= slope < 1");
+    if (!(top < std::ldexp(1.0, cfg.coef_int) && std::abs(f.offset) < std::ldexp(1.0, cfg.coef_int)))
+      throw DomainError("coef(n, k)", top, "< 2^coef_int = " + format_double(std::ldexp(1.0, cfg.coef_int)));
+    m.coef_slope = fx::from_double(f.slope, cfg.coef_slope_fmt(), fx::Rounding::half_up, fx::Overflow::saturate);
+    m.coef_offset = fx::from_double(f.offset, cfg.coef_offset_fmt(), fx::Rounding::half_up, fx::Overflow::saturate);
+    m.fit_max_rel = f.max_rel;
+  }
+  return m;
+}
+
 MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool normalise) {
   check_material(cfg, n, k);
   MaterialConsts m;
   m.n = n;
   m.k = k;
-  {
-    // s2 * 2^s2_frac = 95 n 2^s2_frac / (100 k), rounded half-up once.
-    mpfr_t v;
-    mpfr_init2(v, 160);
-    mpfr_set_d(v, n, MPFR_RNDN);  // exact
-    mpfr_mul_ui(v, v, 95, MPFR_RNDN);
-    mpfr_div_ui(v, v, 100UL * static_cast<unsigned long>(k), MPFR_RNDN);
-    mpfr_mul_2si(v, v, cfg.s2_frac, MPFR_RNDN);
-    mpfr_add_d(v, v, 0.5, MPFR_RNDN);
-    m.s2 = mpfr_get_si(v, MPFR_RNDD);
-    mpfr_clear(v);
-  }
+  m.s2 = scaled_s2(n, k, cfg.s2_frac);
   if (cfg.normalise) {
     const double c = normalise ? coef(n, k) : 1.0;
     const fx::Format f = cfg.coef_fmt();

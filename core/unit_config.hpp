@@ -64,6 +64,10 @@ struct MaterialSpec {
   // false: the material's coef is exactly 1, so a unit with the normalise
   // stage passes its y through unscaled (a per-material bypass, no mux).
   bool normalise = true;
+  // Per-pixel n (a gloss map): n arrives with each sample, anywhere in
+  // [n_lo, n]; the unit computes s2 and coef from it (per_pixel_n units).
+  bool per_pixel = false;
+  double n_lo = 0;
 };
 
 struct UnitConfig {
@@ -89,6 +93,13 @@ struct UnitConfig {
   int out_frac = 16;
   fx::Rounding rounding = fx::Rounding::half_up;
   double n_max = 1e4;
+  // Per-pixel n: an input n per sample, u(n_int_bits + n_frac_bits).n_frac_bits;
+  // a per-pixel material's s2 = rnd(n * s2_slope) and coef = rnd(n * coef_slope)
+  // + coef_offset are computed in stage 1 (unit_model.hpp). Its material word
+  // grows by {pp flag, s2_slope, coef_slope, coef_offset}.
+  bool per_pixel_n = false;
+  int n_int_bits = 10;
+  int n_frac_bits = 0;
   std::vector<MaterialSpec> materials;
 
   // Formats derived from the fields above (see unit_model.hpp for the stages).
@@ -105,6 +116,14 @@ struct UnitConfig {
   fx::Format coef_fmt() const { return fx::ufmt(coef_int + coef_frac, coef_frac); }
   fx::Format out_fmt() const { return fx::ufmt(coef_int + out_frac, out_frac); }
   int k_bits() const;  // bits of the per-material k field: ceil(log2(k_max + 1))
+  fx::Format n_fmt() const { return fx::ufmt(n_int_bits + n_frac_bits, n_frac_bits); }
+  // 0.95 / k < 1 and the coef slope < 1, with n_int_bits more fraction bits
+  // than s2 and coef so that n times them keeps their precision.
+  fx::Format s2_slope_fmt() const { return fx::ufmt(s2_frac + n_int_bits, s2_frac + n_int_bits); }
+  fx::Format coef_slope_fmt() const { return fx::ufmt(coef_frac + n_int_bits, coef_frac + n_int_bits); }
+  fx::Format coef_offset_fmt() const { return fx::sfmt(coef_int + coef_frac + 1, coef_frac); }
+  // Bits of one material word: {k, [pp, s2_slope, coef_slope, coef_offset], s2, coef}.
+  int material_word_bits() const;
 
   // Throws DomainError naming the first inconsistent field.
   void validate() const;
@@ -121,12 +140,20 @@ struct MaterialConsts {
   std::int64_t s2 = 0;    // s2_fmt(): 0.95 n / k
   std::int64_t coef = 0;  // coef_fmt(): coef(n, k), 1 for a material without
                           // normalisation, 0 when the unit has no normalise stage
+  // Per-pixel n (s2 and coef above are 0): the constants of s2 = n s2_slope
+  // and coef = n coef_slope + coef_offset (the minimax line of coef over
+  // [n_lo, n], its relative error fit_max_rel).
+  bool per_pixel = false;
+  double n_lo = 0;
+  std::int64_t s2_slope = 0, coef_slope = 0, coef_offset = 0;
+  double fit_max_rel = 0;
 };
 
 // Checks n and k against the configuration (n in [k/0.95, n_max], k in
 // 1..k_max, k < n) and quantizes the constants; s2 is computed with MPFR,
 // coef from normalisation.hpp (relative error ~1e-13) before its one rounding.
 MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool normalise = true);
+MaterialConsts quantize_material(const UnitConfig& cfg, const MaterialSpec& m);
 // The same check without the (slow) quantization.
 void check_material(const UnitConfig& cfg, double n, int k);
 

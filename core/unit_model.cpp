@@ -36,7 +36,8 @@ UnitModel::UnitModel(UnitConfig cfg) : cfg_(std::move(cfg)) {
   w_cut_ = w_cut_code(cfg_);
   k_ = make_kernel(cfg_, r_, c_, w_cut_);
   // The AVX2 path has no R range cut (yet): such units run the scalar path.
-  simd_ok_ = cfg_.r_range_bits == 0 && simd_fits(k_, cfg_, r_, c_);
+  // Nor per-pixel n.
+  simd_ok_ = cfg_.r_range_bits == 0 && !cfg_.per_pixel_n && simd_fits(k_, cfg_, r_, c_);
   if (simd_ok_) {
     const int rsh = 32 - k_.rs - (32 - k_.ts), csh = 32 - k_.cs;  // simd_shape()
     for (std::size_t i = 0; i + 1 < r_.entries.size(); ++i)
@@ -47,7 +48,7 @@ UnitModel::UnitModel(UnitConfig cfg) : cfg_(std::move(cfg)) {
           static_cast<std::uint32_t>((c_.entries[i + 1] - c_.entries[i]) * (std::int64_t{1} << csh))));
   }
   for (const auto& m : cfg_.materials) {
-    mats_.push_back(quantize_material(cfg_, m.n, m.k, m.normalise));
+    mats_.push_back(quantize_material(cfg_, m));
     add_material_arrays(mats_.back());
   }
 }
@@ -556,21 +557,54 @@ std::int64_t UnitModel::c_interp(std::int64_t w) const {
   return clamp_c(k_, stage_c_interp(k_, c_.entries.data(), w));
 }
 
-UnitOutput UnitModel::eval(const InputCodes& in, std::uint32_t material) const {
+std::uint32_t UnitModel::add_material(const MaterialSpec& m) {
+  if (mats_.size() >= 65535) throw DomainError("materials", mats_.size(), "at most 65535");
+  mats_.push_back(quantize_material(cfg_, m));
+  add_material_arrays(mats_.back());
+  return static_cast<std::uint32_t>(mats_.size() - 1);
+}
+
+std::int64_t UnitModel::quantize_n(double n) const {
+  if (!std::isfinite(n)) throw DomainError("n", n, "a finite n");
+  return fx::from_double(n, cfg_.n_fmt(), fx::Rounding::half_up, fx::Overflow::saturate);
+}
+
+MaterialConsts UnitModel::pixel_consts(const MaterialConsts& m, std::int64_t n_code) const {
+  if (!m.per_pixel) return m;
+  const fx::Format nf = cfg_.n_fmt();
+  if (n_code < 0 || n_code > nf.max_raw())
+    throw DomainError("n code", static_cast<double>(n_code), "0.." + std::to_string(nf.max_raw()) + " (" + nf.str() + ")");
+  // Both products are exact (at most 24 + 62 bits) before their one rounding.
+  const int sh = cfg_.n_frac_bits + cfg_.n_int_bits;  // both slopes carry n_int_bits more
+  MaterialConsts p = m;
+  const fx::i128 s2 = fx::shift_round(fx::i128{n_code} * m.s2_slope, sh, cfg_.rounding);
+  p.s2 = static_cast<std::int64_t>(std::min<fx::i128>(s2, cfg_.s2_fmt().max_raw()));
+  if (cfg_.normalise) {
+    const fx::i128 c = fx::shift_round(fx::i128{n_code} * m.coef_slope, sh, cfg_.rounding) + m.coef_offset;
+    p.coef = static_cast<std::int64_t>(std::clamp<fx::i128>(c, 0, cfg_.coef_fmt().max_raw()));
+  }
+  return p;
+}
+
+UnitOutput UnitModel::eval(const InputCodes& in, std::uint32_t material, std::int64_t n_code) const {
   check_codes(in);
   if (material >= mats_.size())
     throw DomainError("material", material, "an index below " + std::to_string(mats_.size()));
-  return run<false>(in.data(), mats_[material], nullptr);
+  const MaterialConsts& m = mats_[material];
+  if (m.per_pixel) return run<false>(in.data(), pixel_consts(m, n_code), nullptr);
+  return run<false>(in.data(), m, nullptr);
 }
 
-StageTrace UnitModel::trace(const InputCodes& in, std::uint32_t material) const {
+StageTrace UnitModel::trace(const InputCodes& in, std::uint32_t material, std::int64_t n_code) const {
   check_codes(in);
   if (material >= mats_.size())
     throw DomainError("material", material, "an index below " + std::to_string(mats_.size()));
   StageTrace t;
   t.in = in;
   t.material = material;
-  run<true>(in.data(), mats_[material], &t);
+  t.per_pixel = mats_[material].per_pixel;
+  t.n_code = t.per_pixel ? n_code : 0;
+  run<true>(in.data(), pixel_consts(mats_[material], n_code), &t);
   return t;
 }
 
@@ -629,6 +663,15 @@ namespace {
 }  // namespace
 
 void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* out) const {
+  if (cfg_.per_pixel_n) {  // s2 and coef per sample: one at a time
+    for (std::size_t i = 0; i < b.size; ++i) {
+      const UnitOutput o = eval({b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]}, b.material[i],
+                                b.n ? b.n[i] : 0);
+      y[i] = o.y;
+      if (out) out[i] = o.out;
+    }
+    return;
+  }
   constexpr std::size_t kBlock = 128;
   const std::int64_t* R = r_.entries.data();
   const std::int64_t* C = c_.entries.data();
@@ -687,6 +730,7 @@ std::string to_string(const StageTrace& t) {
   static const char* in_names[6] = {"nx", "ny", "nz", "hx", "hy", "hz"};
   for (int i = 0; i < 6; ++i) line(in_names[i], t.in[i]);
   o << "material = " << t.material << "\nk = " << t.k << "\n";
+  if (t.per_pixel) line("n (per pixel)", t.n_code);
   line("d0", t.d[0]);
   line("d1", t.d[1]);
   line("d2", t.d[2]);

@@ -17,6 +17,12 @@
 // Inputs (per sample): N = (nx, ny, nz), H = (hx, hy, hz), each sB.F in
 //   [-1, 1 - 2^-F]; material index m selecting {k, s2, coef} from the
 //   material table (k: 1..k_max, s2: u(SI+SF).SF, coef: u(KI+KF).KF).
+//   Per-pixel n (per_pixel_n units, NI/NF = n_int_bits/n_frac_bits): an input
+//   n u(NI+NF).NF per sample; a per-pixel material's entry holds instead
+//   s2_slope u(SF+NI).(SF+NI) = rnd(0.95/k), coef_slope u(KF+NI).(KF+NI) and
+//   coef_offset s(KI+KF+1).KF (the minimax line of coef over its n range):
+//     s2   = min(rnd(n * s2_slope, NF + NI), 2^(SI+SF) - 1)
+//     coef = clamp(rnd(n * coef_slope, NF + NI) + coef_offset, 0, 2^(KI+KF) - 1)
 //
 // Stage 1, chord mode:
 //   d_i    = N_i - H_i                        s(B+1).F     exact
@@ -81,6 +87,8 @@ using InputCodes = std::array<std::int64_t, 6>;
 struct StageTrace {
   InputCodes in{};
   std::uint32_t material = 0;
+  bool per_pixel = false;
+  std::int64_t n_code = 0;  // per-pixel n (n_fmt()), 0 for a fixed material
   int k = 0;
   int k_max = 0;
   std::array<std::int64_t, 3> d{};  // chord: d_i; dot: p_i
@@ -110,6 +118,7 @@ struct InputBatch {
   const std::int32_t* hz = nullptr;
   const std::uint16_t* material = nullptr;
   std::size_t size = 0;
+  const std::uint32_t* n = nullptr;  // per-pixel n codes (per_pixel_n units; null: 0)
 };
 
 struct UnitOutput {
@@ -161,6 +170,13 @@ class UnitModel {
   const std::vector<MaterialConsts>& materials() const { return mats_; }
   // Appends a material (checked and quantized); returns its index.
   std::uint32_t add_material(double n, int k, bool normalise = true);
+  std::uint32_t add_material(const MaterialSpec& m);
+  // n as the per-pixel n input carries it (half-up, saturating to n_fmt()).
+  std::int64_t quantize_n(double n) const;
+  double n_value(std::int64_t n_code) const { return fx::to_double(n_code, cfg_.n_frac_bits); }
+  // A per-pixel material's s2 and coef for n_code, as stage 1 computes them
+  // (unit_model.hpp); a fixed material's constants as they are.
+  MaterialConsts pixel_consts(const MaterialConsts& m, std::int64_t n_code) const;
 
   // Upstream quantization: round half-up to input_fmt(), saturate to its range.
   // Finite values only (DomainError otherwise).
@@ -168,8 +184,9 @@ class UnitModel {
   InputCodes quantize(const Vec3& N, const Vec3& H) const;
   Vec3 component_values(const InputCodes& c, bool h) const;  // h: the H half
 
-  UnitOutput eval(const InputCodes& in, std::uint32_t material) const;
-  StageTrace trace(const InputCodes& in, std::uint32_t material) const;
+  // n_code: the sample's n (n_fmt()) for a per-pixel material; else ignored.
+  UnitOutput eval(const InputCodes& in, std::uint32_t material, std::int64_t n_code = 0) const;
+  StageTrace trace(const InputCodes& in, std::uint32_t material, std::int64_t n_code = 0) const;
   // y[i] (and out[i] if out != nullptr) for every sample of the batch.
   // Codes must lie in input_fmt() and material indices be valid (checked).
   // On a bad code or material it throws DomainError; y and out are then

@@ -1,8 +1,9 @@
 // Stage 1 (core/unit_model.hpp): q = |N-H|^2 (chord) or 2 - 2 N.H (dot),
 // exact, then rounded (or exactly left-shifted) to uQ_W.QF and saturated;
 // the flag t_le0 (q >= 2, N.H <= 0, or q past the R table's range) and the
-// material's {k, s2, coef}, read
-// from the generated material table, travel with it. One register stage.
+// material's {k, s2, coef}, read from the generated material table, travel
+// with it; for a per-pixel material (PP units) s2 and coef are computed here
+// from the pixel's n. One register stage.
 module lobefx_stage_q (
     input  logic                                   clk,
     input  logic                                   rst,
@@ -15,6 +16,7 @@ module lobefx_stage_q (
     input  logic [lobefx_cfg_pkg::B-1:0]           hy,
     input  logic [lobefx_cfg_pkg::B-1:0]           hz,
     input  logic [lobefx_cfg_pkg::MAT_IDX_W-1:0]   mat,
+    input  logic [lobefx_cfg_pkg::N_W-1:0]         n,
     output logic                                   out_valid,
     input  logic                                   out_ready,
     output logic [lobefx_cfg_pkg::Q_W-1:0]         q,
@@ -104,6 +106,79 @@ module lobefx_stage_q (
   logic [MAT_W-1:0] mword;
   assign mword = mat_rom[mat];
 
+  // s2 and coef: the table's, or for a per-pixel material
+  //   s2   = min(rnd(n * s2_slope, PS), 2^S2_W - 1)
+  //   coef = clamp(rnd(n * coef_slope, PS) + coef_offset, 0, 2^COEF_W - 1)
+  logic [S2_W-1:0] s2_next;
+  logic [COEF_W-1:0] coef_next;
+  generate
+    if (lobefx_cfg_pkg::PP) begin : g_pp
+      localparam int N_W = lobefx_cfg_pkg::N_W;
+      localparam int PS = lobefx_cfg_pkg::PS;
+      localparam int S2S_W = lobefx_cfg_pkg::S2S_W;
+      localparam int CS_W = lobefx_cfg_pkg::CS_W;
+      localparam int CO_W = lobefx_cfg_pkg::CO_W;
+      localparam int R2_W = N_W + S2S_W + 1 - PS;
+      localparam int R3_W = N_W + CS_W + 1 - PS;
+      localparam int SUM_W = (R3_W > CO_W ? R3_W : CO_W) + 2;
+      logic pp;
+      logic [S2S_W-1:0] s2s;
+      logic [CS_W-1:0] cslope;
+      logic [CO_W-1:0] coff;
+      assign pp = mword[COEF_W+S2_W+CO_W+CS_W+S2S_W];
+      assign s2s = mword[COEF_W+S2_W+CO_W+CS_W+:S2S_W];
+      assign cslope = mword[COEF_W+S2_W+CO_W+:CS_W];
+      assign coff = mword[COEF_W+S2_W+:CO_W];
+      logic [N_W+S2S_W-1:0] ps2;
+      logic [N_W+CS_W-1:0] pco;
+      assign ps2 = {{S2S_W{1'b0}}, n} * {{N_W{1'b0}}, s2s};
+      assign pco = {{CS_W{1'b0}}, n} * {{N_W{1'b0}}, cslope};
+      logic [R2_W-1:0] s2_r;
+      logic [R3_W-1:0] co_r;
+      lobefx_round #(
+          .WI(N_W + S2S_W),
+          .S(PS),
+          .SIGNED(1'b0),
+          .HALF_UP(lobefx_cfg_pkg::HALF_UP)
+      ) u_rnd_s2 (
+          .v(ps2),
+          .r(s2_r)
+      );
+      lobefx_round #(
+          .WI(N_W + CS_W),
+          .S(PS),
+          .SIGNED(1'b0),
+          .HALF_UP(lobefx_cfg_pkg::HALF_UP)
+      ) u_rnd_co (
+          .v(pco),
+          .r(co_r)
+      );
+      logic [S2_W-1:0] s2_pp;
+      if (R2_W > S2_W) begin : g_s2_sat
+        assign s2_pp = (|s2_r[R2_W-1:S2_W]) ? '1 : s2_r[S2_W-1:0];
+      end else begin : g_s2_fit
+        assign s2_pp = {{(S2_W - R2_W) {1'b0}}, s2_r};
+      end
+      logic signed [SUM_W-1:0] csum;
+      assign csum = $signed({{(SUM_W - R3_W) {1'b0}}, co_r}) + $signed({{(SUM_W - CO_W) {coff[CO_W-1]}}, coff});
+      logic [COEF_W-1:0] coef_pp;
+      if (SUM_W - 1 > COEF_W) begin : g_co_sat
+        assign coef_pp = csum[SUM_W-1] ? '0 : (|csum[SUM_W-2:COEF_W]) ? '1 : csum[COEF_W-1:0];
+      end else begin : g_co_fit
+        assign coef_pp = csum[SUM_W-1] ? '0 : csum[COEF_W-1:0];
+      end
+      assign s2_next = pp ? s2_pp : mword[COEF_W+:S2_W];
+      assign coef_next = (pp && lobefx_cfg_pkg::NORMALISE) ? coef_pp : mword[COEF_W-1:0];
+    end else begin : g_table
+      /* verilator lint_off UNUSEDSIGNAL */
+      logic n_unused;  // no per-pixel material: the n input is not used
+      /* verilator lint_on UNUSEDSIGNAL */
+      assign n_unused = ^n;
+      assign s2_next = mword[COEF_W+:S2_W];
+      assign coef_next = mword[COEF_W-1:0];
+    end
+  endgenerate
+
   logic v_q;
   assign in_ready  = !v_q || out_ready;
   assign out_valid = v_q;
@@ -116,8 +191,8 @@ module lobefx_stage_q (
       q <= q_next;
       t_le0 <= t_le0_next | q_hi;
       k <= mword[MAT_W-1-:K_BITS];
-      s2 <= mword[COEF_W+:S2_W];
-      coef <= mword[COEF_W-1:0];
+      s2 <= s2_next;
+      coef <= coef_next;
     end
   end
 endmodule

@@ -17,6 +17,7 @@ module lobefx_top (
     input  logic [lobefx_cfg_pkg::B-1:0]         in_hy,
     input  logic [lobefx_cfg_pkg::B-1:0]         in_hz,
     input  logic [lobefx_cfg_pkg::MAT_IDX_W-1:0] in_mat,
+    input  logic [lobefx_cfg_pkg::N_W-1:0]       in_n,  // per-pixel n (PP units; else unused)
     output logic                                 out_valid,
     input  logic                                 out_ready,
     output logic [lobefx_cfg_pkg::Y_W-1:0]       out_y,
@@ -52,6 +53,7 @@ module lobefx_top (
       .hy(in_hy),
       .hz(in_hz),
       .mat(in_mat),
+      .n(in_n),
       .out_valid(v1),
       .out_ready(r1),
       .q(q1),

@@ -21,7 +21,7 @@ TEST(CliPlan, JsonOfBuiltInScene) {
   for (const char* key : {"multipliers", "multipliers_by_width", "table_bits"})
     EXPECT_TRUE(j["cost"].contains(key)) << key;
   EXPECT_EQ(j["materials"].size(), 2u);
-  EXPECT_EQ(j["stages"].size(), 7u);
+  EXPECT_EQ(j["stages"].size(), 8u);
 }
 
 TEST(CliPlan, TextNamesWhatWasLeftOut) {
@@ -35,9 +35,15 @@ TEST(CliPlan, BadScenesFailWithTheirMessage) {
   const auto missing = run({"plan", "/nonexistent.toml"});
   EXPECT_NE(missing.code, 0);
   EXPECT_NE(missing.err.find("/nonexistent.toml"), std::string::npos) << missing.err;
+}
+
+TEST(CliPlan, GlossMapKeepsThePerPixelStage) {
   const auto pp = run({"plan", std::string(LOBEFX_SCENE_DIR) + "/glossmap.toml"});
-  EXPECT_NE(pp.code, 0);
-  EXPECT_NE(pp.err.find("per-pixel n"), std::string::npos) << pp.err;
+  ASSERT_EQ(pp.code, 0) << pp.err;
+  EXPECT_NE(pp.out.find("kept      per-pixel s2, coef from n: n arrives with each pixel (worn-paint in [8, 512]"),
+            std::string::npos)
+      << pp.out;
+  EXPECT_NE(pp.out.find("per_pixel_n = on"), std::string::npos) << pp.out;
 }
 
 }  // namespace

@@ -68,6 +68,29 @@ TEST(Fits, PaperClaimHoldsForPublishedFormOnlyOverWholeRange) {
     }
 }
 
+// The minimax line a per-pixel unit computes: its error equioscillates
+// (reached with both signs), holds on a finer grid, and beats the paper's
+// one-formula fit over the same range.
+TEST(Fits, LinearMinimaxOverARange) {
+  for (int k : {1, 2, 5}) {
+    const LinearCoefFit f = fit_coef_linear(k, 8, 512);
+    EXPECT_GT(f.max_rel, 0);
+    double lo = 0, hi = 0, paper = 0;
+    for (int i = 0; i <= 2000; ++i) {
+      const double n = 8 * std::pow(64.0, i / 2000.0);
+      const double c = coef(n, k), e = (f.slope * n + f.offset) / c - 1;
+      lo = std::min(lo, e), hi = std::max(hi, e);
+      paper = std::max(paper, std::abs(coef_fit(CoefFit::unrounded, n, k) / c - 1));
+    }
+    EXPECT_LE(std::max(-lo, hi), f.max_rel * 1.01) << k;  // the grid's maximum holds between its points
+    EXPECT_GT(-lo, 0.9 * f.max_rel) << k;                // both signs reach it
+    EXPECT_GT(hi, 0.9 * f.max_rel) << k;
+    EXPECT_LT(f.max_rel, paper) << k;
+  }
+  EXPECT_THROW(fit_coef_linear(2, 512, 8), DomainError);
+  EXPECT_THROW(fit_coef_linear(2, std::nan(""), 8), DomainError);
+}
+
 TEST(Fits, BadRangesAreErrors) {
   constexpr CoefFit one[] = {CoefFit::published};
   EXPECT_THROW(max_fit_delta(one, 0, 5, 1000), DomainError);

@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cost_model.hpp"
+#include "domain.hpp"
 #include "models.hpp"
+#include "normalisation.hpp"
 #include "quant_error.hpp"
 #include "plan.hpp"
 #include "unit_model.hpp"
@@ -29,7 +32,7 @@ const StageDecision& stage(const Plan& p, const std::string& name) {
 void expect_meets_target(const Plan& p) {
   const UnitModel model(p.cfg);
   for (const auto& m : p.materials) {
-    const QuantStats s = analyse(model, m.n, m.k, kConfirmFactor * kOpt.samples, 12345, m.normalise);
+    const QuantStats s = analyse(model, m.spec(), kConfirmFactor * kOpt.samples, 12345);
     EXPECT_LE(s.datapath_max_ulp, p.scene.accuracy_ulps) << m.name;
     if (!p.scene.input_bits) {
       EXPECT_LE(s.e2e_max_ulp, 2 * p.scene.accuracy_ulps) << m.name;
@@ -127,6 +130,54 @@ TEST(Plan, RTableRangeCutLosesNothing) {
   }
 }
 
+// A gloss map: n arrives per pixel; s2 and coef are computed in the unit
+// (one multiply each, plus coef's offset) and the widths meet the target
+// across the whole n range; the fitted coef line is within its error.
+TEST(Plan, GlossMapComputesS2AndCoefPerPixel) {
+  const Plan p = derive_plan(load_scene(kDir + "/glossmap.toml"), kOpt);
+  ASSERT_EQ(p.materials.size(), 1u);
+  const PlannedMaterial& m = p.materials[0];
+  EXPECT_TRUE(m.per_pixel);
+  EXPECT_EQ(m.n_lo, 8);
+  EXPECT_EQ(m.n, 512);
+  EXPECT_TRUE(stage(p, "per-pixel").kept);
+  EXPECT_TRUE(p.cfg.per_pixel_n);
+  EXPECT_EQ(p.cfg.n_int_bits, 10);                  // n up to 512 as an integer
+  EXPECT_EQ(p.q_max, m.q_max);
+  EXPECT_NEAR(m.q_max, 4 * std::pow(std::sin(gran(8, 2) / 2), 2), 1e-12);  // the widest lobe: n_lo
+  EXPECT_GT(m.fit_max_rel, 0);
+  EXPECT_LT(m.fit_max_rel, 0.01);
+  // Two more multipliers than the same unit with a fixed n.
+  UnitConfig fixed = p.cfg;
+  fixed.per_pixel_n = false;
+  fixed.materials = {{512, 2}};
+  EXPECT_EQ(p.cost.multipliers.size(), unit_cost(fixed, 1).multipliers.size() + 2);
+  expect_meets_target(p);
+
+  const UnitModel model(p.cfg);
+  const MaterialConsts& mc = model.materials()[0];
+  ASSERT_TRUE(mc.per_pixel);
+  for (int n = 8; n <= 512; ++n) {
+    const MaterialConsts px = model.pixel_consts(mc, model.quantize_n(n));
+    // s2: within an ulp (and a half for the slope's rounding) of 0.95 n / k.
+    EXPECT_NEAR(fx::to_double(px.s2, p.cfg.s2_frac), 0.95 * n / 2, 1.5 * std::ldexp(1.0, -p.cfg.s2_frac)) << n;
+    // coef: the fitted line, so within the fit's error (and a few ulps).
+    const double c = coef(n, 2);
+    EXPECT_LE(std::abs(fx::to_double(px.coef, p.cfg.coef_frac) / c - 1),
+              m.fit_max_rel + 4 * std::ldexp(1.0, -p.cfg.coef_frac) / c)
+        << n;
+  }
+  // The sample's n drives the lobe: the same vectors, narrower at larger n.
+  const auto pairs = lobe_samples(8, 2, 200, 4);
+  int narrower = 0;
+  for (const auto& v : pairs) {
+    const InputCodes c = model.quantize(v.N, v.H);
+    narrower += model.eval(c, 0, model.quantize_n(8)).y > model.eval(c, 0, model.quantize_n(512)).y;
+  }
+  EXPECT_GT(narrower, 100);
+  EXPECT_THROW(model.eval(model.quantize({0, 0, 1}, {0, 0, 1}), 0, 1 << 10), DomainError);  // n code past the input
+}
+
 // A material with normalise = false in a unit that keeps the stage: its coef
 // is exactly 1, so out is y itself; the others are scaled by their coef.
 TEST(Plan, MaterialWithoutNormalisationPassesThrough) {
@@ -202,7 +253,6 @@ k = 2
 }
 
 TEST(Plan, Errors) {
-  EXPECT_THROW(derive_plan(load_scene(kDir + "/glossmap.toml"), kOpt), PlanError);
   try {
     derive_plan(parse_scene("[[material]]\nname = \"m\"\nn = 3\nk = \"auto\"\nmax_delta = 1e-6\n"),
                 kOpt);

@@ -49,7 +49,11 @@ nlohmann::ordered_json plan_json(const Plan& p) {
                               {"q_max", m.q_max},
                               {"datapath_max_ulp", s.datapath_max_ulp},
                               {"arith_max_ulp", s.arith_max_ulp},
-                              {"e2e_max_ulp", s.e2e_max_ulp}});
+                              {"e2e_max_ulp", s.e2e_max_ulp},
+                              {"norm_max_rel", s.norm_max_rel},
+                              {"per_pixel", m.per_pixel},
+                              {"n_lo", m.n_lo},
+                              {"fit_max_rel", m.fit_max_rel}});
   }
   for (const auto& s : p.stages)
     j["stages"].push_back({{"stage", s.stage}, {"kept", s.kept}, {"why", s.why}});

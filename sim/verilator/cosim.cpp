@@ -47,7 +47,7 @@ std::string Mismatch::report() const {
   std::ostringstream o;
   o << "MISMATCH at vector " << index << " (output handshake in cycle " << cycle << ")\n"
     << "  input: nx ny nz hx hy hz = " << v.in[0] << " " << v.in[1] << " " << v.in[2] << " "
-    << v.in[3] << " " << v.in[4] << " " << v.in[5] << ", material " << v.material << "\n"
+    << v.in[3] << " " << v.in[4] << " " << v.in[5] << ", material " << v.material << ", n code " << v.n << "\n"
     << "  rtl:   y = " << rtl.y << " out = " << rtl.out << "\n"
     << "  model: y = " << model.y << " out = " << model.out << "\n"
     << "--- model stages (core/unit_model.hpp names) ---\n"
@@ -87,7 +87,8 @@ Vec3 rotate_towards(const Vec3& n, const Vec3& a, double x) {
   return {c * n.x + s * p.x, c * n.y + s * p.y, c * n.z + s * p.z};
 }
 
-double cutoff_angle(const MaterialConsts& m) { return (M_PI / 2) / std::sqrt(0.95 * m.n / m.k); }
+double cutoff_angle(double n, int k) { return (M_PI / 2) / std::sqrt(0.95 * n / k); }
+double cutoff_angle(const MaterialConsts& m) { return cutoff_angle(m.per_pixel ? m.n_lo : m.n, m.k); }
 
 }  // namespace
 
@@ -100,6 +101,13 @@ Vector random_vector(const UnitModel& m, std::uint64_t seed, std::uint64_t i) {
   v.material = static_cast<std::uint32_t>(r.next() % mats.size());
   const unsigned kind = static_cast<unsigned>(r.next() % 100);
   const fx::Format f = m.config().input_fmt();
+  const MaterialConsts& mc = mats[v.material];
+  double n_px = mc.n;  // a per-pixel material: n anywhere in its range
+  if (mc.per_pixel) {
+    const std::int64_t lo = m.quantize_n(mc.n_lo), hi = m.quantize_n(mc.n);
+    v.n = static_cast<std::uint32_t>(lo + static_cast<std::int64_t>(r.next() % static_cast<std::uint64_t>(hi - lo + 1)));
+    n_px = m.n_value(v.n);
+  }
   if (kind < 10) {  // raw codes: anything, including non-unit vectors
     const std::uint64_t span = static_cast<std::uint64_t>(f.max_raw() - f.min_raw() + 1);
     for (auto& c : v.in) c = f.min_raw() + static_cast<std::int64_t>(r.next() % span);
@@ -107,7 +115,7 @@ Vector random_vector(const UnitModel& m, std::uint64_t seed, std::uint64_t i) {
   }
   const Vec3 n = unit_vector(r), a = unit_vector(r);
   double x;
-  const double g = cutoff_angle(mats[v.material]);
+  const double g = cutoff_angle(n_px, mc.k);
   if (kind < 25) x = M_PI * uniform(r);               // any angle
   else if (kind < 30) x = g * 1e-3 * uniform(r);      // very near x = 0
   else x = 1.25 * g * uniform(r);                     // the lobe and its cutoff
@@ -150,12 +158,34 @@ std::vector<Vector> directed_vectors(const UnitModel& m) {
   detail::Rng r(12345);
   const Vec3 dirs[] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}, {-1, 0, 0},
                        {0.6, 0.0, 0.8}, {0.48, 0.6, 0.64}, {-0.36, 0.48, -0.8}};
+  // Each material; a per-pixel one at both ends of its n range and with
+  // the n input's extreme codes.
+  struct Case {
+    std::uint32_t mi, n_code;
+    double g;
+  };
+  std::vector<Case> cases;
   for (std::uint32_t mi = 0; mi < m.materials().size(); ++mi) {
-    auto add = [&](const InputCodes& c) { out.push_back({c, mi}); };
+    const MaterialConsts& mc = m.materials()[mi];
+    if (!mc.per_pixel) {
+      cases.push_back({mi, 0, cutoff_angle(mc)});
+      continue;
+    }
+    for (double nv : {mc.n_lo, mc.n}) {
+      const auto code = static_cast<std::uint32_t>(m.quantize_n(nv));
+      cases.push_back({mi, code, cutoff_angle(m.n_value(code), mc.k)});
+    }
+    const auto top = static_cast<std::uint32_t>(m.config().n_fmt().max_raw());
+    cases.push_back({mi, top, cutoff_angle(m.n_value(top), mc.k)});
+    cases.push_back({mi, 0, cutoff_angle(mc.n, mc.k)});  // n = 0: s2 = 0, coef = the offset
+  }
+  for (const Case& cs : cases) {
+    const std::uint32_t mi = cs.mi;
+    auto add = [&](const InputCodes& c) { out.push_back({c, mi, cs.n_code}); };
     auto add_angle = [&](const Vec3& n, const Vec3& a, double x) {
       add(m.quantize(n, rotate_towards(n, a, x)));
     };
-    const double g = cutoff_angle(m.materials()[mi]);
+    const double g = cs.g;
     // x = 0: N = H, on and off the axes (the axis 1.0 saturates to 1 - ulp).
     for (const Vec3& d : dirs) add(m.quantize(d, d));
     add({0, 0, 0, 0, 0, 0});

@@ -31,6 +31,7 @@ namespace lobefx::cosim {
 struct Vector {
   InputCodes in{};
   std::uint32_t material = 0;
+  std::uint32_t n = 0;  // the per-pixel n code (per_pixel_n units; else 0)
 };
 
 // Fills v with vector number i; returns false when there are no more. A

@@ -91,18 +91,22 @@ struct RtlStages {
 struct Batch {
   std::vector<std::int32_t> c[6];
   std::vector<std::uint16_t> mat;
+  std::vector<std::uint32_t> nn;
   std::vector<std::int64_t> y, out;
   void eval(const UnitModel& m, const std::vector<Vector>& vs, std::size_t n,
             std::vector<UnitOutput>& res) {
     for (auto& a : c) a.resize(n);
     mat.resize(n);
+    nn.resize(n);
     y.resize(n);
     out.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       for (int j = 0; j < 6; ++j) c[j][i] = static_cast<std::int32_t>(vs[i].in[j]);
       mat[i] = static_cast<std::uint16_t>(vs[i].material);
+      nn[i] = vs[i].n;
     }
-    InputBatch b{c[0].data(), c[1].data(), c[2].data(), c[3].data(), c[4].data(), c[5].data(), mat.data(), n};
+    InputBatch b{c[0].data(), c[1].data(), c[2].data(), c[3].data(), c[4].data(), c[5].data(), mat.data(), n,
+                 nn.data()};
     m.eval_batch(b, y.data(), out.data());
     for (std::size_t i = 0; i < n; ++i) res[i] = UnitOutput{y[i], out[i]};
   }
@@ -181,6 +185,7 @@ class HarnessT final : public Harness {
     top.in_hy = static_cast<std::uint32_t>(v.in[4] & mask);
     top.in_hz = static_cast<std::uint32_t>(v.in[5] & mask);
     top.in_mat = v.material;
+    top.in_n = v.n;
   }
 
   // One run. With tr (a file name), FST is written for cycles [from, to] and
@@ -360,7 +365,7 @@ class HarnessT final : public Harness {
               src(e.index, m.v);  // sources are functions of the index
               m.rtl = got;
               m.model = e.out;
-              m.model_stages = to_string(model_->trace(m.v.in, m.v.material));
+              m.model_stages = to_string(model_->trace(m.v.in, m.v.material, m.v.n));
               r.first = m;
             }
             ++r.mismatches;
