@@ -1,14 +1,59 @@
 #include "cost_model.hpp"
 
+#include <algorithm>
+#include <cstdint>
+
 #include "rtl_emit.hpp"
 #include "tables.hpp"
 
 namespace lobefx {
 
+namespace {
+
+// Columns of width-bit words (two's complement, low width bits) that differ
+// between some two words; all of them when there is no word.
+int varying_columns(const std::vector<std::uint64_t>& words, int width) {
+  if (words.empty()) return 0;
+  const std::uint64_t mask = width >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << width) - 1;
+  std::uint64_t diff = 0;
+  for (std::uint64_t w : words) diff |= (w ^ words[0]) & mask;
+  int n = 0;
+  for (; diff; diff &= diff - 1) ++n;
+  return n;
+}
+
+// Columns from the lowest to the highest bit set in some word; 0 when none is.
+int set_span(const std::vector<std::uint64_t>& words) {
+  std::uint64_t any = 0;
+  for (std::uint64_t w : words) any |= w;
+  if (!any) return 0;
+  int lo = 0, hi = 63;
+  while (!((any >> lo) & 1)) ++lo;
+  while (!((any >> hi) & 1)) --hi;
+  return hi - lo + 1;
+}
+
+std::vector<std::uint64_t> words_of(const Table& t) {
+  std::vector<std::uint64_t> w;
+  for (std::int64_t e : t.entries) w.push_back(static_cast<std::uint64_t>(e));
+  return w;
+}
+
+}  // namespace
+
 UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   UnitCost c;
+  // The material fields as the RTL's table holds them ({k, s2, coef}, coef 0
+  // without normalise); a column equal in every material is a constant.
+  std::vector<std::uint64_t> ks, s2s, coefs;
+  for (const MaterialSpec& m : cfg.materials) {
+    const MaterialConsts q = quantize_material(cfg, m.n, m.k);
+    ks.push_back(static_cast<std::uint64_t>(q.k));
+    s2s.push_back(static_cast<std::uint64_t>(q.s2));
+    coefs.push_back(static_cast<std::uint64_t>(q.coef));
+  }
   const int b = cfg.input_bits;
-  auto add = [&](std::string stage, int a, int bb) { c.multipliers.push_back({stage, a, bb}); };
+  auto add = [&](std::string stage, int a, int bb) { c.multipliers.push_back({stage, a, bb, false, a, bb}); };
   for (const char* axis : {"x", "y", "z"}) {
     if (cfg.mode == AngleMode::chord)
       add(std::string("chord square ") + axis, b + 1, b + 1);
@@ -17,19 +62,58 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   }
   const int rs = cfg.q_frac + 1 - cfg.r_addr_bits;
   add("R interpolation", cfg.r_frac + 2, rs);  // (r1 - r0) signed by f_r
+  c.multipliers.back().signed_mul = true;
+  ++c.multipliers.back().synth_b_bits;
   add("theta2 = q * R", cfg.q_frac + 1, cfg.r_frac + 1);
   add("w = s2 * theta2", cfg.s2_int + cfg.s2_frac, cfg.theta2_frac + 2);
+  if (!s2s.empty()) c.multipliers.back().synth_a_bits = set_span(s2s);
   const int cs = cfg.w_frac + 2 - cfg.c_addr_bits;
   add("C interpolation", cfg.c_frac + 3, cs);  // (c1 - c0) signed by f_c
+  c.multipliers.back().signed_mul = true;
+  ++c.multipliers.back().synth_b_bits;
   for (int j = 2; j <= cfg.k_max; ++j)
     add("power p" + std::to_string(j), cfg.c_frac + 1, cfg.c_frac + 1);
-  if (cfg.normalise) add("normalise coef * y", cfg.coef_int + cfg.coef_frac, cfg.y_frac + 1);
+  if (cfg.normalise) {
+    add("normalise coef * y", cfg.coef_int + cfg.coef_frac, cfg.y_frac + 1);
+    if (!coefs.empty()) c.multipliers.back().synth_a_bits = set_span(coefs);
+  }
 
   const Table r = make_r_table(cfg), ct = make_c_table(cfg);
   c.r_table_bits = static_cast<long long>(r.entries.size()) * r.fmt.width;
   c.c_table_bits = static_cast<long long>(ct.entries.size()) * ct.fmt.width;
   const int word = cfg.k_bits() + cfg.s2_fmt().width + (cfg.normalise ? cfg.coef_fmt().width : 0);
   c.material_bits = static_cast<long long>(materials) * word;
+  c.r_table_stored_bits =
+      static_cast<long long>(r.entries.size()) * varying_columns(words_of(r), r.fmt.width);
+  c.c_table_stored_bits =
+      static_cast<long long>(ct.entries.size()) * varying_columns(words_of(ct), ct.fmt.width);
+
+  const int kb = cfg.k_bits(), s2w = cfg.s2_fmt().width, cw = cfg.coef_fmt().width;
+  const int vk = varying_columns(ks, kb), vs2 = varying_columns(s2s, s2w), vc = varying_columns(coefs, cw);
+  c.material_stored_bits = static_cast<long long>(cfg.materials.size()) * (vk + vs2 + vc);
+
+  // Registers, stage by stage as hdl/lobefx_stage_*.sv declares them: each
+  // stage holds a valid bit, its result, the zero flag and the material
+  // fields still ahead of their use (s2 up to the scale stage, k through the
+  // power chain, coef to the normalise stage).
+  const int qw = cfg.q_frac + 1, tw = cfg.theta2_frac + 2, ww = cfg.w_frac + 2, cc = cfg.c_frac + 1;
+  const int nst = std::max(1, cfg.k_max - 1);
+  const int qs = cfg.qfull_frac() - cfg.q_frac;  // < 0: q = q_full << -qs, low bits 0
+  long long declared = 0, constant = 0;
+  declared += 1 + qw + 1 + kb + s2w + cw;                // q
+  declared += 1 + tw + 1 + kb + s2w + cw;                // angle: theta2
+  declared += 1 + ww + 1 + kb + cw;                      // scale: w
+  declared += 1 + cc + 1 + kb + cw;                      // cos: c
+  declared += static_cast<long long>(nst) * (1 + cc + cc + kb + 1 + cw);  // power: p, c
+  if (cfg.normalise) declared += 1 + cfg.y_fmt().width + cfg.out_fmt().width;  // norm: y, out
+  const long long unread = cc + kb;  // the last power stage's c and k
+  constant += static_cast<long long>(kb - vk) * (4 + nst - 1);
+  constant += static_cast<long long>(s2w - vs2) * 2;
+  constant += static_cast<long long>(cw - vc) * (4 + nst);
+  // The -qs low bits of q are all 0, or all 1 when q saturates: one bit.
+  if (qs < -1) constant += -qs - 1;
+  c.register_bits_declared = declared;
+  c.register_bits = declared - unread - constant;
   c.latency_cycles = rtl_latency(cfg);
   return c;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Hardware cost of a unit configuration, counted from the datapath description
-// in unit_model.hpp: multipliers by operand width, table and constant bits.
+// in unit_model.hpp and the RTL (hdl/): multipliers by operand width, table and
+// constant bits, pipeline register bits.
 #include <string>
 #include <vector>
 
@@ -11,12 +12,35 @@ namespace lobefx {
 struct Multiplier {
   std::string stage;  // where it sits, e.g. "chord square x"
   int a_bits, b_bits; // operand widths
+  // The RTL multiplies (r1 - r0) and (c1 - c0) as signed values: there the
+  // unsigned fraction operand b carries a zero sign bit, b_bits + 1 wide.
+  bool signed_mul = false;
+  // The widths synthesis is left with (Yosys $mul after opt/wreduce): b + 1
+  // when signed_mul; a material constant operand (s2, coef) spans only the
+  // columns between its lowest and its highest bit set in some material
+  // (the zero columns above go, those below become a shift).
+  int synth_a_bits = 0, synth_b_bits = 0;
 };
 
 struct UnitCost {
   std::vector<Multiplier> multipliers;
   long long r_table_bits = 0, c_table_bits = 0, material_bits = 0;
   long long table_bits() const { return r_table_bits + c_table_bits + material_bits; }
+  // The same tables without their constant columns (a bit equal in every
+  // entry is a constant, not storage; one material: all of its word): what a
+  // ROM has to hold, and what synthesis keeps (Yosys opt_mem).
+  long long r_table_stored_bits = 0, c_table_stored_bits = 0, material_stored_bits = 0;
+  long long table_stored_bits() const {
+    return r_table_stored_bits + c_table_stored_bits + material_stored_bits;
+  }
+  // Pipeline flip-flop bits of the RTL (hdl/*.sv, valid bits included) that
+  // hold a value which varies: the declared registers less the ones never
+  // read (the last power stage's c and k) and less the constant ones (the
+  // material fields' bits equal in every material, in every stage they pass;
+  // q's low bits when it is an exact left shift of q_full, one of which
+  // stays: they are all 1 when q saturates).
+  long long register_bits = 0;
+  long long register_bits_declared = 0;  // every flip-flop bit the RTL declares
   int latency_cycles = 0;       // input to output handshake, no stall (rtl_latency)
   int initiation_interval = 1;  // the pipeline takes one input per clock
   // Cycles for `evaluations` back to back with no stall: the last result

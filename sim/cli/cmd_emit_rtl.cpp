@@ -2,18 +2,12 @@
 // the generated SystemVerilog package and the $readmemh tables
 // (core/rtl_emit.hpp) of the unit planned for a scene (the built-in scene when
 // none is given), or of a named configuration, for a user's own flow.
-#include <filesystem>
 #include <memory>
 #include <ostream>
 #include <string>
 
 #include "context.hpp"
-#include "plan.hpp"
-#include "rtl_emit.hpp"
-
-#ifndef LOBEFX_HDL_DIR
-#error "LOBEFX_HDL_DIR must name the hdl/ sources"
-#endif
+#include "unit_rtl.hpp"
 
 namespace lobefx::cli {
 
@@ -28,23 +22,7 @@ void register_emit_rtl(CLI::App& app, Context& ctx) {
   cmd->add_option("--out", *out, "output directory (created if missing)")->required();
   cmd->callback([&ctx, scene, config, out] {
     try {
-      if (!scene->empty() && !config->empty())
-        throw std::invalid_argument("give a scene or --config, not both");
-      std::string name = *config;
-      UnitConfig cfg;
-      if (config->empty()) {
-        name = "scene";
-        cfg = derive_plan(scene->empty() ? default_scene() : load_scene(*scene)).cfg;
-      } else {
-        cfg = rtl_config(*config);
-      }
-      const UnitModel model(cfg);
-      const RtlFiles f = emit_rtl(model, name, *out);
-      namespace fs = std::filesystem;
-      for (const auto& e : fs::directory_iterator(LOBEFX_HDL_DIR))
-        if (e.path().extension() == ".sv")
-          fs::copy_file(e.path(), fs::path(*out) / e.path().filename(),
-                        fs::copy_options::overwrite_existing);
+      const RtlFiles f = write_rtl_dir(choose_unit(*scene, *config), *out);
       ctx.out << f.package << "\n" << f.r_memh << "\n" << f.c_memh << "\n" << f.mat_memh << "\n";
     } catch (const std::exception& e) {
       ctx.err << "lobefx emit-rtl: " << e.what() << "\n";

@@ -22,6 +22,7 @@ void register_emit_rtl(CLI::App& app, Context& ctx);  // cmd_emit_rtl.cpp
 void register_cosim(CLI::App& app, Context& ctx);     // cmd_cosim.cpp
 void register_plan(CLI::App& app, Context& ctx);
 void register_run(CLI::App& app, Context& ctx);
+void register_synth(CLI::App& app, Context& ctx);   // cmd_synth.cpp
 
 // eval --fixed (cmd_eval_fixed.cpp): the bit-accurate unit model on CSV rows
 // nx,ny,nz,hx,hy,hz,n,k from ctx.in; sets ctx.exit_code on the first bad row.

@@ -13,11 +13,15 @@ nlohmann::ordered_json cost_json(const UnitCost& c) {
   j["multipliers"] = c.multipliers.size();
   for (const auto& [w, n] : by_width) j["multipliers_by_width"][w] = n;
   for (const auto& m : c.multipliers)
-    j["multiplier_list"].push_back({{"stage", m.stage}, {"a_bits", m.a_bits}, {"b_bits", m.b_bits}});
+    j["multiplier_list"].push_back(
+        {{"stage", m.stage}, {"a_bits", m.a_bits}, {"b_bits", m.b_bits}, {"signed", m.signed_mul},
+         {"synth_a_bits", m.synth_a_bits}, {"synth_b_bits", m.synth_b_bits}});
   j["table_bits"] = c.table_bits();
   j["r_table_bits"] = c.r_table_bits;
   j["c_table_bits"] = c.c_table_bits;
   j["material_bits"] = c.material_bits;
+  j["table_stored_bits"] = c.table_stored_bits();
+  j["register_bits"] = c.register_bits;
   j["latency_cycles"] = c.latency_cycles;
   j["initiation_interval"] = c.initiation_interval;
   return j;

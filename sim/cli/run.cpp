@@ -18,6 +18,7 @@ int run(int argc, const char* const* argv, std::istream& in, std::ostream& out,
   register_cosim(app, ctx);
   register_plan(app, ctx);
   register_run(app, ctx);
+  register_synth(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
