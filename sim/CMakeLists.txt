@@ -1,4 +1,5 @@
 add_subdirectory(verilator)
+add_subdirectory(synth)
 # The command line, as a library so that tests drive it in-process.
 add_library(lobefx_cli
   cli/run.cpp
@@ -12,11 +13,13 @@ add_library(lobefx_cli
   cli/cmd_cosim.cpp
   cli/cmd_plan.cpp
   cli/cmd_run.cpp
+  cli/cmd_synth.cpp
+  cli/unit_rtl.cpp
   cli/plan_report.cpp
 )
 target_include_directories(lobefx_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lobefx_cli PUBLIC lobefx_core CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_link_libraries(lobefx_cli PUBLIC lobefx_cosim)
+target_link_libraries(lobefx_cli PUBLIC lobefx_cosim lobefx_synth)
 
 add_executable(lobefx main.cpp)
 target_link_libraries(lobefx PRIVATE lobefx_cli)

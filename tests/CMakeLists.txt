@@ -55,3 +55,12 @@ lobefx_test(test_cli_cosim test_cli_cosim.cpp)
 target_link_libraries(test_cli_cosim PRIVATE lobefx_cli)
 lobefx_test(test_run test_run.cpp)
 target_link_libraries(test_run PRIVATE lobefx_cli)
+# Synthesis cross-check (Yosys; nextpnr-ice40 on narrow, about 20 s). The
+# synth_ice40 of minimal (about 40 s on the shared machine) is labelled `slow`.
+add_executable(test_synth test_synth.cpp)
+target_link_libraries(test_synth PRIVATE lobefx_cli GTest::gtest_main)
+target_compile_definitions(test_synth PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
+gtest_discover_tests(test_synth DISCOVERY_TIMEOUT 60 TEST_FILTER "-SynthPnr.Minimal*"
+  PROPERTIES LABELS rtl TIMEOUT 600)
+gtest_discover_tests(test_synth DISCOVERY_TIMEOUT 60 TEST_FILTER "SynthPnr.Minimal*"
+  PROPERTIES LABELS "rtl;slow" TIMEOUT 600)

@@ -196,6 +196,7 @@ SynthReport synthesise(const std::string& rtl_dir, const std::string& work_dir, 
       throw std::runtime_error("path " + p + ": no blanks or quotes allowed (Yosys script file names)");
   fs::create_directories(wd);
   r.coarse = coarse(opt, srcs, wd);
+  if (!opt.ice40) return r;
 
   // ice40: one synthesis serves the counts (lobefx_top kept as a module) and
   // the place-and-route (the wrapper around it).

@@ -27,6 +27,7 @@ namespace lobefx::synth {
 struct SynthOptions {
   std::string yosys = "yosys";
   std::string nextpnr = "nextpnr-ice40";
+  bool ice40 = true;           // false: the coarse count only (no synth_ice40, no pnr)
   bool pnr = true;
   int seed = 1;               // nextpnr --seed: a repeatable placement
   int yosys_timeout_s = 1800;
