@@ -62,5 +62,6 @@ target_link_libraries(test_synth PRIVATE lobefx_cli GTest::gtest_main)
 target_compile_definitions(test_synth PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
 gtest_discover_tests(test_synth DISCOVERY_TIMEOUT 60 TEST_FILTER "-SynthPnr.Minimal*"
   PROPERTIES LABELS rtl TIMEOUT 600)
+# (one label only: gtest_discover_tests passes a list on unquoted)
 gtest_discover_tests(test_synth DISCOVERY_TIMEOUT 60 TEST_FILTER "SynthPnr.Minimal*"
-  PROPERTIES LABELS "rtl;slow" TIMEOUT 600)
+  PROPERTIES LABELS slow TIMEOUT 600)
