@@ -94,7 +94,8 @@ module lobefx_stage_q (
   generate
     if (RE > 0) begin : g_range
       assign q_hi = |q_sat[Q_W-1-:RE];
-      assign q_next = q_hi ? {{RE{1'b0}}, {(Q_W - RE) {1'b1}}} : q_sat;
+      // The top RE bits are 0 by construction (not only when q_hi is low).
+      assign q_next = {{RE{1'b0}}, q_hi ? {(Q_W - RE) {1'b1}} : q_sat[Q_W-RE-1:0]};
     end else begin : g_full
       assign q_hi = 1'b0;
       assign q_next = q_sat;

@@ -60,3 +60,13 @@ add_executable(test_runtime_verilate test_runtime_verilate.cpp)
 target_link_libraries(test_runtime_verilate PRIVATE lobefx_cosim GTest::gtest_main)
 target_compile_definitions(test_runtime_verilate PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
 gtest_discover_tests(test_runtime_verilate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 900)
+# Synthesis cross-check (Yosys; nextpnr-ice40 on narrow, about 20 s). The
+# synth_ice40 of minimal (about 40 s on the shared machine) is labelled `slow`.
+add_executable(test_synth test_synth.cpp)
+target_link_libraries(test_synth PRIVATE lobefx_cli GTest::gtest_main)
+target_compile_definitions(test_synth PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
+gtest_discover_tests(test_synth DISCOVERY_TIMEOUT 60 TEST_FILTER "-SynthPnr.Minimal*"
+  PROPERTIES LABELS rtl TIMEOUT 600)
+# (one label only: gtest_discover_tests passes a list on unquoted)
+gtest_discover_tests(test_synth DISCOVERY_TIMEOUT 60 TEST_FILTER "SynthPnr.Minimal*"
+  PROPERTIES LABELS slow TIMEOUT 600)
