@@ -2,6 +2,7 @@
 // measure its quantization error, its error against run time next to the
 // double models and the table peer, its stability on stiff cases and its
 // cost, print a one-screen summary and write the report directory.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 #include "context.hpp"
 #include "cosim.hpp"
 #include "runtime_verilate.hpp"
+#include "synth_report.hpp"
 #include "plan_report.hpp"
 #include "sphere_render.hpp"
 #include "error_runtime.hpp"
@@ -36,6 +38,8 @@ struct RunArgs {
   std::size_t samples = 2000;
   std::uint64_t cosim_vectors = 20000;
   std::string cache_dir;  // units verilated at run time ("" default)
+  bool synth = true;      // Yosys and nextpnr on the unit's RTL
+  double clock_mhz = 0;   // > 0: the clock of the hardware times
   bool json = false;
 };
 
@@ -45,7 +49,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   fs::create_directories(dir);
   const Scene scene = a.scene.empty() ? default_scene() : load_scene(a.scene);
 
-  log << "lobefx run: [1/7] planning the unit for " << scene.file << " ...\n";
+  log << "lobefx run: [1/8] planning the unit for " << scene.file << " ...\n";
   const Plan plan = derive_plan(scene, {a.samples, 1});
   const nlohmann::ordered_json pj = plan_json(plan);
   open_report(dir / "plan.json") << pj.dump(2) << "\n";
@@ -54,7 +58,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   summary["scene"] = scene.file;
   for (const char* key : {"k_max", "input_bits", "output_bits"}) summary[key] = pj[key];
 
-  log << "lobefx run: [2/7] quantization error per material ...\n";
+  log << "lobefx run: [2/8] quantization error per material ...\n";
   {
     auto f = open_report(dir / "quant.csv");
     f << "material,n,k,datapath_max_ulp,arith_max_ulp,arith_rms_ulp,e2e_max_ulp,e2e_rms_ulp,"
@@ -69,7 +73,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   }
   summary["materials"] = pj["materials"];
 
-  log << "lobefx run: [3/7] co-simulating the scene's unit (RTL verilated at run time) ...\n";
+  log << "lobefx run: [3/8] co-simulating the scene's unit (RTL verilated at run time) ...\n";
   cosim::VerilateOptions vo;
   vo.cache_dir = a.cache_dir;
   vo.progress = [&log](const std::string& line) { log << "lobefx run:       " << line << "\n"; };
@@ -100,7 +104,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   const UnitCost& c = plan.cost;
   const long long pixels = static_cast<long long>(scene.width) * scene.height;
   const long long evals = pixels * scene.lights;
-  log << "lobefx run: [4/7] the frame on the RTL: " << evals << " evaluations, cycles counted ...\n";
+  log << "lobefx run: [4/8] the frame on the RTL: " << evals << " evaluations, cycles counted ...\n";
   nlohmann::ordered_json frame = nlohmann::ordered_json::array();
   bool frame_ok = true;
   for (double stall : {0.0, 0.1}) {
@@ -122,8 +126,48 @@ void run_job(Context& ctx, const RunArgs& a) {
                      {"sim_seconds", rr.seconds}});
   }
 
-  log << "lobefx run: [5/7] error against run time (timed on this CPU) ...\n";
+  // Synthesis of the very RTL just co-simulated (the cache entry's rtl/):
+  // Yosys's counts beside the cost model's, the iCE40 mapping, and
+  // nextpnr-ice40's fmax where the unit fits an iCE40UP5K; the clock for the
+  // hardware times is --clock-mhz, else that fmax.
+  double clock_mhz = a.clock_mhz;
+  std::string clock_from = clock_mhz > 0 ? "--clock-mhz" : "";
+  if (a.synth) {
+    log << "lobefx run: [5/8] synthesis: Yosys, synth_ice40, nextpnr-ice40 where it fits ...\n";
+    const auto sr = synth::synthesise(unit->dir() + "/rtl", (dir / "synth").string());
+    std::vector<std::pair<int, int>> model_w, yosys_w;
+    for (const auto& m : c.multipliers) model_w.push_back(std::minmax(m.synth_a_bits, m.synth_b_bits));
+    for (const auto& m : sr.coarse.multipliers) yosys_w.push_back(std::minmax(m.a_bits, m.b_bits));
+    std::sort(model_w.begin(), model_w.end());
+    std::sort(yosys_w.begin(), yosys_w.end());
+    nlohmann::ordered_json sj;
+    sj["yosys"] = {{"multipliers", sr.coarse.multipliers.size()},
+                   {"table_bits", sr.coarse.table_bits()},
+                   {"register_bits", sr.coarse.register_bits}};
+    sj["cost_model"] = {{"multipliers", c.multipliers.size()},
+                        {"table_bits", c.table_stored_bits()},
+                        {"register_bits", c.register_bits}};
+    sj["multiplier_widths_match"] = model_w == yosys_w;
+    sj["table_bits_match"] = c.table_stored_bits() == sr.coarse.table_bits();
+    sj["register_bits_match"] = c.register_bits == sr.coarse.register_bits;
+    sj["ice40"] = {{"lut4", sr.ice40.lut4}, {"carry", sr.ice40.carry}, {"dff", sr.ice40.dff},
+                   {"mac16", sr.ice40.mac16}, {"ram40_4k", sr.ice40.ram40}};
+    sj["pnr"] = {{"status", sr.pnr.status}, {"device", sr.pnr.device}, {"reason", sr.pnr.reason}};
+    if (sr.pnr.status == "placed") {
+      sj["pnr"]["fmax_mhz"] = sr.pnr.fmax_mhz;
+      if (clock_mhz <= 0) clock_mhz = sr.pnr.fmax_mhz, clock_from = "nextpnr-ice40 fmax on " + sr.pnr.device;
+    }
+    summary["synth"] = sj;
+  }
+  summary["clock"] = {{"mhz", clock_mhz}, {"from", clock_from.empty() ? "none (give --clock-mhz)" : clock_from}};
+  if (clock_mhz > 0) {
+    summary["clock"]["ns_per_evaluation"] = 1e3 / clock_mhz;
+    summary["clock"]["frame_seconds_no_stall"] = static_cast<double>(c.cycles_for(evals)) / (clock_mhz * 1e6);
+  }
+
+  log << "lobefx run: [6/8] error against run time (timed on this CPU) ...\n";
   ErrorRuntimeOptions eo;
+  eo.clock_mhz = clock_mhz;
   {
     // The RTL's row: the very samples of every material through the verilated
     // unit, checked bit for bit, then timed bare (no scoreboard).
@@ -155,7 +199,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   const std::string plot = "gnuplot '" + (dir / "error_runtime.gp").string() + "' 2>/dev/null";
   summary["plot"] = std::system(plot.c_str()) == 0 ? (dir / "error_runtime.png").string() : "";
 
-  log << "lobefx run: [6/7] stability on stiff and extreme cases ...\n";
+  log << "lobefx run: [7/8] stability on stiff and extreme cases ...\n";
   const auto st = stability_table(std::max(5, plan.cfg.k_max), plan.cfg.y_frac);
   {
     auto f = open_report(dir / "stability.csv");
@@ -165,7 +209,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   for (const auto& r : st) failed += !r.passed(), unexplained += !r.passed() && r.note.empty();
   summary["stability"] = {{"rows", st.size()}, {"failed", failed}, {"unexplained", unexplained}};
 
-  log << "lobefx run: [7/7] rendering the sphere picture ...\n";
+  log << "lobefx run: [8/8] rendering the sphere picture ...\n";
   {
     const UnitModel unit(plan.cfg);
     const RenderedSpheres pic = render_spheres(unit, sphere_materials(plan), 256);
@@ -242,6 +286,35 @@ void run_job(Context& ctx, const RunArgs& a) {
                   f["match"].get<bool>() ? "equal" : "DIFFERENT");
     o << b;
   }
+  if (summary.contains("synth")) {
+    const auto& sj = summary["synth"];
+    const auto& y = sj["yosys"];
+    const auto& ice = sj["ice40"];
+    const auto& pnr = sj["pnr"];
+    o << "\nsynthesis (Yosys on the co-simulated RTL): " << y["multipliers"].get<int>() << " multipliers, "
+      << y["table_bits"].get<long long>() << " table bits, " << y["register_bits"].get<long long>()
+      << " register bits; cost model "
+      << (sj["multiplier_widths_match"].get<bool>() && sj["table_bits_match"].get<bool>() &&
+                  sj["register_bits_match"].get<bool>()
+              ? "agrees on every figure"
+              : "DIFFERS (see summary.json)")
+      << "\n  iCE40: " << ice["lut4"].get<long long>() << " LUT4, " << ice["carry"].get<long long>()
+      << " carry, " << ice["dff"].get<long long>() << " DFF, " << ice["mac16"].get<long long>()
+      << " MAC16; nextpnr-ice40: ";
+    if (pnr["status"].get<std::string>() == "placed")
+      o << "placed on " << pnr["device"].get<std::string>() << ", fmax " << pnr["fmax_mhz"].get<double>() << " MHz\n";
+    else
+      o << pnr["status"].get<std::string>() << " (" << pnr["reason"].get<std::string>() << ")\n";
+  }
+  const auto& ck = summary["clock"];
+  if (ck["mhz"].get<double>() > 0) {
+    std::snprintf(b, sizeof b, "clock %.2f MHz (%s): %.2f ns per evaluation, %.3f ms per frame (no stall)\n",
+                  ck["mhz"].get<double>(), ck["from"].get<std::string>().c_str(),
+                  ck["ns_per_evaluation"].get<double>(), 1e3 * ck["frame_seconds_no_stall"].get<double>());
+  } else {
+    std::snprintf(b, sizeof b, "clock: no estimate (the unit does not fit an iCE40UP5K; give --clock-mhz)\n");
+  }
+  o << b;
   o << "\nreports: plan.json config.txt quant.csv error_runtime.csv error_runtime.json"
     << (summary["plot"].get<std::string>().empty() ? "" : " error_runtime.png")
     << " stability.csv spheres.png summary.json\n";
@@ -260,6 +333,10 @@ void register_run(CLI::App& app, Context& ctx) {
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100000000}));
   cmd->add_option("--cache-dir", args->cache_dir,
                   "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
+  cmd->add_flag("!--no-synth", args->synth, "skip synthesis (Yosys, nextpnr-ice40)");
+  cmd->add_option("--clock-mhz", args->clock_mhz,
+                  "clock for the hardware times (default: nextpnr-ice40's fmax when the unit fits an iCE40UP5K)")
+      ->check(CLI::Range(0.001, 100000.0));
   cmd->add_flag("--json", args->json, "print the summary as JSON");
   cmd->callback([&ctx, args] {
     try {
