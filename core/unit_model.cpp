@@ -264,6 +264,11 @@ bool simd_fits(const Kernel& K, const UnitConfig& c, const Table& r, const Table
   if (K.ts > 32 || K.ws > 32 || K.ws < 1 || K.rs + S.a > 32 || K.cs > 31 || K.cs < 1) return false;
   if (K.qs - S.a < -62 || K.qs - S.a > 62 || K.k_max > 16) return false;
   if (c.input_bits > 30 || K.two >= (std::int64_t{1} << 61)) return false;  // q_full, d in the lanes
+  // The input check of pass 1: code - min_raw within 2^B - 1 for every code.
+  const fx::Format inf = c.input_fmt();
+  if (inf.min_raw() != -(std::int64_t{1} << (c.input_bits - 1)) ||
+      inf.max_raw() != (std::int64_t{1} << (c.input_bits - 1)) - 1)
+    return false;
   const U qmax = static_cast<U>(K.q_max) << S.a;
   if (qmax >= two62) return false;
   std::int64_t rmax = 0;
@@ -325,9 +330,15 @@ struct SimdArgs {
   const Kernel* K;
   SimdShape S;
   const long long *R, *C, *mat, *coef;
+  std::int64_t r_index_mask;  // R pairs - 1 (a power of two minus one)
+  std::uint32_t code_bias, code_bad_bits;  // 2^(B-1), ~(2^B - 1)
+  std::size_t n_mat;
 };
 
-LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t base, std::size_t n,
+// False (and nothing written) when a code of the block lies outside
+// [-2^(B-1), 2^(B-1) - 1] or a material index is not below nm: pass 1 checks
+// them (before any material look-up) as it loads the codes.
+LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t base, std::size_t n,
                          std::int64_t* y, std::int64_t* out) {
   const Kernel& K = *A.K;
   const __m256i zero = _mm256_setzero_si256();
@@ -354,10 +365,23 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
   auto ld8 = [&](const std::int32_t* p) LFX_AVX2 __attribute__((always_inline)) {
     return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
   };
+  // The input check: code + 2^(B-1) is in [0, 2^B) for every valid code, so
+  // the OR of them all has no bit above B - 1; materials: the largest index.
+  const __m256i bias = _mm256_set1_epi32(static_cast<std::int32_t>(A.code_bias));
+  __m256i acc = _mm256_setzero_si256();
+  __m128i macc = _mm_setzero_si128();
+  // Out-of-range codes must not index past R: without the rounding shift's
+  // zero top bits (q_shift <= 0), the index is masked to the table.
+  const __m256i ri_mask = set1(q_shift <= 0 ? A.r_index_mask : -1);
   for (std::size_t g = 0; g < steps / 2; ++g) {
     const std::size_t at = base + 8 * g;
     const __m256i n0 = ld8(b.nx + at), n1 = ld8(b.ny + at), n2 = ld8(b.nz + at);
     const __m256i h0 = ld8(b.hx + at), h1 = ld8(b.hy + at), h2 = ld8(b.hz + at);
+    acc = _mm256_or_si256(acc, _mm256_or_si256(_mm256_or_si256(_mm256_add_epi32(n0, bias), _mm256_add_epi32(n1, bias)),
+                                               _mm256_add_epi32(n2, bias)));
+    acc = _mm256_or_si256(acc, _mm256_or_si256(_mm256_or_si256(_mm256_add_epi32(h0, bias), _mm256_add_epi32(h1, bias)),
+                                               _mm256_add_epi32(h2, bias)));
+    macc = _mm_max_epu16(macc, _mm_loadu_si128(reinterpret_cast<const __m128i*>(b.material + at)));
     __m256i QF[2];
     if (K.chord) {
       // Stage 1: d_i in 32 bits (|d| < 2^B), squared from the low dwords.
@@ -388,7 +412,7 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
       __m256i Q = _mm256_and_si256(q_shift >= 0 ? srl(qr, q_shift) : sll(qr, -q_shift), q_low);
       Q = sel_neg(Q, q_max, _mm256_sub_epi64(q_max, Q));
       // Stage 2.
-      const __m256i rp = lookup4(A.R, srl(Q, r_shift));
+      const __m256i rp = lookup4(A.R, _mm256_and_si256(srl(Q, r_shift), ri_mask));
       const __m256i rv = _mm256_add_epi64(_mm256_and_si256(rp, hi_mask),
                                           _mm256_add_epi64(_mm256_mul_epu32(rp, _mm256_and_si256(Q, r_mask)), r_half));
       const __m256i r = hi_both(rv);
@@ -396,6 +420,9 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
       TH[j] = _mm256_or_si256(th, _mm256_andnot_si256(front, sign));  // theta2, and t_le0 as the sign bit
     }
   }
+  if (!_mm256_testz_si256(acc, _mm256_set1_epi32(static_cast<std::int32_t>(A.code_bad_bits))) || A.n_mat == 0 ||
+      !_mm_testz_si128(_mm_subs_epu16(macc, _mm_set1_epi16(static_cast<short>(A.n_mat - 1))), _mm_set1_epi16(-1)))
+    return false;
   for (std::size_t j = 0; j < steps; ++j) {
     const std::uint16_t* mi = b.material + base + 8 * (j / 2) + (j & 1);  // every other sample
     const __m256i mat = _mm256_set_epi64x(A.mat[mi[6]], A.mat[mi[4]], A.mat[mi[2]], A.mat[mi[0]]);
@@ -456,31 +483,7 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
       store8(out + at, O[0], O[1]);
     }
   }
-}
-
-// True when every code of samples [base, base + n) lies in [lo, hi] and every
-// material index is below nm: eight 32-bit lanes per compare.
-LFX_AVX2 bool codes_ok_avx2(const InputBatch& b, std::size_t base, std::size_t n, std::int32_t lo,
-                            std::int32_t hi, std::size_t nm) {
-  const __m256i vlo = _mm256_set1_epi32(lo - 1), vhi = _mm256_set1_epi32(hi);
-  const __m256i mmax = _mm256_set1_epi32(static_cast<std::int32_t>(nm) - 1);
-  __m256i bad = _mm256_setzero_si256();
-  const std::int32_t* comp[6] = {b.nx, b.ny, b.nz, b.hx, b.hy, b.hz};
-  std::size_t i = 0;
-  for (; i + 8 <= n; i += 8) {
-    for (const std::int32_t* c : comp) {
-      const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + base + i));
-      bad = _mm256_or_si256(bad, _mm256_or_si256(_mm256_cmpgt_epi32(v, vhi), _mm256_cmpgt_epi32(vlo, v)));
-    }
-    const __m256i m = _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(b.material + base + i)));
-    bad = _mm256_or_si256(bad, _mm256_cmpgt_epi32(m, mmax));
-  }
-  bool ok = _mm256_testz_si256(bad, bad);
-  for (; i < n; ++i) {
-    for (const std::int32_t* c : comp) ok &= c[base + i] >= lo && c[base + i] <= hi;
-    ok &= b.material[base + i] < nm;
-  }
-  return ok;
+  return true;
 }
 
 #undef LFX_AVX2
@@ -624,40 +627,50 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
   const auto span = static_cast<std::uint32_t>(f.max_raw() - f.min_raw());
   const std::size_t nm = mats_.size();
   const bool is_default = k_ == kDefaultKernel;
-  for (std::size_t base = 0; base < b.size; base += kBlock) {
-    const std::size_t n = std::min(kBlock, b.size - base);
+  // Throws DomainError at the first bad code or material of [at, at + n).
+  auto check_block = [&](const InputBatch& bb, std::size_t at, std::size_t cnt) {
     // One unsigned compare per code: (x - lo) > hi - lo iff x is outside [lo, hi].
     std::uint32_t bad = 0;
-    if (simd_ok_) {
-      bad = !codes_ok_avx2(b, base, n, lo32, static_cast<std::int32_t>(f.max_raw()), nm);
-    } else {
-      for (std::size_t i = base; i < base + n; ++i) {
-      bad |= static_cast<std::uint32_t>(b.material[i] >= nm);
-      bad |= (static_cast<std::uint32_t>(b.nx[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(b.ny[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(b.nz[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(b.hx[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(b.hy[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(b.hz[i] - lo32) > span);
-      }
+    for (std::size_t i = at; i < at + cnt; ++i) {
+      bad |= static_cast<std::uint32_t>(bb.material[i] >= nm);
+      bad |= (static_cast<std::uint32_t>(bb.nx[i] - lo32) > span) |
+             (static_cast<std::uint32_t>(bb.ny[i] - lo32) > span) |
+             (static_cast<std::uint32_t>(bb.nz[i] - lo32) > span) |
+             (static_cast<std::uint32_t>(bb.hx[i] - lo32) > span) |
+             (static_cast<std::uint32_t>(bb.hy[i] - lo32) > span) |
+             (static_cast<std::uint32_t>(bb.hz[i] - lo32) > span);
     }
-    if (bad) {
-      for (std::size_t i = base; i < base + n; ++i) {
-        check_codes({b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]});
-        if (b.material[i] >= nm)
-          throw DomainError("material", b.material[i], "an index below " + std::to_string(nm));
-      }
+    if (!bad) return;
+    for (std::size_t i = at; i < at + cnt; ++i) {
+      check_codes({bb.nx[i], bb.ny[i], bb.nz[i], bb.hx[i], bb.hy[i], bb.hz[i]});
+      if (bb.material[i] >= nm)
+        throw DomainError("material", bb.material[i], "an index below " + std::to_string(nm));
     }
+  };
+  for (std::size_t base = 0; base < b.size; base += kBlock) {
+    const std::size_t n = std::min(kBlock, b.size - base);
     std::size_t done = 0;
     if (simd_ok_) {
+      // The AVX2 path checks its own samples (pass 1) and returns false on a
+      // bad one, before writing; the scalar check below then names it.
       done = n & ~std::size_t{7};
-      const SimdArgs A{&k_, simd_shape(k_), reinterpret_cast<const long long*>(r_pair_.data()),
+      const SimdArgs A{&k_,
+                       simd_shape(k_),
+                       reinterpret_cast<const long long*>(r_pair_.data()),
                        reinterpret_cast<const long long*>(c_pair_.data()),
                        reinterpret_cast<const long long*>(mat_s2k_.data()),
-                       reinterpret_cast<const long long*>(mat_coef_.data())};
-      batch_avx2(A, b, base, done, y, out);
+                       reinterpret_cast<const long long*>(mat_coef_.data()),
+                       static_cast<std::int64_t>(r_pair_.size()) - 1,
+                       std::uint32_t{1} << (cfg_.input_bits - 1),
+                       ~((std::uint32_t{1} << cfg_.input_bits) - 1),
+                       nm};
+      if (done && !batch_avx2(A, b, base, done, y, out)) {
+        check_block(b, base, done);  // throws
+        done = 0;                    // (unreachable: the block once more, scalar)
+      }
     }
     if (done < n) {
+      check_block(b, base + done, n - done);
       if (is_default)
         batch_run(kDefaultKernel, R, C, mats_, b, base + done, n - done, y, out);
       else
