@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <utility>
 
 #include "domain.hpp"
 
@@ -262,7 +263,7 @@ bool simd_fits(const Kernel& K, const UnitConfig& c, const Table& r, const Table
   const U two32 = U{1} << 32, two62 = U{1} << 62;
   const SimdShape S = simd_shape(K);
   if (K.ts > 32 || K.ws > 32 || K.ws < 1 || K.rs + S.a > 32 || K.cs > 31 || K.cs < 1) return false;
-  if (K.qs - S.a < -62 || K.qs - S.a > 62 || K.k_max > 16) return false;
+  if (K.qs - S.a < -62 || K.qs - S.a > 62 || K.k_max < 1 || K.k_max > 16) return false;
   if (c.input_bits > 30 || K.two >= (std::int64_t{1} << 61)) return false;  // q_full, d in the lanes
   // The input check of pass 1: code - min_raw within 2^B - 1 for every code.
   const fx::Format inf = c.input_fmt();
@@ -338,6 +339,7 @@ struct SimdArgs {
 // False (and nothing written) when a code of the block lies outside
 // [-2^(B-1), 2^(B-1) - 1] or a material index is not below nm: pass 1 checks
 // them (before any material look-up) as it loads the codes.
+template <int kKMax>
 LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t base, std::size_t n,
                          std::int64_t* y, std::int64_t* out) {
   const Kernel& K = *A.K;
@@ -458,10 +460,9 @@ LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
       // The clamp on dwords, then stage 5: times c while j <= k, else times 1.0.
       const __m256i c = _mm256_min_epi32(_mm256_max_epi32(hi_both(CV[j]), zero), one32);
       __m256i p = _mm256_and_si256(c, low32), kf = CV[j];
-      // Unrolled to the largest k_max (one predictable branch a stage).
+      // k_max - 1 stages, unrolled (k_max is a template argument).
 #pragma GCC unroll 16
-      for (int jj = 2; jj <= 16; ++jj) {
-        if (jj > K.k_max) break;
+      for (int jj = 2; jj <= kKMax; ++jj) {
         const __m256i m = _mm256_castps_si256(
             _mm256_blendv_ps(_mm256_castsi256_ps(one), _mm256_castsi256_ps(c), _mm256_castsi256_ps(kf)));
         p = srl(_mm256_add_epi64(_mm256_mul_epu32(p, m), p_half), K.pf);
@@ -485,6 +486,16 @@ LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
   }
   return true;
 }
+
+// batch_avx2 for a k_max of 1..16 (simd_fits() checks the range).
+using BatchFn = bool (*)(const SimdArgs&, const InputBatch&, std::size_t, std::size_t, std::int64_t*,
+                         std::int64_t*);
+template <int... I>
+BatchFn batch_avx2_pick(int k_max, std::integer_sequence<int, I...>) {
+  static constexpr BatchFn fns[] = {&batch_avx2<I + 1>...};
+  return fns[k_max - 1];
+}
+BatchFn batch_avx2_for(int k_max) { return batch_avx2_pick(k_max, std::make_integer_sequence<int, 16>{}); }
 
 #undef LFX_AVX2
 
@@ -647,6 +658,7 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
         throw DomainError("material", bb.material[i], "an index below " + std::to_string(nm));
     }
   };
+  const auto avx2_fn = simd_ok_ ? batch_avx2_for(k_.k_max) : nullptr;
   for (std::size_t base = 0; base < b.size; base += kBlock) {
     const std::size_t n = std::min(kBlock, b.size - base);
     std::size_t done = 0;
@@ -664,7 +676,7 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
                        std::uint32_t{1} << (cfg_.input_bits - 1),
                        ~((std::uint32_t{1} << cfg_.input_bits) - 1),
                        nm};
-      if (done && !batch_avx2(A, b, base, done, y, out)) {
+      if (done && !avx2_fn(A, b, base, done, y, out)) {
         check_block(b, base, done);  // throws
         done = 0;                    // (unreachable: the block once more, scalar)
       }
