@@ -255,7 +255,7 @@ Kernel make_kernel(const UnitConfig& c, const Table& r, const Table& ct, std::in
 struct SimdShape {
   int a = 0, b = 0;  // the scalings of q and s2
 };
-SimdShape simd_shape(const Kernel& K) { return {32 - K.ts, 32 - K.ws}; }
+constexpr SimdShape simd_shape(const Kernel& K) { return {32 - K.ts, 32 - K.ws}; }
 
 bool simd_fits(const Kernel& K, const UnitConfig& c, const Table& r, const Table& ct) {
   if (!__builtin_cpu_supports("avx2")) return false;
@@ -339,18 +339,21 @@ struct SimdArgs {
 // False (and nothing written) when a code of the block lies outside
 // [-2^(B-1), 2^(B-1) - 1] or a material index is not below nm: pass 1 checks
 // them (before any material look-up) as it loads the codes.
-template <int kKMax>
+// kDefault: the kernel is kDefaultKernel (k_max 5), whose shifts and
+// constants the compiler then folds (immediate shifts, fewer live registers).
+template <int kKMax, bool kDefault = false>
 LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t base, std::size_t n,
                          std::int64_t* y, std::int64_t* out) {
-  const Kernel& K = *A.K;
+  const Kernel& K = kDefault ? kDefaultKernel : *A.K;
+  const SimdShape S = kDefault ? simd_shape(kDefaultKernel) : A.S;
   const __m256i zero = _mm256_setzero_si256();
   const __m256i two = set1(K.two), q_half = set1(K.q_half);
-  const __m256i q_low = set1(~((std::int64_t{1} << A.S.a) - 1)), q_max = set1(K.q_max << A.S.a);
-  const int q_shift = K.qs - A.S.a, r_shift = K.rs + A.S.a;
+  const __m256i q_low = set1(~((std::int64_t{1} << S.a) - 1)), q_max = set1(K.q_max << S.a);
+  const int q_shift = K.qs - S.a, r_shift = K.rs + S.a;
   const __m256i r_mask = set1((std::int64_t{1} << r_shift) - 1);
   const __m256i r_half = set1(K.r_half << (32 - K.rs)), hi_mask = set1(~std::int64_t{0xffffffff});
-  const __m256i t_half = set1(static_cast<std::int64_t>(K.t_half << A.S.a));
-  const __m256i w_half = set1(static_cast<std::int64_t>(K.w_half << A.S.b)), w_cut = set1(K.w_cut);
+  const __m256i t_half = set1(static_cast<std::int64_t>(K.t_half << S.a));
+  const __m256i w_half = set1(static_cast<std::int64_t>(K.w_half << S.b)), w_cut = set1(K.w_cut);
   const __m256i sh_mask = set1(K.k_max > 1 ? (std::int64_t{1} << (33 - K.k_max)) - 1 : 0xffffffff);
   const __m256i c_mask = set1(K.c_mask), c_half = set1(K.c_half << (32 - K.cs));
   const __m256i one = set1(K.one), one32 = _mm256_set1_epi32(static_cast<std::int32_t>(K.one));
@@ -495,7 +498,10 @@ BatchFn batch_avx2_pick(int k_max, std::integer_sequence<int, I...>) {
   static constexpr BatchFn fns[] = {&batch_avx2<I + 1>...};
   return fns[k_max - 1];
 }
-BatchFn batch_avx2_for(int k_max) { return batch_avx2_pick(k_max, std::make_integer_sequence<int, 16>{}); }
+BatchFn batch_avx2_for(const Kernel& K) {
+  if (K == kDefaultKernel) return &batch_avx2<kDefaultKernel.k_max, true>;
+  return batch_avx2_pick(K.k_max, std::make_integer_sequence<int, 16>{});
+}
 
 #undef LFX_AVX2
 
@@ -658,7 +664,7 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
         throw DomainError("material", bb.material[i], "an index below " + std::to_string(nm));
     }
   };
-  const auto avx2_fn = simd_ok_ ? batch_avx2_for(k_.k_max) : nullptr;
+  const auto avx2_fn = simd_ok_ ? batch_avx2_for(k_) : nullptr;
   for (std::size_t base = 0; base < b.size; base += kBlock) {
     const std::size_t n = std::min(kBlock, b.size - base);
     std::size_t done = 0;
