@@ -347,6 +347,10 @@ LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
   const Kernel& K = kDefault ? kDefaultKernel : *A.K;
   const SimdShape S = kDefault ? simd_shape(kDefaultKernel) : A.S;
   const __m256i zero = _mm256_setzero_si256();
+  // Zero the compiler cannot see through: it would turn a blend with zero
+  // (one cheap vblendvpd) into vpcmpgtq + and.
+  __m256i zero_b = zero;
+  __asm__("" : "+x"(zero_b));
   const __m256i two = set1(K.two), q_half = set1(K.q_half);
   const __m256i q_low = set1(~((std::int64_t{1} << S.a) - 1)), q_max = set1(K.q_max << S.a);
   const int q_shift = K.qs - S.a, r_shift = K.rs + S.a;
@@ -441,13 +445,13 @@ LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
                                         hi32(_mm256_add_epi64(_mm256_mul_epu32(mat, th), w_half)));
     const __m256i live = _mm256_sub_epi64(wr, w_cut);  // sign set: not cut
     const __m256i ok = _mm256_andnot_si256(TH[j], live);  // sign set: neither behind nor cut
-    const __m256i w = sel_neg(zero, wr, live);
+    const __m256i w = sel_neg(zero_b, wr, live);
     // Stage 4 up to the interpolation: CV = {c_i (high dword), k flags (low)},
     // or 0 where y is 0 (c = 0 gives y = 0 exactly).
     const __m256i cp = lookup4(A.C, srl(w, K.cs));
     const __m256i cv = _mm256_add_epi64(_mm256_and_si256(cp, hi_mask),
                                         _mm256_add_epi64(_mm256_mul_epi32(cp, _mm256_and_si256(w, c_mask)), c_half));
-    CV[j] = sel_neg(zero, _mm256_blend_epi32(cv, mhi, 0x55), ok);
+    CV[j] = sel_neg(zero_b, _mm256_blend_epi32(cv, mhi, 0x55), ok);
   }
   // Even and odd lanes back in sample order: {0 2 4 6}, {1 3 5 7} -> {0 1 2 3}, {4 5 6 7}.
   auto store8 = [&](std::int64_t* dst, __m256i ev, __m256i od) LFX_AVX2 __attribute__((always_inline)) {
