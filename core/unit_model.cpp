@@ -315,7 +315,7 @@ LFX_AVX2 inline __m256i sll(__m256i v, int s) { return _mm256_sll_epi64(v, _mm_c
 // The high dword of each lane in both dwords (a shuffle, not a shift).
 LFX_AVX2 inline __m256i hi_both(__m256i v) { return _mm256_shuffle_epi32(v, 0xf5); }
 // The high dword of each lane, zero-extended.
-LFX_AVX2 inline __m256i hi32(__m256i v) { return _mm256_blend_epi32(hi_both(v), _mm256_setzero_si256(), 0xaa); }
+LFX_AVX2 inline __m256i hi32(__m256i v) { return _mm256_srli_epi64(v, 32); }
 // Four table reads at the lanes' indices. Plain loads: on the AMD cores this
 // was measured on they beat vpgatherqq.
 LFX_AVX2 inline __m256i lookup4(const long long* t, __m256i idx) {
@@ -466,7 +466,7 @@ LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
       const std::size_t j = 2 * g + e;
       // The clamp on dwords, then stage 5: times c while j <= k, else times 1.0.
       const __m256i c = _mm256_min_epi32(_mm256_max_epi32(hi_both(CV[j]), zero), one32);
-      __m256i p = _mm256_and_si256(c, low32), kf = CV[j];
+      __m256i p = kKMax > 1 ? c : _mm256_and_si256(c, low32), kf = CV[j];  // vpmuludq reads the low dword
       // k_max - 1 stages, unrolled (k_max is a template argument).
 #pragma GCC unroll 16
       for (int jj = 2; jj <= kKMax; ++jj) {
