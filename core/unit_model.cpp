@@ -360,7 +360,7 @@ LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
   const __m256i w_half = set1(static_cast<std::int64_t>(K.w_half << S.b)), w_cut = set1(K.w_cut);
   const __m256i sh_mask = set1(K.k_max > 1 ? (std::int64_t{1} << (33 - K.k_max)) - 1 : 0xffffffff);
   const __m256i c_mask = set1(K.c_mask), c_half = set1(K.c_half << (32 - K.cs));
-  const __m256i one = set1(K.one), one32 = _mm256_set1_epi32(static_cast<std::int32_t>(K.one));
+  const __m256i one32 = _mm256_set1_epi32(static_cast<std::int32_t>(K.one));
   const __m256i p_half = set1(K.p_half), y_half = set1(K.y_half), low32 = set1(0xffffffff);
   const __m256i o_half = set1(static_cast<std::int64_t>(K.o_half)), o_max = set1(K.o_max);
   // Three passes over the block (stages 1-2, 3-4, 5), each with short
@@ -462,20 +462,30 @@ LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
   for (std::size_t g = 0; g < steps / 2; ++g) {
     const std::size_t at = base + 8 * g;
     __m256i YY[2];
-    for (int e = 0; e < 2; ++e) {
-      const std::size_t j = 2 * g + e;
-      // The clamp on dwords, then stage 5: times c while j <= k, else times 1.0.
-      const __m256i c = _mm256_min_epi32(_mm256_max_epi32(hi_both(CV[j]), zero), one32);
-      __m256i p = kKMax > 1 ? c : _mm256_and_si256(c, low32), kf = CV[j];  // vpmuludq reads the low dword
-      // k_max - 1 stages, unrolled (k_max is a template argument).
+    if constexpr (kKMax > 1) {
+      // Both groups' c (clamped) and k flags side by side as dwords: {even
+      // group's, odd group's} in each lane, so that one blend picks both
+      // groups' multipliers (c while j <= k, else 1.0) and one add moves both
+      // flags on; the odd group's multiplier is then a shuffle away.
+      const __m256i ce = CV[2 * g], co = CV[2 * g + 1];
+      const __m256i cc = _mm256_min_epi32(_mm256_max_epi32(_mm256_blend_epi32(srl(ce, 32), co, 0xaa), zero), one32);
+      __m256i kf = _mm256_blend_epi32(ce, _mm256_slli_epi64(co, 32), 0xaa);
+      __m256i pe = cc, po = hi_both(cc);  // vpmuludq reads the low dword
 #pragma GCC unroll 16
       for (int jj = 2; jj <= kKMax; ++jj) {
         const __m256i m = _mm256_castps_si256(
-            _mm256_blendv_ps(_mm256_castsi256_ps(one), _mm256_castsi256_ps(c), _mm256_castsi256_ps(kf)));
-        p = srl(_mm256_add_epi64(_mm256_mul_epu32(p, m), p_half), K.pf);
+            _mm256_blendv_ps(_mm256_castsi256_ps(one32), _mm256_castsi256_ps(cc), _mm256_castsi256_ps(kf)));
+        pe = srl(_mm256_add_epi64(_mm256_mul_epu32(pe, m), p_half), K.pf);
+        po = srl(_mm256_add_epi64(_mm256_mul_epu32(po, hi_both(m)), p_half), K.pf);
         kf = _mm256_add_epi32(kf, kf);
       }
-      YY[e] = srl(_mm256_add_epi64(p, y_half), K.ys);
+      YY[0] = srl(_mm256_add_epi64(pe, y_half), K.ys);
+      YY[1] = srl(_mm256_add_epi64(po, y_half), K.ys);
+    } else {
+      for (int e = 0; e < 2; ++e) {
+        const __m256i c = _mm256_min_epi32(_mm256_max_epi32(hi_both(CV[2 * g + e]), zero), one32);
+        YY[e] = srl(_mm256_add_epi64(_mm256_and_si256(c, low32), y_half), K.ys);
+      }
     }
     store8(y + at, YY[0], YY[1]);
     if (out) {
