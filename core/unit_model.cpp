@@ -293,6 +293,7 @@ bool simd_fits(const Kernel& K, const UnitConfig& c, const Table& r, const Table
     if (i && std::abs(ct.entries[i] - ct.entries[i - 1]) >= (std::int64_t{1} << (31 - (32 - K.cs))))
       return false;
   }
+  if (*std::max_element(ct.entries.begin(), ct.entries.end()) > K.one) return false;  // c <= 1.0 unclamped
   if (c.c_frac > 30 || c.y_frac > 31) return false;  // c, p, y in one dword; 1.0 < 2^31
   if (c.coef_int + c.coef_frac > 32 || K.os > 63) return false;
   return true;
@@ -368,7 +369,7 @@ LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
   // samples enter as 32-bit lanes: group 2g holds the even samples of the
   // g-th eight, group 2g + 1 the odd ones (dwords moved down by a shuffle).
   constexpr std::size_t kMax = 128 / 4;
-  __m256i TH[kMax], CV[kMax];
+  __m256i TH[kMax], CC[kMax / 2], KF[kMax / 2];
   const __m256i sign = set1(std::numeric_limits<std::int64_t>::min());
   const std::size_t steps = n / 4;  // n <= 128, a multiple of 8
   auto ld8 = [&](const std::int32_t* p) LFX_AVX2 __attribute__((always_inline)) {
@@ -432,26 +433,39 @@ LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
   if (!_mm256_testz_si256(acc, _mm256_set1_epi32(static_cast<std::int32_t>(A.code_bad_bits))) || A.n_mat == 0 ||
       !_mm_testz_si128(_mm_subs_epu16(macc, _mm_set1_epi16(static_cast<short>(A.n_mat - 1))), _mm_set1_epi16(-1)))
     return false;
-  for (std::size_t j = 0; j < steps; ++j) {
-    const std::uint16_t* mi = b.material + base + 8 * (j / 2) + (j & 1);  // every other sample
+  for (std::size_t g = 0; g < steps / 2; ++g) {
+    __m256i CVs[2], MH[2], OK[2];
+    for (int e = 0; e < 2; ++e) {
+    const std::size_t j = 2 * g + e;
+    const std::uint16_t* mi = b.material + base + 8 * g + e;  // every other sample
     const __m256i mat = _mm256_set_epi64x(A.mat[mi[6]], A.mat[mi[4]], A.mat[mi[2]], A.mat[mi[0]]);
     // Stage 3.
     const __m256i th = _mm256_andnot_si256(sign, TH[j]);
-    const __m256i mhi = hi_both(mat);  // the k flags at the top of the low dword
+    const __m256i mhi = hi_both(mat);  // the k flags at the top of both dwords
     const __m256i thh = hi_both(th), sh = _mm256_and_si256(mhi, sh_mask);
     const __m256i H = _mm256_mul_epu32(sh, thh);
     const __m256i M = _mm256_add_epi64(_mm256_mul_epu32(sh, th), _mm256_mul_epu32(mat, thh));
     const __m256i wr = _mm256_add_epi64(_mm256_add_epi64(_mm256_bslli_epi128(H, 4), M),
                                         hi32(_mm256_add_epi64(_mm256_mul_epu32(mat, th), w_half)));
     const __m256i live = _mm256_sub_epi64(wr, w_cut);  // sign set: not cut
-    const __m256i ok = _mm256_andnot_si256(TH[j], live);  // sign set: neither behind nor cut
+    OK[e] = _mm256_andnot_si256(TH[j], live);  // sign set: neither behind nor cut
     const __m256i w = sel_neg(zero_b, wr, live);
-    // Stage 4 up to the interpolation: CV = {c_i (high dword), k flags (low)},
-    // or 0 where y is 0 (c = 0 gives y = 0 exactly).
+    // Stage 4 up to the interpolation: c_i in the high dword.
     const __m256i cp = lookup4(A.C, srl(w, K.cs));
-    const __m256i cv = _mm256_add_epi64(_mm256_and_si256(cp, hi_mask),
-                                        _mm256_add_epi64(_mm256_mul_epi32(cp, _mm256_and_si256(w, c_mask)), c_half));
-    CV[j] = sel_neg(zero_b, _mm256_blend_epi32(cv, mhi, 0x55), ok);
+    CVs[e] = _mm256_add_epi64(_mm256_and_si256(cp, hi_mask),
+                              _mm256_add_epi64(_mm256_mul_epi32(cp, _mm256_and_si256(w, c_mask)), c_half));
+    MH[e] = mhi;
+    }
+    // Both groups side by side as dwords, {even group's, odd group's} in each
+    // lane: CC = c (clamped; 0 where y is 0: c = 0 gives y = 0 exactly),
+    // KF = the k flags.
+    const __m256i okc = _mm256_blend_epi32(hi_both(OK[0]), OK[1], 0xaa);
+    const __m256i cc = _mm256_castps_si256(_mm256_blendv_ps(  // per dword, by each dword's sign
+        _mm256_castsi256_ps(zero_b), _mm256_castsi256_ps(_mm256_blend_epi32(hi32(CVs[0]), CVs[1], 0xaa)),
+        _mm256_castsi256_ps(okc)));
+    // C never exceeds 1.0 (simd_fits() checks it): the clamp is from below only.
+    CC[g] = _mm256_max_epi32(cc, zero);
+    KF[g] = _mm256_blend_epi32(MH[0], MH[1], 0xaa);
   }
   // Even and odd lanes back in sample order: {0 2 4 6}, {1 3 5 7} -> {0 1 2 3}, {4 5 6 7}.
   auto store8 = [&](std::int64_t* dst, __m256i ev, __m256i od) LFX_AVX2 __attribute__((always_inline)) {
@@ -467,9 +481,8 @@ LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
       // group's, odd group's} in each lane, so that one blend picks both
       // groups' multipliers (c while j <= k, else 1.0) and one add moves both
       // flags on; the odd group's multiplier is then a shuffle away.
-      const __m256i ce = CV[2 * g], co = CV[2 * g + 1];
-      const __m256i cc = _mm256_min_epi32(_mm256_max_epi32(_mm256_blend_epi32(srl(ce, 32), co, 0xaa), zero), one32);
-      __m256i kf = _mm256_blend_epi32(ce, _mm256_slli_epi64(co, 32), 0xaa);
+      const __m256i cc = CC[g];
+      __m256i kf = KF[g];
       __m256i pe = cc, po = hi_both(cc);  // vpmuludq reads the low dword
 #pragma GCC unroll 16
       for (int jj = 2; jj <= kKMax; ++jj) {
@@ -482,10 +495,8 @@ LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
       YY[0] = srl(_mm256_add_epi64(pe, y_half), K.ys);
       YY[1] = srl(_mm256_add_epi64(po, y_half), K.ys);
     } else {
-      for (int e = 0; e < 2; ++e) {
-        const __m256i c = _mm256_min_epi32(_mm256_max_epi32(hi_both(CV[2 * g + e]), zero), one32);
-        YY[e] = srl(_mm256_add_epi64(_mm256_and_si256(c, low32), y_half), K.ys);
-      }
+      YY[0] = srl(_mm256_add_epi64(_mm256_and_si256(CC[g], low32), y_half), K.ys);
+      YY[1] = srl(_mm256_add_epi64(hi32(CC[g]), y_half), K.ys);
     }
     store8(y + at, YY[0], YY[1]);
     if (out) {
