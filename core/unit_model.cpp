@@ -671,16 +671,18 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
   const bool is_default = k_ == kDefaultKernel;
   // Throws DomainError at the first bad code or material of [at, at + n).
   auto check_block = [&](const InputBatch& bb, std::size_t at, std::size_t cnt) {
-    // One unsigned compare per code: (x - lo) > hi - lo iff x is outside [lo, hi].
+    // One unsigned compare per code: (x - lo) > hi - lo iff x is outside [lo, hi]
+    // (modulo 2^32: no signed overflow for any code).
+    const auto ulo = static_cast<std::uint32_t>(lo32);
     std::uint32_t bad = 0;
     for (std::size_t i = at; i < at + cnt; ++i) {
       bad |= static_cast<std::uint32_t>(bb.material[i] >= nm);
-      bad |= (static_cast<std::uint32_t>(bb.nx[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(bb.ny[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(bb.nz[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(bb.hx[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(bb.hy[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(bb.hz[i] - lo32) > span);
+      bad |= (static_cast<std::uint32_t>(bb.nx[i]) - ulo > span) |
+             (static_cast<std::uint32_t>(bb.ny[i]) - ulo > span) |
+             (static_cast<std::uint32_t>(bb.nz[i]) - ulo > span) |
+             (static_cast<std::uint32_t>(bb.hx[i]) - ulo > span) |
+             (static_cast<std::uint32_t>(bb.hy[i]) - ulo > span) |
+             (static_cast<std::uint32_t>(bb.hz[i]) - ulo > span);
     }
     if (!bad) return;
     for (std::size_t i = at; i < at + cnt; ++i) {
