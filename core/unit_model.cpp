@@ -236,11 +236,13 @@ Kernel make_kernel(const UnitConfig& c, const Table& r, const Table& ct, std::in
 
 // ---- AVX2 batch path ------------------------------------------------------
 // The same integers as the stage functions above, four samples per step. On
-// the cores this runs on, 64-bit vector shifts, vpmuludq, vpcmpgtq and
-// vpblendvb share few ports, while 32-bit min/max, dword shuffles, adds and
-// vblendvpd (which selects by the sign bit) are cheap. So each rounding
-// product is scaled to 2^32, where the rounded value is the high dword
-// (read with a shuffle instead of a shift), and every compare is a sign test.
+// the cores this runs on (Zen 1: every 256-bit op is two 128-bit uops), the
+// count of vector ops decides: vpmuludq and vpcmpgtq are the scarce ones,
+// vblendvps/pd (which select by sign bits), dword min/max, shuffles, adds and
+// a single 64-bit shift are cheap. So each rounding product is scaled to
+// 2^32, where the rounded value is the high dword (one vpsrlq, or a shuffle
+// where only the low dword is read next), every compare is a sign test, and
+// from the C look-up on two groups of four share dword-wide ops.
 //   Q = q 2^a with a = 32 - ts:  theta2 = Qh r + hi32(Ql r + t_half 2^a)
 //   R pair {R[i] (high), (R[i+1] - R[i]) 2^(32-rs-a) (low)}, fr 2^a = Q & ..:
 //       r = hi32(R[i] 2^32 + lo fr_a + r_half 2^(32-rs))
@@ -249,7 +251,9 @@ Kernel make_kernel(const UnitConfig& c, const Table& r, const Table& ct, std::in
 //   C pair {C[i] (high), (C[i+1] - C[i]) 2^(32-cs) (low, signed)}:
 //       c_i = hi32(C[i] 2^32 + lo f_c + c_half 2^(32-cs))
 // Bit j of the k flags, from the top, is set when j + 2 <= k: the power
-// stage multiplies by 1.0 (exact) instead of c once j > k. simd_fits()
+// stage multiplies by 1.0 (exact) instead of c once j > k; it is unrolled
+// per k_max (template), and the default kernel has its own instance with
+// its constants folded. The input check is part of pass 1. simd_fits()
 // checks, once per configuration, that every operand fits these lanes, so
 // that no result differs from the scalar path (test_unit_model checks it).
 struct SimdShape {
