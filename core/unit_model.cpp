@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <utility>
 
 #include "domain.hpp"
 
@@ -246,11 +247,13 @@ Kernel make_kernel(const UnitConfig& c, const Table& r, const Table& ct, std::in
 
 // ---- AVX2 batch path ------------------------------------------------------
 // The same integers as the stage functions above, four samples per step. On
-// the cores this runs on, 64-bit vector shifts, vpmuludq, vpcmpgtq and
-// vpblendvb share few ports, while 32-bit min/max, dword shuffles, adds and
-// vblendvpd (which selects by the sign bit) are cheap. So each rounding
-// product is scaled to 2^32, where the rounded value is the high dword
-// (read with a shuffle instead of a shift), and every compare is a sign test.
+// the cores this runs on (Zen 1: every 256-bit op is two 128-bit uops), the
+// count of vector ops decides: vpmuludq and vpcmpgtq are the scarce ones,
+// vblendvps/pd (which select by sign bits), dword min/max, shuffles, adds and
+// a single 64-bit shift are cheap. So each rounding product is scaled to
+// 2^32, where the rounded value is the high dword (one vpsrlq, or a shuffle
+// where only the low dword is read next), every compare is a sign test, and
+// from the C look-up on two groups of four share dword-wide ops.
 //   Q = q 2^a with a = 32 - ts:  theta2 = Qh r + hi32(Ql r + t_half 2^a)
 //   R pair {R[i] (high), (R[i+1] - R[i]) 2^(32-rs-a) (low)}, fr 2^a = Q & ..:
 //       r = hi32(R[i] 2^32 + lo fr_a + r_half 2^(32-rs))
@@ -259,13 +262,15 @@ Kernel make_kernel(const UnitConfig& c, const Table& r, const Table& ct, std::in
 //   C pair {C[i] (high), (C[i+1] - C[i]) 2^(32-cs) (low, signed)}:
 //       c_i = hi32(C[i] 2^32 + lo f_c + c_half 2^(32-cs))
 // Bit j of the k flags, from the top, is set when j + 2 <= k: the power
-// stage multiplies by 1.0 (exact) instead of c once j > k. simd_fits()
+// stage multiplies by 1.0 (exact) instead of c once j > k; it is unrolled
+// per k_max (template), and the default kernel has its own instance with
+// its constants folded. The input check is part of pass 1. simd_fits()
 // checks, once per configuration, that every operand fits these lanes, so
 // that no result differs from the scalar path (test_unit_model checks it).
 struct SimdShape {
   int a = 0, b = 0;  // the scalings of q and s2
 };
-SimdShape simd_shape(const Kernel& K) { return {32 - K.ts, 32 - K.ws}; }
+constexpr SimdShape simd_shape(const Kernel& K) { return {32 - K.ts, 32 - K.ws}; }
 
 bool simd_fits(const Kernel& K, const UnitConfig& c, const Table& r, const Table& ct) {
   if (!__builtin_cpu_supports("avx2")) return false;
@@ -273,8 +278,13 @@ bool simd_fits(const Kernel& K, const UnitConfig& c, const Table& r, const Table
   const U two32 = U{1} << 32, two62 = U{1} << 62;
   const SimdShape S = simd_shape(K);
   if (K.ts > 32 || K.ws > 32 || K.ws < 1 || K.rs + S.a > 32 || K.cs > 31 || K.cs < 1) return false;
-  if (K.qs - S.a < -62 || K.qs - S.a > 62 || K.k_max > 16) return false;
+  if (K.qs - S.a < -62 || K.qs - S.a > 62 || K.k_max < 1 || K.k_max > 16) return false;
   if (c.input_bits > 30 || K.two >= (std::int64_t{1} << 61)) return false;  // q_full, d in the lanes
+  // The input check of pass 1: code - min_raw within 2^B - 1 for every code.
+  const fx::Format inf = c.input_fmt();
+  if (inf.min_raw() != -(std::int64_t{1} << (c.input_bits - 1)) ||
+      inf.max_raw() != (std::int64_t{1} << (c.input_bits - 1)) - 1)
+    return false;
   const U qmax = static_cast<U>(K.q_max) << S.a;
   if (qmax >= two62) return false;
   std::int64_t rmax = 0;
@@ -298,6 +308,7 @@ bool simd_fits(const Kernel& K, const UnitConfig& c, const Table& r, const Table
     if (i && std::abs(ct.entries[i] - ct.entries[i - 1]) >= (std::int64_t{1} << (31 - (32 - K.cs))))
       return false;
   }
+  if (*std::max_element(ct.entries.begin(), ct.entries.end()) > K.one) return false;  // c <= 1.0 unclamped
   if (c.c_frac > 30 || c.y_frac > 31) return false;  // c, p, y in one dword; 1.0 < 2^31
   if (c.coef_int + c.coef_frac > 32 || K.os > 63) return false;
   return true;
@@ -320,7 +331,7 @@ LFX_AVX2 inline __m256i sll(__m256i v, int s) { return _mm256_sll_epi64(v, _mm_c
 // The high dword of each lane in both dwords (a shuffle, not a shift).
 LFX_AVX2 inline __m256i hi_both(__m256i v) { return _mm256_shuffle_epi32(v, 0xf5); }
 // The high dword of each lane, zero-extended.
-LFX_AVX2 inline __m256i hi32(__m256i v) { return _mm256_blend_epi32(hi_both(v), _mm256_setzero_si256(), 0xaa); }
+LFX_AVX2 inline __m256i hi32(__m256i v) { return _mm256_srli_epi64(v, 32); }
 // Four table reads at the lanes' indices. Plain loads: on the AMD cores this
 // was measured on they beat vpgatherqq.
 LFX_AVX2 inline __m256i lookup4(const long long* t, __m256i idx) {
@@ -336,22 +347,36 @@ struct SimdArgs {
   const Kernel* K;
   SimdShape S;
   const long long *R, *C, *mat, *coef;
+  std::int64_t r_index_mask;  // R pairs - 1 (a power of two minus one)
+  std::uint32_t code_bias, code_bad_bits;  // 2^(B-1), ~(2^B - 1)
+  std::size_t n_mat;
 };
 
-LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t base, std::size_t n,
+// False (and nothing written) when a code of the block lies outside
+// [-2^(B-1), 2^(B-1) - 1] or a material index is not below nm: pass 1 checks
+// them (before any material look-up) as it loads the codes.
+// kDefault: the kernel is kDefaultKernel (k_max 5), whose shifts and
+// constants the compiler then folds (immediate shifts, fewer live registers).
+template <int kKMax, bool kDefault = false>
+LFX_AVX2 bool batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t base, std::size_t n,
                          std::int64_t* y, std::int64_t* out) {
-  const Kernel& K = *A.K;
+  const Kernel& K = kDefault ? kDefaultKernel : *A.K;
+  const SimdShape S = kDefault ? simd_shape(kDefaultKernel) : A.S;
   const __m256i zero = _mm256_setzero_si256();
+  // Zero the compiler cannot see through: it would turn a blend with zero
+  // (one cheap vblendvpd) into vpcmpgtq + and.
+  __m256i zero_b = zero;
+  __asm__("" : "+x"(zero_b));
   const __m256i two = set1(K.two), q_half = set1(K.q_half);
-  const __m256i q_low = set1(~((std::int64_t{1} << A.S.a) - 1)), q_max = set1(K.q_max << A.S.a);
-  const int q_shift = K.qs - A.S.a, r_shift = K.rs + A.S.a;
+  const __m256i q_low = set1(~((std::int64_t{1} << S.a) - 1)), q_max = set1(K.q_max << S.a);
+  const int q_shift = K.qs - S.a, r_shift = K.rs + S.a;
   const __m256i r_mask = set1((std::int64_t{1} << r_shift) - 1);
   const __m256i r_half = set1(K.r_half << (32 - K.rs)), hi_mask = set1(~std::int64_t{0xffffffff});
-  const __m256i t_half = set1(static_cast<std::int64_t>(K.t_half << A.S.a));
-  const __m256i w_half = set1(static_cast<std::int64_t>(K.w_half << A.S.b)), w_cut = set1(K.w_cut);
+  const __m256i t_half = set1(static_cast<std::int64_t>(K.t_half << S.a));
+  const __m256i w_half = set1(static_cast<std::int64_t>(K.w_half << S.b)), w_cut = set1(K.w_cut);
   const __m256i sh_mask = set1(K.k_max > 1 ? (std::int64_t{1} << (33 - K.k_max)) - 1 : 0xffffffff);
   const __m256i c_mask = set1(K.c_mask), c_half = set1(K.c_half << (32 - K.cs));
-  const __m256i one = set1(K.one), one32 = _mm256_set1_epi32(static_cast<std::int32_t>(K.one));
+  const __m256i one32 = _mm256_set1_epi32(static_cast<std::int32_t>(K.one));
   const __m256i p_half = set1(K.p_half), y_half = set1(K.y_half), low32 = set1(0xffffffff);
   const __m256i o_half = set1(static_cast<std::int64_t>(K.o_half)), o_max = set1(K.o_max);
   // Three passes over the block (stages 1-2, 3-4, 5), each with short
@@ -359,16 +384,29 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
   // samples enter as 32-bit lanes: group 2g holds the even samples of the
   // g-th eight, group 2g + 1 the odd ones (dwords moved down by a shuffle).
   constexpr std::size_t kMax = 128 / 4;
-  __m256i TH[kMax], CV[kMax];
+  __m256i TH[kMax], CC[kMax / 2], KF[kMax / 2];
   const __m256i sign = set1(std::numeric_limits<std::int64_t>::min());
   const std::size_t steps = n / 4;  // n <= 128, a multiple of 8
   auto ld8 = [&](const std::int32_t* p) LFX_AVX2 __attribute__((always_inline)) {
     return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
   };
+  // The input check: code + 2^(B-1) is in [0, 2^B) for every valid code, so
+  // the OR of them all has no bit above B - 1; materials: the largest index.
+  const __m256i bias = _mm256_set1_epi32(static_cast<std::int32_t>(A.code_bias));
+  __m256i acc = _mm256_setzero_si256();
+  __m128i macc = _mm_setzero_si128();
+  // Out-of-range codes must not index past R: without the rounding shift's
+  // zero top bits (q_shift <= 0), the index is masked to the table.
+  const __m256i ri_mask = set1(q_shift <= 0 ? A.r_index_mask : -1);
   for (std::size_t g = 0; g < steps / 2; ++g) {
     const std::size_t at = base + 8 * g;
     const __m256i n0 = ld8(b.nx + at), n1 = ld8(b.ny + at), n2 = ld8(b.nz + at);
     const __m256i h0 = ld8(b.hx + at), h1 = ld8(b.hy + at), h2 = ld8(b.hz + at);
+    acc = _mm256_or_si256(acc, _mm256_or_si256(_mm256_or_si256(_mm256_add_epi32(n0, bias), _mm256_add_epi32(n1, bias)),
+                                               _mm256_add_epi32(n2, bias)));
+    acc = _mm256_or_si256(acc, _mm256_or_si256(_mm256_or_si256(_mm256_add_epi32(h0, bias), _mm256_add_epi32(h1, bias)),
+                                               _mm256_add_epi32(h2, bias)));
+    macc = _mm_max_epu16(macc, _mm_loadu_si128(reinterpret_cast<const __m128i*>(b.material + at)));
     __m256i QF[2];
     if (K.chord) {
       // Stage 1: d_i in 32 bits (|d| < 2^B), squared from the low dwords.
@@ -399,7 +437,7 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
       __m256i Q = _mm256_and_si256(q_shift >= 0 ? srl(qr, q_shift) : sll(qr, -q_shift), q_low);
       Q = sel_neg(Q, q_max, _mm256_sub_epi64(q_max, Q));
       // Stage 2.
-      const __m256i rp = lookup4(A.R, srl(Q, r_shift));
+      const __m256i rp = lookup4(A.R, _mm256_and_si256(srl(Q, r_shift), ri_mask));
       const __m256i rv = _mm256_add_epi64(_mm256_and_si256(rp, hi_mask),
                                           _mm256_add_epi64(_mm256_mul_epu32(rp, _mm256_and_si256(Q, r_mask)), r_half));
       const __m256i r = hi_both(rv);
@@ -407,26 +445,42 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
       TH[j] = _mm256_or_si256(th, _mm256_andnot_si256(front, sign));  // theta2, and t_le0 as the sign bit
     }
   }
-  for (std::size_t j = 0; j < steps; ++j) {
-    const std::uint16_t* mi = b.material + base + 8 * (j / 2) + (j & 1);  // every other sample
+  if (!_mm256_testz_si256(acc, _mm256_set1_epi32(static_cast<std::int32_t>(A.code_bad_bits))) || A.n_mat == 0 ||
+      !_mm_testz_si128(_mm_subs_epu16(macc, _mm_set1_epi16(static_cast<short>(A.n_mat - 1))), _mm_set1_epi16(-1)))
+    return false;
+  for (std::size_t g = 0; g < steps / 2; ++g) {
+    __m256i CVs[2], MH[2], OK[2];
+    for (int e = 0; e < 2; ++e) {
+    const std::size_t j = 2 * g + e;
+    const std::uint16_t* mi = b.material + base + 8 * g + e;  // every other sample
     const __m256i mat = _mm256_set_epi64x(A.mat[mi[6]], A.mat[mi[4]], A.mat[mi[2]], A.mat[mi[0]]);
     // Stage 3.
     const __m256i th = _mm256_andnot_si256(sign, TH[j]);
-    const __m256i mhi = hi_both(mat);  // the k flags at the top of the low dword
+    const __m256i mhi = hi_both(mat);  // the k flags at the top of both dwords
     const __m256i thh = hi_both(th), sh = _mm256_and_si256(mhi, sh_mask);
     const __m256i H = _mm256_mul_epu32(sh, thh);
     const __m256i M = _mm256_add_epi64(_mm256_mul_epu32(sh, th), _mm256_mul_epu32(mat, thh));
     const __m256i wr = _mm256_add_epi64(_mm256_add_epi64(_mm256_bslli_epi128(H, 4), M),
                                         hi32(_mm256_add_epi64(_mm256_mul_epu32(mat, th), w_half)));
     const __m256i live = _mm256_sub_epi64(wr, w_cut);  // sign set: not cut
-    const __m256i ok = _mm256_andnot_si256(TH[j], live);  // sign set: neither behind nor cut
-    const __m256i w = sel_neg(zero, wr, live);
-    // Stage 4 up to the interpolation: CV = {c_i (high dword), k flags (low)},
-    // or 0 where y is 0 (c = 0 gives y = 0 exactly).
+    OK[e] = _mm256_andnot_si256(TH[j], live);  // sign set: neither behind nor cut
+    const __m256i w = sel_neg(zero_b, wr, live);
+    // Stage 4 up to the interpolation: c_i in the high dword.
     const __m256i cp = lookup4(A.C, srl(w, K.cs));
-    const __m256i cv = _mm256_add_epi64(_mm256_and_si256(cp, hi_mask),
-                                        _mm256_add_epi64(_mm256_mul_epi32(cp, _mm256_and_si256(w, c_mask)), c_half));
-    CV[j] = sel_neg(zero, _mm256_blend_epi32(cv, mhi, 0x55), ok);
+    CVs[e] = _mm256_add_epi64(_mm256_and_si256(cp, hi_mask),
+                              _mm256_add_epi64(_mm256_mul_epi32(cp, _mm256_and_si256(w, c_mask)), c_half));
+    MH[e] = mhi;
+    }
+    // Both groups side by side as dwords, {even group's, odd group's} in each
+    // lane: CC = c (clamped; 0 where y is 0: c = 0 gives y = 0 exactly),
+    // KF = the k flags.
+    const __m256i okc = _mm256_blend_epi32(hi_both(OK[0]), OK[1], 0xaa);
+    const __m256i cc = _mm256_castps_si256(_mm256_blendv_ps(  // per dword, by each dword's sign
+        _mm256_castsi256_ps(zero_b), _mm256_castsi256_ps(_mm256_blend_epi32(hi32(CVs[0]), CVs[1], 0xaa)),
+        _mm256_castsi256_ps(okc)));
+    // C never exceeds 1.0 (simd_fits() checks it): the clamp is from below only.
+    CC[g] = _mm256_max_epi32(cc, zero);
+    KF[g] = _mm256_blend_epi32(MH[0], MH[1], 0xaa);
   }
   // Even and odd lanes back in sample order: {0 2 4 6}, {1 3 5 7} -> {0 1 2 3}, {4 5 6 7}.
   auto store8 = [&](std::int64_t* dst, __m256i ev, __m256i od) LFX_AVX2 __attribute__((always_inline)) {
@@ -437,21 +491,27 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
   for (std::size_t g = 0; g < steps / 2; ++g) {
     const std::size_t at = base + 8 * g;
     __m256i YY[2];
-    for (int e = 0; e < 2; ++e) {
-      const std::size_t j = 2 * g + e;
-      // The clamp on dwords, then stage 5: times c while j <= k, else times 1.0.
-      const __m256i c = _mm256_min_epi32(_mm256_max_epi32(hi_both(CV[j]), zero), one32);
-      __m256i p = _mm256_and_si256(c, low32), kf = CV[j];
-      // Unrolled to the largest k_max (one predictable branch a stage).
+    if constexpr (kKMax > 1) {
+      // Both groups' c (clamped) and k flags side by side as dwords: {even
+      // group's, odd group's} in each lane, so that one blend picks both
+      // groups' multipliers (c while j <= k, else 1.0) and one add moves both
+      // flags on; the odd group's multiplier is then a shuffle away.
+      const __m256i cc = CC[g];
+      __m256i kf = KF[g];
+      __m256i pe = cc, po = hi_both(cc);  // vpmuludq reads the low dword
 #pragma GCC unroll 16
-      for (int jj = 2; jj <= 16; ++jj) {
-        if (jj > K.k_max) break;
+      for (int jj = 2; jj <= kKMax; ++jj) {
         const __m256i m = _mm256_castps_si256(
-            _mm256_blendv_ps(_mm256_castsi256_ps(one), _mm256_castsi256_ps(c), _mm256_castsi256_ps(kf)));
-        p = srl(_mm256_add_epi64(_mm256_mul_epu32(p, m), p_half), K.pf);
+            _mm256_blendv_ps(_mm256_castsi256_ps(one32), _mm256_castsi256_ps(cc), _mm256_castsi256_ps(kf)));
+        pe = srl(_mm256_add_epi64(_mm256_mul_epu32(pe, m), p_half), K.pf);
+        po = srl(_mm256_add_epi64(_mm256_mul_epu32(po, hi_both(m)), p_half), K.pf);
         kf = _mm256_add_epi32(kf, kf);
       }
-      YY[e] = srl(_mm256_add_epi64(p, y_half), K.ys);
+      YY[0] = srl(_mm256_add_epi64(pe, y_half), K.ys);
+      YY[1] = srl(_mm256_add_epi64(po, y_half), K.ys);
+    } else {
+      YY[0] = srl(_mm256_add_epi64(_mm256_and_si256(CC[g], low32), y_half), K.ys);
+      YY[1] = srl(_mm256_add_epi64(hi32(CC[g]), y_half), K.ys);
     }
     store8(y + at, YY[0], YY[1]);
     if (out) {
@@ -467,31 +527,20 @@ LFX_AVX2 void batch_avx2(const SimdArgs& A, const InputBatch& b, std::size_t bas
       store8(out + at, O[0], O[1]);
     }
   }
+  return true;
 }
 
-// True when every code of samples [base, base + n) lies in [lo, hi] and every
-// material index is below nm: eight 32-bit lanes per compare.
-LFX_AVX2 bool codes_ok_avx2(const InputBatch& b, std::size_t base, std::size_t n, std::int32_t lo,
-                            std::int32_t hi, std::size_t nm) {
-  const __m256i vlo = _mm256_set1_epi32(lo - 1), vhi = _mm256_set1_epi32(hi);
-  const __m256i mmax = _mm256_set1_epi32(static_cast<std::int32_t>(nm) - 1);
-  __m256i bad = _mm256_setzero_si256();
-  const std::int32_t* comp[6] = {b.nx, b.ny, b.nz, b.hx, b.hy, b.hz};
-  std::size_t i = 0;
-  for (; i + 8 <= n; i += 8) {
-    for (const std::int32_t* c : comp) {
-      const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + base + i));
-      bad = _mm256_or_si256(bad, _mm256_or_si256(_mm256_cmpgt_epi32(v, vhi), _mm256_cmpgt_epi32(vlo, v)));
-    }
-    const __m256i m = _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(b.material + base + i)));
-    bad = _mm256_or_si256(bad, _mm256_cmpgt_epi32(m, mmax));
-  }
-  bool ok = _mm256_testz_si256(bad, bad);
-  for (; i < n; ++i) {
-    for (const std::int32_t* c : comp) ok &= c[base + i] >= lo && c[base + i] <= hi;
-    ok &= b.material[base + i] < nm;
-  }
-  return ok;
+// batch_avx2 for a k_max of 1..16 (simd_fits() checks the range).
+using BatchFn = bool (*)(const SimdArgs&, const InputBatch&, std::size_t, std::size_t, std::int64_t*,
+                         std::int64_t*);
+template <int... I>
+BatchFn batch_avx2_pick(int k_max, std::integer_sequence<int, I...>) {
+  static constexpr BatchFn fns[] = {&batch_avx2<I + 1>...};
+  return fns[k_max - 1];
+}
+BatchFn batch_avx2_for(const Kernel& K) {
+  if (K == kDefaultKernel) return &batch_avx2<kDefaultKernel.k_max, true>;
+  return batch_avx2_pick(K.k_max, std::make_integer_sequence<int, 16>{});
 }
 
 #undef LFX_AVX2
@@ -680,40 +729,53 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
   const auto span = static_cast<std::uint32_t>(f.max_raw() - f.min_raw());
   const std::size_t nm = mats_.size();
   const bool is_default = k_ == kDefaultKernel;
+  // Throws DomainError at the first bad code or material of [at, at + n).
+  auto check_block = [&](const InputBatch& bb, std::size_t at, std::size_t cnt) {
+    // One unsigned compare per code: (x - lo) > hi - lo iff x is outside [lo, hi]
+    // (modulo 2^32: no signed overflow for any code).
+    const auto ulo = static_cast<std::uint32_t>(lo32);
+    std::uint32_t bad = 0;
+    for (std::size_t i = at; i < at + cnt; ++i) {
+      bad |= static_cast<std::uint32_t>(bb.material[i] >= nm);
+      bad |= (static_cast<std::uint32_t>(bb.nx[i]) - ulo > span) |
+             (static_cast<std::uint32_t>(bb.ny[i]) - ulo > span) |
+             (static_cast<std::uint32_t>(bb.nz[i]) - ulo > span) |
+             (static_cast<std::uint32_t>(bb.hx[i]) - ulo > span) |
+             (static_cast<std::uint32_t>(bb.hy[i]) - ulo > span) |
+             (static_cast<std::uint32_t>(bb.hz[i]) - ulo > span);
+    }
+    if (!bad) return;
+    for (std::size_t i = at; i < at + cnt; ++i) {
+      check_codes({bb.nx[i], bb.ny[i], bb.nz[i], bb.hx[i], bb.hy[i], bb.hz[i]});
+      if (bb.material[i] >= nm)
+        throw DomainError("material", bb.material[i], "an index below " + std::to_string(nm));
+    }
+  };
+  const auto avx2_fn = simd_ok_ ? batch_avx2_for(k_) : nullptr;
   for (std::size_t base = 0; base < b.size; base += kBlock) {
     const std::size_t n = std::min(kBlock, b.size - base);
-    // One unsigned compare per code: (x - lo) > hi - lo iff x is outside [lo, hi].
-    std::uint32_t bad = 0;
-    if (simd_ok_) {
-      bad = !codes_ok_avx2(b, base, n, lo32, static_cast<std::int32_t>(f.max_raw()), nm);
-    } else {
-      for (std::size_t i = base; i < base + n; ++i) {
-      bad |= static_cast<std::uint32_t>(b.material[i] >= nm);
-      bad |= (static_cast<std::uint32_t>(b.nx[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(b.ny[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(b.nz[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(b.hx[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(b.hy[i] - lo32) > span) |
-             (static_cast<std::uint32_t>(b.hz[i] - lo32) > span);
-      }
-    }
-    if (bad) {
-      for (std::size_t i = base; i < base + n; ++i) {
-        check_codes({b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]});
-        if (b.material[i] >= nm)
-          throw DomainError("material", b.material[i], "an index below " + std::to_string(nm));
-      }
-    }
     std::size_t done = 0;
     if (simd_ok_) {
+      // The AVX2 path checks its own samples (pass 1) and returns false on a
+      // bad one, before writing; the scalar check below then names it.
       done = n & ~std::size_t{7};
-      const SimdArgs A{&k_, simd_shape(k_), reinterpret_cast<const long long*>(r_pair_.data()),
+      const SimdArgs A{&k_,
+                       simd_shape(k_),
+                       reinterpret_cast<const long long*>(r_pair_.data()),
                        reinterpret_cast<const long long*>(c_pair_.data()),
                        reinterpret_cast<const long long*>(mat_s2k_.data()),
-                       reinterpret_cast<const long long*>(mat_coef_.data())};
-      batch_avx2(A, b, base, done, y, out);
+                       reinterpret_cast<const long long*>(mat_coef_.data()),
+                       static_cast<std::int64_t>(r_pair_.size()) - 1,
+                       std::uint32_t{1} << (cfg_.input_bits - 1),
+                       ~((std::uint32_t{1} << cfg_.input_bits) - 1),
+                       nm};
+      if (done && !avx2_fn(A, b, base, done, y, out)) {
+        check_block(b, base, done);  // throws
+        done = 0;                    // (unreachable: the block once more, scalar)
+      }
     }
     if (done < n) {
+      check_block(b, base + done, n - done);
       if (is_default)
         batch_run(kDefaultKernel, R, C, mats_, b, base + done, n - done, y, out);
       else
