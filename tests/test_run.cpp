@@ -69,7 +69,7 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   const fs::path dir = fs::temp_directory_path() / "lobefx_test_run";
   fs::remove_all(dir);
   const auto r = testing_cli::run(
-      {"run", "--out", dir.string(), "--samples", "300", "--cosim-vectors", "2000", "--json"});
+      {"run", "--out", dir.string(), "--samples", "300", "--cosim-vectors", "2000", "--clock-mhz", "250", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"plan.json", "config.txt", "quant.csv", "error_runtime.csv", "error_runtime.json", "error_runtime.gp",
                         "stability.csv", "spheres.png", "summary.json"}) {
@@ -91,7 +91,24 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   }
   EXPECT_EQ(j["cost"]["frame_on_rtl"][0]["cycles_verilator"], j["cost"]["frame_cycles_no_stall"]);
   EXPECT_GT(j["cost"]["frame_on_rtl"][1]["refused_cycles"], 0);
-  EXPECT_NE(r.err.find("[7/7]"), std::string::npos);  // progress shown
+  EXPECT_NE(r.err.find("[8/8]"), std::string::npos);  // progress shown
+  // Synthesis of the co-simulated RTL agrees with the cost model.
+  ASSERT_TRUE(j.contains("synth"));
+  EXPECT_TRUE(j["synth"]["multiplier_widths_match"].get<bool>());
+  EXPECT_TRUE(j["synth"]["table_bits_match"].get<bool>());
+  EXPECT_TRUE(j["synth"]["register_bits_match"].get<bool>());
+  EXPECT_GT(j["synth"]["ice40"]["lut4"], 0);
+  EXPECT_EQ(j["clock"]["mhz"], 250);
+  EXPECT_DOUBLE_EQ(j["clock"]["ns_per_evaluation"].get<double>(), 4.0);
+  // The RTL's rows in error against run time, at the clock.
+  std::ifstream ej(dir / "error_runtime.json");
+  const auto rows = nlohmann::json::parse(ej);
+  int rtl = 0;
+  for (const auto& row : rows) {
+    if (row["evaluator"] == "rtl") ++rtl;
+    EXPECT_EQ(row["hw_ns"].get<double>(), row["cycles_per_eval"].get<double>() > 0 ? 4.0 : 0.0);
+  }
+  EXPECT_EQ(rtl, 2);  // one per material
   const auto bad = testing_cli::run({"run", "/nonexistent.toml", "--out", dir.string()});
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.err.find("/nonexistent.toml"), std::string::npos);

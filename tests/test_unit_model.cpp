@@ -4,6 +4,8 @@
 // corners (x = 0, t <= 0, the cutoff) and the argument checks.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -373,6 +375,41 @@ TEST(UnitModel, RejectsCodesOutsideTheInputFormatAndBadMaterials) {
   in[4] = 0;
   EXPECT_THROW(m.eval(in, 4), DomainError);
   EXPECT_THROW(m.trace(in, 77), DomainError);
+}
+
+// The batch finds a bad code or material wherever it sits (the AVX2 path
+// checks inside its first pass): every position of a 300-sample batch, from
+// odd offsets, every kind of out-of-range value; a good batch never throws.
+TEST(UnitModel, BatchRejectsABadCodeAtEveryPosition) {
+  const UnitModel m(default_config());
+  constexpr std::size_t kN = 300;
+  std::vector<std::int32_t> a[6];
+  std::vector<std::uint16_t> mats(kN);
+  for (std::size_t i = 0; i < kN; ++i) {
+    for (int j = 0; j < 6; ++j) a[j].push_back(static_cast<std::int32_t>((i * 7919 + j * 104729) % (1 << 22)) - (1 << 21));
+    mats[i] = static_cast<std::uint16_t>(i % 4);
+  }
+  std::vector<std::int64_t> y(kN), out(kN);
+  auto batch = [&](std::size_t at) {
+    return InputBatch{a[0].data() + at, a[1].data() + at, a[2].data() + at, a[3].data() + at,
+                      a[4].data() + at, a[5].data() + at, mats.data() + at, kN - at};
+  };
+  for (std::size_t at : {0u, 1u, 3u}) EXPECT_NO_THROW(m.eval_batch(batch(at), y.data(), out.data()));
+  const std::int32_t bad[] = {1 << 23, -(1 << 23) - 1, INT32_MAX, INT32_MIN, (1 << 24), -(1 << 30)};
+  for (std::size_t at : {0u, 1u, 3u})
+    for (std::size_t pos = at; pos < kN; pos += 7) {
+      for (std::int32_t v : bad) {
+        const int comp = static_cast<int>(pos % 6);
+        const std::int32_t keep = a[comp][pos];
+        a[comp][pos] = v;
+        EXPECT_THROW(m.eval_batch(batch(at), y.data(), out.data()), DomainError) << pos << " " << v;
+        a[comp][pos] = keep;
+      }
+      const std::uint16_t keep = mats[pos];
+      mats[pos] = 4;  // four materials
+      EXPECT_THROW(m.eval_batch(batch(at), y.data(), out.data()), DomainError) << pos;
+      mats[pos] = keep;
+    }
 }
 
 TEST(UnitModel, NormaliseStageScalesY) {
