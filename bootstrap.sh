@@ -14,7 +14,7 @@ packages=(
   libsystemc-dev
   clang libclang-rt-14-dev
   gnuplot-nox
-  verilator yosys nextpnr-ice40 zlib1g-dev libpng-dev
+  verilator make yosys nextpnr-ice40 zlib1g-dev libpng-dev
 )
 
 install_missing() {
