@@ -116,7 +116,7 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
     if (opt.rtl_ns_per_eval > 0) {
       ErrorRuntimeRow r = rows.back();
       r.evaluator = "rtl";
-      r.variant = "verilated plan, bit-exact";
+      r.variant = "verilated plan (bit-exact)";  // no comma: a CSV field
       r.cpu_ns = opt.rtl_ns_per_eval;
       rows.push_back(r);
     }
