@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -186,55 +187,53 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
   if (unit->from_cache_) {
     fs::remove_all(tmp);
   } else {
-    {
-      // A failed build's directory stays, with the logs its error names.
-      if (o.progress) o.progress("verilating the unit into " + entry.string() + " (cache miss) ...");
-      // The package names the tables where they will live: in the entry.
-      const fs::path rtl = tmp / "rtl";
-      RtlFiles final_paths{"", (entry / "rtl" / "lobefx_r.memh").string(),
-                           (entry / "rtl" / "lobefx_c.memh").string(),
-                           (entry / "rtl" / "lobefx_mat.memh").string()};
-      write_file(emitted.package, rtl_package_text(*model, o.name, final_paths));
-      std::vector<std::string> vl = {o.verilator.empty() ? LOBEFX_RT_VERILATOR : o.verilator, "--cc", "--build", "-j", "1",
-                                     "--prefix", prefix, "--Mdir", (tmp / "vl").string(),
-                                     "--top-module", "lobefx_top", "--trace-fst",
-                                     "--x-assign", "unique", "--x-initial", "unique", "-O3",
-                                     "-CFLAGS", LOBEFX_RT_VL_CFLAGS,
-                                     "-MAKEFLAGS", std::string("CXX=") + LOBEFX_RT_CXX +
-                                         " OPT_FAST=-O2 OPT_SLOW=-O1 OPT_GLOBAL=-O2",
-                                     emitted.package};
-      for (const auto& p : hdl_sources()) {
-        fs::copy_file(p, rtl / p.filename(), fs::copy_options::overwrite_existing);
-        vl.push_back((rtl / p.filename()).string());
-      }
-      run_tool("verilator", vl, tmp / "verilate.log");
+    // A failed build's directory stays, with the logs its error names.
+    if (o.progress) o.progress("verilating the unit into " + entry.string() + " (cache miss) ...");
+    // The package names the tables where they will live: in the entry.
+    const fs::path rtl = tmp / "rtl";
+    RtlFiles final_paths{"", (entry / "rtl" / "lobefx_r.memh").string(),
+                         (entry / "rtl" / "lobefx_c.memh").string(),
+                         (entry / "rtl" / "lobefx_mat.memh").string()};
+    write_file(emitted.package, rtl_package_text(*model, o.name, final_paths));
+    std::vector<std::string> vl = {o.verilator.empty() ? LOBEFX_RT_VERILATOR : o.verilator, "--cc", "--build", "-j", "1",
+                                   "--prefix", prefix, "--Mdir", (tmp / "vl").string(),
+                                   "--top-module", "lobefx_top", "--trace-fst",
+                                   "--x-assign", "unique", "--x-initial", "unique", "-O3",
+                                   "-CFLAGS", LOBEFX_RT_VL_CFLAGS,
+                                   "-MAKEFLAGS", std::string("CXX=") + LOBEFX_RT_CXX +
+                                       " OPT_FAST=-O2 OPT_SLOW=-O1 OPT_GLOBAL=-O2",
+                                   emitted.package};
+    for (const auto& p : hdl_sources()) {
+      fs::copy_file(p, rtl / p.filename(), fs::copy_options::overwrite_existing);
+      vl.push_back((rtl / p.filename()).string());
+    }
+    run_tool("verilator", vl, tmp / "verilate.log");
 
-      if (o.progress) o.progress("building its co-simulation harness ...");
-      std::vector<std::string> cc = {LOBEFX_RT_CXX};
-      for (const auto& f : split_list(LOBEFX_RT_CXX_FLAGS)) cc.push_back(f);
-      cc.insert(cc.end(), {"-shared", "-fPIC", "-w",
-                           "-DLOBEFX_VL_PREFIX=" + prefix,
-                           "-DLOBEFX_VL_HEADER=\"" + prefix + ".h\"",
-                           "-DLOBEFX_VL_ROOT_HEADER=\"" + prefix + "___024root.h\"",
-                           "-DVM_TRACE=1", "-DVM_TRACE_FST=1", "-DVM_TRACE_VCD=0",
-                           "-DVM_COVERAGE=0", "-DVM_SC=0",
-                           std::string("-I") + LOBEFX_RT_CORE_DIR,
-                           std::string("-I") + LOBEFX_RT_COSIM_DIR,
-                           "-I" + (tmp / "vl").string(),
-                           std::string("-isystem") + LOBEFX_RT_VL_INC,
-                           std::string("-isystem") + LOBEFX_RT_VL_INC + "/vltstd",
-                           std::string(LOBEFX_RT_COSIM_DIR) + "/cosim_plugin.cpp",
-                           (tmp / "vl" / (prefix + "__ALL.a")).string(),
-                           "-o", (tmp / "harness.so").string()});
-      run_tool("the harness build (" + std::string(LOBEFX_RT_CXX) + ")", cc, tmp / "harness.log");
-      // Publish: the first complete build of a key wins; a concurrent one
-      // that loses the race drops its copy and uses the winner's.
-      fs::rename(tmp, entry, ec);
-      if (ec) {
-        if (!fs::exists(so))
-          throw std::runtime_error("cannot move " + tmp.string() + " to " + entry.string() + ": " + ec.message());
-        fs::remove_all(tmp);
-      }
+    if (o.progress) o.progress("building its co-simulation harness ...");
+    std::vector<std::string> cc = {LOBEFX_RT_CXX};
+    for (const auto& f : split_list(LOBEFX_RT_CXX_FLAGS)) cc.push_back(f);
+    cc.insert(cc.end(), {"-shared", "-fPIC", "-w",
+                         "-DLOBEFX_VL_PREFIX=" + prefix,
+                         "-DLOBEFX_VL_HEADER=\"" + prefix + ".h\"",
+                         "-DLOBEFX_VL_ROOT_HEADER=\"" + prefix + "___024root.h\"",
+                         "-DVM_TRACE=1", "-DVM_TRACE_FST=1", "-DVM_TRACE_VCD=0",
+                         "-DVM_COVERAGE=0", "-DVM_SC=0",
+                         std::string("-I") + LOBEFX_RT_CORE_DIR,
+                         std::string("-I") + LOBEFX_RT_COSIM_DIR,
+                         "-I" + (tmp / "vl").string(),
+                         std::string("-isystem") + LOBEFX_RT_VL_INC,
+                         std::string("-isystem") + LOBEFX_RT_VL_INC + "/vltstd",
+                         std::string(LOBEFX_RT_COSIM_DIR) + "/cosim_plugin.cpp",
+                         (tmp / "vl" / (prefix + "__ALL.a")).string(),
+                         "-o", (tmp / "harness.so").string()});
+    run_tool("the harness build (" + std::string(LOBEFX_RT_CXX) + ")", cc, tmp / "harness.log");
+    // Publish: the first complete build of a key wins; a concurrent one
+    // that loses the race drops its copy and uses the winner's.
+    fs::rename(tmp, entry, ec);
+    if (ec) {
+      if (!fs::exists(so))
+        throw std::runtime_error("cannot move " + tmp.string() + " to " + entry.string() + ": " + ec.message());
+      fs::remove_all(tmp);
     }
   }
   void* h = dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL);
