@@ -53,6 +53,7 @@ gtest_discover_tests(test_cosim DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow*" PROPE
 gtest_discover_tests(test_cosim DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow*" PROPERTIES LABELS slow)
 lobefx_test(test_cli_cosim test_cli_cosim.cpp)
 target_link_libraries(test_cli_cosim PRIVATE lobefx_cli)
+target_compile_definitions(test_cli_cosim PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
 lobefx_test(test_run test_run.cpp)
 target_link_libraries(test_run PRIVATE lobefx_cli)
 # Units verilated at run time (the first run of a plan builds it: label rtl).

@@ -58,6 +58,31 @@ TEST(CliCosim, BadInput) {
   EXPECT_NE(run({"cosim", "--stall", "1.5"}).code, 0);
   EXPECT_NE(run({"cosim", "--jobs", "0"}).code, 0);
   EXPECT_NE(run({"cosim", "--vectors", "0"}).code, 0);
+  // A scene that is not there, or one with a bad key: named, exit code 1.
+  const Result missing = run({"cosim", "--scene", "/nonexistent.toml"});
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("/nonexistent.toml"), std::string::npos) << missing.err;
+  const auto bad = std::filesystem::temp_directory_path() / "lobefx_test_cosim_bad.toml";
+  std::ofstream(bad) << "[unit]\nouput_bits = 12\n";
+  const Result typo = run({"cosim", "--scene", bad.string()});
+  EXPECT_EQ(typo.code, 1);
+  EXPECT_NE(typo.err.find("did you mean 'output_bits'"), std::string::npos) << typo.err;
+  std::filesystem::remove(bad);
+  // A scene and a configuration at once: refused.
+  EXPECT_NE(run({"cosim", "--scene", "x.toml", "--config", "narrow"}).code, 0);
+}
+
+TEST(CliCosim, SceneUnitVerilatedAtRunTime) {
+  const Result r = run({"cosim", "--scene", std::string(LOBEFX_SCENE_DIR) + "/glossy.toml", "--vectors",
+                        "3000", "--directed", "--stall", "0.2", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["config"], "scene");
+  EXPECT_GT(j["vectors"], 3000);  // the directed corners first
+  EXPECT_EQ(j["mismatches"], 0);
+  EXPECT_EQ(j["busy_cycles"].get<long long>(),
+            j["vectors"].get<long long>() + j["latency_cycles"].get<long long>() + j["blocked_cycles"].get<long long>())
+      << "one job, no input gaps: every cycle accounted for";
 }
 
 TEST(CliEmitRtl, WritesPackageAndTables) {
