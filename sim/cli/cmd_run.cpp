@@ -230,6 +230,14 @@ void run_job(Context& ctx, const RunArgs& a) {
                      {"frame_on_rtl", frame},
                      {"frame_cycles_match", frame_ok}};
   open_report(dir / "summary.json") << summary.dump(2) << "\n";
+  // The reports are written either way; a disagreement of RTL and model (or
+  // of the cycle count and its estimate) is the job's failure.
+  const auto& cs0 = summary["cosim"];
+  if (cs0["mismatches"] != 0 || cs0["lost"] != 0 || cs0["extra"] != 0 || !frame_ok) {
+    log << "lobefx run: the RTL and the model (or the cycle estimate) disagree: see "
+        << (dir / "summary.json").string() << " and cosim_mismatch.txt\n";
+    ctx.exit_code = 1;
+  }
 
   if (a.json) {
     ctx.out << summary.dump(2) << "\n";
