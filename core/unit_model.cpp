@@ -22,6 +22,8 @@ bool simd_fits(const detail::Kernel& K, const UnitConfig& c, const Table& r, con
 }  // namespace
 
 void UnitModel::add_material_arrays(const MaterialConsts& m) {
+  // Only the AVX2 path reads these, and only where simd_fits() holds (ws <= 32).
+  if (!simd_ok_) return;
   // {k flags, s2 2^(32 - ws)}: see the AVX2 path below.
   std::uint64_t e = static_cast<std::uint64_t>(m.s2) << (32 - k_.ws);
   for (int j = 2; j <= k_.k_max; ++j)
