@@ -231,8 +231,8 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
              "with coef = 1 (exact)"},
       {"per-pixel s2, coef from n", n_pp_max > 0,
        n_pp_max > 0 ? "n arrives with each pixel (" + per_pixel_names(p.materials) +
-                          "): s2 = n * 0.95/k and coef = a n + b (minimax line) in stage 1, "
-                          "2 multipliers, no extra cycle"
+                          "): s2 = n * 0.95/k and coef = a n + b (minimax line) in stage 1, " +
+                          (any_normalise ? "2 multipliers" : "1 multiplier") + ", no extra cycle"
                     : "every n is fixed: s2 and coef come from the material table"},
       {"material table", !one,
        one ? "one material: its k, s2, coef are constants" : std::to_string(p.materials.size()) +

@@ -164,7 +164,7 @@ MaterialConsts quantize_material(const UnitConfig& cfg, const MaterialSpec& spec
   m.per_pixel = true;
   m.s2_slope = scaled_s2(1, spec.k, cfg.s2_slope_fmt().frac);
   if (cfg.normalise) {
-    LinearCoefFit f{1.0, 0.0, 0.0, spec.n_lo};  // normalise = false: coef = 1
+    LinearCoefFit f{0.0, 1.0, 0.0, spec.n_lo};  // normalise = false: coef = 0 n + 1
     if (spec.normalise) f = fit_coef_linear(spec.k, spec.n_lo, spec.n);
     const double top = f.slope * spec.n + f.offset;
     if (!(f.slope >= 0 && f.slope < 1))

@@ -26,7 +26,7 @@ target_link_libraries(lobefx PRIVATE lobefx_cli)
 target_compile_definitions(lobefx_cli PRIVATE LOBEFX_HDL_DIR="${PROJECT_SOURCE_DIR}/hdl")
 
 # The RTL emitted for each example scene's plan lints clean (lobefx emit-rtl SCENE).
-foreach(scene builtin glossy mixed glossmap extreme)
+foreach(scene builtin glossy mixed glossmap glossmap-mixed extreme)
   set(dir ${CMAKE_CURRENT_BINARY_DIR}/emitted/${scene})
   if(scene STREQUAL "builtin")
     set(arg "")
@@ -41,7 +41,7 @@ endforeach()
 # Bit-exact co-simulation of specialised plans, verilated at run time into the
 # build tree's cache (lobefx cosim --scene): directed corners, then random
 # vectors under input gaps and back-pressure. Exit code 1 on any mismatch.
-foreach(scene glossy mixed glossmap extreme)
+foreach(scene glossy mixed glossmap glossmap-mixed extreme)
   add_test(NAME cosim_scene_${scene}
     COMMAND lobefx cosim --scene ${CMAKE_CURRENT_SOURCE_DIR}/scenes/${scene}.toml --directed
             --vectors 50000 --stall 0.2 --gap 0.1 --seed 7)

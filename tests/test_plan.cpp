@@ -178,6 +178,41 @@ TEST(Plan, GlossMapComputesS2AndCoefPerPixel) {
   EXPECT_THROW(model.eval(model.quantize({0, 0, 1}, {0, 0, 1}), 0, 1 << 10), DomainError);  // n code past the input
 }
 
+// A per-pixel material without normalisation beside one with it: its coef
+// is 1 for every n (out = y), its s2 still follows n.
+TEST(Plan, PerPixelMaterialWithoutNormalisation) {
+  const Plan p = derive_plan(parse_scene(R"(
+[unit]
+output_bits = 12
+[[material]]
+name = "map"
+n = { per_pixel = [8, 512] }
+k = 2
+normalise = false
+[[material]]
+name = "fixed"
+n = 100
+k = 2
+normalise = true
+)"),
+                             kOpt);
+  ASSERT_TRUE(p.cfg.per_pixel_n);
+  ASSERT_TRUE(p.cfg.normalise);
+  expect_meets_target(p);
+  const UnitModel model(p.cfg);
+  const int shift = p.cfg.out_frac - p.cfg.y_frac;
+  ASSERT_GE(shift, 0);
+  for (int n : {8, 100, 512}) {
+    const MaterialConsts px = model.pixel_consts(model.materials()[0], model.quantize_n(n));
+    EXPECT_EQ(px.coef, std::int64_t{1} << p.cfg.coef_frac) << n;
+    EXPECT_NEAR(fx::to_double(px.s2, p.cfg.s2_frac), 0.95 * n / 2, std::ldexp(1.0, 2 - p.cfg.s2_frac)) << n;
+    for (const auto& v : lobe_samples(n, 2, 100, 8)) {
+      const UnitOutput o = model.eval(model.quantize(v.N, v.H), 0, model.quantize_n(n));
+      EXPECT_EQ(o.out, o.y << shift);
+    }
+  }
+}
+
 // A material with normalise = false in a unit that keeps the stage: its coef
 // is exactly 1, so out is y itself; the others are scaled by their coef.
 TEST(Plan, MaterialWithoutNormalisationPassesThrough) {

@@ -16,8 +16,13 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
   o << "Plan for " << j["scene"].get<std::string>() << "\n\nMaterials\n";
   o << "  name              n    k      F_mod delta  datapath ulp  arith ulp  e2e ulp\n";
   for (const auto& m : j["materials"]) {
-    std::snprintf(b, sizeof b, "  %-12s %8g %4d%-5s %11.4f %13.3f %10.3f %8.3f\n",
-                  m["name"].get<std::string>().c_str(), m["n"].get<double>(), m["k"].get<int>(),
+    char n[32];  // a per-pixel n as its range
+    if (m["per_pixel"].get<bool>())
+      std::snprintf(n, sizeof n, "%g-%g", m["n_lo"].get<double>(), m["n"].get<double>());
+    else
+      std::snprintf(n, sizeof n, "%g", m["n"].get<double>());
+    std::snprintf(b, sizeof b, "  %-12s %8s %4d%-5s %11.4f %13.3f %10.3f %8.3f\n",
+                  m["name"].get<std::string>().c_str(), n, m["k"].get<int>(),
                   m["k_auto"].get<bool>() ? " auto" : "", m["model_max_delta"].get<double>(),
                   m["datapath_max_ulp"].get<double>(), m["arith_max_ulp"].get<double>(), m["e2e_max_ulp"].get<double>());
     o << b;
