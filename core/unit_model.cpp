@@ -341,9 +341,6 @@ LFX_AVX2 inline __m256i lookup4(const long long* t, __m256i idx) {
   _mm256_store_si256(reinterpret_cast<__m256i*>(i), idx);
   return _mm256_set_epi64x(t[i[3]], t[i[2]], t[i[1]], t[i[0]]);
 }
-LFX_AVX2 inline __m256i load4(const std::int32_t* p) {
-  return _mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
-}
 
 struct SimdArgs {
   const Kernel* K;
