@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "ratio_reporter.hpp"
 #include "cosim.hpp"
 
 namespace {
@@ -85,18 +86,6 @@ void BM_Model(benchmark::State& state, std::string cfg) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kVectors));
 }
 
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  std::map<std::string, double> rate;
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      auto it = r.counters.find("items_per_second");
-      if (it != r.counters.end()) rate[r.benchmark_name()] = it->second;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -108,7 +97,7 @@ int main(int argc, char** argv) {
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  RatioReporter rep;
+  lobefx::bench::RatioReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
   benchmark::Shutdown();
   auto get = [&](const std::string& name) {

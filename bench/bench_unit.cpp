@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ratio_reporter.hpp"
 #include "models.hpp"
 #include "quant_error.hpp"
 #include "unit_model.hpp"
@@ -102,26 +103,13 @@ BENCHMARK(BM_FmodDouble_Vectors);
 BENCHMARK(BM_UnitScalar);
 BENCHMARK(BM_UnitBatch);
 
-// Console output as usual, plus the items/s of each run kept for the ratios.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  std::map<std::string, double> rate;
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      auto it = r.counters.find("items_per_second");
-      if (it != r.counters.end()) rate[r.benchmark_name()] = it->second;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   (void)data();  // build tables and samples before timing
-  RatioReporter rep;
+  lobefx::bench::RatioReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
   benchmark::Shutdown();
   auto get = [&](const std::string& name) {  // a plain run, else the median of repetitions
