@@ -109,13 +109,13 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     // Every material gets a coef slot: its coef, or 1 when it is not normalised;
     // per pixel, the top of its fitted line too.
     coef_max = std::max(coef_max, m.normalise ? coef(m.n, m.k) : 1.0);
-    if (m.per_pixel && m.normalise) {
-      const LinearCoefFit f = fit_coef_linear(m.k, m.n_lo, m.n);
-      m.fit_max_rel = f.max_rel;
-      coef_max = std::max(coef_max, f.slope * m.n + f.offset);
+    if (m.per_pixel) {
       n_pp_max = std::max(n_pp_max, m.n);
-    } else if (m.per_pixel) {
-      n_pp_max = std::max(n_pp_max, m.n);
+      if (m.normalise) {
+        const LinearCoefFit f = fit_coef_linear(m.k, m.n_lo, m.n);
+        m.fit_max_rel = f.max_rel;
+        coef_max = std::max(coef_max, f.slope * m.n + f.offset);
+      }
     }
     p.q_max = std::max(p.q_max, m.q_max);
     p.materials.push_back(m);
