@@ -31,16 +31,24 @@ double ns_per_eval(std::size_t evals, std::size_t period, F f) {
 
 constexpr std::uint64_t kSampleSeed = 7;
 
+// The n input of the plan's unit for material m's rows (labelled with m.n):
+// its code for a per-pixel material, else unused.
+std::int64_t n_code_of(const UnitModel& planned, const PlannedMaterial& m) {
+  return m.per_pixel ? planned.quantize_n(m.n) : 0;
+}
+
 }  // namespace
 
-std::vector<InputCodes> error_runtime_codes(const Plan& plan, std::size_t material,
-                                            const ErrorRuntimeOptions& opt) {
-  const UnitModel planned(plan.cfg);
-  const PlannedMaterial& m = plan.materials.at(material);
-  std::vector<InputCodes> codes;
-  for (const auto& p : lobe_samples(m.n, m.k, opt.samples, kSampleSeed))
-    codes.push_back(planned.quantize(p.N, p.H));
-  return codes;
+std::vector<ErrorRuntimeSample> error_runtime_samples(const Plan& plan, const UnitModel& planned,
+                                                      const ErrorRuntimeOptions& opt) {
+  std::vector<ErrorRuntimeSample> out;
+  for (std::size_t mi = 0; mi < plan.materials.size(); ++mi) {
+    const PlannedMaterial& m = plan.materials[mi];
+    const std::int64_t nc = n_code_of(planned, m);
+    for (const auto& p : lobe_samples(m.n, m.k, opt.samples, kSampleSeed))
+      out.push_back({planned.quantize(p.N, p.H), static_cast<std::uint32_t>(mi), nc});
+  }
+  return out;
 }
 
 std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeOptions& opt) {
@@ -111,8 +119,9 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
     // The plan's own unit (its material table, this material's slot), and
     // the RTL of it: the same bits, at the simulator's speed.
     const auto mat = static_cast<std::uint32_t>(mi);
+    const std::int64_t nc = n_code_of(planned, m);
     row("fixed", "plan " + std::string(name(plan.cfg.mode)) + " B=" + std::to_string(plan.cfg.input_bits),
-        [&](std::size_t i) { return planned.y_value(planned.eval(codes[i], mat).y); }, 1, unit_bits);
+        [&](std::size_t i) { return planned.y_value(planned.eval(codes[i], mat, nc).y); }, 1, unit_bits);
     if (opt.rtl_ns_per_eval > 0) {
       ErrorRuntimeRow r = rows.back();
       r.evaluator = "rtl";

@@ -40,10 +40,17 @@ struct ErrorRuntimeOptions {
   double clock_mhz = 0;  // > 0: hw_ns of every hardware row
 };
 
-// The samples error_runtime uses for a material, as the plan's unit receives
-// them (quantized input codes), so that a caller can co-simulate exactly them.
-std::vector<InputCodes> error_runtime_codes(const Plan& plan, std::size_t material,
-                                            const ErrorRuntimeOptions& opt = {});
+// The samples error_runtime uses, every material's in order, as the plan's
+// unit `planned` receives them (quantized input codes, and a per-pixel
+// material's n at the n its rows are labelled with), so that a caller can
+// co-simulate exactly them.
+struct ErrorRuntimeSample {
+  InputCodes in{};
+  std::uint32_t material = 0;
+  std::int64_t n_code = 0;
+};
+std::vector<ErrorRuntimeSample> error_runtime_samples(const Plan& plan, const UnitModel& planned,
+                                                      const ErrorRuntimeOptions& opt = {});
 
 std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeOptions& opt = {});
 void write_error_runtime_csv(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows);

@@ -288,6 +288,8 @@ RenderedSpheres render_spheres(const UnitModel& model, const std::vector<SphereM
     st.name = m.name;
     st.n = m.n;
     st.k = m.k;
+    // A per-pixel material is rendered at the n it is drawn with (its n input).
+    const std::int64_t n_code = model.materials().at(m.index).per_pixel ? model.quantize_n(m.n) : 0;
     double sum = 0;
     for (int j = 0; j < S; ++j)
       for (int i = 0; i < S; ++i) {
@@ -299,7 +301,7 @@ RenderedSpheres render_spheres(const UnitModel& model, const std::vector<SphereM
         const double x = angle_between(N, H);
         const double fb = blinn(x, m.n);
         const double fm = f_mod(x, m.n, m.k);
-        const double y = model.y_value(model.eval(model.quantize(N, H), m.index).y);
+        const double y = model.y_value(model.eval(model.quantize(N, H), m.index, n_code).y);
         const double e = std::abs(y - fm) / R.ulp;
         const double me = std::abs(fm - fb) / R.ulp;
         ++st.sphere_pixels;

@@ -56,6 +56,7 @@ target_link_libraries(test_cli_cosim PRIVATE lobefx_cli)
 target_compile_definitions(test_cli_cosim PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
 lobefx_test(test_run test_run.cpp)
 target_link_libraries(test_run PRIVATE lobefx_cli)
+target_compile_definitions(test_run PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
 # Units verilated at run time (the first run of a plan builds it: label rtl).
 add_executable(test_runtime_verilate test_runtime_verilate.cpp)
 target_link_libraries(test_runtime_verilate PRIVATE lobefx_cosim GTest::gtest_main)

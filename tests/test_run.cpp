@@ -11,6 +11,8 @@
 #include "domain.hpp"
 #include "error_runtime.hpp"
 #include "peer_lut.hpp"
+#include "sphere_render.hpp"
+#include "unit_model.hpp"
 
 namespace lobefx {
 namespace {
@@ -63,6 +65,30 @@ TEST(ErrorRuntime, EveryEvaluatorAndAParetoFront) {
       EXPECT_EQ(rows[i].cpu_ns, 123);
     }
   EXPECT_TRUE(std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.pareto; }));
+}
+
+// A gloss map: the plan's row, its samples for the RTL and the picture all
+// drive the unit's n input with the n the material is reported at.
+TEST(ErrorRuntime, PerPixelRowsUseTheirN) {
+  const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/glossmap.toml"), {300, 1});
+  const UnitModel planned(p.cfg);
+  ErrorRuntimeOptions opt;
+  opt.samples = 400;
+  opt.timing_evals = 1000;
+  opt.input_bits = {20};
+  bool seen = false;
+  for (const auto& r : error_runtime(p, opt))
+    if (r.evaluator == "fixed" && r.variant.rfind("plan ", 0) == 0) {
+      EXPECT_LT(r.max_err_fmod, 1e-3);  // n = 0 would make the lobe 1 everywhere
+      seen = true;
+    }
+  EXPECT_TRUE(seen);
+  const auto samples = error_runtime_samples(p, planned, opt);
+  ASSERT_EQ(samples.size(), 400u);
+  for (const auto& s : samples) EXPECT_EQ(s.n_code, 512);
+  const RenderedSpheres pic = render_spheres(planned, sphere_materials(p), 64);
+  ASSERT_EQ(pic.stats.size(), 1u);
+  EXPECT_LT(pic.stats[0].fixed_max_ulp, 2);
 }
 
 TEST(CliRun, BuiltInSceneWritesEveryReport) {

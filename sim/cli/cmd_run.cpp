@@ -172,9 +172,8 @@ void run_job(Context& ctx, const RunArgs& a) {
     // The RTL's row: the very samples of every material through the verilated
     // unit, checked bit for bit, then timed bare (no scoreboard).
     std::vector<cosim::Vector> vs;
-    for (std::size_t i = 0; i < plan.materials.size(); ++i)
-      for (const auto& c : error_runtime_codes(plan, i, eo))
-        vs.push_back({c, static_cast<std::uint32_t>(i)});
+    for (const auto& s : error_runtime_samples(plan, *unit->model(), eo))
+      vs.push_back({s.in, s.material, static_cast<std::uint32_t>(s.n_code)});
     auto h = unit->make_harness();
     const auto rr = h->run(cosim::list_source(vs), cosim::RunOptions{});
     if (!rr.ok())
@@ -211,8 +210,7 @@ void run_job(Context& ctx, const RunArgs& a) {
 
   log << "lobefx run: [8/8] rendering the sphere picture ...\n";
   {
-    const UnitModel unit(plan.cfg);
-    const RenderedSpheres pic = render_spheres(unit, sphere_materials(plan), 256);
+    const RenderedSpheres pic = render_spheres(*unit->model(), sphere_materials(plan), 256);
     write_png((dir / "spheres.png").string(), pic.image);
     for (const auto& st : pic.stats)
       summary["picture"].push_back({{"material", st.name},
