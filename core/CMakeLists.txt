@@ -1,23 +1,67 @@
-add_library(lobefx_core
-  domain.cpp
-  models.cpp
-  normalisation.cpp
-  paper.cpp
-  scene.cpp
-  plan.cpp
-  cost_model.cpp
-  stability.cpp
-  peer_lut.cpp
-  error_runtime.cpp
-  unit_config.cpp
-  tables.cpp
-  unit_model.cpp
-  quant_error.cpp
-  png_image.cpp
-  sphere_render.cpp
-  rtl_emit.cpp
-)
-target_include_directories(lobefx_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lobefx_core PUBLIC Boost::headers Threads::Threads PkgConfig::MPFR
-  PRIVATE tomlplusplus::tomlplusplus)
-target_link_libraries(lobefx_core PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
+# The library in five layers, one folder and one static library each, each
+# linked only to the layers below it:
+#
+#   reference -> fixed -> rtl -> plan -> report
+#
+# A layer's include directory is its own folder, and it reaches the headers of
+# another layer only through a target_link_libraries() below: a header of a
+# higher layer included from a lower one is not on the include path, so the
+# build fails. Each layer links only the libraries it uses.
+
+# lobefx_layer(NAME [DEPENDS layer...] SOURCES src...)
+function(lobefx_layer name)
+  cmake_parse_arguments(L "" "" "DEPENDS;SOURCES" ${ARGN})
+  add_library(lobefx_${name} ${L_SOURCES})
+  target_include_directories(lobefx_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${name})
+  foreach(dep IN LISTS L_DEPENDS)
+    target_link_libraries(lobefx_${name} PUBLIC lobefx_${dep})
+  endforeach()
+endfunction()
+
+# The double reference: models, normalisation, the paper's procedures.
+lobefx_layer(reference SOURCES
+  reference/domain.cpp
+  reference/models.cpp
+  reference/normalisation.cpp
+  reference/paper.cpp)
+target_link_libraries(lobefx_reference PRIVATE Boost::headers PUBLIC Threads::Threads)
+
+# The fixed-point unit: arithmetic, configuration, tables, the bit-accurate
+# model (spec, batch and AVX2 paths), its error analysis, the table peer.
+lobefx_layer(fixed DEPENDS reference SOURCES
+  fixed/unit_config.cpp
+  fixed/datapath_shape.cpp
+  fixed/tables.cpp
+  fixed/unit_model.cpp
+  fixed/unit_batch.cpp
+  fixed/unit_avx2.cpp
+  fixed/quant_error.cpp
+  fixed/peer_lut.cpp)
+target_link_libraries(lobefx_fixed PRIVATE PkgConfig::MPFR)
+
+# The RTL side: the generated package and tables, the named configurations,
+# the cost model.
+lobefx_layer(rtl DEPENDS fixed SOURCES
+  rtl/named_configs.cpp
+  rtl/rtl_emit.cpp
+  rtl/cost_model.cpp)
+
+# Plans: scene files and the planner.
+lobefx_layer(plan DEPENDS rtl SOURCES
+  plan/scene.cpp
+  plan/plan.cpp)
+target_link_libraries(lobefx_plan PRIVATE tomlplusplus::tomlplusplus)
+
+# Reports: stability, error against run time, pictures.
+lobefx_layer(report DEPENDS plan SOURCES
+  report/stability.cpp
+  report/error_runtime.cpp
+  report/png_image.cpp
+  report/sphere_render.cpp)
+target_link_libraries(lobefx_report PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
+
+set(LOBEFX_CORE_LAYERS reference fixed rtl plan report PARENT_SCOPE)
+
+# Everything, for the command line and the tests that span the chain.
+add_library(lobefx_core INTERFACE)
+target_link_libraries(lobefx_core INTERFACE lobefx_report)

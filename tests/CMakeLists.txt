@@ -4,71 +4,78 @@ if(LOBEFX_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# lobefx_test(NAME src...): one GoogleTest executable, each TEST registered with CTest.
+# lobefx_test(NAME LINK lib... [LABEL label] [SLOW filter] [TIMEOUT s])
+# One GoogleTest executable NAME from NAME.cpp, linked to the library it tests
+# (a core layer, lobefx_cli, lobefx_cosim ...): a suite sees only the headers
+# of that library and the layers below it. Each TEST is a CTest test, with
+# LABEL if given; the tests matching the GoogleTest filter SLOW are
+# registered apart with the label `slow` (kept out of the sanitizer run).
 function(lobefx_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE lobefx_core GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  cmake_parse_arguments(T "" "LABEL;SLOW;TIMEOUT" "LINK" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${T_LINK} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
+  set(props)
+  if(T_LABEL)
+    list(APPEND props LABELS ${T_LABEL})
+  endif()
+  if(T_TIMEOUT)
+    list(APPEND props TIMEOUT ${T_TIMEOUT})
+  endif()
+  if(T_SLOW)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${T_SLOW}" PROPERTIES ${props})
+    # (one label only: gtest_discover_tests passes a list on unquoted)
+    set(slow_props LABELS slow)
+    if(T_TIMEOUT)
+      list(APPEND slow_props TIMEOUT ${T_TIMEOUT})
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${T_SLOW}" PROPERTIES ${slow_props})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+  endif()
 endfunction()
 
-lobefx_test(test_models test_models.cpp)
+# core/reference
+lobefx_test(test_models LINK lobefx_reference)
+lobefx_test(test_normalisation LINK lobefx_reference)
+lobefx_test(test_paper LINK lobefx_reference)
+lobefx_test(test_reference_mpfr LINK lobefx_reference PkgConfig::MPFR gmp)
 
-lobefx_test(test_fixed_point test_fixed_point.cpp)
-target_link_libraries(test_fixed_point PRIVATE systemc)
+# core/fixed
+lobefx_test(test_fixed_point LINK lobefx_fixed systemc)
 # Debian's libsystemc is built as C++17; its API-version symbol must match.
 target_compile_definitions(test_fixed_point PRIVATE SC_CPLUSPLUS=201703L)
-lobefx_test(test_tables test_tables.cpp)
-lobefx_test(test_unit_model test_unit_model.cpp)
-# test_quant: the *Slow* tests (large samples) are registered apart, label `slow`.
-add_executable(test_quant test_quant.cpp)
-target_link_libraries(test_quant PRIVATE lobefx_core GTest::gtest_main)
-gtest_discover_tests(test_quant DISCOVERY_TIMEOUT 60 TEST_FILTER "-QuantSlow.*")
-gtest_discover_tests(test_quant DISCOVERY_TIMEOUT 60 TEST_FILTER "QuantSlow.*" PROPERTIES LABELS slow)
+lobefx_test(test_datapath_shape LINK lobefx_fixed)
+lobefx_test(test_tables LINK lobefx_fixed)
+lobefx_test(test_unit_model LINK lobefx_rtl)
+lobefx_test(test_quant LINK lobefx_fixed SLOW "QuantSlow.*")
+lobefx_test(test_peer_lut LINK lobefx_fixed)
 
-lobefx_test(test_normalisation test_normalisation.cpp)
-lobefx_test(test_paper test_paper.cpp)
-lobefx_test(test_reference_mpfr test_reference_mpfr.cpp)
-target_link_libraries(test_reference_mpfr PRIVATE PkgConfig::MPFR gmp)
-lobefx_test(test_cli_reference test_cli_reference.cpp)
-target_link_libraries(test_cli_reference PRIVATE lobefx_cli)
-lobefx_test(test_cli_quant test_cli_quant.cpp)
-target_link_libraries(test_cli_quant PRIVATE lobefx_cli)
+# core/rtl
+lobefx_test(test_rtl_emit LINK lobefx_rtl)
+lobefx_test(test_cost_model LINK lobefx_rtl)
 
-lobefx_test(test_scene test_scene.cpp)
-target_compile_definitions(test_scene PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
+# core/plan
+lobefx_test(test_scene LINK lobefx_plan)
+lobefx_test(test_plan LINK lobefx_plan)
 
-lobefx_test(test_plan test_plan.cpp)
-target_compile_definitions(test_plan PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
-lobefx_test(test_cli_plan test_cli_plan.cpp)
-target_link_libraries(test_cli_plan PRIVATE lobefx_cli)
-target_compile_definitions(test_cli_plan PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
-lobefx_test(test_stability test_stability.cpp)
-lobefx_test(test_sphere_render test_sphere_render.cpp)
-target_link_libraries(test_sphere_render PRIVATE PNG::PNG)
-# Co-simulation of the verilated RTL (sim/verilator). The *Slow* tests (the
-# narrow sweep with every material) are registered apart, label `slow`.
-add_executable(test_cosim test_cosim.cpp)
-target_link_libraries(test_cosim PRIVATE lobefx_cosim GTest::gtest_main)
-gtest_discover_tests(test_cosim DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow*" PROPERTIES LABELS rtl)
-gtest_discover_tests(test_cosim DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow*" PROPERTIES LABELS slow)
-lobefx_test(test_cli_cosim test_cli_cosim.cpp)
-target_link_libraries(test_cli_cosim PRIVATE lobefx_cli)
-target_compile_definitions(test_cli_cosim PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
-lobefx_test(test_run test_run.cpp)
-target_link_libraries(test_run PRIVATE lobefx_cli)
-target_compile_definitions(test_run PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
-# Units verilated at run time (the first run of a plan builds it: label rtl).
-add_executable(test_runtime_verilate test_runtime_verilate.cpp)
-target_link_libraries(test_runtime_verilate PRIVATE lobefx_cosim GTest::gtest_main)
-target_compile_definitions(test_runtime_verilate PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
-gtest_discover_tests(test_runtime_verilate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rtl TIMEOUT 900)
-# Synthesis cross-check (Yosys; nextpnr-ice40 on narrow, about 20 s). The
-# synth_ice40 of minimal (about 40 s on the shared machine) is labelled `slow`.
-add_executable(test_synth test_synth.cpp)
-target_link_libraries(test_synth PRIVATE lobefx_cli GTest::gtest_main)
-target_compile_definitions(test_synth PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
-gtest_discover_tests(test_synth DISCOVERY_TIMEOUT 60 TEST_FILTER "-SynthPnr.Minimal*"
-  PROPERTIES LABELS rtl TIMEOUT 600)
-# (one label only: gtest_discover_tests passes a list on unquoted)
-gtest_discover_tests(test_synth DISCOVERY_TIMEOUT 60 TEST_FILTER "SynthPnr.Minimal*"
-  PROPERTIES LABELS slow TIMEOUT 600)
+# core/report
+lobefx_test(test_stability LINK lobefx_report)
+lobefx_test(test_sphere_render LINK lobefx_report PNG::PNG)
+
+# sim/cli
+lobefx_test(test_cli_reference LINK lobefx_cli)
+lobefx_test(test_cli_quant LINK lobefx_cli)
+lobefx_test(test_cli_plan LINK lobefx_cli)
+lobefx_test(test_cli_cosim LINK lobefx_cli)
+lobefx_test(test_run LINK lobefx_cli)
+
+# sim/verilator: co-simulation of the verilated RTL (the narrow sweep with
+# every material is slow); units verilated at run time (the first run of a
+# plan builds it).
+lobefx_test(test_cosim LINK lobefx_cosim LABEL rtl SLOW "*Slow*")
+lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900)
+
+# sim/synth: the cost model against Yosys (nextpnr-ice40 on narrow, about
+# 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.
+lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*" TIMEOUT 600)

@@ -27,7 +27,7 @@ void expect_stats_object(const nlohmann::json& j) {
   EXPECT_GE(j["e2e_max_ulp"].get<double>(), j["e2e_rms_ulp"].get<double>());
 }
 
-TEST(CliQuant, SingleJsonHasTheIssueKeys) {
+TEST(CliQuant, SingleJsonHasEveryStatisticAndTheWorstCases) {
   const Result r = run({"quant", "--n", "1000", "--k", "2", "--samples", "3000", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -118,7 +118,7 @@ TEST(CliQuant, BadArgumentsFail) {
 const char* kHeader = "nx,ny,nz,hx,hy,hz,n,k\n";
 const char* kOutHeader = "nx,ny,nz,hx,hy,hz,n,k,x,fmod_exact,fixed,fixed_raw";
 
-TEST(CliEvalFixed, WritesTheIssueColumns) {
+TEST(CliEvalFixed, WritesTheInputsTheAngleAndBothValues) {
   const Result r = run({"eval", "--fixed"}, std::string(kHeader) +
                                                 "0,0,1,0,0,1,100,2\n"
                                                 "0,0,1,0.01,0,1,10000,1\n"

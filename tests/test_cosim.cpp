@@ -53,7 +53,7 @@ TEST_P(PerConfig, ZeroDelayOneResultPerClock) {
   EXPECT_EQ(r.latency_max, L);
   // reset (2) + n input cycles + L to drain + the extra-output watch (2L + 5).
   EXPECT_LE(r.cycles, n + 3 * L + 8);
-  EXPECT_EQ(rtl_latency(h->model().config()), h->latency());
+  EXPECT_EQ(h->model().shape().latency, h->latency());
 }
 
 TEST_P(PerConfig, DirectedCorners) {

@@ -1,5 +1,5 @@
-// The main job on the built-in scene writes every report file; the table peer
-// is exact at its nodes; error against run time covers every evaluator.
+// The main job on the built-in scene writes every report file; error against
+// run time covers every evaluator.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +10,6 @@
 #include "cli_runner.hpp"
 #include "domain.hpp"
 #include "error_runtime.hpp"
-#include "peer_lut.hpp"
 #include "sphere_render.hpp"
 #include "unit_model.hpp"
 
@@ -18,19 +17,6 @@ namespace lobefx {
 namespace {
 
 namespace fs = std::filesystem;
-
-TEST(PeerLut, ExactAtNodesAndZeroBelowHorizon) {
-  const CosPowerLut lut(50, 256, 12, 16);
-  EXPECT_EQ(lut.table_bits(), 256 * 12);
-  const std::int64_t one = 1 << 15;  // 1.0 in s16.15
-  // t = (1 - 2^-15)^2: in the top interval, interpolated to t^50 within 2 codes.
-  const double t = std::pow(1 - std::ldexp(1.0, -15), 2);
-  EXPECT_NEAR(lut.eval({0, 0, one - 1, 0, 0, one - 1}), std::ldexp(std::pow(t, 50), 12), 2);
-  EXPECT_EQ(lut.eval({one - 1, 0, 0, 0, one - 1, 0}), 0);              // t = 0: cos^n = 0
-  EXPECT_EQ(lut.eval({one - 1, 0, 0, -(one - 1), 0, 0}), 0);           // t < 0 clamps to 0
-  EXPECT_THROW(CosPowerLut(50, 1, 12, 16), DomainError);
-  EXPECT_THROW(CosPowerLut(50, 256, 40, 16), DomainError);
-}
 
 TEST(ErrorRuntime, EveryEvaluatorAndAParetoFront) {
   const Plan p = derive_plan(default_scene(), {300, 1});

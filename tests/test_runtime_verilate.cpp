@@ -36,7 +36,7 @@ TEST(RuntimeVerilate, ScenePlansCoSimulateBitExact) {
     const CosimResult r = run_cosim(o);
     EXPECT_TRUE(r.ok()) << scene << ": " << (r.first ? r.first->report() : "lost/extra");
     EXPECT_GT(r.vectors, 20000u) << scene;  // the directed corners came first
-    EXPECT_EQ(r.latency_cycles, static_cast<std::uint64_t>(rtl_latency(o.model->config()))) << scene;
+    EXPECT_EQ(r.latency_cycles, static_cast<std::uint64_t>(o.model->shape().latency)) << scene;
   }
 }
 

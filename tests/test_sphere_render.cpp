@@ -1,4 +1,4 @@
-// The sphere picture (issue 6, item 5): layout, background, the highlight
+// The sphere picture (core/report/sphere_render.hpp): layout, background, the highlight
 // pixel, every panel pixel against an independent evaluation of the geometry
 // the header documents, the unit's error on the built-in scene's plan, and the
 // PNG on disk read back with libpng.

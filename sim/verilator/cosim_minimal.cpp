@@ -6,7 +6,7 @@
 namespace lobefx::cosim {
 
 std::unique_ptr<Harness> make_harness_minimal(std::shared_ptr<const UnitModel> m) {
-  const int latency = rtl_latency(m->config());
+  const int latency = m->shape().latency;
   return std::make_unique<detail::HarnessT<Vlobefx_minimal>>("minimal", std::move(m), latency);
 }
 

@@ -6,7 +6,7 @@
 namespace lobefx::cosim {
 
 std::unique_ptr<Harness> make_harness_narrow(std::shared_ptr<const UnitModel> m) {
-  const int latency = rtl_latency(m->config());
+  const int latency = m->shape().latency;
   return std::make_unique<detail::HarnessT<Vlobefx_narrow>>("narrow", std::move(m), latency);
 }
 

@@ -8,6 +8,6 @@
 
 extern "C" __attribute__((visibility("default"))) lobefx::cosim::Harness* lobefx_cosim_make_harness(
     const std::shared_ptr<const lobefx::UnitModel>* model, const char* name) {
-  const int latency = lobefx::rtl_latency((*model)->config());
+  const int latency = (*model)->shape().latency;
   return new lobefx::cosim::detail::HarnessT<LOBEFX_VL_PREFIX>(name, *model, latency);
 }

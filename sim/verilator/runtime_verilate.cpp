@@ -139,7 +139,8 @@ std::string cache_key(const UnitModel& model, const std::string& name, const fs:
   // The harness and the headers it compiles against (the golden model's ABI).
   for (const auto& p : files_with(LOBEFX_RT_COSIM_DIR, ".hpp")) f.add(read_file(p));
   f.add(read_file(fs::path(LOBEFX_RT_COSIM_DIR) / "cosim_plugin.cpp"));
-  for (const auto& p : files_with(LOBEFX_RT_CORE_DIR, ".hpp")) f.add(read_file(p));
+  for (const auto& d : split_list(LOBEFX_RT_CORE_DIRS))
+    for (const auto& p : files_with(d, ".hpp")) f.add(read_file(p));
   f.add(read_file(fs::path(LOBEFX_RT_VL_INC) / "verilated_config.h"));
   f.add(LOBEFX_RT_CXX);
   f.add(LOBEFX_RT_CXX_FLAGS);
@@ -212,13 +213,13 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
     if (o.progress) o.progress("building its co-simulation harness ...");
     std::vector<std::string> cc = {LOBEFX_RT_CXX};
     for (const auto& f : split_list(LOBEFX_RT_CXX_FLAGS)) cc.push_back(f);
+    for (const auto& d : split_list(LOBEFX_RT_CORE_DIRS)) cc.push_back("-I" + d);
     cc.insert(cc.end(), {"-shared", "-fPIC", "-w",
                          "-DLOBEFX_VL_PREFIX=" + prefix,
                          "-DLOBEFX_VL_HEADER=\"" + prefix + ".h\"",
                          "-DLOBEFX_VL_ROOT_HEADER=\"" + prefix + "___024root.h\"",
                          "-DVM_TRACE=1", "-DVM_TRACE_FST=1", "-DVM_TRACE_VCD=0",
                          "-DVM_COVERAGE=0", "-DVM_SC=0",
-                         std::string("-I") + LOBEFX_RT_CORE_DIR,
                          std::string("-I") + LOBEFX_RT_COSIM_DIR,
                          "-I" + (tmp / "vl").string(),
                          std::string("-isystem") + LOBEFX_RT_VL_INC,

@@ -1,5 +1,5 @@
 #pragma once
-// A picture of the unit at work (issue 6, item 5): a sphere lit by one light,
+// A picture of the unit at work (a report of the main job): a sphere lit by one light,
 // rendered with Blinn, double F_mod and the fixed-point unit for each of a
 // scene's materials, with the errors as heat maps.
 //

@@ -6,6 +6,7 @@
 #include <ostream>
 #include <vector>
 
+#include "datapath_shape.hpp"
 #include "domain.hpp"
 
 namespace lobefx {
@@ -95,8 +96,9 @@ Table make_c_table(const UnitConfig& cfg) {
   t.fmt = cfg.c_entry_fmt();
   t.addr_bits = cfg.c_addr_bits;
   t.step = std::ldexp(1.0, 2 - cfg.c_addr_bits);
-  const int cs = cfg.w_frac + 2 - cfg.c_addr_bits;
-  const long last = static_cast<long>((w_cut_code(cfg) - 1) >> cs);
+  // The last interval is the one holding the largest w let through.
+  const DatapathShape S = shape_of(cfg, w_cut_code(cfg));
+  const long last = static_cast<long>((S.w_cut - 1) >> S.cs);
   for (long i = 0; i <= last + 1; ++i) {
     Mp c;
     c_value(c, i, cfg.c_addr_bits - 2);

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 
-#include "rtl_emit.hpp"
+#include "datapath_shape.hpp"
 #include "tables.hpp"
 
 namespace lobefx {
@@ -43,6 +43,7 @@ std::vector<std::uint64_t> words_of(const Table& t) {
 
 UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   UnitCost c;
+  const DatapathShape S = shape(cfg);
   // The material fields as the RTL's table holds them ({k, s2, coef}, coef 0
   // without normalise); a column equal in every material is a constant.
   std::vector<std::uint64_t> ks, s2s, coefs;
@@ -80,22 +81,19 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
     }
   }
   // With the R table's range cut, q's top r_range_bits are 0 past stage 1.
-  const int q_bits = cfg.q_frac + 1 - cfg.r_range_bits;
-  const int rs = q_bits - cfg.r_addr_bits;
-  add("R interpolation", cfg.r_frac + 2, rs);  // (r1 - r0) signed by f_r
+  add("R interpolation", S.r_w + 1, S.rs);  // (r1 - r0) signed by f_r
   c.multipliers.back().signed_mul = true;
   ++c.multipliers.back().synth_b_bits;
-  add("theta2 = q * R", q_bits, cfg.r_frac + 1);
-  add("w = s2 * theta2", cfg.s2_int + cfg.s2_frac, cfg.theta2_frac + 2);
+  add("theta2 = q * R", S.q_bits, S.r_w);
+  add("w = s2 * theta2", S.s2_w, S.t_w);
   if (!s2s.empty() && !any_pp) c.multipliers.back().synth_a_bits = set_span(s2s);
-  const int cs = cfg.w_frac + 2 - cfg.c_addr_bits;
-  add("C interpolation", cfg.c_frac + 3, cs);  // (c1 - c0) signed by f_c
+  add("C interpolation", S.ce_w + 1, S.cs);  // (c1 - c0) signed by f_c
   c.multipliers.back().signed_mul = true;
   ++c.multipliers.back().synth_b_bits;
   for (int j = 2; j <= cfg.k_max; ++j)
-    add("power p" + std::to_string(j), cfg.c_frac + 1, cfg.c_frac + 1);
+    add("power p" + std::to_string(j), S.c_w, S.c_w);
   if (cfg.normalise) {
-    add("normalise coef * y", cfg.coef_int + cfg.coef_frac, cfg.y_frac + 1);
+    add("normalise coef * y", S.coef_w, S.y_w);
     if (!coefs.empty() && !any_pp) c.multipliers.back().synth_a_bits = set_span(coefs);
   }
 
@@ -112,7 +110,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   c.c_table_stored_bits =
       static_cast<long long>(ct.entries.size()) * varying_columns(words_of(ct), ct.fmt.width);
 
-  const int kb = cfg.k_bits(), s2w = cfg.s2_fmt().width, cw = cfg.coef_fmt().width;
+  const int kb = cfg.k_bits(), s2w = S.s2_w, cw = S.coef_w;
   const int vk = varying_columns(ks, kb);
   int vs2 = varying_columns(s2s, s2w), vc = varying_columns(coefs, cw);
   long long pp_stored = 0;
@@ -127,16 +125,16 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   // stage holds a valid bit, its result, the zero flag and the material
   // fields still ahead of their use (s2 up to the scale stage, k through the
   // power chain, coef to the normalise stage).
-  const int qw = cfg.q_frac + 1, tw = cfg.theta2_frac + 2, ww = cfg.w_frac + 2, cc = cfg.c_frac + 1;
-  const int nst = std::max(1, cfg.k_max - 1);
-  const int qs = cfg.qfull_frac() - cfg.q_frac;  // < 0: q = q_full << -qs, low bits 0
+  const int qw = S.q_w, tw = S.t_w, ww = S.w_w, cc = S.c_w;
+  const int nst = S.power_stages;
+  const int qs = S.qs;  // < 0: q = q_full << -qs, low bits 0
   long long declared = 0, constant = 0;
   declared += 1 + qw + 1 + kb + s2w + cw;                // q
   declared += 1 + tw + 1 + kb + s2w + cw;                // angle: theta2
   declared += 1 + ww + 1 + kb + cw;                      // scale: w
   declared += 1 + cc + 1 + kb + cw;                      // cos: c
   declared += static_cast<long long>(nst) * (1 + cc + cc + kb + 1 + cw);  // power: p, c
-  if (cfg.normalise) declared += 1 + cfg.y_fmt().width + cfg.out_fmt().width;  // norm: y, out
+  if (cfg.normalise) declared += 1 + S.y_w + S.out_w;  // norm: y, out
   const long long unread = cc + kb;  // the last power stage's c and k
   constant += static_cast<long long>(kb - vk) * (4 + nst - 1);
   constant += static_cast<long long>(s2w - vs2) * 2;
@@ -147,7 +145,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   constant += cfg.r_range_bits;
   c.register_bits_declared = declared;
   c.register_bits = declared - unread - constant;
-  c.latency_cycles = rtl_latency(cfg);
+  c.latency_cycles = S.latency;
   return c;
 }
 

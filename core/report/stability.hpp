@@ -1,5 +1,5 @@
 #pragma once
-// Stability on stiff and extreme cases (issue: the main job, item 4): for each
+// Stability on stiff and extreme cases (a report of the main job): for each
 // evaluator and case the result, its error, and whether the evaluator stayed
 // finite, monotone in x and free of wrap-around. A failed check carries the
 // reason it is expected (the table's `note`); an unexplained failure is a bug.

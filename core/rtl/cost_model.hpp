@@ -41,7 +41,7 @@ struct UnitCost {
   // stays: they are all 1 when q saturates).
   long long register_bits = 0;
   long long register_bits_declared = 0;  // every flip-flop bit the RTL declares
-  int latency_cycles = 0;       // input to output handshake, no stall (rtl_latency)
+  int latency_cycles = 0;       // input to output handshake, no stall (DatapathShape::latency)
   int initiation_interval = 1;  // the pipeline takes one input per clock
   // Cycles from the first input to the last result (both counted) for
   // `evaluations` offered back to back: one per clock, the last result

@@ -69,19 +69,19 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "datapath_shape.hpp"
 #include "fixed_point.hpp"
 #include "tables.hpp"
+#include "unit_avx2.hpp"
 #include "unit_config.hpp"
+#include "unit_io.hpp"
 #include "vec3.hpp"
 
 namespace lobefx {
-
-// One sample's input codes: nx, ny, nz, hx, hy, hz, each in input_fmt().
-using InputCodes = std::array<std::int64_t, 6>;
 
 // Every stage's integer, as the datapath description above names it.
 struct StageTrace {
@@ -108,65 +108,17 @@ struct StageTrace {
 // "name = value" per line, decimal and hex.
 std::string to_string(const StageTrace& t);
 
-// Structure-of-arrays batch input: codes per component, a material index each.
-struct InputBatch {
-  const std::int32_t* nx = nullptr;
-  const std::int32_t* ny = nullptr;
-  const std::int32_t* nz = nullptr;
-  const std::int32_t* hx = nullptr;
-  const std::int32_t* hy = nullptr;
-  const std::int32_t* hz = nullptr;
-  const std::uint16_t* material = nullptr;
-  std::size_t size = 0;
-  const std::uint32_t* n = nullptr;  // per-pixel n codes (per_pixel_n units; null: 0)
-};
-
-struct UnitOutput {
-  std::int64_t y = 0;    // y_fmt()
-  std::int64_t out = 0;  // out_fmt(); equals 0 when normalise is off
-};
-
-namespace detail {
-// The datapath's shifts, rounding constants and limits, precomputed from a
-// UnitConfig so that the scalar, trace and batch paths share one definition.
-struct Kernel {
-  bool chord = true;
-  std::int64_t two = 0;  // 2.0 in q_full's format: 2^(2F+1)
-  int qs = 0;            // q = rnd(q_full, qs); qs < 0: exact left shift
-  std::int64_t q_half = 0, q_max = 0;
-  std::int64_t q_lim = 0;  // the largest q the R table covers (q_max when not cut)
-  int rs = 0;
-  std::int64_t r_mask = 0, r_half = 0;
-  int ts = 0;
-  std::uint64_t t_half = 0;
-  std::int64_t t_max = 0;
-  int ws = 0;
-  std::uint64_t w_half = 0;
-  std::int64_t w_cut = 0;
-  int cs = 0;
-  std::int64_t c_mask = 0, c_half = 0, one = 0;
-  int pf = 0;
-  std::int64_t p_half = 0;
-  int ys = 0;
-  std::int64_t y_half = 0;
-  bool normalise = false;
-  int os = 0;
-  std::uint64_t o_half = 0;
-  std::int64_t o_max = 0;
-  int k_max = 5;
-  friend constexpr bool operator==(const Kernel&, const Kernel&) = default;
-};
-}  // namespace detail
-
 class UnitModel {
  public:
   // Validates cfg, builds the tables and quantizes cfg.materials.
   explicit UnitModel(UnitConfig cfg);
 
   const UnitConfig& config() const { return cfg_; }
+  // Every shift, width and limit of the datapath (datapath_shape.hpp).
+  const DatapathShape& shape() const { return shape_; }
   const Table& r_table() const { return r_; }
   const Table& c_table() const { return c_; }
-  std::int64_t w_cut() const { return w_cut_; }
+  std::int64_t w_cut() const { return shape_.w_cut; }
   const std::vector<MaterialConsts>& materials() const { return mats_; }
   // Appends a material (checked and quantized); returns its index.
   std::uint32_t add_material(double n, int k, bool normalise = true);
@@ -193,7 +145,7 @@ class UnitModel {
   // partly written.
   void eval_batch(const InputBatch& in, std::int64_t* y, std::int64_t* out = nullptr) const;
   // Whether eval_batch runs its AVX2 path (same integers, 4 samples a step).
-  bool batch_uses_avx2() const { return simd_ok_; }
+  bool batch_uses_avx2() const { return avx2_.has_value(); }
 
   // Stages 2 and 4 alone (table lookup with interpolation), for exhaustive
   // tests: r from q (q_fmt() code) and c (clamped to [0, 1]) from w (< w_cut()).
@@ -211,21 +163,14 @@ class UnitModel {
   template <bool kTrace>
   UnitOutput run(const std::int64_t* in, const MaterialConsts& m, StageTrace* t) const;
   void check_codes(const InputCodes& in) const;
+  void push_material(MaterialConsts m);
 
   UnitConfig cfg_;
   Table r_, c_;
-  std::int64_t w_cut_ = 0;
+  DatapathShape shape_;
   std::vector<MaterialConsts> mats_;
-  detail::Kernel k_;
-  // The batch's AVX2 path (4 samples per step, same integers) when the CPU
-  // has AVX2 and every product of this configuration fits its 32x32 -> 64
-  // lanes; the material constants as flat arrays for its gathers.
-  bool simd_ok_ = false;
-  // Value and scaled slope side by side (unit_model.cpp, AVX2 path):
-  // r_pair_[i] = {R[i], (R[i+1] - R[i]) 2^(32-rs-a)}, c_pair_[i] = {C[i],
-  // (C[i+1] - C[i]) 2^(32-cs)}, mat_s2k_[m] = {k flags (top bits), s2 2^(32-ws)}.
-  std::vector<std::int64_t> r_pair_, c_pair_, mat_s2k_, mat_coef_;
-  void add_material_arrays(const MaterialConsts& m);
+  // The batch's AVX2 path (unit_avx2.hpp), where it serves this unit.
+  std::optional<detail::Avx2Batch> avx2_;
 };
 
 }  // namespace lobefx

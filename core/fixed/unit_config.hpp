@@ -103,25 +103,30 @@ struct UnitConfig {
   std::vector<MaterialSpec> materials;
 
   // Formats derived from the fields above (see unit_model.hpp for the stages).
-  fx::Format input_fmt() const { return fx::sfmt(input_bits, input_bits - 1); }
-  int qfull_frac() const { return 2 * (input_bits - 1); }
-  fx::Format q_fmt() const { return fx::ufmt(q_frac + 1, q_frac); }
-  fx::Format r_fmt() const { return fx::ufmt(r_frac + 1, r_frac); }
-  fx::Format theta2_fmt() const { return fx::ufmt(theta2_frac + 2, theta2_frac); }
-  fx::Format s2_fmt() const { return fx::ufmt(s2_int + s2_frac, s2_frac); }
-  fx::Format w_fmt() const { return fx::ufmt(w_frac + 2, w_frac); }
-  fx::Format c_entry_fmt() const { return fx::sfmt(c_frac + 2, c_frac); }
-  fx::Format c_fmt() const { return fx::ufmt(c_frac + 1, c_frac); }
-  fx::Format y_fmt() const { return fx::ufmt(y_frac + 1, y_frac); }
-  fx::Format coef_fmt() const { return fx::ufmt(coef_int + coef_frac, coef_frac); }
-  fx::Format out_fmt() const { return fx::ufmt(coef_int + out_frac, out_frac); }
-  int k_bits() const;  // bits of the per-material k field: ceil(log2(k_max + 1))
-  fx::Format n_fmt() const { return fx::ufmt(n_int_bits + n_frac_bits, n_frac_bits); }
+  constexpr fx::Format input_fmt() const { return fx::sfmt(input_bits, input_bits - 1); }
+  constexpr int qfull_frac() const { return 2 * (input_bits - 1); }
+  constexpr fx::Format q_fmt() const { return fx::ufmt(q_frac + 1, q_frac); }
+  constexpr fx::Format r_fmt() const { return fx::ufmt(r_frac + 1, r_frac); }
+  constexpr fx::Format theta2_fmt() const { return fx::ufmt(theta2_frac + 2, theta2_frac); }
+  constexpr fx::Format s2_fmt() const { return fx::ufmt(s2_int + s2_frac, s2_frac); }
+  constexpr fx::Format w_fmt() const { return fx::ufmt(w_frac + 2, w_frac); }
+  constexpr fx::Format c_entry_fmt() const { return fx::sfmt(c_frac + 2, c_frac); }
+  constexpr fx::Format c_fmt() const { return fx::ufmt(c_frac + 1, c_frac); }
+  constexpr fx::Format y_fmt() const { return fx::ufmt(y_frac + 1, y_frac); }
+  constexpr fx::Format coef_fmt() const { return fx::ufmt(coef_int + coef_frac, coef_frac); }
+  constexpr fx::Format out_fmt() const { return fx::ufmt(coef_int + out_frac, out_frac); }
+  // bits of the per-material k field: ceil(log2(k_max + 1))
+  constexpr int k_bits() const {
+    int b = 1;
+    while ((1 << b) < k_max + 1) ++b;
+    return b;
+  }
+  constexpr fx::Format n_fmt() const { return fx::ufmt(n_int_bits + n_frac_bits, n_frac_bits); }
   // 0.95 / k < 1 and the coef slope < 1, with n_int_bits more fraction bits
   // than s2 and coef so that n times them keeps their precision.
-  fx::Format s2_slope_fmt() const { return fx::ufmt(s2_frac + n_int_bits, s2_frac + n_int_bits); }
-  fx::Format coef_slope_fmt() const { return fx::ufmt(coef_frac + n_int_bits, coef_frac + n_int_bits); }
-  fx::Format coef_offset_fmt() const { return fx::sfmt(coef_int + coef_frac + 1, coef_frac); }
+  constexpr fx::Format s2_slope_fmt() const { return fx::ufmt(s2_frac + n_int_bits, s2_frac + n_int_bits); }
+  constexpr fx::Format coef_slope_fmt() const { return fx::ufmt(coef_frac + n_int_bits, coef_frac + n_int_bits); }
+  constexpr fx::Format coef_offset_fmt() const { return fx::sfmt(coef_int + coef_frac + 1, coef_frac); }
   // Bits of one material word: {k, [pp, s2_slope, coef_slope, coef_offset], s2, coef}.
   int material_word_bits() const;
 

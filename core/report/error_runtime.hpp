@@ -1,5 +1,5 @@
 #pragma once
-// Error against run time (the main job, item 2): every evaluator a user could
+// Error against run time (a report of the main job): every evaluator a user could
 // put in silicon or run on a CPU, its error against Blinn and against double
 // F_mod on the same exact vector pairs, its measured CPU time per evaluation
 // in this process, and its hardware cycles per evaluation and time at the

@@ -19,12 +19,6 @@ AngleMode parse_angle_mode(const std::string& s) {
   throw DomainError("mode \"" + s + "\"", std::nan(""), "chord or dot");
 }
 
-int UnitConfig::k_bits() const {
-  int b = 1;
-  while ((1 << b) < k_max + 1) ++b;
-  return b;
-}
-
 namespace {
 
 void need(bool ok, const char* field, double value, const std::string& allowed) {

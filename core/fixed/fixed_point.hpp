@@ -1,6 +1,9 @@
 #pragma once
-// Integer-backed fixed-point arithmetic: the only arithmetic the unit model
-// (unit_model.hpp) uses in its datapath.
+// Integer-backed fixed-point formats and operations, each naming its rounding
+// and overflow rule: the vocabulary in which the datapath (unit_model.hpp) is
+// specified and its formats declared. The model's paths (unit_stages.hpp,
+// unit_avx2.cpp) write the same operations out on raw integers for speed;
+// test_fixed_point checks these primitives against SystemC's sc_fix.
 //
 // A value is a raw two's-complement integer `raw` read as raw * 2^-frac. A
 // Format names the total width in bits (sign included), the number of fraction

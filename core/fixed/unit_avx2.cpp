@@ -1,0 +1,342 @@
+// The AVX2 batch path (unit_avx2.hpp).
+#include "unit_avx2.hpp"
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <limits>
+#include <utility>
+
+namespace lobefx::detail {
+namespace {
+
+// The same integers as the stage functions above, four samples per step. On
+// the cores this runs on (Zen 1: every 256-bit op is two 128-bit uops), the
+// count of vector ops decides: vpmuludq and vpcmpgtq are the scarce ones,
+// vblendvps/pd (which select by sign bits), dword min/max, shuffles, adds and
+// a single 64-bit shift are cheap. So each rounding product is scaled to
+// 2^32, where the rounded value is the high dword (one vpsrlq, or a shuffle
+// where only the low dword is read next), every compare is a sign test, and
+// from the C look-up on two groups of four share dword-wide ops.
+//   Q = q 2^a with a = 32 - ts:  theta2 = Qh r + hi32(Ql r + t_half 2^a)
+//   R pair {R[i] (high), (R[i+1] - R[i]) 2^(32-rs-a) (low)}, fr 2^a = Q & ..:
+//       r = hi32(R[i] 2^32 + lo fr_a + r_half 2^(32-rs))
+//   material {k flags (top k_max - 1 bits), s2 2^b (low)} with b = 32 - ws:
+//       w_r = sh th 2^32 + sh tl + sl th + hi32(sl tl + w_half 2^b)
+//   C pair {C[i] (high), (C[i+1] - C[i]) 2^(32-cs) (low, signed)}:
+//       c_i = hi32(C[i] 2^32 + lo f_c + c_half 2^(32-cs))
+// Bit j of the k flags, from the top, is set when j + 2 <= k: the power
+// stage multiplies by 1.0 (exact) instead of c once j > k; it is unrolled
+// per k_max (template), and the default kernel has its own instance with
+// its constants folded. The input check is part of pass 1. simd_fits()
+// checks, once per configuration, that every operand fits these lanes, so
+// that no result differs from the scalar path (test_unit_model checks it).
+struct SimdShape {
+  int a = 0, b = 0;  // the scalings of q and s2
+};
+constexpr SimdShape simd_shape(const DatapathShape& K) { return {32 - K.ts, 32 - K.ws}; }
+
+bool simd_fits(const DatapathShape& K, const UnitConfig& c, const Table& r, const Table& ct) {
+  if (!__builtin_cpu_supports("avx2")) return false;
+  using U = unsigned __int128;
+  const U two32 = U{1} << 32, two62 = U{1} << 62;
+  const SimdShape S = simd_shape(K);
+  if (K.ts > 32 || K.ws > 32 || K.ws < 1 || K.rs + S.a > 32 || K.cs > 31 || K.cs < 1) return false;
+  if (K.qs - S.a < -62 || K.qs - S.a > 62 || K.k_max < 1 || K.k_max > 16) return false;
+  if (c.input_bits > 30 || K.two >= (std::int64_t{1} << 61)) return false;  // q_full, d in the lanes
+  // The input check of pass 1: code - min_raw within 2^B - 1 for every code.
+  const fx::Format inf = c.input_fmt();
+  if (inf.min_raw() != -(std::int64_t{1} << (c.input_bits - 1)) ||
+      inf.max_raw() != (std::int64_t{1} << (c.input_bits - 1)) - 1)
+    return false;
+  const U qmax = static_cast<U>(K.q_max) << S.a;
+  if (qmax >= two62) return false;
+  std::int64_t rmax = 0;
+  for (std::size_t i = 0; i < r.entries.size(); ++i) {
+    if (r.entries[i] < 0 || r.entries[i] >= (std::int64_t{1} << 32)) return false;
+    if (i && (r.entries[i] < r.entries[i - 1] ||
+              static_cast<U>(r.entries[i] - r.entries[i - 1]) << (32 - K.rs - S.a) >= two32))
+      return false;
+    rmax = std::max(rmax, r.entries[i]);
+  }
+  // theta2 never saturates, and its high dword times s2's fits the lanes.
+  const U tmax = ((qmax * static_cast<U>(rmax) + (static_cast<U>(K.t_half) << S.a)) >> 32);
+  if (tmax > static_cast<U>(K.t_max)) return false;
+  const U s2max = (U{1} << (c.s2_int + c.s2_frac)) << S.b;
+  if (s2max >= (U{1} << (64 - std::max(K.k_max - 1, 2)))) return false;
+  if ((s2max >> 32) * (tmax >> 32) >= two32) return false;                // sh th
+  if ((s2max >> 32) * two32 + two32 * ((tmax >> 32) + 1) >= U{1} << 64) return false;  // sh tl + sl th
+  if ((s2max * (tmax + 1)) >> 32 >= two62 || static_cast<U>(K.w_cut) >= two62) return false;  // w_r
+  for (std::size_t i = 0; i < ct.entries.size(); ++i) {
+    if (ct.entries[i] < -(std::int64_t{1} << 31) || ct.entries[i] >= (std::int64_t{1} << 31)) return false;
+    if (i && std::abs(ct.entries[i] - ct.entries[i - 1]) >= (std::int64_t{1} << (31 - (32 - K.cs))))
+      return false;
+  }
+  if (*std::max_element(ct.entries.begin(), ct.entries.end()) > K.one) return false;  // c <= 1.0 unclamped
+  if (c.c_frac > 30 || c.y_frac > 31) return false;  // c, p, y in one dword; 1.0 < 2^31
+  if (c.coef_int + c.coef_frac > 32 || K.os > 63) return false;
+  return true;
+}
+
+#define LFX_AVX2 __attribute__((target("avx2")))
+
+LFX_AVX2 inline __m256i set1(std::int64_t v) { return _mm256_set1_epi64x(v); }
+// a where m's sign bit is clear, b where it is set (one cheap blend per lane).
+LFX_AVX2 inline __m256i sel_neg(__m256i a, __m256i b, __m256i m) {
+  return _mm256_castpd_si256(
+      _mm256_blendv_pd(_mm256_castsi256_pd(a), _mm256_castsi256_pd(b), _mm256_castsi256_pd(m)));
+}
+LFX_AVX2 inline __m256i srl(__m256i v, int s) { return _mm256_srl_epi64(v, _mm_cvtsi32_si128(s)); }
+LFX_AVX2 inline __m256i sll(__m256i v, int s) { return _mm256_sll_epi64(v, _mm_cvtsi32_si128(s)); }
+// The high dword of each lane in both dwords (a shuffle, not a shift).
+LFX_AVX2 inline __m256i hi_both(__m256i v) { return _mm256_shuffle_epi32(v, 0xf5); }
+// The high dword of each lane, zero-extended.
+LFX_AVX2 inline __m256i hi32(__m256i v) { return _mm256_srli_epi64(v, 32); }
+// Four table reads at the lanes' indices. Plain loads: on the AMD cores this
+// was measured on they beat vpgatherqq.
+LFX_AVX2 inline __m256i lookup4(const long long* t, __m256i idx) {
+  alignas(32) long long i[4];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(i), idx);
+  return _mm256_set_epi64x(t[i[3]], t[i[2]], t[i[1]], t[i[0]]);
+}
+
+// False (and nothing written) when a code of the block lies outside
+// [-2^(B-1), 2^(B-1) - 1] or a material index is not below nm: pass 1 checks
+// them (before any material look-up) as it loads the codes.
+// kDefault: the kernel is kDefaultShape (k_max 5), whose shifts and
+// constants the compiler then folds (immediate shifts, fewer live registers).
+template <int kKMax, bool kDefault>
+LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::size_t base, std::size_t n,
+                         std::int64_t* y, std::int64_t* out) {
+  const DatapathShape& K = kDefault ? kDefaultShape : *A.K;
+  const SimdShape S = kDefault ? simd_shape(kDefaultShape) : SimdShape{A.a, A.b};
+  const long long *Rp = A.R, *Cp = A.C, *matp = A.mat, *coefp = A.coef;
+  const std::size_t n_mat = A.n_mat;
+  const __m256i zero = _mm256_setzero_si256();
+  // Zero the compiler cannot see through: it would turn a blend with zero
+  // (one cheap vblendvpd) into vpcmpgtq + and.
+  __m256i zero_b = zero;
+  __asm__("" : "+x"(zero_b));
+  const __m256i two = set1(K.two), q_half = set1(K.q_half);
+  const __m256i q_low = set1(~((std::int64_t{1} << S.a) - 1)), q_max = set1(K.q_max << S.a);
+  const int q_shift = K.qs - S.a, r_shift = K.rs + S.a;
+  const __m256i r_mask = set1((std::int64_t{1} << r_shift) - 1);
+  const __m256i r_half = set1(K.r_half << (32 - K.rs)), hi_mask = set1(~std::int64_t{0xffffffff});
+  const __m256i t_half = set1(static_cast<std::int64_t>(K.t_half << S.a));
+  const __m256i w_half = set1(static_cast<std::int64_t>(K.w_half << S.b)), w_cut = set1(K.w_cut);
+  const __m256i sh_mask = set1(K.k_max > 1 ? (std::int64_t{1} << (33 - K.k_max)) - 1 : 0xffffffff);
+  const __m256i c_mask = set1(K.c_mask), c_half = set1(K.c_half << (32 - K.cs));
+  const __m256i one32 = _mm256_set1_epi32(static_cast<std::int32_t>(K.one));
+  const __m256i p_half = set1(K.p_half), y_half = set1(K.y_half), low32 = set1(0xffffffff);
+  const __m256i o_half = set1(static_cast<std::int64_t>(K.o_half)), o_max = set1(K.o_max);
+  // Three passes over the block (stages 1-2, 3-4, 5), each with short
+  // dependency chains, so that many independent groups are in flight. Eight
+  // samples enter as 32-bit lanes: group 2g holds the even samples of the
+  // g-th eight, group 2g + 1 the odd ones (dwords moved down by a shuffle).
+  constexpr std::size_t kMax = 128 / 4;
+  __m256i TH[kMax], CC[kMax / 2], KF[kMax / 2];
+  const __m256i sign = set1(std::numeric_limits<std::int64_t>::min());
+  const std::size_t steps = n / 4;  // n <= 128, a multiple of 8
+  auto ld8 = [&](const std::int32_t* p) LFX_AVX2 __attribute__((always_inline)) {
+    return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+  };
+  // The input check: code + 2^(B-1) is in [0, 2^B) for every valid code, so
+  // the OR of them all has no bit above B - 1; materials: the largest index.
+  const __m256i bias = _mm256_set1_epi32(static_cast<std::int32_t>(A.code_bias));
+  __m256i acc = _mm256_setzero_si256();
+  __m128i macc = _mm_setzero_si128();
+  // Out-of-range codes must not index past R: without the rounding shift's
+  // zero top bits (q_shift <= 0), the index is masked to the table.
+  const __m256i ri_mask = set1(q_shift <= 0 ? A.r_index_mask : -1);
+  for (std::size_t g = 0; g < steps / 2; ++g) {
+    const std::size_t at = base + 8 * g;
+    const __m256i n0 = ld8(b.nx + at), n1 = ld8(b.ny + at), n2 = ld8(b.nz + at);
+    const __m256i h0 = ld8(b.hx + at), h1 = ld8(b.hy + at), h2 = ld8(b.hz + at);
+    acc = _mm256_or_si256(acc, _mm256_or_si256(_mm256_or_si256(_mm256_add_epi32(n0, bias), _mm256_add_epi32(n1, bias)),
+                                               _mm256_add_epi32(n2, bias)));
+    acc = _mm256_or_si256(acc, _mm256_or_si256(_mm256_or_si256(_mm256_add_epi32(h0, bias), _mm256_add_epi32(h1, bias)),
+                                               _mm256_add_epi32(h2, bias)));
+    macc = _mm_max_epu16(macc, _mm_loadu_si128(reinterpret_cast<const __m128i*>(b.material + at)));
+    __m256i QF[2];
+    if (K.chord) {
+      // Stage 1: d_i in 32 bits (|d| < 2^B), squared from the low dwords.
+      const __m256i d0 = _mm256_sub_epi32(n0, h0), d1 = _mm256_sub_epi32(n1, h1), d2 = _mm256_sub_epi32(n2, h2);
+      const __m256i e0 = hi_both(d0), e1 = hi_both(d1), e2 = hi_both(d2);
+      QF[0] = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(d0, d0), _mm256_mul_epi32(d1, d1)),
+                               _mm256_mul_epi32(d2, d2));
+      QF[1] = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(e0, e0), _mm256_mul_epi32(e1, e1)),
+                               _mm256_mul_epi32(e2, e2));
+    } else {
+      const __m256i p0 = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(n0, h0), _mm256_mul_epi32(n1, h1)),
+                                          _mm256_mul_epi32(n2, h2));
+      const __m256i p1 = _mm256_add_epi64(
+          _mm256_add_epi64(_mm256_mul_epi32(hi_both(n0), hi_both(h0)), _mm256_mul_epi32(hi_both(n1), hi_both(h1))),
+          _mm256_mul_epi32(hi_both(n2), hi_both(h2)));
+      for (int e = 0; e < 2; ++e) {
+        QF[e] = _mm256_sub_epi64(two, _mm256_add_epi64(e ? p1 : p0, e ? p1 : p0));
+        QF[e] = sel_neg(QF[e], zero, QF[e]);
+      }
+    }
+    for (int e = 0; e < 2; ++e) {
+      const std::size_t j = 2 * g + e;
+      const __m256i qf = QF[e];
+      // Sign set while the sample is not behind (t_le0).
+      const __m256i front = _mm256_sub_epi64(qf, two);
+      // Q = q 2^a (q's rounding, then a zero bits), saturated.
+      const __m256i qr = _mm256_add_epi64(qf, q_half);
+      __m256i Q = _mm256_and_si256(q_shift >= 0 ? srl(qr, q_shift) : sll(qr, -q_shift), q_low);
+      Q = sel_neg(Q, q_max, _mm256_sub_epi64(q_max, Q));
+      // Stage 2.
+      const __m256i rp = lookup4(Rp, _mm256_and_si256(srl(Q, r_shift), ri_mask));
+      const __m256i rv = _mm256_add_epi64(_mm256_and_si256(rp, hi_mask),
+                                          _mm256_add_epi64(_mm256_mul_epu32(rp, _mm256_and_si256(Q, r_mask)), r_half));
+      const __m256i r = hi_both(rv);
+      const __m256i th = _mm256_add_epi64(_mm256_mul_epu32(hi_both(Q), r), hi32(_mm256_add_epi64(_mm256_mul_epu32(Q, r), t_half)));
+      TH[j] = _mm256_or_si256(th, _mm256_andnot_si256(front, sign));  // theta2, and t_le0 as the sign bit
+    }
+  }
+  if (!_mm256_testz_si256(acc, _mm256_set1_epi32(static_cast<std::int32_t>(A.code_bad_bits))) || n_mat == 0 ||
+      !_mm_testz_si128(_mm_subs_epu16(macc, _mm_set1_epi16(static_cast<short>(n_mat - 1))), _mm_set1_epi16(-1)))
+    return false;
+  for (std::size_t g = 0; g < steps / 2; ++g) {
+    __m256i CVs[2], MH[2], OK[2];
+    for (int e = 0; e < 2; ++e) {
+    const std::size_t j = 2 * g + e;
+    const std::uint16_t* mi = b.material + base + 8 * g + e;  // every other sample
+    const __m256i mat = _mm256_set_epi64x(matp[mi[6]], matp[mi[4]], matp[mi[2]], matp[mi[0]]);
+    // Stage 3.
+    const __m256i th = _mm256_andnot_si256(sign, TH[j]);
+    const __m256i mhi = hi_both(mat);  // the k flags at the top of both dwords
+    const __m256i thh = hi_both(th), sh = _mm256_and_si256(mhi, sh_mask);
+    const __m256i H = _mm256_mul_epu32(sh, thh);
+    const __m256i M = _mm256_add_epi64(_mm256_mul_epu32(sh, th), _mm256_mul_epu32(mat, thh));
+    const __m256i wr = _mm256_add_epi64(_mm256_add_epi64(_mm256_bslli_epi128(H, 4), M),
+                                        hi32(_mm256_add_epi64(_mm256_mul_epu32(mat, th), w_half)));
+    const __m256i live = _mm256_sub_epi64(wr, w_cut);  // sign set: not cut
+    OK[e] = _mm256_andnot_si256(TH[j], live);  // sign set: neither behind nor cut
+    const __m256i w = sel_neg(zero_b, wr, live);
+    // Stage 4 up to the interpolation: c_i in the high dword.
+    const __m256i cp = lookup4(Cp, srl(w, K.cs));
+    CVs[e] = _mm256_add_epi64(_mm256_and_si256(cp, hi_mask),
+                              _mm256_add_epi64(_mm256_mul_epi32(cp, _mm256_and_si256(w, c_mask)), c_half));
+    MH[e] = mhi;
+    }
+    // Both groups side by side as dwords, {even group's, odd group's} in each
+    // lane: CC = c (clamped; 0 where y is 0: c = 0 gives y = 0 exactly),
+    // KF = the k flags.
+    const __m256i okc = _mm256_blend_epi32(hi_both(OK[0]), OK[1], 0xaa);
+    const __m256i cc = _mm256_castps_si256(_mm256_blendv_ps(  // per dword, by each dword's sign
+        _mm256_castsi256_ps(zero_b), _mm256_castsi256_ps(_mm256_blend_epi32(hi32(CVs[0]), CVs[1], 0xaa)),
+        _mm256_castsi256_ps(okc)));
+    // C never exceeds 1.0 (simd_fits() checks it): the clamp is from below only.
+    CC[g] = _mm256_max_epi32(cc, zero);
+    KF[g] = _mm256_blend_epi32(MH[0], MH[1], 0xaa);
+  }
+  // Even and odd lanes back in sample order: {0 2 4 6}, {1 3 5 7} -> {0 1 2 3}, {4 5 6 7}.
+  auto store8 = [&](std::int64_t* dst, __m256i ev, __m256i od) LFX_AVX2 __attribute__((always_inline)) {
+    const __m256i lo = _mm256_unpacklo_epi64(ev, od), hi = _mm256_unpackhi_epi64(ev, od);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), _mm256_permute2x128_si256(lo, hi, 0x20));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + 4), _mm256_permute2x128_si256(lo, hi, 0x31));
+  };
+  for (std::size_t g = 0; g < steps / 2; ++g) {
+    const std::size_t at = base + 8 * g;
+    __m256i YY[2];
+    if constexpr (kKMax > 1) {
+      // Both groups' c (clamped) and k flags side by side as dwords: {even
+      // group's, odd group's} in each lane, so that one blend picks both
+      // groups' multipliers (c while j <= k, else 1.0) and one add moves both
+      // flags on; the odd group's multiplier is then a shuffle away.
+      const __m256i cc = CC[g];
+      __m256i kf = KF[g];
+      __m256i pe = cc, po = hi_both(cc);  // vpmuludq reads the low dword
+#pragma GCC unroll 16
+      for (int jj = 2; jj <= kKMax; ++jj) {
+        const __m256i m = _mm256_castps_si256(
+            _mm256_blendv_ps(_mm256_castsi256_ps(one32), _mm256_castsi256_ps(cc), _mm256_castsi256_ps(kf)));
+        pe = srl(_mm256_add_epi64(_mm256_mul_epu32(pe, m), p_half), K.pf);
+        po = srl(_mm256_add_epi64(_mm256_mul_epu32(po, hi_both(m)), p_half), K.pf);
+        kf = _mm256_add_epi32(kf, kf);
+      }
+      YY[0] = srl(_mm256_add_epi64(pe, y_half), K.ys);
+      YY[1] = srl(_mm256_add_epi64(po, y_half), K.ys);
+    } else {
+      YY[0] = srl(_mm256_add_epi64(_mm256_and_si256(CC[g], low32), y_half), K.ys);
+      YY[1] = srl(_mm256_add_epi64(hi32(CC[g]), y_half), K.ys);
+    }
+    store8(y + at, YY[0], YY[1]);
+    if (out) {
+      __m256i O[2] = {zero, zero};
+      if (K.normalise) {
+        for (int e = 0; e < 2; ++e) {
+          const std::uint16_t* mi = b.material + at + e;
+          const __m256i cf = _mm256_set_epi64x(coefp[mi[6]], coefp[mi[4]], coefp[mi[2]], coefp[mi[0]]);
+          const __m256i o = srl(_mm256_add_epi64(_mm256_mul_epu32(cf, YY[e]), o_half), K.os);
+          O[e] = sel_neg(o, o_max, _mm256_sub_epi64(o_max, o));
+        }
+      }
+      store8(out + at, O[0], O[1]);
+    }
+  }
+  return true;
+}
+
+// batch_avx2 for a k_max of 1..16 (simd_fits() checks the range).
+template <int... I>
+Avx2Batch::Fn batch_avx2_pick(int k_max, std::integer_sequence<int, I...>) {
+  static constexpr Avx2Batch::Fn fns[] = {&batch_avx2<I + 1, false>...};
+  return fns[k_max - 1];
+}
+
+}  // namespace
+
+#undef LFX_AVX2
+
+std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitConfig& cfg, const Table& r,
+                                         const Table& c) {
+  if (cfg.r_range_bits != 0 || cfg.per_pixel_n || !simd_fits(shape, cfg, r, c)) return std::nullopt;
+  Avx2Batch A;
+  A.K_ = shape;
+  const SimdShape S = simd_shape(shape);
+  A.a_ = S.a;
+  A.b_ = S.b;
+  A.code_bias_ = std::uint32_t{1} << (cfg.input_bits - 1);
+  A.code_bad_bits_ = ~((std::uint32_t{1} << cfg.input_bits) - 1);
+  A.fn_ = shape == kDefaultShape ? &batch_avx2<kDefaultShape.k_max, true>
+                                 : batch_avx2_pick(shape.k_max, std::make_integer_sequence<int, 16>{});
+  const int rsh = 32 - shape.rs - S.a, csh = 32 - shape.cs;
+  for (std::size_t i = 0; i + 1 < r.entries.size(); ++i)
+    A.r_pair_.push_back((r.entries[i] << 32) | ((r.entries[i + 1] - r.entries[i]) << rsh));
+  for (std::size_t i = 0; i + 1 < c.entries.size(); ++i)
+    A.c_pair_.push_back(static_cast<std::int64_t>(
+        (static_cast<std::uint64_t>(c.entries[i]) << 32) |
+        static_cast<std::uint32_t>((c.entries[i + 1] - c.entries[i]) * (std::int64_t{1} << csh))));
+  return A;
+}
+
+void Avx2Batch::add_material(const MaterialConsts& m) {
+  // {k flags, s2 2^b}: bit j of the flags, from the top, is set when j + 2 <= k.
+  std::uint64_t e = static_cast<std::uint64_t>(m.s2) << b_;
+  for (int j = 2; j <= K_.k_max; ++j)
+    if (j <= m.k) e |= std::uint64_t{1} << (63 - (j - 2));
+  mat_s2k_.push_back(static_cast<std::int64_t>(e));
+  mat_coef_.push_back(m.coef);
+}
+
+bool Avx2Batch::run(const InputBatch& b, std::size_t base, std::size_t n, std::int64_t* y,
+                    std::int64_t* out) const {
+  const View v{&K_,
+               a_,
+               b_,
+               reinterpret_cast<const long long*>(r_pair_.data()),
+               reinterpret_cast<const long long*>(c_pair_.data()),
+               reinterpret_cast<const long long*>(mat_s2k_.data()),
+               reinterpret_cast<const long long*>(mat_coef_.data()),
+               static_cast<std::int64_t>(r_pair_.size()) - 1,
+               code_bias_,
+               code_bad_bits_,
+               mat_coef_.size()};
+  return fn_(v, b, base, n, y, out);
+}
+
+}  // namespace lobefx::detail
