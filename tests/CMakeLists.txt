@@ -79,3 +79,13 @@ lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900)
 # sim/synth: the cost model against Yosys (nextpnr-ice40 on narrow, about
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.
 lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*" TIMEOUT 600)
+
+# The layers' link graph keeps includes downward: a source linked to
+# lobefx_fixed that includes a report header does not compile. The target is
+# left out of the build; the test builds it and expects the missing header.
+add_library(layering_fixed_includes_report OBJECT EXCLUDE_FROM_ALL layering/fixed_includes_report.cpp)
+target_link_libraries(layering_fixed_includes_report PRIVATE lobefx_fixed)
+add_test(NAME layering_wrong_way_include_fails
+  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_fixed_includes_report)
+set_tests_properties(layering_wrong_way_include_fails PROPERTIES
+  PASS_REGULAR_EXPRESSION "error_runtime.hpp: No such file")
