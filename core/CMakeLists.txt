@@ -23,7 +23,8 @@ lobefx_layer(reference SOURCES
   reference/domain.cpp
   reference/models.cpp
   reference/normalisation.cpp
-  reference/paper.cpp)
+  reference/paper.cpp
+  reference/scale_fit.cpp)
 target_link_libraries(lobefx_reference PRIVATE Boost::headers PUBLIC Threads::Threads)
 
 # The fixed-point unit: arithmetic, configuration, tables, the bit-accurate

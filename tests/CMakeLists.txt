@@ -39,6 +39,7 @@ endfunction()
 lobefx_test(test_models LINK lobefx_reference)
 lobefx_test(test_normalisation LINK lobefx_reference)
 lobefx_test(test_paper LINK lobefx_reference)
+lobefx_test(test_scale_fit LINK lobefx_reference)
 lobefx_test(test_reference_mpfr LINK lobefx_reference PkgConfig::MPFR gmp)
 
 # core/fixed

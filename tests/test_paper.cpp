@@ -55,5 +55,17 @@ TEST(Domain, BadNRangesAreErrors) {
   EXPECT_THROW(max_epicenter_delta_over_n(0.95, 3, 10, 5), DomainError);
 }
 
+TEST(BestA, KThreeReachesTheUnnamedVariantsEightTenthsOfAPercent) {
+  // The paper reports a variant with a max epicenter delta of 0.8 % at k = 3
+  // over n in [6, 1000] without naming its a; the best a reaches it.
+  const BestA b = best_a_for_k(3);
+  EXPECT_EQ(b.k, 3);
+  EXPECT_LT(b.at.delta, 0.0085);
+  EXPECT_LT(b.at.delta, max_epicenter_delta_over_n(kModA, 3).delta);
+  // A minimum: a little either side is worse.
+  for (double d : {-0.005, 0.005}) EXPECT_GT(max_epicenter_delta_over_n(b.a + d, 3).delta, b.at.delta);
+  EXPECT_THROW(best_a_for_k(0), DomainError);
+}
+
 }  // namespace
 }  // namespace lobefx::paper

@@ -1,6 +1,9 @@
 #include "paper.hpp"
 
+#include <boost/math/tools/minima.hpp>
+
 #include <cmath>
+#include <future>
 #include <numbers>
 
 #include "domain.hpp"
@@ -60,6 +63,40 @@ EpicenterMax max_epicenter_delta_over_n(double a, int k, int n_lo, int n_hi) {
     if (m.delta > best.delta) best = {m.delta, n, m.x};
   }
   return best;
+}
+
+BestA best_a_for_k(int k, int n_lo, int n_hi) {
+  check_n_range(n_lo, n_hi);
+  if (k < 1 || k >= n_hi) throw DomainError("k", k, "1 <= k < n_hi = " + std::to_string(n_hi));
+  // The maximum over n sits at the range's small end for every a tried, but
+  // that is not assumed: a coarse scan of a on every tenth n (and the first
+  // twenty) brackets the minimum, Brent's method on every n refines it.
+  auto worst_sparse = [&](double a) {
+    double w = 0;
+    for (int n = std::max(n_lo, k + 1); n <= n_hi; n += (n < n_lo + 20 ? 1 : 10))
+      w = std::max(w, max_epicenter_delta(n, k, a).delta);
+    return w;
+  };
+  double best_a = 0.5, best = worst_sparse(best_a);
+  constexpr double kStep = 0.02;
+  for (double a = 0.5 + kStep; a <= 1.5 + 1e-9; a += kStep) {
+    const double w = worst_sparse(a);
+    if (w < best) best = w, best_a = a;
+  }
+  auto worst = [&](double a) { return max_epicenter_delta_over_n(a, k, n_lo, n_hi).delta; };
+  const auto [a, v] = boost::math::tools::brent_find_minima(worst, best_a - kStep, best_a + kStep, 24);
+  (void)v;
+  return {k, a, max_epicenter_delta_over_n(a, k, n_lo, n_hi)};
+}
+
+std::vector<BestA> best_a_per_k(int k_max, int n_lo, int n_hi) {
+  if (k_max < 1 || k_max > 15) throw DomainError("k_max", k_max, "1..15");
+  std::vector<std::future<BestA>> jobs;
+  for (int k = 1; k <= k_max; ++k)
+    jobs.push_back(std::async(std::launch::async, [=] { return best_a_for_k(k, n_lo, n_hi); }));
+  std::vector<BestA> out;
+  for (auto& j : jobs) out.push_back(j.get());
+  return out;
 }
 
 }  // namespace lobefx::paper

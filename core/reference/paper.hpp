@@ -40,4 +40,16 @@ struct EpicenterMax {
 // Maximum epicenter delta of F(a) over whole n in [n_lo, n_hi] at fixed k.
 EpicenterMax max_epicenter_delta_over_n(double a, int k, int n_lo = 6, int n_hi = 1000);
 
+// The a that minimises the largest epicenter delta over whole n in
+// [n_lo, n_hi] at fixed k (the paper names 0.95 for every k and reports a
+// variant reaching 0.8 % at k = 3 without its a), with that delta and where.
+struct BestA {
+  int k;
+  double a;
+  EpicenterMax at;  // the maximum over n at this a
+};
+BestA best_a_for_k(int k, int n_lo = 6, int n_hi = 1000);
+// best_a_for_k for k = 1 .. k_max, on threads (about 1 s of CPU per k).
+std::vector<BestA> best_a_per_k(int k_max = 5, int n_lo = 6, int n_hi = 1000);
+
 }  // namespace lobefx::paper
