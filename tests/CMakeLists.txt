@@ -49,6 +49,7 @@ target_link_libraries(test_sphere_render PRIVATE PNG::PNG)
 # narrow sweep with every material) are registered apart, label `slow`.
 add_executable(test_cosim test_cosim.cpp)
 target_link_libraries(test_cosim PRIVATE lobefx_cosim GTest::gtest_main)
+target_compile_definitions(test_cosim PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
 gtest_discover_tests(test_cosim DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow*" PROPERTIES LABELS rtl)
 gtest_discover_tests(test_cosim DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow*" PROPERTIES LABELS slow)
 lobefx_test(test_cli_cosim test_cli_cosim.cpp)

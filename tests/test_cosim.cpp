@@ -7,6 +7,8 @@
 #include <string>
 
 #include "cosim.hpp"
+#include "fixed_point.hpp"
+#include "plan.hpp"
 #include "rtl_emit.hpp"
 
 namespace lobefx::cosim {
@@ -88,6 +90,148 @@ TEST_P(PerConfig, DirectedCorners) {
   for (int j = 1; j <= h->model().config().k_max; ++j) EXPECT_TRUE(k[j]) << "k = " << j;
   if (GetParam() == "narrow") {
     EXPECT_TRUE(sat) << "the normalise stage saturates in narrow";
+  }
+}
+
+// Every saturation and clamp a unit can reach is reached by some directed
+// vector. Whether one is reachable comes from the unit's constants (widths,
+// rounding, tables, materials); whether a vector reaches it from the model's
+// own stage values (UnitModel::trace), each clamp's input before it clamps.
+struct Clamp {
+  const char* name;
+  bool reachable = false;
+  bool reached = false;
+};
+
+void expect_every_clamp_reached(const UnitModel& m, const std::vector<Vector>& vs, const std::string& what) {
+  using fx::i128;
+  const UnitConfig& c = m.config();
+  const int qs = c.qfull_frac() - c.q_frac;
+  const bool half_up = c.rounding == fx::Rounding::half_up;
+  const std::int64_t two = std::int64_t{1} << (c.qfull_frac() + 1);
+  const std::int64_t q_max = c.q_fmt().max_raw();
+  const std::int64_t q_lim = (std::int64_t{1} << (c.q_frac + 1 - c.r_range_bits)) - 1;
+  const std::int64_t one = std::int64_t{1} << c.c_frac;
+  const int ts = c.q_frac + c.r_frac - c.theta2_frac, os = c.coef_frac + c.y_frac - c.out_frac;
+  const int cs = c.w_frac + 2 - c.c_addr_bits, psh = c.n_frac_bits + c.n_int_bits;
+  const std::int64_t n_top = c.n_fmt().max_raw();
+  const auto& C = m.c_table().entries;
+  auto rnd = [&](i128 v, int s) { return fx::shift_round(v, s, c.rounding); };
+  auto c_interp = [&](std::int64_t w) {
+    const auto i = static_cast<std::size_t>(w >> cs);
+    return C[i] + static_cast<std::int64_t>(rnd(i128{C[i + 1] - C[i]} * (w & ((std::int64_t{1} << cs) - 1)), cs));
+  };
+  auto raw_s2 = [&](const MaterialConsts& mc, std::int64_t n) { return rnd(i128{n} * mc.s2_slope, psh); };
+  auto raw_coef = [&](const MaterialConsts& mc, std::int64_t n) {
+    return rnd(i128{n} * mc.coef_slope, psh) + mc.coef_offset;
+  };
+  auto out_raw = [&](std::int64_t coef, std::int64_t y) { return rnd(i128{coef} * y, os); };
+
+  enum { kQSat, kRange, kCut, kCLow, kCHigh, kTheta2, kOut, kS2, kCoefLow, kCoefHigh, kDot, kCount };
+  Clamp k[kCount] = {{"q saturates below 2 (rounds up to 2.0, t_le0 low)"},
+                     {"the R table's range cut (q > q_lim, t_le0 low)"},
+                     {"the cut w >= W_CUT (t_le0 and q_hi low)"},
+                     {"C's interpolation below 0 (clamped to 0)"},
+                     {"C's interpolation above 1 (clamped to 1)"},
+                     {"theta2 saturates"},
+                     {"out saturates"},
+                     {"a per-pixel s2 saturates"},
+                     {"a per-pixel coef clamped to 0"},
+                     {"a per-pixel coef clamped to its maximum"},
+                     {"dot mode: 2 - 2 N.H below 0, clamped to 0"}};
+  // Reachable. q: q_full = 2 - 2 ulp(q_full) is in the window [2 - half, 2)
+  // once half >= 2 (dot: N.H = 1 code; chord: a sum of three squares, being 6
+  // mod 8); with half = 1 only 2 - 1 is, which neither mode gives (odd in dot,
+  // 7 mod 8 in chord).
+  k[kQSat].reachable = half_up && qs >= 2;
+  k[kRange].reachable = c.r_range_bits > 0;
+  k[kCut].reachable = true;  // s2 >= 1: w reaches (pi/2)^2 before q does 2
+  // C decreases toward the cut: its smallest value below the cut is at W_CUT - 1.
+  k[kCLow].reachable = c_interp(m.w_cut() - 1) < 0;
+  for (std::int64_t w = 0; w < m.w_cut(); w += std::int64_t{1} << cs)  // the largest values are the entries
+    k[kCHigh].reachable = k[kCHigh].reachable || C[static_cast<std::size_t>(w >> cs)] > one;
+  std::int64_t r_max = 0;
+  for (auto e : m.r_table().entries) r_max = std::max(r_max, e);
+  k[kTheta2].reachable = rnd(i128{q_lim} * r_max, ts) > c.theta2_fmt().max_raw();  // an upper bound
+  for (const MaterialConsts& mc : m.materials()) {
+    // y = 1 at x = 0 is the largest y.
+    const std::int64_t y1 = std::int64_t{1} << c.y_frac;
+    if (!mc.per_pixel) {
+      k[kOut].reachable = k[kOut].reachable || (c.normalise && out_raw(mc.coef, y1) > c.out_fmt().max_raw());
+      continue;
+    }
+    for (std::int64_t n = 0; n <= n_top; ++n) {
+      const MaterialConsts px = m.pixel_consts(mc, n);
+      k[kOut].reachable = k[kOut].reachable || (c.normalise && out_raw(px.coef, y1) > c.out_fmt().max_raw());
+      k[kS2].reachable = k[kS2].reachable || raw_s2(mc, n) > c.s2_fmt().max_raw();
+      k[kCoefLow].reachable = k[kCoefLow].reachable || (c.normalise && raw_coef(mc, n) < 0);
+      k[kCoefHigh].reachable = k[kCoefHigh].reachable || (c.normalise && raw_coef(mc, n) > c.coef_fmt().max_raw());
+    }
+  }
+  k[kDot].reachable = c.mode == AngleMode::dot;  // N = H = the largest codes: N.H = 3
+
+  for (const Vector& v : vs) {
+    const StageTrace t = m.trace(v.in, v.material, v.n);
+    const MaterialConsts& mc = m.materials()[v.material];
+    const bool live = !t.t_le0 && !t.q_hi && !t.cut;
+    const i128 q_r = qs > 0 ? rnd(t.q_full, qs) : i128{t.q_full} << -qs;
+    k[kQSat].reached |= !t.t_le0 && q_r > q_max;
+    k[kRange].reached |= !t.t_le0 && t.q_hi;
+    k[kCut].reached |= !t.t_le0 && !t.q_hi && t.cut;
+    k[kCLow].reached |= live && t.c_i < 0;
+    k[kCHigh].reached |= live && t.c_i > one;
+    k[kTheta2].reached |= rnd(i128{t.q} * t.r, ts) > c.theta2_fmt().max_raw();
+    k[kOut].reached |= c.normalise && out_raw(t.coef, t.y) > c.out_fmt().max_raw();
+    if (mc.per_pixel) {
+      k[kS2].reached |= raw_s2(mc, v.n) > c.s2_fmt().max_raw();
+      // Observable: coef meets a nonzero y.
+      k[kCoefLow].reached |= c.normalise && raw_coef(mc, v.n) < 0 && t.y > 0;
+      k[kCoefHigh].reached |= c.normalise && raw_coef(mc, v.n) > c.coef_fmt().max_raw() && t.y > 0;
+    }
+    if (c.mode == AngleMode::dot) k[kDot].reached |= 2 * i128{t.d[0] + t.d[1] + t.d[2]} > two;
+  }
+  for (const Clamp& x : k) {
+    if (x.reachable) {
+      EXPECT_TRUE(x.reached) << what << ": no directed vector reaches " << x.name;
+    } else {
+      EXPECT_FALSE(x.reached) << what << ": " << x.name << " was reached though judged out of reach";
+    }
+  }
+}
+
+TEST(CosimCorners, EverySaturationAndClampIsReachedInTheNamedConfigs) {
+  for (const auto& name : configs()) {
+    const auto m = golden_model(name);
+    expect_every_clamp_reached(*m, directed_vectors(*m), name);
+  }
+}
+
+TEST(CosimCorners, EverySaturationAndClampIsReachedInTheExampleScenePlans) {
+  for (const char* scene : {"glossy", "mixed", "glossmap", "glossmap-mixed", "extreme"}) {
+    const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + scene + ".toml"), {300, 1});
+    const UnitModel m(p.cfg);
+    expect_every_clamp_reached(m, directed_vectors(m), scene);
+  }
+}
+
+// The aiming tools land where they are aimed, in both angle modes.
+TEST(CosimCorners, CodesLandInTheirQWindow) {
+  for (const auto& name : configs()) {
+    const auto m = golden_model(name);
+    const UnitConfig& c = m->config();
+    for (std::int64_t q : {std::int64_t{0}, std::int64_t{4}, std::int64_t{1} << c.q_frac, c.q_fmt().max_raw()}) {
+      const auto [lo, hi] = q_full_window(*m, q);
+      const auto codes = codes_for_q(*m, q);
+      if (lo > hi) {
+        EXPECT_FALSE(codes.has_value()) << name << " q " << q;
+        continue;
+      }
+      ASSERT_TRUE(codes.has_value()) << name << " q " << q;
+      const StageTrace t = m->trace(*codes, 0);
+      EXPECT_EQ(t.q, q) << name;
+      EXPECT_GE(t.q_full, lo) << name;
+      EXPECT_LE(t.q_full, hi) << name;
+    }
   }
 }
 
@@ -191,6 +335,84 @@ TEST(CosimTrace, WholeRunWaveform) {
   ASSERT_TRUE(std::filesystem::exists(o.trace_file));
   EXPECT_GT(std::filesystem::file_size(o.trace_file), 100u);
   std::filesystem::remove(o.trace_file);
+}
+
+// A waveform path that cannot be created is an error before the run, not a
+// run that writes nothing; a mismatch trace that was not needed is not left
+// behind by the check.
+TEST(CosimTrace, AnUncreatablePathIsAnErrorBeforeTheRun) {
+  const std::string bad = "/nonexistent_lobefx_dir/run.fst";
+  for (int which = 0; which < 2; ++which) {
+    CosimOptions o;
+    o.config = "narrow";
+    o.vectors = 1000;
+    (which == 0 ? o.trace_file : o.mismatch_trace) = bad;
+    try {
+      run_cosim(o);
+      ADD_FAILURE() << "no error for an uncreatable " << (which == 0 ? "trace" : "mismatch trace");
+    } catch (const std::runtime_error& e) {
+      const std::string w = e.what();
+      EXPECT_NE(w.find(bad), std::string::npos) << w;
+      EXPECT_NE(w.find(which == 0 ? "the trace file" : "the mismatch trace file"), std::string::npos) << w;
+    }
+  }
+  auto h = make_harness("narrow");
+  RunOptions ro;
+  ro.trace_file = bad;
+  EXPECT_THROW(h->run(random_source(h->model(), 1, 10), ro), std::runtime_error);
+  CosimOptions ok;
+  ok.config = "narrow";
+  ok.vectors = 1000;
+  ok.mismatch_trace = tmp_path("unneeded_mismatch.fst");
+  std::filesystem::remove(ok.mismatch_trace);
+  EXPECT_TRUE(run_cosim(ok).ok());
+  EXPECT_FALSE(std::filesystem::exists(ok.mismatch_trace));
+}
+
+// A run longer than the progress interval reports how far it is (vectors
+// done of all, rate, ETA), from every job together; a shorter one does not.
+TEST(CosimProgress, ALongRunReportsAShortOneStaysQuiet) {
+  for (int jobs : {1, 2}) {
+    std::vector<Progress> seen;
+    CosimOptions o;
+    o.config = "narrow";
+    o.vectors = 400000;
+    o.jobs = jobs;
+    o.directed = true;
+    o.progress_interval = 0.01;
+    o.progress = [&seen](const Progress& p) { seen.push_back(p); };
+    const CosimResult r = run_cosim(o);
+    EXPECT_TRUE(r.ok());
+    ASSERT_FALSE(seen.empty()) << jobs << " jobs";
+    std::uint64_t last = 0;
+    for (const Progress& p : seen) {
+      EXPECT_EQ(p.total, r.vectors) << jobs << " jobs";  // the directed corners too
+      EXPECT_LE(p.done, p.total);
+      EXPECT_GE(p.done, last);
+      last = p.done;
+      EXPECT_GT(p.seconds, 0);
+    }
+    const std::string line = seen.back().line();
+    EXPECT_NE(line.find(" / " + std::to_string(r.vectors) + " vectors ("), std::string::npos) << line;
+    EXPECT_NE(line.find("vectors/s"), std::string::npos) << line;
+    EXPECT_NE(line.find("ETA"), std::string::npos) << line;
+  }
+  std::vector<Progress> none;
+  CosimOptions s;
+  s.config = "narrow";
+  s.vectors = 1000;  // far below the default 2 s
+  s.progress = [&none](const Progress& p) { none.push_back(p); };
+  EXPECT_TRUE(run_cosim(s).ok());
+  EXPECT_TRUE(none.empty());
+  // Harness::run reports on its own too (run's frame and samples use it).
+  auto h = make_harness("narrow");
+  RunOptions ro;
+  ro.progress_interval = 0.01;
+  ro.progress_total = 300000;
+  ro.progress = [&none](const Progress& p) { none.push_back(p); };
+  EXPECT_TRUE(h->run(random_source(h->model(), 4, 300000), ro).ok());
+  ASSERT_FALSE(none.empty());
+  EXPECT_EQ(none.back().total, 300000u);
 }
 
 // Seeded vectors are replayable: vector i depends on (seed, i) alone.

@@ -3,6 +3,8 @@
 // and the cost model's cycles equal the cycles Verilator counts, for scene
 // plans and for the configurations verilated at build time.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <map>
@@ -84,6 +86,116 @@ TEST(RuntimeVerilate, AFailingToolIsNamedWithItsCommandAndLog) {
     EXPECT_NE(w.find("log: " + dir.string()), std::string::npos) << w;
   }
   std::filesystem::remove_all(dir);
+}
+
+namespace fs = std::filesystem;
+
+std::shared_ptr<const UnitModel> model_of(const std::string& scene) {
+  const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + scene + ".toml"), {300, 1});
+  return std::make_shared<const UnitModel>(p.cfg);
+}
+
+// The pid of a process that is gone (a child, exited and reaped).
+pid_t gone_pid() {
+  const pid_t pid = fork();
+  if (pid == 0) _exit(0);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return pid;
+}
+
+// A damaged entry (a truncated, an emptied, a deleted file) is never loaded:
+// it is rebuilt and the progress callback says so. The entry is first built
+// by a child process: this one must not have it loaded when it is truncated.
+TEST(RuntimeVerilateCache, ADamagedEntryIsRebuiltAndSaysSo) {
+  const fs::path dir = fs::temp_directory_path() / ("lobefx_test_damaged_cache_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const auto model = model_of("glossy");
+  VerilateOptions o;
+  o.cache_dir = dir.string();
+  const pid_t child = fork();
+  if (child == 0) {
+    try {
+      verilate_unit(model, o);
+      _exit(0);
+    } catch (...) {
+      _exit(1);
+    }
+  }
+  int st = 0;
+  ASSERT_EQ(waitpid(child, &st, 0), child);
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "the first build failed";
+  fs::path entry;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory() && e.path().filename().string()[0] != '.') entry = e.path();
+  ASSERT_FALSE(entry.empty());
+  ASSERT_EQ(check_cache_entry(entry.string()), "");
+
+  struct Damage {
+    const char* what;
+    std::function<void()> apply;
+    std::string expect;  // in the reason
+  };
+  const Damage damages[] = {
+      {"truncated", [&] { fs::resize_file(entry / "harness.so", fs::file_size(entry / "harness.so") / 2); },
+       "harness.so has "},
+      {"emptied", [&] { fs::resize_file(entry / "rtl" / "lobefx_c.memh", 0); }, "rtl/lobefx_c.memh has 0 bytes"},
+      {"deleted", [&] { fs::remove(entry / "rtl" / "lobefx_cfg_pkg.sv"); }, "rtl/lobefx_cfg_pkg.sv is missing"},
+  };
+  for (const Damage& d : damages) {
+    d.apply();
+    EXPECT_NE(check_cache_entry(entry.string()).find(d.expect), std::string::npos)
+        << d.what << ": " << check_cache_entry(entry.string());
+    std::vector<std::string> lines;
+    VerilateOptions vo = o;
+    vo.progress = [&lines](const std::string& l) { lines.push_back(l); };
+    const auto u = verilate_unit(model, vo);
+    EXPECT_FALSE(u->from_cache()) << d.what;
+    EXPECT_NE(u->damaged().find(d.expect), std::string::npos) << d.what << ": " << u->damaged();
+    ASSERT_FALSE(lines.empty()) << d.what;
+    EXPECT_NE(lines[0].find("is damaged (" + d.expect), std::string::npos) << lines[0];
+    EXPECT_NE(lines[0].find(entry.string()), std::string::npos) << lines[0];
+    EXPECT_EQ(check_cache_entry(entry.string()), "") << d.what;
+    CosimOptions co = cosim_options_for(u);
+    co.vectors = 2000;
+    co.directed = true;
+    const CosimResult r = run_cosim(co);
+    EXPECT_TRUE(r.ok()) << d.what << ": " << (r.first ? r.first->report() : "lost/extra");
+  }
+  // Nothing of the damaged entries is left beside the rebuilt one.
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    EXPECT_TRUE(n == entry.filename().string() || n == ".lock") << n;
+  }
+  fs::remove_all(dir);
+}
+
+// The private build directories of processes that are gone (interrupted
+// builds) are removed when the cache is opened; a live process's are kept.
+TEST(RuntimeVerilateCache, BuildsOfGoneProcessesAreRemoved) {
+  const fs::path dir = fs::temp_directory_path() / ("lobefx_test_stale_cache_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const pid_t gone = gone_pid();
+  const std::string g = std::to_string(gone);
+  for (const std::string& n : {".build-" + g + "-0", ".stale-" + g + "-3", ".build-" + std::to_string(getpid()) + "-5",
+                              std::string(".build-1-0"), std::string(".build-x-0"), std::string("0123abcd")})
+    fs::create_directories(dir / n / "vl");
+  EXPECT_EQ(remove_stale_builds(dir.string()), 2u);
+  EXPECT_FALSE(fs::exists(dir / (".build-" + g + "-0")));
+  EXPECT_FALSE(fs::exists(dir / (".stale-" + g + "-3")));
+  EXPECT_TRUE(fs::exists(dir / (".build-" + std::to_string(getpid()) + "-5")));  // this process's
+  EXPECT_TRUE(fs::exists(dir / ".build-1-0"));                                   // pid 1 is alive
+  EXPECT_TRUE(fs::exists(dir / ".build-x-0"));
+  EXPECT_TRUE(fs::exists(dir / "0123abcd"));
+  fs::remove_all(dir);
+
+  // Opening the cache does it: an interrupted build in the default cache is
+  // gone after a plan is loaded from it.
+  const auto u = unit_of("glossy");
+  const fs::path stale = fs::path(u->dir()).parent_path() / (".build-" + std::to_string(gone_pid()) + "-0");
+  fs::create_directories(stale / "rtl");
+  EXPECT_TRUE(verilate_unit(u->model())->from_cache());
+  EXPECT_FALSE(fs::exists(stale));
 }
 
 // Cycles from the first input to the last result, as Verilator counts them,

@@ -4,7 +4,9 @@
 // a cached build directory (sim/verilator/runtime_verilate.hpp). Prints vectors, mismatches, lost, extra,
 // latency_cycles, cycles, throughput (results per cycle) and
 // vectors_per_second; --json gives the same keys. Exit code 1 when the RTL
-// and the model disagree (the first mismatch's report goes to stderr).
+// and the model disagree (the first mismatch's report goes to stderr), or
+// when a --trace / --mismatch-trace file cannot be created (before the run).
+// A run longer than a few seconds prints its progress on stderr.
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -52,6 +54,8 @@ void register_cosim(CLI::App& app, Context& ctx) {
     cosim::CosimResult r;
     try {
       cosim::CosimOptions run = *o;
+      // A run longer than a few seconds says how far it is.
+      run.progress = [&ctx](const cosim::Progress& p) { ctx.err << "lobefx cosim: " << p.line() << "\n"; };
       if (!scene->empty()) {
         const Plan plan = derive_plan(load_scene(*scene));
         cosim::VerilateOptions vo;
@@ -66,7 +70,7 @@ void register_cosim(CLI::App& app, Context& ctx) {
         run.make_harness = u.make_harness;
       }
       r = cosim::run_cosim(run);
-    } catch (const std::exception& e) {  // bad scene, unplannable scene, a tool that failed
+    } catch (const std::exception& e) {  // bad scene, unplannable scene, a tool that failed, a trace path
       ctx.err << "lobefx cosim: " << e.what() << "\n";
       ctx.exit_code = 1;
       return;

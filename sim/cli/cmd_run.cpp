@@ -78,8 +78,13 @@ void run_job(Context& ctx, const RunArgs& a) {
   vo.cache_dir = a.cache_dir;
   vo.progress = [&log](const std::string& line) { log << "lobefx run:       " << line << "\n"; };
   const auto unit = cosim::verilate_unit(std::make_shared<const UnitModel>(plan.cfg), vo);
+  // The co-simulations below say how far they are when they take long.
+  const cosim::ProgressFn progress = [&log](const cosim::Progress& p) {
+    log << "lobefx run:       " << p.line() << "\n";
+  };
   {
     cosim::CosimOptions co = cosim::cosim_options_for(unit);
+    co.progress = progress;
     co.vectors = a.cosim_vectors;
     co.directed = true;
     co.stall = 0.1;
@@ -112,6 +117,8 @@ void run_job(Context& ctx, const RunArgs& a) {
     cosim::RunOptions ro;
     ro.stall = stall;
     ro.seed = 11;
+    ro.progress = progress;
+    ro.progress_total = static_cast<std::uint64_t>(evals);
     const auto rr = h->run(cosim::random_source(h->model(), 11, static_cast<std::uint64_t>(evals)), ro);
     const long long est = c.cycles_for(evals, static_cast<long long>(rr.blocked_cycles));
     const bool match = rr.ok() && static_cast<long long>(rr.busy_cycles()) == est;
@@ -175,7 +182,10 @@ void run_job(Context& ctx, const RunArgs& a) {
     for (const auto& s : error_runtime_samples(plan, *unit->model(), eo))
       vs.push_back({s.in, s.material, static_cast<std::uint32_t>(s.n_code)});
     auto h = unit->make_harness();
-    const auto rr = h->run(cosim::list_source(vs), cosim::RunOptions{});
+    cosim::RunOptions ro;
+    ro.progress = progress;
+    ro.progress_total = vs.size();
+    const auto rr = h->run(cosim::list_source(vs), ro);
     if (!rr.ok())
       throw std::runtime_error("the RTL differs from the model on the error-against-run-time samples" +
                                (rr.first ? ":\n" + rr.first->report() : std::string()));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -89,6 +90,152 @@ Vec3 rotate_towards(const Vec3& n, const Vec3& a, double x) {
 
 double cutoff_angle(double n, int k) { return (M_PI / 2) / std::sqrt(0.95 * n / k); }
 double cutoff_angle(const MaterialConsts& m) { return cutoff_angle(m.per_pixel ? m.n_lo : m.n, m.k); }
+
+// Integer square root: the largest r with r * r <= v (v >= 0).
+std::int64_t isqrt(std::int64_t v) {
+  if (v <= 0) return 0;
+  auto r = static_cast<std::int64_t>(std::sqrt(static_cast<double>(v)));
+  while (r * r > v) --r;
+  while ((r + 1) * (r + 1) <= v) ++r;
+  return r;
+}
+
+}  // namespace
+
+std::pair<std::int64_t, std::int64_t> q_full_window(const UnitModel& m, std::int64_t q) {
+  const UnitConfig& c = m.config();
+  const int qs = c.qfull_frac() - c.q_frac;
+  if (qs <= 0) {  // an exact left shift: one q_full, if any
+    const std::int64_t step = std::int64_t{1} << -qs;
+    if (q % step != 0) return {1, 0};
+    return {q / step, q / step};
+  }
+  const std::int64_t half = c.rounding == fx::Rounding::half_up ? std::int64_t{1} << (qs - 1) : 0;
+  return {std::max<std::int64_t>(0, (q << qs) - half), (q << qs) - half + (std::int64_t{1} << qs) - 1};
+}
+
+std::optional<InputCodes> codes_for_q_full(const UnitModel& m, std::int64_t lo, std::int64_t hi) {
+  if (hi < lo || hi < 0) return std::nullopt;
+  lo = std::max<std::int64_t>(lo, 0);
+  const fx::Format f = m.config().input_fmt();
+  const std::int64_t cmax = f.max_raw(), cmin = f.min_raw();
+  auto confirmed = [&](const InputCodes& c) -> std::optional<InputCodes> {
+    const std::int64_t q = m.trace(c, 0).q_full;
+    if (q >= lo && q <= hi) return c;
+    return std::nullopt;
+  };
+  if (m.config().mode == AngleMode::chord) {
+    // N = (d0, 0, d2), H = (0, -d1, 0): q_full = d0^2 + d1^2 + d2^2, nearly
+    // unit and perpendicular N and H near q = 2.
+    auto codes = [&](std::int64_t d0, std::int64_t d1, std::int64_t d2) {
+      return InputCodes{d0, 0, d2, 0, -d1, 0};
+    };
+    if (f.width <= 7) {  // every d
+      for (std::int64_t d0 = 0; d0 <= cmax; ++d0)
+        for (std::int64_t d1 = 0; d1 <= -cmin; ++d1)
+          for (std::int64_t d2 = 0; d2 <= cmax; ++d2) {
+            const std::int64_t s = d0 * d0 + d1 * d1 + d2 * d2;
+            if (s >= lo && s <= hi) return confirmed(codes(d0, d1, d2));
+          }
+      return std::nullopt;
+    }
+    // A greedy sum of three squares aimed at hi: its shortfall is tiny
+    // against any window of a rounding's width; a few starts find one.
+    const std::int64_t start = std::min(cmax, isqrt(hi));
+    for (std::int64_t j = 0; j < 4096 && start - j >= 0; ++j) {
+      const std::int64_t d0 = start - j;
+      const std::int64_t r0 = hi - d0 * d0;
+      for (std::int64_t e = 0; e < 4; ++e) {
+        const std::int64_t d1 = std::min(-cmin, isqrt(r0)) - e;
+        if (d1 < 0) break;
+        const std::int64_t r1 = r0 - d1 * d1;
+        const std::int64_t d2 = std::min(cmax, isqrt(r1));
+        const std::int64_t s = d0 * d0 + d1 * d1 + d2 * d2;
+        if (s >= lo && s <= hi) return confirmed(codes(d0, d1, d2));
+      }
+    }
+    return std::nullopt;
+  }
+  // Dot: q_full = max(0, 2 - 2p) with p = N.H at 2F fraction bits; N =
+  // (max, max, 1) and H aimed at a p in the window's range.
+  const std::int64_t two = std::int64_t{1} << (m.config().qfull_frac() + 1);
+  const std::int64_t p_lo = (two - hi + 1) / 2;                // 2 - 2p <= hi
+  const std::int64_t p_hi = lo == 0 ? p_lo + cmax : (two - lo) / 2;  // 2 - 2p >= lo
+  for (const std::int64_t p : {p_lo, p_lo + (p_hi - p_lo) / 2, p_hi}) {
+    if (p < p_lo || p > p_hi) continue;
+    const std::int64_t h0 = std::clamp<std::int64_t>(p / cmax, cmin, cmax);
+    const std::int64_t r0 = p - cmax * h0;
+    const std::int64_t h1 = std::clamp<std::int64_t>(r0 / cmax, cmin, cmax);
+    const std::int64_t h2 = std::clamp<std::int64_t>(r0 - cmax * h1, cmin, cmax);
+    if (cmax * (h0 + h1) + h2 == p)
+      if (auto c = confirmed({cmax, cmax, 1, h0, h1, h2})) return c;
+  }
+  return std::nullopt;
+}
+
+std::optional<InputCodes> codes_for_q(const UnitModel& m, std::int64_t q) {
+  const auto [lo, hi] = q_full_window(m, q);
+  auto c = codes_for_q_full(m, lo, hi);
+  if (c && m.trace(*c, 0).q_full < (std::int64_t{1} << (m.config().qfull_frac() + 1))) return c;
+  return std::nullopt;  // (q >= 2 is t_le0's, not this q's)
+}
+
+std::int64_t w_r_of_q(const UnitModel& m, std::int64_t s2, std::int64_t q) {
+  const UnitConfig& c = m.config();
+  const fx::i128 t = fx::shift_round(fx::i128{q} * m.r_interp(q), c.q_frac + c.r_frac - c.theta2_frac, c.rounding);
+  const std::int64_t theta2 = static_cast<std::int64_t>(std::min<fx::i128>(t, c.theta2_fmt().max_raw()));
+  return static_cast<std::int64_t>(fx::shift_round(fx::i128{s2} * theta2, c.s2_frac + c.theta2_frac - c.w_frac, c.rounding));
+}
+
+std::int64_t c_unclamped(const UnitModel& m, std::int64_t w) {
+  const UnitConfig& c = m.config();
+  const int cs = c.w_frac + 2 - c.c_addr_bits;
+  const auto& C = m.c_table().entries;
+  const auto i = static_cast<std::size_t>(w >> cs);
+  const std::int64_t f = w & ((std::int64_t{1} << cs) - 1);
+  return C[i] + static_cast<std::int64_t>(fx::shift_round(fx::i128{C[i + 1] - C[i]} * f, cs, c.rounding));
+}
+
+namespace {
+
+// The largest q the R table covers (q_lim of unit_model.hpp).
+std::int64_t q_limit(const UnitConfig& c) { return (std::int64_t{1} << (c.q_frac + 1 - c.r_range_bits)) - 1; }
+
+// The smallest q code whose w reaches the cut for this s2 (q_lim + 1: none).
+std::int64_t first_cut_q(const UnitModel& m, std::int64_t s2) {
+  std::int64_t a = 0, b = q_limit(m.config()) + 1;  // w_r(b) >= cut by convention
+  while (a < b) {
+    const std::int64_t mid = a + (b - a) / 2;
+    if (w_r_of_q(m, s2, mid) >= m.w_cut()) b = mid;
+    else a = mid + 1;
+  }
+  return a;
+}
+
+// The corners of stage 1 that need no material: q within half a q ulp below
+// 2 (it rounds up to 2.0 and saturates: t_le0 stays low), q = q_max without
+// saturating, q = 2 exactly (t_le0's boundary), the R table's range cut (q at
+// q_lim and one past it).
+std::vector<InputCodes> stage_q_corners(const UnitModel& m) {
+  const UnitConfig& c = m.config();
+  const std::int64_t two = std::int64_t{1} << (c.qfull_frac() + 1);
+  const std::int64_t q_max = c.q_fmt().max_raw();
+  std::vector<InputCodes> v;
+  auto add = [&](const std::optional<InputCodes>& x) {
+    if (x) v.push_back(*x);
+  };
+  // Rounds to 2^(QF+1), past q_max, while q_full < 2.
+  const auto sat = q_full_window(m, q_max + 1);
+  add(codes_for_q_full(m, sat.first, std::min(sat.second, two - 1)));
+  add(codes_for_q_full(m, sat.first, sat.first));  // the window's low end, where it exists
+  add(codes_for_q(m, q_max));
+  add(codes_for_q_full(m, two, two));
+  if (c.r_range_bits > 0) {
+    add(codes_for_q(m, q_limit(c)));
+    add(codes_for_q(m, q_limit(c) + 1));
+  }
+  return v;
+}
 
 }  // namespace
 
@@ -179,6 +326,7 @@ std::vector<Vector> directed_vectors(const UnitModel& m) {
     cases.push_back({mi, top, cutoff_angle(m.n_value(top), mc.k)});
     cases.push_back({mi, 0, cutoff_angle(mc.n, mc.k)});  // n = 0: s2 = 0, coef = the offset
   }
+  const std::vector<InputCodes> q_corners = stage_q_corners(m);
   for (const Case& cs : cases) {
     const std::uint32_t mi = cs.mi;
     auto add = [&](const InputCodes& c) { out.push_back({c, mi, cs.n_code}); };
@@ -220,8 +368,68 @@ std::vector<Vector> directed_vectors(const UnitModel& m) {
       add({0, 0, hi, d1, 0, hi});
       add({0, 0, lo, 0, d1, lo});
     }
+    // Stage 1's saturation of q and the R table's range cut.
+    for (const InputCodes& c : q_corners) add(c);
+    // The cut: the first q whose w reaches it and the nearest q below (each
+    // the nearest one that input codes can give).
+    const std::int64_t s2 = m.pixel_consts(m.materials()[mi], cs.n_code).s2;
+    const std::int64_t q_lim = q_limit(m.config());
+    const std::int64_t qc = first_cut_q(m, s2);
+    for (std::int64_t q = qc; q <= q_lim && q < qc + 64; ++q)
+      if (const auto c = codes_for_q(m, q)) {
+        add(*c);
+        break;
+      }
+    for (std::int64_t q = std::min(qc, q_lim + 1) - 1; q >= 0 && q > qc - 65; --q)
+      if (const auto c = codes_for_q(m, q)) {
+        add(*c);
+        break;
+      }
+    // Below the cut, where C's interpolation dips under 0 (clamped to 0).
+    if (qc <= q_lim && c_unclamped(m, m.w_cut() - 1) < 0) {
+      for (std::int64_t q = qc - 1; q >= 0 && q > qc - (1 << 16); --q) {
+        const std::int64_t w = w_r_of_q(m, s2, q);
+        if (w >= m.w_cut() || c_unclamped(m, w) >= 0) {
+          if (w < m.w_cut() && c_unclamped(m, w) > 0) break;  // above 0 from here down
+          continue;
+        }
+        if (const auto c = codes_for_q(m, q)) {
+          add(*c);
+          break;
+        }
+      }
+    }
   }
   return out;
+}
+
+double Progress::eta_seconds() const {
+  if (total == 0 || done == 0 || seconds <= 0) return -1;
+  return done >= total ? 0 : static_cast<double>(total - done) / rate();
+}
+
+std::string Progress::line() const {
+  char b[160];
+  const double r = rate();
+  const char* unit = r >= 1e6 ? "M" : r >= 1e3 ? "k" : "";
+  const double rs = r >= 1e6 ? r / 1e6 : r >= 1e3 ? r / 1e3 : r;
+  std::string s = std::to_string(done);
+  if (total > 0) {
+    std::snprintf(b, sizeof b, " / %llu vectors (%.1f %%)", static_cast<unsigned long long>(total),
+                  100.0 * static_cast<double>(done) / static_cast<double>(total));
+    s += b;
+  } else {
+    s += " vectors";
+  }
+  std::snprintf(b, sizeof b, ", %.3g%s vectors/s", rs, unit);
+  s += b;
+  const double eta = eta_seconds();
+  if (eta >= 0) {
+    if (eta < 120) std::snprintf(b, sizeof b, ", ETA %.0f s", eta);
+    else std::snprintf(b, sizeof b, ", ETA %.1f min", eta / 60);
+    s += b;
+  }
+  return s;
 }
 
 CosimResult run_cosim(const CosimOptions& o, const Reference* ref) {
@@ -229,12 +437,33 @@ CosimResult run_cosim(const CosimOptions& o, const Reference* ref) {
   if (!(o.stall >= 0 && o.stall < 1)) throw DomainError("stall", o.stall, "0 <= P < 1");
   if (!(o.gap >= 0 && o.gap < 1)) throw DomainError("gap", o.gap, "0 <= P < 1");
   if (!o.model != !o.make_harness) throw std::invalid_argument("run_cosim: model and make_harness go together");
+  // Waveform files that cannot be written: an error now, not after the run.
+  if (!o.trace_file.empty()) detail::check_creatable(o.trace_file, "trace file");
+  if (!o.mismatch_trace.empty()) detail::check_creatable(o.mismatch_trace, "mismatch trace file");
   auto model = o.model ? o.model : golden_model(o.config);
   const std::vector<Vector> corners = o.directed ? directed_vectors(*model) : std::vector<Vector>{};
   const int J = o.jobs;
   std::vector<RunResult> rs(J);
   std::vector<std::string> errors(J);
   const auto t0 = std::chrono::steady_clock::now();
+  // Progress: each job reports its count (4 times an interval); the sum goes
+  // out at most once an interval.
+  std::mutex progress_mu;
+  std::vector<std::uint64_t> done(J, 0);
+  auto last_progress = t0;
+  const std::uint64_t total = o.vectors + corners.size();
+  auto job_progress = [&](int j, const Progress& p) {
+    std::lock_guard<std::mutex> lock(progress_mu);
+    done[j] = p.done;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_progress).count() < o.progress_interval) return;
+    last_progress = now;
+    Progress all;
+    for (auto d : done) all.done += d;
+    all.total = total;
+    all.seconds = std::chrono::duration<double>(now - t0).count();
+    o.progress(all);
+  };
   auto job = [&](int j) {
     try {
       auto h = o.make_harness ? o.make_harness() : make_harness(o.config);
@@ -250,6 +479,10 @@ CosimResult run_cosim(const CosimOptions& o, const Reference* ref) {
                               ? "lobefx_cosim_" + o.config + "_mismatch.fst"
                               : o.mismatch_trace;
       if (j > 0) ro.mismatch_trace += ".job" + std::to_string(j) + ".fst";
+      if (o.progress) {
+        ro.progress = [&job_progress, j](const Progress& p) { job_progress(j, p); };
+        ro.progress_interval = o.progress_interval / 4;
+      }
       VectorSource src = random_source(*model, o.seed + j, n);
       if (j == 0 && !corners.empty()) {
         const std::uint64_t d = corners.size();

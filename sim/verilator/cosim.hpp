@@ -22,6 +22,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "unit_model.hpp"
@@ -41,6 +42,18 @@ using VectorSource = std::function<bool(std::uint64_t i, Vector& v)>;
 // The expected output of a vector.
 using Reference = std::function<UnitOutput(const Vector& v)>;
 
+// How far a long co-simulation is (a line on standard error in the CLI).
+struct Progress {
+  std::uint64_t done = 0;   // vectors accepted so far
+  std::uint64_t total = 0;  // all of them (0: not known)
+  double seconds = 0;       // since the run started
+  double rate() const { return seconds > 0 ? static_cast<double>(done) / seconds : 0; }
+  double eta_seconds() const;  // < 0: not known
+  // "1234567 / 2000000 vectors (61.7 %), 812k vectors/s, ETA 1 s"
+  std::string line() const;
+};
+using ProgressFn = std::function<void(const Progress&)>;
+
 struct RunOptions {
   std::uint64_t seed = 1;  // the driver's RNG: gaps, back-pressure, garbage
   double stall = 0;        // P(out_ready low) per cycle
@@ -53,10 +66,19 @@ struct RunOptions {
   // Reset in mid-stream: assert reset for reset_cycles just after the input
   // handshake of each of these vector indices.
   std::vector<std::uint64_t> reset_after;
-  std::string trace_file;       // FST of the whole run ("" none)
-  std::string mismatch_trace;   // FST around the first mismatch ("" none)
+  // FST of the whole run ("" none); a path that cannot be created is an
+  // error before the run starts.
+  std::string trace_file;
+  // FST around the first mismatch ("" none); if it cannot be created then,
+  // the report says so.
+  std::string mismatch_trace;
   int trace_window = 40;        // cycles before and after it
   std::uint64_t max_idle_cycles = 10000;  // drain limit after the last input
+  // Called every progress_interval seconds of wall clock while the run goes
+  // on (never for a shorter run); progress_total is Progress::total.
+  ProgressFn progress;
+  double progress_interval = 2.0;
+  std::uint64_t progress_total = 0;
 };
 
 // Both sides' values of one vector, stage by stage.
@@ -130,7 +152,22 @@ Vector random_vector(const UnitModel& m, std::uint64_t seed, std::uint64_t i);
 // The directed corners: x = 0, around the cutoff, t <= 0 (N.H = 0 and
 // opposite), the largest |N-H|, extreme codes; each for every material (so
 // every k), and saturation of the normalise stage where a material reaches it.
+// Every saturation and clamp a unit can reach: q within half a q ulp below 2
+// (rounds up, saturates), q_max, q = 2 exactly, the R table's range cut (q_lim
+// and one past), the first q past the cut and the one below, C's
+// interpolation below 0 (clamped); per-pixel materials at n = 0 and the top n
+// code (coef and s2 clamps), out saturation at x = 0.
 std::vector<Vector> directed_vectors(const UnitModel& m);
+// Aiming at stage values (the tools of directed_vectors, tested apart):
+// the q_full range that rounds to the q code q (before saturation; empty, lo >
+// hi, when none does), input codes whose q_full lies in [lo, hi] (checked with
+// UnitModel::trace; none when not found), and codes for the q code q itself.
+std::pair<std::int64_t, std::int64_t> q_full_window(const UnitModel& m, std::int64_t q);
+std::optional<InputCodes> codes_for_q_full(const UnitModel& m, std::int64_t lo, std::int64_t hi);
+std::optional<InputCodes> codes_for_q(const UnitModel& m, std::int64_t q);
+// Stages 2-3 for a q code (0..q_lim): w_r for s2; stage 4's c_i before its clamp.
+std::int64_t w_r_of_q(const UnitModel& m, std::int64_t s2, std::int64_t q);
+std::int64_t c_unclamped(const UnitModel& m, std::int64_t w);
 VectorSource list_source(std::vector<Vector> vs);
 
 // lobefx cosim: J jobs of `vectors / J` random vectors each, job j seeded
@@ -142,6 +179,8 @@ struct CosimOptions {
   double stall = 0;
   double gap = 0;
   int jobs = 1;
+  // Both are checked before the run: a given path that cannot be created
+  // is an error (std::runtime_error naming it).
   std::string trace_file;      // job 0 only
   std::string mismatch_trace;  // default: lobefx_cosim_<config>_mismatch.fst
   int rand_reset = 0;
@@ -151,6 +190,10 @@ struct CosimOptions {
   // golden model and a factory of harnesses; unset: `config` names it.
   std::shared_ptr<const UnitModel> model;
   std::function<std::unique_ptr<Harness>()> make_harness;
+  // All jobs together, every progress_interval seconds (none for a run
+  // shorter than that).
+  ProgressFn progress;
+  double progress_interval = 2.0;
 };
 struct CosimResult {
   std::string config;

@@ -1,10 +1,16 @@
 #pragma once
 // The harness template: one instantiation per verilated configuration
 // (cosim_<name>.cpp includes its Vlobefx_<name>.h and this file).
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <verilated.h>
 #include <verilated_fst_c.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <stdexcept>
 #include <cstdint>
 #include <deque>
 #include <memory>
@@ -33,6 +39,23 @@ inline std::uint64_t threshold_of(double p) {
   if (p <= 0) return 0;
   if (p >= 1) return ~std::uint64_t{0};
   return static_cast<std::uint64_t>(p * 18446744073709551616.0);
+}
+
+// "" when a file can be written at path (created if absent, then removed
+// again; an existing file is left as it is), else why not.
+inline std::string cannot_create(const std::string& path) {
+  struct stat st{};
+  const bool existed = ::stat(path.c_str(), &st) == 0;
+  if (existed && S_ISDIR(st.st_mode)) return "it is a directory";
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return std::strerror(errno);
+  ::close(fd);
+  if (!existed) ::unlink(path.c_str());
+  return "";
+}
+inline void check_creatable(const std::string& path, const char* what) {
+  if (const std::string why = cannot_create(path); !why.empty())
+    throw std::runtime_error(std::string("cannot create the ") + what + " " + path + ": " + why);
 }
 
 struct Expected {
@@ -120,8 +143,12 @@ class HarnessT final : public Harness {
   int latency() const override { return latency_; }
 
   RunResult run(const VectorSource& src, const Reference& ref, const RunOptions& o) override {
+    if (!o.trace_file.empty()) check_creatable(o.trace_file, "trace file");
     RunResult r = run_once(src, ref, o, nullptr, 0, 0, nullptr);
-    if (r.first && !o.mismatch_trace.empty()) {
+    if (r.first && !o.mismatch_trace.empty() && !cannot_create(o.mismatch_trace).empty()) {
+      r.first->rtl_stages = "(not captured: cannot create the mismatch trace " + o.mismatch_trace + ": " +
+                            cannot_create(o.mismatch_trace) + ")\n";
+    } else if (r.first && !o.mismatch_trace.empty()) {
       // Replay (deterministic) with a waveform around the first mismatch and
       // the RTL's stage outputs of the failing vector captured.
       const std::uint64_t c = r.first->cycle, w = static_cast<std::uint64_t>(o.trace_window);
@@ -129,6 +156,7 @@ class HarnessT final : public Harness {
       RtlStages st;
       RunOptions ro = o;
       ro.trace_file.clear();
+      ro.progress = nullptr;
       run_once(src, ref, ro, &o.mismatch_trace, from, c + w, &st, r.first->index);
       r.first->trace_file = o.mismatch_trace;
       r.first->rtl_stages = st.str();
@@ -247,6 +275,9 @@ class HarnessT final : public Harness {
     auto* root = top.rootp;
     bool stop = false;
 
+    // Progress: the clock is read every 4096 cycles (not on a replay).
+    const bool report = o.progress && tr == nullptr;
+    auto last_report = t0;
     auto dump = [&](std::uint64_t t) {
       if (fst && (!window || (cycle >= from && cycle <= to))) fst->dump(t);
     };
@@ -374,6 +405,17 @@ class HarnessT final : public Harness {
         }
       }
       ++cycle;
+      if (report && (cycle & 4095) == 0) {
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last_report).count() >= o.progress_interval) {
+          last_report = now;
+          Progress p;
+          p.done = r.vectors;
+          p.total = o.progress_total;
+          p.seconds = std::chrono::duration<double>(now - t0).count();
+          o.progress(p);
+        }
+      }
       if (window && cycle > to) stop = true;
       if (src_done && !have && reset_left == 0) {
         // Drain: wait for what is expected (at most max_idle_cycles without an

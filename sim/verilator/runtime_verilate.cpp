@@ -1,9 +1,12 @@
 #include "runtime_verilate.hpp"
 
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <fcntl.h>
+
+#include <csignal>
 
 #include <algorithm>
 #include <atomic>
@@ -12,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -40,8 +44,11 @@ void write_file(const fs::path& p, const std::string& text) {
 // FNV-1a, 64 bits: stable across runs and builds (std::hash need not be).
 struct Fnv {
   std::uint64_t h = 0xcbf29ce484222325ULL;
+  void bytes(const char* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(p[i])) * 0x100000001b3ULL;
+  }
   void add(const std::string& s) {
-    for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
+    bytes(s.data(), s.size());
     h = (h ^ 0xff) * 0x100000001b3ULL;  // separator: ("ab","c") != ("a","bc")
   }
   std::string hex() const {
@@ -61,7 +68,15 @@ std::vector<fs::path> files_with(const fs::path& dir, const std::string& ext) {
 
 // hdl/*.sv (Verilator resolves modules across files in any order; only the
 // package must come first on its command line).
-std::vector<fs::path> hdl_sources() { return files_with(LOBEFX_RT_HDL_DIR, ".sv"); }
+std::vector<fs::path> hdl_sources() {
+  const fs::path dir = hdl_dir();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw std::runtime_error("the HDL source directory " + dir.string() + " does not exist (LOBEFX_HDL_DIR?)");
+  auto v = files_with(dir, ".sv");
+  if (v.empty()) throw std::runtime_error("no .sv files in the HDL source directory " + dir.string());
+  return v;
+}
 
 std::string quote_cmd(const std::vector<std::string>& argv) {
   std::string s;
@@ -149,11 +164,172 @@ std::string cache_key(const UnitModel& model, const std::string& name, const fs:
 
 std::atomic<unsigned> build_counter{0};
 
+constexpr const char* kManifest = "MANIFEST";
+constexpr const char* kManifestHead = "lobefx cache manifest 1";
+
+// A file's size and FNV-1a hash, read in chunks (harness.so is a few MB).
+struct FileSum {
+  std::uintmax_t size = 0;
+  std::string hash;
+};
+FileSum sum_file(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot read " + p.string());
+  Fnv h;
+  FileSum s;
+  std::vector<char> buf(1 << 20);
+  while (f) {
+    f.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    const auto n = static_cast<std::size_t>(f.gcount());
+    h.bytes(buf.data(), n);
+    s.size += n;
+  }
+  s.hash = h.hex();
+  return s;
+}
+
+// The files of an entry that a loaded unit uses: the harness, and rtl/ (its
+// package and tables: the verilated model reads the tables when it is
+// constructed, and `run` synthesises rtl/).
+std::vector<std::string> entry_files(const fs::path& entry) {
+  std::vector<std::string> v = {"harness.so"};
+  for (const auto& p : [&] {
+         std::vector<fs::path> r;
+         for (const auto& e : fs::directory_iterator(entry / "rtl"))
+           if (e.is_regular_file()) r.push_back(e.path());
+         std::sort(r.begin(), r.end());
+         return r;
+       }())
+    v.push_back("rtl/" + p.filename().string());
+  return v;
+}
+
+// Written last, into the private build directory, before it is published.
+void write_manifest(const fs::path& dir) {
+  std::string text = std::string(kManifestHead) + "\n";
+  for (const auto& rel : entry_files(dir)) {
+    const FileSum s = sum_file(dir / rel);
+    text += std::to_string(s.size) + " " + s.hash + " " + rel + "\n";
+  }
+  text += "end\n";  // a manifest cut short has no end line
+  write_file(dir / (std::string(kManifest) + ".tmp"), text);
+  fs::rename(dir / (std::string(kManifest) + ".tmp"), dir / kManifest);
+}
+
+// An exclusive lock on the cache directory for the moments that change an
+// entry (publishing one, moving a damaged one aside), so that a process that
+// finds an entry damaged cannot move aside the valid one another process has
+// just published in its place.
+class CacheLock {
+ public:
+  explicit CacheLock(const fs::path& cache) {
+    fd_ = ::open((cache / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot open the cache lock " + (cache / ".lock").string());
+    while (flock(fd_, LOCK_EX) != 0) {
+      if (errno != EINTR) {
+        ::close(fd_);
+        throw std::runtime_error("cannot lock " + (cache / ".lock").string());
+      }
+    }
+  }
+  ~CacheLock() { ::close(fd_); }  // closing releases the lock
+  CacheLock(const CacheLock&) = delete;
+  CacheLock& operator=(const CacheLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// A private directory name in the cache: .<kind>-<pid>-<n>.
+fs::path private_dir(const fs::path& cache, const char* kind) {
+  return cache / ("." + std::string(kind) + "-" + std::to_string(getpid()) + "-" + std::to_string(build_counter++));
+}
+
+// Moves an entry aside (under the lock) and removes it.
+void discard_entry(const fs::path& cache, const fs::path& entry) {
+  const fs::path aside = private_dir(cache, "stale");
+  std::error_code ec;
+  fs::rename(entry, aside, ec);
+  if (!ec) fs::remove_all(aside, ec);
+}
+
 }  // namespace
+
+std::string hdl_dir() {
+  if (const char* e = std::getenv("LOBEFX_HDL_DIR"); e && *e) return e;
+  return LOBEFX_RT_HDL_DIR;
+}
 
 std::string default_cache_dir() {
   if (const char* e = std::getenv("LOBEFX_CACHE_DIR"); e && *e) return e;
   return LOBEFX_RT_DEFAULT_CACHE;
+}
+
+std::string check_cache_entry(const std::string& entry_dir) {
+  const fs::path entry(entry_dir);
+  std::error_code ec;
+  if (!fs::is_directory(entry, ec)) return "no such entry";
+  std::ifstream f(entry / kManifest);
+  if (!f) return std::string("no ") + kManifest + " (an unfinished or older entry)";
+  std::string line;
+  if (!std::getline(f, line) || line != kManifestHead) return std::string(kManifest) + " is not a manifest";
+  bool ended = false, harness = false;
+  while (std::getline(f, line)) {
+    if (line == "end") {
+      ended = true;
+      break;
+    }
+    std::istringstream ls(line);
+    std::uintmax_t size = 0;
+    std::string hash, rel;
+    if (!(ls >> size >> hash) || !std::getline(ls >> std::ws, rel) || rel.empty() ||
+        rel.find("..") != std::string::npos)
+      return std::string(kManifest) + " has a bad line: " + line;
+    const fs::path p = entry / rel;
+    if (!fs::is_regular_file(p, ec)) return rel + " is missing";
+    const std::uintmax_t got = fs::file_size(p, ec);
+    if (ec) return rel + ": cannot read its size";
+    if (got != size)
+      return rel + " has " + std::to_string(got) + " bytes, the manifest says " + std::to_string(size);
+    try {
+      if (sum_file(p).hash != hash) return rel + " differs from the manifest's hash";
+    } catch (const std::exception&) {
+      return rel + " cannot be read";
+    }
+    harness = harness || rel == "harness.so";
+  }
+  if (!ended) return std::string(kManifest) + " is cut short";
+  if (!harness) return std::string(kManifest) + " does not list harness.so";
+  return "";
+}
+
+std::size_t remove_stale_builds(const std::string& cache_dir) {
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (fs::directory_iterator it(cache_dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    std::string rest;
+    for (const char* kind : {".build-", ".stale-"})
+      if (name.rfind(kind, 0) == 0) rest = name.substr(std::char_traits<char>::length(kind));
+    const auto dash = rest.find('-');
+    if (rest.empty() || dash == 0 || dash == std::string::npos ||
+        rest.find_first_not_of("0123456789") != dash)
+      continue;
+    long long pid = 0;
+    try {
+      pid = std::stoll(rest.substr(0, dash));
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (pid <= 0 || pid > std::numeric_limits<pid_t>::max() || pid == getpid()) continue;
+    // Only a directory whose process is gone: a live one may still be building.
+    if (kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) {
+      std::error_code rec;
+      fs::remove_all(it->path(), rec);
+      if (!rec) ++removed;
+    }
+  }
+  return removed;
 }
 
 std::unique_ptr<Harness> VerilatedUnit::make_harness() const {
@@ -167,13 +343,16 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
   std::error_code ec;
   fs::create_directories(cache, ec);
   if (ec) throw std::runtime_error("cannot create the cache directory " + cache.string() + ": " + ec.message());
+  if (const std::size_t n = remove_stale_builds(cache.string()); n > 0 && o.progress)
+    o.progress("removed " + std::to_string(n) + " unfinished build" + (n > 1 ? "s" : "") + " of processes that are gone from " +
+               cache.string());
 
   // Emit into a private temporary directory first: the key needs the tables.
-  const fs::path tmp = cache / (".build-" + std::to_string(getpid()) + "-" +
-                                std::to_string(build_counter++));
+  const fs::path tmp = private_dir(cache, "build");
   fs::remove_all(tmp);
   fs::create_directories(tmp / "rtl");
   const RtlFiles emitted = emit_rtl(*model, o.name, (tmp / "rtl").string());
+  const std::vector<fs::path> sources = hdl_sources();
   const std::string key = cache_key(*model, o.name, tmp / "rtl");
   const fs::path entry = fs::absolute(cache / key);
   const std::string prefix = "Vlobefx_" + key;
@@ -183,7 +362,20 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
   unit->model_ = model;
   unit->dir_ = entry.string();
   unit->name_ = o.name;
-  unit->from_cache_ = fs::exists(so);
+  const bool present = fs::exists(entry, ec);
+  std::string damage = present ? check_cache_entry(entry.string()) : "no such entry";
+  if (present && !damage.empty()) {
+    if (o.progress) o.progress("the cache entry " + entry.string() + " is damaged (" + damage + "): rebuilding it");
+    CacheLock lock(cache);
+    // Another process may have rebuilt it meanwhile: only a still damaged
+    // entry is moved aside.
+    damage = check_cache_entry(entry.string());
+    if (!damage.empty()) {
+      unit->damaged_ = damage;
+      discard_entry(cache, entry);
+    }
+  }
+  unit->from_cache_ = damage.empty();
   if (unit->from_cache_) {
     fs::remove_all(tmp);
   } else {
@@ -203,7 +395,7 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
                                    "-MAKEFLAGS", std::string("CXX=") + LOBEFX_RT_CXX +
                                        " OPT_FAST=-O2 OPT_SLOW=-O1 OPT_GLOBAL=-O2",
                                    emitted.package};
-    for (const auto& p : hdl_sources()) {
+    for (const auto& p : sources) {
       fs::copy_file(p, rtl / p.filename(), fs::copy_options::overwrite_existing);
       vl.push_back((rtl / p.filename()).string());
     }
@@ -227,11 +419,16 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
                          (tmp / "vl" / (prefix + "__ALL.a")).string(),
                          "-o", (tmp / "harness.so").string()});
     run_tool("the harness build (" + std::string(LOBEFX_RT_CXX) + ")", cc, tmp / "harness.log");
+    write_manifest(tmp);
     // Publish: the first complete build of a key wins; a concurrent one
-    // that loses the race drops its copy and uses the winner's.
+    // that loses the race drops its copy and uses the winner's. Under the
+    // lock, an entry that is there is either valid (keep it) or damaged
+    // since it was checked (replace it).
+    CacheLock lock(cache);
+    if (fs::exists(entry, ec) && !check_cache_entry(entry.string()).empty()) discard_entry(cache, entry);
     fs::rename(tmp, entry, ec);
     if (ec) {
-      if (!fs::exists(so))
+      if (!check_cache_entry(entry.string()).empty())
         throw std::runtime_error("cannot move " + tmp.string() + " to " + entry.string() + ": " + ec.message());
       fs::remove_all(tmp);
     }
