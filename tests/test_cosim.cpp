@@ -206,9 +206,11 @@ TEST(CosimCorners, EverySaturationAndClampIsReachedInTheNamedConfigs) {
   }
 }
 
+// The example scenes and the mutation run's dot-mode plan (sim/mutation).
 TEST(CosimCorners, EverySaturationAndClampIsReachedInTheExampleScenePlans) {
-  for (const char* scene : {"glossy", "mixed", "glossmap", "glossmap-mixed", "extreme"}) {
-    const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + scene + ".toml"), {300, 1});
+  const std::string dir = LOBEFX_SCENE_DIR;
+  for (const std::string scene : {"glossy", "mixed", "glossmap", "glossmap-mixed", "extreme", "../mutation/dot"}) {
+    const Plan p = derive_plan(load_scene(dir + "/" + scene + ".toml"), {300, 1});
     const UnitModel m(p.cfg);
     expect_every_clamp_reached(m, directed_vectors(m), scene);
   }

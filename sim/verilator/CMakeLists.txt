@@ -124,3 +124,14 @@ target_include_directories(lobefx_cosim SYSTEM PUBLIC ${VL_INC} ${VL_INC}/vltstd
 target_compile_definitions(lobefx_cosim PUBLIC VM_TRACE=1 VM_TRACE_FST=1 VM_TRACE_VCD=0 VM_COVERAGE=0 VM_SC=0)
 find_package(ZLIB REQUIRED)
 target_link_libraries(lobefx_cosim PUBLIC lobefx_core ${_vl_archives} ZLIB::ZLIB Threads::Threads ${CMAKE_DL_LIBS})
+
+# The mutation run over hdl/ (sim/mutation/mutate.py): single-point mutants of
+# the RTL, each verilated at run time (LOBEFX_HDL_DIR) and co-simulated with
+# the directed corners on four scene plans; fails when a mutant that can
+# change behaviour survives. About 10 minutes on two cores: label slow.
+find_program(LOBEFX_PYTHON3 python3)
+if(LOBEFX_PYTHON3)
+  add_test(NAME mutation_hdl
+    COMMAND ${LOBEFX_PYTHON3} ${PROJECT_SOURCE_DIR}/sim/mutation/mutate.py --lobefx $<TARGET_FILE:lobefx> -j 2)
+  set_tests_properties(mutation_hdl PROPERTIES LABELS slow TIMEOUT 3600)
+endif()

@@ -380,7 +380,8 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
     fs::remove_all(tmp);
   } else {
     // A failed build's directory stays, with the logs its error names.
-    if (o.progress) o.progress("verilating the unit into " + entry.string() + " (cache miss) ...");
+    if (o.progress)
+      o.progress("verilating the unit into " + entry.string() + (unit->damaged_.empty() ? " (cache miss)" : "") + " ...");
     // The package names the tables where they will live: in the entry.
     const fs::path rtl = tmp / "rtl";
     RtlFiles final_paths{"", (entry / "rtl" / "lobefx_r.memh").string(),
