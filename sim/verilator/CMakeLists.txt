@@ -128,7 +128,8 @@ target_link_libraries(lobefx_cosim PUBLIC lobefx_core ${_vl_archives} ZLIB::ZLIB
 # The mutation run over hdl/ (sim/mutation/mutate.py): single-point mutants of
 # the RTL, each verilated at run time (LOBEFX_HDL_DIR) and co-simulated with
 # the directed corners on four scene plans; fails when a mutant that can
-# change behaviour survives. About 10 minutes on two cores: label slow.
+# change behaviour survives. About 22 minutes with two jobs on the shared
+# machine: label slow.
 find_program(LOBEFX_PYTHON3 python3)
 if(LOBEFX_PYTHON3)
   add_test(NAME mutation_hdl
