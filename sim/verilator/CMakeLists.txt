@@ -128,11 +128,15 @@ target_link_libraries(lobefx_cosim PUBLIC lobefx_core ${_vl_archives} ZLIB::ZLIB
 # The mutation run over hdl/ (sim/mutation/mutate.py): single-point mutants of
 # the RTL, each verilated at run time (LOBEFX_HDL_DIR) and co-simulated with
 # the directed corners on four scene plans; fails when a mutant that can
-# change behaviour survives. About 22 minutes with two jobs on the shared
-# machine: label slow.
+# change behaviour survives. The whole run (about 22 minutes with two jobs)
+# is a sweep, run by hand: `cmake --build build --target mutation`. CTest
+# runs the tool on the one mutant the directed corners were added for (q's
+# saturation dropped), which must be killed.
 find_program(LOBEFX_PYTHON3 python3)
 if(LOBEFX_PYTHON3)
-  add_test(NAME mutation_hdl
-    COMMAND ${LOBEFX_PYTHON3} ${PROJECT_SOURCE_DIR}/sim/mutation/mutate.py --lobefx $<TARGET_FILE:lobefx> -j 2)
-  set_tests_properties(mutation_hdl PROPERTIES LABELS slow TIMEOUT 3600)
+  set(_mutate ${LOBEFX_PYTHON3} ${PROJECT_SOURCE_DIR}/sim/mutation/mutate.py --lobefx $<TARGET_FILE:lobefx>)
+  add_custom_target(mutation COMMAND ${_mutate} -j 2 DEPENDS lobefx USES_TERMINAL
+    COMMENT "Mutation run over hdl/ (about 22 minutes)")
+  add_test(NAME mutation_hdl_q_saturation COMMAND ${_mutate} --only q-no-saturation)
+  set_tests_properties(mutation_hdl_q_saturation PROPERTIES LABELS rtl TIMEOUT 900)
 endif()
