@@ -37,6 +37,18 @@ std::int64_t n_code_of(const UnitModel& planned, const PlannedMaterial& m) {
   return m.per_pixel ? planned.quantize_n(m.n) : 0;
 }
 
+// Runs f for material m; an error from it names the material.
+template <class F>
+void naming(const PlannedMaterial& m, F f) {
+  try {
+    f();
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw std::runtime_error("material '" + m.name + "': " + e.what());
+  }
+}
+
 }  // namespace
 
 std::vector<ErrorRuntimeSample> error_runtime_samples(const Plan& plan, const UnitModel& planned,
@@ -44,9 +56,11 @@ std::vector<ErrorRuntimeSample> error_runtime_samples(const Plan& plan, const Un
   std::vector<ErrorRuntimeSample> out;
   for (std::size_t mi = 0; mi < plan.materials.size(); ++mi) {
     const PlannedMaterial& m = plan.materials[mi];
-    const std::int64_t nc = n_code_of(planned, m);
-    for (const auto& p : lobe_samples(m.n, m.k, opt.samples, kSampleSeed))
-      out.push_back({planned.quantize(p.N, p.H), static_cast<std::uint32_t>(mi), nc});
+    naming(m, [&] {
+      const std::int64_t nc = n_code_of(planned, m);
+      for (const auto& p : lobe_samples(m.n, m.k, opt.samples, kSampleSeed))
+        out.push_back({planned.quantize(p.N, p.H), static_cast<std::uint32_t>(mi), nc});
+    });
   }
   return out;
 }
@@ -55,7 +69,7 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
   std::vector<ErrorRuntimeRow> rows;
   const UnitCost cost = plan.cost;
   const UnitModel planned(plan.cfg);  // built once: its tables take MPFR time
-  for (std::size_t mi = 0; mi < plan.materials.size(); ++mi) {
+  for (std::size_t mi = 0; mi < plan.materials.size(); ++mi) naming(plan.materials[mi], [&] {
     const PlannedMaterial& m = plan.materials[mi];
     const auto pairs = lobe_samples(m.n, m.k, opt.samples, kSampleSeed);
     std::vector<double> xs, fb, fm;
@@ -66,6 +80,7 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
     }
     auto row = [&](std::string ev, std::string variant, const std::function<double(std::size_t)>& f,
                    double cycles, long long bits) {
+      if (opt.cancelled && opt.cancelled()) throw Cancelled();
       ErrorRuntimeRow r;
       r.material = m.name;
       r.n = m.n;
@@ -89,18 +104,21 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
     row("F_mod", "double", [&](std::size_t i) { return f_mod(xs[i], n, k); }, 0, 0);
     row("schlick", "double", [&](std::size_t i) { return schlick(std::cos(xs[i]), n); }, 0, 0);
 
-    // The unit at the plan's internal widths, several input widths, both modes.
+    // The unit at the plan's internal widths, several input widths, both
+    // modes; the material as the plan has it (its normalise switch, its n
+    // range), so that a variant never quantizes a coef the plan's unit has not.
     for (AngleMode mode : {AngleMode::chord, AngleMode::dot})
       for (int b : opt.input_bits) {
         UnitConfig c = plan.cfg;
         c.mode = mode;
         c.input_bits = b;
-        c.materials = {{n, k}};
+        c.materials = {m.spec()};
         const UnitModel unit(c);
+        const std::int64_t vnc = n_code_of(unit, m);
         std::vector<InputCodes> codes;
         for (const auto& p : pairs) codes.push_back(unit.quantize(p.N, p.H));
         row("fixed", std::string(name(mode)) + " B=" + std::to_string(b),
-            [&](std::size_t i) { return unit.y_value(unit.eval(codes[i], 0).y); }, 1,
+            [&](std::size_t i) { return unit.y_value(unit.eval(codes[i], 0, vnc).y); }, 1,
             cost.r_table_bits + cost.c_table_bits);
       }
 
@@ -129,7 +147,7 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
       r.cpu_ns = opt.rtl_ns_per_eval;
       rows.push_back(r);
     }
-  }
+  });
   // The hardware rows at the estimated clock (one result per cycle).
   if (opt.clock_mhz > 0)
     for (auto& r : rows)

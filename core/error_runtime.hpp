@@ -6,6 +6,7 @@
 // estimated clock. The RTL's row is the verilated unit of the plan: its
 // outputs are the plan's model's bits (the caller co-simulates the very
 // samples to make sure), its CPU time the simulator's, measured by the caller.
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -38,6 +39,8 @@ struct ErrorRuntimeOptions {
   // ns per evaluation on this CPU (its errors are the plan's model's).
   double rtl_ns_per_eval = 0;
   double clock_mhz = 0;  // > 0: hw_ns of every hardware row
+  // Polled before every row; true stops error_runtime with Cancelled.
+  std::function<bool()> cancelled = nullptr;
 };
 
 // The samples error_runtime uses, every material's in order, as the plan's
@@ -52,6 +55,7 @@ struct ErrorRuntimeSample {
 std::vector<ErrorRuntimeSample> error_runtime_samples(const Plan& plan, const UnitModel& planned,
                                                       const ErrorRuntimeOptions& opt = {});
 
+// A failure names its material ("material 'name': ...").
 std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeOptions& opt = {});
 void write_error_runtime_csv(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows);
 // The same rows as a JSON array of objects with the CSV's keys.

@@ -72,7 +72,31 @@ std::string per_pixel_names(const std::vector<PlannedMaterial>& ms) {
     }
   return s;
 }
+std::string fmt_g(double v) {  // 3 digits, whole numbers of ulps in full
+  char b[32];
+  std::snprintf(b, sizeof b, std::abs(v) >= 1000 && std::abs(v) < 1e9 ? "%.0f" : "%.3g", v);
+  return b;
+}
+
+// "material 'name': " before a message that does not name the material yet.
+std::string for_material(const std::string& name, const char* what) {
+  return "material '" + name + "': " + what;
+}
+
 }  // namespace
+
+std::string PlanWarning::text() const {
+  std::string s = "material '" + material + "': end-to-end error " + fmt_g(e2e_max_ulp) +
+                  " ulp" + (e2e_max_ulp >= range_ulp ? " (the whole output range)" : "") + ", more than " + fmt_g(kWarnFactor) + " x accuracy_ulps = " + fmt_g(limit_ulp) +
+                  " ulp; cause: " + cause + "; fix: ";
+  if (fix_input_bits > 0)
+    s += fix + " (end-to-end " + fmt_g(fix_e2e_max_ulp) + " ulp, within 2 x accuracy_ulps = " +
+         fmt_g(goal_ulp) + ")";
+  else
+    s += "none found: no input_bits <= 30 brings it within " + fmt_g(goal_ulp) + " ulp (" +
+         fix_angle + " mode at 30 bits: " + fmt_g(fix_e2e_max_ulp) + " ulp)";
+  return s;
+}
 
 Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   Plan p;
@@ -150,14 +174,27 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   };
   std::size_t samples = opt.samples;
   std::uint64_t seed = opt.seed;
+  auto poll = [&] {
+    if (opt.cancelled && opt.cancelled()) throw Cancelled();
+  };
+  // Material m alone on model; a failure names the material.
+  auto analyse_at = [&](const PlannedMaterial& m, const UnitModel& model, std::size_t n_samples,
+                        std::uint64_t s) {
+    try {
+      return analyse(model, m.spec(), n_samples, s);
+    } catch (const std::exception& e) {
+      throw PlanError(scene.file + ": " + for_material(m.name, e.what()));
+    }
+  };
   auto trial = [&](const Widths& w) {
+    poll();
     const UnitConfig c = config_for(w);
     c.validate();
     const UnitModel model(c);
     WidthTrial t{w.in_bits, w.guard, c.r_addr_bits, c.c_addr_bits, 0, 0, 0, true};
     std::vector<QuantStats> stats;
     for (const auto& m : p.materials) {
-      stats.push_back(analyse(model, m.spec(), samples, seed));
+      stats.push_back(analyse_at(m, model, samples, seed));
       t.datapath_max_ulp = std::max(t.datapath_max_ulp, stats.back().datapath_max_ulp);
       t.arith_max_ulp = std::max(t.arith_max_ulp, stats.back().arith_max_ulp);
       t.e2e_max_ulp = std::max(t.e2e_max_ulp, stats.back().e2e_max_ulp);
@@ -208,9 +245,91 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   const int guard = w.guard;
   p.guard_bits = guard;
   p.cfg = config_for(w);
-  for (const auto& m : p.materials) p.cfg.materials.push_back(m.spec());
+  // Each material's constants in the final unit, checked one by one so that
+  // a failure names the material.
+  for (const auto& m : p.materials) {
+    try {
+      quantize_material(p.cfg, m.spec());
+    } catch (const std::exception& e) {
+      throw PlanError(scene.file + ": " + for_material(m.name, e.what()));
+    }
+    p.cfg.materials.push_back(m.spec());
+  }
   p.cfg.validate();
   p.cost = unit_cost(p.cfg, p.materials.size());
+
+  // Materials the plan does not serve. Their cause and the cheapest fix are
+  // measured with the model at this plan's internal widths: the end-to-end
+  // error at other input widths and, for dot mode, in chord mode (the
+  // search's samples, a seed of their own).
+  const double limit = kWarnFactor * target, goal = 2 * target;
+  constexpr int kInputBitsTop = 30;  // UnitConfig's limit
+  auto e2e_at = [&](const PlannedMaterial& m, AngleMode md, int bits) {
+    poll();
+    Widths t = w;
+    t.in_bits = bits;
+    UnitConfig c = config_for(t);
+    c.mode = md;
+    return analyse_at(m, UnitModel(c), opt.samples, opt.seed + 2).e2e_max_ulp;
+  };
+  // The narrowest input in [lo, 30] that meets the goal in mode md (the error
+  // falls with every input bit: a bisection), 0 when even 30 bits do not;
+  // e2e gets the error there (or at 30 bits).
+  auto narrowest = [&](const PlannedMaterial& m, AngleMode md, int lo, double& e2e) {
+    e2e = e2e_at(m, md, kInputBitsTop);
+    if (e2e > goal) return 0;
+    int hi = kInputBitsTop;
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      const double e = e2e_at(m, md, mid);
+      if (e <= goal)
+        hi = mid, e2e = e;
+      else
+        lo = mid + 1;
+    }
+    return hi;
+  };
+  for (std::size_t i = 0; i < p.materials.size(); ++i) {
+    const PlannedMaterial& m = p.materials[i];
+    if (!(p.stats[i].e2e_max_ulp > limit)) continue;
+    PlanWarning wn;
+    wn.material = m.name;
+    wn.e2e_max_ulp = p.stats[i].e2e_max_ulp;
+    wn.limit_ulp = limit;
+    wn.goal_ulp = goal;
+    wn.range_ulp = std::ldexp(1.0, scene.output_bits);
+    const int bits = p.cfg.input_bits;
+    const std::string narrow = "input_bits = " + std::to_string(bits) + " is too narrow for n = " +
+                               format_double(m.n);
+    const bool dot = mode == AngleMode::dot;
+    const double chord_same = dot ? e2e_at(m, AngleMode::chord, bits) : wn.e2e_max_ulp;
+    if (dot && 2 * chord_same < wn.e2e_max_ulp) {
+      wn.cause = "dot mode's length error (2 - 2 N.H carries the quantized inputs' length error "
+                 "into q; chord mode at the same input_bits: " + fmt_g(chord_same) + " ulp)";
+      if (chord_same > goal) wn.cause += ", and the input width (" + narrow + " in chord mode too)";
+    } else {
+      wn.cause = "the input width (" + narrow +
+                 ": the quantized inputs' direction error; the datapath itself is within " +
+                 fmt_g(p.stats[i].datapath_max_ulp) + " ulp)";
+    }
+    // The cheapest fix: the fewest input bits; at equal width the scene's own mode.
+    double e_same = 0, e_chord = 0;
+    const int b_same = narrowest(m, mode, bits + 1, e_same);
+    const int b_chord = dot ? narrowest(m, AngleMode::chord, bits, e_chord) : 0;
+    const bool to_chord = b_chord > 0 && (b_same == 0 || b_chord < b_same);
+    if (to_chord || b_same > 0) {
+      wn.fix_angle = name(to_chord ? AngleMode::chord : mode);
+      wn.fix_input_bits = to_chord ? b_chord : b_same;
+      wn.fix_e2e_max_ulp = to_chord ? e_chord : e_same;
+      wn.fix = (to_chord ? "angle = \"chord\", " : "") + std::string("input_bits = ") +
+               std::to_string(wn.fix_input_bits);
+    } else {  // none: report the better mode at the widest input
+      const bool chord_better = dot && e_chord < e_same;
+      wn.fix_angle = name(chord_better ? AngleMode::chord : mode);
+      wn.fix_e2e_max_ulp = chord_better ? e_chord : e_same;
+    }
+    p.warnings.push_back(std::move(wn));
+  }
 
   const bool one = p.materials.size() == 1;
   p.stages = {

@@ -2,6 +2,7 @@
 // A plan: the unit built for one scene and nothing more. Derived from the
 // scene's materials and accuracy target; its UnitConfig drives both the C++
 // model and the RTL.
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,6 +18,13 @@ namespace lobefx {
 class PlanError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// Work stopped on request (PlanOptions::cancelled and the like): not an error
+// of the scene.
+class Cancelled : public std::runtime_error {
+ public:
+  Cancelled() : std::runtime_error("interrupted") {}
 };
 
 struct PlannedMaterial {
@@ -49,6 +57,28 @@ struct WidthTrial {
   bool meets;
 };
 
+// A material whose end-to-end error (against F_mod of the exact vectors) is
+// more than kWarnFactor x accuracy_ulps: the plan cannot serve its purpose
+// for it. The error's cause and the cheapest change of the scene that brings
+// it within 2 x accuracy_ulps (what the width search asks of a free input
+// width), both measured with the model, not guessed.
+inline constexpr double kWarnFactor = 4;
+struct PlanWarning {
+  std::string material;
+  double e2e_max_ulp = 0;   // at the plan's widths (its confirmation samples)
+  double limit_ulp = 0;     // kWarnFactor x accuracy_ulps
+  std::string cause;        // the input width, dot mode's length error, or both
+  std::string fix;          // the change as scene keys with its figure ("" none found)
+  // The fix's figures: angle and input_bits of the scene that meets it, and
+  // its end-to-end error (fix_input_bits 0: no input_bits <= 30 does).
+  std::string fix_angle;
+  int fix_input_bits = 0;
+  double fix_e2e_max_ulp = 0;
+  double goal_ulp = 0;      // what the fix meets: 2 x accuracy_ulps
+  double range_ulp = 0;     // the output's whole range, 2^output_bits ulp
+  std::string text() const; // one line: material, figure, cause, fix
+};
+
 struct Plan {
   Scene scene;
   UnitConfig cfg;                 // materials in scene order
@@ -59,11 +89,14 @@ struct Plan {
   std::vector<WidthTrial> trials; // the width search, in order tried
   std::vector<QuantStats> stats;  // per material, at the chosen widths
   UnitCost cost;
+  std::vector<PlanWarning> warnings;  // materials the plan does not serve
 };
 
 struct PlanOptions {
   std::size_t samples = 2000;  // per material and width trial
   std::uint64_t seed = 1;      // the search's; seed + 1 for the confirmation
+  // Polled between width trials; true stops the plan with Cancelled.
+  std::function<bool()> cancelled = nullptr;
 };
 // The chosen widths are confirmed on this many times opt.samples, fresh samples.
 inline constexpr std::size_t kConfirmFactor = 8;

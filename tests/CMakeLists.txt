@@ -56,7 +56,9 @@ target_link_libraries(test_cli_cosim PRIVATE lobefx_cli)
 target_compile_definitions(test_cli_cosim PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
 lobefx_test(test_run test_run.cpp)
 target_link_libraries(test_run PRIVATE lobefx_cli)
-target_compile_definitions(test_run PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
+target_compile_definitions(test_run PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes"
+  LOBEFX_BIN="$<TARGET_FILE:lobefx>")  # run as a process, to be sent SIGINT
+add_dependencies(test_run lobefx)
 # Units verilated at run time (the first run of a plan builds it: label rtl).
 add_executable(test_runtime_verilate test_runtime_verilate.cpp)
 target_link_libraries(test_runtime_verilate PRIVATE lobefx_cosim GTest::gtest_main)

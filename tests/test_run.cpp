@@ -1,18 +1,34 @@
 // The main job on the built-in scene writes every report file; the table peer
-// is exact at its nodes; error against run time covers every evaluator.
+// is exact at its nodes; error against run time covers every evaluator. A
+// failed or interrupted run leaves the report directory as it was.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
 
 #include "cli_runner.hpp"
 #include "domain.hpp"
 #include "error_runtime.hpp"
+#include "normalisation.hpp"
 #include "peer_lut.hpp"
 #include "sphere_render.hpp"
 #include "unit_model.hpp"
+
+extern char** environ;
 
 namespace lobefx {
 namespace {
@@ -91,6 +107,53 @@ TEST(ErrorRuntime, PerPixelRowsUseTheirN) {
   EXPECT_LT(pic.stats[0].fixed_max_ulp, 2);
 }
 
+// A material without normalisation has coef 1 in every unit error against
+// run time builds, whatever its exact coef: chrome-trim's (n = 2000, k = 4) is
+// past the plan's coef range. At the plan's own input width and mode, a
+// variant row is the plan's unit bit for bit, per-pixel n included.
+TEST(ErrorRuntime, VariantsKeepThePlansMaterials) {
+  for (const char* scene : {"mixed", "glossmap-mixed"}) {
+    const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + scene + ".toml"), {300, 1});
+    if (std::string(scene) == "mixed") {
+      ASSERT_EQ(p.materials[3].name, "chrome-trim");
+      ASSERT_FALSE(p.materials[3].normalise);
+      ASSERT_GE(coef(2000, 4), std::ldexp(1.0, p.cfg.coef_int));  // so that the check means something
+    }
+    ErrorRuntimeOptions opt;
+    opt.samples = 300;
+    opt.timing_evals = 300;
+    opt.input_bits = {p.cfg.input_bits};
+    std::vector<ErrorRuntimeRow> rows;
+    ASSERT_NO_THROW(rows = error_runtime(p, opt)) << scene;
+    const std::string same = std::string(name(p.cfg.mode)) + " B=" + std::to_string(p.cfg.input_bits);
+    for (const auto& m : p.materials) {
+      const ErrorRuntimeRow *variant = nullptr, *plan = nullptr;
+      for (const auto& r : rows)
+        if (r.material == m.name && r.evaluator == "fixed") {
+          if (r.variant == same) variant = &r;
+          if (r.variant == "plan " + same) plan = &r;
+        }
+      ASSERT_TRUE(variant && plan) << scene << " " << m.name;
+      EXPECT_EQ(variant->max_err_fmod, plan->max_err_fmod) << scene << " " << m.name;
+      EXPECT_EQ(variant->max_err_blinn, plan->max_err_blinn) << scene << " " << m.name;
+    }
+  }
+}
+
+TEST(ErrorRuntime, AFailureNamesItsMaterial) {
+  Plan p = derive_plan(default_scene(), {300, 1});
+  p.materials[1].n = 10 * p.cfg.n_max;  // no unit of this plan takes it
+  ErrorRuntimeOptions opt;
+  opt.samples = 100;
+  opt.timing_evals = 100;
+  try {
+    error_runtime(p, opt);
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("material 'satin': ", 0), 0u) << e.what();
+  }
+}
+
 TEST(CliRun, BuiltInSceneWritesEveryReport) {
   const fs::path dir = fs::temp_directory_path() / "lobefx_test_run";
   fs::remove_all(dir);
@@ -139,6 +202,211 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.err.find("/nonexistent.toml"), std::string::npos);
   fs::remove_all(dir);
+}
+
+// Every regular file under dir by its path relative to dir, with its contents.
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) {
+      std::ifstream f(e.path(), std::ios::binary);
+      std::ostringstream s;
+      s << f.rdbuf();
+      files[fs::relative(e.path(), dir).string()] = s.str();
+    }
+  return files;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// The built-in scene with another frame (the same unit: a frame does not change the plan).
+fs::path scene_with_frame(const fs::path& dir, const std::string& file, int width, int height, int lights) {
+  std::string t(default_scene_text());
+  auto set = [&t](const std::string& from, const std::string& to) {
+    const auto at = t.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+  };
+  set("width = 1920", "width = " + std::to_string(width));
+  set("height = 1080", "height = " + std::to_string(height));
+  set("lights = 1", "lights = " + std::to_string(lights));
+  const fs::path p = dir / file;
+  std::ofstream(p) << t;
+  return p;
+}
+
+std::vector<std::string> run_args(const fs::path& scene, const fs::path& out) {
+  return {"run", scene.string(), "--out", out.string(), "--no-synth", "--samples", "300",
+          "--cosim-vectors", "500"};
+}
+
+// Names in dir other than the given ones (left-overs such as DIR.tmp-*).
+std::vector<std::string> others(const fs::path& dir, const std::set<std::string>& expected) {
+  std::vector<std::string> v;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (!expected.count(e.path().filename().string())) v.push_back(e.path().filename().string());
+  return v;
+}
+
+// A run that fails after writing its first reports (its unit cannot be
+// verilated: the cache directory is a file) leaves DIR as it was and its own
+// reports, with the error, in DIR.failed; DIR a file, or a directory of
+// something else, is refused before anything is written.
+TEST(CliRun, FailedRunLeavesTheReportUntouched) {
+  const fs::path root = fs::temp_directory_path() / "lobefx_test_run_failed";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  const fs::path dir = root / "rep", failed = root / "rep.failed", blocker = root / "not-a-dir";
+  std::ofstream(blocker) << "a file\n";
+  const fs::path small = scene_with_frame(root, "small.toml", 32, 16, 1);
+  const std::string mixed = std::string(LOBEFX_SCENE_DIR) + "/mixed.toml";
+  const std::string glossy = std::string(LOBEFX_SCENE_DIR) + "/glossy.toml";
+  auto failing = [&](const std::string& scene) {
+    auto a = run_args(scene, dir);
+    a.insert(a.end(), {"--cache-dir", blocker.string()});
+    return testing_cli::run(a);
+  };
+
+  // Into a DIR that does not exist yet: it still does not.
+  const auto r0 = failing(mixed);
+  EXPECT_EQ(r0.code, 1);
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_TRUE(fs::exists(failed / "plan.json"));
+  EXPECT_NE(slurp(failed / "error.txt").find(mixed + ": step 3 (co-simulation): "), std::string::npos)
+      << slurp(failed / "error.txt");
+
+  const auto good = testing_cli::run(run_args(small, dir));
+  ASSERT_EQ(good.code, 0) << good.err;
+  const auto before = snapshot(dir);
+  EXPECT_TRUE(before.count("summary.json"));
+  EXPECT_TRUE(before.count("plan.json"));
+
+  // Another scene fails into the same DIR: DIR is the good run's, file for
+  // file; DIR.failed is this run's (the one before replaced).
+  const auto r2 = failing(glossy);
+  EXPECT_EQ(r2.code, 1);
+  EXPECT_EQ(snapshot(dir), before);
+  EXPECT_NE(r2.err.find("lobefx run: " + glossy + ": step 3 (co-simulation): "), std::string::npos) << r2.err;
+  EXPECT_NE(r2.err.find(dir.string() + "/ is unchanged"), std::string::npos) << r2.err;
+  std::ifstream pj(failed / "plan.json");
+  EXPECT_EQ(nlohmann::json::parse(pj)["scene"], glossy);
+  EXPECT_NE(slurp(failed / "error.txt").find(glossy + ": step 3 (co-simulation): "), std::string::npos);
+  EXPECT_EQ(others(root, {"rep", "rep.failed", "not-a-dir", "small.toml"}), std::vector<std::string>{});
+
+  // DIR a file; DIR a directory of other things: refused, untouched.
+  const auto file = testing_cli::run(run_args(small, blocker));
+  EXPECT_EQ(file.code, 1);
+  EXPECT_NE(file.err.find("exists and is not a directory"), std::string::npos) << file.err;
+  EXPECT_EQ(slurp(blocker), "a file\n");
+  fs::create_directories(root / "mine");
+  std::ofstream(root / "mine" / "notes.txt") << "mine\n";
+  const auto foreign = testing_cli::run(run_args(small, root / "mine"));
+  EXPECT_EQ(foreign.code, 1);
+  EXPECT_NE(foreign.err.find("holds notes.txt"), std::string::npos) << foreign.err;
+  EXPECT_EQ(slurp(root / "mine" / "notes.txt"), "mine\n");
+  EXPECT_EQ(others(root, {"rep", "rep.failed", "not-a-dir", "small.toml", "mine"}), std::vector<std::string>{});
+  fs::remove_all(root);
+}
+
+// The built lobefx as a process, its standard error on a pipe.
+struct Child {
+  pid_t pid = -1;
+  int err = -1;
+  std::string log;
+  // Reads what is there within ms milliseconds; false at end of file.
+  bool read_some(int ms) {
+    pollfd p{err, POLLIN, 0};
+    if (poll(&p, 1, ms) <= 0) return true;
+    char b[4096];
+    const ssize_t n = ::read(err, b, sizeof b);
+    if (n <= 0) return false;
+    log.append(b, static_cast<std::size_t>(n));
+    return true;
+  }
+};
+
+Child spawn_lobefx(const std::vector<std::string>& args) {
+  Child c;
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("pipe");
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_adddup2(&fa, fds[1], 2);
+  posix_spawn_file_actions_addclose(&fa, fds[0]);
+  posix_spawn_file_actions_addclose(&fa, fds[1]);
+  // SIGINT as a terminal would deliver it, even if this test runs with it ignored.
+  posix_spawnattr_t at;
+  posix_spawnattr_init(&at);
+  sigset_t def, none;
+  sigemptyset(&def);
+  sigaddset(&def, SIGINT);
+  sigemptyset(&none);
+  posix_spawnattr_setsigdefault(&at, &def);
+  posix_spawnattr_setsigmask(&at, &none);
+  posix_spawnattr_setflags(&at, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+  std::vector<std::string> all{LOBEFX_BIN};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const int rc = posix_spawn(&c.pid, LOBEFX_BIN, &fa, &at, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&at);
+  ::close(fds[1]);
+  c.err = fds[0];
+  if (rc != 0) throw std::runtime_error(std::string("cannot start ") + LOBEFX_BIN);
+  return c;
+}
+
+// SIGINT in the middle of a run (its frame on the RTL, a frame so large that
+// it would take hours): the run stops, exits 130, and DIR is as it was.
+TEST(CliRun, SigintLeavesTheReportUntouched) {
+  using clock = std::chrono::steady_clock;
+  const fs::path root = fs::temp_directory_path() / "lobefx_test_run_sigint";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  const fs::path dir = root / "rep", failed = root / "rep.failed";
+  const auto good = testing_cli::run(run_args(scene_with_frame(root, "small.toml", 32, 16, 1), dir));
+  ASSERT_EQ(good.code, 0) << good.err;
+  const auto before = snapshot(dir);
+
+  Child c = spawn_lobefx(run_args(scene_with_frame(root, "huge.toml", 16384, 16384, 64), dir));
+  // Until it has started its frame (a cold cache verilates the unit first).
+  for (const auto t0 = clock::now(); c.log.find("[4/8]") == std::string::npos;) {
+    if (!c.read_some(200) || clock::now() - t0 > std::chrono::minutes(10)) {
+      kill(c.pid, SIGKILL);
+      waitpid(c.pid, nullptr, 0);
+      FAIL() << "the run did not reach its frame:\n" << c.log;
+    }
+  }
+  ASSERT_EQ(kill(c.pid, SIGINT), 0);
+  int status = 0;
+  for (const auto t0 = clock::now(); waitpid(c.pid, &status, WNOHANG) == 0;) {
+    c.read_some(100);
+    if (clock::now() - t0 > std::chrono::minutes(2)) {
+      kill(c.pid, SIGKILL);
+      waitpid(c.pid, &status, 0);
+      FAIL() << "the run did not stop on SIGINT:\n" << c.log;
+    }
+  }
+  while (c.read_some(100)) {
+  }
+  ::close(c.err);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status) << "\n" << c.log;
+  EXPECT_EQ(WEXITSTATUS(status), 130) << c.log;
+  EXPECT_EQ(snapshot(dir), before);
+  EXPECT_NE(c.log.find("step 4 (the frame on the RTL): interrupted (SIGINT)"), std::string::npos) << c.log;
+  EXPECT_NE(slurp(failed / "error.txt").find("step 4 (the frame on the RTL): interrupted (SIGINT)"),
+            std::string::npos);
+  EXPECT_TRUE(fs::exists(failed / "plan.json"));
+  EXPECT_EQ(others(root, {"rep", "rep.failed", "small.toml", "huge.toml"}), std::vector<std::string>{});
+  fs::remove_all(root);
 }
 
 }  // namespace

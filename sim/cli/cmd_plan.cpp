@@ -68,6 +68,7 @@ void register_plan(CLI::App& app, Context& ctx) {
     try {
       const Scene s = args->scene.empty() ? default_scene() : load_scene(args->scene);
       const Plan p = derive_plan(s, {args->samples, 1});
+      for (const auto& w : p.warnings) ctx.err << "lobefx plan: warning: " << s.file << ": " << w.text() << "\n";
       const auto j = plan_json(p);
       if (args->json)
         ctx.out << j.dump(2) << "\n";

@@ -2,14 +2,28 @@
 // measure its quantization error, its error against run time next to the
 // double models and the table peer, its stability on stiff cases and its
 // cost, print a one-screen summary and write the report directory.
+//
+// The reports are written into a fresh directory beside DIR and published
+// with a rename only when every step succeeded, so DIR always holds one
+// whole run. A failed run (an error, the RTL disagreeing with the model, or
+// SIGINT) leaves DIR as it was and keeps what it wrote in DIR.failed/, the
+// error in DIR.failed/error.txt.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <set>
+#include <sstream>
 
 #include "context.hpp"
 #include "cosim.hpp"
@@ -43,22 +57,195 @@ struct RunArgs {
   bool json = false;
 };
 
-void run_job(Context& ctx, const RunArgs& a) {
-  auto& log = ctx.err;
-  const fs::path dir(a.out);
-  fs::create_directories(dir);
-  const Scene scene = a.scene.empty() ? default_scene() : load_scene(a.scene);
+// SIGINT during a run: the handler only sets the flag (async-signal-safe);
+// the job polls it between steps and inside its long loops and fails the run
+// like any error. SA_RESETHAND: a second SIGINT kills as usual. A SIGINT
+// ignored on entry (a background job) stays ignored.
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_sigint(int) { g_interrupted = 1; }
+bool interrupted() { return g_interrupted != 0; }
 
-  log << "lobefx run: [1/8] planning the unit for " << scene.file << " ...\n";
-  const Plan plan = derive_plan(scene, {a.samples, 1});
+class SigintGuard {
+ public:
+  SigintGuard() {
+    g_interrupted = 0;
+    if (sigaction(SIGINT, nullptr, &old_) != 0 || old_.sa_handler == SIG_IGN) return;
+    struct sigaction sa {};
+    sa.sa_handler = on_sigint;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND | SA_RESTART;
+    installed_ = sigaction(SIGINT, &sa, &old_) == 0;
+  }
+  ~SigintGuard() {
+    if (installed_) sigaction(SIGINT, &old_, nullptr);
+  }
+  SigintGuard(const SigintGuard&) = delete;
+  SigintGuard& operator=(const SigintGuard&) = delete;
+
+ private:
+  struct sigaction old_ {};
+  bool installed_ = false;
+};
+
+// What lobefx run writes into a report directory. A directory holding
+// anything else is not replaced (it is not a report, or not ours).
+const std::set<std::string>& report_entries() {
+  static const std::set<std::string> s{
+      "plan.json",        "config.txt",         "quant.csv",          "cosim_mismatch.txt",
+      "cosim_mismatch.fst", "error_runtime.csv", "error_runtime.json", "error_runtime.gp",
+      "error_runtime.png", "stability.csv",      "spheres.png",        "summary.json",
+      "synth",             "error.txt"};
+  return s;
+}
+
+std::string errno_text(const std::string& what, const fs::path& p) {
+  return what + " " + p.string() + ": " + std::strerror(errno);
+}
+
+// Moves directory `from` to `to`, replacing `to` (a report directory) if it
+// exists, as atomically as the filesystem allows: one renameat2 exchange
+// where it is supported, else `to` renamed aside, `from` renamed in, the old
+// one removed. Either way `to` names a whole directory at every moment but
+// the one between the two renames of the fallback.
+void replace_dir(const fs::path& from, const fs::path& to) {
+  if (!fs::exists(fs::symlink_status(to))) {
+    if (::rename(from.c_str(), to.c_str()) != 0) throw std::runtime_error(errno_text("cannot rename to", to));
+    return;
+  }
+  if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_EXCHANGE) == 0) {
+    fs::remove_all(from);  // now the old one
+    return;
+  }
+  if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
+    throw std::runtime_error(errno_text("cannot exchange with", to));
+  std::string aside = to.string() + ".old-XXXXXX";
+  if (!::mkdtemp(aside.data())) throw std::runtime_error(errno_text("cannot create", aside));
+  if (::rename(to.c_str(), aside.c_str()) != 0) {  // onto the empty directory just made
+    const std::string e = errno_text("cannot move aside", to);
+    fs::remove(aside);
+    throw std::runtime_error(e);
+  }
+  if (::rename(from.c_str(), to.c_str()) != 0) {
+    const std::string e = errno_text("cannot rename to", to);
+    ::rename(aside.c_str(), to.c_str());  // put the old one back
+    throw std::runtime_error(e);
+  }
+  fs::remove_all(aside);
+}
+
+// --out DIR: the temporary directory the run writes into (DIR.tmp-XXXXXX,
+// beside DIR so that publishing is a rename on one filesystem), DIR and
+// DIR.failed. Paths shown to the user keep the form given.
+class ReportDir {
+ public:
+  explicit ReportDir(const std::string& out) {
+    std::string shown = out;
+    while (shown.size() > 1 && shown.back() == '/') shown.pop_back();
+    shown_ = shown;
+    final_ = fs::weakly_canonical(fs::absolute(shown));  // a symlink: its target
+    if (final_.filename().empty() || final_ == final_.root_path())
+      throw std::runtime_error("--out " + out + ": not a directory that can be replaced");
+    failed_ = final_.string() + ".failed";
+    check_replaceable(final_, shown_);
+    check_replaceable(failed_, failed_shown());
+    fs::create_directories(final_.parent_path());
+    std::string tmp = final_.string() + ".tmp-XXXXXX";
+    if (!::mkdtemp(tmp.data())) throw std::runtime_error(errno_text("cannot create", tmp));
+    tmp_ = tmp;
+  }
+  ~ReportDir() {
+    std::error_code ec;
+    if (!done_) fs::remove_all(tmp_, ec);  // neither published nor kept: nothing to keep
+  }
+  ReportDir(const ReportDir&) = delete;
+  ReportDir& operator=(const ReportDir&) = delete;
+
+  const fs::path& tmp() const { return tmp_; }
+  const std::string& shown() const { return shown_; }
+  std::string failed_shown() const { return shown_ + ".failed"; }
+
+  void publish() {
+    replace_dir(tmp_, final_);
+    done_ = true;
+  }
+  // The partial reports and the error (in error.txt) to DIR.failed.
+  void keep_failed(const std::string& error) {
+    open_report(tmp_ / "error.txt") << error << "\n";
+    replace_dir(tmp_, failed_);
+    done_ = true;
+  }
+  void leave() { done_ = true; }  // keep the temporary directory as it is
+
+ private:
+  // An existing p must be a directory with nothing but report files in it.
+  static void check_replaceable(const fs::path& p, const std::string& shown) {
+    const auto st = fs::status(p);
+    if (!fs::exists(st)) return;
+    if (!fs::is_directory(st))
+      throw std::runtime_error("--out: " + shown + " exists and is not a directory");
+    for (const auto& e : fs::directory_iterator(p))
+      if (!report_entries().count(e.path().filename().string()))
+        throw std::runtime_error("--out: " + shown + " holds " + e.path().filename().string() +
+                                 ", which is not a lobefx run report: it would be replaced "
+                                 "with the directory; give a new or a report directory");
+  }
+
+  std::string shown_;
+  fs::path final_, failed_, tmp_;
+  bool done_ = false;
+};
+
+// The step running, for progress and for the error of a failed run.
+class Steps {
+ public:
+  explicit Steps(std::ostream& log) : log_(log) {}
+  void begin(int i, const char* name, const std::string& doing) {
+    poll();
+    label_ = "step " + std::to_string(i) + " (" + name + ")";
+    log_ << "lobefx run: [" << i << "/8] " << doing << " ...\n";
+  }
+  void after(const char* what) {
+    poll();
+    label_ = what;
+  }
+  static void poll() {
+    if (interrupted()) throw Cancelled();
+  }
+  const std::string& label() const { return label_; }
+
+ private:
+  std::ostream& log_;
+  std::string label_ = "starting";
+};
+
+// The outcome of a run whose steps all completed: the screen (or the JSON)
+// for standard output, and the failure when the RTL disagrees with the
+// model or the cycle estimate ("" none).
+struct Outcome {
+  std::string screen;
+  std::string failure;
+};
+
+Outcome run_steps(Context& ctx, const RunArgs& a, const Scene& scene, const ReportDir& rd,
+                  Steps& steps) {
+  auto& log = ctx.err;
+  const fs::path dir = rd.tmp();
+  const std::function<bool()> cancelled = interrupted;
+
+  steps.begin(1, "plan", "planning the unit for " + scene.file);
+  PlanOptions po{a.samples, 1};
+  po.cancelled = cancelled;
+  const Plan plan = derive_plan(scene, po);
+  for (const auto& w : plan.warnings) log << "lobefx run: warning: " << scene.file << ": " << w.text() << "\n";
   const nlohmann::ordered_json pj = plan_json(plan);
   open_report(dir / "plan.json") << pj.dump(2) << "\n";
   open_report(dir / "config.txt") << plan.cfg.describe();
   nlohmann::ordered_json summary;
   summary["scene"] = scene.file;
   for (const char* key : {"k_max", "input_bits", "output_bits"}) summary[key] = pj[key];
+  summary["warnings"] = pj["warnings"];
 
-  log << "lobefx run: [2/8] quantization error per material ...\n";
+  steps.begin(2, "quantization error", "quantization error per material");
   {
     auto f = open_report(dir / "quant.csv");
     f << "material,n,k,datapath_max_ulp,arith_max_ulp,arith_rms_ulp,e2e_max_ulp,e2e_rms_ulp,"
@@ -73,11 +260,13 @@ void run_job(Context& ctx, const RunArgs& a) {
   }
   summary["materials"] = pj["materials"];
 
-  log << "lobefx run: [3/8] co-simulating the scene's unit (RTL verilated at run time) ...\n";
+  steps.begin(3, "co-simulation", "co-simulating the scene's unit (RTL verilated at run time)");
   cosim::VerilateOptions vo;
   vo.cache_dir = a.cache_dir;
   vo.progress = [&log](const std::string& line) { log << "lobefx run:       " << line << "\n"; };
   const auto unit = cosim::verilate_unit(std::make_shared<const UnitModel>(plan.cfg), vo);
+  steps.poll();
+  std::string cosim_failure;  // the RTL against the model: "" agree
   {
     cosim::CosimOptions co = cosim::cosim_options_for(unit);
     co.vectors = a.cosim_vectors;
@@ -94,7 +283,18 @@ void run_job(Context& ctx, const RunArgs& a) {
                         {"extra", r.extra},          {"latency_cycles", r.latency_cycles},
                         {"cycles", r.cycles},        {"throughput", r.throughput},
                         {"vectors_per_second", r.vectors_per_second}};
-    if (r.first) open_report(dir / "cosim_mismatch.txt") << r.first->report();
+    if (r.first) {
+      // The trace is written where the run writes; name it where it will be kept.
+      std::string rep = r.first->report();
+      const std::string from = dir.string(), to = rd.failed_shown();
+      for (std::size_t at; (at = rep.find(from)) != std::string::npos;) rep.replace(at, from.size(), to);
+      open_report(dir / "cosim_mismatch.txt") << rep;
+    }
+    if (r.mismatches || r.lost || r.extra)
+      cosim_failure = "step 3 (co-simulation): the RTL and the model disagree (" +
+                      std::to_string(r.mismatches) + " mismatches, " + std::to_string(r.lost) + " lost, " +
+                      std::to_string(r.extra) + " extra of " + std::to_string(r.vectors) +
+                      " vectors; the first in cosim_mismatch.txt)";
   }
 
   // The frame's workload on the RTL: every evaluation offered back to back,
@@ -104,7 +304,8 @@ void run_job(Context& ctx, const RunArgs& a) {
   const UnitCost& c = plan.cost;
   const long long pixels = static_cast<long long>(scene.width) * scene.height;
   const long long evals = pixels * scene.lights;
-  log << "lobefx run: [4/8] the frame on the RTL: " << evals << " evaluations, cycles counted ...\n";
+  steps.begin(4, "the frame on the RTL",
+              "the frame on the RTL: " + std::to_string(evals) + " evaluations, cycles counted");
   nlohmann::ordered_json frame = nlohmann::ordered_json::array();
   bool frame_ok = true;
   for (double stall : {0.0, 0.1}) {
@@ -112,7 +313,11 @@ void run_job(Context& ctx, const RunArgs& a) {
     cosim::RunOptions ro;
     ro.stall = stall;
     ro.seed = 11;
-    const auto rr = h->run(cosim::random_source(h->model(), 11, static_cast<std::uint64_t>(evals)), ro);
+    // The source runs dry on SIGINT, so that a long frame stops within a few cycles.
+    const cosim::VectorSource frame_src = cosim::random_source(h->model(), 11, static_cast<std::uint64_t>(evals));
+    const auto rr = h->run([&frame_src](std::uint64_t i, cosim::Vector& v) { return !interrupted() && frame_src(i, v); },
+                           ro);
+    steps.poll();
     const long long est = c.cycles_for(evals, static_cast<long long>(rr.blocked_cycles));
     const bool match = rr.ok() && static_cast<long long>(rr.busy_cycles()) == est;
     frame_ok = frame_ok && match;
@@ -125,6 +330,9 @@ void run_job(Context& ctx, const RunArgs& a) {
                      {"match", match},
                      {"sim_seconds", rr.seconds}});
   }
+  const std::string frame_failure =
+      frame_ok ? "" : "step 4 (the frame on the RTL): Verilator's cycles differ from the cost model's "
+                      "estimate, or the RTL from the model (summary.json, cost.frame_on_rtl)";
 
   // Synthesis of the very RTL just co-simulated (the cache entry's rtl/):
   // Yosys's counts beside the cost model's, the iCE40 mapping, and
@@ -133,7 +341,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   double clock_mhz = a.clock_mhz;
   std::string clock_from = clock_mhz > 0 ? "--clock-mhz" : "";
   if (a.synth) {
-    log << "lobefx run: [5/8] synthesis: Yosys, synth_ice40, nextpnr-ice40 where it fits ...\n";
+    steps.begin(5, "synthesis", "synthesis: Yosys, synth_ice40, nextpnr-ice40 where it fits");
     const auto sr = synth::synthesise(unit->dir() + "/rtl", (dir / "synth").string());
     std::vector<std::pair<int, int>> model_w, yosys_w;
     for (const auto& m : c.multipliers) model_w.push_back(std::minmax(m.synth_a_bits, m.synth_b_bits));
@@ -165,9 +373,10 @@ void run_job(Context& ctx, const RunArgs& a) {
     summary["clock"]["frame_seconds_no_stall"] = static_cast<double>(c.cycles_for(evals)) / (clock_mhz * 1e6);
   }
 
-  log << "lobefx run: [6/8] error against run time (timed on this CPU) ...\n";
+  steps.begin(6, "error against run time", "error against run time (timed on this CPU)");
   ErrorRuntimeOptions eo;
   eo.clock_mhz = clock_mhz;
+  eo.cancelled = cancelled;
   {
     // The RTL's row: the very samples of every material through the verilated
     // unit, checked bit for bit, then timed bare (no scoreboard).
@@ -191,14 +400,16 @@ void run_job(Context& ctx, const RunArgs& a) {
     write_error_runtime_csv(f, er);
     auto j = open_report(dir / "error_runtime.json");
     write_error_runtime_json(j, er);
+    // File names relative to the report directory, so that the script works
+    // wherever the directory ends up (run it from there).
     auto g = open_report(dir / "error_runtime.gp");
-    write_error_runtime_gnuplot(g, (dir / "error_runtime.csv").string(),
-                                (dir / "error_runtime.png").string(), er);
+    g << "# cd to the report directory, then: gnuplot error_runtime.gp\n";
+    write_error_runtime_gnuplot(g, "error_runtime.csv", "error_runtime.png", er);
   }
-  const std::string plot = "gnuplot '" + (dir / "error_runtime.gp").string() + "' 2>/dev/null";
-  summary["plot"] = std::system(plot.c_str()) == 0 ? (dir / "error_runtime.png").string() : "";
+  const std::string plot = "cd '" + dir.string() + "' && gnuplot error_runtime.gp 2>/dev/null";
+  const bool plotted = std::system(plot.c_str()) == 0;
 
-  log << "lobefx run: [7/8] stability on stiff and extreme cases ...\n";
+  steps.begin(7, "stability", "stability on stiff and extreme cases");
   const auto st = stability_table(std::max(5, plan.cfg.k_max), plan.cfg.y_frac);
   {
     auto f = open_report(dir / "stability.csv");
@@ -208,7 +419,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   for (const auto& r : st) failed += !r.passed(), unexplained += !r.passed() && r.note.empty();
   summary["stability"] = {{"rows", st.size()}, {"failed", failed}, {"unexplained", unexplained}};
 
-  log << "lobefx run: [8/8] rendering the sphere picture ...\n";
+  steps.begin(8, "the picture", "rendering the sphere picture");
   {
     const RenderedSpheres pic = render_spheres(*unit->model(), sphere_materials(plan), 256);
     write_png((dir / "spheres.png").string(), pic.image);
@@ -218,7 +429,14 @@ void run_job(Context& ctx, const RunArgs& a) {
                                     {"fixed_mean_ulp", st.fixed_mean_ulp},
                                     {"model_max_ulp", st.model_max_ulp}});
   }
+  steps.after("writing the reports");
 
+  // A disagreement of RTL and model (or of the cycle count and its estimate)
+  // is the run's failure: every report is written, into DIR.failed/.
+  Outcome out;
+  out.failure = !cosim_failure.empty() ? cosim_failure : frame_failure;
+  const std::string dest = out.failure.empty() ? rd.shown() : rd.failed_shown();
+  summary["plot"] = plotted ? (fs::path(dest) / "error_runtime.png").string() : "";
   summary["cost"] = {{"multipliers", c.multipliers.size()},
                      {"table_bits", c.table_bits()},
                      {"latency_cycles", c.latency_cycles},
@@ -228,22 +446,15 @@ void run_job(Context& ctx, const RunArgs& a) {
                      {"frame_on_rtl", frame},
                      {"frame_cycles_match", frame_ok}};
   open_report(dir / "summary.json") << summary.dump(2) << "\n";
-  // The reports are written either way; a disagreement of RTL and model (or
-  // of the cycle count and its estimate) is the job's failure.
-  const auto& cs0 = summary["cosim"];
-  if (cs0["mismatches"] != 0 || cs0["lost"] != 0 || cs0["extra"] != 0 || !frame_ok) {
-    log << "lobefx run: the RTL and the model (or the cycle estimate) disagree: see "
-        << (dir / "summary.json").string() << " and cosim_mismatch.txt\n";
-    ctx.exit_code = 1;
-  }
 
+  std::ostringstream o;
   if (a.json) {
-    ctx.out << summary.dump(2) << "\n";
-    return;
+    o << summary.dump(2) << "\n";
+    out.screen = o.str();
+    return out;
   }
-  auto& o = ctx.out;
   char b[256];
-  o << "lobefx run: " << scene.file << " -> " << dir.string() << "/\n\n";
+  o << "lobefx run: " << scene.file << " -> " << dest << "/\n\n";
   std::snprintf(b, sizeof b, "unit: K_MAX %d, input %d bits, output %d bits, %zu multipliers, %lld table bits\n",
                 plan.cfg.k_max, plan.cfg.input_bits, plan.cfg.y_frac, c.multipliers.size(),
                 c.table_bits());
@@ -258,6 +469,7 @@ void run_job(Context& ctx, const RunArgs& a) {
                   m["e2e_max_ulp"].get<double>(), m["model_max_delta"].get<double>());
     o << b;
   }
+  for (const auto& w : plan.warnings) o << "  warning: " << w.text() << "\n";
   o << "\nerror against run time (max |value - Blinn|, CPU ns/eval), Pareto front:\n";
   for (const auto& r : er)
     if (r.pareto) {
@@ -324,6 +536,78 @@ void run_job(Context& ctx, const RunArgs& a) {
   o << "\nreports: plan.json config.txt quant.csv error_runtime.csv error_runtime.json"
     << (summary["plot"].get<std::string>().empty() ? "" : " error_runtime.png")
     << " stability.csv spheres.png summary.json\n";
+  out.screen = o.str();
+  return out;
+}
+
+// A message that starts with the scene's file name does not get it twice.
+std::string without_prefix(std::string msg, const std::string& file) {
+  if (msg.rfind(file + ": ", 0) == 0) msg.erase(0, file.size() + 2);
+  return msg;
+}
+
+void run_job(Context& ctx, const RunArgs& a) {
+  auto& log = ctx.err;
+  Scene scene;
+  try {
+    scene = a.scene.empty() ? default_scene() : load_scene(a.scene);
+  } catch (const std::exception& e) {  // the message names the file
+    log << "lobefx run: " << e.what() << "\n";
+    ctx.exit_code = 1;
+    return;
+  }
+  std::unique_ptr<ReportDir> rd;
+  try {
+    rd = std::make_unique<ReportDir>(a.out);
+  } catch (const std::exception& e) {  // nothing written yet, nothing to keep
+    log << "lobefx run: " << scene.file << ": " << e.what() << "\n";
+    ctx.exit_code = 1;
+    return;
+  }
+
+  const SigintGuard sigint;
+  Steps steps(log);
+  Outcome out;
+  std::string error;  // a failed run's message, "" for a good one
+  int code = 0;
+  try {
+    out = run_steps(ctx, a, scene, *rd, steps);
+    Steps::poll();  // SIGINT after the last step still stops the run
+    if (!out.failure.empty()) error = out.failure, code = 1;
+  } catch (const Cancelled&) {
+    error = steps.label() + ": interrupted (SIGINT)";
+    code = 130;
+  } catch (const std::exception& e) {
+    error = steps.label() + ": " + without_prefix(e.what(), scene.file);
+    code = 1;
+  }
+
+  if (error.empty()) {
+    try {
+      rd->publish();
+    } catch (const std::exception& e) {
+      rd->leave();
+      log << "lobefx run: " << scene.file << ": publishing the reports: " << e.what()
+          << "\nlobefx run: they are in " << rd->tmp().string() << "/\n";
+      ctx.exit_code = 1;
+      return;
+    }
+    ctx.out << out.screen;
+    return;
+  }
+  // The RTL disagreeing with the model still shows its screen (pointing at DIR.failed/).
+  ctx.out << out.screen;
+  log << "lobefx run: " << scene.file << ": " << error << "\n";
+  try {
+    rd->keep_failed("lobefx run: " + scene.file + ": " + error);
+    log << "lobefx run: the reports of this run are in " << rd->failed_shown()
+        << "/ (the error in error.txt); " << rd->shown() << "/ is unchanged\n";
+  } catch (const std::exception& e) {
+    rd->leave();
+    log << "lobefx run: cannot keep the reports of this run in " << rd->failed_shown() << "/ ("
+        << e.what() << "); they are in " << rd->tmp().string() << "/\n";
+  }
+  ctx.exit_code = code;
 }
 
 }  // namespace

@@ -27,6 +27,22 @@ nlohmann::ordered_json cost_json(const UnitCost& c) {
   return j;
 }
 
+nlohmann::ordered_json warnings_json(const Plan& p) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const auto& w : p.warnings)
+    a.push_back({{"material", w.material},
+                 {"e2e_max_ulp", w.e2e_max_ulp},
+                 {"limit_ulp", w.limit_ulp},
+                 {"cause", w.cause},
+                 {"fix", w.fix},
+                 {"fix_angle", w.fix_angle},
+                 {"fix_input_bits", w.fix_input_bits},
+                 {"fix_e2e_max_ulp", w.fix_e2e_max_ulp},
+                 {"fix_goal_ulp", w.goal_ulp},
+                 {"text", w.text()}});
+  return a;
+}
+
 nlohmann::ordered_json plan_json(const Plan& p) {
   nlohmann::ordered_json j;
   j["scene"] = p.scene.file;
@@ -59,6 +75,7 @@ nlohmann::ordered_json plan_json(const Plan& p) {
                               {"n_lo", m.n_lo},
                               {"fit_max_rel", m.fit_max_rel}});
   }
+  j["warnings"] = warnings_json(p);
   for (const auto& s : p.stages)
     j["stages"].push_back({{"stage", s.stage}, {"kept", s.kept}, {"why", s.why}});
   for (const auto& t : p.trials)
