@@ -93,8 +93,9 @@ std::string PlanWarning::text() const {
     s += fix + " (end-to-end " + fmt_g(fix_e2e_max_ulp) + " ulp, within 2 x accuracy_ulps = " +
          fmt_g(goal_ulp) + ")";
   else
-    s += "none found: no input_bits <= 30 brings it within " + fmt_g(goal_ulp) + " ulp (" +
-         fix_angle + " mode at 30 bits: " + fmt_g(fix_e2e_max_ulp) + " ulp)";
+    s += "none found: no input_bits <= 30 brings it within " + fmt_g(goal_ulp) + " ulp (" + fix_angle +
+         " mode at 30 bits: " +
+         (std::isfinite(fix_e2e_max_ulp) ? fmt_g(fix_e2e_max_ulp) + " ulp)" : "no guard meets accuracy_ulps)");
   return s;
 }
 
@@ -258,77 +259,105 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   p.cfg.validate();
   p.cost = unit_cost(p.cfg, p.materials.size());
 
-  // Materials the plan does not serve. Their cause and the cheapest fix are
-  // measured with the model at this plan's internal widths: the end-to-end
-  // error at other input widths and, for dot mode, in chord mode (the
-  // search's samples, a seed of their own).
-  const double limit = kWarnFactor * target, goal = 2 * target;
-  constexpr int kInputBitsTop = 30;  // UnitConfig's limit
-  auto e2e_at = [&](const PlannedMaterial& m, AngleMode md, int bits) {
-    poll();
-    Widths t = w;
-    t.in_bits = bits;
-    UnitConfig c = config_for(t);
-    c.mode = md;
-    return analyse_at(m, UnitModel(c), opt.samples, opt.seed + 2).e2e_max_ulp;
-  };
-  // The narrowest input in [lo, 30] that meets the goal in mode md (the error
-  // falls with every input bit: a bisection), 0 when even 30 bits do not;
-  // e2e gets the error there (or at 30 bits).
-  auto narrowest = [&](const PlannedMaterial& m, AngleMode md, int lo, double& e2e) {
-    e2e = e2e_at(m, md, kInputBitsTop);
-    if (e2e > goal) return 0;
-    int hi = kInputBitsTop;
-    while (lo < hi) {
-      const int mid = (lo + hi) / 2;
-      const double e = e2e_at(m, md, mid);
-      if (e <= goal)
-        hi = mid, e2e = e;
-      else
-        lo = mid + 1;
+  // Materials the plan does not serve, their cause and the cheapest fix,
+  // measured with the model: the end-to-end error at other input widths and,
+  // for dot mode, in chord mode, each with the smallest guard that meets the
+  // datapath target there (the search's samples, a seed of their own); the
+  // fix found is confirmed by planning the scene with it.
+  if (opt.warnings) {
+    const double limit = kWarnFactor * target, goal = 2 * target;
+    constexpr int kInputBitsTop = 30;  // UnitConfig's limit
+    auto e2e_at = [&](const PlannedMaterial& m, AngleMode md, int bits) {
+      for (int g = 0; g <= kGuardMax; ++g) {
+        poll();
+        UnitConfig c = config_for({bits, g, 0, 0});
+        c.mode = md;
+        const QuantStats s = analyse_at(m, UnitModel(c), opt.samples, opt.seed + 2);
+        if (s.datapath_max_ulp <= target) return s.e2e_max_ulp;
+      }
+      return double(INFINITY);
+    };
+    // The narrowest input in [lo, 30] that meets the goal in mode md (the
+    // error falls with every input bit: a bisection), 0 when even 30 bits do
+    // not; e2e gets the error there (or at 30 bits).
+    auto narrowest = [&](const PlannedMaterial& m, AngleMode md, int lo, double& e2e) {
+      e2e = e2e_at(m, md, kInputBitsTop);
+      if (!(e2e <= goal)) return 0;
+      int hi = kInputBitsTop;
+      while (lo < hi) {
+        const int mid = (lo + hi) / 2;
+        const double e = e2e_at(m, md, mid);
+        if (e <= goal)
+          hi = mid, e2e = e;
+        else
+          lo = mid + 1;
+      }
+      return hi;
+    };
+    // Material i's end-to-end error in the plan of the scene with the fix
+    // (its own search and confirmation), +inf if that scene cannot be planned.
+    auto planned_with = [&](std::size_t i, AngleMode md, int bits) {
+      Scene s = scene;
+      s.angle = name(md);
+      s.input_bits = bits;
+      PlanOptions o = opt;
+      o.warnings = false;
+      try {
+        return derive_plan(s, o).stats.at(i).e2e_max_ulp;
+      } catch (const PlanError&) {
+        return double(INFINITY);
+      }
+    };
+    for (std::size_t i = 0; i < p.materials.size(); ++i) {
+      const PlannedMaterial& m = p.materials[i];
+      if (!(p.stats[i].e2e_max_ulp > limit)) continue;
+      PlanWarning wn;
+      wn.material = m.name;
+      wn.e2e_max_ulp = p.stats[i].e2e_max_ulp;
+      wn.limit_ulp = limit;
+      wn.goal_ulp = goal;
+      wn.range_ulp = std::ldexp(1.0, scene.output_bits);
+      const int bits = p.cfg.input_bits;
+      const std::string narrow = "input_bits = " + std::to_string(bits) + " is too narrow for n = " +
+                                 format_double(m.n);
+      const bool dot = mode == AngleMode::dot;
+      const double chord_same = dot ? e2e_at(m, AngleMode::chord, bits) : wn.e2e_max_ulp;
+      if (dot && 2 * chord_same < wn.e2e_max_ulp) {
+        wn.cause = "dot mode's length error (2 - 2 N.H carries the quantized inputs' length error "
+                   "into q; chord mode at the same input_bits: " + fmt_g(chord_same) + " ulp)";
+        if (chord_same > goal) wn.cause += ", and the input width (" + narrow + " in chord mode too)";
+      } else {
+        wn.cause = "the input width (" + narrow +
+                   ": the quantized inputs' direction error; the datapath itself is within " +
+                   fmt_g(p.stats[i].datapath_max_ulp) + " ulp)";
+      }
+      // The cheapest fix: the fewest input bits; at equal width the scene's
+      // own mode. Planned with it, a bit more where the plan's smaller
+      // tables or its fresh samples still miss the goal.
+      double e_same = 0, e_chord = 0;
+      std::vector<std::pair<int, AngleMode>> fixes;  // (input bits, mode), cheapest first
+      if (const int b = narrowest(m, mode, bits + 1, e_same)) fixes.push_back({b, mode});
+      if (dot)
+        if (const int b = narrowest(m, AngleMode::chord, bits, e_chord)) fixes.push_back({b, AngleMode::chord});
+      std::stable_sort(fixes.begin(), fixes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (auto [b, md] : fixes) {
+        double e = planned_with(i, md, b);
+        while (!(e <= goal) && b < kInputBitsTop) e = planned_with(i, md, ++b);
+        if (!(e <= goal)) continue;
+        wn.fix_angle = name(md);
+        wn.fix_input_bits = b;
+        wn.fix_e2e_max_ulp = e;
+        wn.fix = (md != mode ? "angle = \"" + std::string(name(md)) + "\", " : std::string()) +
+                 "input_bits = " + std::to_string(b);
+        break;
+      }
+      if (wn.fix_input_bits == 0) {  // none: the better mode at the widest input
+        const bool chord_better = dot && e_chord < e_same;
+        wn.fix_angle = name(chord_better ? AngleMode::chord : mode);
+        wn.fix_e2e_max_ulp = chord_better ? e_chord : e_same;
+      }
+      p.warnings.push_back(std::move(wn));
     }
-    return hi;
-  };
-  for (std::size_t i = 0; i < p.materials.size(); ++i) {
-    const PlannedMaterial& m = p.materials[i];
-    if (!(p.stats[i].e2e_max_ulp > limit)) continue;
-    PlanWarning wn;
-    wn.material = m.name;
-    wn.e2e_max_ulp = p.stats[i].e2e_max_ulp;
-    wn.limit_ulp = limit;
-    wn.goal_ulp = goal;
-    wn.range_ulp = std::ldexp(1.0, scene.output_bits);
-    const int bits = p.cfg.input_bits;
-    const std::string narrow = "input_bits = " + std::to_string(bits) + " is too narrow for n = " +
-                               format_double(m.n);
-    const bool dot = mode == AngleMode::dot;
-    const double chord_same = dot ? e2e_at(m, AngleMode::chord, bits) : wn.e2e_max_ulp;
-    if (dot && 2 * chord_same < wn.e2e_max_ulp) {
-      wn.cause = "dot mode's length error (2 - 2 N.H carries the quantized inputs' length error "
-                 "into q; chord mode at the same input_bits: " + fmt_g(chord_same) + " ulp)";
-      if (chord_same > goal) wn.cause += ", and the input width (" + narrow + " in chord mode too)";
-    } else {
-      wn.cause = "the input width (" + narrow +
-                 ": the quantized inputs' direction error; the datapath itself is within " +
-                 fmt_g(p.stats[i].datapath_max_ulp) + " ulp)";
-    }
-    // The cheapest fix: the fewest input bits; at equal width the scene's own mode.
-    double e_same = 0, e_chord = 0;
-    const int b_same = narrowest(m, mode, bits + 1, e_same);
-    const int b_chord = dot ? narrowest(m, AngleMode::chord, bits, e_chord) : 0;
-    const bool to_chord = b_chord > 0 && (b_same == 0 || b_chord < b_same);
-    if (to_chord || b_same > 0) {
-      wn.fix_angle = name(to_chord ? AngleMode::chord : mode);
-      wn.fix_input_bits = to_chord ? b_chord : b_same;
-      wn.fix_e2e_max_ulp = to_chord ? e_chord : e_same;
-      wn.fix = (to_chord ? "angle = \"chord\", " : "") + std::string("input_bits = ") +
-               std::to_string(wn.fix_input_bits);
-    } else {  // none: report the better mode at the widest input
-      const bool chord_better = dot && e_chord < e_same;
-      wn.fix_angle = name(chord_better ? AngleMode::chord : mode);
-      wn.fix_e2e_max_ulp = chord_better ? e_chord : e_same;
-    }
-    p.warnings.push_back(std::move(wn));
   }
 
   const bool one = p.materials.size() == 1;

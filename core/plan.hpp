@@ -97,6 +97,7 @@ struct PlanOptions {
   std::uint64_t seed = 1;      // the search's; seed + 1 for the confirmation
   // Polled between width trials; true stops the plan with Cancelled.
   std::function<bool()> cancelled = nullptr;
+  bool warnings = true;  // false: no warnings measured (a plan made to check a fix)
 };
 // The chosen widths are confirmed on this many times opt.samples, fresh samples.
 inline constexpr std::size_t kConfirmFactor = 8;

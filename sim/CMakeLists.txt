@@ -47,3 +47,16 @@ foreach(scene glossy mixed glossmap glossmap-mixed extreme)
             --vectors 50000 --stall 0.2 --gap 0.1 --seed 7)
   set_tests_properties(cosim_scene_${scene} PROPERTIES LABELS rtl TIMEOUT 900)
 endforeach()
+
+# The main job on every scene in sim/scenes/ (a glob, re-read at build time:
+# a new scene is covered without editing this file), without synthesis, with
+# few co-simulation vectors. The default --samples plans the same unit as
+# cosim_scene_*, so both share one verilated cache entry.
+file(GLOB run_scene_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*.toml)
+foreach(path ${run_scene_files})
+  get_filename_component(scene ${path} NAME_WLE)
+  add_test(NAME run_scene_${scene}
+    COMMAND lobefx run ${path} --no-synth --cosim-vectors 1000
+            --out ${CMAKE_CURRENT_BINARY_DIR}/run_reports/${scene})
+  set_tests_properties(run_scene_${scene} PROPERTIES LABELS rtl TIMEOUT 900)
+endforeach()

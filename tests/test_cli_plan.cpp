@@ -1,6 +1,9 @@
 // `lobefx plan` through the real command line: keys, text, and bad scenes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -29,6 +32,38 @@ TEST(CliPlan, TextNamesWhatWasLeftOut) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("left out  material table: one material"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("K_MAX = 3"), std::string::npos) << r.out;
+}
+
+TEST(CliPlan, WarnsOfAMaterialItCannotServe) {
+  const std::string scene = (std::filesystem::temp_directory_path() / "lobefx_test_cli_plan_warn.toml").string();
+  std::ofstream(scene) << "[unit]\noutput_bits = 12\ninput_bits = 8\nangle = \"dot\"\n"
+                          "[[material]]\nname = \"mirror\"\nn = 1e6\nk = 2\n"
+                          "[[material]]\nname = \"broad\"\nn = 4\nk = 1\n";
+  const auto r = run({"plan", scene, "--json", "--samples", "300"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["warnings"].is_array());
+  const auto it = std::find_if(j["warnings"].begin(), j["warnings"].end(),
+                               [](const auto& w) { return w["material"] == "mirror"; });
+  ASSERT_NE(it, j["warnings"].end()) << j["warnings"].dump(2);
+  const auto& w = *it;
+  for (const char* key : {"material", "e2e_max_ulp", "limit_ulp", "cause", "fix", "fix_angle",
+                          "fix_input_bits", "fix_e2e_max_ulp", "text"})
+    EXPECT_TRUE(w.contains(key)) << key;
+  EXPECT_GT(w["e2e_max_ulp"].get<double>(), w["limit_ulp"].get<double>());
+  EXPECT_GT(w["fix_input_bits"].get<int>(), 8);
+  // The mirror's own figure from the materials table.
+  EXPECT_EQ(w["e2e_max_ulp"], j["materials"][0]["e2e_max_ulp"]);
+  // On standard error too, naming the scene and the material.
+  EXPECT_NE(r.err.find("lobefx plan: warning: " + scene + ": material 'mirror': end-to-end error"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(w["fix"].get<std::string>()), std::string::npos) << r.err;
+  std::filesystem::remove(scene);
+
+  const auto quiet = run({"plan", "--json", "--samples", "300"});
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(nlohmann::json::parse(quiet.out)["warnings"], nlohmann::json::array());
+  EXPECT_EQ(quiet.err.find("warning"), std::string::npos) << quiet.err;
 }
 
 TEST(CliPlan, BadScenesFailWithTheirMessage) {

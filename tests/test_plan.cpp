@@ -287,6 +287,68 @@ k = 2
   for (const auto& t : p.trials) EXPECT_EQ(t.input_bits, 16);
 }
 
+// input_bits = 8 in dot mode for n = 1e6: the end-to-end error is the whole
+// output range. The plan says so, with the cause and the narrowest input (or
+// chord mode) that brings it within 2 x accuracy_ulps, each figure measured.
+TEST(Plan, WarnsWhenAMaterialMissesItsPurpose) {
+  Scene scene = parse_scene(R"(
+[unit]
+output_bits = 12
+accuracy_ulps = 1
+input_bits = 8
+angle = "dot"
+[[material]]
+name = "mirror"
+n = 1e6
+k = 2
+)");
+  const PlanOptions opt{300, 1};
+  const Plan p = derive_plan(scene, opt);
+  ASSERT_EQ(p.warnings.size(), 1u);
+  const PlanWarning& w = p.warnings[0];
+  EXPECT_EQ(w.material, "mirror");
+  EXPECT_EQ(w.e2e_max_ulp, p.stats[0].e2e_max_ulp);
+  EXPECT_GT(w.e2e_max_ulp, kWarnFactor * scene.accuracy_ulps);
+  EXPECT_EQ(w.limit_ulp, kWarnFactor * scene.accuracy_ulps);
+  EXPECT_NE(w.cause.find("input_bits = 8"), std::string::npos) << w.cause;
+  ASSERT_GT(w.fix_input_bits, 8) << w.text();
+  EXPECT_NE(w.fix.find("input_bits = " + std::to_string(w.fix_input_bits)), std::string::npos) << w.fix;
+  EXPECT_LE(w.fix_e2e_max_ulp, 2 * scene.accuracy_ulps);
+  for (const std::string& part : {std::string("material 'mirror'"), w.cause, w.fix})
+    EXPECT_NE(w.text().find(part), std::string::npos) << w.text();
+
+  // The fix's figure is that of the scene planned with the fix, which has no warning.
+  scene.angle = w.fix_angle;
+  scene.input_bits = w.fix_input_bits;
+  const Plan fixed = derive_plan(scene, opt);
+  EXPECT_EQ(fixed.stats[0].e2e_max_ulp, w.fix_e2e_max_ulp);
+  EXPECT_TRUE(fixed.warnings.empty()) << fixed.warnings[0].text();
+
+  // Dot mode's length error named as such where chord mode at the same width is far better.
+  const Plan dot = derive_plan(parse_scene(R"(
+[unit]
+output_bits = 12
+input_bits = 12
+angle = "dot"
+[[material]]
+name = "varnish"
+n = 3000
+k = 2
+)"),
+                               opt);
+  ASSERT_EQ(dot.warnings.size(), 1u);
+  EXPECT_NE(dot.warnings[0].cause.find("dot mode's length error"), std::string::npos) << dot.warnings[0].text();
+}
+
+// No example scene needs a warning.
+TEST(Plan, ExampleScenesHaveNoWarnings) {
+  for (const char* s : {"glossy", "mixed", "glossmap", "glossmap-mixed", "extreme"}) {
+    const Plan p = derive_plan(load_scene(kDir + "/" + s + ".toml"), {300, 1});
+    EXPECT_TRUE(p.warnings.empty()) << s << ": " << p.warnings[0].text();
+  }
+  EXPECT_TRUE(derive_plan(default_scene(), {300, 1}).warnings.empty());
+}
+
 TEST(Plan, Errors) {
   try {
     derive_plan(parse_scene("[[material]]\nname = \"m\"\nn = 3\nk = \"auto\"\nmax_delta = 1e-6\n"),
