@@ -9,6 +9,8 @@
 // SIGINT) leaves DIR as it was and keeps what it wrote in DIR.failed/, the
 // error in DIR.failed/error.txt.
 #include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -35,6 +37,8 @@
 #include "plan.hpp"
 #include "stability.hpp"
 #include "unit_model.hpp"
+
+extern char** environ;
 
 namespace lobefx::cli {
 namespace {
@@ -146,6 +150,7 @@ class ReportDir {
     if (final_.filename().empty() || final_ == final_.root_path())
       throw std::runtime_error("--out " + out + ": not a directory that can be replaced");
     failed_ = final_.string() + ".failed";
+    existed_ = fs::exists(fs::symlink_status(final_));
     check_replaceable(final_, shown_);
     check_replaceable(failed_, failed_shown());
     fs::create_directories(final_.parent_path());
@@ -163,6 +168,7 @@ class ReportDir {
   const fs::path& tmp() const { return tmp_; }
   const std::string& shown() const { return shown_; }
   std::string failed_shown() const { return shown_ + ".failed"; }
+  bool existed() const { return existed_; }  // DIR was there before the run
 
   void publish() {
     replace_dir(tmp_, final_);
@@ -192,8 +198,20 @@ class ReportDir {
 
   std::string shown_;
   fs::path final_, failed_, tmp_;
-  bool done_ = false;
+  bool existed_ = false, done_ = false;
 };
+
+// Runs cmd with /bin/sh; true when it exits 0. Not std::system, which
+// ignores SIGINT in the caller while the command runs.
+bool shell_ok(const std::string& cmd) {
+  const char* argv[] = {"sh", "-c", cmd.c_str(), nullptr};
+  pid_t pid = -1;
+  if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) return false;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return false;
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
 
 // The step running, for progress and for the error of a failed run.
 class Steps {
@@ -406,8 +424,7 @@ Outcome run_steps(Context& ctx, const RunArgs& a, const Scene& scene, const Repo
     g << "# cd to the report directory, then: gnuplot error_runtime.gp\n";
     write_error_runtime_gnuplot(g, "error_runtime.csv", "error_runtime.png", er);
   }
-  const std::string plot = "cd '" + dir.string() + "' && gnuplot error_runtime.gp 2>/dev/null";
-  const bool plotted = std::system(plot.c_str()) == 0;
+  const bool plotted = shell_ok("cd '" + dir.string() + "' && gnuplot error_runtime.gp >/dev/null 2>&1");
 
   steps.begin(7, "stability", "stability on stiff and extreme cases");
   const auto st = stability_table(std::max(5, plan.cfg.k_max), plan.cfg.y_frac);
@@ -601,7 +618,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   try {
     rd->keep_failed("lobefx run: " + scene.file + ": " + error);
     log << "lobefx run: the reports of this run are in " << rd->failed_shown()
-        << "/ (the error in error.txt); " << rd->shown() << "/ is unchanged\n";
+        << "/ (the error in error.txt); " << rd->shown() << (rd->existed() ? "/ is unchanged\n" : "/ was not created\n");
   } catch (const std::exception& e) {
     rd->leave();
     log << "lobefx run: cannot keep the reports of this run in " << rd->failed_shown() << "/ ("
