@@ -204,15 +204,16 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   fs::remove_all(dir);
 }
 
-// Every regular file under dir by its path relative to dir, with its contents.
-std::map<std::string, std::string> snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> files;
+// Every regular file under dir by its path relative to dir, with a checksum
+// of its contents (FNV-1a, 64 bits).
+std::map<std::string, std::uint64_t> snapshot(const fs::path& dir) {
+  std::map<std::string, std::uint64_t> files;
   for (const auto& e : fs::recursive_directory_iterator(dir))
     if (e.is_regular_file()) {
       std::ifstream f(e.path(), std::ios::binary);
-      std::ostringstream s;
-      s << f.rdbuf();
-      files[fs::relative(e.path(), dir).string()] = s.str();
+      std::uint64_t h = 14695981039346656037ull;
+      for (char c; f.get(c);) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+      files[fs::relative(e.path(), dir).string()] = h;
     }
   return files;
 }
