@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "domain.hpp"
 #include "models.hpp"
@@ -93,9 +94,9 @@ std::string PlanWarning::text() const {
     s += fix + " (end-to-end " + fmt_g(fix_e2e_max_ulp) + " ulp, within 2 x accuracy_ulps = " +
          fmt_g(goal_ulp) + ")";
   else
-    s += "none found: no input_bits <= 30 brings it within " + fmt_g(goal_ulp) + " ulp (" + fix_angle +
-         " mode at 30 bits: " +
-         (std::isfinite(fix_e2e_max_ulp) ? fmt_g(fix_e2e_max_ulp) + " ulp)" : "no guard meets accuracy_ulps)");
+    s += "none found: no input_bits <= 30 brings it within " + fmt_g(goal_ulp) + " ulp (the least: " +
+         (std::isfinite(fix_e2e_max_ulp) ? fmt_g(fix_e2e_max_ulp) + " ulp in " + fix_angle + " mode)"
+                                         : "no plan meets accuracy_ulps)");
   return s;
 }
 
@@ -227,13 +228,33 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   const UnitConfig base = config_for(w);
   w.r_addr = base.r_addr_bits;
   w.c_addr = base.c_addr_bits;
-  for (Widths t = w; --t.r_addr >= 2 && trial(t);) w.r_addr = t.r_addr;
-  for (Widths t = w; --t.c_addr >= 3 && trial(t);) w.c_addr = t.c_addr;
+  // A table too coarse for the model to build (its steps overflow the
+  // kernel's words) ends the shrinking like one that misses the target.
+  auto smaller = [&](const Widths& t) {
+    try {
+      return trial(t);
+    } catch (const DomainError&) {
+      return false;
+    }
+  };
+  for (Widths t = w; --t.r_addr >= 2 && smaller(t);) w.r_addr = t.r_addr;
+  for (Widths t = w; --t.c_addr >= 3 && smaller(t);) w.c_addr = t.c_addr;
   // Confirm on eight times the samples, fresh ones. A datapath miss costs a
   // guard bit, an end-to-end miss an input bit.
   samples = kConfirmFactor * opt.samples;
   seed = opt.seed + 1;
-  while (!trial(w)) {
+  // A guard bit more can make the shrunk tables too coarse for the model (the
+  // steps of finer entries overflow its kernel's words): then the sized ones.
+  auto confirmed = [&] {
+    try {
+      return trial(w);
+    } catch (const DomainError&) {
+      if (w.r_addr == 0 && w.c_addr == 0) throw;
+      w.r_addr = w.c_addr = 0;
+      return trial(w);
+    }
+  };
+  while (!confirmed()) {
     if (p.trials.back().datapath_max_ulp > target)
       ++w.guard;
     else
@@ -272,7 +293,13 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
         poll();
         UnitConfig c = config_for({bits, g, 0, 0});
         c.mode = md;
-        const QuantStats s = analyse_at(m, UnitModel(c), opt.samples, opt.seed + 2);
+        std::optional<UnitModel> model;
+        try {
+          model.emplace(c);
+        } catch (const DomainError&) {  // widths the model cannot build: a miss
+          continue;
+        }
+        const QuantStats s = analyse_at(m, *model, opt.samples, opt.seed + 2);
         if (s.datapath_max_ulp <= target) return s.e2e_max_ulp;
       }
       return double(INFINITY);
@@ -304,7 +331,9 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
       o.warnings = false;
       try {
         return derive_plan(s, o).stats.at(i).e2e_max_ulp;
-      } catch (const PlanError&) {
+      } catch (const Cancelled&) {
+        throw;
+      } catch (const std::exception&) {  // no plan with this fix
         return double(INFINITY);
       }
     };
@@ -340,9 +369,14 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
       if (dot)
         if (const int b = narrowest(m, AngleMode::chord, bits, e_chord)) fixes.push_back({b, AngleMode::chord});
       std::stable_sort(fixes.begin(), fixes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      // None found: the smallest error seen (planned where a plan was tried).
+      double best = dot && e_chord < e_same ? e_chord : e_same;
+      AngleMode best_mode = dot && e_chord < e_same ? AngleMode::chord : mode;
+      if (!fixes.empty()) best = INFINITY;
       for (auto [b, md] : fixes) {
         double e = planned_with(i, md, b);
         while (!(e <= goal) && b < kInputBitsTop) e = planned_with(i, md, ++b);
+        if (e < best) best = e, best_mode = md;
         if (!(e <= goal)) continue;
         wn.fix_angle = name(md);
         wn.fix_input_bits = b;
@@ -351,10 +385,9 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
                  "input_bits = " + std::to_string(b);
         break;
       }
-      if (wn.fix_input_bits == 0) {  // none: the better mode at the widest input
-        const bool chord_better = dot && e_chord < e_same;
-        wn.fix_angle = name(chord_better ? AngleMode::chord : mode);
-        wn.fix_e2e_max_ulp = chord_better ? e_chord : e_same;
+      if (wn.fix_input_bits == 0) {
+        wn.fix_angle = name(best_mode);
+        wn.fix_e2e_max_ulp = best;
       }
       p.warnings.push_back(std::move(wn));
     }

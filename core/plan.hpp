@@ -70,7 +70,8 @@ struct PlanWarning {
   std::string cause;        // the input width, dot mode's length error, or both
   std::string fix;          // the change as scene keys with its figure ("" none found)
   // The fix's figures: angle and input_bits of the scene that meets it, and
-  // its end-to-end error (fix_input_bits 0: no input_bits <= 30 does).
+  // its end-to-end error (fix_input_bits 0: no input_bits <= 30 does; then
+  // the least error found and its mode).
   std::string fix_angle;
   int fix_input_bits = 0;
   double fix_e2e_max_ulp = 0;

@@ -349,6 +349,19 @@ TEST(Plan, ExampleScenesHaveNoWarnings) {
   EXPECT_TRUE(derive_plan(default_scene(), {300, 1}).warnings.empty());
 }
 
+// The R table shrinks only as far as the model can build it (a coarser one
+// overflows its kernel's words): a wide n range at a fixed input width.
+TEST(Plan, TablesShrinkOnlyAsFarAsTheModelBuilds) {
+  for (int bits : {14, 23}) {
+    const Plan p = derive_plan(parse_scene("[unit]\noutput_bits = 12\ninput_bits = " + std::to_string(bits) +
+                                           "\n[[material]]\nname = \"mirror\"\nn = 1e6\nk = 2\n"
+                                           "[[material]]\nname = \"broad\"\nn = 4\nk = 1\n"),
+                               {300, 1});
+    EXPECT_NO_THROW(UnitModel{p.cfg}) << bits;
+    EXPECT_GE(p.cfg.r_addr_bits, 2);
+  }
+}
+
 TEST(Plan, Errors) {
   try {
     derive_plan(parse_scene("[[material]]\nname = \"m\"\nn = 3\nk = \"auto\"\nmax_delta = 1e-6\n"),
