@@ -70,6 +70,9 @@ lobefx_test(test_cli_quant LINK lobefx_cli)
 lobefx_test(test_cli_plan LINK lobefx_cli)
 lobefx_test(test_cli_cosim LINK lobefx_cli)
 lobefx_test(test_run LINK lobefx_cli)
+# run as a process too, to be sent SIGINT
+target_compile_definitions(test_run PRIVATE LOBEFX_BIN="$<TARGET_FILE:lobefx>")
+add_dependencies(test_run lobefx)
 
 # sim/verilator: co-simulation of the verilated RTL (the narrow sweep with
 # every material is slow); units verilated at run time (the first run of a
