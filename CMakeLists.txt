@@ -23,7 +23,7 @@ if(LOBEFX_SANITIZE OR LOBEFX_FUZZ)
 endif()
 
 # Executables export their symbols: a unit verilated at run time
-# (sim/verilator/runtime_verilate.hpp) is a shared object that binds to the
+# (sim/cosim/runtime_verilate.hpp) is a shared object that binds to the
 # golden model and Verilator's runtime in the executable that loads it.
 set(CMAKE_ENABLE_EXPORTS ON)
 

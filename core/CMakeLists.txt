@@ -44,8 +44,10 @@ target_link_libraries(lobefx_fixed PRIVATE PkgConfig::MPFR)
 # the cost model.
 lobefx_layer(rtl DEPENDS fixed SOURCES
   rtl/named_configs.cpp
+  rtl/hdl_files.cpp
   rtl/rtl_emit.cpp
   rtl/cost_model.cpp)
+target_compile_definitions(lobefx_rtl PRIVATE LOBEFX_HDL_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/hdl")
 
 # Plans: scene files and the planner.
 lobefx_layer(plan DEPENDS rtl SOURCES

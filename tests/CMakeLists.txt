@@ -4,14 +4,15 @@ if(LOBEFX_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# lobefx_test(NAME LINK lib... [LABEL label] [SLOW filter] [TIMEOUT s])
+# lobefx_test(NAME LINK lib... [LABEL label] [SLOW filter] [TIMEOUT s] [REQUIRES fixture])
 # One GoogleTest executable NAME from NAME.cpp, linked to the library it tests
 # (a core layer, lobefx_cli, lobefx_cosim ...): a suite sees only the headers
 # of that library and the layers below it. Each TEST is a CTest test, with
 # LABEL if given; the tests matching the GoogleTest filter SLOW are
 # registered apart with the label `slow` (kept out of the sanitizer run).
+# REQUIRES: a CTest fixture every test of the suite runs after.
 function(lobefx_test name)
-  cmake_parse_arguments(T "" "LABEL;SLOW;TIMEOUT" "LINK" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL;SLOW;TIMEOUT;REQUIRES" "LINK" ${ARGN})
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${T_LINK} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
@@ -21,6 +22,9 @@ function(lobefx_test name)
   endif()
   if(T_TIMEOUT)
     list(APPEND props TIMEOUT ${T_TIMEOUT})
+  endif()
+  if(T_REQUIRES)
+    list(APPEND props FIXTURES_REQUIRED ${T_REQUIRES})
   endif()
   if(T_SLOW)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${T_SLOW}" PROPERTIES ${props})
@@ -68,17 +72,27 @@ lobefx_test(test_sphere_render LINK lobefx_report PNG::PNG)
 lobefx_test(test_cli_reference LINK lobefx_cli)
 lobefx_test(test_cli_quant LINK lobefx_cli)
 lobefx_test(test_cli_plan LINK lobefx_cli)
-lobefx_test(test_cli_cosim LINK lobefx_cli)
+lobefx_test(test_cli_cosim LINK lobefx_cli REQUIRES vl_named)
 lobefx_test(test_run LINK lobefx_cli)
 # run as a process too, to be sent SIGINT
 target_compile_definitions(test_run PRIVATE LOBEFX_BIN="$<TARGET_FILE:lobefx>")
 add_dependencies(test_run lobefx)
 
-# sim/verilator: co-simulation of the verilated RTL (the narrow sweep with
+# The emitted RTL of every named configuration and example plan: Verilator
+# lint; Yosys synth of the named ones (the default unit's is slow: ~80 s).
+lobefx_test(test_rtl_lint LINK lobefx_cli LABEL rtl SLOW "*RtlOfNamed*config_default*" TIMEOUT 1800)
+target_compile_definitions(test_rtl_lint PRIVATE
+  LOBEFX_YOSYS_SYNTH_SH="${PROJECT_SOURCE_DIR}/sim/synth/yosys_synth.sh")
+
+# sim/cosim: co-simulation of the verilated RTL (the narrow sweep with
 # every material is slow); units verilated at run time (the first run of a
 # plan builds it).
-lobefx_test(test_cosim LINK lobefx_cosim LABEL rtl SLOW "*Slow*")
-lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900)
+# The named configurations are verilated at run time on first use; a fixture
+# builds them once (in parallel tests they would be built twice).
+add_test(NAME vl_cache_named_configs COMMAND test_cosim --gtest_filter=NamedUnits.*)
+set_tests_properties(vl_cache_named_configs PROPERTIES LABELS rtl TIMEOUT 1800 FIXTURES_SETUP vl_named)
+lobefx_test(test_cosim LINK lobefx_cosim LABEL rtl SLOW "*Slow*" REQUIRES vl_named)
+lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900 REQUIRES vl_named)
 
 # sim/synth: the cost model against Yosys (nextpnr-ice40 on narrow, about
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.

@@ -1,5 +1,5 @@
 // Co-simulation of the verilated RTL against the C++ golden model
-// (sim/verilator/cosim.hpp), every configuration.
+// (sim/cosim/cosim.hpp), every named configuration.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -7,9 +7,11 @@
 #include <string>
 
 #include "cosim.hpp"
+#include "domain.hpp"
 #include "fixed_point.hpp"
 #include "plan.hpp"
 #include "rtl_emit.hpp"
+#include "runtime_verilate.hpp"
 
 namespace lobefx::cosim {
 namespace {
@@ -24,6 +26,22 @@ void expect_clean(const RunResult& r, std::uint64_t vectors, const std::string& 
   EXPECT_EQ(r.lost, 0u) << what;
   EXPECT_EQ(r.extra, 0u) << what;
   EXPECT_EQ(r.outputs, vectors) << what;
+}
+
+// Every named configuration is verilated at run time (into the build tree's
+// cache) and loads as a harness of its own name with the package's latency.
+// CTest runs this first, as the fixture the co-simulation tests share.
+TEST(NamedUnits, EachIsVerilatedAndLoads) {
+  ASSERT_FALSE(configs().empty());
+  for (const auto& name : configs()) {
+    const auto u = named_unit(name);
+    EXPECT_EQ(u->name(), name);
+    auto h = u->make_harness();
+    EXPECT_EQ(h->config(), name);
+    EXPECT_EQ(h->latency(), golden_model(name)->shape().latency) << name;
+    EXPECT_EQ(named_unit(name), u) << "verilated once per process";
+  }
+  EXPECT_THROW(named_unit("bogus"), DomainError);
 }
 
 class PerConfig : public ::testing::TestWithParam<std::string> {};
@@ -269,8 +287,7 @@ TEST_P(PerConfig, RandomInitialStateThenReset) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Cosim, PerConfig, ::testing::Values("default", "narrow", "minimal"),
-                         [](const auto& i) { return i.param; });
+INSTANTIATE_TEST_SUITE_P(Cosim, PerConfig, ::testing::ValuesIn(configs()), [](const auto& i) { return i.param; });
 
 // The checker is tested: a model with one rounding changed (y = p >> YS,
 // truncating, instead of half-up) is caught, with a report of both sides'

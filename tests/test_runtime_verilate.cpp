@@ -1,4 +1,4 @@
-// Units verilated at run time (sim/verilator/runtime_verilate.hpp): a scene's
+// Units verilated at run time (sim/cosim/runtime_verilate.hpp): a scene's
 // plan co-simulates bit for bit, the build is cached, a failing tool is named;
 // and the cost model's cycles equal the cycles Verilator counts, for scene
 // plans and for the configurations verilated at build time.

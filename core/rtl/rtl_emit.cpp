@@ -148,4 +148,19 @@ RtlFiles emit_rtl(const UnitModel& model, const std::string& config_name, const 
   return f;
 }
 
+RtlFiles emit_rtl_dir(const UnitModel& model, const std::string& config_name, const std::string& dir,
+                      const std::string& hdl_dir) {
+  namespace fs = std::filesystem;
+  const std::vector<std::string> sources = hdl_sources(hdl_dir);
+  const RtlFiles f = emit_rtl(model, config_name, dir);
+  std::vector<std::string> list = {fs::path(f.package).filename().string()};
+  for (const auto& src : sources) {
+    const fs::path name = fs::path(src).filename();
+    fs::copy_file(src, fs::path(dir) / name, fs::copy_options::overwrite_existing);
+    list.push_back(name.string());
+  }
+  write_hdl_list(dir, list);
+  return f;
+}
+
 }  // namespace lobefx

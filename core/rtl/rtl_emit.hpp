@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hdl_files.hpp"
 #include "named_configs.hpp"
 #include "unit_config.hpp"
 #include "unit_model.hpp"
@@ -35,5 +36,11 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
 // with absolute paths; returns the paths written.
 RtlFiles emit_rtl(const UnitModel& model, const std::string& config_name,
                   const std::string& dir);
+
+// The unit's whole RTL in dir, ready for any tool: emit_rtl's files, a copy
+// of every source hdl_dir's lobefx.f lists (hdl_files.hpp), and dir's own
+// lobefx.f naming the package first, then those sources.
+RtlFiles emit_rtl_dir(const UnitModel& model, const std::string& config_name, const std::string& dir,
+                      const std::string& hdl_dir);
 
 }  // namespace lobefx

@@ -1,7 +1,7 @@
 // lobefx cosim: the verilated RTL against the C++ golden model, bit for bit
-// (sim/verilator/cosim.hpp). --config names a configuration verilated at build
-// time; --scene SCENE plans the scene's unit and verilates it at run time into
-// a cached build directory (sim/verilator/runtime_verilate.hpp). Prints vectors, mismatches, lost, extra,
+// (sim/cosim/cosim.hpp). --config names a configuration, --scene SCENE the
+// unit planned for a scene; either is verilated at run time into a cached
+// build directory on first use (sim/cosim/runtime_verilate.hpp). Prints vectors, mismatches, lost, extra,
 // latency_cycles, cycles, throughput (results per cycle) and
 // vectors_per_second; --json gives the same keys. Exit code 1 when the RTL
 // and the model disagree (the first mismatch's report goes to stderr), or
@@ -56,19 +56,17 @@ void register_cosim(CLI::App& app, Context& ctx) {
       cosim::CosimOptions run = *o;
       // A run longer than a few seconds says how far it is.
       run.progress = [&ctx](const cosim::Progress& p) { ctx.err << "lobefx cosim: " << p.line() << "\n"; };
-      if (!scene->empty()) {
-        const Plan plan = derive_plan(load_scene(*scene));
-        cosim::VerilateOptions vo;
-        vo.cache_dir = *cache_dir;
-        vo.progress = [&ctx](const std::string& line) { ctx.err << "lobefx cosim: " << line << "\n"; };
-        const auto unit = cosim::verilate_unit(std::make_shared<const UnitModel>(plan.cfg), vo);
-        ctx.err << "lobefx cosim: unit " << unit->dir() << (unit->from_cache() ? " (cached)" : " (built)")
-                << "\n";
-        cosim::CosimOptions u = cosim::cosim_options_for(unit);
-        run.config = u.config;
-        run.model = u.model;
-        run.make_harness = u.make_harness;
-      }
+      cosim::VerilateOptions vo;
+      vo.cache_dir = *cache_dir;
+      vo.progress = [&ctx](const std::string& line) { ctx.err << "lobefx cosim: " << line << "\n"; };
+      const auto unit = scene->empty()
+                            ? cosim::named_unit(o->config, vo)
+                            : cosim::verilate_unit(std::make_shared<const UnitModel>(derive_plan(load_scene(*scene)).cfg), vo);
+      ctx.err << "lobefx cosim: unit " << unit->dir() << (unit->from_cache() ? " (cached)" : " (built)") << "\n";
+      const cosim::CosimOptions u = cosim::cosim_options_for(unit);
+      run.config = u.config;
+      run.model = u.model;
+      run.make_harness = u.make_harness;
       r = cosim::run_cosim(run);
     } catch (const std::exception& e) {  // bad scene, unplannable scene, a tool that failed, a trace path
       ctx.err << "lobefx cosim: " << e.what() << "\n";

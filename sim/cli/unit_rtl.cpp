@@ -1,13 +1,8 @@
 #include "unit_rtl.hpp"
 
-#include <filesystem>
 #include <stdexcept>
 
 #include "plan.hpp"
-
-#ifndef LOBEFX_HDL_DIR
-#error "LOBEFX_HDL_DIR must name the hdl/ sources"
-#endif
 
 namespace lobefx::cli {
 
@@ -29,13 +24,7 @@ ChosenUnit choose_unit(const std::string& scene, const std::string& config) {
 }
 
 RtlFiles write_rtl_dir(const ChosenUnit& u, const std::string& dir) {
-  const UnitModel model(u.cfg);
-  const RtlFiles f = emit_rtl(model, u.name, dir);
-  namespace fs = std::filesystem;
-  for (const auto& e : fs::directory_iterator(LOBEFX_HDL_DIR))
-    if (e.path().extension() == ".sv")
-      fs::copy_file(e.path(), fs::path(dir) / e.path().filename(), fs::copy_options::overwrite_existing);
-  return f;
+  return emit_rtl_dir(UnitModel(u.cfg), u.name, dir, hdl_dir());
 }
 
 }  // namespace lobefx::cli

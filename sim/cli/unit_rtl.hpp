@@ -21,7 +21,8 @@ struct ChosenUnit {
 // scene); std::invalid_argument when both are given.
 ChosenUnit choose_unit(const std::string& scene, const std::string& config);
 
-// Writes the generated package and tables (emit_rtl) and copies hdl/*.sv into dir.
+// The unit's whole RTL in dir (emit_rtl_dir: package, tables, the sources
+// hdl/lobefx.f lists, dir/lobefx.f).
 RtlFiles write_rtl_dir(const ChosenUnit& u, const std::string& dir);
 
 }  // namespace lobefx::cli

@@ -32,9 +32,6 @@ struct VerilateOptions {
 
 // $LOBEFX_CACHE_DIR if set, else the build tree's vl_cache directory.
 std::string default_cache_dir();
-// The hdl/ sources verilated at run time: $LOBEFX_HDL_DIR if set (a copy of
-// hdl/, e.g. a mutant), else the source tree's hdl/.
-std::string hdl_dir();
 // "" when the cache entry matches its manifest, else what does not (the first
 // file missing, of another size or another hash; no or a cut manifest).
 std::string check_cache_entry(const std::string& entry_dir);
@@ -73,5 +70,9 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
 
 // The options of run_cosim for a unit verilated at run time.
 CosimOptions cosim_options_for(const std::shared_ptr<VerilatedUnit>& unit);
+
+// The unit of a named configuration (DomainError for an unknown name),
+// verilated once per process with o (its name is the configuration's).
+std::shared_ptr<VerilatedUnit> named_unit(const std::string& config, const VerilateOptions& o = {});
 
 }  // namespace lobefx::cosim

@@ -9,16 +9,12 @@
 #include <sstream>
 #include <thread>
 
-#include "cosim_impl.hpp"
+#include "cosim_harness.hpp"
+#include "runtime_verilate.hpp"
 #include "domain.hpp"
 #include "rtl_emit.hpp"
 
 namespace lobefx::cosim {
-
-// One per verilated configuration (cosim_<name>.cpp).
-std::unique_ptr<Harness> make_harness_default(std::shared_ptr<const UnitModel> m);
-std::unique_ptr<Harness> make_harness_narrow(std::shared_ptr<const UnitModel> m);
-std::unique_ptr<Harness> make_harness_minimal(std::shared_ptr<const UnitModel> m);
 
 const std::vector<std::string>& configs() { return rtl_config_names(); }
 
@@ -33,12 +29,7 @@ std::shared_ptr<const UnitModel> golden_model(const std::string& config) {
   return m;
 }
 
-std::unique_ptr<Harness> make_harness(const std::string& config) {
-  auto m = golden_model(config);  // throws for an unknown name
-  if (config == "default") return make_harness_default(m);
-  if (config == "narrow") return make_harness_narrow(m);
-  return make_harness_minimal(m);
-}
+std::unique_ptr<Harness> make_harness(const std::string& config) { return named_unit(config)->make_harness(); }
 
 RunResult Harness::run(const VectorSource& src, const RunOptions& o) {
   return run(src, Reference{}, o);  // empty: the golden model, in batch

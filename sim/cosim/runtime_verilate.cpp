@@ -15,6 +15,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -25,6 +27,17 @@
 
 namespace lobefx::cosim {
 namespace {
+
+// A unit's harness (cosim_plugin.cpp) binds to these in the executable that
+// loads it. A static library's member is linked only where something refers
+// to it: this function (kept, never called) refers to each, so every
+// executable that can load a unit has them. A symbol the harness needs and
+// this list lacks makes loading fail with its name (NamedUnits tests it).
+[[gnu::used]] void harness_imports(const UnitModel& m, const InputBatch& b, std::int64_t* y) {
+  m.eval_batch(b, y);
+  (void)to_string(StageTrace{});
+  (void)rtl_material_index_bits(1);
+}
 
 namespace fs = std::filesystem;
 
@@ -66,15 +79,14 @@ std::vector<fs::path> files_with(const fs::path& dir, const std::string& ext) {
   return v;
 }
 
-// hdl/*.sv (Verilator resolves modules across files in any order; only the
-// package must come first on its command line).
-std::vector<fs::path> hdl_sources() {
-  const fs::path dir = hdl_dir();
+// The sources hdl_dir()'s lobefx.f lists ($LOBEFX_HDL_DIR: a copy of hdl/, e.g. a mutant).
+std::vector<fs::path> unit_hdl_sources() {
+  const std::string dir = hdl_dir();
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
-    throw std::runtime_error("the HDL source directory " + dir.string() + " does not exist (LOBEFX_HDL_DIR?)");
-  auto v = files_with(dir, ".sv");
-  if (v.empty()) throw std::runtime_error("no .sv files in the HDL source directory " + dir.string());
+    throw std::runtime_error("the HDL source directory " + dir + " does not exist (LOBEFX_HDL_DIR?)");
+  std::vector<fs::path> v;
+  for (const auto& s : hdl_sources(dir)) v.emplace_back(s);
   return v;
 }
 
@@ -150,7 +162,7 @@ std::string cache_key(const UnitModel& model, const std::string& name, const fs:
   f.add(rtl_package_text(model, name, {"", "R", "C", "M"}));
   for (const char* t : {"lobefx_r.memh", "lobefx_c.memh", "lobefx_mat.memh"})
     f.add(read_file(memh_dir / t));
-  for (const auto& p : hdl_sources()) f.add(read_file(p));
+  for (const auto& p : unit_hdl_sources()) f.add(read_file(p));
   // The harness and the headers it compiles against (the golden model's ABI).
   for (const auto& p : files_with(LOBEFX_RT_COSIM_DIR, ".hpp")) f.add(read_file(p));
   f.add(read_file(fs::path(LOBEFX_RT_COSIM_DIR) / "cosim_plugin.cpp"));
@@ -256,11 +268,6 @@ void discard_entry(const fs::path& cache, const fs::path& entry) {
 
 }  // namespace
 
-std::string hdl_dir() {
-  if (const char* e = std::getenv("LOBEFX_HDL_DIR"); e && *e) return e;
-  return LOBEFX_RT_HDL_DIR;
-}
-
 std::string default_cache_dir() {
   if (const char* e = std::getenv("LOBEFX_CACHE_DIR"); e && *e) return e;
   return LOBEFX_RT_DEFAULT_CACHE;
@@ -352,8 +359,8 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
   const fs::path tmp = private_dir(cache, "build");
   fs::remove_all(tmp);
   fs::create_directories(tmp / "rtl");
-  const RtlFiles emitted = emit_rtl(*model, o.name, (tmp / "rtl").string());
-  const std::vector<fs::path> sources = hdl_sources();
+  // The whole RTL directory (package, tables, the sources and their list).
+  const RtlFiles emitted = emit_rtl_dir(*model, o.name, (tmp / "rtl").string(), hdl_dir());
   const std::string key = cache_key(*model, o.name, tmp / "rtl");
   const fs::path entry = fs::absolute(cache / key);
   const std::string prefix = "Vlobefx_" + key;
@@ -397,10 +404,8 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
                                    "-MAKEFLAGS", std::string("CXX=") + LOBEFX_RT_CXX +
                                        " OPT_FAST=-O2 OPT_SLOW=-O1 OPT_GLOBAL=-O2",
                                    emitted.package};
-    for (const auto& p : sources) {
-      fs::copy_file(p, rtl / p.filename(), fs::copy_options::overwrite_existing);
-      vl.push_back((rtl / p.filename()).string());
-    }
+    const std::vector<std::string> listed = hdl_sources(rtl.string());  // the package first
+    vl.insert(vl.end(), listed.begin() + 1, listed.end());
     run_tool("verilator", vl, tmp / "verilate.log");
 
     if (o.progress) o.progress("building its co-simulation harness ...");
@@ -442,6 +447,21 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
     throw std::runtime_error("no lobefx_cosim_make_harness in " + so.string());
   unit->build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return unit;
+}
+
+std::shared_ptr<VerilatedUnit> named_unit(const std::string& config, const VerilateOptions& o) {
+  auto m = golden_model(config);  // throws for an unknown name
+  // Verilated once per process (the cache makes it once per build tree).
+  static std::mutex mu;
+  static std::map<std::string, std::shared_ptr<VerilatedUnit>> units;
+  std::lock_guard<std::mutex> lock(mu);
+  auto& u = units[config];
+  if (!u) {
+    VerilateOptions vo = o;
+    vo.name = config;
+    u = verilate_unit(m, vo);
+  }
+  return u;
 }
 
 CosimOptions cosim_options_for(const std::shared_ptr<VerilatedUnit>& unit) {

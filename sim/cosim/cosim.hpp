@@ -1,9 +1,10 @@
 #pragma once
 // Co-simulation of the verilated RTL (hdl/) against the C++ golden model
-// (core/unit_model.hpp), bit for bit, on every vector.
+// (core/fixed/unit_model.hpp), bit for bit, on every vector. The harness is
+// built from parts (cosim_harness.hpp): driver, sink, scoreboard, stage probe.
 //
-// A Harness owns one verilated model of a named configuration (each verilated
-// with its own prefix, Vlobefx_<name>). Its driver presents vectors on a
+// A Harness owns one verilated model of a unit (runtime_verilate.hpp: each
+// verilated with its own prefix in a cache entry). Its driver presents vectors on a
 // valid/ready input with gaps at a settable probability and random garbage on
 // the payload while valid is low; its sink drops out_ready at a settable
 // probability (back-pressure); zero_delay turns both off. The in-order
@@ -137,10 +138,11 @@ class Harness {
   std::shared_ptr<const UnitModel> model_;
 };
 
-// The verilated configurations, in build order: default, narrow, minimal.
+// The named configurations (named_configs.hpp): default, narrow, minimal.
 const std::vector<std::string>& configs();
-// A harness for a named configuration (DomainError for an unknown name). The
-// golden model is built once per configuration and shared.
+// A harness for a named configuration (DomainError for an unknown name),
+// verilated at run time like any unit (runtime_verilate.hpp) on first use,
+// once per process. The golden model is built once per configuration and shared.
 std::unique_ptr<Harness> make_harness(const std::string& config);
 std::shared_ptr<const UnitModel> golden_model(const std::string& config);
 

@@ -4,7 +4,7 @@
 // runtime) resolves against the lobefx executable that loads it.
 #include LOBEFX_VL_HEADER
 #include LOBEFX_VL_ROOT_HEADER
-#include "cosim_impl.hpp"
+#include "cosim_harness.hpp"
 
 extern "C" __attribute__((visibility("default"))) lobefx::cosim::Harness* lobefx_cosim_make_harness(
     const std::shared_ptr<const lobefx::UnitModel>* model, const char* name) {

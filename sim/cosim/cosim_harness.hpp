@@ -1,0 +1,545 @@
+#pragma once
+// The harness of one verilated unit, from parts (included by cosim_plugin.cpp
+// with the unit's verilated model V):
+//
+//   tick()      one clock cycle: the low phase evaluated and dumped, the
+//               caller's look at the signals before the edge, the high phase
+//               evaluated and dumped; the bare run ticks too
+//   Driver      offers vectors on the valid/ready input with gaps, holds an
+//               offered vector until it is taken, random garbage on the
+//               payload while valid is low; the expected outputs computed
+//               ahead in chunks (the golden model in batch)
+//   Sink        drops out_ready at a probability (back-pressure)
+//   Scoreboard  in-order compare of every output with the vector accepted
+//               longest ago; lost, extra, latency
+//   StageProbe  the RTL's stage outputs of one vector (for a mismatch report):
+//               the k-th handshake between two stages since the last reset
+//               carries the k-th vector accepted since then
+//
+// Driver and Sink draw from one RNG, in a fixed order per cycle (gap,
+// garbage, stall), so that a run is a function of its seed.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <verilated.h>
+#include <verilated_fst_c.h>
+
+#include <array>
+#include <cerrno>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "cosim.hpp"
+#include "rtl_emit.hpp"
+
+namespace lobefx::cosim::detail {
+
+// splitmix64: the driver's fast, seedable RNG.
+struct Rng {
+  std::uint64_t s;
+  explicit Rng(std::uint64_t seed) : s(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  // true with probability p (p = 0: never, without drawing).
+  bool chance(double p, std::uint64_t threshold) { return p > 0 && next() < threshold; }
+};
+inline std::uint64_t threshold_of(double p) {
+  if (p <= 0) return 0;
+  if (p >= 1) return ~std::uint64_t{0};
+  return static_cast<std::uint64_t>(p * 18446744073709551616.0);
+}
+
+// "" when a file can be written at path (created if absent, then removed
+// again; an existing file is left as it is), else why not.
+inline std::string cannot_create(const std::string& path) {
+  struct stat st{};
+  const bool existed = ::stat(path.c_str(), &st) == 0;
+  if (existed && S_ISDIR(st.st_mode)) return "it is a directory";
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return std::strerror(errno);
+  ::close(fd);
+  if (!existed) ::unlink(path.c_str());
+  return "";
+}
+inline void check_creatable(const std::string& path, const char* what) {
+  if (const std::string why = cannot_create(path); !why.empty())
+    throw std::runtime_error(std::string("cannot create the ") + what + " " + path + ": " + why);
+}
+
+// The input pins of lobefx_top.
+template <class V>
+void set_payload(V& top, const Vector& v, std::int64_t mask) {
+  top.in_nx = static_cast<std::uint32_t>(v.in[0] & mask);
+  top.in_ny = static_cast<std::uint32_t>(v.in[1] & mask);
+  top.in_nz = static_cast<std::uint32_t>(v.in[2] & mask);
+  top.in_hx = static_cast<std::uint32_t>(v.in[3] & mask);
+  top.in_hy = static_cast<std::uint32_t>(v.in[4] & mask);
+  top.in_hz = static_cast<std::uint32_t>(v.in[5] & mask);
+  top.in_mat = v.material;
+  top.in_n = v.n;
+}
+
+// One clock cycle: clk low, evaluated and dumped at 2 cycle; between(), the
+// caller's look at the settled signals before the rising edge; clk high,
+// evaluated and dumped at 2 cycle + 1. fst may be null; dump_from/to bound
+// the dumped cycles.
+struct Waves {
+  VerilatedFstC* fst = nullptr;
+  std::uint64_t from = 0, to = ~std::uint64_t{0};
+  void dump(std::uint64_t cycle, std::uint64_t t) const {
+    if (fst && cycle >= from && cycle <= to) fst->dump(t);
+  }
+};
+template <class V, class Between>
+void tick(V& top, std::uint64_t cycle, const Waves& w, Between&& between) {
+  top.clk = 0;
+  top.eval();
+  w.dump(cycle, 2 * cycle);
+  between();
+  top.clk = 1;
+  top.eval();
+  w.dump(cycle, 2 * cycle + 1);
+}
+
+// SoA buffers for UnitModel::eval_batch.
+struct Batch {
+  std::vector<std::int32_t> c[6];
+  std::vector<std::uint16_t> mat;
+  std::vector<std::uint32_t> nn;
+  std::vector<std::int64_t> y, out;
+  void eval(const UnitModel& m, const std::vector<Vector>& vs, std::size_t n, std::vector<UnitOutput>& res) {
+    for (auto& a : c) a.resize(n);
+    mat.resize(n);
+    nn.resize(n);
+    y.resize(n);
+    out.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int j = 0; j < 6; ++j) c[j][i] = static_cast<std::int32_t>(vs[i].in[j]);
+      mat[i] = static_cast<std::uint16_t>(vs[i].material);
+      nn[i] = vs[i].n;
+    }
+    InputBatch b{c[0].data(), c[1].data(), c[2].data(), c[3].data(), c[4].data(), c[5].data(), mat.data(), n,
+                 nn.data()};
+    m.eval_batch(b, y.data(), out.data());
+    for (std::size_t i = 0; i < n; ++i) res[i] = UnitOutput{y[i], out[i]};
+  }
+};
+
+// Offers the source's vectors, one held until it is taken, with a gap
+// (nothing offered) at probability gap per cycle, and garbage on the payload
+// while valid is low. Vectors are fetched and their expected outputs
+// computed in chunks ahead (ref, or the golden model in batch when ref is
+// empty): per vector the scoreboard's cost is a push and a compare.
+class Driver {
+ public:
+  Driver(const VectorSource& src, const Reference& ref, const UnitModel& model, Rng& rng, double gap,
+         bool garbage)
+      : src_(src), ref_(ref), model_(model), rng_(rng), p_gap_(gap), t_gap_(threshold_of(gap)),
+        garbage_(garbage), mask_((std::int64_t{1} << model.config().input_bits) - 1),
+        mat_mask_((1u << rtl_material_index_bits(model.materials().size())) - 1) {}
+
+  // The inputs of this cycle (nothing new while in reset).
+  template <class V>
+  void drive(V& top, bool in_reset) {
+    if (!have_ && !src_done_ && !in_reset && !rng_.chance(p_gap_, t_gap_)) {
+      if (pos_ == len_ && !exhausted_) refill();
+      if (pos_ < len_) {
+        have_ = true;
+      } else {
+        src_done_ = true;
+      }
+    }
+    top.in_valid = have_ ? 1 : 0;
+    if (have_) {
+      set_payload(top, chunk_[pos_], mask_);
+    } else if (garbage_) {
+      const std::uint64_t g = rng_.next(), g2 = rng_.next();
+      top.in_nx = static_cast<std::uint32_t>(g & mask_);
+      top.in_ny = static_cast<std::uint32_t>((g >> 20) & mask_);
+      top.in_nz = static_cast<std::uint32_t>((g >> 40) & mask_);
+      top.in_hx = static_cast<std::uint32_t>(g2 & mask_);
+      top.in_hy = static_cast<std::uint32_t>((g2 >> 20) & mask_);
+      top.in_hz = static_cast<std::uint32_t>((g2 >> 40) & mask_);
+      top.in_mat = static_cast<std::uint32_t>(g2 >> 60) & mat_mask_;
+    }
+  }
+  // The offered vector was taken: its index and expected output.
+  std::pair<std::uint64_t, UnitOutput> take() {
+    const std::pair<std::uint64_t, UnitOutput> t{next_index_, expected_[pos_]};
+    ++pos_;
+    ++next_index_;
+    have_ = false;
+    return t;
+  }
+  std::uint64_t next_index() const { return next_index_; }
+  // Nothing offered and nothing more to offer.
+  bool done() const { return src_done_ && !have_; }
+
+ private:
+  void refill() {
+    pos_ = 0;
+    len_ = 0;
+    while (len_ < kChunk && src_(next_index_ + len_, chunk_[len_])) ++len_;
+    exhausted_ = len_ < kChunk;
+    if (ref_) {
+      for (std::size_t i = 0; i < len_; ++i) expected_[i] = ref_(chunk_[i]);
+    } else {
+      batch_.eval(model_, chunk_, len_, expected_);
+    }
+  }
+
+  static constexpr std::size_t kChunk = 256;
+  const VectorSource& src_;
+  const Reference& ref_;
+  const UnitModel& model_;
+  Rng& rng_;
+  double p_gap_;
+  std::uint64_t t_gap_;
+  bool garbage_;
+  std::int64_t mask_;
+  std::uint32_t mat_mask_;
+  std::vector<Vector> chunk_ = std::vector<Vector>(kChunk);
+  std::vector<UnitOutput> expected_ = std::vector<UnitOutput>(kChunk);
+  std::size_t pos_ = 0, len_ = 0;
+  bool exhausted_ = false, have_ = false, src_done_ = false;
+  std::uint64_t next_index_ = 0;
+  Batch batch_;
+};
+
+// Drops out_ready at probability stall per cycle.
+class Sink {
+ public:
+  Sink(Rng& rng, double stall) : rng_(rng), p_(stall), t_(threshold_of(stall)) {}
+  bool ready() { return !rng_.chance(p_, t_); }
+
+ private:
+  Rng& rng_;
+  double p_;
+  std::uint64_t t_;
+};
+
+// The in-order queue of expected outputs: a ring that grows when full (it
+// never holds more than the pipeline's register stages).
+struct Expected {
+  std::uint64_t index;
+  std::uint64_t cycle;
+  UnitOutput out;
+};
+class Ring {
+ public:
+  Ring() : buf_(64) {}
+  bool empty() const { return head_ == tail_; }
+  std::size_t size() const { return static_cast<std::size_t>(tail_ - head_); }
+  const Expected& front() const { return buf_[head_ & (buf_.size() - 1)]; }
+  void pop_front() { ++head_; }
+  void clear() { head_ = tail_; }
+  void push_back(const Expected& e) {
+    if (size() == buf_.size()) {
+      std::vector<Expected> b(2 * buf_.size());
+      for (std::uint64_t i = head_; i != tail_; ++i) b[i & (b.size() - 1)] = buf_[i & (buf_.size() - 1)];
+      buf_.swap(b);
+    }
+    buf_[tail_++ & (buf_.size() - 1)] = e;
+  }
+
+ private:
+  std::vector<Expected> buf_;
+  std::uint64_t head_ = 0, tail_ = 0;
+};
+
+// Every output against the vector accepted longest ago; the counts and the
+// first mismatch go into the run's result.
+class Scoreboard {
+ public:
+  Scoreboard(RunResult& r, const VectorSource& src, const UnitModel& model) : r_(r), src_(src), model_(model) {}
+  void accepted(std::uint64_t index, std::uint64_t cycle, const UnitOutput& expected) {
+    if (r_.vectors == 0) r_.first_input_cycle = cycle;
+    q_.push_back(Expected{index, cycle, expected});
+    ++r_.vectors;
+  }
+  void output(std::uint64_t cycle, const UnitOutput& got) {
+    ++r_.outputs;
+    r_.last_output_cycle = cycle;
+    if (q_.empty()) {
+      ++r_.extra;
+      return;
+    }
+    const Expected& e = q_.front();
+    const std::uint64_t lat = cycle - e.cycle;
+    if (r_.outputs == 1 || lat < r_.latency_min) r_.latency_min = lat;
+    if (lat > r_.latency_max) r_.latency_max = lat;
+    if (got.y != e.out.y || got.out != e.out.out) {
+      if (!r_.first) {
+        Mismatch m;
+        m.index = e.index;
+        m.cycle = cycle;
+        src_(e.index, m.v);  // sources are functions of the index
+        m.rtl = got;
+        m.model = e.out;
+        m.model_stages = to_string(model_.trace(m.v.in, m.v.material, m.v.n));
+        r_.first = m;
+      }
+      ++r_.mismatches;
+    }
+    q_.pop_front();
+  }
+  // A reset drops what is in flight: forgotten here too.
+  void flush() {
+    r_.flushed += q_.size();
+    q_.clear();
+  }
+  bool waiting() const { return !q_.empty(); }
+  void finish() { r_.lost = q_.size(); }
+
+ private:
+  RunResult& r_;
+  const VectorSource& src_;
+  const UnitModel& model_;
+  Ring q_;
+};
+
+// The RTL's stage outputs of vector `watch`, read at each handshake between
+// two stages of lobefx_top (the signals it marks public_flat_rd).
+struct RtlStages {
+  bool q_seen = false, t_seen = false, w_seen = false, c_seen = false, y_seen = false;
+  std::uint64_t q = 0, t_le0 = 0, theta2 = 0, w = 0, zero3 = 0, c = 0, y5 = 0;
+  std::string str() const {
+    std::ostringstream o;
+    auto line = [&](const char* n, bool seen, std::uint64_t v) {
+      o << n << " = ";
+      if (seen) o << v << " (0x" << std::hex << v << std::dec << ")\n";
+      else o << "(not captured)\n";
+    };
+    line("q", q_seen, q);
+    line("t_le0", q_seen, t_le0);
+    line("theta2", t_seen, theta2);
+    line("w", w_seen, w);
+    line("t_le0|cut", w_seen, zero3);
+    line("c", c_seen, c);
+    line("y (power stage)", y_seen, y5);
+    return o.str();
+  }
+};
+template <class V>
+class StageProbe {
+ public:
+  StageProbe(RtlStages& st, std::uint64_t watch) : st_(st), watch_(watch) {}
+  // Before the rising edge (after the low phase): the handshakes of this cycle.
+  void sample(V& top) {
+    auto* r = top.rootp;
+    if (at(0, r->lobefx_top__DOT__v1 && r->lobefx_top__DOT__r1)) {
+      st_.q_seen = true;
+      st_.q = r->lobefx_top__DOT__q1;
+      st_.t_le0 = r->lobefx_top__DOT__z1;
+    }
+    if (at(1, r->lobefx_top__DOT__v2 && r->lobefx_top__DOT__r2)) {
+      st_.t_seen = true;
+      st_.theta2 = r->lobefx_top__DOT__t2;
+    }
+    if (at(2, r->lobefx_top__DOT__v3 && r->lobefx_top__DOT__r3)) {
+      st_.w_seen = true;
+      st_.w = r->lobefx_top__DOT__w3;
+      st_.zero3 = r->lobefx_top__DOT__z3;
+    }
+    if (at(3, r->lobefx_top__DOT__v4 && r->lobefx_top__DOT__r4)) {
+      st_.c_seen = true;
+      st_.c = r->lobefx_top__DOT__c4;
+    }
+    if (at(4, r->lobefx_top__DOT__v5 && r->lobefx_top__DOT__r5)) {
+      st_.y_seen = true;
+      st_.y5 = r->lobefx_top__DOT__y5;
+    }
+  }
+  // A reset: the next vector accepted is the first to pass every stage.
+  void reset(std::uint64_t next_index) {
+    base_ = next_index;
+    count_.fill(0);
+  }
+
+ private:
+  // A handshake at boundary b: true when it carries the watched vector.
+  bool at(int b, bool fire) {
+    if (!fire) return false;
+    return base_ + count_[b]++ == watch_;
+  }
+  RtlStages& st_;
+  std::uint64_t watch_;
+  std::uint64_t base_ = 0;
+  std::array<std::uint64_t, 5> count_{};
+};
+
+template <class V>
+class HarnessT final : public Harness {
+ public:
+  HarnessT(std::string name, std::shared_ptr<const UnitModel> m, int latency)
+      : Harness(std::move(name), std::move(m)), latency_(latency) {}
+  int latency() const override { return latency_; }
+
+  RunResult run(const VectorSource& src, const Reference& ref, const RunOptions& o) override {
+    if (!o.trace_file.empty()) check_creatable(o.trace_file, "trace file");
+    RunResult r = run_once(src, ref, o, nullptr, 0, 0, nullptr);
+    if (r.first && !o.mismatch_trace.empty() && !cannot_create(o.mismatch_trace).empty()) {
+      r.first->rtl_stages = "(not captured: cannot create the mismatch trace " + o.mismatch_trace + ": " +
+                            cannot_create(o.mismatch_trace) + ")\n";
+    } else if (r.first && !o.mismatch_trace.empty()) {
+      // Replay (deterministic) with a waveform around the first mismatch and
+      // the RTL's stage outputs of the failing vector captured.
+      const std::uint64_t c = r.first->cycle, w = static_cast<std::uint64_t>(o.trace_window);
+      const std::uint64_t from = c > w + 2u * latency_ ? c - w - 2u * latency_ : 0;
+      RtlStages st;
+      RunOptions ro = o;
+      ro.trace_file.clear();
+      ro.progress = nullptr;
+      run_once(src, ref, ro, &o.mismatch_trace, from, c + w, &st, r.first->index);
+      r.first->trace_file = o.mismatch_trace;
+      r.first->rtl_stages = st.str();
+    }
+    return r;
+  }
+
+  std::uint64_t run_bare(const std::vector<Vector>& vs) override {
+    VerilatedContext ctx;
+    V top{&ctx, "lobefx"};
+    const std::int64_t mask = (std::int64_t{1} << model_->config().input_bits) - 1;
+    const Waves none;
+    top.out_ready = 1;
+    top.in_valid = 0;
+    top.rst = 1;
+    for (std::uint64_t i = 0; i < 2; ++i) tick(top, i, none, [] {});
+    top.rst = 0;
+    std::uint64_t cycles = 0, outs = 0;
+    std::size_t next = 0;
+    while (outs < vs.size()) {
+      top.in_valid = next < vs.size() ? 1 : 0;
+      if (next < vs.size()) set_payload(top, vs[next], mask);
+      tick(top, cycles, none, [&] {
+        if (top.in_valid && top.in_ready) ++next;
+        if (top.out_valid) {
+          ++outs;
+          sink_ += top.out_y + top.out_val;
+        }
+      });
+      ++cycles;
+    }
+    top.final();
+    return cycles;
+  }
+
+ private:
+  // One run. With tr (a file name), FST is written for cycles [from, to] and
+  // the run stops after `to`; with st, the RTL stage outputs of vector
+  // `watch` are captured. The first mismatch is recorded in the result.
+  RunResult run_once(const VectorSource& src, const Reference& ref, const RunOptions& o, const std::string* tr,
+                     std::uint64_t from, std::uint64_t to, RtlStages* st, std::uint64_t watch = 0) {
+    const auto t0 = std::chrono::steady_clock::now();
+    VerilatedContext ctx;
+    ctx.randReset(o.rand_reset);
+    if (o.rand_reset) ctx.randSeed(static_cast<int>(o.rand_seed));
+    const bool tracing = tr != nullptr || !o.trace_file.empty();
+    if (tracing) ctx.traceEverOn(true);
+    V top{&ctx, "lobefx"};
+    std::unique_ptr<VerilatedFstC> fst;
+    Waves waves;
+    if (tracing) {
+      fst = std::make_unique<VerilatedFstC>();
+      top.trace(fst.get(), 99);
+      fst->open(tr ? tr->c_str() : o.trace_file.c_str());
+      waves.fst = fst.get();
+      if (tr) waves.from = from, waves.to = to;
+    }
+    const bool window = tr != nullptr;
+
+    RunResult r;
+    Rng rng(o.seed ^ 0x6c6f626566780001ULL);
+    Driver driver(src, ref, *model_, rng, o.zero_delay ? 0 : o.gap, o.garbage);
+    Sink sink(rng, o.zero_delay ? 0 : o.stall);
+    Scoreboard board(r, src, *model_);
+    std::optional<StageProbe<V>> probe;
+    if (st) probe.emplace(*st, watch);
+
+    std::uint64_t cycle = 0, idle = 0, empty = 0;
+    int reset_left = o.reset_cycles;
+    std::size_t next_reset = 0;
+    // Progress: the clock is read every 4096 cycles (not on a replay).
+    const bool report = o.progress && tr == nullptr;
+    auto last_report = t0;
+    bool stop = false;
+    while (!stop) {
+      const bool in_reset = reset_left > 0;
+      top.rst = in_reset ? 1 : 0;
+      driver.drive(top, in_reset);
+      top.out_ready = sink.ready() ? 1 : 0;
+      bool in_fire = false, out_fire = false;
+      UnitOutput got{};
+      tick(top, cycle, waves, [&] {
+        in_fire = top.in_valid && top.in_ready && !in_reset;
+        out_fire = top.out_valid && top.out_ready && !in_reset;
+        if (probe && !in_reset) probe->sample(top);
+        if (top.out_valid && !top.out_ready && !in_reset) ++r.blocked_cycles;
+        if (out_fire) {
+          got.y = static_cast<std::int64_t>(top.out_y);
+          got.out = static_cast<std::int64_t>(top.out_val);
+        }
+      });
+      if (in_reset) {
+        --reset_left;
+        board.flush();
+        if (probe) probe->reset(driver.next_index());
+      }
+      if (in_fire) {
+        const auto [index, expected] = driver.take();
+        board.accepted(index, cycle, expected);
+        if (next_reset < o.reset_after.size() && o.reset_after[next_reset] == index) {
+          reset_left = o.reset_cycles;
+          ++next_reset;
+        }
+      }
+      if (out_fire) board.output(cycle, got);
+      ++cycle;
+      if (report && (cycle & 4095) == 0) {
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last_report).count() >= o.progress_interval) {
+          last_report = now;
+          Progress p;
+          p.done = r.vectors;
+          p.total = o.progress_total;
+          p.seconds = std::chrono::duration<double>(now - t0).count();
+          o.progress(p);
+        }
+      }
+      if (window && cycle > to) stop = true;
+      if (driver.done() && reset_left == 0) {
+        // Drain: wait for what is expected (at most max_idle_cycles without an
+        // output), then 2 * latency + 4 more cycles to catch extra outputs.
+        if (!board.waiting()) {
+          if (++empty > static_cast<std::uint64_t>(2 * latency_ + 4)) stop = true;
+        } else {
+          empty = 0;
+          idle = out_fire ? 0 : idle + 1;
+          if (idle > o.max_idle_cycles) stop = true;
+        }
+      }
+    }
+    board.finish();
+    r.cycles = cycle;
+    if (fst) fst->close();
+    top.final();
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  }
+
+  int latency_;
+  std::uint64_t sink_ = 0;  // keeps run_bare's reads alive
+};
+
+}  // namespace lobefx::cosim::detail
