@@ -13,6 +13,11 @@ add_library(lobefx_cli
   cli/cmd_cosim.cpp
   cli/cmd_plan.cpp
   cli/cmd_run.cpp
+  cli/run_steps.cpp
+  cli/run_report.cpp
+  cli/report_dir.cpp
+  cli/sigint.cpp
+  cli/cosim_json.cpp
   cli/cmd_synth.cpp
   cli/unit_rtl.cpp
   cli/plan_report.cpp

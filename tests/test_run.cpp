@@ -167,6 +167,15 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   EXPECT_EQ(j["cost"]["frame_on_rtl"][0]["cycles_verilator"], j["cost"]["frame_cycles_no_stall"]);
   EXPECT_GT(j["cost"]["frame_on_rtl"][1]["refused_cycles"], 0);
   EXPECT_NE(r.err.find("[8/8]"), std::string::npos);  // progress shown
+  // gnuplot drew the plot (bootstrap installs it): summary.json names it and it is a PNG.
+  ASSERT_EQ(j["plot"], (dir / "error_runtime.png").string());
+  {
+    std::ifstream png(dir / "error_runtime.png", std::ios::binary);
+    char sig[8] = {};
+    png.read(sig, 8);
+    EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+    EXPECT_GT(fs::file_size(dir / "error_runtime.png"), 2000u);
+  }
   // Synthesis of the co-simulated RTL agrees with the cost model.
   ASSERT_TRUE(j.contains("synth"));
   EXPECT_TRUE(j["synth"]["multiplier_widths_match"].get<bool>());

@@ -12,6 +12,7 @@
 #include <ostream>
 
 #include "context.hpp"
+#include "cosim_json.hpp"
 #include "cosim.hpp"
 #include "plan.hpp"
 #include "runtime_verilate.hpp"
@@ -74,26 +75,8 @@ void register_cosim(CLI::App& app, Context& ctx) {
       return;
     }
     if (*json) {
-      nlohmann::json j = {{"config", r.config},
-                          {"seed", r.seed},
-                          {"jobs", r.jobs},
-                          {"vectors", r.vectors},
-                          {"mismatches", r.mismatches},
-                          {"lost", r.lost},
-                          {"extra", r.extra},
-                          {"latency_cycles", r.latency_cycles},
-                          {"cycles", r.cycles},
-                          {"busy_cycles", r.busy_cycles},
-                          {"blocked_cycles", r.blocked_cycles},
-                          {"throughput", r.throughput},
-                          {"vectors_per_second", r.vectors_per_second}};
+      nlohmann::ordered_json j = cosim_json(r);
       if (!scene->empty()) j["scene"] = *scene;
-      if (r.first) {
-        j["first_mismatch"] = {{"vector", r.first->index},
-                               {"cycle", r.first->cycle},
-                               {"trace", r.first->trace_file},
-                               {"report", r.first->report()}};
-      }
       ctx.out << j.dump(2) << "\n";
     } else {
       ctx.out << "config = " << r.config << "\n"

@@ -1,0 +1,88 @@
+#pragma once
+// What `lobefx run` found, step by step, as typed values (run_steps.hpp
+// fills them). summary.json and the one-screen summary are both written from
+// this value, never one from the other.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cosim.hpp"
+#include "error_runtime.hpp"
+#include "plan.hpp"
+#include "sphere_render.hpp"
+#include "synth_report.hpp"
+
+namespace lobefx::cli {
+
+// Step 3: the scene's unit against the model.
+struct CosimStep {
+  cosim::CosimResult result;
+  std::string unit_dir;  // its cache entry
+  bool from_cache = false;
+  bool ok() const { return result.ok(); }
+};
+
+// Step 4: the frame's evaluations on the RTL, cycles counted.
+struct FrameRun {
+  double stall = 0;  // P(downstream refuses a result) per cycle
+  std::uint64_t evaluations = 0, refused_cycles = 0, mismatches = 0;
+  long long cycles_estimated = 0, cycles_verilator = 0;
+  bool match = false;
+  double sim_seconds = 0;
+};
+struct FrameStep {
+  long long pixels = 0, evaluations = 0;
+  int lights = 0;
+  std::vector<FrameRun> runs;  // downstream always ready, then refusing 10 %
+  bool ok() const;
+};
+
+// Step 5: synthesis of the co-simulated RTL beside the cost model.
+struct SynthStep {
+  synth::SynthReport report;
+  bool multiplier_widths_match = false, table_bits_match = false, register_bits_match = false;
+  bool agrees() const { return multiplier_widths_match && table_bits_match && register_bits_match; }
+};
+
+// The clock of the hardware times: --clock-mhz, else nextpnr's fmax, else none.
+struct ClockChoice {
+  double mhz = 0;
+  std::string from;  // "" none
+};
+
+// Step 6: error against run time; the RTL's row timed on this CPU.
+struct ErrorRuntimeStep {
+  std::vector<ErrorRuntimeRow> rows;
+  std::size_t rtl_vectors = 0;
+  std::uint64_t rtl_cycles = 0;
+  double rtl_ns_per_eval = 0;
+  bool plotted = false;  // gnuplot drew error_runtime.png
+};
+
+// Step 7: stiff and extreme cases.
+struct StabilityStep {
+  std::size_t rows = 0, failed = 0, unexplained = 0;
+};
+
+struct RunReport {
+  std::string scene_file;
+  Plan plan;
+  CosimStep cosim;
+  FrameStep frame;
+  std::optional<SynthStep> synth;
+  ClockChoice clock;
+  ErrorRuntimeStep error_runtime;
+  StabilityStep stability;
+  std::vector<SphereStats> picture;  // step 8
+  std::string dest;  // where the reports are kept: DIR, or DIR.failed for a failed run
+  // The run's failure when the RTL disagrees with the model or the cycle
+  // estimate ("" none): every report is still written.
+  std::string failure() const;
+};
+
+nlohmann::ordered_json to_json(const RunReport& r);  // summary.json
+std::string to_screen(const RunReport& r);           // the one-screen summary
+
+}  // namespace lobefx::cli

@@ -1,0 +1,233 @@
+#include "run_steps.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "plan_report.hpp"
+#include "report_dir.hpp"
+#include "sigint.hpp"
+#include "stability.hpp"
+
+namespace lobefx::cli {
+
+namespace fs = std::filesystem;
+
+void Steps::begin(int i, const char* name, const std::string& doing) {
+  poll();
+  label_ = "step " + std::to_string(i) + " (" + name + ")";
+  log_ << "lobefx run: [" << i << "/8] " << doing << " ...\n";
+}
+
+void Steps::after(const char* what) {
+  poll();
+  label_ = what;
+}
+
+void Steps::poll() {
+  if (interrupted()) throw Cancelled();
+}
+
+Plan plan_step(const StepContext& sc, const Scene& scene) {
+  PlanOptions po{sc.args.samples, 1};
+  po.cancelled = interrupted;
+  Plan plan = derive_plan(scene, po);
+  for (const auto& w : plan.warnings) sc.log << "lobefx run: warning: " << scene.file << ": " << w.text() << "\n";
+  open_report(sc.dir / "plan.json") << plan_json(plan).dump(2) << "\n";
+  open_report(sc.dir / "config.txt") << plan.cfg.describe();
+  return plan;
+}
+
+void quant_step(const StepContext& sc, const Plan& plan) {
+  auto f = open_report(sc.dir / "quant.csv");
+  f << "material,n,k,datapath_max_ulp,arith_max_ulp,arith_rms_ulp,e2e_max_ulp,e2e_rms_ulp,"
+       "model_max_rel,norm_max_rel\n";
+  for (std::size_t i = 0; i < plan.materials.size(); ++i) {
+    const auto& m = plan.materials[i];
+    const auto& s = plan.stats[i];
+    f << m.name << ',' << m.n << ',' << m.k << ',' << s.datapath_max_ulp << ',' << s.arith_max_ulp << ','
+      << s.arith_rms_ulp << ',' << s.e2e_max_ulp << ',' << s.e2e_rms_ulp << ',' << s.model_max_rel << ','
+      << s.norm_max_rel << '\n';
+  }
+}
+
+std::shared_ptr<cosim::VerilatedUnit> verilate_step(const StepContext& sc, const Plan& plan) {
+  cosim::VerilateOptions vo;
+  vo.cache_dir = sc.args.cache_dir;
+  std::ostream& log = sc.log;
+  vo.progress = [&log](const std::string& line) { log << "lobefx run:       " << line << "\n"; };
+  auto unit = cosim::verilate_unit(std::make_shared<const UnitModel>(plan.cfg), vo);
+  Steps::poll();
+  return unit;
+}
+
+CosimStep cosim_step(const StepContext& sc, const std::shared_ptr<cosim::VerilatedUnit>& unit) {
+  cosim::CosimOptions co = cosim::cosim_options_for(unit);
+  co.progress = sc.progress;
+  co.vectors = sc.args.cosim_vectors;
+  co.directed = true;
+  co.stall = 0.1;
+  co.gap = 0.05;
+  co.seed = 1;
+  co.mismatch_trace = (sc.dir / "cosim_mismatch.fst").string();
+  CosimStep s;
+  s.result = cosim::run_cosim(co);
+  s.unit_dir = unit->dir();
+  s.from_cache = unit->from_cache();
+  if (s.result.first) {
+    // The trace is written where the run writes; name it where it will be kept.
+    std::string rep = s.result.first->report();
+    const std::string from = sc.dir.string();
+    for (std::size_t at; (at = rep.find(from)) != std::string::npos;) rep.replace(at, from.size(), sc.failed_dir);
+    open_report(sc.dir / "cosim_mismatch.txt") << rep;
+  }
+  return s;
+}
+
+FrameStep frame_step(const StepContext& sc, const Scene& scene, const Plan& plan, const cosim::VerilatedUnit& unit) {
+  FrameStep f;
+  f.pixels = static_cast<long long>(scene.width) * scene.height;
+  f.lights = scene.lights;
+  f.evaluations = f.pixels * scene.lights;
+  const auto evals = static_cast<std::uint64_t>(f.evaluations);
+  for (double stall : {0.0, 0.1}) {
+    auto h = unit.make_harness();
+    cosim::RunOptions ro;
+    ro.stall = stall;
+    ro.seed = 11;
+    ro.progress = sc.progress;
+    ro.progress_total = evals;
+    // The source runs dry on SIGINT, so that a long frame stops within a few cycles.
+    const cosim::VectorSource src = cosim::random_source(h->model(), 11, evals);
+    const auto rr = h->run([&src](std::uint64_t i, cosim::Vector& v) { return !interrupted() && src(i, v); }, ro);
+    Steps::poll();
+    FrameRun run;
+    run.stall = stall;
+    run.evaluations = rr.outputs;
+    run.refused_cycles = rr.blocked_cycles;
+    run.cycles_estimated = plan.cost.cycles_for(f.evaluations, static_cast<long long>(rr.blocked_cycles));
+    run.cycles_verilator = static_cast<long long>(rr.busy_cycles());
+    run.mismatches = rr.mismatches + rr.lost + rr.extra;
+    run.match = rr.ok() && run.cycles_verilator == run.cycles_estimated;
+    run.sim_seconds = rr.seconds;
+    f.runs.push_back(run);
+  }
+  return f;
+}
+
+SynthStep synth_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit) {
+  SynthStep s;
+  s.report = synth::synthesise(unit.dir() + "/rtl", (sc.dir / "synth").string());
+  const UnitCost& c = plan.cost;
+  std::vector<std::pair<int, int>> model_w, yosys_w;
+  for (const auto& m : c.multipliers) model_w.push_back(std::minmax(m.synth_a_bits, m.synth_b_bits));
+  for (const auto& m : s.report.coarse.multipliers) yosys_w.push_back(std::minmax(m.a_bits, m.b_bits));
+  std::sort(model_w.begin(), model_w.end());
+  std::sort(yosys_w.begin(), yosys_w.end());
+  s.multiplier_widths_match = model_w == yosys_w;
+  s.table_bits_match = c.table_stored_bits() == s.report.coarse.table_bits();
+  s.register_bits_match = c.register_bits == s.report.coarse.register_bits;
+  return s;
+}
+
+ClockChoice choose_clock(const RunArgs& a, const std::optional<SynthStep>& synth) {
+  if (a.clock_mhz > 0) return {a.clock_mhz, "--clock-mhz"};
+  if (synth && synth->report.pnr.status == "placed")
+    return {synth->report.pnr.fmax_mhz, "nextpnr-ice40 fmax on " + synth->report.pnr.device};
+  return {};
+}
+
+ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit,
+                                    const ClockChoice& clock) {
+  ErrorRuntimeStep s;
+  ErrorRuntimeOptions eo;
+  eo.clock_mhz = clock.mhz;
+  eo.cancelled = interrupted;
+  {
+    // The RTL's row: the very samples of every material through the verilated
+    // unit, checked bit for bit, then timed bare (no scoreboard).
+    std::vector<cosim::Vector> vs;
+    for (const auto& x : error_runtime_samples(plan, *unit.model(), eo))
+      vs.push_back({x.in, x.material, static_cast<std::uint32_t>(x.n_code)});
+    auto h = unit.make_harness();
+    cosim::RunOptions ro;
+    ro.progress = sc.progress;
+    ro.progress_total = vs.size();
+    const auto rr = h->run(cosim::list_source(vs), ro);
+    if (!rr.ok())
+      throw std::runtime_error("the RTL differs from the model on the error-against-run-time samples" +
+                               (rr.first ? ":\n" + rr.first->report() : std::string()));
+    const auto t0 = std::chrono::steady_clock::now();
+    s.rtl_cycles = h->run_bare(vs);
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.rtl_vectors = vs.size();
+    s.rtl_ns_per_eval = eo.rtl_ns_per_eval = 1e9 * sec / static_cast<double>(vs.size());
+  }
+  s.rows = error_runtime(plan, eo);
+  {
+    auto f = open_report(sc.dir / "error_runtime.csv");
+    write_error_runtime_csv(f, s.rows);
+    auto j = open_report(sc.dir / "error_runtime.json");
+    write_error_runtime_json(j, s.rows);
+  }
+  {
+    // File names relative to the report directory, so that the script works
+    // wherever the directory ends up (run it from there).
+    auto g = open_report(sc.dir / "error_runtime.gp");
+    g << "# cd to the report directory, then: gnuplot error_runtime.gp\n";
+    write_error_runtime_gnuplot(g, "error_runtime.csv", "error_runtime.png", s.rows);
+  }
+  // (every file above closed: gnuplot reads the CSV)
+  s.plotted = shell_ok("cd '" + sc.dir.string() + "' && gnuplot error_runtime.gp >/dev/null 2>&1");
+  return s;
+}
+
+StabilityStep stability_step(const StepContext& sc, const Plan& plan) {
+  const auto st = stability_table(std::max(5, plan.cfg.k_max), plan.cfg.y_frac);
+  auto f = open_report(sc.dir / "stability.csv");
+  write_stability_csv(f, st);
+  StabilityStep s;
+  s.rows = st.size();
+  for (const auto& r : st) s.failed += !r.passed(), s.unexplained += !r.passed() && r.note.empty();
+  return s;
+}
+
+std::vector<SphereStats> picture_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit) {
+  const RenderedSpheres pic = render_spheres(*unit.model(), sphere_materials(plan), 256);
+  write_png((sc.dir / "spheres.png").string(), pic.image);
+  return pic.stats;
+}
+
+RunReport run_steps(const StepContext& sc, const Scene& scene, Steps& steps) {
+  RunReport r;
+  r.scene_file = scene.file;
+  steps.begin(1, "plan", "planning the unit for " + scene.file);
+  r.plan = plan_step(sc, scene);
+  steps.begin(2, "quantization error", "quantization error per material");
+  quant_step(sc, r.plan);
+  steps.begin(3, "co-simulation", "co-simulating the scene's unit (RTL verilated at run time)");
+  const auto unit = verilate_step(sc, r.plan);
+  r.cosim = cosim_step(sc, unit);
+  steps.begin(4, "the frame on the RTL",
+              "the frame on the RTL: " + std::to_string(static_cast<long long>(scene.width) * scene.height * scene.lights) +
+                  " evaluations, cycles counted");
+  r.frame = frame_step(sc, scene, r.plan, *unit);
+  if (sc.args.synth) {
+    steps.begin(5, "synthesis", "synthesis: Yosys, synth_ice40, nextpnr-ice40 where it fits");
+    r.synth = synth_step(sc, r.plan, *unit);
+  }
+  r.clock = choose_clock(sc.args, r.synth);
+  steps.begin(6, "error against run time", "error against run time (timed on this CPU)");
+  r.error_runtime = error_runtime_step(sc, r.plan, *unit, r.clock);
+  steps.begin(7, "stability", "stability on stiff and extreme cases");
+  r.stability = stability_step(sc, r.plan);
+  steps.begin(8, "the picture", "rendering the sphere picture");
+  r.picture = picture_step(sc, r.plan, *unit);
+  steps.after("writing the reports");
+  // A disagreement of RTL and model (or of the cycle count and its estimate)
+  // is the run's failure: every report is written, into DIR.failed/.
+  r.dest = r.failure().empty() ? sc.shown_dir : sc.failed_dir;
+  open_report(sc.dir / "summary.json") << to_json(r).dump(2) << "\n";
+  return r;
+}
+
+}  // namespace lobefx::cli

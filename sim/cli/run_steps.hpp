@@ -1,0 +1,77 @@
+#pragma once
+// The steps of `lobefx run`, one function each: every step writes its report
+// files into the run's directory and returns what it found (run_report.hpp).
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <ostream>
+#include <string>
+
+#include "run_report.hpp"
+#include "runtime_verilate.hpp"
+
+namespace lobefx::cli {
+
+struct RunArgs {
+  std::string scene, out = "reports";
+  std::size_t samples = 2000;
+  std::uint64_t cosim_vectors = 20000;
+  std::string cache_dir;  // units verilated at run time ("" default)
+  bool synth = true;      // Yosys and nextpnr on the unit's RTL
+  double clock_mhz = 0;   // > 0: the clock of the hardware times
+  bool json = false;
+};
+
+// What every step gets: the arguments, the directory it writes into, where
+// that directory ends up (DIR, or DIR.failed for a failed run: for paths
+// inside the reports), the log (standard error), and the progress of long
+// co-simulations.
+struct StepContext {
+  const RunArgs& args;
+  std::filesystem::path dir;
+  std::string shown_dir, failed_dir;
+  std::ostream& log;
+  cosim::ProgressFn progress;
+};
+
+// The step running, for the log and for the error of a failed run; polls
+// SIGINT (sigint.hpp) at every step, throwing Cancelled.
+class Steps {
+ public:
+  explicit Steps(std::ostream& log) : log_(log) {}
+  void begin(int i, const char* name, const std::string& doing);
+  void after(const char* what);
+  static void poll();
+  const std::string& label() const { return label_; }
+
+ private:
+  std::ostream& log_;
+  std::string label_ = "starting";
+};
+
+// 1: the plan (plan.json, config.txt; its warnings on the log).
+Plan plan_step(const StepContext& sc, const Scene& scene);
+// 2: the quantization error per material (quant.csv).
+void quant_step(const StepContext& sc, const Plan& plan);
+// 3: the unit verilated at run time, co-simulated against the model
+// (cosim_mismatch.txt on a mismatch).
+std::shared_ptr<cosim::VerilatedUnit> verilate_step(const StepContext& sc, const Plan& plan);
+CosimStep cosim_step(const StepContext& sc, const std::shared_ptr<cosim::VerilatedUnit>& unit);
+// 4: every evaluation of the frame on the RTL, with and without
+// back-pressure, Verilator's cycles against the cost model's.
+FrameStep frame_step(const StepContext& sc, const Scene& scene, const Plan& plan, const cosim::VerilatedUnit& unit);
+// 5: Yosys and nextpnr-ice40 on the co-simulated RTL (synth/).
+SynthStep synth_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit);
+ClockChoice choose_clock(const RunArgs& a, const std::optional<SynthStep>& synth);
+// 6: error against run time, the RTL's row included (error_runtime.*).
+ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit,
+                                    const ClockChoice& clock);
+// 7: stiff and extreme cases (stability.csv).
+StabilityStep stability_step(const StepContext& sc, const Plan& plan);
+// 8: the sphere picture (spheres.png).
+std::vector<SphereStats> picture_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit);
+
+// All eight in order into a RunReport, summary.json written last.
+RunReport run_steps(const StepContext& sc, const Scene& scene, Steps& steps);
+
+}  // namespace lobefx::cli
