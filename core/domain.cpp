@@ -14,6 +14,28 @@ std::string format_double(double v) {
   return std::string(buf, res.ptr);
 }
 
+std::string echo(std::string_view value, std::size_t max) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  std::size_t shown = 0;
+  for (const char ch : value) {
+    if (shown == max) break;
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7f) {
+      out.push_back(ch);
+    } else {
+      out += "\\x";
+      out.push_back(hex[c >> 4]);
+      out.push_back(hex[c & 15]);
+    }
+    ++shown;
+  }
+  if (value.size() > shown)
+    out += "... (" + std::to_string(value.size()) + " characters, first " + std::to_string(shown) +
+           " shown)";
+  return out;
+}
+
 DomainError::DomainError(std::string field, double value, std::string allowed)
     : std::invalid_argument(field + " = " + format_double(value) + " is out of range; allowed: " +
                             allowed),
@@ -28,6 +50,7 @@ void check_n(double n) {
 void check_k(double k, double n) {
   if (!std::isfinite(k) || k != std::floor(k)) throw DomainError("k", k, "a whole number");
   if (k < 1) throw DomainError("k", k, "k >= 1");
+  if (k > kKMax) throw DomainError("k", k, "k <= " + std::to_string(static_cast<long>(kKMax)));
   if (k >= n) throw DomainError("k", k, "k < n (n = " + format_double(n) + ")");
 }
 

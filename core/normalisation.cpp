@@ -48,7 +48,9 @@ double coef_fit(CoefFit fit, double n, int k) {
 }
 
 double fit_delta(CoefFit fit, double n, int k) {
-  return std::abs(coef_fit(fit, n, k) * 2 * kPi * lobe_integral(n, k) - 1);
+  // 2 pi Int first: coef_fit grows like n and 2 pi coef_fit overflows for n
+  // near the largest double, where the product with 2 pi Int (about 1) does not.
+  return std::abs(coef_fit(fit, n, k) * (2 * kPi * lobe_integral(n, k)) - 1);
 }
 
 std::vector<MaxFitDelta> max_fit_delta(std::span<const CoefFit> fits, int k_lo, int k_hi,
@@ -88,7 +90,9 @@ double coef_phong(double n) {
 }
 double coef_blinn_phong_exact(double n) {
   check_n(n);
-  return (n + 2) * (n + 4) / (8 * kPi * (std::exp2(-n / 2) + n));
+  // (n+2)/(8 pi) times (n+4)/(2^(-n/2) + n): the product (n+2)(n+4) would
+  // overflow for n above 1.3e154.
+  return (n + 2) / (8 * kPi) * ((n + 4) / (std::exp2(-n / 2) + n));
 }
 double coef_blinn_phong_approx(double n) {
   check_n(n);

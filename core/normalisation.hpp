@@ -8,8 +8,11 @@ namespace lobefx {
 
 // Int(n,k) = integral_0^gran cos(sqrt(0.95 n/k) t)^k cos t sin t dt, by
 // adaptive Gauss-Kronrod quadrature (Boost.Math), relative error ~1e-13 for
-// n up to 1e6 and k up to 999. The upper limit is min(gran, pi/2): past the
-// horizon (possible only when 0.95 n < k) light does not reach the surface.
+// n up to 1e6 and k up to 999 (against MPFR) and within 2e-13 of a finer
+// quadrature for k up to kKMax (domain.hpp). Int is about 1/n for large n,
+// so it and coef stay finite for every finite n >= 1. The upper limit is
+// min(gran, pi/2): past the horizon (possible only when 0.95 n < k) light
+// does not reach the surface.
 double lobe_integral(double n, int k);
 // The exact normalising coefficient 1 / (2 pi Int(n,k)).
 double coef(double n, int k);

@@ -172,7 +172,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   // In order: the guard bits at the widest input allowed, then the narrowest
   // input that keeps the target, then the smallest R and C tables that do.
   const int in_lo = scene.input_bits.value_or(SceneLimits::kInputBitsMin);
-  const int in_hi = scene.input_bits.value_or(30);
+  const int in_hi = scene.input_bits.value_or(SceneLimits::kInputBitsMax);
   Widths w{in_hi, 0, 0, 0};
   while (!trial(w))
     if (++w.guard > kGuardMax)

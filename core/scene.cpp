@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -122,6 +123,7 @@ class Reader {
     return n->value<bool>();
   }
 
+  // The value as the message shows it (echo(): cut, control characters escaped).
   static std::string text(const toml::node& n) {
     std::ostringstream ss;
     if (n.is_string())
@@ -132,7 +134,7 @@ class Reader {
       ss << *n.as_array();
     else
       n.visit([&](const auto& v) { ss << v; });
-    return ss.str();
+    return echo(ss.str());
   }
 
  private:
@@ -158,6 +160,18 @@ SceneMaterial read_material(const std::string& file, const toml::table& t, std::
   const auto name = r.string("name");
   if (!name) r.missing("name", "a quoted string naming the material");
   if (name->empty()) r.fail("name", *r.find("name"), "a non-empty string");
+  // Names go into reports, CSV files and text tables: no control characters,
+  // commas or quotes.
+  std::string marks;
+  for (const char c : SceneLimits::kNamePunctuation.substr(1)) marks += std::string(" ") + c;
+  const std::string allowed_name = "a name of at most " + std::to_string(SceneLimits::kNameMax) +
+                                   " characters: ASCII letters, digits, space and" + marks;
+  if (name->size() > SceneLimits::kNameMax) r.fail("name", *r.find("name"), allowed_name);
+  for (const char c : *name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    SceneLimits::kNamePunctuation.find(c) != std::string_view::npos;
+    if (!ok) r.fail("name", *r.find("name"), allowed_name);
+  }
   m.name = *name;
 
   const toml::node* n = r.find("n");
@@ -203,11 +217,28 @@ Scene parse_scene(std::string_view text, const std::string& file) {
   try {
     root = toml::parse(text, file);
   } catch (const toml::parse_error& e) {
-    throw SceneError(file, static_cast<int>(e.source().begin.line), std::string(e.description()));
+    throw SceneError(file, static_cast<int>(e.source().begin.line), echo(e.description(), 160));
   }
   Scene s;
   s.file = file;
   Reader top(file, root, "", {"unit", "frame", "material"});
+  const toml::table empty;
+  auto noted = [&s](const toml::table& t, const std::string& section, const std::string& key,
+                    const std::string& value) {
+    if (!t.get(key)) s.defaults.push_back(section + "." + key + " = " + value);
+  };
+  {
+    const toml::table& t = root.get("unit") ? table_at(file, root, "unit") : empty;
+    noted(t, "unit", "output_bits", std::to_string(s.output_bits));
+    noted(t, "unit", "accuracy_ulps", format_double(s.accuracy_ulps));
+    noted(t, "unit", "angle", '"' + s.angle + '"');
+  }
+  {
+    const toml::table& t = root.get("frame") ? table_at(file, root, "frame") : empty;
+    noted(t, "frame", "width", std::to_string(s.width));
+    noted(t, "frame", "height", std::to_string(s.height));
+    noted(t, "frame", "lights", std::to_string(s.lights));
+  }
 
   if (root.get("unit")) {
     Reader u(file, table_at(file, root, "unit"), "unit.",
@@ -246,18 +277,34 @@ Scene parse_scene(std::string_view text, const std::string& file) {
     SceneMaterial m = read_material(file, *arr->get(i)->as_table(), i);
     if (!names.insert(m.name).second)
       throw SceneError(file, m.line, "material[" + std::to_string(i + 1) + "].name",
-                       '"' + m.name + '"', "a name not used by another material");
+                       '"' + echo(m.name) + '"', "a name not used by another material");
     s.materials.push_back(std::move(m));
   }
   return s;
 }
 
 Scene load_scene(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SceneError(path, 0, "(file)", path, "a directory; allowed: a scene file (TOML)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path, 0, "(file)", path, "a readable scene file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_scene(ss.str(), path);
+  // At most one byte past the limit: /dev/zero or a huge file stops here.
+  std::string text;
+  char buf[1 << 16];
+  while (text.size() <= SceneLimits::kFileBytesMax) {
+    const std::size_t want = std::min(sizeof buf, SceneLimits::kFileBytesMax + 1 - text.size());
+    in.read(buf, static_cast<std::streamsize>(want));
+    if (in.gcount() <= 0) break;
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) throw SceneError(path, 0, "(file)", path, "a readable scene file (a read failed)");
+  if (text.size() > SceneLimits::kFileBytesMax)
+    throw SceneError(path, 0, "(file)", path,
+                     "more than " + std::to_string(SceneLimits::kFileBytesMax >> 20) +
+                         " MiB; allowed: a scene file of at most " +
+                         std::to_string(SceneLimits::kFileBytesMax >> 20) + " MiB");
+  return parse_scene(text, path);
 }
 
 std::string_view default_scene_text() {

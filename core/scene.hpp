@@ -7,6 +7,10 @@
 //   [frame]  width, height, lights
 //   [[material]] name, n (number, or { per_pixel = [lo, hi] }),
 //                k (whole number, or "auto" with max_delta), normalise
+//
+// Every key of [unit] and [frame] may be left out, the tables too: the
+// default (Scene's initialisers below) is then taken and recorded in
+// Scene::defaults, which `lobefx plan` prints.
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -49,17 +53,25 @@ struct Scene {
   std::string angle = "chord";
   int width = 1920, height = 1080, lights = 1;
   std::vector<SceneMaterial> materials;
+  // The [unit] and [frame] keys the file left out, as "key = default".
+  std::vector<std::string> defaults;
 };
 
 // Allowed ranges, shared by the parser, its messages and the tests.
 struct SceneLimits {
   static constexpr int kOutputBitsMin = 4, kOutputBitsMax = 24;
-  static constexpr int kInputBitsMin = 8, kInputBitsMax = 31;
+  // The plan searches input_bits over this range too (plan.cpp): one range.
+  static constexpr int kInputBitsMin = 8, kInputBitsMax = 30;
   static constexpr double kAccuracyMin = 0.5, kAccuracyMax = 1e6;
   static constexpr int kFrameMax = 16384, kLightsMax = 64;
   static constexpr double kNMin = 1.5, kNMax = 1e6;  // n strictly above 1, as k < n needs
   static constexpr int kKMax = 15;  // UnitConfig::k_max limit
   static constexpr std::size_t kMaterialsMax = 256;
+  // Material names: these characters, at most this many of them.
+  static constexpr std::size_t kNameMax = 64;
+  static constexpr std::string_view kNamePunctuation = " _-.+()";
+  // A scene file is read up to this size, not further (/dev/zero, a log).
+  static constexpr std::size_t kFileBytesMax = std::size_t{16} << 20;  // 16 MiB
 };
 
 Scene parse_scene(std::string_view text, const std::string& file = "<string>");

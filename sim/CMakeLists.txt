@@ -4,6 +4,7 @@ add_subdirectory(synth)
 add_library(lobefx_cli
   cli/run.cpp
   cli/csv_input.cpp
+  cli/flag_checks.cpp
   cli/cmd_paper.cpp
   cli/cmd_coef.cpp
   cli/cmd_eval.cpp

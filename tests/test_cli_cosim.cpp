@@ -72,6 +72,28 @@ TEST(CliCosim, BadInput) {
   EXPECT_NE(run({"cosim", "--scene", "x.toml", "--config", "narrow"}).code, 0);
 }
 
+// Every count is capped, so no flag asks for a run that does not end: 2^64-1
+// vectors is refused at once, with the limit.
+TEST(CliCosim, CountsAreCappedAndSeedsTakenAsTyped) {
+  const Result huge = run({"cosim", "--config", "minimal", "--vectors", "18446744073709551615"});
+  EXPECT_NE(huge.code, 0);
+  EXPECT_NE(huge.err.find("--vectors = 18446744073709551615 is out of range; allowed: a whole number in [1, 1000000000]"),
+            std::string::npos)
+      << huge.err;
+  EXPECT_TRUE(huge.out.empty()) << huge.out;
+  // -1 and 2^64 are refused, not wrapped or clamped to 2^64-1; 2^64-1 itself is a seed.
+  for (const char* seed : {"-1", "18446744073709551616"}) {
+    const Result r = run({"cosim", "--config", "minimal", "--vectors", "10", "--seed", seed});
+    EXPECT_NE(r.code, 0) << seed;
+    EXPECT_NE(r.err.find(std::string("--seed = ") + seed + " is out of range"), std::string::npos) << r.err;
+  }
+  const Result top = run({"cosim", "--config", "minimal", "--vectors", "010", "--seed", "18446744073709551615", "--json"});
+  ASSERT_EQ(top.code, 0) << top.err;
+  const auto j = nlohmann::json::parse(top.out);
+  EXPECT_EQ(j["seed"].get<std::uint64_t>(), 18446744073709551615u);
+  EXPECT_EQ(j["vectors"], 10);  // decimal, not octal 8
+}
+
 TEST(CliCosim, SceneUnitVerilatedAtRunTime) {
   const Result r = run({"cosim", "--scene", std::string(LOBEFX_SCENE_DIR) + "/glossy.toml", "--vectors",
                         "3000", "--directed", "--stall", "0.2", "--json"});

@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 #include <vector>
 
 #include "cli_runner.hpp"
 #include "domain.hpp"
+#include "models.hpp"
 #include "quant_error.hpp"
 
 namespace {
@@ -138,11 +140,67 @@ TEST(CliEvalFixed, WritesTheIssueColumns) {
 
 TEST(CliEvalFixed, TinyAndLongVectorsAreNormalisedFirst) {
   const Result r = run({"eval", "--fixed"}, std::string(kHeader) +
-                                                "0,0,1e-310,0,0,5e-310,100,2\n"
+                                                "0,0,1e-300,0,0,5e-300,100,2\n"
                                                 "0,0,1e300,0,0,3,100,2\n");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.out, std::string(kOutHeader) + "\n0,0,1e-310,0,0,5e-310,100,2,0,1,1,65536\n" +
+  EXPECT_EQ(r.out, std::string(kOutHeader) + "\n0,0,1e-300,0,0,5e-300,100,2,0,1,1,65536\n" +
                        "0,0,1e+300,0,0,3,100,2,0,1,1,65536\n");
+}
+
+// Everything after the six vector columns of an eval --fixed output row.
+std::string results_of(const std::string& row) {
+  std::size_t p = 0;
+  for (int i = 0; i < 6; ++i) p = row.find(',', p) + 1;
+  return row.substr(p);
+}
+
+std::vector<std::string> rows_of(const std::string& out) {
+  std::vector<std::string> v;
+  std::istringstream is(out);
+  std::string line;
+  std::getline(is, line);  // header
+  while (std::getline(is, line)) v.push_back(line);
+  return v;
+}
+
+// The exact angle is the one between the vectors scaled to unit length, as the
+// unit's input stage sees them, at any scale: 1e-200 (where the unscaled cross
+// product underflows to 0 and gave x = 0), 1 and 1e308 (where the unscaled
+// length overflows) give the same row.
+TEST(CliEvalFixed, ExactAngleIsOfTheScaledVectorsAtEveryScale) {
+  const Result r = run({"eval", "--fixed"}, std::string(kHeader) +
+                                                "1e-200,0,1e-200,0,0,1e-200,2,1\n"
+                                                "1,0,1,0,0,1,2,1\n"
+                                                "1e308,0,1e308,0,0,1e308,2,1\n"
+                                                "1.5e308,1.5e308,0,1,1,0,2,1\n");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = rows_of(r.out);
+  ASSERT_EQ(rows.size(), 4u) << r.out;
+  EXPECT_EQ(results_of(rows[0]), results_of(rows[1]));
+  EXPECT_EQ(results_of(rows[2]), results_of(rows[1]));
+  std::vector<double> f;
+  std::stringstream ss(results_of(rows[0]));
+  for (std::string c; std::getline(ss, c, ',');) f.push_back(std::stod(c));
+  ASSERT_EQ(f.size(), 6u);
+  EXPECT_NEAR(f[2], std::numbers::pi / 4, 1e-15);                       // x, not 0
+  EXPECT_NEAR(f[3], lobefx::f_mod(std::numbers::pi / 4, 2, 1), 1e-15);  // fmod_exact, not 1
+  EXPECT_NEAR(f[3], 0.4690366, 1e-7);
+  EXPECT_LT(std::fabs(f[4] - f[3]) * 65536, 1.0);  // the unit agrees within an ulp
+  EXPECT_EQ(results_of(rows[3]).substr(0, 6), "2,1,0,");  // parallel: x = 0
+}
+
+// A non-zero component below the smallest normal double has lost digits (the
+// direction would not be the one typed): refused, naming the field.
+TEST(CliEvalFixed, SubnormalComponentIsRefusedByName) {
+  for (const auto& [row, field] : {std::pair{"1e-310,0,1,0,0,1,2,1", "nx"},
+                                   {"0,0,1,0,-4e-320,1,2,1", "hy"}}) {
+    const Result r = run({"eval", "--fixed"}, std::string(kHeader) + row + "\n");
+    EXPECT_EQ(r.code, 1) << row;
+    EXPECT_NE(r.err.find(std::string("field ") + field + " = "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("allowed: 0 or a magnitude of at least 2.2250738585072014e-308"),
+              std::string::npos)
+        << r.err;
+  }
 }
 
 struct BadRow {
@@ -170,6 +228,13 @@ TEST(CliEvalFixed, BadRowsStopWithRowFieldValueAndRange) {
       EXPECT_NE(r.err.find("allowed"), std::string::npos) << r.err;
     }
   }
+}
+
+TEST(CliEvalFixed, HugeKIsReportedAsTyped) {
+  const Result r = run({"eval", "--fixed"}, std::string(kHeader) + "0,0,1,0,0,1,100,2147483648\n");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("field k = 2147483648 is invalid"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("-2147483648"), std::string::npos) << r.err;
 }
 
 TEST(CliEvalFixed, WrongHeaderFails) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 
 #include "domain.hpp"
 #include "models.hpp"
@@ -132,6 +133,27 @@ TEST(Domain, BadVectorsAreErrorsNotNaN) {
   EXPECT_EQ(field_of([&] { blinn(up, up, nan, 10); }), "V");
   EXPECT_EQ(field_of([&] { phong(inf, up, up, 10); }), "N");
   EXPECT_EQ(field_of([&] { blinn(up, up, Vec3{0, 0, -1}, 10); }), "|L+V|");
+}
+
+// k is bounded before any narrowing to int: 2^31 is refused as itself.
+TEST(Domain, KHasAnUpperBound) {
+  try {
+    check_k(2147483648.0, 1e10);
+    FAIL();
+  } catch (const DomainError& e) {
+    EXPECT_STREQ(e.what(), "k = 2147483648 is out of range; allowed: k <= 1000000");
+  }
+  EXPECT_NO_THROW(check_k(kKMax, 1e7));
+  EXPECT_THROW(check_k(kKMax + 1, 1e7), DomainError);
+  EXPECT_EQ(field_of([] { f_mod(0.1, 1e300, 1000000); }), "(no error)");
+}
+
+TEST(Domain, EchoCutsAndEscapes) {
+  EXPECT_EQ(echo("lacquer"), "lacquer");
+  EXPECT_EQ(echo(std::string("a\0b\x1b[2J\x7f", 8)), "a\\x00b\\x1b[2J\\x7f");
+  const std::string shown = echo(std::string(1000000, 'x'));
+  EXPECT_EQ(shown, std::string(kEchoMax, 'x') + "... (1000000 characters, first 64 shown)");
+  EXPECT_EQ(echo(std::string(kEchoMax, 'y')), std::string(kEchoMax, 'y'));  // exactly the limit: whole
 }
 
 TEST(Domain, MessageNamesValueAndRange) {

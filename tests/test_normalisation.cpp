@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "domain.hpp"
@@ -104,6 +105,32 @@ TEST(Peers, KnownValues) {
   EXPECT_DOUBLE_EQ(coef_blinn_phong_exact(2), 4 * 6 / (8 * kPi * (0.5 + 2)));
   // The exact Blinn-Phong factor tends to (n+8)/(8 pi) from below for large n.
   EXPECT_NEAR(coef_blinn_phong_exact(1e4) / coef_blinn_phong_approx(1e4), 1, 1e-3);
+}
+
+// No overflow anywhere for any finite n: (n+2)(n+4) overflowed above 1.3e154
+// (inf at n = 1e300, inf/inf = nan at 1e308), 2 pi coef_fit near the top.
+TEST(Peers, FiniteForEveryFiniteN) {
+  constexpr double kTop = std::numeric_limits<double>::max();
+  for (double n : {1e154, 2e154, 1e300, 1e308, kTop}) {
+    EXPECT_TRUE(std::isfinite(coef_phong(n))) << n;
+    const double exact = coef_blinn_phong_exact(n);
+    ASSERT_TRUE(std::isfinite(exact)) << n;
+    EXPECT_NEAR(exact / coef_blinn_phong_approx(n), 1, 1e-12) << n;
+    for (int k : {1, 3, 1000000}) {
+      EXPECT_TRUE(std::isfinite(lobe_integral(n, k))) << n << " " << k;
+      EXPECT_TRUE(std::isfinite(coef(n, k))) << n << " " << k;
+      for (CoefFit f : {CoefFit::published, CoefFit::unrounded}) {
+        const double d = fit_delta(f, n, k);
+        EXPECT_TRUE(std::isfinite(d)) << n << " " << k;
+        EXPECT_LT(d, 0.05) << n << " " << k;
+      }
+    }
+  }
+  // The rearranged form is the same number where the plain one did not overflow.
+  for (double n : {1.0, 2.0, 7.5, 300.0, 1e4, 1e100})
+    EXPECT_NEAR(coef_blinn_phong_exact(n) / ((n + 2) * (n + 4) / (8 * kPi * (std::exp2(-n / 2) + n))), 1,
+                4e-16)
+        << n;
 }
 
 TEST(Domain, IntegralRejectsBadParameters) {

@@ -2,8 +2,12 @@
 // file gets an error naming file, line, key, value and what is allowed.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
+#include "plan.hpp"
 #include "scene.hpp"
 
 #ifndef LOBEFX_SCENE_DIR
@@ -83,7 +87,7 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"[unit]\noutput_bits = \"16\"\n", 2, "unit.output_bits", "a whole number"},
         Bad{"[unit]\naccuracy_ulps = 0\n", 2, "unit.accuracy_ulps", "a number in [0.5, 1e+06]"},
         Bad{"[unit]\naccuracy_ulps = nan\n", 2, "unit.accuracy_ulps", "a number in"},
-        Bad{"[unit]\ninput_bits = 4\n", 2, "unit.input_bits", "[8, 31]"},
+        Bad{"[unit]\ninput_bits = 4\n", 2, "unit.input_bits", "[8, 30]"},
         Bad{"[unit]\nangle = \"acos\"\n", 2, "unit.angle", "\"chord\" or \"dot\""},
         Bad{"unit = 3\n", 1, "unit", "a table [unit]"},
         Bad{"[frame]\nwidth = 0\n", 2, "frame.width", "[1, 16384]"},
@@ -129,7 +133,24 @@ INSTANTIATE_TEST_SUITE_P(
             "material[1].k", "below n (n >= 8)"},
         Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\n[[material]]\nname = \"m\"\nn = 9\n"
             "k = 1\n",
-            5, "material[2].name", "not used by another material"}),
+            5, "material[2].name", "not used by another material"},
+        // The plan searches input_bits up to 30: the scene allows no more.
+        Bad{"[unit]\ninput_bits = 31\n", 2, "unit.input_bits", "31: a whole number in [8, 30]"},
+        Bad{"[[material]]\nname = \"a\\u0007b\"\nn = 100\nk = 2\n", 2, "material[1].name",
+            "\"a\\x07b\": a name of at most 64 characters: ASCII letters, digits, space and _ - . + ( )"},
+        Bad{"[[material]]\nname = \"a\\nb\"\nn = 100\nk = 2\n", 2, "material[1].name", "a\\x0ab"},
+        Bad{"[[material]]\nname = \"a,b\"\nn = 100\nk = 2\n", 2, "material[1].name", "ASCII letters"},
+        Bad{"[[material]]\nname = \"a\\\"b\"\nn = 100\nk = 2\n", 2, "material[1].name", "ASCII letters"},
+        Bad{"[[material]]\nname = \"\xC3\xA9mail\"\nn = 100\nk = 2\n", 2, "material[1].name",
+            "\\xc3\\xa9mail"},
+        Bad{"[[material]]\nname = \"xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx\"\n"
+            "n = 100\nk = 2\n",
+            2, "material[1].name", "at most 64 characters"},
+        Bad{"", 1, "material", "at least one [[material]]"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 9223372036854775808\n", 4, "(syntax)",
+            "not valid TOML"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2147483648\n", 4, "material[1].k",
+            "2147483648: a whole number in [1, 15]"}),
     [](const testing::TestParamInfo<Bad>& info) { return "case" + std::to_string(info.index); });
 
 TEST(Scene, MissingFile) {
@@ -147,6 +168,93 @@ TEST(Scene, DefaultsFillMissingTables) {
   EXPECT_EQ(s.angle, "chord");
   EXPECT_FALSE(s.input_bits.has_value());
   EXPECT_TRUE(s.materials[0].normalise);
+}
+
+// Each [unit] and [frame] key left out is recorded with the default taken.
+TEST(Scene, DefaultsTakenAreRecorded) {
+  const std::vector<std::string> all = {"unit.output_bits = 16", "unit.accuracy_ulps = 1",
+                                        "unit.angle = \"chord\"", "frame.width = 1920",
+                                        "frame.height = 1080", "frame.lights = 1"};
+  EXPECT_EQ(parse_scene(kMat).defaults, all);
+  const Scene some = parse_scene(std::string("[unit]\noutput_bits = 12\nangle = \"dot\"\n[frame]\nlights = 2\n") + kMat);
+  EXPECT_EQ(some.defaults, (std::vector<std::string>{"unit.accuracy_ulps = 1", "frame.width = 1920",
+                                                     "frame.height = 1080"}));
+  EXPECT_TRUE(default_scene().defaults.empty());
+  EXPECT_TRUE(load_scene(kDir + "/glossy.toml").defaults.empty());
+}
+
+// The scene's input_bits range is the plan's: both ends plan.
+TEST(Scene, InputBitsRangeIsThePlans) {
+  for (const char* bits : {"8", "30"}) {
+    const Scene s = parse_scene(std::string("[unit]\noutput_bits = 8\naccuracy_ulps = 4\ninput_bits = ") +
+                                bits + kMat);
+    const Plan p = derive_plan(s, {32, 1});
+    EXPECT_EQ(p.cfg.input_bits, std::stoi(bits));
+  }
+}
+
+TEST(Scene, NamesWithTheAllowedCharacters) {
+  const Scene s = parse_scene("[[material]]\nname = \"Worn paint_2 (v1.5-b+)\"\nn = 100\nk = 2\n");
+  EXPECT_EQ(s.materials[0].name, "Worn paint_2 (v1.5-b+)");
+}
+
+// A value of a million characters is cut in the message, with its length.
+TEST(Scene, LongValuesAreCut) {
+  for (const std::string& text :
+       {"[unit]\nangle = \"" + std::string(1000000, 'x') + "\"\n" + kMat,
+        "[[material]]\nname = \"" + std::string(1000000, 'x') + "\"\nn = 100\nk = 2\n"}) {
+    try {
+      parse_scene(text, "long.toml");
+      FAIL();
+    } catch (const SceneError& e) {
+      EXPECT_LT(std::string(e.what()).size(), 300u);
+      EXPECT_NE(std::string(e.what()).find("(1000002 characters, first 64 shown)"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(Scene, NulByteIsASyntaxError) {
+  const std::string text = std::string("[[material]]\nname = \"m\"") + '\0' + "\nn = 100\nk = 2\n";
+  try {
+    parse_scene(text, "nul.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.key(), "(syntax)");
+    EXPECT_EQ(e.line(), 2);
+  }
+}
+
+TEST(Scene, ByteOrderMarkIsAccepted) {
+  EXPECT_EQ(parse_scene(std::string("\xEF\xBB\xBF") + kMat).materials.size(), 1u);
+}
+
+std::string load_error(const std::string& path) {
+  try {
+    load_scene(path);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// A scene file is read up to 16 MiB and no further; a directory says so.
+TEST(Scene, FileReadIsBounded) {
+  EXPECT_EQ(load_error("/dev/zero"),
+            "/dev/zero:0: (file) = /dev/zero: more than 16 MiB; allowed: a scene file of at most 16 MiB");
+  const auto dir = std::filesystem::temp_directory_path() / "lobefx_scene_dir";
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(load_error(dir.string()),
+            dir.string() + ":0: (file) = " + dir.string() + ": a directory; allowed: a scene file (TOML)");
+  const auto big = dir / "big.toml";
+  {
+    std::ofstream f(big, std::ios::binary);
+    f << kMat << std::string((16 << 20) - std::string(kMat).size(), '\n');
+  }
+  EXPECT_EQ(load_scene(big.string()).materials.size(), 1u);  // 16 MiB exactly
+  std::ofstream(big, std::ios::app) << "\n";
+  EXPECT_NE(load_error(big.string()).find("more than 16 MiB"), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

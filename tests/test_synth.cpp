@@ -121,7 +121,7 @@ TEST(SynthTool, MissingYosysNamesToolAndCommand) {
     synth::synthesise(dir, dir + "/synth", opt);
     FAIL() << "no error";
   } catch (const synth::ToolError& e) {
-    EXPECT_EQ(e.tool(), "yosys");
+    EXPECT_EQ(e.tool(), "/nonexistent/yosys");
     const std::string w = e.what();
     EXPECT_NE(w.find("not found"), std::string::npos) << w;
     EXPECT_NE(w.find("command: '/nonexistent/yosys'"), std::string::npos) << w;
@@ -138,7 +138,8 @@ TEST(SynthTool, FailingYosysNamesLog) {
     FAIL() << "no error";
   } catch (const synth::ToolError& e) {
     const std::string w = e.what();
-    EXPECT_NE(w.find("failed (exit 1)"), std::string::npos) << w;
+    EXPECT_EQ(e.tool(), "/bin/false");  // the program given, not "yosys"
+    EXPECT_EQ(w.rfind("/bin/false: failed (exit 1)", 0), 0u) << w;
     EXPECT_NE(w.find("log: " + fs::absolute(dir + "/synth/coarse.log").string()), std::string::npos) << w;
   }
 }
@@ -152,7 +153,7 @@ TEST(SynthTool, FailingNextpnrNamesToolCommandAndLog) {
     synth::synthesise(dir, dir + "/synth", opt);
     FAIL() << "no error";
   } catch (const synth::ToolError& e) {
-    EXPECT_EQ(e.tool(), "nextpnr-ice40");
+    EXPECT_EQ(e.tool(), "/bin/false");
     EXPECT_NE(e.command().find("'/bin/false' '--up5k'"), std::string::npos) << e.command();
     EXPECT_NE(std::string(e.what()).find("log: "), std::string::npos) << e.what();
   }
@@ -186,7 +187,16 @@ TEST(CliSynth, MissingToolIsAClearError) {
   const std::string dir = fresh_dir("cli_missing");
   const auto r = testing_cli::run({"synth", "--config", "narrow", "--out", dir, "--yosys", "/nonexistent/yosys"});
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("lobefx synth: yosys: program not found"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("lobefx synth: /nonexistent/yosys: program not found"), std::string::npos) << r.err;
+}
+
+// A --yosys PROGRAM that runs and fails is named as that program.
+TEST(CliSynth, FailingYosysIsNamedAsGiven) {
+  const std::string dir = fresh_dir("cli_failing");
+  const auto r = testing_cli::run({"synth", "--config", "narrow", "--out", dir, "--no-pnr", "--yosys", "/bin/false"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("lobefx synth: /bin/false: failed (exit 1)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("yosys: failed"), std::string::npos) << r.err;
 }
 
 TEST(CliSynth, SceneAndConfigTogetherRejected) {

@@ -11,7 +11,9 @@
 
 #include "context.hpp"
 #include "cosim.hpp"
+#include "flag_checks.hpp"
 #include "plan.hpp"
+#include "rtl_emit.hpp"
 #include "runtime_verilate.hpp"
 
 namespace lobefx::cli {
@@ -22,7 +24,8 @@ void register_cosim(CLI::App& app, Context& ctx) {
   auto json = std::make_shared<bool>(false);
   auto scene = std::make_shared<std::string>();
   auto cache_dir = std::make_shared<std::string>();
-  auto* config_opt = cmd->add_option("--config", o->config, "configuration: default | narrow | minimal")
+  auto* config_opt = add_choice(cmd, "--config", o->config, "configuration: default | narrow | minimal",
+                                rtl_config_names())
       ->capture_default_str();
   cmd->add_option("--scene", *scene,
                   "co-simulate the unit planned for this scene file (verilated at run time)")
@@ -30,20 +33,17 @@ void register_cosim(CLI::App& app, Context& ctx) {
   cmd->add_option("--cache-dir", *cache_dir,
                   "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
   cmd->add_flag("--directed", o->directed, "run the directed corners ahead of the random vectors");
-  cmd->add_option("--vectors", o->vectors, "random vectors (all jobs together)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", o->seed, "seed of the vectors and the driver (job j: seed + j)")
+  add_whole(cmd, "--vectors", o->vectors, "random vectors (all jobs together)", std::uint64_t{1},
+            FlagLimits::kCosimVectorsMax)
       ->capture_default_str();
-  cmd->add_option("--stall", o->stall, "probability that out_ready is low in a cycle (back-pressure)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.99));
-  cmd->add_option("--gap", o->gap, "probability of no input offered in a cycle")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.99));
-  cmd->add_option("--jobs", o->jobs, "independent models on this many threads")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 256));
+  add_seed(cmd, "--seed", o->seed, "seed of the vectors and the driver (job j: seed + j)")
+      ->capture_default_str();
+  add_real(cmd, "--stall", o->stall, "probability that out_ready is low in a cycle (back-pressure)", 0, 0.99)
+      ->capture_default_str();
+  add_real(cmd, "--gap", o->gap, "probability of no input offered in a cycle", 0, 0.99)
+      ->capture_default_str();
+  add_whole(cmd, "--jobs", o->jobs, "independent models on this many threads", 1, FlagLimits::kJobsMax)
+      ->capture_default_str();
   cmd->add_option("--trace", o->trace_file, "FST waveform of the whole run (job 0)");
   cmd->add_option("--mismatch-trace", o->mismatch_trace,
                   "FST written around the first mismatch (default lobefx_cosim_<config>_mismatch.fst)");

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "context.hpp"
+#include "flag_checks.hpp"
+#include "rtl_emit.hpp"
 #include "unit_rtl.hpp"
 
 namespace lobefx::cli {
@@ -18,7 +20,8 @@ void register_emit_rtl(CLI::App& app, Context& ctx) {
   auto config = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   cmd->add_option("scene", *scene, "scene file (TOML); the built-in scene if omitted");
-  cmd->add_option("--config", *config, "a named configuration instead: default | narrow | minimal");
+  add_choice(cmd, "--config", *config, "a named configuration instead: default | narrow | minimal",
+             rtl_config_names());
   cmd->add_option("--out", *out, "output directory (created if missing)")->required();
   cmd->callback([&ctx, scene, config, out] {
     try {

@@ -1,9 +1,12 @@
 // lobefx eval: the double reference on CSV rows n,k,x from standard input.
+#include <charconv>
+#include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "context.hpp"
@@ -23,13 +26,20 @@ void eval_double(Context& ctx) {
     check_n(n);
     check_k(k, n);
     check_x(x);
-    const int ki = static_cast<int>(k);
+    const int ki = static_cast<int>(k);  // check_k bounds k to kKMax
     const double fmod = f_mod(x, n, ki), c = coef(n, ki);
     const double t = std::cos(x);
-    ctx.out << format_double(n) << ',' << ki << ',' << format_double(x) << ','
-            << format_double(blinn(x, n)) << ',' << format_double(schlick(t, n)) << ','
-            << format_double(f_ar(x, n, ki)) << ',' << format_double(fmod) << ','
-            << format_double(c) << ',' << format_double(c * fmod) << '\n';
+    const std::pair<const char*, double> cols[] = {{"blinn", blinn(x, n)},
+                                                   {"schlick", schlick(t, n)},
+                                                   {"far", f_ar(x, n, ki)},
+                                                   {"fmod", fmod},
+                                                   {"coef", c},
+                                                   {"fmod_norm", c * fmod}};
+    for (const auto& [name, v] : cols)  // never an inf or a nan in a number's place
+      if (!std::isfinite(v)) csv.fail_result(name, v);
+    ctx.out << format_double(n) << ',' << ki << ',' << format_double(x);
+    for (const auto& col : cols) ctx.out << ',' << format_double(col.second);
+    ctx.out << '\n';
   });
 }
 
@@ -49,7 +59,12 @@ nlohmann::ordered_json csv_to_json(const std::string& text) {
   while (std::getline(in, line)) {
     const auto v = fields(line);
     nlohmann::ordered_json row;
-    for (std::size_t i = 0; i < header.size() && i < v.size(); ++i) row[header[i]] = std::stod(v[i]);
+    // from_chars, not stod: stod throws on a subnormal such as blinn = 2.6e-309.
+    for (std::size_t i = 0; i < header.size() && i < v.size(); ++i) {
+      double d = 0;
+      std::from_chars(v[i].data(), v[i].data() + v[i].size(), d);
+      row[header[i]] = d;
+    }
     rows.push_back(row);
   }
   return rows;
@@ -62,7 +77,10 @@ void register_eval(CLI::App& app, Context& ctx) {
   cmd->footer(
       "Double mode: header n,k,x (x in radians); writes "
       "n,k,x,blinn,schlick,far,fmod,coef,fmod_norm.\n"
-      "The first bad row stops the run with an error naming it; rows before it are kept.");
+      "The first bad row stops the run with an error naming it; rows before it are kept.\n"
+      "Input: lines of at most " + std::to_string(CsvLimits::kLineBytesMax) + " bytes, at most " +
+      std::to_string(CsvLimits::kInputBytesMax >> 30) +
+      " GiB in all; a UTF-8 byte-order mark is skipped.");
   auto fixed = std::make_shared<bool>(false);
   cmd->add_flag("--fixed", *fixed,
                 "Bit-accurate fixed-point unit (default configuration): header "

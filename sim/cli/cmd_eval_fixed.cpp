@@ -2,10 +2,16 @@
 // configuration) on CSV rows nx,ny,nz,hx,hy,hz,n,k from standard input.
 //
 // Each vector is any finite non-zero real 3-vector; as the unit's upstream
-// would, it is normalised (in double) and each component rounded half-up to
-// the input format sB.(B-1), saturating at 1 - 2^-(B-1). x and fmod_exact are
-// from the exact (unquantized) vectors; fixed is the unit's y as a real,
-// fixed_raw its integer (u17.16 in the default configuration).
+// would, it is scaled to unit length (in double) and each component rounded
+// half-up to the input format sB.(B-1), saturating at 1 - 2^-(B-1). x and
+// fmod_exact are the angle between the unit-length vectors and F_mod of it;
+// fixed is the unit's y as a real, fixed_raw its integer (u17.16 in the
+// default configuration). A non-zero component below the smallest normal
+// double (2.2e-308) is refused: it has lost digits, so its vector's direction
+// is not the one typed.
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <ostream>
 #include <utility>
@@ -19,15 +25,26 @@
 namespace lobefx::cli {
 namespace {
 
-Vec3 read_vector(const CsvInput& csv, std::size_t col, const char* names[3], const char* vname) {
-  const Vec3 v{csv.number(col), csv.number(col + 1), csv.number(col + 2)};
-  const double c[3] = {v.x, v.y, v.z};
-  for (int i = 0; i < 3; ++i)
+// The vector of columns col..col+2 scaled to unit length. It is first scaled
+// by a power of two (exact) to a largest component in [1, 2), so that its
+// length neither overflows nor underflows, nor does its cross product with
+// another (angle_between) underflow to 0, as it would at 1e-200.
+Vec3 read_unit_vector(const CsvInput& csv, std::size_t col, const char* names[3], const char* vname) {
+  double c[3] = {csv.number(col), csv.number(col + 1), csv.number(col + 2)};
+  double big = 0;
+  for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(c[i])) throw DomainError(names[i], c[i], "a finite real");
-  const double len = norm(v);
-  if (len == 0) throw DomainError(std::string("|") + vname + "|", 0.0, "a non-zero vector");
-  if (!std::isfinite(len)) throw DomainError(std::string("|") + vname + "|", len, "a finite length");
-  return v;
+    if (c[i] != 0 && std::abs(c[i]) < std::numeric_limits<double>::min())
+      throw DomainError(names[i], c[i],
+                        "0 or a magnitude of at least 2.2250738585072014e-308 (a smaller one has "
+                        "lost digits)");
+    big = std::max(big, std::abs(c[i]));
+  }
+  if (big == 0) throw DomainError(std::string("|") + vname + "|", 0.0, "a non-zero vector");
+  const int e = std::ilogb(big);
+  const Vec3 v{std::scalbn(c[0], -e), std::scalbn(c[1], -e), std::scalbn(c[2], -e)};
+  const double len = norm(v);  // in [1, 2 sqrt 3)
+  return {v.x / len, v.y / len, v.z / len};  // divide, not multiply by 1/len
 }
 
 }  // namespace
@@ -44,8 +61,8 @@ void eval_fixed(Context& ctx) {
     static const char* hnames[3] = {"hx", "hy", "hz"};
     ctx.out << "nx,ny,nz,hx,hy,hz,n,k,x,fmod_exact,fixed,fixed_raw\n";
     for_each_row(csv, [&] {
-      const Vec3 N = read_vector(csv, 0, nnames, "N");
-      const Vec3 H = read_vector(csv, 3, hnames, "H");
+      const Vec3 N = read_unit_vector(csv, 0, nnames, "N");
+      const Vec3 H = read_unit_vector(csv, 3, hnames, "H");
       const double n = csv.number(6), kd = csv.number(7);
       check_n(n);
       check_k(kd, n);
@@ -55,15 +72,12 @@ void eval_fixed(Context& ctx) {
       if (it == mats.end()) it = mats.emplace(std::pair{n, k}, model.add_material(n, k)).first;
       const double x = angle_between(N, H);
       const double fm = f_mod(x, n, k);
-      const double ln = norm(N), lh = norm(H);  // divide, not multiply by 1/len: tiny vectors
-      const InputCodes codes =
-          model.quantize({N.x / ln, N.y / ln, N.z / ln}, {H.x / lh, H.y / lh, H.z / lh});
-      const UnitOutput o = model.eval(codes, it->second);
-      ctx.out << format_double(N.x) << ',' << format_double(N.y) << ',' << format_double(N.z)
-              << ',' << format_double(H.x) << ',' << format_double(H.y) << ','
-              << format_double(H.z) << ',' << format_double(n) << ',' << k << ','
-              << format_double(x) << ',' << format_double(fm) << ','
-              << format_double(model.y_value(o.y)) << ',' << o.y << '\n';
+      const UnitOutput o = model.eval(model.quantize(N, H), it->second);
+      // The vectors as given (their parsed values), then the results.
+      for (std::size_t c = 0; c < 6; ++c) ctx.out << format_double(csv.number(c)) << ',';
+      ctx.out << format_double(n) << ',' << k << ',' << format_double(x) << ','
+              << format_double(fm) << ',' << format_double(model.y_value(o.y)) << ',' << o.y
+              << '\n';
     });
   } catch (const RowError& e) {
     ctx.out.flush();

@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "context.hpp"
+#include "flag_checks.hpp"
 #include "plan_report.hpp"
 #include "plan.hpp"
 
@@ -13,7 +14,14 @@ namespace {
 
 void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
   char b[256];
-  o << "Plan for " << j["scene"].get<std::string>() << "\n\nMaterials\n";
+  o << "Plan for " << j["scene"].get<std::string>() << "\n";
+  if (!j["scene_defaults"].empty()) {
+    o << "  defaults taken for what the scene leaves out:";
+    const char* sep = " ";
+    for (const auto& d : j["scene_defaults"]) o << sep << d.get<std::string>(), sep = ", ";
+    o << "\n";
+  }
+  o << "\nMaterials\n";
   o << "  name              n    k      F_mod delta  datapath ulp  arith ulp  e2e ulp\n";
   for (const auto& m : j["materials"]) {
     char n[32];  // a per-pixel n as its range
@@ -61,14 +69,15 @@ void register_plan(CLI::App& app, Context& ctx) {
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("scene", args->scene, "scene file (TOML); the built-in scene if omitted");
-  cmd->add_option("--samples", args->samples, "samples per material in the width search")
-      ->check(CLI::Range(std::size_t{16}, std::size_t{1000000}));
+  add_whole(cmd, "--samples", args->samples, "samples per material in the width search",
+            FlagLimits::kPlanSamplesMin, FlagLimits::kPlanSamplesMax);
   cmd->add_flag("--json", args->json, "JSON output");
   cmd->callback([&ctx, args] {
     try {
       const Scene s = args->scene.empty() ? default_scene() : load_scene(args->scene);
       const Plan p = derive_plan(s, {args->samples, 1});
-      const auto j = plan_json(p);
+      auto j = plan_json(p);
+      j["scene_defaults"] = s.defaults;
       if (args->json)
         ctx.out << j.dump(2) << "\n";
       else

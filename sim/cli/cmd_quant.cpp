@@ -7,6 +7,7 @@
 
 #include "context.hpp"
 #include "domain.hpp"
+#include "flag_checks.hpp"
 #include "quant_error.hpp"
 #include "unit_config.hpp"
 #include "unit_model.hpp"
@@ -130,21 +131,19 @@ void register_quant(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand(
       "quant", "Quantization error of the fixed-point unit (arith, datapath, e2e, model)");
   auto args = std::make_shared<QuantArgs>();
-  auto* on = cmd->add_option("--n", args->n, "shininess n (with --k)");
-  auto* ok = cmd->add_option("--k", args->k, "power k, 1..k_max (with --n)");
+  auto* on = add_real(cmd, "--n", args->n, "shininess n (with --k)", 1, default_config().n_max);
+  auto* ok = add_whole(cmd, "--k", args->k, "power k, 1..k_max (with --n)", 1, default_config().k_max);
   auto* og = cmd->add_flag("--grid", args->grid, "n in 2..1e4 (13 values), k in 1..5");
   on->needs(ok);
   ok->needs(on);
   og->excludes(on);
   og->excludes(ok);
-  cmd->add_option("--mode", args->mode, "angle stage: chord (default) or dot")
-      ->check(CLI::IsMember({"chord", "dot"}));
-  cmd->add_option("--input-bits", args->input_bits,
-                  "width B of each N, H component (sB.(B-1)); default 24")
-      ->check(CLI::Range(4, 30));
-  cmd->add_option("--samples", args->samples, "samples per (n, k); default 100000")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", args->seed, "seed of the sample generator; default 1");
+  add_choice(cmd, "--mode", args->mode, "angle stage: chord (default) or dot", {"chord", "dot"});
+  add_whole(cmd, "--input-bits", args->input_bits,
+            "width B of each N, H component (sB.(B-1)); default 24", 4, 30);
+  add_whole(cmd, "--samples", args->samples, "samples per (n, k); default 100000", std::size_t{1},
+            FlagLimits::kQuantSamplesMax);
+  add_seed(cmd, "--seed", args->seed, "seed of the sample generator; default 1");
   cmd->add_flag("--json", args->json, "JSON: one object, or an array with --grid");
   cmd->footer(
       "Errors in ulps of y = c^k (2^-y_frac). arith: against double F_mod of the angle between "
@@ -155,7 +154,12 @@ void register_quant(CLI::App& app, Context& ctx) {
     if (!on->count() && !og->count())
       throw CLI::RequiredError("quant needs --n N --k K or --grid");
     (void)cmd;
-    run_quant(ctx, *args);
+    try {
+      run_quant(ctx, *args);
+    } catch (const DomainError& e) {  // n and k together (k < n, n >= k / 0.95)
+      ctx.err << "lobefx quant: " << e.what() << "\n";
+      ctx.exit_code = 1;
+    }
   });
 }
 

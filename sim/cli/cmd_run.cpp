@@ -13,6 +13,7 @@
 
 #include "context.hpp"
 #include "cosim.hpp"
+#include "flag_checks.hpp"
 #include "runtime_verilate.hpp"
 #include "synth_report.hpp"
 #include "plan_report.hpp"
@@ -333,16 +334,16 @@ void register_run(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<RunArgs>();
   cmd->add_option("scene", args->scene, "scene file (TOML); the built-in scene if omitted");
   cmd->add_option("--out", args->out, "report directory (created)");
-  cmd->add_option("--samples", args->samples, "samples per material in the width search")
-      ->check(CLI::Range(std::size_t{16}, std::size_t{1000000}));
-  cmd->add_option("--cosim-vectors", args->cosim_vectors, "random vectors for the co-simulation")
-      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100000000}));
+  add_whole(cmd, "--samples", args->samples, "samples per material in the width search",
+            FlagLimits::kPlanSamplesMin, FlagLimits::kPlanSamplesMax);
+  add_whole(cmd, "--cosim-vectors", args->cosim_vectors, "random vectors for the co-simulation",
+            std::uint64_t{1}, FlagLimits::kRunCosimVectorsMax);
   cmd->add_option("--cache-dir", args->cache_dir,
                   "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
   cmd->add_flag("!--no-synth", args->synth, "skip synthesis (Yosys, nextpnr-ice40)");
-  cmd->add_option("--clock-mhz", args->clock_mhz,
-                  "clock for the hardware times (default: nextpnr-ice40's fmax when the unit fits an iCE40UP5K)")
-      ->check(CLI::Range(0.001, 100000.0));
+  add_real(cmd, "--clock-mhz", args->clock_mhz,
+           "clock for the hardware times (default: nextpnr-ice40's fmax when the unit fits an iCE40UP5K)",
+           0, FlagLimits::kClockMhzMax, true);
   cmd->add_flag("--json", args->json, "print the summary as JSON");
   cmd->callback([&ctx, args] {
     try {

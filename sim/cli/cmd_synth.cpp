@@ -13,7 +13,9 @@
 
 #include "context.hpp"
 #include "cost_model.hpp"
+#include "flag_checks.hpp"
 #include "plan_report.hpp"
+#include "rtl_emit.hpp"
 #include "synth_report.hpp"
 #include "unit_rtl.hpp"
 
@@ -162,13 +164,14 @@ void register_synth(CLI::App& app, Context& ctx) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scene", a->scene, "scene file (TOML); the built-in scene if omitted");
-  cmd->add_option("--config", a->config, "a named configuration instead: default | narrow | minimal");
+  add_choice(cmd, "--config", a->config, "a named configuration instead: default | narrow | minimal",
+             rtl_config_names());
   cmd->add_option("--out", a->out, "RTL directory (created if missing; tool files in DIR/synth)")->capture_default_str();
   cmd->add_flag("--json", a->json, "JSON output");
   cmd->add_flag("--no-pnr", a->no_pnr, "skip nextpnr-ice40");
-  cmd->add_option("--seed", a->opt.seed, "nextpnr seed")->check(CLI::Range(0, 1 << 30));
-  cmd->add_option("--pnr-timeout", a->opt.pnr_timeout_s, "seconds before nextpnr is stopped")
-      ->check(CLI::Range(1, 86400));
+  add_whole(cmd, "--seed", a->opt.seed, "nextpnr seed", 0, FlagLimits::kNextpnrSeedMax);
+  add_whole(cmd, "--pnr-timeout", a->opt.pnr_timeout_s, "seconds before nextpnr is stopped", 1,
+            FlagLimits::kPnrTimeoutMax);
   cmd->add_option("--yosys", a->opt.yosys, "the Yosys program");
   cmd->add_option("--nextpnr", a->opt.nextpnr, "the nextpnr-ice40 program");
   cmd->callback([&ctx, a] {

@@ -100,10 +100,10 @@ void run_yosys(const SynthOptions& opt, const fs::path& script, const fs::path& 
   const ToolRun r = run_tool({opt.yosys, "-q", "-l", log.string(), "-s", script.string()},
                              log.string() + ".out", opt.yosys_timeout_s);
   if (r.timed_out)
-    throw ToolError("yosys", r.command, log.string(),
+    throw ToolError(opt.yosys, r.command, log.string(),
                     "timed out after " + std::to_string(opt.yosys_timeout_s) + " s");
   if (r.exit_code != 0)
-    throw ToolError("yosys", r.command, log.string(),
+    throw ToolError(opt.yosys, r.command, log.string(),
                     "failed (exit " + std::to_string(r.exit_code) + "):" + log_excerpt(log.string()) +
                         log_excerpt(log.string() + ".out", 3));
 }
@@ -126,7 +126,7 @@ CoarseCount coarse(const SynthOptions& opt, const std::vector<std::string>& srcs
                          "tee -q -o " + (wd / "coarse_stat.json").string() + " stat -json\n"
                          "write_json " + out.string() + "\n");
   run_yosys(opt, script, log);
-  const json d = read_json("yosys", "yosys -s " + script.string(), log.string(), out);
+  const json d = read_json(opt.yosys, opt.yosys + " -s " + script.string(), log.string(), out);
   CoarseCount c;
   for (const auto& [mname, m] : d.at("modules").items()) {
     if (mname != "lobefx_top") continue;
@@ -147,7 +147,7 @@ CoarseCount coarse(const SynthOptions& opt, const std::vector<std::string>& srcs
     }
   }
   if (d.at("modules").find("lobefx_top") == d.at("modules").end())
-    throw ToolError("yosys", "yosys -s " + script.string(), log.string(), "no module lobefx_top in " + out.string());
+    throw ToolError(opt.yosys, opt.yosys + " -s " + script.string(), log.string(), "no module lobefx_top in " + out.string());
   return c;
 }
 
@@ -210,7 +210,7 @@ SynthReport synthesise(const std::string& rtl_dir, const std::string& work_dir, 
                          "synth_ice40 -dsp -top " + kWrapName + " -json " + net.string() + "\n"
                          "tee -q -o " + stat.string() + " stat -json\n");
   run_yosys(opt, script, log);
-  const json st = read_json("yosys", "yosys -s " + script.string(), log.string(), stat);
+  const json st = read_json(opt.yosys, opt.yosys + " -s " + script.string(), log.string(), stat);
   Ice40Count design;
   for (const auto& [mname, m] : st.at("modules").items()) {
     const Ice40Count c = count_ice40(m.at("num_cells_by_type"));
@@ -220,7 +220,7 @@ SynthReport synthesise(const std::string& rtl_dir, const std::string& work_dir, 
     design.ram40 += c.ram40;
   }
   if (r.ice40.cells.empty())
-    throw ToolError("yosys", "yosys -s " + script.string(), log.string(), "no lobefx_top in " + stat.string());
+    throw ToolError(opt.yosys, opt.yosys + " -s " + script.string(), log.string(), "no lobefx_top in " + stat.string());
 
   PnrResult& p = r.pnr;
   const Ice40Device& dev = up5k();
@@ -273,11 +273,11 @@ SynthReport synthesise(const std::string& rtl_dir, const std::string& work_dir, 
       p.reason = "nextpnr-ice40:" + log_excerpt(plog.string(), 2);
       return r;
     }
-    throw ToolError("nextpnr-ice40", run.command, plog.string(),
+    throw ToolError(opt.nextpnr, run.command, plog.string(),
                     "failed (exit " + std::to_string(run.exit_code) + "):" + log_excerpt(plog.string()) +
                         log_excerpt((wd / "pnr.out").string(), 3));
   }
-  const json j = read_json("nextpnr-ice40", run.command, plog.string(), rep);
+  const json j = read_json(opt.nextpnr, run.command, plog.string(), rep);
   bool found = false;
   for (const auto& [clk, v] : j.at("fmax").items())
     if (clk == "clk" || clk.rfind("clk$", 0) == 0) {  // the wrapper's clk pin, as nextpnr names its net
@@ -285,7 +285,7 @@ SynthReport synthesise(const std::string& rtl_dir, const std::string& work_dir, 
       found = true;
     }
   if (!found)
-    throw ToolError("nextpnr-ice40", run.command, plog.string(), "no fmax for clk in " + rep.string());
+    throw ToolError(opt.nextpnr, run.command, plog.string(), "no fmax for clk in " + rep.string());
   const json& u = j.at("utilization");
   auto used = [&](const char* k, long long& used_v, long long* avail) {
     if (!u.contains(k)) return;

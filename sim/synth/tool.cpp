@@ -55,7 +55,8 @@ ToolRun run_tool(const std::vector<std::string>& argv, const std::string& log, i
     if (!r.command.empty()) r.command.push_back(' ');
     r.command.append(quote(a));
   }
-  const std::string tool = std::filesystem::path(argv.at(0)).filename().string();
+  // Named as given (--yosys /opt/x/yosys-0.9 is that program, not "yosys").
+  const std::string& tool = argv.at(0);
   if (find_program(argv[0]).empty())
     throw ToolError(tool, r.command, "",
                     "program not found or not executable: " + argv[0] +

@@ -1,7 +1,8 @@
 #pragma once
 // Runs an external tool (Yosys, nextpnr) with its output in a log file and a
-// time bound; every failure is a ToolError naming the tool, the command and
-// the log, so that a user can rerun the command and read the log.
+// time bound; every failure is a ToolError naming the tool (the program as
+// the user gave it: a --yosys PROGRAM is named PROGRAM), the command and the
+// log, so that a user can rerun the command and read the log.
 #include <stdexcept>
 #include <string>
 #include <vector>
