@@ -59,8 +59,10 @@ struct Scene {
 
 // Allowed ranges, shared by the parser, its messages and the tests.
 struct SceneLimits {
-  static constexpr int kOutputBitsMin = 4, kOutputBitsMax = 24;
-  // The plan searches input_bits over this range too (plan.cpp): one range.
+  // The plan derives its widths from these (plan.cpp): below 8 output bits
+  // some internal width falls under its format's minimum, and it searches
+  // input_bits over exactly this range, so a scene inside them plans.
+  static constexpr int kOutputBitsMin = 8, kOutputBitsMax = 24;
   static constexpr int kInputBitsMin = 8, kInputBitsMax = 30;
   static constexpr double kAccuracyMin = 0.5, kAccuracyMax = 1e6;
   static constexpr int kFrameMax = 16384, kLightsMax = 64;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/csv_input.hpp"
 #include "cli_runner.hpp"
 #include "models.hpp"
 #include "normalisation.hpp"
@@ -156,6 +157,23 @@ TEST(CliEval, LongLineIsAnErrorNotAnUnboundedRead) {
   EXPECT_NE(zeros.err.find("stdin line 1: longer than 4096 bytes"), std::string::npos) << zeros.err;
   const Result ok = run({"eval"}, "n,k,x\n" + std::string(4000, ' ') + "10,2,0.1\n");
   EXPECT_EQ(ok.code, 0) << ok.err;  // 4090 bytes: within the limit
+}
+
+// The total is capped too (1 GiB by default; here a small cap, the same code).
+TEST(CsvInput, TotalInputIsCapped) {
+  EXPECT_EQ(cli::CsvLimits{}.line_bytes, 4096u);
+  EXPECT_EQ(cli::CsvLimits{}.input_bytes, std::uint64_t{1} << 30);
+  std::istringstream in("n,k,x\n" + std::string(200, '\n'));
+  cli::CsvLimits small;
+  small.input_bytes = 100;
+  cli::CsvInput csv(in, {"n", "k", "x"}, small);
+  try {
+    while (csv.next()) {
+    }
+    FAIL() << "read past the cap";
+  } catch (const cli::RowError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than 100 bytes of input"), std::string::npos) << e.what();
+  }
 }
 
 // --json re-reads the CSV it wrote; a subnormal result (cos(x)^n = 4.2e-309)

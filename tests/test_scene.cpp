@@ -82,7 +82,9 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"[unti]\n", 1, "unti", "did you mean 'unit'?"},
         Bad{"[unit]\ncolour = 1\n", 2, "unit.colour", "unknown key; allowed: output_bits, accuracy_ulps"},
         Bad{"[unit]\noutput_bits = 40\n", 2, "unit.output_bits",
-            "40: a whole number in [4, 24]"},
+            "40: a whole number in [8, 24]"},
+        // Below 8 output bits no unit can be sized: the scene says so, with the line.
+        Bad{"[unit]\noutput_bits = 7\n", 2, "unit.output_bits", "7: a whole number in [8, 24]"},
         Bad{"[unit]\noutput_bits = 16.5\n", 2, "unit.output_bits", "a whole number"},
         Bad{"[unit]\noutput_bits = \"16\"\n", 2, "unit.output_bits", "a whole number"},
         Bad{"[unit]\naccuracy_ulps = 0\n", 2, "unit.accuracy_ulps", "a number in [0.5, 1e+06]"},
@@ -183,8 +185,9 @@ TEST(Scene, DefaultsTakenAreRecorded) {
   EXPECT_TRUE(load_scene(kDir + "/glossy.toml").defaults.empty());
 }
 
-// The scene's input_bits range is the plan's: both ends plan.
-TEST(Scene, InputBitsRangeIsThePlans) {
+// The scene's ranges are the plan's: both ends of input_bits plan, at the
+// smallest output_bits.
+TEST(Scene, WidthRangesAreThePlans) {
   for (const char* bits : {"8", "30"}) {
     const Scene s = parse_scene(std::string("[unit]\noutput_bits = 8\naccuracy_ulps = 4\ninput_bits = ") +
                                 bits + kMat);
