@@ -230,8 +230,10 @@ TEST(CliEvalFixed, BadRowsStopWithRowFieldValueAndRange) {
   }
 }
 
+// With n = 1e10, k = 2^31 is below n: only a bound on k stops it before the
+// narrowing to int (it was reported as k = -2147483648).
 TEST(CliEvalFixed, HugeKIsReportedAsTyped) {
-  const Result r = run({"eval", "--fixed"}, std::string(kHeader) + "0,0,1,0,0,1,100,2147483648\n");
+  const Result r = run({"eval", "--fixed"}, std::string(kHeader) + "0,0,1,0,0,1,1e10,2147483648\n");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("field k = 2147483648 is invalid"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("-2147483648"), std::string::npos) << r.err;

@@ -364,7 +364,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadFlag{{"run", "--clock-mhz", "nan"}, "lobefx run: --clock-mhz = nan is out of range; allowed: a number in (0, 1e+05]"},
         BadFlag{{"run", "--clock-mhz", "0"}, "lobefx run: --clock-mhz = 0 is out of range; allowed: a number in (0, 1e+05]"},
         BadFlag{{"run", "--clock-mhz", "-inf"}, "--clock-mhz = -inf is out of range"},
-        BadFlag{{"run", "--clock-mhz", "fast"}, "--clock-mhz = fast is not a number"}),
+        BadFlag{{"run", "--clock-mhz", "fast"}, "--clock-mhz = fast is not a number"},
+        // Paths written to: checked before the run, not a quiet missing trace or
+        // "filesystem error: cannot create directories: Invalid argument []".
+        BadFlag{{"emit-rtl", "--config", "minimal", "--out", ""}, "lobefx emit-rtl: --out is empty; allowed: a directory path"},
+        BadFlag{{"synth", "--out", "/dev/null"}, "lobefx synth: --out = /dev/null exists and is not a directory"},
+        BadFlag{{"run", "--out", "/dev/null"}, "lobefx run: --out = /dev/null exists and is not a directory"},
+        BadFlag{{"cosim", "--config", "minimal", "--trace", "/nonexistent/dir/x.fst"},
+                "lobefx cosim: --trace = /nonexistent/dir/x.fst: no directory /nonexistent/dir; allowed: a file in an existing directory"},
+        BadFlag{{"cosim", "--config", "minimal", "--mismatch-trace", "/"}, "--mismatch-trace = / is a directory"}),
     [](const testing::TestParamInfo<BadFlag>& info) { return "case" + std::to_string(info.index); });
 
 // A value of a million characters is cut in the message, with its length.

@@ -30,8 +30,8 @@ void register_cosim(CLI::App& app, Context& ctx) {
   cmd->add_option("--scene", *scene,
                   "co-simulate the unit planned for this scene file (verilated at run time)")
       ->excludes(config_opt);
-  cmd->add_option("--cache-dir", *cache_dir,
-                  "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
+  add_out_dir(cmd, "--cache-dir", *cache_dir,
+              "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
   cmd->add_flag("--directed", o->directed, "run the directed corners ahead of the random vectors");
   add_whole(cmd, "--vectors", o->vectors, "random vectors (all jobs together)", std::uint64_t{1},
             FlagLimits::kCosimVectorsMax)
@@ -44,9 +44,9 @@ void register_cosim(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   add_whole(cmd, "--jobs", o->jobs, "independent models on this many threads", 1, FlagLimits::kJobsMax)
       ->capture_default_str();
-  cmd->add_option("--trace", o->trace_file, "FST waveform of the whole run (job 0)");
-  cmd->add_option("--mismatch-trace", o->mismatch_trace,
-                  "FST written around the first mismatch (default lobefx_cosim_<config>_mismatch.fst)");
+  add_out_file(cmd, "--trace", o->trace_file, "FST waveform of the whole run (job 0)");
+  add_out_file(cmd, "--mismatch-trace", o->mismatch_trace,
+               "FST written around the first mismatch (default lobefx_cosim_<config>_mismatch.fst)");
   cmd->add_flag("--json", *json, "one JSON object with the same keys");
   cmd->callback([&ctx, o, json, scene, cache_dir] {
     cosim::CosimResult r;

@@ -22,7 +22,7 @@ void register_emit_rtl(CLI::App& app, Context& ctx) {
   cmd->add_option("scene", *scene, "scene file (TOML); the built-in scene if omitted");
   add_choice(cmd, "--config", *config, "a named configuration instead: default | narrow | minimal",
              rtl_config_names());
-  cmd->add_option("--out", *out, "output directory (created if missing)")->required();
+  add_out_dir(cmd, "--out", *out, "output directory (created if missing)")->required();
   cmd->callback([&ctx, scene, config, out] {
     try {
       const RtlFiles f = write_rtl_dir(choose_unit(*scene, *config), *out);

@@ -333,13 +333,13 @@ void register_run(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand("run", "The main job: plan, measure, cost, report");
   auto args = std::make_shared<RunArgs>();
   cmd->add_option("scene", args->scene, "scene file (TOML); the built-in scene if omitted");
-  cmd->add_option("--out", args->out, "report directory (created)");
+  add_out_dir(cmd, "--out", args->out, "report directory (created)");
   add_whole(cmd, "--samples", args->samples, "samples per material in the width search",
             FlagLimits::kPlanSamplesMin, FlagLimits::kPlanSamplesMax);
   add_whole(cmd, "--cosim-vectors", args->cosim_vectors, "random vectors for the co-simulation",
             std::uint64_t{1}, FlagLimits::kRunCosimVectorsMax);
-  cmd->add_option("--cache-dir", args->cache_dir,
-                  "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
+  add_out_dir(cmd, "--cache-dir", args->cache_dir,
+              "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
   cmd->add_flag("!--no-synth", args->synth, "skip synthesis (Yosys, nextpnr-ice40)");
   add_real(cmd, "--clock-mhz", args->clock_mhz,
            "clock for the hardware times (default: nextpnr-ice40's fmax when the unit fits an iCE40UP5K)",

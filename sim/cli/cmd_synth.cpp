@@ -166,7 +166,7 @@ void register_synth(CLI::App& app, Context& ctx) {
   cmd->add_option("scene", a->scene, "scene file (TOML); the built-in scene if omitted");
   add_choice(cmd, "--config", a->config, "a named configuration instead: default | narrow | minimal",
              rtl_config_names());
-  cmd->add_option("--out", a->out, "RTL directory (created if missing; tool files in DIR/synth)")->capture_default_str();
+  add_out_dir(cmd, "--out", a->out, "RTL directory (created if missing; tool files in DIR/synth)")->capture_default_str();
   cmd->add_flag("--json", a->json, "JSON output");
   cmd->add_flag("--no-pnr", a->no_pnr, "skip nextpnr-ice40");
   add_whole(cmd, "--seed", a->opt.seed, "nextpnr seed", 0, FlagLimits::kNextpnrSeedMax);

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "domain.hpp"
@@ -93,6 +94,42 @@ CLI::Option* add_choice(CLI::App* cmd, const std::string& flag, std::string& var
             throw FlagError(where + " = " + echo(s) + " is unknown; allowed: " + list);
           },
           "one of: " + list));
+}
+
+CLI::Option* add_out_dir(CLI::App* cmd, const std::string& flag, std::string& var,
+                         const std::string& help) {
+  const std::string where = "lobefx " + cmd->get_name() + ": " + flag;
+  return cmd->add_option(flag, var, help)
+      ->check(CLI::Validator(
+          [where](std::string& s) -> std::string {
+            namespace fs = std::filesystem;
+            std::error_code ec;
+            if (s.empty()) throw FlagError(where + " is empty; allowed: a directory path");
+            if (fs::exists(s, ec) && !fs::is_directory(s, ec))
+              throw FlagError(where + " = " + echo(s) + " exists and is not a directory; allowed: a directory path");
+            return "";
+          },
+          "DIR"));
+}
+
+CLI::Option* add_out_file(CLI::App* cmd, const std::string& flag, std::string& var,
+                          const std::string& help) {
+  const std::string where = "lobefx " + cmd->get_name() + ": " + flag;
+  return cmd->add_option(flag, var, help)
+      ->check(CLI::Validator(
+          [where](std::string& s) -> std::string {
+            namespace fs = std::filesystem;
+            std::error_code ec;
+            if (s.empty()) throw FlagError(where + " is empty; allowed: a file path");
+            if (fs::is_directory(s, ec))
+              throw FlagError(where + " = " + echo(s) + " is a directory; allowed: a file path");
+            const fs::path parent = fs::path(s).parent_path();
+            if (!parent.empty() && !fs::is_directory(parent, ec))
+              throw FlagError(where + " = " + echo(s) + ": no directory " + echo(parent.string()) +
+                              "; allowed: a file in an existing directory");
+            return "";
+          },
+          "FILE"));
 }
 
 }  // namespace lobefx::cli

@@ -63,4 +63,13 @@ CLI::Option* add_real(CLI::App* cmd, const std::string& flag, double& var, const
 CLI::Option* add_choice(CLI::App* cmd, const std::string& flag, std::string& var,
                         const std::string& help, std::vector<std::string> names);
 
+// A directory the command writes into (created if missing): not empty, and
+// not the name of something that exists and is not a directory.
+CLI::Option* add_out_dir(CLI::App* cmd, const std::string& flag, std::string& var,
+                         const std::string& help);
+// A file the command writes: not empty, not a directory, in a directory
+// that exists (else the writer could fail quietly, as a trace does).
+CLI::Option* add_out_file(CLI::App* cmd, const std::string& flag, std::string& var,
+                          const std::string& help);
+
 }  // namespace lobefx::cli
