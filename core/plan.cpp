@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "domain.hpp"
 #include "models.hpp"
@@ -72,7 +73,32 @@ std::string per_pixel_names(const std::vector<PlannedMaterial>& ms) {
     }
   return s;
 }
+std::string fmt_g(double v) {  // 3 digits, whole numbers of ulps in full
+  char b[32];
+  std::snprintf(b, sizeof b, std::abs(v) >= 1000 && std::abs(v) < 1e9 ? "%.0f" : "%.3g", v);
+  return b;
+}
+
+// "material 'name': " before a message that does not name the material yet.
+std::string for_material(const std::string& name, const char* what) {
+  return "material '" + name + "': " + what;
+}
+
 }  // namespace
+
+std::string PlanWarning::text() const {
+  std::string s = "material '" + material + "': end-to-end error " + fmt_g(e2e_max_ulp) +
+                  " ulp" + (e2e_max_ulp >= range_ulp ? " (the whole output range)" : "") + ", more than " + fmt_g(kWarnFactor) + " x accuracy_ulps = " + fmt_g(limit_ulp) +
+                  " ulp; cause: " + cause + "; fix: ";
+  if (fix_input_bits > 0)
+    s += fix + " (end-to-end " + fmt_g(fix_e2e_max_ulp) + " ulp, within 2 x accuracy_ulps = " +
+         fmt_g(goal_ulp) + ")";
+  else
+    s += "none found: no input_bits <= 30 brings it within " + fmt_g(goal_ulp) + " ulp (the least: " +
+         (std::isfinite(fix_e2e_max_ulp) ? fmt_g(fix_e2e_max_ulp) + " ulp in " + fix_angle + " mode)"
+                                         : "no plan meets accuracy_ulps)");
+  return s;
+}
 
 Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   Plan p;
@@ -150,14 +176,27 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   };
   std::size_t samples = opt.samples;
   std::uint64_t seed = opt.seed;
+  auto poll = [&] {
+    if (opt.cancelled && opt.cancelled()) throw Cancelled();
+  };
+  // Material m alone on model; a failure names the material.
+  auto analyse_at = [&](const PlannedMaterial& m, const UnitModel& model, std::size_t n_samples,
+                        std::uint64_t s) {
+    try {
+      return analyse(model, m.spec(), n_samples, s);
+    } catch (const std::exception& e) {
+      throw PlanError(scene.file + ": " + for_material(m.name, e.what()));
+    }
+  };
   auto trial = [&](const Widths& w) {
+    poll();
     const UnitConfig c = config_for(w);
     c.validate();
     const UnitModel model(c);
     WidthTrial t{w.in_bits, w.guard, c.r_addr_bits, c.c_addr_bits, 0, 0, 0, true};
     std::vector<QuantStats> stats;
     for (const auto& m : p.materials) {
-      stats.push_back(analyse(model, m.spec(), samples, seed));
+      stats.push_back(analyse_at(m, model, samples, seed));
       t.datapath_max_ulp = std::max(t.datapath_max_ulp, stats.back().datapath_max_ulp);
       t.arith_max_ulp = std::max(t.arith_max_ulp, stats.back().arith_max_ulp);
       t.e2e_max_ulp = std::max(t.e2e_max_ulp, stats.back().e2e_max_ulp);
@@ -189,13 +228,33 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   const UnitConfig base = config_for(w);
   w.r_addr = base.r_addr_bits;
   w.c_addr = base.c_addr_bits;
-  for (Widths t = w; --t.r_addr >= 2 && trial(t);) w.r_addr = t.r_addr;
-  for (Widths t = w; --t.c_addr >= 3 && trial(t);) w.c_addr = t.c_addr;
+  // A table too coarse for the model to build (its steps overflow the
+  // kernel's words) ends the shrinking like one that misses the target.
+  auto smaller = [&](const Widths& t) {
+    try {
+      return trial(t);
+    } catch (const DomainError&) {
+      return false;
+    }
+  };
+  for (Widths t = w; --t.r_addr >= 2 && smaller(t);) w.r_addr = t.r_addr;
+  for (Widths t = w; --t.c_addr >= 3 && smaller(t);) w.c_addr = t.c_addr;
   // Confirm on eight times the samples, fresh ones. A datapath miss costs a
   // guard bit, an end-to-end miss an input bit.
   samples = kConfirmFactor * opt.samples;
   seed = opt.seed + 1;
-  while (!trial(w)) {
+  // A guard bit more can make the shrunk tables too coarse for the model (the
+  // steps of finer entries overflow its kernel's words): then the sized ones.
+  auto confirmed = [&] {
+    try {
+      return trial(w);
+    } catch (const DomainError&) {
+      if (w.r_addr == 0 && w.c_addr == 0) throw;
+      w.r_addr = w.c_addr = 0;
+      return trial(w);
+    }
+  };
+  while (!confirmed()) {
     if (p.trials.back().datapath_max_ulp > target)
       ++w.guard;
     else
@@ -208,9 +267,131 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   const int guard = w.guard;
   p.guard_bits = guard;
   p.cfg = config_for(w);
-  for (const auto& m : p.materials) p.cfg.materials.push_back(m.spec());
+  // Each material's constants in the final unit, checked one by one so that
+  // a failure names the material.
+  for (const auto& m : p.materials) {
+    try {
+      quantize_material(p.cfg, m.spec());
+    } catch (const std::exception& e) {
+      throw PlanError(scene.file + ": " + for_material(m.name, e.what()));
+    }
+    p.cfg.materials.push_back(m.spec());
+  }
   p.cfg.validate();
   p.cost = unit_cost(p.cfg, p.materials.size());
+
+  // Materials the plan does not serve, their cause and the cheapest fix,
+  // measured with the model: the end-to-end error at other input widths and,
+  // for dot mode, in chord mode, each with the smallest guard that meets the
+  // datapath target there (the search's samples, a seed of their own); the
+  // fix found is confirmed by planning the scene with it.
+  if (opt.warnings) {
+    const double limit = kWarnFactor * target, goal = 2 * target;
+    constexpr int kInputBitsTop = 30;  // UnitConfig's limit
+    auto e2e_at = [&](const PlannedMaterial& m, AngleMode md, int bits) {
+      for (int g = 0; g <= kGuardMax; ++g) {
+        poll();
+        UnitConfig c = config_for({bits, g, 0, 0});
+        c.mode = md;
+        std::optional<UnitModel> model;
+        try {
+          model.emplace(c);
+        } catch (const DomainError&) {  // widths the model cannot build: a miss
+          continue;
+        }
+        const QuantStats s = analyse_at(m, *model, opt.samples, opt.seed + 2);
+        if (s.datapath_max_ulp <= target) return s.e2e_max_ulp;
+      }
+      return double(INFINITY);
+    };
+    // The narrowest input in [lo, 30] that meets the goal in mode md (the
+    // error falls with every input bit: a bisection), 0 when even 30 bits do
+    // not; e2e gets the error there (or at 30 bits).
+    auto narrowest = [&](const PlannedMaterial& m, AngleMode md, int lo, double& e2e) {
+      e2e = e2e_at(m, md, kInputBitsTop);
+      if (!(e2e <= goal)) return 0;
+      int hi = kInputBitsTop;
+      while (lo < hi) {
+        const int mid = (lo + hi) / 2;
+        const double e = e2e_at(m, md, mid);
+        if (e <= goal)
+          hi = mid, e2e = e;
+        else
+          lo = mid + 1;
+      }
+      return hi;
+    };
+    // Material i's end-to-end error in the plan of the scene with the fix
+    // (its own search and confirmation), +inf if that scene cannot be planned.
+    auto planned_with = [&](std::size_t i, AngleMode md, int bits) {
+      Scene s = scene;
+      s.angle = name(md);
+      s.input_bits = bits;
+      PlanOptions o = opt;
+      o.warnings = false;
+      try {
+        return derive_plan(s, o).stats.at(i).e2e_max_ulp;
+      } catch (const Cancelled&) {
+        throw;
+      } catch (const std::exception&) {  // no plan with this fix
+        return double(INFINITY);
+      }
+    };
+    for (std::size_t i = 0; i < p.materials.size(); ++i) {
+      const PlannedMaterial& m = p.materials[i];
+      if (!(p.stats[i].e2e_max_ulp > limit)) continue;
+      PlanWarning wn;
+      wn.material = m.name;
+      wn.e2e_max_ulp = p.stats[i].e2e_max_ulp;
+      wn.limit_ulp = limit;
+      wn.goal_ulp = goal;
+      wn.range_ulp = std::ldexp(1.0, scene.output_bits);
+      const int bits = p.cfg.input_bits;
+      const std::string narrow = "input_bits = " + std::to_string(bits) + " is too narrow for n = " +
+                                 format_double(m.n);
+      const bool dot = mode == AngleMode::dot;
+      const double chord_same = dot ? e2e_at(m, AngleMode::chord, bits) : wn.e2e_max_ulp;
+      if (dot && 2 * chord_same < wn.e2e_max_ulp) {
+        wn.cause = "dot mode's length error (2 - 2 N.H carries the quantized inputs' length error "
+                   "into q; chord mode at the same input_bits: " + fmt_g(chord_same) + " ulp)";
+        if (chord_same > goal) wn.cause += ", and the input width (" + narrow + " in chord mode too)";
+      } else {
+        wn.cause = "the input width (" + narrow +
+                   ": the quantized inputs' direction error; the datapath itself is within " +
+                   fmt_g(p.stats[i].datapath_max_ulp) + " ulp)";
+      }
+      // The cheapest fix: the fewest input bits; at equal width the scene's
+      // own mode. Planned with it, a bit more where the plan's smaller
+      // tables or its fresh samples still miss the goal.
+      double e_same = 0, e_chord = 0;
+      std::vector<std::pair<int, AngleMode>> fixes;  // (input bits, mode), cheapest first
+      if (const int b = narrowest(m, mode, bits + 1, e_same)) fixes.push_back({b, mode});
+      if (dot)
+        if (const int b = narrowest(m, AngleMode::chord, bits, e_chord)) fixes.push_back({b, AngleMode::chord});
+      std::stable_sort(fixes.begin(), fixes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      // None found: the smallest error seen (planned where a plan was tried).
+      double best = dot && e_chord < e_same ? e_chord : e_same;
+      AngleMode best_mode = dot && e_chord < e_same ? AngleMode::chord : mode;
+      if (!fixes.empty()) best = INFINITY;
+      for (auto [b, md] : fixes) {
+        double e = planned_with(i, md, b);
+        while (!(e <= goal) && b < kInputBitsTop) e = planned_with(i, md, ++b);
+        if (e < best) best = e, best_mode = md;
+        if (!(e <= goal)) continue;
+        wn.fix_angle = name(md);
+        wn.fix_input_bits = b;
+        wn.fix_e2e_max_ulp = e;
+        wn.fix = (md != mode ? "angle = \"" + std::string(name(md)) + "\", " : std::string()) +
+                 "input_bits = " + std::to_string(b);
+        break;
+      }
+      if (wn.fix_input_bits == 0) {
+        wn.fix_angle = name(best_mode);
+        wn.fix_e2e_max_ulp = best;
+      }
+      p.warnings.push_back(std::move(wn));
+    }
+  }
 
   const bool one = p.materials.size() == 1;
   p.stages = {

@@ -4,7 +4,9 @@
 // a cached build directory (sim/verilator/runtime_verilate.hpp). Prints vectors, mismatches, lost, extra,
 // latency_cycles, cycles, throughput (results per cycle) and
 // vectors_per_second; --json gives the same keys. Exit code 1 when the RTL
-// and the model disagree (the first mismatch's report goes to stderr).
+// and the model disagree (the first mismatch's report goes to stderr), or
+// when a --trace / --mismatch-trace file cannot be created (before the run).
+// A run longer than a few seconds prints its progress on stderr.
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -30,8 +32,8 @@ void register_cosim(CLI::App& app, Context& ctx) {
   cmd->add_option("--scene", *scene,
                   "co-simulate the unit planned for this scene file (verilated at run time)")
       ->excludes(config_opt);
-  add_out_dir(cmd, "--cache-dir", *cache_dir,
-              "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
+  cmd->add_option("--cache-dir", *cache_dir,
+                  "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
   cmd->add_flag("--directed", o->directed, "run the directed corners ahead of the random vectors");
   add_whole(cmd, "--vectors", o->vectors, "random vectors (all jobs together)", std::uint64_t{1},
             FlagLimits::kCosimVectorsMax)
@@ -44,14 +46,16 @@ void register_cosim(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   add_whole(cmd, "--jobs", o->jobs, "independent models on this many threads", 1, FlagLimits::kJobsMax)
       ->capture_default_str();
-  add_out_file(cmd, "--trace", o->trace_file, "FST waveform of the whole run (job 0)");
-  add_out_file(cmd, "--mismatch-trace", o->mismatch_trace,
-               "FST written around the first mismatch (default lobefx_cosim_<config>_mismatch.fst)");
+  cmd->add_option("--trace", o->trace_file, "FST waveform of the whole run (job 0)");
+  cmd->add_option("--mismatch-trace", o->mismatch_trace,
+                  "FST written around the first mismatch (default lobefx_cosim_<config>_mismatch.fst)");
   cmd->add_flag("--json", *json, "one JSON object with the same keys");
   cmd->callback([&ctx, o, json, scene, cache_dir] {
     cosim::CosimResult r;
     try {
       cosim::CosimOptions run = *o;
+      // A run longer than a few seconds says how far it is.
+      run.progress = [&ctx](const cosim::Progress& p) { ctx.err << "lobefx cosim: " << p.line() << "\n"; };
       if (!scene->empty()) {
         const Plan plan = derive_plan(load_scene(*scene));
         cosim::VerilateOptions vo;
@@ -66,7 +70,7 @@ void register_cosim(CLI::App& app, Context& ctx) {
         run.make_harness = u.make_harness;
       }
       r = cosim::run_cosim(run);
-    } catch (const std::exception& e) {  // bad scene, unplannable scene, a tool that failed
+    } catch (const std::exception& e) {  // bad scene, unplannable scene, a tool that failed, a trace path
       ctx.err << "lobefx cosim: " << e.what() << "\n";
       ctx.exit_code = 1;
       return;

@@ -76,6 +76,7 @@ void register_plan(CLI::App& app, Context& ctx) {
     try {
       const Scene s = args->scene.empty() ? default_scene() : load_scene(args->scene);
       const Plan p = derive_plan(s, {args->samples, 1});
+      for (const auto& w : p.warnings) ctx.err << "lobefx plan: warning: " << s.file << ": " << w.text() << "\n";
       auto j = plan_json(p);
       j["scene_defaults"] = s.defaults;
       if (args->json)

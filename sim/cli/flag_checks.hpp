@@ -67,9 +67,5 @@ CLI::Option* add_choice(CLI::App* cmd, const std::string& flag, std::string& var
 // not the name of something that exists and is not a directory.
 CLI::Option* add_out_dir(CLI::App* cmd, const std::string& flag, std::string& var,
                          const std::string& help);
-// A file the command writes: not empty, not a directory, in a directory
-// that exists (else the writer could fail quietly, as a trace does).
-CLI::Option* add_out_file(CLI::App* cmd, const std::string& flag, std::string& var,
-                          const std::string& help);
 
 }  // namespace lobefx::cli

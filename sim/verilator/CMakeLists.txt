@@ -124,3 +124,19 @@ target_include_directories(lobefx_cosim SYSTEM PUBLIC ${VL_INC} ${VL_INC}/vltstd
 target_compile_definitions(lobefx_cosim PUBLIC VM_TRACE=1 VM_TRACE_FST=1 VM_TRACE_VCD=0 VM_COVERAGE=0 VM_SC=0)
 find_package(ZLIB REQUIRED)
 target_link_libraries(lobefx_cosim PUBLIC lobefx_core ${_vl_archives} ZLIB::ZLIB Threads::Threads ${CMAKE_DL_LIBS})
+
+# The mutation run over hdl/ (sim/mutation/mutate.py): single-point mutants of
+# the RTL, each verilated at run time (LOBEFX_HDL_DIR) and co-simulated with
+# the directed corners on four scene plans; fails when a mutant that can
+# change behaviour survives. The whole run (about 22 minutes with two jobs)
+# is a sweep, run by hand: `cmake --build build --target mutation`. CTest
+# runs the tool on the one mutant the directed corners were added for (q's
+# saturation dropped), which must be killed.
+find_program(LOBEFX_PYTHON3 python3)
+if(LOBEFX_PYTHON3)
+  set(_mutate ${LOBEFX_PYTHON3} ${PROJECT_SOURCE_DIR}/sim/mutation/mutate.py --lobefx $<TARGET_FILE:lobefx>)
+  add_custom_target(mutation COMMAND ${_mutate} -j 2 DEPENDS lobefx USES_TERMINAL
+    COMMENT "Mutation run over hdl/ (about 22 minutes)")
+  add_test(NAME mutation_hdl_q_saturation COMMAND ${_mutate} --only q-no-saturation)
+  set_tests_properties(mutation_hdl_q_saturation PROPERTIES LABELS rtl TIMEOUT 900)
+endif()
