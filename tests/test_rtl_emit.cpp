@@ -60,6 +60,8 @@ TEST(NamedConfigs, AnUnknownNameListsTheKnownOnes) {
   } catch (const DomainError& e) {
     const std::string what = e.what();
     for (const auto& n : rtl_config_names()) EXPECT_NE(what.find(n), std::string::npos) << what;
+    EXPECT_NE(what.find("config = bogus"), std::string::npos) << what;
+    EXPECT_EQ(what.find("nan"), std::string::npos) << what;
   }
 }
 

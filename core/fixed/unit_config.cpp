@@ -16,7 +16,7 @@ const char* name(AngleMode m) { return m == AngleMode::chord ? "chord" : "dot"; 
 AngleMode parse_angle_mode(const std::string& s) {
   if (s == "chord") return AngleMode::chord;
   if (s == "dot") return AngleMode::dot;
-  throw DomainError("mode \"" + s + "\"", std::nan(""), "chord or dot");
+  throw DomainError("mode", std::string_view(s), "chord or dot");
 }
 
 namespace {

@@ -43,6 +43,12 @@ DomainError::DomainError(std::string field, double value, std::string allowed)
       value_(value),
       allowed_(std::move(allowed)) {}
 
+DomainError::DomainError(std::string field, std::string_view value, std::string allowed)
+    : std::invalid_argument(field + " = " + echo(value) + " is out of range; allowed: " + allowed),
+      field_(std::move(field)),
+      value_(std::nan("")),
+      allowed_(std::move(allowed)) {}
+
 void check_n(double n) {
   if (!std::isfinite(n) || n < 1) throw DomainError("n", n, "finite n >= 1");
 }

@@ -12,6 +12,8 @@ namespace lobefx {
 class DomainError : public std::invalid_argument {
  public:
   DomainError(std::string field, double value, std::string allowed);
+  // A value that is not a number (a name, a word): shown as echo() does; value() is NaN.
+  DomainError(std::string field, std::string_view value, std::string allowed);
   const std::string& field() const { return field_; }
   double value() const { return value_; }
   const std::string& allowed() const { return allowed_; }

@@ -99,7 +99,7 @@ UnitConfig rtl_config(const std::string& name) {
     if (c.name == name) return c.make();
   std::string names;
   for (const auto& n : rtl_config_names()) names += (names.empty() ? "" : ", ") + n;
-  throw DomainError("config \"" + name + "\"", std::nan(""), "one of " + names);
+  throw DomainError("config", std::string_view(name), "one of " + names);
 }
 
 }  // namespace lobefx
