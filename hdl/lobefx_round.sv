@@ -1,4 +1,4 @@
-// rnd(v, S) of core/unit_model.hpp: drops S >= 0 low bits of the WI-bit value
+// rnd(v, S) of core/fixed/unit_model.hpp: drops S >= 0 low bits of the WI-bit value
 // v (two's complement when SIGNED), adding 2^(S-1) first when HALF_UP, then
 // shifting arithmetically (floor). The result keeps WI + 1 - S bits, so the
 // rounding itself never overflows; S = 0 is the exact (extended) value.

@@ -1,4 +1,4 @@
-// Stage 2 (core/unit_model.hpp): theta2 = q * R(q). R is read from the
+// Stage 2 (core/fixed/unit_model.hpp): theta2 = q * R(q). R is read from the
 // generated R table at i_r = q >> RS and i_r + 1 and interpolated with the
 // RS low bits f_r; the exact product q * r is rounded to uT_W.TF and
 // saturated. One register stage; t_le0 and the material fields pass through.

@@ -1,4 +1,4 @@
-// Stage 4 (core/unit_model.hpp): c = C(w) = cos(sqrt(w)). C is read from the
+// Stage 4 (core/fixed/unit_model.hpp): c = C(w) = cos(sqrt(w)). C is read from the
 // generated C table at i_c = w >> CS and i_c + 1, interpolated with the CS
 // low bits f_c (signed entries), then clamped to [0, 1]. One register stage.
 module lobefx_stage_cos (

@@ -1,4 +1,4 @@
-// Stage 6 (core/unit_model.hpp, normalise on): out = coef * y, the exact
+// Stage 6 (core/fixed/unit_model.hpp, normalise on): out = coef * y, the exact
 // product rounded to uOUT_W.OF and saturated. One register stage holding y
 // and out.
 module lobefx_stage_norm (

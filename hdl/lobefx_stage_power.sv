@@ -1,4 +1,4 @@
-// Stage 5 (core/unit_model.hpp): y = c^k. Register stage s = 0 .. POWER_STAGES-1
+// Stage 5 (core/fixed/unit_model.hpp): y = c^k. Register stage s = 0 .. POWER_STAGES-1
 // computes p_j, j = s + 2, = rnd(p_(j-1) * c, CF) when j <= k, else passes
 // p_(j-1) on (K_MAX = 1: one register stage that holds p_1 = c). The output
 // y = rnd(p_K_MAX, YS), forced to 0 when t_le0 | cut, is formed from the last

@@ -1,4 +1,4 @@
-// Stage 1 (core/unit_model.hpp): q = |N-H|^2 (chord) or 2 - 2 N.H (dot),
+// Stage 1 (core/fixed/unit_model.hpp): q = |N-H|^2 (chord) or 2 - 2 N.H (dot),
 // exact, then rounded (or exactly left-shifted) to uQ_W.QF and saturated;
 // the flag t_le0 (q >= 2, N.H <= 0, or q past the R table's range) and the
 // material's {k, s2, coef}, read from the generated material table, travel

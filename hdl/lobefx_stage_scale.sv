@@ -1,4 +1,4 @@
-// Stage 3 (core/unit_model.hpp): w = s2 * theta2, the exact product rounded
+// Stage 3 (core/fixed/unit_model.hpp): w = s2 * theta2, the exact product rounded
 // to w_r; w_r >= W_CUT (the generated (pi/2)^2) sets the cut flag and w = 0.
 // One register stage; the zero flag becomes t_le0 | cut.
 module lobefx_stage_scale (

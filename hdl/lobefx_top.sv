@@ -1,4 +1,4 @@
-// The specular unit: stages 1-6 of core/unit_model.hpp, one module each,
+// The specular unit: stages 1-6 of core/fixed/unit_model.hpp, one module each,
 // joined by valid/ready handshakes (a stage holds its result until the next
 // one takes it; ready is !valid || ready of the next stage, so bubbles
 // collapse and the unit accepts one input per clock while out_ready is high).

@@ -1,4 +1,4 @@
-// Fixed-point primitives (core/fixed_point.hpp) at their edges, in every
+// Fixed-point primitives (core/fixed/fixed_point.hpp) at their edges, in every
 // rounding and overflow mode, and cross-checked against SystemC's sc_fix /
 // sc_ufix (SC_TRN, SC_RND; SC_SAT, SC_WRAP) as an independent implementation.
 #define SC_INCLUDE_FX

@@ -1,4 +1,4 @@
-// Error analysis (core/quant_error.hpp) and the goals it asserts for the
+// Error analysis (core/fixed/quant_error.hpp) and the goals it asserts for the
 // default configuration: arithmetic error <= 1 ulp in chord mode over the
 // whole (n, k) grid; chord beats dot on stiff cases; e2e error falls with the
 // input width and grows with n. Tests named *Slow* run only in the `slow`

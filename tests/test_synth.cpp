@@ -1,4 +1,4 @@
-// The cost model (core/cost_model.hpp) against Yosys on the emitted RTL
+// The cost model (core/rtl/cost_model.hpp) against Yosys on the emitted RTL
 // (sim/synth), nextpnr-ice40's fmax where the unit fits an iCE40UP5K, and the
 // errors a missing or failing tool gives.
 #include <gtest/gtest.h>

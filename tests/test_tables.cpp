@@ -1,4 +1,4 @@
-// Tables R(q), C(w) (core/tables.hpp) and the interpolating stages that read
+// Tables R(q), C(w) (core/fixed/tables.hpp) and the interpolating stages that read
 // them: entries against an independent long-double computation, the stages
 // exhaustively over every input code of a narrow configuration and over every
 // interval of the default one, and the $readmemh files.

@@ -1,4 +1,4 @@
-// The bit-accurate unit model (core/unit_model.hpp): its configuration and
+// The bit-accurate unit model (core/fixed/unit_model.hpp): its configuration and
 // material constants, the datapath re-derived independently from the header's
 // description with the fx primitives, trace/scalar/batch agreement, the
 // corners (x = 0, t <= 0, the cutoff) and the argument checks.

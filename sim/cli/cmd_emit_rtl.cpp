@@ -1,6 +1,6 @@
 // lobefx emit-rtl [SCENE] [--config NAME] --out DIR: write the RTL (hdl/*.sv),
 // the generated SystemVerilog package and the $readmemh tables
-// (core/rtl_emit.hpp) of the unit planned for a scene (the built-in scene when
+// (core/rtl/rtl_emit.hpp) of the unit planned for a scene (the built-in scene when
 // none is given), or of a named configuration, for a user's own flow.
 #include <memory>
 #include <ostream>

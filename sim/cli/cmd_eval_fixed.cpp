@@ -1,4 +1,4 @@
-// lobefx eval --fixed: the bit-accurate unit model (core/unit_model.hpp, default
+// lobefx eval --fixed: the bit-accurate unit model (core/fixed/unit_model.hpp, default
 // configuration) on CSV rows nx,ny,nz,hx,hy,hz,n,k from standard input.
 //
 // Each vector is any finite non-zero real 3-vector; as the unit's upstream

@@ -1,5 +1,5 @@
 // lobefx quant: quantization-error analysis of the fixed-point unit model
-// (core/quant_error.hpp) for one material or over the (n, k) grid.
+// (core/fixed/quant_error.hpp) for one material or over the (n, k) grid.
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <ostream>

@@ -42,7 +42,7 @@ std::string Mismatch::report() const {
     << v.in[3] << " " << v.in[4] << " " << v.in[5] << ", material " << v.material << ", n code " << v.n << "\n"
     << "  rtl:   y = " << rtl.y << " out = " << rtl.out << "\n"
     << "  model: y = " << model.y << " out = " << model.out << "\n"
-    << "--- model stages (core/unit_model.hpp names) ---\n"
+    << "--- model stages (core/fixed/unit_model.hpp names) ---\n"
     << model_stages;
   if (!rtl_stages.empty()) o << "--- rtl stage outputs (lobefx_top q1 z1 t2 w3 z3 c4 y5) ---\n" << rtl_stages;
   if (!trace_file.empty()) o << "--- waveform around it: " << trace_file << "\n";
