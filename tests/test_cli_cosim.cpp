@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli_runner.hpp"
+#include "file_text.hpp"
 
 namespace {
 
@@ -114,13 +115,11 @@ TEST(CliEmitRtl, WritesPackageAndTables) {
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"lobefx_cfg_pkg.sv", "lobefx_r.memh", "lobefx_c.memh", "lobefx_mat.memh"})
     EXPECT_TRUE(std::filesystem::exists(d / f)) << f;
-  std::ifstream p(d / "lobefx_cfg_pkg.sv");
-  std::stringstream s;
-  s << p.rdbuf();
-  EXPECT_NE(s.str().find("package lobefx_cfg_pkg;"), std::string::npos);
-  EXPECT_NE(s.str().find("localparam bit NORMALISE = 1'b0;"), std::string::npos);
-  EXPECT_NE(s.str().find("localparam bit CHORD = 1'b0;"), std::string::npos);
-  EXPECT_NE(s.str().find("localparam int LATENCY = 5;"), std::string::npos);
+  const std::string pkg = lobefx::testing_files::file_text(d / "lobefx_cfg_pkg.sv");
+  EXPECT_NE(pkg.find("package lobefx_cfg_pkg;"), std::string::npos);
+  EXPECT_NE(pkg.find("localparam bit NORMALISE = 1'b0;"), std::string::npos);
+  EXPECT_NE(pkg.find("localparam bit CHORD = 1'b0;"), std::string::npos);
+  EXPECT_NE(pkg.find("localparam int LATENCY = 5;"), std::string::npos);
   EXPECT_NE(run({"emit-rtl", "--config", "nosuch", "--out", d.string()}).code, 0);
   std::filesystem::remove_all(d);
 }

@@ -14,9 +14,12 @@
 #include "domain.hpp"
 #include "rtl_emit.hpp"
 #include "unit_model.hpp"
+#include "file_text.hpp"
 
 namespace lobefx {
 namespace {
+
+using testing_files::file_text;
 
 namespace fs = std::filesystem;
 
@@ -27,13 +30,6 @@ std::map<std::string, long long> int_params(const std::string& pkg) {
   for (auto it = std::sregex_iterator(pkg.begin(), pkg.end(), re); it != std::sregex_iterator(); ++it)
     m[(*it)[1]] = std::stoll((*it)[2]);
   return m;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
 }
 
 TEST(NamedConfigs, OneListOfValidDistinctConfigurations) {
@@ -98,7 +94,7 @@ TEST(RtlEmit, WritesThePackageAndTablesItNames) {
     EXPECT_TRUE(fs::path(path).is_absolute()) << path;
     EXPECT_TRUE(fs::exists(path)) << path;
   }
-  const std::string pkg = read(f.package);
+  const std::string pkg = file_text(f.package);
   EXPECT_NE(pkg.find("localparam R_FILE = \"" + f.r_memh + "\""), std::string::npos);
   EXPECT_NE(pkg.find("localparam MAT_FILE = \"" + f.mat_memh + "\""), std::string::npos);
   // One data line per entry, after the comment lines.
@@ -108,9 +104,9 @@ TEST(RtlEmit, WritesThePackageAndTablesItNames) {
     for (std::string l; std::getline(s, l);) n += !l.empty() && l.rfind("//", 0) != 0;
     return n;
   };
-  EXPECT_EQ(data_lines(read(f.r_memh)), m.r_table().entries.size());
-  EXPECT_EQ(data_lines(read(f.c_memh)), m.c_table().entries.size());
-  EXPECT_EQ(data_lines(read(f.mat_memh)), m.materials().size());
+  EXPECT_EQ(data_lines(file_text(f.r_memh)), m.r_table().entries.size());
+  EXPECT_EQ(data_lines(file_text(f.c_memh)), m.c_table().entries.size());
+  EXPECT_EQ(data_lines(file_text(f.mat_memh)), m.materials().size());
   fs::remove_all(d);
 }
 

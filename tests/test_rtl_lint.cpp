@@ -15,9 +15,12 @@
 #include "hdl_files.hpp"
 #include "runtime_build_config.hpp"  // LOBEFX_RT_VERILATOR: the Verilator this build uses
 #include "tool.hpp"
+#include "file_text.hpp"
 
 namespace lobefx {
 namespace {
+
+using testing_files::file_text;
 
 namespace fs = std::filesystem;
 
@@ -41,13 +44,6 @@ std::vector<Unit> units() {
     v.push_back({n, p.string(), ""});
   }
   return v;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
 }
 
 // The unit's RTL emitted into a fresh folder; its files, package first.
@@ -75,8 +71,8 @@ TEST_P(RtlOf, LintsCleanUnderVerilatorWall) {
   argv.insert(argv.end(), files.begin(), files.end());
   const std::string log = (dir / "lint.log").string();
   const auto r = synth::run_tool(argv, log, 300);
-  EXPECT_EQ(r.exit_code, 0) << r.command << "\n" << read(log);
-  EXPECT_EQ(read(log), "") << "Verilator -Wall said something";
+  EXPECT_EQ(r.exit_code, 0) << r.command << "\n" << file_text(log);
+  EXPECT_EQ(file_text(log), "") << "Verilator -Wall said something";
   fs::remove_all(dir);
 }
 
@@ -88,8 +84,8 @@ TEST_P(RtlOfNamed, SynthesisesWithoutWarningOrLatch) {
   argv.insert(argv.end(), files.begin(), files.end());
   const std::string log = (dir / "yosys.log").string();
   const auto r = synth::run_tool(argv, log, 1800);
-  EXPECT_EQ(r.exit_code, 0) << r.command << "\n" << read(log);
-  EXPECT_NE(read(log).find("yosys_synth: clean"), std::string::npos) << read(log);
+  EXPECT_EQ(r.exit_code, 0) << r.command << "\n" << file_text(log);
+  EXPECT_NE(file_text(log).find("yosys_synth: clean"), std::string::npos) << file_text(log);
   fs::remove_all(dir);
 }
 

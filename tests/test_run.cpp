@@ -26,11 +26,14 @@
 #include "normalisation.hpp"
 #include "sphere_render.hpp"
 #include "unit_model.hpp"
+#include "file_text.hpp"
 
 extern char** environ;
 
 namespace lobefx {
 namespace {
+
+using testing_files::file_text;
 
 namespace fs = std::filesystem;
 
@@ -213,13 +216,6 @@ std::map<std::string, std::uint64_t> snapshot(const fs::path& dir) {
   return files;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 // The built-in scene with another frame (the same unit: a frame does not change the plan).
 fs::path scene_with_frame(const fs::path& dir, const std::string& file, int width, int height, int lights) {
   std::string t(default_scene_text());
@@ -273,8 +269,8 @@ TEST(CliRun, FailedRunLeavesTheReportUntouched) {
   EXPECT_EQ(r0.code, 1);
   EXPECT_FALSE(fs::exists(dir));
   EXPECT_TRUE(fs::exists(failed / "plan.json"));
-  EXPECT_NE(slurp(failed / "error.txt").find(mixed + ": step 3 (co-simulation): "), std::string::npos)
-      << slurp(failed / "error.txt");
+  EXPECT_NE(file_text(failed / "error.txt").find(mixed + ": step 3 (co-simulation): "), std::string::npos)
+      << file_text(failed / "error.txt");
 
   const auto good = testing_cli::run(run_args(small, dir));
   ASSERT_EQ(good.code, 0) << good.err;
@@ -291,20 +287,20 @@ TEST(CliRun, FailedRunLeavesTheReportUntouched) {
   EXPECT_NE(r2.err.find(dir.string() + "/ is unchanged"), std::string::npos) << r2.err;
   std::ifstream pj(failed / "plan.json");
   EXPECT_EQ(nlohmann::json::parse(pj)["scene"], glossy);
-  EXPECT_NE(slurp(failed / "error.txt").find(glossy + ": step 3 (co-simulation): "), std::string::npos);
+  EXPECT_NE(file_text(failed / "error.txt").find(glossy + ": step 3 (co-simulation): "), std::string::npos);
   EXPECT_EQ(others(root, {"rep", "rep.failed", "not-a-dir", "small.toml"}), std::vector<std::string>{});
 
   // DIR a file; DIR a directory of other things: refused, untouched.
   const auto file = testing_cli::run(run_args(small, blocker));
   EXPECT_EQ(file.code, 1);
   EXPECT_NE(file.err.find("exists and is not a directory"), std::string::npos) << file.err;
-  EXPECT_EQ(slurp(blocker), "a file\n");
+  EXPECT_EQ(file_text(blocker), "a file\n");
   fs::create_directories(root / "mine");
   std::ofstream(root / "mine" / "notes.txt") << "mine\n";
   const auto foreign = testing_cli::run(run_args(small, root / "mine"));
   EXPECT_EQ(foreign.code, 1);
   EXPECT_NE(foreign.err.find("holds notes.txt"), std::string::npos) << foreign.err;
-  EXPECT_EQ(slurp(root / "mine" / "notes.txt"), "mine\n");
+  EXPECT_EQ(file_text(root / "mine" / "notes.txt"), "mine\n");
   EXPECT_EQ(others(root, {"rep", "rep.failed", "not-a-dir", "small.toml", "mine"}), std::vector<std::string>{});
   fs::remove_all(root);
 }
@@ -398,7 +394,7 @@ TEST(CliRun, SigintLeavesTheReportUntouched) {
   EXPECT_EQ(WEXITSTATUS(status), 130) << c.log;
   EXPECT_EQ(snapshot(dir), before);
   EXPECT_NE(c.log.find("step 4 (the frame on the RTL): interrupted (SIGINT)"), std::string::npos) << c.log;
-  EXPECT_NE(slurp(failed / "error.txt").find("step 4 (the frame on the RTL): interrupted (SIGINT)"),
+  EXPECT_NE(file_text(failed / "error.txt").find("step 4 (the frame on the RTL): interrupted (SIGINT)"),
             std::string::npos);
   EXPECT_TRUE(fs::exists(failed / "plan.json"));
   EXPECT_EQ(others(root, {"rep", "rep.failed", "small.toml", "huge.toml"}), std::vector<std::string>{});
