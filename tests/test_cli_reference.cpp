@@ -292,6 +292,18 @@ TEST(CliPaper, JsonHasEveryPublicKey) {
   ASSERT_EQ(j["epicenter"].size(), 10u);
   for (const auto& e : j["epicenter"])
     for (const char* key : {"model", "k", "max_delta_pct", "n"}) EXPECT_TRUE(e.contains(key));
+  // The best a per k: each at or below the paper's a = 0.95 delta for its k.
+  ASSERT_EQ(j["best_a_per_k"].size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    const auto& b = j["best_a_per_k"][i];
+    for (const char* key : {"k", "a", "max_delta_pct", "n"}) ASSERT_TRUE(b.contains(key)) << b;
+    EXPECT_EQ(b["k"], static_cast<int>(i) + 1);
+    const auto& mod = j["epicenter"][5 + i];  // F_mod rows follow the F_ar ones
+    ASSERT_EQ(mod["model"], "F_mod");
+    ASSERT_EQ(mod["k"], b["k"]);
+    EXPECT_LE(b["max_delta_pct"].get<double>(), mod["max_delta_pct"].get<double>() + 1e-12) << b;
+  }
+  EXPECT_LT(j["best_a_per_k"][2]["max_delta_pct"].get<double>(), 0.85);  // the paper's 0.8 % variant at k = 3
 }
 
 TEST(Cli, UnknownSubcommandFails) { EXPECT_NE(run({"frobnicate"}).code, 0); }

@@ -12,6 +12,7 @@
 #include "normalisation.hpp"
 #include "quant_error.hpp"
 #include "plan.hpp"
+#include "scale_fit.hpp"
 #include "unit_model.hpp"
 
 namespace lobefx {
@@ -347,6 +348,47 @@ TEST(Plan, ExampleScenesHaveNoWarnings) {
     EXPECT_TRUE(p.warnings.empty()) << s << ": " << p.warnings[0].text();
   }
   EXPECT_TRUE(derive_plan(default_scene(), {300, 1}).warnings.empty());
+}
+
+// scale = "minimax" beats the paper's a = 0.95 against Blinn for every
+// material of every example scene, and the plan's figures are the
+// reference's own.
+TEST(Plan, MinimaxScaleBeatsThePaperForEveryExampleMaterial) {
+  std::vector<Scene> scenes{default_scene()};
+  for (const char* s : {"glossy", "mixed", "glossmap", "glossmap-mixed", "extreme"})
+    scenes.push_back(load_scene(kDir + "/" + s + ".toml"));
+  for (Scene sc : scenes) {
+    for (SceneMaterial& m : sc.materials) m.scale_fit = "minimax";
+    const Plan p = derive_plan(sc, {300, 1});
+    for (const PlannedMaterial& m : p.materials) {
+      SCOPED_TRACE(sc.file + ": " + m.name);
+      EXPECT_EQ(m.scale_fit, "minimax");
+      EXPECT_NE(m.scale, kModA);
+      EXPECT_LT(m.max_err_blinn, m.max_err_blinn_paper);
+      if (!m.per_pixel) {
+        EXPECT_DOUBLE_EQ(m.max_err_blinn, max_blinn_error(m.n, m.k, m.scale).err);
+        EXPECT_DOUBLE_EQ(m.max_err_blinn_paper, max_blinn_error(m.n, m.k, kModA).err);
+        EXPECT_DOUBLE_EQ(m.scale, minimax_scale(m.n, m.k).a);
+      }
+    }
+  }
+}
+
+// A tuned scale changes only the material's constants: the plan's unit still
+// meets its accuracy target against F(a), and s2 = a n / k.
+TEST(Plan, TunedScaleMeetsTheTargetAgainstItsOwnLobe) {
+  Scene sc = default_scene();
+  sc.materials[0].scale = 0.8;
+  sc.materials[1].scale_fit = "epicenter";
+  const Plan p = derive_plan(sc, kOpt);
+  EXPECT_EQ(p.materials[0].scale, 0.8);
+  EXPECT_DOUBLE_EQ(p.materials[1].scale, epicenter_scale(p.materials[1].n, p.materials[1].k).a);
+  expect_meets_target(p);
+  const MaterialConsts c = quantize_material(p.cfg, p.materials[0].spec());
+  EXPECT_NEAR(std::ldexp(static_cast<double>(c.s2), -p.cfg.s2_frac), 0.8 * p.materials[0].n / p.materials[0].k,
+              std::ldexp(1.0, -p.cfg.s2_frac));
+  EXPECT_NEAR(static_cast<double>(c.coef) * std::ldexp(1.0, -p.cfg.coef_fmt().frac),
+              coef(p.materials[0].n, p.materials[0].k, 0.8), std::ldexp(1.0, -p.cfg.coef_fmt().frac));
 }
 
 // The R table shrinks only as far as the model can build it (a coarser one

@@ -152,8 +152,33 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 9223372036854775808\n", 4, "(syntax)",
             "not valid TOML"},
         Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2147483648\n", 4, "material[1].k",
-            "2147483648: a whole number in [1, 15]"}),
+            "2147483648: a whole number in [1, 15]"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\nscale = 2.5\n", 5, "material[1].scale",
+            "2.5: a number in [0.3, 2], \"minimax\" or \"epicenter\""},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\nscale = nan\n", 5, "material[1].scale",
+            "a number in [0.3, 2]"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\nscale = \"best\"\n", 5, "material[1].scale",
+            "\"minimax\" or \"epicenter\""},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\nscale = true\n", 5, "material[1].scale",
+            "a number in"},
+        Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\nsclae = 1\n", 5, "material[1].sclae",
+            "did you mean 'scale'?"}),
     [](const testing::TestParamInfo<Bad>& info) { return "case" + std::to_string(info.index); });
+
+TEST(Scene, ScaleIsANumberOrAFit) {
+  const Scene s = parse_scene(std::string(kMat) + "scale = 0.8\n" +
+                                  "\n[[material]]\nname = \"x\"\nn = 100\nk = 2\nscale = \"minimax\"\n" +
+                                  "\n[[material]]\nname = \"e\"\nn = 100\nk = 2\nscale = \"epicenter\"\n" +
+                                  "\n[[material]]\nname = \"p\"\nn = 100\nk = 2\n",
+                              "s.toml");
+  ASSERT_EQ(s.materials.size(), 4u);
+  EXPECT_EQ(s.materials[0].scale, 0.8);
+  EXPECT_EQ(s.materials[0].scale_fit, "");
+  EXPECT_EQ(s.materials[1].scale_fit, "minimax");
+  EXPECT_EQ(s.materials[2].scale_fit, "epicenter");
+  EXPECT_EQ(s.materials[3].scale, 0.95);  // the paper's a unless given
+  EXPECT_EQ(s.materials[3].scale_fit, "");
+}
 
 TEST(Scene, MissingFile) {
   try {

@@ -48,9 +48,9 @@ void note(Worst& w, double e, const VectorPair& v) {
 
 }  // namespace
 
-std::vector<VectorPair> lobe_samples(double n, int k, std::size_t count, std::uint64_t seed) {
+std::vector<VectorPair> lobe_samples(double n, int k, std::size_t count, std::uint64_t seed, double a) {
   Rng r{seed * 0x2545f4914f6cdd1dULL + 12345};
-  const double g = gran(n, k);
+  const double g = gran(n, k, a);
   std::vector<VectorPair> out;
   out.reserve(count);
   for (std::size_t i = 0; i < count; ++i) {
@@ -77,10 +77,10 @@ std::vector<VectorPair> lobe_samples(double n, int k, std::size_t count, std::ui
 }
 
 QuantStats analyse(const UnitConfig& cfg_in, double n, int k, std::size_t samples,
-                   std::uint64_t seed, bool normalise) {
+                   std::uint64_t seed, bool normalise, double a) {
   UnitConfig cfg = cfg_in;
   cfg.materials.clear();
-  return analyse(UnitModel(cfg), n, k, samples, seed, normalise);
+  return analyse(UnitModel(cfg), n, k, samples, seed, normalise, a);
 }
 
 namespace {
@@ -91,21 +91,22 @@ struct Sums {
   std::size_t count = 0;
 };
 
-// One n: material mi of model (n_code its per-pixel n, ignored otherwise)
-// against the double references at n; accumulates into s.
-void analyse_at(const UnitModel& model, std::uint32_t mi, double n, int k, std::int64_t n_code,
+// One n: material mi of model (n_code its per-pixel n, ignored otherwise,
+// a its scale) against the double references F(a) at n; accumulates into s.
+void analyse_at(const UnitModel& model, std::uint32_t mi, double n, int k, double a, std::int64_t n_code,
                 double c_exact, std::size_t samples, std::uint64_t seed, QuantStats& s, Sums& sum) {
   const UnitConfig& cfg = model.config();
   const double ulp = std::ldexp(1.0, -cfg.y_frac);
-  s.model_max_rel = std::max(s.model_max_rel, max_epicenter_delta(n, k, kModA).delta);
-  for (const VectorPair& v : lobe_samples(n, k, samples, seed)) {
+  s.model_max_rel = std::max(s.model_max_rel, max_epicenter_delta(n, k, a).delta);
+  auto lobe = [&](double x) { return angle_based(x, n, k, a); };
+  for (const VectorPair& v : lobe_samples(n, k, samples, seed, a)) {
     const InputCodes codes = model.quantize(v.N, v.H);
     const UnitOutput o = model.eval(codes, mi, n_code);
     const double y = model.y_value(o.y);
     const Vec3 Nq = model.component_values(codes, false), Hq = model.component_values(codes, true);
-    const double ref_e2e = f_mod(angle_between(v.N, v.H), n, k);
-    const double ea = std::fabs(y - f_mod(angle_between(Nq, Hq), n, k)) / ulp;
-    const double ed = std::fabs(y - f_mod(model.implied_angle(codes), n, k)) / ulp;
+    const double ref_e2e = lobe(angle_between(v.N, v.H));
+    const double ea = std::fabs(y - lobe(angle_between(Nq, Hq))) / ulp;
+    const double ed = std::fabs(y - lobe(model.implied_angle(codes))) / ulp;
     const double ee = std::fabs(y - ref_e2e) / ulp;
     sum.a += ea * ea, sum.d += ed * ed, sum.e += ee * ee;
     ++sum.count;
@@ -133,23 +134,23 @@ void finish(QuantStats& s, const Sums& sum) {
 }  // namespace
 
 QuantStats analyse(const UnitModel& base, double n, int k, std::size_t samples,
-                   std::uint64_t seed, bool normalise) {
+                   std::uint64_t seed, bool normalise, double a) {
   UnitModel model = base;
-  const std::uint32_t mi = model.add_material(n, k, normalise);
-  const double c_exact = model.config().normalise ? (normalise ? coef(n, k) : 1.0) : 0;
+  const std::uint32_t mi = model.add_material(MaterialSpec{n, k, normalise, false, n, a});
+  const double c_exact = model.config().normalise ? (normalise ? coef(n, k, a) : 1.0) : 0;
   QuantStats s;
   s.n = n;
   s.k = k;
   s.samples = samples;
   Sums sum;
-  analyse_at(model, mi, n, k, 0, c_exact, samples, seed, s, sum);
+  analyse_at(model, mi, n, k, a, 0, c_exact, samples, seed, s, sum);
   finish(s, sum);
   return s;
 }
 
 QuantStats analyse(const UnitModel& base, const MaterialSpec& m, std::size_t samples,
                    std::uint64_t seed) {
-  if (!m.per_pixel) return analyse(base, m.n, m.k, samples, seed, m.normalise);
+  if (!m.per_pixel) return analyse(base, m.n, m.k, samples, seed, m.normalise, m.scale);
   UnitModel model = base;
   const std::uint32_t mi = model.add_material(m);
   QuantStats s;
@@ -162,8 +163,8 @@ QuantStats analyse(const UnitModel& base, const MaterialSpec& m, std::size_t sam
     const double nj = m.n_lo * std::pow(m.n / m.n_lo, static_cast<double>(j) / (kPerPixelPoints - 1));
     const std::int64_t code = model.quantize_n(nj);
     const double nv = model.n_value(code);
-    const double c_exact = model.config().normalise ? (m.normalise ? coef(nv, m.k) : 1.0) : 0;
-    analyse_at(model, mi, nv, m.k, code, c_exact, samples, seed + static_cast<std::uint64_t>(j), s, sum);
+    const double c_exact = model.config().normalise ? (m.normalise ? coef(nv, m.k, m.scale) : 1.0) : 0;
+    analyse_at(model, mi, nv, m.k, m.scale, code, c_exact, samples, seed + static_cast<std::uint64_t>(j), s, sum);
   }
   s.samples = sum.count;
   finish(s, sum);

@@ -2,6 +2,8 @@
 // Quantization-error analysis of the unit model (DESIGN.md section 4), the
 // three kinds kept apart. y errors are in ulps of y_fmt() (2^-y_frac of the
 // un-normalised lobe y in [0, 1]):
+// The references are those of the material's lobe: F(a) with its scale a
+// (F_mod at the paper's a = 0.95, the default).
 //   arith     fixed y against double F_mod of the angle between the quantized
 //             vectors the unit received (angle_between, atan2 form). It
 //             includes the effect of their length error, which the unit
@@ -36,7 +38,9 @@ struct VectorPair {
 // relative of the cutoff gran(n,k), one with t = cos x <= 0, one with N on a
 // coordinate axis (the +1 corner saturates to 1 - ulp), the rest x uniform
 // in [0, 1.05 gran]; N uniform on the sphere.
-std::vector<VectorPair> lobe_samples(double n, int k, std::size_t count, std::uint64_t seed);
+// (a: the material's scale, whose cutoff gran(n, k, a) the samples straddle.)
+std::vector<VectorPair> lobe_samples(double n, int k, std::size_t count, std::uint64_t seed,
+                                     double a = 0.95);
 
 struct Worst {
   double ulp = -1;  // the error it reached (-1: none recorded yet)
@@ -59,12 +63,13 @@ struct QuantStats {
 // Analyse the configuration cfg (its material table is ignored) for one
 // material on lobe_samples(n, k, samples, seed).
 // normalise = false: the material's coef is 1 (MaterialSpec::normalise).
+// a: the material's scale; the references are F(a) (F_mod at the paper's 0.95).
 QuantStats analyse(const UnitConfig& cfg, double n, int k, std::size_t samples,
-                   std::uint64_t seed, bool normalise = true);
+                   std::uint64_t seed, bool normalise = true, double a = 0.95);
 // The same on an already built model (its tables; material (n, k) is added
 // to a copy): use it when sweeping many materials over one configuration.
 QuantStats analyse(const UnitModel& model, double n, int k, std::size_t samples,
-                   std::uint64_t seed, bool normalise = true);
+                   std::uint64_t seed, bool normalise = true, double a = 0.95);
 
 // A material as a unit holds it: a fixed one as above; a per-pixel one at
 // kPerPixelPoints values of n across [n_lo, n] (geometric, ends included),

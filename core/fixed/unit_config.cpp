@@ -11,6 +11,9 @@
 
 namespace lobefx {
 
+static_assert(MaterialSpec{}.scale == kModA && MaterialConsts{}.scale == kModA,
+              "a material's default scale is the paper's");
+
 const char* name(AngleMode m) { return m == AngleMode::chord ? "chord" : "dot"; }
 
 AngleMode parse_angle_mode(const std::string& s) {
@@ -58,10 +61,10 @@ void UnitConfig::validate() const {
     need(n_int_bits >= 1 && n_frac_bits >= 0 && n_int_bits + n_frac_bits <= 24, "n_int_bits", n_int_bits,
          "n_int_bits >= 1, n_frac_bits >= 0, n_int_bits + n_frac_bits <= 24");
   for (const auto& m : materials) {
-    check_material(*this, m.n, m.k);
+    check_material(*this, m.n, m.k, m.scale);
     if (m.per_pixel) {
       need(per_pixel_n, "per_pixel", 1, "per_pixel_n on for a per-pixel material");
-      check_material(*this, m.n_lo, m.k);
+      check_material(*this, m.n_lo, m.k, m.scale);
     }
   }
 }
@@ -92,9 +95,11 @@ std::string UnitConfig::describe() const {
       << ", coef_slope " << coef_slope_fmt().str() << ", coef_offset " << coef_offset_fmt().str() << ")\n";
   for (const auto& m : materials) {
     if (m.per_pixel)
-      o << "  n = per pixel in [" << format_double(m.n_lo) << ", " << format_double(m.n) << "], k = " << m.k << "\n";
+      o << "  n = per pixel in [" << format_double(m.n_lo) << ", " << format_double(m.n) << "], k = " << m.k;
     else
-      o << "  n = " << format_double(m.n) << ", k = " << m.k << "\n";
+      o << "  n = " << format_double(m.n) << ", k = " << m.k;
+    if (m.scale != kModA) o << ", a = " << format_double(m.scale);
+    o << "\n";
   }
   return o.str();
 }
@@ -105,26 +110,36 @@ UnitConfig default_config() {
   return c;
 }
 
-void check_material(const UnitConfig& cfg, double n, int k) {
+void check_material(const UnitConfig& cfg, double n, int k, double scale) {
   check_n(n);
   check_k(k, n);
+  check_a(scale);
   if (k > cfg.k_max) throw DomainError("k", k, "k <= k_max = " + std::to_string(cfg.k_max));
-  if (!(n * kModA >= k))
-    throw DomainError("n", n, "n >= k / 0.95 = " + format_double(k / kModA) +
-                                  " (s2 = 0.95 n / k >= 1)");
+  const std::string a = format_double(scale);
+  if (!(n * scale >= k))
+    throw DomainError("n", n, "n >= k / a = " + format_double(k / scale) + " (s2 = a n / k >= 1, a = " + a + ")");
   if (!(n <= cfg.n_max))
     throw DomainError("n", n, "n <= n_max = " + format_double(cfg.n_max));
+  if (!(scale * n / k < std::ldexp(1.0, cfg.s2_int)))
+    throw DomainError("scale", scale, "a n / k < 2^s2_int = " + format_double(std::ldexp(1.0, cfg.s2_int)) +
+                                          " (s2 must fit its format; n = " + format_double(n) + ")");
 }
 
 namespace {
 
-// 95 n 2^frac / (100 k), rounded half-up once (MPFR: exact up to the rounding).
-std::int64_t scaled_s2(double n, int k, int frac) {
+// a n 2^frac / k, rounded half-up once (MPFR: exact up to the rounding; the
+// paper's a = 0.95 as the exact 95/100, not as the double nearest it).
+std::int64_t scaled_s2(double n, int k, int frac, double a) {
   mpfr_t v;
   mpfr_init2(v, 160);
   mpfr_set_d(v, n, MPFR_RNDN);  // exact
-  mpfr_mul_ui(v, v, 95, MPFR_RNDN);
-  mpfr_div_ui(v, v, 100UL * static_cast<unsigned long>(k), MPFR_RNDN);
+  if (a == kModA) {
+    mpfr_mul_ui(v, v, 95, MPFR_RNDN);
+    mpfr_div_ui(v, v, 100UL * static_cast<unsigned long>(k), MPFR_RNDN);
+  } else {
+    mpfr_mul_d(v, v, a, MPFR_RNDN);  // exact: 53 x 53 bits in 160
+    mpfr_div_ui(v, v, static_cast<unsigned long>(k), MPFR_RNDN);
+  }
   mpfr_mul_2si(v, v, frac, MPFR_RNDN);
   mpfr_add_d(v, v, 0.5, MPFR_RNDN);
   const std::int64_t r = mpfr_get_si(v, MPFR_RNDD);
@@ -142,11 +157,11 @@ int UnitConfig::material_word_bits() const {
 }
 
 MaterialConsts quantize_material(const UnitConfig& cfg, const MaterialSpec& spec) {
-  if (!spec.per_pixel) return quantize_material(cfg, spec.n, spec.k, spec.normalise);
+  if (!spec.per_pixel) return quantize_material(cfg, spec.n, spec.k, spec.normalise, spec.scale);
   if (!cfg.per_pixel_n)
     throw DomainError("per_pixel", 1, "a unit with per_pixel_n (an n input) for a per-pixel material");
-  check_material(cfg, spec.n_lo, spec.k);
-  check_material(cfg, spec.n, spec.k);
+  check_material(cfg, spec.n_lo, spec.k, spec.scale);
+  check_material(cfg, spec.n, spec.k, spec.scale);
   if (!(spec.n_lo < spec.n)) throw DomainError("n_lo", spec.n_lo, "< n = " + format_double(spec.n));
   const double n_top = std::ldexp(static_cast<double>(cfg.n_fmt().max_raw()), -cfg.n_frac_bits);
   if (!(spec.n <= n_top))
@@ -156,10 +171,11 @@ MaterialConsts quantize_material(const UnitConfig& cfg, const MaterialSpec& spec
   m.n_lo = spec.n_lo;
   m.k = spec.k;
   m.per_pixel = true;
-  m.s2_slope = scaled_s2(1, spec.k, cfg.s2_slope_fmt().frac);
+  m.scale = spec.scale;
+  m.s2_slope = scaled_s2(1, spec.k, cfg.s2_slope_fmt().frac, spec.scale);
   if (cfg.normalise) {
     LinearCoefFit f{0.0, 1.0, 0.0, spec.n_lo};  // normalise = false: coef = 0 n + 1
-    if (spec.normalise) f = fit_coef_linear(spec.k, spec.n_lo, spec.n);
+    if (spec.normalise) f = fit_coef_linear(spec.k, spec.n_lo, spec.n, spec.scale);
     const double top = f.slope * spec.n + f.offset;
     if (!(f.slope >= 0 && f.slope < 1))
       throw DomainError("coef slope", f.slope, "0 <= slope < 1");
@@ -172,14 +188,15 @@ MaterialConsts quantize_material(const UnitConfig& cfg, const MaterialSpec& spec
   return m;
 }
 
-MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool normalise) {
-  check_material(cfg, n, k);
+MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool normalise, double scale) {
+  check_material(cfg, n, k, scale);
   MaterialConsts m;
   m.n = n;
   m.k = k;
-  m.s2 = scaled_s2(n, k, cfg.s2_frac);
+  m.scale = scale;
+  m.s2 = scaled_s2(n, k, cfg.s2_frac, scale);
   if (cfg.normalise) {
-    const double c = normalise ? coef(n, k) : 1.0;
+    const double c = normalise ? coef(n, k, scale) : 1.0;
     const fx::Format f = cfg.coef_fmt();
     if (!(c < std::ldexp(1.0, cfg.coef_int)))
       throw DomainError("coef(n, k)", c, "< 2^coef_int = " + format_double(std::ldexp(1.0, cfg.coef_int)));

@@ -68,6 +68,10 @@ struct MaterialSpec {
   // [n_lo, n]; the unit computes s2 and coef from it (per_pixel_n units).
   bool per_pixel = false;
   double n_lo = 0;
+  // The angle scale a of F(a) = cos(sqrt(a n/k) x)^k: the paper's 0.95 (F_mod)
+  // or one fitted to the material (core/reference/scale_fit.hpp). It only
+  // changes the material's constants, s2 = a n / k and coef, not the unit.
+  double scale = 0.95;
 };
 
 struct UnitConfig {
@@ -142,9 +146,10 @@ UnitConfig default_config();
 struct MaterialConsts {
   double n = 0;
   int k = 1;
-  std::int64_t s2 = 0;    // s2_fmt(): 0.95 n / k
+  std::int64_t s2 = 0;    // s2_fmt(): a n / k (a = scale)
   std::int64_t coef = 0;  // coef_fmt(): coef(n, k), 1 for a material without
                           // normalisation, 0 when the unit has no normalise stage
+  double scale = 0.95;  // the a of s2 = a n / k and of coef
   // Per-pixel n (s2 and coef above are 0): the constants of s2 = n s2_slope
   // and coef = n coef_slope + coef_offset (the minimax line of coef over
   // [n_lo, n], its relative error fit_max_rel).
@@ -154,12 +159,14 @@ struct MaterialConsts {
   double fit_max_rel = 0;
 };
 
-// Checks n and k against the configuration (n in [k/0.95, n_max], k in
-// 1..k_max, k < n) and quantizes the constants; s2 is computed with MPFR,
-// coef from normalisation.hpp (relative error ~1e-13) before its one rounding.
-MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool normalise = true);
+// Checks n, k and a against the configuration (n in [k/a, n_max], k in
+// 1..k_max, k < n, a n / k < 2^s2_int) and quantizes the constants; s2 =
+// a n / k is computed with MPFR (a = 0.95 as the exact 95/100), coef from
+// normalisation.hpp (relative error ~1e-13) before its one rounding.
+MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool normalise = true,
+                                 double scale = 0.95);
 MaterialConsts quantize_material(const UnitConfig& cfg, const MaterialSpec& m);
 // The same check without the (slow) quantization.
-void check_material(const UnitConfig& cfg, double n, int k);
+void check_material(const UnitConfig& cfg, double n, int k, double scale = 0.95);
 
 }  // namespace lobefx

@@ -8,6 +8,7 @@
 #include "domain.hpp"
 #include "models.hpp"
 #include "normalisation.hpp"
+#include "scale_fit.hpp"
 #include "unit_model.hpp"
 
 namespace lobefx {
@@ -36,7 +37,7 @@ int auto_k(double n, double max_delta, const std::string& material) {
 }
 
 UnitConfig sized_config(int output_bits, int guard, int input_bits, AngleMode mode, int k_max,
-                        bool normalise, double n_max, double coef_max) {
+                        bool normalise, double n_max, double coef_max, double s2_max) {
   UnitConfig c;
   c.input_bits = input_bits;
   c.mode = mode;
@@ -45,7 +46,7 @@ UnitConfig sized_config(int output_bits, int guard, int input_bits, AngleMode mo
   c.n_max = n_max;
   c.y_frac = output_bits;
   const int f = output_bits + guard;  // precision carried through the datapath
-  c.s2_int = bits_for(kModA * n_max);
+  c.s2_int = bits_for(std::max(kModA * n_max, s2_max));
   // w = s2 * theta2 magnifies theta2's rounding by s2: carry log2(s2) more bits.
   c.w_frac = f;
   c.theta2_frac = f + c.s2_int;
@@ -62,6 +63,50 @@ UnitConfig sized_config(int output_bits, int guard, int input_bits, AngleMode mo
 }
 
 namespace {
+
+// The scale of material sm at k: its number, or the fit it names (per
+// pixel: over its n range).
+double scale_of(const SceneMaterial& sm, int k) {
+  if (sm.scale_fit.empty()) return sm.scale;
+  const bool minimax = sm.scale_fit == "minimax";
+  if (sm.per_pixel)
+    return (minimax ? minimax_scale_over_n(sm.n_lo, sm.n, k) : epicenter_scale_over_n(sm.n_lo, sm.n, k)).a;
+  return (minimax ? minimax_scale(sm.n, k) : epicenter_scale(sm.n, k)).a;
+}
+
+// The largest F(a) epicenter delta at the ends of sm's n range.
+double epicenter_delta_of(const SceneMaterial& sm, int k, double a) {
+  double d = max_epicenter_delta(sm.n, k, a).delta;
+  if (sm.per_pixel) d = std::max(d, max_epicenter_delta(sm.n_lo, k, a).delta);
+  return d;
+}
+
+// k = "auto": the smallest k whose lobe, at the scale the material asks for,
+// meets max_delta at both ends of its n range.
+int auto_k_scaled(const SceneMaterial& sm) {
+  double best = INFINITY;
+  for (int k = 1; k <= 15 && k < sm.n_lo; ++k) {
+    const double a = scale_of(sm, k);
+    if (a * sm.n_lo < k) continue;
+    const double d = epicenter_delta_of(sm, k, a);
+    if (d <= sm.max_delta) return k;
+    best = std::min(best, d);
+  }
+  throw PlanError("material \"" + sm.name + "\": no k in 1..15 meets max_delta = " +
+                  format_double(sm.max_delta) + " at n = " + format_double(sm.n_lo) +
+                  (sm.per_pixel ? ".." + format_double(sm.n) : std::string()) + " (best F(a) epicenter delta " +
+                  format_double(best) + ")");
+}
+
+// The largest |F(a) - cos^n| over the whole lobe, over sm's n range.
+double blinn_error_of(const SceneMaterial& sm, int k, double a) {
+  if (!sm.per_pixel) return max_blinn_error(sm.n, k, a).err;
+  double e = 0;
+  for (int i = 0; i < 5; ++i)
+    e = std::max(e, max_blinn_error(sm.n_lo * std::pow(sm.n / sm.n_lo, i / 4.0), k, a).err);
+  return e;
+}
+
 std::string per_pixel_names(const std::vector<PlannedMaterial>& ms) {
   std::string s;
   for (const auto& m : ms)
@@ -106,7 +151,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   const AngleMode mode = parse_angle_mode(scene.angle);
   int k_max = 1;
   bool any_normalise = false;
-  double n_max = 2, coef_max = 1;
+  double n_max = 2, coef_max = 1, s2_max = 0;
   double n_pp_max = 0;  // the largest per-pixel n (0: none)
   for (const SceneMaterial& sm : scene.materials) {
     PlannedMaterial m;
@@ -116,29 +161,44 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     m.n_lo = sm.per_pixel ? sm.n_lo : sm.n;
     m.k_auto = sm.k == 0;
     // Per pixel: the k that meets max_delta at both ends of the n range.
-    m.k = !m.k_auto ? sm.k
-          : std::max(auto_k(sm.n, sm.max_delta, sm.name), auto_k(m.n_lo, sm.max_delta, sm.name));
-    if (kModA * m.n_lo < m.k)
+    try {
+      if (!m.k_auto)
+        m.k = sm.k;
+      else if (sm.scale_fit.empty() && sm.scale == kModA)
+        m.k = std::max(auto_k(sm.n, sm.max_delta, sm.name), auto_k(m.n_lo, sm.max_delta, sm.name));
+      else
+        m.k = auto_k_scaled(sm);
+      m.scale = scale_of(sm, m.k);
+    } catch (const PlanError&) {
+      throw;
+    } catch (const std::exception& e) {  // a fit outside its domain
+      throw PlanError(scene.file + ":" + std::to_string(sm.line) + ": " + for_material(sm.name, e.what()));
+    }
+    m.scale_fit = sm.scale_fit;
+    if (m.scale * m.n_lo < m.k) {
+      const std::string a = format_double(m.scale);
       throw PlanError(scene.file + ":" + std::to_string(sm.line) + ": material \"" + sm.name +
-                      "\": n = " + format_double(m.n_lo) + " with k = " + std::to_string(m.k) +
-                      " has 0.95 n < k; allowed: n >= k / 0.95");
-    m.model_max_delta = max_epicenter_delta(m.n, m.k, kModA).delta;
-    if (m.per_pixel)
-      m.model_max_delta = std::max(m.model_max_delta, max_epicenter_delta(m.n_lo, m.k, kModA).delta);
+                      "\": n = " + format_double(m.n_lo) + " with k = " + std::to_string(m.k) + " has " + a +
+                      " n < k; allowed: n >= k / " + a);
+    }
+    m.model_max_delta = epicenter_delta_of(sm, m.k, m.scale);
+    m.max_err_blinn = blinn_error_of(sm, m.k, m.scale);
+    m.max_err_blinn_paper = m.scale == kModA ? m.max_err_blinn : blinn_error_of(sm, m.k, kModA);
     m.normalise = sm.normalise;
-    m.gran = gran(m.n_lo, m.k);
+    m.gran = gran(m.n_lo, m.k, m.scale);
     const double h = std::sin(std::min(m.gran, std::acos(-1.0) / 2) / 2);
     m.q_max = 4 * h * h;
     k_max = std::max(k_max, m.k);
     any_normalise |= m.normalise;
     n_max = std::max(n_max, m.n);
+    s2_max = std::max(s2_max, m.scale * m.n / m.k);
     // Every material gets a coef slot: its coef, or 1 when it is not normalised;
     // per pixel, the top of its fitted line too.
-    coef_max = std::max(coef_max, m.normalise ? coef(m.n, m.k) : 1.0);
+    coef_max = std::max(coef_max, m.normalise ? coef(m.n, m.k, m.scale) : 1.0);
     if (m.per_pixel) {
       n_pp_max = std::max(n_pp_max, m.n);
       if (m.normalise) {
-        const LinearCoefFit f = fit_coef_linear(m.k, m.n_lo, m.n);
+        const LinearCoefFit f = fit_coef_linear(m.k, m.n_lo, m.n, m.scale);
         m.fit_max_rel = f.max_rel;
         coef_max = std::max(coef_max, f.slope * m.n + f.offset);
       }
@@ -163,7 +223,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   while (std::ldexp(1.0, -r_range) >= 1.05 * p.q_max) ++r_range;  // 2^(1-(e+1)) still covers
   auto config_for = [&](const Widths& w) {
     UnitConfig c = sized_config(scene.output_bits, w.guard, w.in_bits, mode, k_max,
-                                any_normalise, n_max, coef_max);
+                                any_normalise, n_max, coef_max, s2_max);
     c.r_range_bits = std::min(r_range, c.q_frac - c.r_addr_bits);
     if (n_pp_max > 0) {  // the n input: integers up to the largest per-pixel n
       c.per_pixel_n = true;
@@ -254,14 +314,30 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
       return trial(w);
     }
   };
+  // A datapath miss on fresh samples after the tables were shrunk on the
+  // search's samples is the tables' interpolation error, which no guard bit
+  // mends: grow them back a step first (towards the sized ones).
+  auto grow_tables = [&] {
+    const UnitConfig sized = config_for(Widths{w.in_bits, w.guard, 0, 0});
+    bool grown = false;
+    if (w.r_addr > 0 && w.r_addr < sized.r_addr_bits) ++w.r_addr, grown = true;
+    if (w.c_addr > 0 && w.c_addr < sized.c_addr_bits) ++w.c_addr, grown = true;
+    return grown;
+  };
   while (!confirmed()) {
-    if (p.trials.back().datapath_max_ulp > target)
-      ++w.guard;
-    else
+    if (p.trials.back().datapath_max_ulp > target) {
+      if (!grow_tables()) ++w.guard;
+    } else {
       ++w.in_bits;
-    if (w.guard > kGuardMax || w.in_bits > in_hi)
+    }
+    if (w.guard > kGuardMax || w.in_bits > in_hi) {
+      const WidthTrial& t = p.trials.back();
       throw PlanError(scene.file + ": the widths found do not hold on fresh samples (guard " +
-                      std::to_string(w.guard) + ", input_bits " + std::to_string(w.in_bits) + ")");
+                      std::to_string(w.guard) + ", input_bits " + std::to_string(w.in_bits) +
+                      "; last trial: datapath " + format_double(t.datapath_max_ulp) + " ulp, end to end " +
+                      format_double(t.e2e_max_ulp) + " ulp against accuracy_ulps = " + format_double(target) +
+                      (scene.input_bits ? "" : " (end to end: 2x)") + ")");
+    }
   }
 
   const int guard = w.guard;
@@ -412,7 +488,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
              "with coef = 1 (exact)"},
       {"per-pixel s2, coef from n", n_pp_max > 0,
        n_pp_max > 0 ? "n arrives with each pixel (" + per_pixel_names(p.materials) +
-                          "): s2 = n * 0.95/k and coef = a n + b (minimax line) in stage 1, " +
+                          "): s2 = n * a/k and coef = c n + d (minimax line) in stage 1, " +
                           (any_normalise ? "2 multipliers" : "1 multiplier") + ", no extra cycle"
                     : "every n is fixed: s2 and coef come from the material table"},
       {"material table", !one,

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cost_model.hpp"
+#include "models.hpp"
 #include "quant_error.hpp"
 #include "scene.hpp"
 #include "unit_config.hpp"
@@ -32,7 +33,7 @@ struct PlannedMaterial {
   double n = 0;
   int k = 0;
   bool k_auto = false;        // k chosen here as the smallest meeting max_delta
-  double model_max_delta = 0; // F_mod vs Blinn, max over the epicenter zone
+  double model_max_delta = 0; // F(a) vs Blinn, max over the epicenter zone
   bool normalise = true;
   double gran = 0;            // cutoff angle, radians
   double q_max = 0;           // largest q = |N-H|^2 that reaches a non-zero output
@@ -42,7 +43,15 @@ struct PlannedMaterial {
   bool per_pixel = false;
   double n_lo = 0;
   double fit_max_rel = 0;
-  MaterialSpec spec() const { return {n, k, normalise, per_pixel, per_pixel ? n_lo : n}; }
+  // The angle scale a of its lobe F(a): the scene's number (the paper's 0.95
+  // by default) or the fit scale_fit names ("minimax", "epicenter"), found
+  // here for its k (per pixel: over its n range). max_err_blinn is F(a)'s
+  // largest |F(a) - cos^n| over the whole lobe (per pixel: over the range),
+  // max_err_blinn_paper the same at a = 0.95: what the scale buys.
+  double scale = kModA;
+  std::string scale_fit;
+  double max_err_blinn = 0, max_err_blinn_paper = 0;
+  MaterialSpec spec() const { return {n, k, normalise, per_pixel, per_pixel ? n_lo : n, scale}; }
 };
 
 struct StageDecision {
@@ -109,8 +118,9 @@ int auto_k(double n, double max_delta, const std::string& material);
 
 // Internal widths for output_bits fraction bits and `guard` more inside, sized
 // so that s2 up to 0.95 n_max does not eat the guard (DESIGN.md section 2).
+// s2_max: the largest s2 = a n / k of the materials (0: 0.95 n_max).
 UnitConfig sized_config(int output_bits, int guard, int input_bits, AngleMode mode, int k_max,
-                        bool normalise, double n_max, double coef_max);
+                        bool normalise, double n_max, double coef_max, double s2_max = 0);
 
 Plan derive_plan(const Scene& scene, const PlanOptions& opt = {});
 

@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "domain.hpp"
+#include "scale_fit.hpp"
 
 namespace lobefx {
 
@@ -154,7 +155,7 @@ const toml::table& table_at(const std::string& file, const toml::table& root,
 
 SceneMaterial read_material(const std::string& file, const toml::table& t, std::size_t index) {
   const std::string prefix = "material[" + std::to_string(index + 1) + "].";
-  Reader r(file, t, prefix, {"name", "n", "k", "max_delta", "normalise"});
+  Reader r(file, t, prefix, {"name", "n", "k", "max_delta", "normalise", "scale"});
   SceneMaterial m;
   m.line = r.line();
   const auto name = r.string("name");
@@ -207,6 +208,20 @@ SceneMaterial read_material(const std::string& file, const toml::table& t, std::
     if (max_delta) r.fail("max_delta", *r.find("max_delta"), "only with k = \"auto\"");
   }
   m.normalise = r.boolean("normalise").value_or(true);
+  if (const toml::node* sc = r.find("scale")) {
+    const std::string allowed = "a number in [" + format_double(kScaleMin) + ", " + format_double(kScaleMax) +
+                                "], \"minimax\" or \"epicenter\"";
+    if (sc->is_string()) {
+      const std::string fit = *sc->value<std::string>();
+      if (fit != "minimax" && fit != "epicenter") r.fail("scale", *sc, allowed);
+      m.scale_fit = fit;
+    } else {
+      std::optional<double> v;
+      if (sc->is_floating_point() || sc->is_integer()) v = sc->value<double>();
+      if (!v || !std::isfinite(*v) || *v < kScaleMin || *v > kScaleMax) r.fail("scale", *sc, allowed);
+      m.scale = *v;
+    }
+  }
   return m;
 }
 

@@ -6,7 +6,8 @@
 //   [unit]   output_bits, accuracy_ulps, input_bits (optional), angle
 //   [frame]  width, height, lights
 //   [[material]] name, n (number, or { per_pixel = [lo, hi] }),
-//                k (whole number, or "auto" with max_delta), normalise
+//                k (whole number, or "auto" with max_delta), normalise,
+//                scale (a number, or "minimax" | "epicenter")
 //
 // Every key of [unit] and [frame] may be left out, the tables too: the
 // default (Scene's initialisers below) is then taken and recorded in
@@ -42,6 +43,12 @@ struct SceneMaterial {
   int k = 0;              // 0 when k = "auto"
   double max_delta = 0;   // epicenter budget for k = "auto"
   bool normalise = true;
+  // scale: the angle scale a of F(a), a number (the paper's 0.95 unless
+  // given) or fitted by the plan: "minimax" (against Blinn over the whole
+  // lobe) or "epicenter" (the paper's epicenter delta); scale_fit names the
+  // fit ("" for a number).
+  double scale = 0.95;
+  std::string scale_fit;
   int line = 0;           // where the material starts in its file
 };
 

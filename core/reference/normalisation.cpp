@@ -15,8 +15,8 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 }
 
-double lobe_integral(double n, int k) {
-  const double s = angle_scale(n, k, kModA);
+double lobe_integral(double n, int k, double a) {
+  const double s = angle_scale(n, k, a);
   // Substituting u = s t moves the lobe to the fixed interval [0, pi/2] and
   // turns cos t sin t into sin(2t)/2, so the integrand is bounded and smooth
   // for every n: Int = 1/(2s) integral_0^{min(pi/2, s pi/2)} cos(u)^k sin(2u/s) du.
@@ -34,7 +34,7 @@ double lobe_integral(double n, int k) {
   return v / (2 * s);
 }
 
-double coef(double n, int k) { return 1 / (2 * kPi * lobe_integral(n, k)); }
+double coef(double n, int k, double a) { return 1 / (2 * kPi * lobe_integral(n, k, a)); }
 
 std::string_view name(CoefFit fit) {
   return fit == CoefFit::published ? "published" : "unrounded";
@@ -103,7 +103,7 @@ double coef_blinn_phong_approx(double n) {
 
 namespace lobefx {
 
-LinearCoefFit fit_coef_linear(int k, double n_lo, double n_hi) {
+LinearCoefFit fit_coef_linear(int k, double n_lo, double n_hi, double a) {
   if (!(std::isfinite(n_lo) && std::isfinite(n_hi) && n_lo < n_hi))
     throw DomainError("n range", n_hi, "finite n_lo < n_hi");
   // A dense grid, geometric (coef bends most at small n), with both ends.
@@ -111,7 +111,7 @@ LinearCoefFit fit_coef_linear(int k, double n_lo, double n_hi) {
   std::vector<double> xs(kGrid), cs(kGrid);
   for (int i = 0; i < kGrid; ++i) {
     xs[i] = n_lo * std::pow(n_hi / n_lo, static_cast<double>(i) / (kGrid - 1));
-    cs[i] = coef(xs[i], k);
+    cs[i] = coef(xs[i], k, a);
   }
   // Remez exchange for a line under relative weight: on a reference of three
   // grid points solve slope x_i + offset - c_i = (-1)^i E c_i, then swap in

@@ -4,18 +4,21 @@
 #include <string_view>
 #include <vector>
 
+#include "models.hpp"
+
 namespace lobefx {
 
-// Int(n,k) = integral_0^gran cos(sqrt(0.95 n/k) t)^k cos t sin t dt, by
+// Int(n,k) = integral_0^gran cos(sqrt(a n/k) t)^k cos t sin t dt (a = 0.95:
+// F_mod; any other a: the lobe F(a) of a material whose scale is tuned), by
 // adaptive Gauss-Kronrod quadrature (Boost.Math), relative error ~1e-13 for
 // n up to 1e6 and k up to 999 (against MPFR) and within 2e-13 of a finer
 // quadrature for k up to kKMax (domain.hpp). Int is about 1/n for large n,
 // so it and coef stay finite for every finite n >= 1. The upper limit is
-// min(gran, pi/2): past the horizon (possible only when 0.95 n < k) light
+// min(gran, pi/2): past the horizon (possible only when a n < k) light
 // does not reach the surface.
-double lobe_integral(double n, int k);
+double lobe_integral(double n, int k, double a = kModA);
 // The exact normalising coefficient 1 / (2 pi Int(n,k)).
-double coef(double n, int k);
+double coef(double n, int k, double a = kModA);
 
 // The paper's fitted closed forms of coef: linear in n, for hardware.
 enum class CoefFit { published, unrounded };
@@ -32,7 +35,7 @@ struct LinearCoefFit {
   double slope = 0, offset = 0;
   double max_rel = 0, where = 0;
 };
-LinearCoefFit fit_coef_linear(int k, double n_lo, double n_hi);
+LinearCoefFit fit_coef_linear(int k, double n_lo, double n_hi, double a = kModA);
 
 struct MaxFitDelta {
   CoefFit fit;

@@ -68,7 +68,10 @@ ScaleChoice epicenter_scale(double n, int k) {
   return argmin_scale([&](double a) { return max_epicenter_delta(n, k, a).delta; });
 }
 
-ScaleChoice minimax_scale_over_n(double n_lo, double n_hi, int k, int grid) {
+namespace {
+
+// n_lo .. n_hi, geometric, both ends exact.
+std::vector<double> n_grid(double n_lo, double n_hi, int grid) {
   check_n(n_lo);
   check_n(n_hi);
   if (!(n_lo < n_hi)) throw DomainError("n_hi", n_hi, "above n_lo = " + format_double(n_lo));
@@ -76,9 +79,25 @@ ScaleChoice minimax_scale_over_n(double n_lo, double n_hi, int k, int grid) {
   std::vector<double> ns;
   for (int i = 0; i < grid; ++i) ns.push_back(n_lo * std::pow(n_hi / n_lo, static_cast<double>(i) / (grid - 1)));
   ns.back() = n_hi;
+  return ns;
+}
+
+}  // namespace
+
+ScaleChoice minimax_scale_over_n(double n_lo, double n_hi, int k, int grid) {
+  const std::vector<double> ns = n_grid(n_lo, n_hi, grid);
   return argmin_scale([&](double a) {
     double worst = 0;
     for (double n : ns) worst = std::max(worst, max_blinn_error(n, k, a).err);
+    return worst;
+  });
+}
+
+ScaleChoice epicenter_scale_over_n(double n_lo, double n_hi, int k, int grid) {
+  const std::vector<double> ns = n_grid(n_lo, n_hi, grid);
+  return argmin_scale([&](double a) {
+    double worst = 0;
+    for (double n : ns) worst = std::max(worst, max_epicenter_delta(n, k, a).delta);
     return worst;
   });
 }

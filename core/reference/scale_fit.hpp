@@ -35,5 +35,8 @@ ScaleChoice epicenter_scale(double n, int k);
 // line through 0): the a whose worst max_blinn_error over the range, taken on
 // a log-spaced grid of `grid` values of n with both ends, is least.
 ScaleChoice minimax_scale_over_n(double n_lo, double n_hi, int k, int grid = 17);
+// The same for the epicenter delta: the a whose worst max_epicenter_delta over
+// the range is least.
+ScaleChoice epicenter_scale_over_n(double n_lo, double n_hi, int k, int grid = 17);
 
 }  // namespace lobefx

@@ -58,7 +58,7 @@ std::vector<ErrorRuntimeSample> error_runtime_samples(const Plan& plan, const Un
     const PlannedMaterial& m = plan.materials[mi];
     naming(m, [&] {
       const std::int64_t nc = n_code_of(planned, m);
-      for (const auto& p : lobe_samples(m.n, m.k, opt.samples, kSampleSeed))
+      for (const auto& p : lobe_samples(m.n, m.k, opt.samples, kSampleSeed, m.scale))
         out.push_back({planned.quantize(p.N, p.H), static_cast<std::uint32_t>(mi), nc});
     });
   }
@@ -71,12 +71,12 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
   const UnitModel planned(plan.cfg);  // built once: its tables take MPFR time
   for (std::size_t mi = 0; mi < plan.materials.size(); ++mi) naming(plan.materials[mi], [&] {
     const PlannedMaterial& m = plan.materials[mi];
-    const auto pairs = lobe_samples(m.n, m.k, opt.samples, kSampleSeed);
+    const auto pairs = lobe_samples(m.n, m.k, opt.samples, kSampleSeed, m.scale);
     std::vector<double> xs, fb, fm;
     for (const auto& p : pairs) {
       xs.push_back(angle_between(p.N, p.H));
       fb.push_back(blinn(xs.back(), m.n));
-      fm.push_back(f_mod(xs.back(), m.n, m.k));
+      fm.push_back(angle_based(xs.back(), m.n, m.k, m.scale));  // the material's lobe F(a)
     }
     auto row = [&](std::string ev, std::string variant, const std::function<double(std::size_t)>& f,
                    double cycles, long long bits) {
@@ -102,6 +102,10 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
     row("blinn", "double", [&](std::size_t i) { return blinn(xs[i], n); }, 0, 0);
     row("F_ar", "double", [&](std::size_t i) { return f_ar(xs[i], n, k); }, 0, 0);
     row("F_mod", "double", [&](std::size_t i) { return f_mod(xs[i], n, k); }, 0, 0);
+    if (m.scale != kModA) {  // the material's own scale beside the paper's
+      const double a = m.scale;
+      row("F(a)", "double a=" + format_double(a), [&](std::size_t i) { return angle_based(xs[i], n, k, a); }, 0, 0);
+    }
     row("schlick", "double", [&](std::size_t i) { return schlick(std::cos(xs[i]), n); }, 0, 0);
 
     // The unit at the plan's internal widths, several input widths, both

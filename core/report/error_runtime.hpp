@@ -20,10 +20,10 @@ struct ErrorRuntimeRow {
   std::string material;
   double n = 0;
   int k = 0;
-  std::string evaluator;  // blinn, F_ar, F_mod, schlick, fixed, lut, rtl
+  std::string evaluator;  // blinn, F_ar, F_mod, F(a) (a tuned scale), schlick, fixed, lut, rtl
   std::string variant;    // e.g. "chord B=16", "256x14"
   double max_err_blinn = 0;  // max |value - Blinn(x)|, lobe units ([0, 1])
-  double max_err_fmod = 0;   // max |value - F_mod(x)|
+  double max_err_fmod = 0;   // max |value - F(a)(x)|: the material's lobe (F_mod at a = 0.95)
   double cpu_ns = 0;         // measured per evaluation on this CPU
   double cycles_per_eval = 0;  // hardware, at one result per clock (0: not hardware)
   long long table_bits = 0;    // hardware tables for this material (0: none)

@@ -188,7 +188,7 @@ std::vector<SphereMaterial> sphere_materials(const Plan& plan) {
   std::vector<SphereMaterial> out;
   for (std::size_t i = 0; i < plan.materials.size(); ++i)
     out.push_back({plan.materials[i].name, plan.materials[i].n, plan.materials[i].k,
-                   static_cast<std::uint32_t>(i)});
+                   static_cast<std::uint32_t>(i), plan.materials[i].scale});
   return out;
 }
 
@@ -300,7 +300,7 @@ RenderedSpheres render_spheres(const UnitModel& model, const std::vector<SphereM
         const Vec3 N{u, v, std::sqrt(1 - r2)};
         const double x = angle_between(N, H);
         const double fb = blinn(x, m.n);
-        const double fm = f_mod(x, m.n, m.k);
+        const double fm = angle_based(x, m.n, m.k, m.scale);
         const double y = model.y_value(model.eval(model.quantize(N, H), m.index, n_code).y);
         const double e = std::abs(y - fm) / R.ulp;
         const double me = std::abs(fm - fb) / R.ulp;

@@ -77,6 +77,7 @@ struct SphereMaterial {
   double n = 0;
   int k = 1;
   std::uint32_t index = 0;
+  double scale = 0.95;  // the a of its lobe F(a): the "F_mod" panel shows F(a)
 };
 
 // The scene's materials in plan order, index i = plan.cfg.materials[i]: use

@@ -63,6 +63,13 @@ nlohmann::ordered_json reproduce(std::ostream& progress) {
       j["epicenter"].push_back(
           {{"model", model}, {"k", k}, {"max_delta_pct", 100 * m.delta}, {"n", m.n}, {"x", m.x}});
     }
+
+  // The paper reports a variant with 0.8 % at k = 3 without its a: the a
+  // that minimises the worst epicenter delta, per k, answers which.
+  progress << "lobefx paper: best a per k for the epicenter delta ...\n";
+  for (const paper::BestA& b : paper::best_a_per_k(5, 6, 1000))
+    j["best_a_per_k"].push_back(
+        {{"k", b.k}, {"a", b.a}, {"max_delta_pct", 100 * b.at.delta}, {"n", b.at.n}, {"x", b.at.x}});
   return j;
 }
 
@@ -99,6 +106,12 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
     o << "  " << e["model"].get<std::string>()
       << std::string(7 - e["model"].get<std::string>().size(), ' ') << fmt("%.0f", e["k"])
       << fmt("%13.3f", e["max_delta_pct"]) << fmt("%6.0f", e["n"]) << "\n";
+
+  o << "\nBest a per k: the a of F(a) whose max epicenter delta over n in [6, 1000] is least\n"
+    << "  k       a  max delta %     n\n";
+  for (const auto& b : j["best_a_per_k"])
+    o << "  " << fmt("%.0f", b["k"]) << fmt("%8.4f", b["a"]) << fmt("%13.3f", b["max_delta_pct"])
+      << fmt("%6.0f", b["n"]) << "\n";
 }
 
 }  // namespace

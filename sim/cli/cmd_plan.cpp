@@ -22,7 +22,7 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
     o << "\n";
   }
   o << "\nMaterials\n";
-  o << "  name              n    k      F_mod delta  datapath ulp  arith ulp  e2e ulp\n";
+  o << "  name              n    k      F(a) delta   datapath ulp  arith ulp  e2e ulp\n";
   for (const auto& m : j["materials"]) {
     char n[32];  // a per-pixel n as its range
     if (m["per_pixel"].get<bool>())
@@ -33,6 +33,14 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
                   m["name"].get<std::string>().c_str(), n, m["k"].get<int>(),
                   m["k_auto"].get<bool>() ? " auto" : "", m["model_max_delta"].get<double>(),
                   m["datapath_max_ulp"].get<double>(), m["arith_max_ulp"].get<double>(), m["e2e_max_ulp"].get<double>());
+    o << b;
+  }
+  o << "\nLobe against Blinn (max |F(a) - cos^n| over the whole lobe, lobe units)\n";
+  o << "  name          scale a  chosen by   at a        at a = 0.95\n";
+  for (const auto& m : j["materials"]) {
+    std::snprintf(b, sizeof b, "  %-12s %8.4f  %-10s %9.4g  %11.4g\n", m["name"].get<std::string>().c_str(),
+                  m["scale"].get<double>(), m["scale_fit"].get<std::string>().c_str(),
+                  m["max_err_blinn"].get<double>(), m["max_err_blinn_paper"].get<double>());
     o << b;
   }
   o << "\nStages\n";

@@ -73,7 +73,11 @@ nlohmann::ordered_json plan_json(const Plan& p) {
                               {"norm_max_rel", s.norm_max_rel},
                               {"per_pixel", m.per_pixel},
                               {"n_lo", m.n_lo},
-                              {"fit_max_rel", m.fit_max_rel}});
+                              {"fit_max_rel", m.fit_max_rel},
+                              {"scale", m.scale},
+                              {"scale_fit", m.scale_fit.empty() ? "given" : m.scale_fit},
+                              {"max_err_blinn", m.max_err_blinn},
+                              {"max_err_blinn_paper", m.max_err_blinn_paper}});
   }
   j["warnings"] = warnings_json(p);
   for (const auto& s : p.stages)

@@ -111,12 +111,13 @@ std::string to_screen(const RunReport& r) {
   o << b;
   for (const auto& s : plan.stages)
     if (!s.kept) o << "  left out: " << s.stage << " (" << s.why << ")\n";
-  o << "\nmaterial          n    k   datapath ulp  arith ulp  e2e ulp  F_mod epicenter delta\n";
+  o << "\nmaterial          n    k   datapath ulp  arith ulp  e2e ulp  F(a) epicenter delta  scale a  vs Blinn (a = 0.95)\n";
   for (std::size_t i = 0; i < plan.materials.size(); ++i) {
     const auto& m = plan.materials[i];
     const auto& s = plan.stats[i];
-    std::snprintf(b, sizeof b, "%-12s %7g %4d %13.3f %10.3f %8.3f %14.4f\n", m.name.c_str(), m.n, m.k,
-                  s.datapath_max_ulp, s.arith_max_ulp, s.e2e_max_ulp, m.model_max_delta);
+    std::snprintf(b, sizeof b, "%-12s %7g %4d %13.3f %10.3f %8.3f %21.4f %8.4f  %.4g (%.4g)\n", m.name.c_str(), m.n,
+                  m.k, s.datapath_max_ulp, s.arith_max_ulp, s.e2e_max_ulp, m.model_max_delta, m.scale, m.max_err_blinn,
+                  m.max_err_blinn_paper);
     o << b;
   }
   for (const auto& w : plan.warnings) o << "  warning: " << w.text() << "\n";
