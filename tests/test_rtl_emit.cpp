@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -23,12 +22,22 @@ using testing_files::file_text;
 
 namespace fs = std::filesystem;
 
-// Every "localparam int NAME = V;" of a package text.
+// Every "localparam int NAME = V;" of a package text. Parsed by hand: GCC 12's
+// <regex> trips -Wmaybe-uninitialized in the sanitizer build.
 std::map<std::string, long long> int_params(const std::string& pkg) {
   std::map<std::string, long long> m;
-  const std::regex re(R"(localparam int (\w+) = (-?\d+);)");
-  for (auto it = std::sregex_iterator(pkg.begin(), pkg.end(), re); it != std::sregex_iterator(); ++it)
-    m[(*it)[1]] = std::stoll((*it)[2]);
+  const std::string lead = "localparam int ";
+  std::istringstream in(pkg);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto at = line.find(lead);
+    if (at == std::string::npos) continue;
+    std::istringstream fields(line.substr(at + lead.size()));
+    std::string name, eq;
+    long long v = 0;
+    char semi = 0;
+    if (fields >> name >> eq >> v >> semi && eq == "=" && semi == ';') m[name] = v;
+  }
   return m;
 }
 
