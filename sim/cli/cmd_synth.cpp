@@ -1,16 +1,24 @@
-// lobefx synth [SCENE] [--config NAME] [--out DIR] [--json] [--no-pnr]: emit
-// the unit's RTL into DIR, synthesise it (sim/synth: Yosys coarse cells,
-// synth_ice40, nextpnr-ice40 where it fits) and print the cost model's
-// figures beside Yosys's, the iCE40 counts, fmax and the time per evaluation
-// and per frame at that clock.
+// lobefx synth [SCENE] [--config NAME] [--out DIR] [--json] [--target T]:
+// emit the unit's RTL into DIR and synthesise it (sim/synth).
+//   --target ice40-up5k (default): Yosys coarse cells, synth_ice40,
+//     nextpnr-ice40 where it fits; the cost model's figures beside Yosys's,
+//     the iCE40 counts, fmax and the time per evaluation and per frame.
+//   --target asic-osu018 | asic-osu035 | asic-osu050: Yosys onto the
+//     standard cells, OpenSTA: area per stage and in all, the critical path,
+//     fmax, the slack at --clock-mhz, each stage's worst register delay.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "asic_flow.hpp"
 #include "context.hpp"
 #include "cost_model.hpp"
 #include "plan_report.hpp"
@@ -30,6 +38,14 @@ std::map<std::string, int> model_synth_widths(const UnitCost& c) {
   std::map<std::string, int> m;
   for (const auto& x : c.multipliers) ++m[width_key(x.synth_a_bits, x.synth_b_bits)];
   return m;
+}
+
+ordered_json frame_json(const ChosenUnit& u, const UnitCost& cost, double clock_mhz) {
+  const long long ev = static_cast<long long>(u.scene->width) * u.scene->height * u.scene->lights;
+  ordered_json f{{"width", u.scene->width}, {"height", u.scene->height}, {"lights", u.scene->lights},
+                 {"evaluations", ev}, {"cycles", cost.cycles_for(ev)}};
+  if (clock_mhz > 0) f["seconds"] = static_cast<double>(cost.cycles_for(ev)) / (clock_mhz * 1e6);
+  return f;
 }
 
 ordered_json report_json(const ChosenUnit& u, const UnitCost& cost, const synth::SynthReport& r,
@@ -77,13 +93,7 @@ ordered_json report_json(const ChosenUnit& u, const UnitCost& cost, const synth:
   pj["ram_available"] = p.ram_available;
   pj["io_used"] = p.io_used;
   j["pnr"] = pj;
-  if (u.scene) {
-    const long long ev = static_cast<long long>(u.scene->width) * u.scene->height * u.scene->lights;
-    ordered_json f{{"width", u.scene->width}, {"height", u.scene->height}, {"lights", u.scene->lights},
-                   {"evaluations", ev}, {"cycles", cost.cycles_for(ev)}};
-    if (p.status == "placed") f["seconds"] = static_cast<double>(cost.cycles_for(ev)) / (p.fmax_mhz * 1e6);
-    j["frame"] = f;
-  }
+  if (u.scene) j["frame"] = frame_json(u, cost, p.status == "placed" ? p.fmax_mhz : 0);
   return j;
 }
 
@@ -150,30 +160,150 @@ void print_text(const ordered_json& j, std::ostream& o) {
   }
 }
 
+ordered_json asic_json(const ChosenUnit& u, const UnitCost& cost, const synth::AsicReport& r) {
+  ordered_json j;
+  j["unit"] = u.name;
+  j["scene"] = u.scene ? ordered_json(u.scene->file) : ordered_json(nullptr);
+  j["rtl_dir"] = r.rtl_dir;
+  j["work_dir"] = r.work_dir;
+  const ordered_json a = synth::to_json(r);
+  for (auto it = a.begin(); it != a.end(); ++it) j[it.key()] = it.value();
+  if (u.scene) j["frame"] = frame_json(u, cost, r.clock_mhz ? *r.clock_mhz : r.fmax_mhz);
+  return j;
+}
+
+void print_asic(const ordered_json& j, std::ostream& o) {
+  char b[1024];
+  const auto& lib = synth::asic_library(j["target"].get<std::string>());
+  o << "lobefx synth: " << (j["scene"].is_null() ? "config " + j["unit"].get<std::string>() : j["scene"].get<std::string>())
+    << " -> " << j["rtl_dir"].get<std::string>() << " (logs in " << j["work_dir"].get<std::string>() << ")\n";
+  std::snprintf(b, sizeof b,
+                "%s: %s, %s\nYosys, one module per stage (ABC &nf, -D %d ps), %lld cells, %lld registers; "
+                "OpenSTA pre-layout (no wire load, ideal clock)\n\n",
+                lib.target.c_str(), lib.description.c_str(), j["liberty"].get<std::string>().c_str(),
+                j["flow"]["abc_delay_target_ps"].get<int>(), j["cells"].get<long long>(),
+                j["registers"].get<long long>());
+  o << b;
+  // The stage that limits the clock: the worst register delay.
+  double worst = 0;
+  for (const auto& s : j["stages"])
+    if (!s["delay_ns"].is_null()) worst = std::max(worst, s["delay_ns"].get<double>());
+  std::snprintf(b, sizeof b, "  %-10s %-20s %5s %9s %9s %12s  %s\n", "stage", "module", "regs", "delay ns", "fmax MHz",
+                "area um2", "worst path into its registers");
+  o << b;
+  for (const auto& s : j["stages"]) {
+    const bool timed = !s["delay_ns"].is_null();
+    const double d = timed ? s["delay_ns"].get<double>() : 0;
+    char dl[32] = "-", fm[32] = "-";
+    if (timed) {
+      std::snprintf(dl, sizeof dl, "%.3f", d);
+      std::snprintf(fm, sizeof fm, "%.1f", 1e3 / d);
+    }
+    std::snprintf(b, sizeof b, "%c %-10s %-20s %5lld %9s %9s %12.0f  %s\n", timed && d == worst ? '*' : ' ',
+                  s["name"].get<std::string>().c_str(), s["module"].get<std::string>().c_str(),
+                  s["registers"].get<long long>(), dl, fm, s["area_um2"].get<double>(),
+                  timed ? (s["from"].get<std::string>() + " -> " + s["to"].get<std::string>()).c_str() : "");
+    o << b;
+  }
+  std::snprintf(b, sizeof b, "  %-10s %-20s %5lld %9.3f %9.1f %12.0f  (%.3f mm2)\n", "unit", "lobefx_top",
+                j["registers"].get<long long>(), j["critical_path_ns"].get<double>(), j["fmax_mhz"].get<double>(),
+                j["area_um2"].get<double>(), j["area_um2"].get<double>() * 1e-6);
+  o << b;
+  if (!j["outputs"].is_null()) {
+    const auto& p = j["outputs"];
+    std::snprintf(b, sizeof b, "  to the outputs: %.3f ns (%s -> %s)\n", p["delay_ns"].get<double>(),
+                  p["from"].get<std::string>().c_str(), p["to"].get<std::string>().c_str());
+    o << b;
+  }
+  const auto& c = j["critical_path"];
+  std::snprintf(b, sizeof b, "\ncritical path %.3f ns: %s -> %s; fmax %.2f MHz\n", c["delay_ns"].get<double>(),
+                c["from"].get<std::string>().c_str(), c["to"].get<std::string>().c_str(), j["fmax_mhz"].get<double>());
+  o << b;
+  if (!j["clock_mhz"].is_null()) {
+    const double s = j["slack_ns"].get<double>();
+    std::snprintf(b, sizeof b, "clock %.2f MHz (%.3f ns): worst slack %.3f ns (%s)\n", j["clock_mhz"].get<double>(),
+                  1e3 / j["clock_mhz"].get<double>(), s, s >= 0 ? "met" : "violated");
+    o << b;
+  } else {
+    o << "slack: no clock asked for (--clock-mhz F)\n";
+  }
+  const char* at = j["clock_mhz"].is_null() ? "fmax" : "the clock";
+  std::snprintf(b, sizeof b, "latency %d cycles = %.1f ns at %s; %.2f ns per evaluation (one per clock)\n",
+                j["latency_cycles"].get<int>(), j["latency_ns"].get<double>(), at, j["ns_per_evaluation"].get<double>());
+  o << b;
+  if (j.contains("frame")) {
+    const auto& f = j["frame"];
+    std::snprintf(b, sizeof b, "frame: %dx%d x %d lights = %lld evaluations, %lld cycles = %.2f ms at %s\n",
+                  f["width"].get<int>(), f["height"].get<int>(), f["lights"].get<int>(),
+                  f["evaluations"].get<long long>(), f["cycles"].get<long long>(), f["seconds"].get<double>() * 1e3, at);
+    o << b;
+  }
+  std::snprintf(b, sizeof b, "yosys %.1f s, sta %.1f s (wall)\n", j["flow"]["yosys_seconds"].get<double>(),
+                j["flow"]["sta_seconds"].get<double>());
+  o << b;
+}
+
 }  // namespace
 
 void register_synth(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand(
-      "synth", "emit a unit's RTL, synthesise it (Yosys, nextpnr-ice40) and compare with the cost model");
+      "synth",
+      "emit a unit's RTL and synthesise it: Yosys and nextpnr-ice40 beside the cost model (ice40-up5k), or "
+      "Yosys and OpenSTA on standard cells (asic-osu018 ...)");
   struct Args {
-    std::string scene, config, out = "synth";
+    std::string scene, config, out = "synth", target = "ice40-up5k";
     bool json = false, no_pnr = false;
+    double clock_mhz = 0;
     synth::SynthOptions opt;
+    synth::AsicOptions asic;
   };
   auto a = std::make_shared<Args>();
+  std::vector<std::string> targets = {"ice40-up5k"};
+  for (const auto& l : synth::asic_libraries()) targets.push_back(l.target);
   cmd->add_option("scene", a->scene, "scene file (TOML); the built-in scene if omitted");
   cmd->add_option("--config", a->config, "a named configuration instead: default | narrow | minimal");
   cmd->add_option("--out", a->out, "RTL directory (created if missing; tool files in DIR/synth)")->capture_default_str();
   cmd->add_flag("--json", a->json, "JSON output");
-  cmd->add_flag("--no-pnr", a->no_pnr, "skip nextpnr-ice40");
-  cmd->add_option("--seed", a->opt.seed, "nextpnr seed")->check(CLI::Range(0, 1 << 30));
-  cmd->add_option("--pnr-timeout", a->opt.pnr_timeout_s, "seconds before nextpnr is stopped")
+  cmd->add_option("--target", a->target,
+                  "ice40-up5k: Yosys, nextpnr-ice40 on an iCE40UP5K; asic-osu018 | asic-osu035 | asic-osu050: "
+                  "Yosys onto that standard-cell library, OpenSTA")
+      ->check(CLI::IsMember(targets))
+      ->capture_default_str();
+  cmd->add_option("--clock-mhz", a->clock_mhz,
+                  "asic targets: the clock to report the worst slack at (default: none, fmax only)")
+      ->check(CLI::Range(1e-3, 1e6));
+  cmd->add_flag("--no-pnr", a->no_pnr, "ice40-up5k: skip nextpnr-ice40");
+  cmd->add_option("--seed", a->opt.seed, "ice40-up5k: nextpnr seed")->check(CLI::Range(0, 1 << 30));
+  cmd->add_option("--pnr-timeout", a->opt.pnr_timeout_s, "ice40-up5k: seconds before nextpnr is stopped")
       ->check(CLI::Range(1, 86400));
   cmd->add_option("--yosys", a->opt.yosys, "the Yosys program");
-  cmd->add_option("--nextpnr", a->opt.nextpnr, "the nextpnr-ice40 program");
-  cmd->callback([&ctx, a] {
+  cmd->add_option("--nextpnr", a->opt.nextpnr, "ice40-up5k: the nextpnr-ice40 program");
+  cmd->add_option("--sta", a->asic.sta, "asic targets: the OpenSTA program")->capture_default_str();
+  cmd->add_option("--liberty", a->asic.liberty, "asic targets: a liberty file instead of the target's");
+  cmd->callback([&ctx, a, cmd] {
     try {
+      const bool asic = synth::is_asic_target(a->target);
+      // A flag of the other flow would be silently ignored: refuse it.
+      for (const char* f : asic ? std::vector<const char*>{"--no-pnr", "--seed", "--pnr-timeout", "--nextpnr"}
+                                : std::vector<const char*>{"--clock-mhz", "--sta", "--liberty"})
+        if (cmd->count(f) > 0)
+          throw std::invalid_argument(std::string(f) + " does not apply to --target " + a->target +
+                                      (asic ? " (it is for ice40-up5k)" : " (it is for the asic-* targets)"));
       const ChosenUnit u = choose_unit(a->scene, a->config);
+      if (asic) {
+        a->asic.yosys = a->opt.yosys;
+        synth::check_asic_tools(a->target, a->asic);  // before any file is written
+        write_rtl_dir(u, a->out);
+        const auto r = synth::synthesise_asic(
+            a->out, (std::filesystem::path(a->out) / "synth" / a->target).string(), a->target,
+            a->clock_mhz > 0 ? std::optional<double>(a->clock_mhz) : std::nullopt, a->asic);
+        const auto j = asic_json(u, unit_cost(u.cfg, u.materials), r);
+        if (a->json)
+          ctx.out << j.dump(2) << "\n";
+        else
+          print_asic(j, ctx.out);
+        return;
+      }
       write_rtl_dir(u, a->out);
       a->opt.pnr = !a->no_pnr;
       const auto r = synth::synthesise(a->out, (std::filesystem::path(a->out) / "synth").string(), a->opt);

@@ -1,5 +1,7 @@
 #include "synth_report.hpp"
 
+#include "hdl_files.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -168,19 +170,13 @@ Ice40Count count_ice40(const json& cells) {
 }  // namespace
 
 std::vector<std::string> rtl_sources(const std::string& rtl_dir) {
-  const fs::path d(rtl_dir);
-  for (const char* need : {"lobefx_cfg_pkg.sv", "lobefx_top.sv"})
-    if (!fs::is_regular_file(d / need))
-      throw std::runtime_error(rtl_dir + " is not an emitted RTL directory: " + need +
-                               " missing (write one with lobefx emit-rtl)");
-  std::vector<std::string> srcs;
-  for (const auto& e : fs::directory_iterator(d)) {
-    const std::string f = e.path().filename().string();
-    if (e.path().extension() == ".sv" && f != "lobefx_cfg_pkg.sv" && f != std::string(kWrapName) + ".sv")
-      srcs.push_back(fs::absolute(e.path()).string());
-  }
-  std::sort(srcs.begin(), srcs.end());
-  srcs.insert(srcs.begin(), fs::absolute(d / "lobefx_cfg_pkg.sv").string());
+  const fs::path list = fs::path(rtl_dir) / kHdlListName;
+  if (!fs::is_regular_file(list))
+    throw std::runtime_error(rtl_dir + " is not an emitted RTL directory: " + list.string() +
+                             " missing (write one with lobefx emit-rtl)");
+  std::vector<std::string> srcs = hdl_sources(rtl_dir);
+  if (fs::path(srcs.front()).filename() != "lobefx_cfg_pkg.sv")
+    throw std::runtime_error(list.string() + ": the package lobefx_cfg_pkg.sv must come first, not " + srcs.front());
   return srcs;
 }
 

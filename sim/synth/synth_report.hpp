@@ -81,8 +81,9 @@ struct SynthReport {
   PnrResult pnr;
 };
 
-// The RTL sources of an emitted directory, package first; ToolError-free
-// std::runtime_error naming the directory when it is not one.
+// The RTL sources of an emitted directory as its lobefx.f lists them,
+// package first; std::runtime_error naming the directory and the list when
+// it is not one.
 std::vector<std::string> rtl_sources(const std::string& rtl_dir);
 
 SynthReport synthesise(const std::string& rtl_dir, const std::string& work_dir,

@@ -32,7 +32,8 @@ std::string quote(const std::string& s) {
   return q;
 }
 
-// The program's path, or "" when it is not an executable file.
+}  // namespace
+
 std::string find_program(const std::string& prog) {
   namespace fs = std::filesystem;
   auto ok = [](const fs::path& p) {
@@ -47,9 +48,8 @@ std::string find_program(const std::string& prog) {
   return "";
 }
 
-}  // namespace
-
-ToolRun run_tool(const std::vector<std::string>& argv, const std::string& log, int timeout_s) {
+ToolRun run_tool(const std::vector<std::string>& argv, const std::string& log, int timeout_s,
+                 const std::string& cwd) {
   ToolRun r;
   for (const auto& a : argv) {
     if (!r.command.empty()) r.command.push_back(' ');
@@ -61,8 +61,9 @@ ToolRun run_tool(const std::vector<std::string>& argv, const std::string& log, i
                     "program not found or not executable: " + argv[0] +
                         " (install its Debian package, see README \"Dependencies\")");
   // coreutils timeout: exit 124 on time-out; SIGKILL 10 s after SIGTERM.
-  const std::string cmd = "timeout -k 10 " + std::to_string(timeout_s) + " " + r.command +
-                          " >>" + quote(log) + " 2>&1 </dev/null";
+  const std::string cmd = (cwd.empty() ? std::string() : "cd " + quote(cwd) + " && ") + "timeout -k 10 " +
+                          std::to_string(timeout_s) + " " + r.command +
+                          " >>" + quote(std::filesystem::absolute(log).string()) + " 2>&1 </dev/null";
   const int st = std::system(cmd.c_str());
   if (st == -1 || !WIFEXITED(st))
     throw ToolError(tool, r.command, log, "could not be run (status " + std::to_string(st) + ")");

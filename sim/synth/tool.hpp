@@ -26,10 +26,16 @@ struct ToolRun {
 };
 
 // Runs argv (argv[0] the program, a path or a name looked up in PATH) with
-// stdout and stderr appended to log, killed after timeout_s seconds.
-// Throws ToolError when the program is missing or cannot be started; a
-// non-zero exit or a time-out is returned for the caller to judge.
-ToolRun run_tool(const std::vector<std::string>& argv, const std::string& log, int timeout_s);
+// stdout and stderr appended to log, killed after timeout_s seconds, in the
+// directory cwd ("" = this process's). Throws ToolError when the program is
+// missing or cannot be started; a non-zero exit or a time-out is returned
+// for the caller to judge.
+ToolRun run_tool(const std::vector<std::string>& argv, const std::string& log, int timeout_s,
+                 const std::string& cwd = "");
+
+// The program's path (prog itself when it holds a '/', else looked up in
+// PATH), or "" when it is not an executable file.
+std::string find_program(const std::string& prog);
 
 // The last lines of a log that mention an error (or its last lines), for messages.
 std::string log_excerpt(const std::string& log, int lines = 5);
