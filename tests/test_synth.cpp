@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -165,8 +166,27 @@ TEST(SynthTool, NotAnRtlDirectory) {
     synth::synthesise(dir, dir + "/synth");
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("lobefx_cfg_pkg.sv missing"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(dir + " is not an emitted RTL directory: " + dir + "/lobefx.f missing"),
+              std::string::npos)
+        << e.what();
   }
+}
+
+// The sources are the ones the folder's lobefx.f lists: another .sv file
+// there (here one Yosys cannot parse) is not read.
+TEST(SynthTool, ReadsTheFileListNotEverySvFile) {
+  const std::string dir = fresh_dir("list");
+  cli::write_rtl_dir(cli::choose_unit("", "narrow"), dir);
+  std::ofstream(dir + "/zz_not_listed.sv") << "module broken(; endmodule\n";
+  const auto srcs = synth::rtl_sources(dir);
+  EXPECT_EQ(fs::path(srcs.front()).filename(), "lobefx_cfg_pkg.sv");
+  EXPECT_EQ(std::count_if(srcs.begin(), srcs.end(),
+                          [](const std::string& s) { return s.find("zz_not_listed") != std::string::npos; }),
+            0);
+  synth::SynthOptions opt;
+  opt.ice40 = false;
+  const synth::SynthReport r = synth::synthesise(dir, dir + "/synth", opt);
+  EXPECT_GT(r.coarse.multipliers.size(), 0u);
 }
 
 TEST(CliSynth, JsonOfNarrowWithoutPnr) {

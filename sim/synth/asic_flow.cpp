@@ -93,9 +93,11 @@ void check_tools(const AsicOptions& opt, const std::string& liberty, const AsicL
     throw ToolError("yosys", opt.yosys, "",
                     "program not found or not executable: " + opt.yosys +
                         " (Debian package yosys; bootstrap.sh installs it)");
-  // Yosys runs ABC as yosys-abc beside its own executable (Debian: a link to berkeley-abc).
-  const fs::path abc = fs::path(yosys).parent_path() / "yosys-abc";
-  if (find_program(abc.string()).empty() && find_program("yosys-abc").empty())
+  // Yosys runs ABC as yosys-abc beside its own executable, links resolved
+  // (Debian: a link to berkeley-abc).
+  std::error_code ec;
+  const fs::path abc = fs::canonical(yosys, ec).parent_path() / "yosys-abc";
+  if (ec || find_program(abc.string()).empty())
     throw ToolError("yosys-abc", abc.string(), "",
                     "program not found or not executable: " + abc.string() +
                         " (ABC, which Yosys maps with; Debian packages yosys and berkeley-abc)");
@@ -103,7 +105,6 @@ void check_tools(const AsicOptions& opt, const std::string& liberty, const AsicL
     throw ToolError("sta", opt.sta, "",
                     "program not found or not executable: " + opt.sta +
                         " (OpenSTA; Debian package opensta; bootstrap.sh installs it)");
-  std::error_code ec;
   if (!fs::is_regular_file(liberty, ec))
     throw std::runtime_error(lib.target + ": liberty file " + liberty + " not found" +
                              (liberty == lib.liberty ? " (Debian package " + lib.package + "; bootstrap.sh installs it)"
