@@ -15,6 +15,7 @@ packages=(
   clang libclang-rt-14-dev
   gnuplot-nox
   verilator make yosys nextpnr-ice40 zlib1g-dev libpng-dev
+  opensta qflow-tech-osu018 qflow-tech-osu035 qflow-tech-osu050 iverilog
 )
 
 install_missing() {

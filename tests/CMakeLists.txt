@@ -98,8 +98,9 @@ lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900 REQUIR
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.
 lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*" TIMEOUT 600)
 # The standard-cell flow (Yosys onto osu018/osu035, OpenSTA) on narrow (about
-# 5 s a mapping) and the glossy plan (about 20 s).
-lobefx_test(test_asic_flow LINK lobefx_cli LABEL rtl TIMEOUT 600)
+# 5 s a mapping) and the glossy plan (about 20 s); every named configuration
+# and example plan on osu018 is slow (default alone about 45 s, all about 3 min).
+lobefx_test(test_asic_flow LINK lobefx_cli LABEL rtl SLOW "*AsicEveryUnit*" TIMEOUT 900)
 
 # The layers' link graph keeps includes downward: a source linked to
 # lobefx_fixed that includes a report header does not compile. The target is

@@ -18,6 +18,7 @@
 #include "cli/unit_rtl.hpp"
 #include "cli_runner.hpp"
 #include "cost_model.hpp"
+#include "named_configs.hpp"
 #include "tool.hpp"
 
 namespace lobefx {
@@ -53,9 +54,13 @@ void expect_consistent(const synth::AsicReport& r, const cli::ChosenUnit& u) {
     worst = std::max(worst, s.worst.delay_ns);
   }
   // In pipeline order, the instances lobefx_top holds (generate scope dropped).
-  EXPECT_EQ(names, kStages);
-  EXPECT_EQ(r.stages.back().instance, "g_norm.u_norm");
-  EXPECT_EQ(r.stages.back().module, "lobefx_stage_norm");
+  std::vector<std::string> expected = kStages;
+  if (!u.cfg.normalise) expected.pop_back();
+  EXPECT_EQ(names, expected);
+  if (u.cfg.normalise) {
+    EXPECT_EQ(r.stages.back().instance, "g_norm.u_norm");
+    EXPECT_EQ(r.stages.back().module, "lobefx_stage_norm");
+  }
   EXPECT_NEAR(area, r.area_um2, 0.5) << "area = sum of the stages";
   EXPECT_EQ(regs, r.registers);
   EXPECT_NEAR(r.fmax_mhz, 1e3 / r.critical.delay_ns, 1e-9);
@@ -160,6 +165,45 @@ TEST(AsicFlow, TextNamesTheLimitingStage) {
     if (l.rfind("* u_", 0) == 0) ++marked;
   EXPECT_GE(marked, 1) << r.out;
 }
+
+// Every named configuration and every example scene's plan has an fmax and
+// an area on osu018 (the default unit maps in about a minute).
+struct Unit {
+  std::string name, scene, config;
+};
+
+std::vector<Unit> every_unit() {
+  std::vector<Unit> v;
+  for (const auto& n : rtl_config_names()) v.push_back({"config_" + n, "", n});
+  std::vector<fs::path> scenes;
+  for (const auto& e : fs::directory_iterator(LOBEFX_SCENE_DIR))
+    if (e.path().extension() == ".toml") scenes.push_back(e.path());
+  std::sort(scenes.begin(), scenes.end());
+  for (const auto& p : scenes) {
+    std::string n = "scene_" + p.stem().string();
+    std::replace_if(n.begin(), n.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }, '_');
+    v.push_back({n, p.string(), ""});
+  }
+  return v;
+}
+
+void PrintTo(const Unit& u, std::ostream* os) { *os << u.name; }
+
+class AsicEveryUnit : public ::testing::TestWithParam<Unit> {};
+
+TEST_P(AsicEveryUnit, HasFmaxAndAreaOnOsu018) {
+  const Unit& p = GetParam();
+  const cli::ChosenUnit u = cli::choose_unit(p.scene, p.config);
+  const std::string dir = fresh_dir("every_" + p.name);
+  cli::write_rtl_dir(u, dir);
+  const synth::AsicReport r = synth::synthesise_asic(dir, dir + "/synth", "asic-osu018");
+  expect_consistent(r, u);
+  EXPECT_GT(r.fmax_mhz, 20);
+  EXPECT_GT(r.area_um2, 1e4);
+}
+
+std::string unit_name(const ::testing::TestParamInfo<Unit>& i) { return i.param.name; }
+INSTANTIATE_TEST_SUITE_P(Every, AsicEveryUnit, ::testing::ValuesIn(every_unit()), unit_name);
 
 TEST(AsicTool, MissingStaIsNamedBeforeYosysRuns) {
   const std::string dir = fresh_dir("nosta");
