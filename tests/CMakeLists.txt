@@ -99,7 +99,8 @@ lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900 REQUIR
 lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*" TIMEOUT 600)
 # The standard-cell flow (Yosys onto osu018/osu035, OpenSTA) on narrow (about
 # 5 s a mapping) and the glossy plan (about 20 s); every named configuration
-# and example plan on osu018 is slow (default alone about 45 s, all about 3 min).
+# and example plan on osu018 is slow (about 3 CPU minutes; the default unit
+# alone 45 s to 2 min wall, with the machine's load).
 lobefx_test(test_asic_flow LINK lobefx_cli LABEL rtl SLOW "*AsicEveryUnit*" TIMEOUT 900)
 
 # The layers' link graph keeps includes downward: a source linked to
