@@ -4,6 +4,7 @@ add_subdirectory(synth)
 add_library(lobefx_cli
   cli/run.cpp
   cli/csv_input.cpp
+  cli/flag_checks.cpp
   cli/cmd_paper.cpp
   cli/cmd_coef.cpp
   cli/cmd_eval.cpp
@@ -13,6 +14,11 @@ add_library(lobefx_cli
   cli/cmd_cosim.cpp
   cli/cmd_plan.cpp
   cli/cmd_run.cpp
+  cli/run_steps.cpp
+  cli/run_report.cpp
+  cli/report_dir.cpp
+  cli/sigint.cpp
+  cli/cosim_json.cpp
   cli/cmd_synth.cpp
   cli/unit_rtl.cpp
   cli/plan_report.cpp

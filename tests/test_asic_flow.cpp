@@ -214,7 +214,7 @@ TEST(AsicTool, MissingStaIsNamedBeforeYosysRuns) {
     synth::synthesise_asic(dir, dir + "/synth", "asic-osu018", std::nullopt, opt);
     FAIL() << "no error";
   } catch (const synth::ToolError& e) {
-    EXPECT_EQ(e.tool(), "sta");
+    EXPECT_EQ(e.tool(), "/nonexistent/sta");  // named as given
     const std::string w = e.what();
     EXPECT_NE(w.find("/nonexistent/sta"), std::string::npos) << w;
     EXPECT_NE(w.find("opensta"), std::string::npos) << w;
@@ -250,9 +250,8 @@ TEST(AsicTool, MissingAbcBesideYosysIsNamed) {
     synth::check_asic_tools("asic-osu018", opt);
     FAIL() << "no error";
   } catch (const synth::ToolError& e) {
-    EXPECT_EQ(e.tool(), "yosys-abc");
-    EXPECT_NE(std::string(e.what()).find(fs::canonical(dir).string() + "/bin/yosys-abc"), std::string::npos)
-        << e.what();
+    EXPECT_EQ(e.tool(), fs::canonical(dir).string() + "/bin/yosys-abc");
+    EXPECT_NE(std::string(e.what()).find("berkeley-abc"), std::string::npos) << e.what();
   }
 }
 
@@ -269,7 +268,7 @@ TEST(AsicCli, MissingStaIsAClearError) {
   const auto r = testing_cli::run({"synth", "--config", "narrow", "--target", "asic-osu018", "--sta",
                                    "/nonexistent/sta", "--out", fresh_dir("cli_nosta")});
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("lobefx synth: sta: program not found or not executable: /nonexistent/sta"),
+  EXPECT_NE(r.err.find("lobefx synth: /nonexistent/sta: program not found or not executable: /nonexistent/sta"),
             std::string::npos)
       << r.err;
 }

@@ -1,12 +1,14 @@
 // lobefx emit-rtl [SCENE] [--config NAME] --out DIR: write the RTL (hdl/*.sv),
 // the generated SystemVerilog package and the $readmemh tables
-// (core/rtl_emit.hpp) of the unit planned for a scene (the built-in scene when
+// (core/rtl/rtl_emit.hpp) of the unit planned for a scene (the built-in scene when
 // none is given), or of a named configuration, for a user's own flow.
 #include <memory>
 #include <ostream>
 #include <string>
 
 #include "context.hpp"
+#include "flag_checks.hpp"
+#include "rtl_emit.hpp"
 #include "unit_rtl.hpp"
 
 namespace lobefx::cli {
@@ -18,8 +20,9 @@ void register_emit_rtl(CLI::App& app, Context& ctx) {
   auto config = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   cmd->add_option("scene", *scene, "scene file (TOML); the built-in scene if omitted");
-  cmd->add_option("--config", *config, "a named configuration instead: default | narrow | minimal");
-  cmd->add_option("--out", *out, "output directory (created if missing)")->required();
+  add_choice(cmd, "--config", *config, "a named configuration instead: default | narrow | minimal",
+             rtl_config_names());
+  add_out_dir(cmd, "--out", *out, "output directory (created if missing)")->required();
   cmd->callback([&ctx, scene, config, out] {
     try {
       const RtlFiles f = write_rtl_dir(choose_unit(*scene, *config), *out);

@@ -21,7 +21,9 @@
 #include "asic_flow.hpp"
 #include "context.hpp"
 #include "cost_model.hpp"
+#include "flag_checks.hpp"
 #include "plan_report.hpp"
+#include "rtl_emit.hpp"
 #include "synth_report.hpp"
 #include "unit_rtl.hpp"
 
@@ -261,21 +263,22 @@ void register_synth(CLI::App& app, Context& ctx) {
   std::vector<std::string> targets = {"ice40-up5k"};
   for (const auto& l : synth::asic_libraries()) targets.push_back(l.target);
   cmd->add_option("scene", a->scene, "scene file (TOML); the built-in scene if omitted");
-  cmd->add_option("--config", a->config, "a named configuration instead: default | narrow | minimal");
-  cmd->add_option("--out", a->out, "RTL directory (created if missing; tool files in DIR/synth)")->capture_default_str();
+  add_choice(cmd, "--config", a->config, "a named configuration instead: default | narrow | minimal",
+             rtl_config_names());
+  add_out_dir(cmd, "--out", a->out, "RTL directory (created if missing; tool files in DIR/synth)")->capture_default_str();
   cmd->add_flag("--json", a->json, "JSON output");
-  cmd->add_option("--target", a->target,
-                  "ice40-up5k: Yosys, nextpnr-ice40 on an iCE40UP5K; asic-osu018 | asic-osu035 | asic-osu050: "
-                  "Yosys onto that standard-cell library, OpenSTA")
-      ->check(CLI::IsMember(targets))
+  add_choice(cmd, "--target", a->target,
+             "ice40-up5k: Yosys, nextpnr-ice40 on an iCE40UP5K; asic-osu018 | asic-osu035 | asic-osu050: "
+             "Yosys onto that standard-cell library, OpenSTA",
+             targets)
       ->capture_default_str();
-  cmd->add_option("--clock-mhz", a->clock_mhz,
-                  "asic targets: the clock to report the worst slack at (default: none, fmax only)")
-      ->check(CLI::Range(1e-3, 1e6));
+  add_real(cmd, "--clock-mhz", a->clock_mhz,
+           "asic targets: the clock to report the worst slack at (default: none, fmax only)", 0,
+           FlagLimits::kClockMhzMax, true);
   cmd->add_flag("--no-pnr", a->no_pnr, "ice40-up5k: skip nextpnr-ice40");
-  cmd->add_option("--seed", a->opt.seed, "ice40-up5k: nextpnr seed")->check(CLI::Range(0, 1 << 30));
-  cmd->add_option("--pnr-timeout", a->opt.pnr_timeout_s, "ice40-up5k: seconds before nextpnr is stopped")
-      ->check(CLI::Range(1, 86400));
+  add_whole(cmd, "--seed", a->opt.seed, "ice40-up5k: nextpnr seed", 0, FlagLimits::kNextpnrSeedMax);
+  add_whole(cmd, "--pnr-timeout", a->opt.pnr_timeout_s, "ice40-up5k: seconds before nextpnr is stopped", 1,
+            FlagLimits::kPnrTimeoutMax);
   cmd->add_option("--yosys", a->opt.yosys, "the Yosys program");
   cmd->add_option("--nextpnr", a->opt.nextpnr, "ice40-up5k: the nextpnr-ice40 program");
   cmd->add_option("--sta", a->asic.sta, "asic targets: the OpenSTA program")->capture_default_str();

@@ -90,7 +90,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 void check_tools(const AsicOptions& opt, const std::string& liberty, const AsicLibrary& lib) {
   const std::string yosys = find_program(opt.yosys);
   if (yosys.empty())
-    throw ToolError("yosys", opt.yosys, "",
+    throw ToolError(opt.yosys, opt.yosys, "",
                     "program not found or not executable: " + opt.yosys +
                         " (Debian package yosys; bootstrap.sh installs it)");
   // Yosys runs ABC as yosys-abc beside its own executable, links resolved
@@ -98,11 +98,11 @@ void check_tools(const AsicOptions& opt, const std::string& liberty, const AsicL
   std::error_code ec;
   const fs::path abc = fs::canonical(yosys, ec).parent_path() / "yosys-abc";
   if (ec || find_program(abc.string()).empty())
-    throw ToolError("yosys-abc", abc.string(), "",
+    throw ToolError(abc.string(), abc.string(), "",
                     "program not found or not executable: " + abc.string() +
                         " (ABC, which Yosys maps with; Debian packages yosys and berkeley-abc)");
   if (find_program(opt.sta).empty())
-    throw ToolError("sta", opt.sta, "",
+    throw ToolError(opt.sta, opt.sta, "",
                     "program not found or not executable: " + opt.sta +
                         " (OpenSTA; Debian package opensta; bootstrap.sh installs it)");
   if (!fs::is_regular_file(liberty, ec))
@@ -225,13 +225,13 @@ void run_sta(AsicReport& r, std::optional<double> clock_mhz, const AsicOptions& 
   r.sta_script = script.string();
   r.sta_log = log.string();
   if (run.timed_out)
-    throw ToolError("sta", run.command, log.string(), "timed out after " + std::to_string(opt.sta_timeout_s) + " s");
+    throw ToolError(opt.sta, run.command, log.string(), "timed out after " + std::to_string(opt.sta_timeout_s) + " s");
   if (run.exit_code != 0)
-    throw ToolError("sta", run.command, log.string(),
+    throw ToolError(opt.sta, run.command, log.string(),
                     "failed (exit " + std::to_string(run.exit_code) + "):" + log_excerpt(log.string()));
   std::ifstream f(result);
   if (!f)
-    throw ToolError("sta", run.command, log.string(), "wrote no " + result.string() + ":" + log_excerpt(log.string()));
+    throw ToolError(opt.sta, run.command, log.string(), "wrote no " + result.string() + ":" + log_excerpt(log.string()));
 
   r.stages.clear();
   r.to_outputs.reset();
@@ -246,7 +246,7 @@ void run_sta(AsicReport& r, std::optional<double> clock_mhz, const AsicOptions& 
     const auto v = split_tabs(line);
     const std::string where = result.string() + ":" + std::to_string(line_no);
     auto path_at = [&](std::size_t i) {
-      if (v.size() < i + 3) throw ToolError("sta", run.command, log.string(), where + ": short line: " + line);
+      if (v.size() < i + 3) throw ToolError(opt.sta, run.command, log.string(), where + ": short line: " + line);
       AsicPath p;
       p.delay_ns = v[i].empty() ? 0 : parse_ns(v[i], where);
       p.from = v[i + 1];
@@ -259,7 +259,7 @@ void run_sta(AsicReport& r, std::optional<double> clock_mhz, const AsicOptions& 
     } else if (v[0] == "slack" && v.size() >= 2) {
       slack = parse_ns(v[1], where);
     } else if (v[0] == "stage") {
-      if (v.size() < 7) throw ToolError("sta", run.command, log.string(), where + ": short line: " + line);
+      if (v.size() < 7) throw ToolError(opt.sta, run.command, log.string(), where + ": short line: " + line);
       AsicStage s;
       s.instance = v[1];
       s.module = v[2];
@@ -272,8 +272,8 @@ void run_sta(AsicReport& r, std::optional<double> clock_mhz, const AsicOptions& 
     }
   }
   if (!have_worst || !(r.critical.delay_ns > 0))
-    throw ToolError("sta", run.command, log.string(), "found no timing path in " + r.netlist);
-  if (!slack) throw ToolError("sta", run.command, log.string(), "no worst slack in " + result.string());
+    throw ToolError(opt.sta, run.command, log.string(), "found no timing path in " + r.netlist);
+  if (!slack) throw ToolError(opt.sta, run.command, log.string(), "no worst slack in " + result.string());
   r.fmax_mhz = 1e3 / r.critical.delay_ns;
   if (clock_mhz) r.slack_ns = *slack;
 
@@ -361,13 +361,13 @@ AsicReport synthesise_asic(const std::string& rtl_dir, const std::string& work_d
                                opt.yosys_timeout_s, fs::absolute(rtl_dir).string());
   r.yosys_seconds = seconds_since(t0);
   if (run.timed_out)
-    throw ToolError("yosys", run.command, r.yosys_log,
+    throw ToolError(opt.yosys, run.command, r.yosys_log,
                     "timed out after " + std::to_string(opt.yosys_timeout_s) + " s");
   if (run.exit_code != 0)
-    throw ToolError("yosys", run.command, r.yosys_log,
+    throw ToolError(opt.yosys, run.command, r.yosys_log,
                     "failed (exit " + std::to_string(run.exit_code) + "):" + log_excerpt(r.yosys_log) +
                         log_excerpt(r.yosys_log + ".out", 3));
-  if (!fs::is_regular_file(r.netlist)) throw ToolError("yosys", run.command, r.yosys_log, "wrote no " + r.netlist);
+  if (!fs::is_regular_file(r.netlist)) throw ToolError(opt.yosys, run.command, r.yosys_log, "wrote no " + r.netlist);
   const YosysStat st = parse_stat(stat);
   r.area_um2 = st.total_area;
   r.cells = st.cells;
