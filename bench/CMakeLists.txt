@@ -8,3 +8,5 @@ lobefx_bench(bench_reference bench_reference.cpp)
 lobefx_bench(bench_unit bench_unit.cpp)
 lobefx_bench(bench_cosim bench_cosim.cpp)
 target_link_libraries(bench_cosim PRIVATE lobefx_cosim)
+# bench_unit times example scenes' plans.
+target_compile_definitions(bench_unit PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")

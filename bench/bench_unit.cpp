@@ -13,8 +13,14 @@
 
 #include "ratio_reporter.hpp"
 #include "models.hpp"
+#include "plan.hpp"
 #include "quant_error.hpp"
+#include "scene.hpp"
 #include "unit_model.hpp"
+
+#ifndef LOBEFX_SCENE_DIR
+#error "LOBEFX_SCENE_DIR must name sim/scenes"
+#endif
 
 namespace {
 
@@ -54,6 +60,41 @@ const Data& data() {
   static const Data d;
   return d;
 }
+
+// A scene's planned unit and kCount samples over its materials (lobe_samples
+// at each sample's n), with the n codes of the per-pixel ones.
+struct PlanData {
+  UnitModel model;
+  std::vector<InputCodes> codes;
+  std::vector<std::int32_t> c[6];
+  std::vector<std::uint16_t> mat;
+  std::vector<std::uint32_t> n;
+  explicit PlanData(const std::string& scene)
+      : model(derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + scene + ".toml")).cfg) {
+    const auto& mats = model.materials();
+    for (std::size_t i = 0; i < kCount; ++i) {
+      const auto m = static_cast<std::uint16_t>(i % mats.size());
+      const MaterialConsts& mc = mats[m];
+      // per-pixel: n spread over [n_lo, n] (a fixed, uneven step)
+      const double nv = mc.per_pixel ? mc.n_lo + (mc.n - mc.n_lo) * static_cast<double>((i * 2654435761u) % 1000) / 999
+                                     : mc.n;
+      const std::int64_t nc = mc.per_pixel ? model.quantize_n(nv) : 0;
+      const auto v = lobe_samples(mc.per_pixel ? model.n_value(nc) : mc.n, mc.k, 16, 5000 + i)[i % 16];
+      codes.push_back(model.quantize(v.N, v.H));
+      for (int j = 0; j < 6; ++j) c[j].push_back(static_cast<std::int32_t>(codes.back()[j]));
+      mat.push_back(m);
+      n.push_back(static_cast<std::uint32_t>(nc));
+    }
+  }
+};
+
+const PlanData& plan_data(const std::string& scene) {
+  static std::map<std::string, PlanData> d;
+  auto it = d.find(scene);
+  if (it == d.end()) it = d.try_emplace(scene, scene).first;
+  return it->second;
+}
+const char* const kPlanScenes[] = {"mixed", "glossmap"};
 
 void BM_FmodDouble_Angle(benchmark::State& state) {
   const Data& d = data();
@@ -98,10 +139,38 @@ void BM_UnitBatch(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kCount));
 }
 
+void BM_PlanScalar(benchmark::State& state, const char* scene) {
+  const PlanData& d = plan_data(scene);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(d.model.eval(d.codes[i], d.mat[i], d.n[i]));
+    i = (i + 1) & (kCount - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_PlanBatch(benchmark::State& state, const char* scene) {
+  const PlanData& d = plan_data(scene);
+  const InputBatch b{d.c[0].data(), d.c[1].data(), d.c[2].data(), d.c[3].data(), d.c[4].data(),
+                     d.c[5].data(), d.mat.data(),  kCount,        d.n.data()};
+  std::vector<std::int64_t> y(kCount), out(kCount);
+  for (auto _ : state) {
+    d.model.eval_batch(b, y.data(), out.data());
+    benchmark::DoNotOptimize(y.data());
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kCount));
+}
+
 BENCHMARK(BM_FmodDouble_Angle);
 BENCHMARK(BM_FmodDouble_Vectors);
 BENCHMARK(BM_UnitScalar);
 BENCHMARK(BM_UnitBatch);
+BENCHMARK_CAPTURE(BM_PlanScalar, mixed, "mixed");
+BENCHMARK_CAPTURE(BM_PlanBatch, mixed, "mixed");
+BENCHMARK_CAPTURE(BM_PlanScalar, glossmap, "glossmap");
+BENCHMARK_CAPTURE(BM_PlanBatch, glossmap, "glossmap");
 
 }  // namespace
 
@@ -109,6 +178,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   (void)data();  // build tables and samples before timing
+  for (const char* s : kPlanScenes) (void)plan_data(s);
   lobefx::bench::RatioReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
   benchmark::Shutdown();
@@ -124,5 +194,20 @@ int main(int argc, char** argv) {
         "ratios (items/s): batch / F_mod(angle) = %.1f, batch / F_mod(vectors) = %.1f, "
         "scalar / F_mod(angle) = %.1f, scalar / F_mod(vectors) = %.1f\n",
         ub / fa, ub / fv, us / fa, us / fv);
+  // batch / scalar of the same unit (the default and each plan's)
+  std::string line;
+  char buf[96];
+  if (us > 0 && ub > 0) {
+    std::snprintf(buf, sizeof buf, "default = %.1f", ub / us);
+    line += buf;
+  }
+  for (const char* s : kPlanScenes) {
+    const double ps = get(std::string("BM_PlanScalar/") + s), pb = get(std::string("BM_PlanBatch/") + s);
+    if (ps > 0 && pb > 0) {
+      std::snprintf(buf, sizeof buf, "%s%s = %.1f", line.empty() ? "" : ", ", s, pb / ps);
+      line += buf;
+    }
+  }
+  if (!line.empty()) std::printf("ratios (items/s): batch / scalar: %s\n", line.c_str());
   return 0;
 }

@@ -6,15 +6,24 @@
 
 #include <cstdint>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <limits>
 #include <numbers>
 #include <random>
 
 #include "domain.hpp"
 #include "models.hpp"
 #include "normalisation.hpp"
+#include "plan.hpp"
 #include "rtl_emit.hpp"
+#include "scene.hpp"
 #include "unit_model.hpp"
+
+#ifndef LOBEFX_SCENE_DIR
+#error "LOBEFX_SCENE_DIR must name sim/scenes"
+#endif
 
 namespace {
 
@@ -266,6 +275,198 @@ TEST(UnitModel, BatchEqualsScalarForNamedConfigurationsAndLengths) {
   }
 }
 
+// A batch's inputs: codes, material indices and per-pixel n codes, also as
+// the structure of arrays eval_batch reads.
+struct BatchInputs {
+  std::vector<InputCodes> codes;
+  std::vector<std::uint16_t> mats;
+  std::vector<std::uint32_t> n;
+  std::vector<std::int32_t> a[6];
+  void push(const InputCodes& c, std::uint16_t m, std::uint32_t nc) {
+    codes.push_back(c);
+    mats.push_back(m);
+    n.push_back(nc);
+    for (int j = 0; j < 6; ++j) a[j].push_back(static_cast<std::int32_t>(c[j]));
+  }
+  InputBatch at(std::size_t from, std::size_t len, bool with_n = true) const {
+    return {a[0].data() + from, a[1].data() + from, a[2].data() + from, a[3].data() + from,
+            a[4].data() + from, a[5].data() + from, mats.data() + from, len, with_n ? n.data() + from : nullptr};
+  }
+};
+
+// Random and corner codes (random_codes, then extreme, zero and unit codes in
+// every component) over every material; per-pixel n codes random in the n
+// input's range with its ends and their neighbours; a fixed material's n (which
+// the unit ignores) anything, out of range too.
+BatchInputs batch_inputs(const UnitModel& m, std::size_t count, std::uint64_t seed) {
+  std::vector<InputCodes> codes = random_codes(m, count, seed);
+  const fx::Format f = m.config().input_fmt();
+  const std::int64_t v[5] = {f.min_raw(), -1, 0, 1, f.max_raw()};
+  for (int i = 0; i < 5 * 5 * 5 * 5 * 5 * 5; ++i) {
+    InputCodes c;
+    for (int j = 0, r = i; j < 6; ++j, r /= 5) c[j] = v[r % 5];
+    codes.push_back(c);
+  }
+  const auto n_max = static_cast<std::uint32_t>(m.config().n_fmt().max_raw());
+  const std::uint32_t n_corner[] = {0, 1, 2, n_max / 2, n_max - 1, n_max};
+  std::mt19937_64 g(seed + 1);
+  BatchInputs in;
+  const std::size_t nm = m.materials().size();
+  for (std::size_t i = 0; i < codes.size(); ++i) {
+    const auto mat = static_cast<std::uint16_t>((i * 5 + i / 3 + g() % 2) % nm);
+    std::uint32_t nc;
+    if (m.materials()[mat].per_pixel)
+      nc = i % 5 == 0 ? n_corner[g() % 6] : static_cast<std::uint32_t>(g() % (std::uint64_t{n_max} + 1));
+    else
+      nc = i % 3 == 0 ? std::numeric_limits<std::uint32_t>::max() - static_cast<std::uint32_t>(g() % 7)
+                      : static_cast<std::uint32_t>(g());
+    in.push(codes[i], mat, nc);
+  }
+  return in;
+}
+
+// eval_batch against eval, bit for bit, for batch lengths that leave every
+// tail size of the AVX2 path and cross its blocks, from odd starts (no
+// alignment assumed); y alone and with out; nothing written past the end; a
+// batch without n codes as n = 0 everywhere.
+void expect_batch_equals_scalar(const UnitModel& m, const BatchInputs& in, const std::string& label) {
+  const std::size_t total = in.codes.size();
+  std::vector<UnitOutput> want(total), want_n0(total);
+  for (std::size_t i = 0; i < total; ++i) {
+    want[i] = m.eval(in.codes[i], in.mats[i], in.n[i]);
+    want_n0[i] = m.eval(in.codes[i], in.mats[i], 0);
+  }
+  std::vector<std::size_t> lens;
+  for (std::size_t l = 1; l <= 40; ++l) lens.push_back(l);
+  for (std::size_t l : {63, 64, 65, 127, 128, 129, 135, 255, 256, 257, 1001}) lens.push_back(l);
+  lens.push_back(total - 3);
+  for (const std::size_t at : {std::size_t{1}, std::size_t{3}})
+    for (const std::size_t len : lens) {
+      const std::size_t n = std::min(len, total - at);
+      std::vector<std::int64_t> y(n + 4, -7), out(n + 4, -7), y_only(n + 4, -7);
+      m.eval_batch(in.at(at, n), y.data(), out.data());
+      m.eval_batch(in.at(at, n), y_only.data());
+      for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_EQ(y[i], want[at + i].y) << label << " length " << n << " sample " << at + i << "\n"
+                                        << to_string(m.trace(in.codes[at + i], in.mats[at + i], in.n[at + i]));
+        ASSERT_EQ(out[i], want[at + i].out) << label << " length " << n << " sample " << at + i;
+        ASSERT_EQ(y_only[i], want[at + i].y) << label << " length " << n << " sample " << at + i;
+      }
+      for (std::size_t i = n; i < n + 4; ++i) {  // nothing written past the end
+        ASSERT_EQ(y[i], -7) << label << " length " << n;
+        ASSERT_EQ(out[i], -7) << label << " length " << n;
+        ASSERT_EQ(y_only[i], -7) << label << " length " << n;
+      }
+    }
+  const std::size_t n = total - 1;
+  std::vector<std::int64_t> y(n), out(n);
+  m.eval_batch(in.at(1, n, false), y.data(), out.data());
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(y[i], want_n0[1 + i].y) << label << " without n codes, sample " << 1 + i;
+    ASSERT_EQ(out[i], want_n0[1 + i].out) << label << " without n codes, sample " << 1 + i;
+  }
+}
+
+// Every example scene's plan: each has the R table's range cut, the gloss
+// maps per-pixel n as well; the batch serves them all on its AVX2 path.
+TEST(UnitModel, BatchEqualsScalarForTheScenePlans) {
+  std::vector<std::filesystem::path> scenes;
+  for (const auto& e : std::filesystem::directory_iterator(LOBEFX_SCENE_DIR))
+    if (e.path().extension() == ".toml") scenes.push_back(e.path());
+  std::sort(scenes.begin(), scenes.end());
+  ASSERT_GE(scenes.size(), 4u);
+  int cut = 0, per_pixel = 0;
+  for (const auto& path : scenes) {
+    const std::string name = path.stem().string();
+    const Plan plan = derive_plan(load_scene(path.string()));
+    const UnitModel m(plan.cfg);
+    cut += m.config().r_range_bits > 0;
+    per_pixel += m.config().per_pixel_n;
+    if (name == "mixed" || name == "extreme") {
+      EXPECT_GT(m.config().r_range_bits, 0) << name;
+    }
+    if (name == "glossmap" || name == "glossmap-mixed") {
+      EXPECT_TRUE(m.config().per_pixel_n) << name;
+    }
+    if (__builtin_cpu_supports("avx2")) {
+      EXPECT_TRUE(m.batch_uses_avx2()) << name;
+    }
+    expect_batch_equals_scalar(m, batch_inputs(m, 6000, 41), name);
+  }
+  EXPECT_GE(cut, 2);
+  EXPECT_GE(per_pixel, 2);
+}
+
+// Edge configurations of the range cut and of per-pixel n: the widest cut (one
+// q code per R interval), both modes and roundings, n with fraction bits, the
+// slopes wider than 32 bits, coef wider than 32 bits; and ones whose operands
+// do not fit the AVX2 lanes (the scalar block path).
+TEST(UnitModel, BatchEqualsScalarForRangeCutAndPerPixelEdges) {
+  struct Edge {
+    std::string name;
+    UnitConfig cfg;
+    bool avx2;  // whether the AVX2 path serves it (on an AVX2 CPU)
+  };
+  std::vector<Edge> edges;
+  auto with = [](AngleMode mode, fx::Rounding r, int range) {
+    UnitConfig c = config_with_materials(mode, r);
+    c.r_range_bits = range;
+    return c;
+  };
+  edges.push_back({"cut 1", with(AngleMode::chord, fx::Rounding::half_up, 1), true});
+  edges.push_back({"cut 3 dot truncate", with(AngleMode::dot, fx::Rounding::truncate, 3), true});
+  UnitConfig widest = with(AngleMode::chord, fx::Rounding::half_up, 0);
+  widest.r_range_bits = widest.q_frac - widest.r_addr_bits;  // rs = 0: no f_r bits
+  edges.push_back({"widest cut", widest, true});
+  UnitConfig narrow_cut = with(AngleMode::chord, fx::Rounding::half_up, 2);
+  narrow_cut.input_bits = 16;  // q = q_full << 4: an exact left shift
+  edges.push_back({"cut 2 B 16", narrow_cut, true});
+  UnitConfig wide_coef = with(AngleMode::chord, fx::Rounding::half_up, 2);
+  wide_coef.coef_frac = 24;  // coef u36.24
+  edges.push_back({"cut 2 coef u36.24", wide_coef, true});
+  UnitConfig too_wide = with(AngleMode::chord, fx::Rounding::half_up, 2);
+  too_wide.coef_frac = 40;  // coef * y past 63 bits
+  edges.push_back({"cut 2 coef u52.40", too_wide, false});
+
+  auto per_pixel = [](AngleMode mode, fx::Rounding r, int range, int n_int, int n_frac) {
+    UnitConfig c = default_config();
+    c.mode = mode;
+    c.rounding = r;
+    c.r_range_bits = range;
+    c.per_pixel_n = true;
+    c.n_int_bits = n_int;
+    c.n_frac_bits = n_frac;
+    const double top = std::ldexp(1.0, n_int) - 1;
+    c.materials = {{std::min(1e4, top), 5, true, true, 20},  {std::min(500.0, top), 2, true, true, 3},
+                   {100, 2},                                  {std::min(300.0, top), 1, false, true, 10},
+                   {20, 1, false},                            {std::min(9000.0, top), 3, true, true, std::min(4000.0, top / 2)}};
+    return c;
+  };
+  edges.push_back({"per-pixel n u14.0", per_pixel(AngleMode::chord, fx::Rounding::half_up, 0, 14, 0), true});
+  edges.push_back({"per-pixel n u10.0 cut 1", per_pixel(AngleMode::chord, fx::Rounding::half_up, 1, 10, 0), true});
+  edges.push_back({"per-pixel n u24.10 dot truncate",
+                   per_pixel(AngleMode::dot, fx::Rounding::truncate, 2, 14, 10), true});
+  edges.push_back({"per-pixel n u24.16", per_pixel(AngleMode::chord, fx::Rounding::half_up, 0, 8, 16), true});
+  UnitConfig pp_off = per_pixel(AngleMode::chord, fx::Rounding::half_up, 1, 14, 0);
+  pp_off.normalise = false;
+  edges.push_back({"per-pixel n, no normalise stage", pp_off, true});
+  UnitConfig pp_wide = per_pixel(AngleMode::chord, fx::Rounding::half_up, 1, 14, 0);
+  pp_wide.s2_frac = 40;  // s2 u54.40, s2_slope u54.54: w_r's product past the lanes
+  pp_wide.w_frac = 40;
+  edges.push_back({"per-pixel n, s2 u54.40", pp_wide, false});
+  UnitConfig pp_too_wide = per_pixel(AngleMode::chord, fx::Rounding::half_up, 1, 14, 0);
+  pp_too_wide.coef_frac = 40;
+  edges.push_back({"per-pixel n, coef u52.40", pp_too_wide, false});
+
+  for (const Edge& e : edges) {
+    const UnitModel m(e.cfg);
+    if (__builtin_cpu_supports("avx2")) {
+      EXPECT_EQ(m.batch_uses_avx2(), e.avx2) << e.name;
+    }
+    expect_batch_equals_scalar(m, batch_inputs(m, 4000, 43), e.name);
+  }
+}
+
 TEST(UnitModel, TraceScalarAndBatchAgree) {
   const UnitModel m(config_with_materials(AngleMode::chord));
   const auto codes = random_codes(m, 5000, 11);
@@ -377,39 +578,86 @@ TEST(UnitModel, RejectsCodesOutsideTheInputFormatAndBadMaterials) {
   EXPECT_THROW(m.trace(in, 77), DomainError);
 }
 
-// The batch finds a bad code or material wherever it sits (the AVX2 path
-// checks inside its first pass): every position of a 300-sample batch, from
-// odd offsets, every kind of out-of-range value; a good batch never throws.
+// The batch finds a bad code, material or per-pixel n code wherever it sits
+// (the AVX2 path checks inside its passes, before writing): every position of a
+// 300-sample batch, from odd offsets, every kind of out-of-range value, in a
+// unit without and with the R range cut and with per-pixel n; the error names
+// what eval names for that sample. A good batch never throws, and a fixed
+// material's n code is ignored, as eval ignores it.
 TEST(UnitModel, BatchRejectsABadCodeAtEveryPosition) {
-  const UnitModel m(default_config());
-  constexpr std::size_t kN = 300;
-  std::vector<std::int32_t> a[6];
-  std::vector<std::uint16_t> mats(kN);
-  for (std::size_t i = 0; i < kN; ++i) {
-    for (int j = 0; j < 6; ++j) a[j].push_back(static_cast<std::int32_t>((i * 7919 + j * 104729) % (1 << 22)) - (1 << 21));
-    mats[i] = static_cast<std::uint16_t>(i % 4);
-  }
-  std::vector<std::int64_t> y(kN), out(kN);
-  auto batch = [&](std::size_t at) {
-    return InputBatch{a[0].data() + at, a[1].data() + at, a[2].data() + at, a[3].data() + at,
-                      a[4].data() + at, a[5].data() + at, mats.data() + at, kN - at};
-  };
-  for (std::size_t at : {0u, 1u, 3u}) EXPECT_NO_THROW(m.eval_batch(batch(at), y.data(), out.data()));
-  const std::int32_t bad[] = {1 << 23, -(1 << 23) - 1, INT32_MAX, INT32_MIN, (1 << 24), -(1 << 30)};
-  for (std::size_t at : {0u, 1u, 3u})
-    for (std::size_t pos = at; pos < kN; pos += 7) {
-      for (std::int32_t v : bad) {
-        const int comp = static_cast<int>(pos % 6);
-        const std::int32_t keep = a[comp][pos];
-        a[comp][pos] = v;
-        EXPECT_THROW(m.eval_batch(batch(at), y.data(), out.data()), DomainError) << pos << " " << v;
-        a[comp][pos] = keep;
-      }
-      const std::uint16_t keep = mats[pos];
-      mats[pos] = 4;  // four materials
-      EXPECT_THROW(m.eval_batch(batch(at), y.data(), out.data()), DomainError) << pos;
-      mats[pos] = keep;
+  UnitConfig cut = default_config();
+  cut.r_range_bits = 2;
+  UnitConfig pp = default_config();
+  pp.r_range_bits = 1;
+  pp.per_pixel_n = true;
+  pp.n_int_bits = 14;
+  pp.materials = {{1e4, 5, true, true, 20}, {100, 2}, {500, 2, true, true, 3}, {20, 1}};
+  for (const UnitConfig& cfg : {default_config(), cut, pp}) {
+    const UnitModel m(cfg);
+    const std::string label = cfg.per_pixel_n ? "per-pixel" : cfg.r_range_bits ? "range cut" : "default";
+    const auto n_max = static_cast<std::uint32_t>(m.config().n_fmt().max_raw());
+    constexpr std::size_t kN = 300;
+    std::vector<std::int32_t> a[6];
+    std::vector<std::uint16_t> mats(kN);
+    std::vector<std::uint32_t> n(kN);
+    for (std::size_t i = 0; i < kN; ++i) {
+      for (int j = 0; j < 6; ++j) a[j].push_back(static_cast<std::int32_t>((i * 7919 + j * 104729) % (1 << 22)) - (1 << 21));
+      mats[i] = static_cast<std::uint16_t>(i % 4);
+      n[i] = static_cast<std::uint32_t>(i * 7919) % (n_max + 1);
     }
+    std::vector<std::int64_t> y(kN), out(kN);
+    auto batch = [&](std::size_t at) {
+      return InputBatch{a[0].data() + at, a[1].data() + at, a[2].data() + at, a[3].data() + at,
+                        a[4].data() + at, a[5].data() + at, mats.data() + at, kN - at, n.data() + at};
+    };
+    auto codes = [&](std::size_t i) {
+      return InputCodes{a[0][i], a[1][i], a[2][i], a[3][i], a[4][i], a[5][i]};
+    };
+    // The field eval names for sample i ("" for none) and the batch's from at.
+    auto eval_field = [&](std::size_t i) -> std::string {
+      try {
+        m.eval(codes(i), mats[i], n[i]);
+        return "";
+      } catch (const DomainError& e) {
+        return e.field();
+      }
+    };
+    auto batch_field = [&](std::size_t at) -> std::string {
+      try {
+        m.eval_batch(batch(at), y.data(), out.data());
+        return "";
+      } catch (const DomainError& e) {
+        return e.field();
+      }
+    };
+    for (std::size_t at : {0u, 1u, 3u}) EXPECT_EQ(batch_field(at), "") << label;
+    const std::int32_t bad[] = {1 << 23, -(1 << 23) - 1, INT32_MAX, INT32_MIN, (1 << 24), -(1 << 30)};
+    const std::uint32_t bad_n[] = {n_max + 1, std::uint32_t{1} << 24, std::uint32_t{1} << 31,
+                                   std::numeric_limits<std::uint32_t>::max()};
+    for (std::size_t at : {0u, 1u, 3u})
+      for (std::size_t pos = at; pos < kN; ++pos) {
+        for (std::int32_t v : bad) {
+          const int comp = static_cast<int>((pos + static_cast<std::size_t>(v & 7)) % 6);
+          const std::int32_t keep = a[comp][pos];
+          a[comp][pos] = v;
+          const std::string want = eval_field(pos);
+          ASSERT_NE(want, "") << label << " " << pos << " " << v;
+          ASSERT_EQ(batch_field(at), want) << label << " at " << at << " position " << pos << " code " << v;
+          a[comp][pos] = keep;
+        }
+        const std::uint16_t keep = mats[pos];
+        mats[pos] = 4;  // four materials
+        ASSERT_EQ(batch_field(at), "material") << label << " at " << at << " position " << pos;
+        mats[pos] = keep;
+        if (!m.config().per_pixel_n) continue;
+        const std::uint32_t keep_n = n[pos];
+        n[pos] = bad_n[pos % 4];
+        const bool per_pixel = m.materials()[mats[pos]].per_pixel;
+        ASSERT_EQ(eval_field(pos), per_pixel ? "n code" : "") << label << " " << pos;
+        ASSERT_EQ(batch_field(at), per_pixel ? "n code" : "") << label << " at " << at << " position " << pos;
+        n[pos] = keep_n;
+      }
+  }
 }
 
 TEST(UnitModel, NormaliseStageScalesY) {
