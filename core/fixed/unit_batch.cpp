@@ -14,17 +14,36 @@ using namespace detail;
 
 namespace {
 
+// A per-pixel material's s2 and coef from the sample's n code (n_code in the
+// n input's range), as UnitModel::pixel_consts computes them: both products
+// exact in 128 bits (n < 2^24, slopes < 2^62) before their one rounding.
+struct PixelRound {
+  int ps;                     // NF + NI: both slopes carry NI more fraction bits
+  u128 half;                  // 2^(ps-1) (half_up) or 0
+  std::int64_t s2_max, coef_max;
+  std::int64_t s2(std::uint64_t n, std::int64_t slope) const {
+    const u128 v = (n * static_cast<u128>(slope) + half) >> ps;
+    return static_cast<std::int64_t>(std::min(v, static_cast<u128>(s2_max)));
+  }
+  std::int64_t coef(std::uint64_t n, std::int64_t slope, std::int64_t offset) const {
+    const auto v = static_cast<fx::i128>((n * static_cast<u128>(slope) + half) >> ps) + offset;
+    return static_cast<std::int64_t>(std::clamp<fx::i128>(v, 0, coef_max));
+  }
+};
+
 // Stage by stage over blocks of samples: the same stage functions as run(),
 // but each loop's iterations are independent, so the CPU overlaps them.
 // Inlined once with the unit's shape and once with kDefaultShape, whose
-// constants the compiler then folds.
+// constants the compiler then folds; kPerPixel: s2 and coef per sample from
+// the n codes (codes already checked).
+template <bool kPerPixel>
 [[gnu::always_inline]] inline void batch_run(const DatapathShape& K, const std::int64_t* R,
                                              const std::int64_t* C,
-                                             const std::vector<MaterialConsts>& mats,
+                                             const std::vector<MaterialConsts>& mats, const PixelRound& P,
                                              const InputBatch& b, std::size_t base, std::size_t n,
                                              std::int64_t* y, std::int64_t* out) {
   constexpr std::size_t kBlock = 128;
-  std::int64_t q[kBlock], v[kBlock], s2[kBlock];
+  std::int64_t q[kBlock], v[kBlock], s2[kBlock], coef[kBlock];
   int kk[kBlock];
   bool zero[kBlock];
   const std::int32_t *nx = b.nx + base, *ny = b.ny + base, *nz = b.nz + base;
@@ -32,8 +51,15 @@ namespace {
   const std::uint16_t* mi = b.material + base;
   for (std::size_t i = 0; i < n; ++i) {
     const MaterialConsts& m = mats[mi[i]];
-    s2[i] = m.s2;
     kk[i] = m.k;
+    if constexpr (kPerPixel) {
+      const std::uint64_t nc = b.n ? b.n[base + i] : 0;
+      s2[i] = m.per_pixel ? P.s2(nc, m.s2_slope) : m.s2;
+      coef[i] = m.per_pixel && K.normalise ? P.coef(nc, m.coef_slope, m.coef_offset) : m.coef;
+    } else {
+      s2[i] = m.s2;
+      coef[i] = m.coef;
+    }
   }
   for (std::size_t i = 0; i < n; ++i) {
     const std::int64_t qf = stage1(K, nx[i], ny[i], nz[i], hx[i], hy[i], hz[i]);
@@ -59,23 +85,13 @@ namespace {
     y[base + i] = zero[i] ? 0 : stage_y(K, p);
   }
   if (out) {
-    for (std::size_t i = 0; i < n; ++i)
-      out[base + i] = K.normalise ? stage_out(K, mats[mi[i]].coef, y[base + i]) : 0;
+    for (std::size_t i = 0; i < n; ++i) out[base + i] = K.normalise ? stage_out(K, coef[i], y[base + i]) : 0;
   }
 }
 
 }  // namespace
 
 void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* out) const {
-  if (cfg_.per_pixel_n) {  // s2 and coef per sample: one at a time
-    for (std::size_t i = 0; i < b.size; ++i) {
-      const UnitOutput o = eval({b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]}, b.material[i],
-                                b.n ? b.n[i] : 0);
-      y[i] = o.y;
-      if (out) out[i] = o.out;
-    }
-    return;
-  }
   constexpr std::size_t kBlock = 128;
   const std::int64_t* R = r_.entries.data();
   const std::int64_t* C = c_.entries.data();
@@ -84,26 +100,36 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
   const auto span = static_cast<std::uint32_t>(f.max_raw() - f.min_raw());
   const std::size_t nm = mats_.size();
   const bool is_default = shape_ == kDefaultShape;
-  // Throws DomainError at the first bad code or material of [at, at + n).
+  const bool per_pixel = cfg_.per_pixel_n;
+  // n codes are read only for per-pixel materials, as eval reads them.
+  const std::uint32_t* n_codes = per_pixel ? b.n : nullptr;
+  const auto n_max = static_cast<std::uint32_t>(cfg_.n_fmt().max_raw());
+  const PixelRound P{shape_.ps, shape_.half_up ? u128{1} << (shape_.ps - 1) : 0, cfg_.s2_fmt().max_raw(),
+                     cfg_.coef_fmt().max_raw()};
+  // Throws DomainError at the first bad code, material or per-pixel n code of
+  // [at, at + n), each sample's in eval's order (so naming what eval names).
   auto check_block = [&](const InputBatch& bb, std::size_t at, std::size_t cnt) {
     // One unsigned compare per code: (x - lo) > hi - lo iff x is outside [lo, hi]
     // (modulo 2^32: no signed overflow for any code).
     const auto ulo = static_cast<std::uint32_t>(lo32);
     std::uint32_t bad = 0;
     for (std::size_t i = at; i < at + cnt; ++i) {
-      bad |= static_cast<std::uint32_t>(bb.material[i] >= nm);
+      const std::uint16_t mi = bb.material[i];
+      bad |= static_cast<std::uint32_t>(mi >= nm);
       bad |= (static_cast<std::uint32_t>(bb.nx[i]) - ulo > span) |
              (static_cast<std::uint32_t>(bb.ny[i]) - ulo > span) |
              (static_cast<std::uint32_t>(bb.nz[i]) - ulo > span) |
              (static_cast<std::uint32_t>(bb.hx[i]) - ulo > span) |
              (static_cast<std::uint32_t>(bb.hy[i]) - ulo > span) |
              (static_cast<std::uint32_t>(bb.hz[i]) - ulo > span);
+      if (n_codes && nm) bad |= static_cast<std::uint32_t>(mats_[mi < nm ? mi : 0].per_pixel & (n_codes[i] > n_max));
     }
     if (!bad) return;
     for (std::size_t i = at; i < at + cnt; ++i) {
       check_codes({bb.nx[i], bb.ny[i], bb.nz[i], bb.hx[i], bb.hy[i], bb.hz[i]});
       if (bb.material[i] >= nm)
         throw DomainError("material", bb.material[i], "an index below " + std::to_string(nm));
+      if (n_codes) (void)pixel_consts(mats_[bb.material[i]], n_codes[i]);  // throws for a bad n code
     }
   };
   for (std::size_t base = 0; base < b.size; base += kBlock) {
@@ -120,10 +146,12 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
     }
     if (done < n) {
       check_block(b, base + done, n - done);
-      if (is_default)
-        batch_run(kDefaultShape, R, C, mats_, b, base + done, n - done, y, out);
+      if (per_pixel)
+        batch_run<true>(shape_, R, C, mats_, P, b, base + done, n - done, y, out);
+      else if (is_default)
+        batch_run<false>(kDefaultShape, R, C, mats_, P, b, base + done, n - done, y, out);
       else
-        batch_run(shape_, R, C, mats_, b, base + done, n - done, y, out);
+        batch_run<false>(shape_, R, C, mats_, P, b, base + done, n - done, y, out);
     }
   }
 }
