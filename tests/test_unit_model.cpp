@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <random>
 
 #include "domain.hpp"
@@ -206,12 +207,15 @@ TEST(UnitModel, BatchEqualsScalarInEveryConfiguration) {
   narrow.input_bits = 16;  // q_full has fewer fraction bits than q: exact left shift
   cfgs.push_back(narrow);
   UnitConfig wide_coef = config_with_materials(AngleMode::chord);
-  wide_coef.coef_frac = 24;  // coef u36.24: too wide for the AVX2 lanes
+  wide_coef.coef_frac = 24;  // coef u36.24: the AVX2 path multiplies y by its two halves
   cfgs.push_back(wide_coef);
+  UnitConfig wide_r = config_with_materials(AngleMode::chord);
+  wide_r.r_frac = 34;  // R entries u35.34: too wide for the AVX2 lanes
+  cfgs.push_back(wide_r);
   for (const UnitConfig& c : cfgs) {
     const UnitModel m(c);
     if (__builtin_cpu_supports("avx2")) {
-      EXPECT_EQ(m.batch_uses_avx2(), c.coef_frac == 20) << name(c.mode);
+      EXPECT_EQ(m.batch_uses_avx2(), c.r_frac != 34) << name(c.mode) << " r_frac " << c.r_frac;
     }
     const auto codes = random_codes(m, 1003, 21);
     std::vector<std::int32_t> a[6];
@@ -295,16 +299,19 @@ struct BatchInputs {
 };
 
 // Random and corner codes (random_codes, then extreme, zero and unit codes in
-// every component) over every material; per-pixel n codes random in the n
+// every component; with few_corners the extreme and zero codes only) over
+// every material; per-pixel n codes random in the n
 // input's range with its ends and their neighbours; a fixed material's n (which
 // the unit ignores) anything, out of range too.
-BatchInputs batch_inputs(const UnitModel& m, std::size_t count, std::uint64_t seed) {
+BatchInputs batch_inputs(const UnitModel& m, std::size_t count, std::uint64_t seed, bool few_corners = false) {
   std::vector<InputCodes> codes = random_codes(m, count, seed);
   const fx::Format f = m.config().input_fmt();
-  const std::int64_t v[5] = {f.min_raw(), -1, 0, 1, f.max_raw()};
-  for (int i = 0; i < 5 * 5 * 5 * 5 * 5 * 5; ++i) {
+  const std::vector<std::int64_t> v = few_corners ? std::vector<std::int64_t>{f.min_raw(), 0, f.max_raw()}
+                                                  : std::vector<std::int64_t>{f.min_raw(), -1, 0, 1, f.max_raw()};
+  const int nv = static_cast<int>(v.size());
+  for (int i = 0; i < nv * nv * nv * nv * nv * nv; ++i) {
     InputCodes c;
-    for (int j = 0, r = i; j < 6; ++j, r /= 5) c[j] = v[r % 5];
+    for (int j = 0, r = i; j < 6; ++j, r /= nv) c[j] = v[static_cast<std::size_t>(r % nv)];
     codes.push_back(c);
   }
   const auto n_max = static_cast<std::uint32_t>(m.config().n_fmt().max_raw());
@@ -399,8 +406,9 @@ TEST(UnitModel, BatchEqualsScalarForTheScenePlans) {
 
 // Edge configurations of the range cut and of per-pixel n: the widest cut (one
 // q code per R interval), both modes and roundings, n with fraction bits, the
-// slopes wider than 32 bits, coef wider than 32 bits; and ones whose operands
-// do not fit the AVX2 lanes (the scalar block path).
+// slopes wider than 32 bits, w_r's shift past 32, coef wider than 32 bits
+// (coef * y past 63 bits, its shift below and past 32); and ones whose
+// operands do not fit the AVX2 lanes (the scalar block path).
 TEST(UnitModel, BatchEqualsScalarForRangeCutAndPerPixelEdges) {
   struct Edge {
     std::string name;
@@ -424,9 +432,20 @@ TEST(UnitModel, BatchEqualsScalarForRangeCutAndPerPixelEdges) {
   UnitConfig wide_coef = with(AngleMode::chord, fx::Rounding::half_up, 2);
   wide_coef.coef_frac = 24;  // coef u36.24
   edges.push_back({"cut 2 coef u36.24", wide_coef, true});
-  UnitConfig too_wide = with(AngleMode::chord, fx::Rounding::half_up, 2);
-  too_wide.coef_frac = 40;  // coef * y past 63 bits
-  edges.push_back({"cut 2 coef u52.40", too_wide, false});
+  UnitConfig wider_coef = with(AngleMode::chord, fx::Rounding::half_up, 2);
+  wider_coef.coef_frac = 40;  // coef u52.40: coef * y past 63 bits, shifted by 40
+  edges.push_back({"cut 2 coef u52.40", wider_coef, true});
+  UnitConfig wide_out = with(AngleMode::dot, fx::Rounding::truncate, 0);
+  wide_out.coef_frac = 40;
+  wide_out.out_frac = 40;  // out u52.40: coef * y past 63 bits, shifted by 16
+  edges.push_back({"coef u52.40 out u52.40 dot truncate", wide_out, true});
+  UnitConfig wide_w = with(AngleMode::chord, fx::Rounding::half_up, 1);
+  wide_w.s2_frac = 30;  // s2 u44.30: w_r = rnd(s2 theta2, 36), both high dwords non-zero
+  wide_w.w_frac = 28;
+  edges.push_back({"cut 1 w_r shift 36", wide_w, true});
+  UnitConfig wide_r = with(AngleMode::chord, fx::Rounding::half_up, 2);
+  wide_r.r_frac = 34;  // R entries past 32 bits
+  edges.push_back({"cut 2 r u35.34", wide_r, false});
 
   auto per_pixel = [](AngleMode mode, fx::Rounding r, int range, int n_int, int n_frac) {
     UnitConfig c = default_config();
@@ -451,12 +470,15 @@ TEST(UnitModel, BatchEqualsScalarForRangeCutAndPerPixelEdges) {
   pp_off.normalise = false;
   edges.push_back({"per-pixel n, no normalise stage", pp_off, true});
   UnitConfig pp_wide = per_pixel(AngleMode::chord, fx::Rounding::half_up, 1, 14, 0);
-  pp_wide.s2_frac = 40;  // s2 u54.40, s2_slope u54.54: w_r's product past the lanes
+  pp_wide.s2_frac = 40;  // s2 u54.40, s2_slope u54.54; w_r = rnd(s2 theta2, 34)
   pp_wide.w_frac = 40;
-  edges.push_back({"per-pixel n, s2 u54.40", pp_wide, false});
-  UnitConfig pp_too_wide = per_pixel(AngleMode::chord, fx::Rounding::half_up, 1, 14, 0);
-  pp_too_wide.coef_frac = 40;
-  edges.push_back({"per-pixel n, coef u52.40", pp_too_wide, false});
+  edges.push_back({"per-pixel n, s2 u54.40", pp_wide, true});
+  UnitConfig pp_wide_coef = per_pixel(AngleMode::chord, fx::Rounding::half_up, 1, 14, 0);
+  pp_wide_coef.coef_frac = 40;  // coef u52.40, coef_slope u54.54
+  edges.push_back({"per-pixel n, coef u52.40", pp_wide_coef, true});
+  UnitConfig pp_wide_r = per_pixel(AngleMode::chord, fx::Rounding::half_up, 1, 14, 0);
+  pp_wide_r.r_frac = 34;
+  edges.push_back({"per-pixel n, r u35.34", pp_wide_r, false});
 
   for (const Edge& e : edges) {
     const UnitModel m(e.cfg);
@@ -464,6 +486,82 @@ TEST(UnitModel, BatchEqualsScalarForRangeCutAndPerPixelEdges) {
       EXPECT_EQ(m.batch_uses_avx2(), e.avx2) << e.name;
     }
     expect_batch_equals_scalar(m, batch_inputs(m, 4000, 43), e.name);
+  }
+}
+
+// Random valid configurations, widths drawn around those a plan picks (the
+// range cut and per-pixel n in many of them): batch against eval bit for
+// bit, wherever simd_fits() lets the AVX2 path serve the unit and wherever it
+// does not.
+TEST(UnitModel, BatchEqualsScalarForRandomConfigurations) {
+  std::mt19937_64 g(2024);
+  auto ri = [&](int lo, int hi) { return lo + static_cast<int>(g() % static_cast<unsigned>(hi - lo + 1)); };
+  int built = 0, avx2 = 0, avx2_cut = 0, avx2_pp = 0;
+  for (int r = 0; r < 150; ++r) {
+    UnitConfig c;
+    c.input_bits = ri(8, 30);
+    c.mode = g() % 3 ? AngleMode::chord : AngleMode::dot;
+    const int f = ri(8, 30);  // the precision carried, as sized_config() calls it
+    c.s2_int = ri(4, 15);
+    c.n_max = std::min(std::ldexp(1.0, c.s2_int) / 0.96, 1e5);
+    c.w_frac = f + ri(-3, 3);
+    c.theta2_frac = f + c.s2_int + ri(-4, 4);
+    c.q_frac = std::clamp(c.theta2_frac + ri(-3, 3), 8, 58);
+    c.r_frac = f + ri(0, 4);
+    c.s2_frac = f + ri(0, 6);
+    c.c_frac = std::min(30, f + ri(-2, 2));
+    c.y_frac = std::max(1, c.c_frac - ri(0, 6));
+    c.r_addr_bits = ri(2, 12);
+    c.r_range_bits = g() % 3 ? std::min(ri(0, 14), c.q_frac - c.r_addr_bits) : 0;
+    c.c_addr_bits = ri(4, 12);
+    c.k_max = ri(1, 8);
+    c.normalise = g() % 4 != 0;
+    c.coef_int = ri(6, 18);
+    c.coef_frac = ri(4, std::min(44, 62 - c.coef_int));
+    c.out_frac = g() % 4 ? std::max(1, c.y_frac - ri(0, 4)) : std::min(c.y_frac + c.coef_frac, 62 - c.coef_int);
+    c.rounding = g() % 3 ? fx::Rounding::half_up : fx::Rounding::truncate;
+    c.per_pixel_n = g() % 2;
+    c.n_int_bits = ri(5, 17);
+    c.n_frac_bits = ri(0, 24 - c.n_int_bits);
+    const double n_top = std::min(c.n_max, std::ldexp(1.0, c.n_int_bits) - 1);
+    for (int i = 0; i < 6; ++i) {
+      const int k = ri(1, c.k_max);
+      const double lo = k / 0.95 + 1;
+      if (lo >= n_top) continue;
+      MaterialSpec s{lo + (n_top - lo) * std::ldexp(static_cast<double>(g() >> 11), -53), k, g() % 4 != 0};
+      if (c.per_pixel_n && g() % 2) {
+        s.per_pixel = true;
+        s.n_lo = lo + (s.n - lo) * 0.3;
+        if (!(s.n_lo < s.n)) continue;
+      }
+      c.materials.push_back(s);
+    }
+    if (c.materials.empty()) continue;
+    std::optional<UnitModel> m;
+    try {
+      m.emplace(c);
+    } catch (const DomainError&) {  // widths that do not make a unit
+      continue;
+    }
+    ++built;
+    avx2 += m->batch_uses_avx2();
+    avx2_cut += m->batch_uses_avx2() && c.r_range_bits > 0;
+    avx2_pp += m->batch_uses_avx2() && c.per_pixel_n;
+    const std::string label = "random configuration " + std::to_string(r) + "\n" + c.describe();
+    const BatchInputs in = batch_inputs(*m, 1000, 100 + static_cast<std::uint64_t>(r), true);
+    std::vector<std::int64_t> y(in.codes.size()), out(in.codes.size());
+    m->eval_batch(in.at(0, in.codes.size()), y.data(), out.data());
+    for (std::size_t i = 0; i < in.codes.size(); ++i) {
+      const UnitOutput o = m->eval(in.codes[i], in.mats[i], in.n[i]);
+      ASSERT_EQ(y[i], o.y) << label << "sample " << i << "\n" << to_string(m->trace(in.codes[i], in.mats[i], in.n[i]));
+      ASSERT_EQ(out[i], o.out) << label << "sample " << i;
+    }
+  }
+  EXPECT_GE(built, 100);
+  if (__builtin_cpu_supports("avx2")) {
+    EXPECT_GE(avx2, 50);
+    EXPECT_GE(avx2_cut, 25);
+    EXPECT_GE(avx2_pp, 25);
   }
 }
 

@@ -20,29 +20,50 @@ namespace {
 // where only the low dword is read next), every compare is a sign test, and
 // from the C look-up on two groups of four share dword-wide ops.
 //   Q = q 2^a with a = 32 - ts:  theta2 = Qh r + hi32(Ql r + t_half 2^a)
-//   R pair {R[i] (high), (R[i+1] - R[i]) 2^(32-rs-a) (low)}, fr 2^a = Q & ..:
+//   R pair {R[i] (high), (R[i+1] - R[i]) 2^(32-rs-a+t) (low)}, fr 2^(a-t) =
+//       (Q >> t) & ..  with t = max(0, rs + a - 32) (f_r's bits in one dword):
 //       r = hi32(R[i] 2^32 + lo fr_a + r_half 2^(32-rs))
 //   material {k flags (top k_max - 1 bits), s2 2^b (low)} with b = 32 - ws:
 //       w_r = sh th 2^32 + sh tl + sl th + hi32(sl tl + w_half 2^b)
-//   C pair {C[i] (high), (C[i+1] - C[i]) 2^(32-cs) (low, signed)}:
-//       c_i = hi32(C[i] 2^32 + lo f_c + c_half 2^(32-cs))
+//     or, for ws = 32 + u > 32 (b = 0; w_half is a multiple of 2^32):
+//       w_r = sh th 2^(32-u) + (sh tl + sl th + w_half 2^-32 + hi32(sl tl)) >> u
+//   C pair {C[i] (high), (C[i] - C[i+1]) 2^(32-cs) (low; C never rises)}:
+//       c_i = hi32(C[i] 2^32 + c_half 2^(32-cs) - lo f_c)
 // Bit j of the k flags, from the top, is set when j + 2 <= k: the power
 // stage multiplies by 1.0 (exact) instead of c once j > k; it is unrolled
 // per k_max (template), and the default kernel has its own instance with
-// its constants folded. The input check is part of pass 1. simd_fits()
-// checks, once per configuration, that every operand fits these lanes, so
-// that no result differs from the scalar path (test_unit_model checks it).
+// its constants folded. The input check is part of pass 1.
+// The R range cut: Q is clamped to q_lim 2^a instead of q_max 2^a, and the
+// sign of q_lim 2^a - Q (q past the table: output 0) joins t_le0's flag; the
+// R index then never passes q_lim's interval.
+// Per-pixel n (its own instances): pass 2 adds rnd(n s2_slope, ps), clamped
+// to s2's range, into the material word's s2 field (0 for a per-pixel
+// material; a fixed material's slope is 0, so its s2 stays), and pass 3
+// computes coef = clamp(rnd(n coef_slope, ps) + offset) the same way; n < 2^24
+// times a slope of up to 32 bits is one vpmuludq, a wider slope (up to 62
+// bits) adds its high dword's product shifted by 32 - ps (exact: ps < 32).
+// The per-pixel flag (bit 63 of the s2 slope) masks the n check, done in
+// pass 2 before anything is written. A coef wider than 32 bits multiplies y
+// in two halves, ch y 2^32 + cl y, rounded like w_r: for os <= 32,
+// ch y 2^(32-os) + (cl y + o_half) >> os, else (ch y + o_half 2^-32 +
+// hi32(cl y)) >> (os - 32). simd_fits() checks, once per configuration, that
+// every operand fits these lanes, so that no result differs from the
+// scalar path (test_unit_model checks it).
 struct SimdShape {
   int a = 0, b = 0;  // the scalings of q and s2
+  int t = 0;         // Q's shift before f_r is masked
 };
-constexpr SimdShape simd_shape(const DatapathShape& K) { return {32 - K.ts, 32 - K.ws}; }
+constexpr SimdShape simd_shape(const DatapathShape& K) {
+  const int a = 32 - K.ts;
+  return {a, K.ws <= 32 ? 32 - K.ws : 0, K.rs + a > 32 ? K.rs + a - 32 : 0};
+}
 
 bool simd_fits(const DatapathShape& K, const UnitConfig& c, const Table& r, const Table& ct) {
   if (!__builtin_cpu_supports("avx2")) return false;
   using U = unsigned __int128;
   const U two32 = U{1} << 32, two62 = U{1} << 62;
   const SimdShape S = simd_shape(K);
-  if (K.ts > 32 || K.ws > 32 || K.ws < 1 || K.rs + S.a > 32 || K.cs > 31 || K.cs < 1) return false;
+  if (K.ts > 32 || K.ws < 1 || K.rs > 32 || K.cs > 32 || K.cs < 1) return false;
   if (K.qs - S.a < -62 || K.qs - S.a > 62 || K.k_max < 1 || K.k_max > 16) return false;
   if (c.input_bits > 30 || K.two >= (std::int64_t{1} << 61)) return false;  // q_full, d in the lanes
   // The input check of pass 1: code - min_raw within 2^B - 1 for every code.
@@ -50,13 +71,21 @@ bool simd_fits(const DatapathShape& K, const UnitConfig& c, const Table& r, cons
   if (inf.min_raw() != -(std::int64_t{1} << (c.input_bits - 1)) ||
       inf.max_raw() != (std::int64_t{1} << (c.input_bits - 1)) - 1)
     return false;
-  const U qmax = static_cast<U>(K.q_max) << S.a;
+  // Q = q 2^a before its clamp, from the largest q_full of valid codes (chord:
+  // |d| <= 2^B - 1; dot: p >= -3 2^F (2^F - 1)), and after it (q_lim: the R
+  // table's range): both below 2^62, so that q_lim 2^a - Q has the right sign.
+  const U f1 = U{1} << (c.input_bits - 1), d1 = (U{1} << c.input_bits) - 1;
+  const U qfull_max = K.chord ? 3 * d1 * d1 : static_cast<U>(K.two) + 6 * f1 * (f1 - 1);
+  const U qr_max = qfull_max + static_cast<U>(K.q_half);
+  const int q_shift = K.qs - S.a;
+  if ((q_shift >= 0 ? qr_max >> q_shift : qr_max << -q_shift) >= two62) return false;
+  const U qmax = static_cast<U>(K.q_lim) << S.a;
   if (qmax >= two62) return false;
   std::int64_t rmax = 0;
   for (std::size_t i = 0; i < r.entries.size(); ++i) {
     if (r.entries[i] < 0 || r.entries[i] >= (std::int64_t{1} << 32)) return false;
     if (i && (r.entries[i] < r.entries[i - 1] ||
-              static_cast<U>(r.entries[i] - r.entries[i - 1]) << (32 - K.rs - S.a) >= two32))
+              static_cast<U>(r.entries[i] - r.entries[i - 1]) << (32 - K.rs - S.a + S.t) >= two32))
       return false;
     rmax = std::max(rmax, r.entries[i]);
   }
@@ -65,17 +94,33 @@ bool simd_fits(const DatapathShape& K, const UnitConfig& c, const Table& r, cons
   if (tmax > static_cast<U>(K.t_max)) return false;
   const U s2max = (U{1} << (c.s2_int + c.s2_frac)) << S.b;
   if (s2max >= (U{1} << (64 - std::max(K.k_max - 1, 2)))) return false;
-  if ((s2max >> 32) * (tmax >> 32) >= two32) return false;                // sh th
-  if ((s2max >> 32) * two32 + two32 * ((tmax >> 32) + 1) >= U{1} << 64) return false;  // sh tl + sl th
-  if ((s2max * (tmax + 1)) >> 32 >= two62 || static_cast<U>(K.w_cut) >= two62) return false;  // w_r
+  if (K.ws > 32) {  // sh tl + sl th + w_half 2^-32 + hi32(sl tl) in 64 bits; w_r < 2^62
+    if (two32 * (((s2max - 1) >> 32) + (tmax >> 32) + 2) >= U{1} << 64) return false;
+    if (((s2max - 1) * tmax + K.w_half) >> K.ws >= two62 || static_cast<U>(K.w_cut) >= two62) return false;
+  } else {
+    if ((s2max >> 32) * (tmax >> 32) >= two32) return false;                // sh th
+    if ((s2max >> 32) * two32 + two32 * ((tmax >> 32) + 1) >= U{1} << 64) return false;  // sh tl + sl th
+    if ((s2max * (tmax + 1)) >> 32 >= two62 || static_cast<U>(K.w_cut) >= two62) return false;  // w_r
+  }
   for (std::size_t i = 0; i < ct.entries.size(); ++i) {
     if (ct.entries[i] < -(std::int64_t{1} << 31) || ct.entries[i] >= (std::int64_t{1} << 31)) return false;
-    if (i && std::abs(ct.entries[i] - ct.entries[i - 1]) >= (std::int64_t{1} << (31 - (32 - K.cs))))
+    // C never rises (cos(sqrt(w)) up to w_cut), its steps times 2^(32-cs) in an unsigned dword.
+    if (i && (ct.entries[i] > ct.entries[i - 1] || ct.entries[i - 1] - ct.entries[i] >= (std::int64_t{1} << K.cs)))
       return false;
   }
   if (*std::max_element(ct.entries.begin(), ct.entries.end()) > K.one) return false;  // c <= 1.0 unclamped
   if (c.c_frac > 30 || c.y_frac > 31) return false;  // c, p, y in one dword; 1.0 < 2^31
-  if (c.coef_int + c.coef_frac > 32 || K.os > 63) return false;
+  // out before its saturation below 2^63 (coef in one or two dwords, y in
+  // one); a per-pixel coef's offset (|offset| < 2^(KI+KF)) plus
+  // rnd(n coef_slope) < 2^60 below 2^63 too.
+  if (K.coef_w > 62 || K.os > 63) return false;
+  if ((((U{1} << K.coef_w) - 1) * (U{1} << c.y_frac) + K.o_half) >> K.os >= U{1} << 63) return false;
+  if (K.per_pixel_n) {
+    // n < 2^ps <= 2^24 in the low dword; rnd(n slope, ps) < 2^(slope width)
+    // (s2: <= 62 bits, compared with s2's largest code by a sign).
+    if (K.ps < 1 || K.ps > 31) return false;
+    if (c.s2_slope_fmt().width > 62 || c.coef_slope_fmt().width > 60) return false;
+  }
   return true;
 }
 
@@ -106,11 +151,11 @@ LFX_AVX2 inline __m256i lookup4(const long long* t, __m256i idx) {
 // them (before any material look-up) as it loads the codes.
 // kDefault: the kernel is kDefaultShape (k_max 5), whose shifts and
 // constants the compiler then folds (immediate shifts, fewer live registers).
-template <int kKMax, bool kDefault>
+template <int kKMax, bool kDefault, bool kPerPixel>
 LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::size_t base, std::size_t n,
                          std::int64_t* y, std::int64_t* out) {
   const DatapathShape& K = kDefault ? kDefaultShape : *A.K;
-  const SimdShape S = kDefault ? simd_shape(kDefaultShape) : SimdShape{A.a, A.b};
+  const SimdShape S = kDefault ? simd_shape(kDefaultShape) : SimdShape{A.a, A.b, A.t};
   const long long *Rp = A.R, *Cp = A.C, *matp = A.mat, *coefp = A.coef;
   const std::size_t n_mat = A.n_mat;
   const __m256i zero = _mm256_setzero_si256();
@@ -119,17 +164,25 @@ LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::siz
   __m256i zero_b = zero;
   __asm__("" : "+x"(zero_b));
   const __m256i two = set1(K.two), q_half = set1(K.q_half);
-  const __m256i q_low = set1(~((std::int64_t{1} << S.a) - 1)), q_max = set1(K.q_max << S.a);
+  // Q's clamp: q_lim (the R table's range; q_max without the range cut).
+  const __m256i q_low = set1(~((std::int64_t{1} << S.a) - 1)), q_lim = set1(K.q_lim << S.a);
+  const bool range_cut = K.q_lim != K.q_max;
   const int q_shift = K.qs - S.a, r_shift = K.rs + S.a;
-  const __m256i r_mask = set1((std::int64_t{1} << r_shift) - 1);
+  const __m256i r_mask = set1((std::int64_t{1} << (r_shift - S.t)) - 1);
+  const bool w_wide = K.ws > 32;
   const __m256i r_half = set1(K.r_half << (32 - K.rs)), hi_mask = set1(~std::int64_t{0xffffffff});
   const __m256i t_half = set1(static_cast<std::int64_t>(K.t_half << S.a));
-  const __m256i w_half = set1(static_cast<std::int64_t>(K.w_half << S.b)), w_cut = set1(K.w_cut);
+  // w's rounding constant: w_half 2^b, or w_half 2^-32 for ws > 32 (then b = 0).
+  const __m256i w_half = set1(static_cast<std::int64_t>(K.ws > 32 ? K.w_half >> 32 : K.w_half << S.b));
+  const __m256i w_cut = set1(K.w_cut);
   const __m256i sh_mask = set1(K.k_max > 1 ? (std::int64_t{1} << (33 - K.k_max)) - 1 : 0xffffffff);
   const __m256i c_mask = set1(K.c_mask), c_half = set1(K.c_half << (32 - K.cs));
   const __m256i one32 = _mm256_set1_epi32(static_cast<std::int32_t>(K.one));
   const __m256i p_half = set1(K.p_half), y_half = set1(K.y_half), low32 = set1(0xffffffff);
   const __m256i o_half = set1(static_cast<std::int64_t>(K.o_half)), o_max = set1(K.o_max);
+  const bool coef_wide = K.coef_w > 32;  // coef * y in two halves
+  const __m256i o_half_hi = set1(static_cast<std::int64_t>(K.o_half >> 32));  // os > 32: a multiple of 2^32
+  const __m256i coef_top = set1(static_cast<std::int64_t>((std::uint64_t{1} << K.coef_w) - 1));
   // Three passes over the block (stages 1-2, 3-4, 5), each with short
   // dependency chains, so that many independent groups are in flight. Eight
   // samples enter as 32-bit lanes: group 2g holds the even samples of the
@@ -181,45 +234,82 @@ LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::siz
     for (int e = 0; e < 2; ++e) {
       const std::size_t j = 2 * g + e;
       const __m256i qf = QF[e];
-      // Sign set while the sample is not behind (t_le0).
-      const __m256i front = _mm256_sub_epi64(qf, two);
-      // Q = q 2^a (q's rounding, then a zero bits), saturated.
+      // Sign set while the sample is not behind (t_le0) nor, with the range
+      // cut, past the R table (q_hi).
+      __m256i front = _mm256_sub_epi64(qf, two);
+      // Q = q 2^a (q's rounding, then a zero bits), saturated (q_max) and
+      // clamped to the R table's range (q_lim <= q_max): the sign of
+      // q_lim 2^a - Q is set exactly when q > q_lim.
       const __m256i qr = _mm256_add_epi64(qf, q_half);
       __m256i Q = _mm256_and_si256(q_shift >= 0 ? srl(qr, q_shift) : sll(qr, -q_shift), q_low);
-      Q = sel_neg(Q, q_max, _mm256_sub_epi64(q_max, Q));
+      const __m256i past = _mm256_sub_epi64(q_lim, Q);
+      Q = sel_neg(Q, q_lim, past);
+      if (range_cut) front = _mm256_andnot_si256(past, front);
       // Stage 2.
       const __m256i rp = lookup4(Rp, _mm256_and_si256(srl(Q, r_shift), ri_mask));
       const __m256i rv = _mm256_add_epi64(_mm256_and_si256(rp, hi_mask),
-                                          _mm256_add_epi64(_mm256_mul_epu32(rp, _mm256_and_si256(Q, r_mask)), r_half));
+                                          _mm256_add_epi64(_mm256_mul_epu32(rp, _mm256_and_si256(S.t ? srl(Q, S.t) : Q, r_mask)), r_half));
       const __m256i r = hi_both(rv);
       const __m256i th = _mm256_add_epi64(_mm256_mul_epu32(hi_both(Q), r), hi32(_mm256_add_epi64(_mm256_mul_epu32(Q, r), t_half)));
-      TH[j] = _mm256_or_si256(th, _mm256_andnot_si256(front, sign));  // theta2, and t_le0 as the sign bit
+      TH[j] = _mm256_or_si256(th, _mm256_andnot_si256(front, sign));  // theta2, and t_le0 | q_hi as the sign bit
     }
   }
   if (!_mm256_testz_si256(acc, _mm256_set1_epi32(static_cast<std::int32_t>(A.code_bad_bits))) || n_mat == 0 ||
       !_mm_testz_si128(_mm_subs_epu16(macc, _mm_set1_epi16(static_cast<short>(n_mat - 1))), _mm_set1_epi16(-1)))
     return false;
+  // Per-pixel n: sign set where a per-pixel material's n code is past n_max.
+  __m256i n_bad = zero;
+  const __m256i n_max = set1(A.n_max), ps_half = set1(A.ps_half), low31 = set1(0x7fffffff);
+  const __m256i s2_top = set1(static_cast<std::int64_t>((std::uint64_t{1} << (K.s2_w)) - 1));
+  // n codes of group e (even or odd samples) zero-extended in 64-bit lanes.
+  auto n_group = [&](std::size_t at, int e) LFX_AVX2 __attribute__((always_inline)) {
+    if (!b.n) return zero;
+    const __m256i v = ld8(reinterpret_cast<const std::int32_t*>(b.n + at));
+    return e ? hi32(v) : _mm256_and_si256(v, low32);
+  };
+  // rnd(n slope, ps): the low dword's product, plus the high dword's (bit 63,
+  // a flag, masked) shifted into place when the slope is wider.
+  auto n_times = [&](__m256i n, __m256i slope, bool wide) LFX_AVX2 __attribute__((always_inline)) {
+    __m256i v = srl(_mm256_add_epi64(_mm256_mul_epu32(n, slope), ps_half), K.ps);
+    if (wide) v = _mm256_add_epi64(v, sll(_mm256_mul_epu32(n, _mm256_and_si256(hi32(slope), low31)), 32 - K.ps));
+    return v;
+  };
+  const long long *s2sp = A.s2_slope, *cslp = A.coef_slope;
   for (std::size_t g = 0; g < steps / 2; ++g) {
     __m256i CVs[2], MH[2], OK[2];
     for (int e = 0; e < 2; ++e) {
     const std::size_t j = 2 * g + e;
     const std::uint16_t* mi = b.material + base + 8 * g + e;  // every other sample
-    const __m256i mat = _mm256_set_epi64x(matp[mi[6]], matp[mi[4]], matp[mi[2]], matp[mi[0]]);
+    __m256i mat = _mm256_set_epi64x(matp[mi[6]], matp[mi[4]], matp[mi[2]], matp[mi[0]]);
+    if constexpr (kPerPixel) {
+      const __m256i sl = _mm256_set_epi64x(s2sp[mi[6]], s2sp[mi[4]], s2sp[mi[2]], s2sp[mi[0]]);
+      const __m256i nv = n_group(base + 8 * g, e);
+      n_bad = _mm256_or_si256(n_bad, _mm256_and_si256(_mm256_sub_epi64(n_max, nv), sl));
+      __m256i s2 = n_times(nv, sl, A.s2_slope_wide);
+      s2 = sel_neg(s2, s2_top, _mm256_sub_epi64(s2_top, s2));
+      mat = _mm256_add_epi64(mat, sll(s2, S.b));
+    }
     // Stage 3.
     const __m256i th = _mm256_andnot_si256(sign, TH[j]);
     const __m256i mhi = hi_both(mat);  // the k flags at the top of both dwords
     const __m256i thh = hi_both(th), sh = _mm256_and_si256(mhi, sh_mask);
-    const __m256i H = _mm256_mul_epu32(sh, thh);
     const __m256i M = _mm256_add_epi64(_mm256_mul_epu32(sh, th), _mm256_mul_epu32(mat, thh));
-    const __m256i wr = _mm256_add_epi64(_mm256_add_epi64(_mm256_bslli_epi128(H, 4), M),
-                                        hi32(_mm256_add_epi64(_mm256_mul_epu32(mat, th), w_half)));
+    __m256i wr;
+    if (w_wide) {
+      const __m256i L = _mm256_add_epi64(_mm256_add_epi64(M, w_half), hi32(_mm256_mul_epu32(mat, th)));
+      wr = _mm256_add_epi64(sll(_mm256_mul_epu32(sh, thh), 64 - K.ws), srl(L, K.ws - 32));
+    } else {
+      const __m256i H = _mm256_mul_epu32(sh, thh);
+      wr = _mm256_add_epi64(_mm256_add_epi64(_mm256_bslli_epi128(H, 4), M),
+                            hi32(_mm256_add_epi64(_mm256_mul_epu32(mat, th), w_half)));
+    }
     const __m256i live = _mm256_sub_epi64(wr, w_cut);  // sign set: not cut
     OK[e] = _mm256_andnot_si256(TH[j], live);  // sign set: neither behind nor cut
     const __m256i w = sel_neg(zero_b, wr, live);
     // Stage 4 up to the interpolation: c_i in the high dword.
     const __m256i cp = lookup4(Cp, srl(w, K.cs));
-    CVs[e] = _mm256_add_epi64(_mm256_and_si256(cp, hi_mask),
-                              _mm256_add_epi64(_mm256_mul_epi32(cp, _mm256_and_si256(w, c_mask)), c_half));
+    CVs[e] = _mm256_sub_epi64(_mm256_add_epi64(_mm256_and_si256(cp, hi_mask), c_half),
+                              _mm256_mul_epu32(cp, _mm256_and_si256(w, c_mask)));
     MH[e] = mhi;
     }
     // Both groups side by side as dwords, {even group's, odd group's} in each
@@ -233,6 +323,7 @@ LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::siz
     CC[g] = _mm256_max_epi32(cc, zero);
     KF[g] = _mm256_blend_epi32(MH[0], MH[1], 0xaa);
   }
+  if (kPerPixel && _mm256_movemask_pd(_mm256_castsi256_pd(n_bad))) return false;
   // Even and odd lanes back in sample order: {0 2 4 6}, {1 3 5 7} -> {0 1 2 3}, {4 5 6 7}.
   auto store8 = [&](std::int64_t* dst, __m256i ev, __m256i od) LFX_AVX2 __attribute__((always_inline)) {
     const __m256i lo = _mm256_unpacklo_epi64(ev, od), hi = _mm256_unpackhi_epi64(ev, od);
@@ -270,8 +361,22 @@ LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::siz
       if (K.normalise) {
         for (int e = 0; e < 2; ++e) {
           const std::uint16_t* mi = b.material + at + e;
-          const __m256i cf = _mm256_set_epi64x(coefp[mi[6]], coefp[mi[4]], coefp[mi[2]], coefp[mi[0]]);
-          const __m256i o = srl(_mm256_add_epi64(_mm256_mul_epu32(cf, YY[e]), o_half), K.os);
+          __m256i cf = _mm256_set_epi64x(coefp[mi[6]], coefp[mi[4]], coefp[mi[2]], coefp[mi[0]]);
+          if constexpr (kPerPixel) {  // coef = clamp(rnd(n coef_slope) + offset, 0, coef's largest)
+            const __m256i sl = _mm256_set_epi64x(cslp[mi[6]], cslp[mi[4]], cslp[mi[2]], cslp[mi[0]]);
+            __m256i cv = _mm256_add_epi64(n_times(n_group(at, e), sl, A.coef_slope_wide), cf);
+            cv = sel_neg(cv, zero, cv);
+            cf = sel_neg(cv, coef_top, _mm256_sub_epi64(coef_top, cv));
+          }
+          const __m256i lo = _mm256_mul_epu32(cf, YY[e]);
+          __m256i o;
+          if (!coef_wide) {
+            o = srl(_mm256_add_epi64(lo, o_half), K.os);
+          } else {
+            const __m256i hi = _mm256_mul_epu32(hi32(cf), YY[e]);
+            o = K.os <= 32 ? _mm256_add_epi64(sll(hi, 32 - K.os), srl(_mm256_add_epi64(lo, o_half), K.os))
+                           : srl(_mm256_add_epi64(_mm256_add_epi64(hi, o_half_hi), hi32(lo)), K.os - 32);
+          }
           O[e] = sel_neg(o, o_max, _mm256_sub_epi64(o_max, o));
         }
       }
@@ -283,9 +388,10 @@ LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::siz
 
 // batch_avx2 for a k_max of 1..16 (simd_fits() checks the range).
 template <int... I>
-Avx2Batch::Fn batch_avx2_pick(int k_max, std::integer_sequence<int, I...>) {
-  static constexpr Avx2Batch::Fn fns[] = {&batch_avx2<I + 1, false>...};
-  return fns[k_max - 1];
+Avx2Batch::Fn batch_avx2_pick(int k_max, bool per_pixel, std::integer_sequence<int, I...>) {
+  static constexpr Avx2Batch::Fn fixed[] = {&batch_avx2<I + 1, false, false>...};
+  static constexpr Avx2Batch::Fn pixel[] = {&batch_avx2<I + 1, false, true>...};
+  return (per_pixel ? pixel : fixed)[k_max - 1];
 }
 
 }  // namespace
@@ -294,33 +400,45 @@ Avx2Batch::Fn batch_avx2_pick(int k_max, std::integer_sequence<int, I...>) {
 
 std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitConfig& cfg, const Table& r,
                                          const Table& c) {
-  if (cfg.r_range_bits != 0 || cfg.per_pixel_n || !simd_fits(shape, cfg, r, c)) return std::nullopt;
+  if (!simd_fits(shape, cfg, r, c)) return std::nullopt;
   Avx2Batch A;
   A.K_ = shape;
   const SimdShape S = simd_shape(shape);
   A.a_ = S.a;
   A.b_ = S.b;
+  A.t_ = S.t;
   A.code_bias_ = std::uint32_t{1} << (cfg.input_bits - 1);
   A.code_bad_bits_ = ~((std::uint32_t{1} << cfg.input_bits) - 1);
-  A.fn_ = shape == kDefaultShape ? &batch_avx2<kDefaultShape.k_max, true>
-                                 : batch_avx2_pick(shape.k_max, std::make_integer_sequence<int, 16>{});
-  const int rsh = 32 - shape.rs - S.a, csh = 32 - shape.cs;
+  A.fn_ = shape == kDefaultShape
+              ? &batch_avx2<kDefaultShape.k_max, true, false>
+              : batch_avx2_pick(shape.k_max, shape.per_pixel_n, std::make_integer_sequence<int, 16>{});
+  A.n_max_ = cfg.per_pixel_n ? cfg.n_fmt().max_raw() : 0;
+  A.ps_half_ = shape.half_up ? std::int64_t{1} << (shape.ps - 1) : 0;
+  A.s2_slope_wide_ = cfg.s2_slope_fmt().width > 32;
+  A.coef_slope_wide_ = cfg.coef_slope_fmt().width > 32;
+  const int rsh = 32 - shape.rs - S.a + S.t, csh = 32 - shape.cs;
   for (std::size_t i = 0; i + 1 < r.entries.size(); ++i)
     A.r_pair_.push_back((r.entries[i] << 32) | ((r.entries[i + 1] - r.entries[i]) << rsh));
   for (std::size_t i = 0; i + 1 < c.entries.size(); ++i)
     A.c_pair_.push_back(static_cast<std::int64_t>(
         (static_cast<std::uint64_t>(c.entries[i]) << 32) |
-        static_cast<std::uint32_t>((c.entries[i + 1] - c.entries[i]) * (std::int64_t{1} << csh))));
+        static_cast<std::uint32_t>((c.entries[i] - c.entries[i + 1]) * (std::int64_t{1} << csh))));
   return A;
 }
 
 void Avx2Batch::add_material(const MaterialConsts& m) {
   // {k flags, s2 2^b}: bit j of the flags, from the top, is set when j + 2 <= k.
-  std::uint64_t e = static_cast<std::uint64_t>(m.s2) << b_;
+  // A per-pixel material's s2 field is 0: pass 2 adds rnd(n s2_slope) to it.
+  std::uint64_t e = static_cast<std::uint64_t>(m.per_pixel ? 0 : m.s2) << b_;
   for (int j = 2; j <= K_.k_max; ++j)
     if (j <= m.k) e |= std::uint64_t{1} << (63 - (j - 2));
   mat_s2k_.push_back(static_cast<std::int64_t>(e));
-  mat_coef_.push_back(m.coef);
+  mat_coef_.push_back(m.per_pixel ? m.coef_offset : m.coef);
+  if (K_.per_pixel_n) {
+    mat_s2_slope_.push_back(
+        m.per_pixel ? static_cast<std::int64_t>(static_cast<std::uint64_t>(m.s2_slope) | (std::uint64_t{1} << 63)) : 0);
+    mat_coef_slope_.push_back(m.per_pixel ? m.coef_slope : 0);
+  }
 }
 
 bool Avx2Batch::run(const InputBatch& b, std::size_t base, std::size_t n, std::int64_t* y,
@@ -328,6 +446,7 @@ bool Avx2Batch::run(const InputBatch& b, std::size_t base, std::size_t n, std::i
   const View v{&K_,
                a_,
                b_,
+               t_,
                reinterpret_cast<const long long*>(r_pair_.data()),
                reinterpret_cast<const long long*>(c_pair_.data()),
                reinterpret_cast<const long long*>(mat_s2k_.data()),
@@ -335,7 +454,13 @@ bool Avx2Batch::run(const InputBatch& b, std::size_t base, std::size_t n, std::i
                static_cast<std::int64_t>(r_pair_.size()) - 1,
                code_bias_,
                code_bad_bits_,
-               mat_coef_.size()};
+               mat_coef_.size(),
+               reinterpret_cast<const long long*>(mat_s2_slope_.data()),
+               reinterpret_cast<const long long*>(mat_coef_slope_.data()),
+               n_max_,
+               ps_half_,
+               s2_slope_wide_,
+               coef_slope_wide_};
   return fn_(v, b, base, n, y, out);
 }
 
