@@ -62,7 +62,8 @@ const Data& data() {
 }
 
 // A scene's planned unit and kCount samples over its materials (lobe_samples
-// at each sample's n), with the n codes of the per-pixel ones.
+// at each sample's n), with the n codes of the per-pixel ones. "built-in" is
+// the scene lobefx plans without a scene file.
 struct PlanData {
   UnitModel model;
   std::vector<InputCodes> codes;
@@ -70,7 +71,9 @@ struct PlanData {
   std::vector<std::uint16_t> mat;
   std::vector<std::uint32_t> n;
   explicit PlanData(const std::string& scene)
-      : model(derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + scene + ".toml")).cfg) {
+      : model(derive_plan(scene == "built-in" ? default_scene()
+                                              : load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + scene + ".toml"))
+                  .cfg) {
     const auto& mats = model.materials();
     for (std::size_t i = 0; i < kCount; ++i) {
       const auto m = static_cast<std::uint16_t>(i % mats.size());
@@ -94,7 +97,9 @@ const PlanData& plan_data(const std::string& scene) {
   if (it == d.end()) it = d.try_emplace(scene, scene).first;
   return it->second;
 }
-const char* const kPlanScenes[] = {"mixed", "glossmap"};
+// Every example scene's plan (each with the R range cut; the gloss maps with
+// per-pixel n) and the built-in scene's.
+const char* const kPlanScenes[] = {"built-in", "glossy", "extreme", "mixed", "glossmap", "glossmap-mixed"};
 
 void BM_FmodDouble_Angle(benchmark::State& state) {
   const Data& d = data();
@@ -167,14 +172,14 @@ BENCHMARK(BM_FmodDouble_Angle);
 BENCHMARK(BM_FmodDouble_Vectors);
 BENCHMARK(BM_UnitScalar);
 BENCHMARK(BM_UnitBatch);
-BENCHMARK_CAPTURE(BM_PlanScalar, mixed, "mixed");
-BENCHMARK_CAPTURE(BM_PlanBatch, mixed, "mixed");
-BENCHMARK_CAPTURE(BM_PlanScalar, glossmap, "glossmap");
-BENCHMARK_CAPTURE(BM_PlanBatch, glossmap, "glossmap");
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (const char* s : kPlanScenes) {  // each plan's scalar and batch side by side
+    benchmark::RegisterBenchmark((std::string("BM_PlanScalar/") + s).c_str(), BM_PlanScalar, s);
+    benchmark::RegisterBenchmark((std::string("BM_PlanBatch/") + s).c_str(), BM_PlanBatch, s);
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   (void)data();  // build tables and samples before timing
@@ -196,7 +201,7 @@ int main(int argc, char** argv) {
         ub / fa, ub / fv, us / fa, us / fv);
   // batch / scalar of the same unit (the default and each plan's)
   std::string line;
-  char buf[96];
+  char buf[128];
   if (us > 0 && ub > 0) {
     std::snprintf(buf, sizeof buf, "default = %.1f", ub / us);
     line += buf;

@@ -374,18 +374,20 @@ void expect_batch_equals_scalar(const UnitModel& m, const BatchInputs& in, const
   }
 }
 
-// Every example scene's plan: each has the R table's range cut, the gloss
-// maps per-pixel n as well; the batch serves them all on its AVX2 path.
+// Every example scene's plan and the built-in scene's: each has the R table's
+// range cut, the gloss maps per-pixel n as well; the batch serves them all on
+// its AVX2 path.
 TEST(UnitModel, BatchEqualsScalarForTheScenePlans) {
   std::vector<std::filesystem::path> scenes;
   for (const auto& e : std::filesystem::directory_iterator(LOBEFX_SCENE_DIR))
     if (e.path().extension() == ".toml") scenes.push_back(e.path());
   std::sort(scenes.begin(), scenes.end());
   ASSERT_GE(scenes.size(), 4u);
+  scenes.insert(scenes.begin(), "built-in");
   int cut = 0, per_pixel = 0;
   for (const auto& path : scenes) {
     const std::string name = path.stem().string();
-    const Plan plan = derive_plan(load_scene(path.string()));
+    const Plan plan = derive_plan(name == "built-in" ? default_scene() : load_scene(path.string()));
     const UnitModel m(plan.cfg);
     cut += m.config().r_range_bits > 0;
     per_pixel += m.config().per_pixel_n;
@@ -400,7 +402,7 @@ TEST(UnitModel, BatchEqualsScalarForTheScenePlans) {
     }
     expect_batch_equals_scalar(m, batch_inputs(m, 6000, 41), name);
   }
-  EXPECT_GE(cut, 2);
+  EXPECT_EQ(cut, static_cast<int>(scenes.size()));
   EXPECT_GE(per_pixel, 2);
 }
 
