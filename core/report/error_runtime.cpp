@@ -1,6 +1,7 @@
 #include "error_runtime.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -27,6 +28,40 @@ double ns_per_eval(std::size_t evals, std::size_t period, F f) {
   const auto t1 = std::chrono::steady_clock::now();
   g_sink = acc;
   return std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(evals);
+}
+
+// The unit's CPU time on the model's batch path (eval_batch, as a caller with
+// many samples runs it; the scalar eval gives the same bits, slower): every
+// code as material mat at n code nc, the whole batch again until evals are
+// timed; the median of five such timings, as one lasts well under a time
+// slice, so that a single preemption on a shared machine would dominate it.
+double batch_ns_per_eval(const UnitModel& u, const std::vector<InputCodes>& codes, std::uint32_t mat,
+                         std::int64_t nc, std::size_t evals) {
+  const std::size_t len = codes.size();
+  if (len == 0) return 0;
+  std::vector<std::int32_t> c[6];
+  for (const InputCodes& x : codes)
+    for (int j = 0; j < 6; ++j) c[j].push_back(static_cast<std::int32_t>(x[j]));
+  const std::vector<std::uint16_t> mats(len, static_cast<std::uint16_t>(mat));
+  const std::vector<std::uint32_t> n_codes(len, static_cast<std::uint32_t>(nc));
+  const InputBatch b{c[0].data(), c[1].data(), c[2].data(), c[3].data(), c[4].data(),
+                     c[5].data(), mats.data(), len,         n_codes.data()};
+  std::vector<std::int64_t> y(len);
+  const std::size_t rounds = std::max<std::size_t>(1, (evals + len - 1) / len);
+  double acc = 0;
+  std::array<double, 5> ns{};
+  for (double& t : ns) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t r = 0; r < rounds; ++r) {
+      u.eval_batch(b, y.data());
+      acc += u.y_value(y[r % len]);
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    t = std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(rounds * len);
+  }
+  g_sink = acc;
+  std::nth_element(ns.begin(), ns.begin() + 2, ns.end());
+  return ns[2];
 }
 
 constexpr std::uint64_t kSampleSeed = 7;
@@ -78,8 +113,9 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
       fb.push_back(blinn(xs.back(), m.n));
       fm.push_back(f_mod(xs.back(), m.n, m.k));
     }
+    // timed: the row's CPU time per evaluation, where f's own is not it.
     auto row = [&](std::string ev, std::string variant, const std::function<double(std::size_t)>& f,
-                   double cycles, long long bits) {
+                   double cycles, long long bits, const std::function<double()>& timed = nullptr) {
       if (opt.cancelled && opt.cancelled()) throw Cancelled();
       ErrorRuntimeRow r;
       r.material = m.name;
@@ -92,7 +128,7 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
         r.max_err_blinn = std::max(r.max_err_blinn, std::abs(v - fb[i]));
         r.max_err_fmod = std::max(r.max_err_fmod, std::abs(v - fm[i]));
       }
-      r.cpu_ns = ns_per_eval(opt.timing_evals, xs.size(), f);
+      r.cpu_ns = timed ? timed() : ns_per_eval(opt.timing_evals, xs.size(), f);
       r.cycles_per_eval = cycles;
       r.table_bits = bits;
       rows.push_back(std::move(r));
@@ -119,7 +155,8 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
         for (const auto& p : pairs) codes.push_back(unit.quantize(p.N, p.H));
         row("fixed", std::string(name(mode)) + " B=" + std::to_string(b),
             [&](std::size_t i) { return unit.y_value(unit.eval(codes[i], 0, vnc).y); }, 1,
-            cost.r_table_bits + cost.c_table_bits);
+            cost.r_table_bits + cost.c_table_bits,
+            [&] { return batch_ns_per_eval(unit, codes, 0, vnc, opt.timing_evals); });
       }
 
     // The peer: cos^n by N.H with 12-bit entries, as shipped (256 entries) and
@@ -139,7 +176,8 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
     const auto mat = static_cast<std::uint32_t>(mi);
     const std::int64_t nc = n_code_of(planned, m);
     row("fixed", "plan " + std::string(name(plan.cfg.mode)) + " B=" + std::to_string(plan.cfg.input_bits),
-        [&](std::size_t i) { return planned.y_value(planned.eval(codes[i], mat, nc).y); }, 1, unit_bits);
+        [&](std::size_t i) { return planned.y_value(planned.eval(codes[i], mat, nc).y); }, 1, unit_bits,
+        [&] { return batch_ns_per_eval(planned, codes, mat, nc, opt.timing_evals); });
     if (opt.rtl_ns_per_eval > 0) {
       ErrorRuntimeRow r = rows.back();
       r.evaluator = "rtl";
