@@ -31,6 +31,7 @@ target_link_libraries(lobefx_reference PRIVATE Boost::headers PUBLIC Threads::Th
 # model (spec, batch and AVX2 paths), its error analysis, the table peer.
 lobefx_layer(fixed DEPENDS reference SOURCES
   fixed/unit_config.cpp
+  fixed/pipeline_config.cpp
   fixed/datapath_shape.cpp
   fixed/tables.cpp
   fixed/unit_model.cpp

@@ -1,4 +1,7 @@
 lobefx_round.sv
+lobefx_pipe.sv
+lobefx_mul_pp.sv
+lobefx_mul_sum.sv
 lobefx_stage_q.sv
 lobefx_stage_angle.sv
 lobefx_stage_scale.sv

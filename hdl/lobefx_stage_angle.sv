@@ -1,7 +1,11 @@
 // Stage 2 (core/fixed/unit_model.hpp): theta2 = q * R(q). R is read from the
 // generated R table at i_r = q >> RS and i_r + 1 and interpolated with the
 // RS low bits f_r; the exact product q * r is rounded to uT_W.TF and
-// saturated. One register stage; t_le0 and the material fields pass through.
+// saturated. One register stage, and the cuts CUT_A_* the pipeline planner
+// chose (lobefx_pipe): after the table reads, after r1 - r0, after the
+// interpolation's partial products, after r, after the partial products of
+// q * r, after q * r (before its rounding); t_le0 and the material fields
+// pass through.
 module lobefx_stage_angle (
     input  logic                              clk,
     input  logic                              rst,
@@ -21,31 +25,76 @@ module lobefx_stage_angle (
     output logic [lobefx_cfg_pkg::COEF_W-1:0] coef
 );
   localparam int Q_W = lobefx_cfg_pkg::Q_W;
+  localparam int QB = lobefx_cfg_pkg::Q_BITS;  // q < 2^QB past stage 1's range clamp
   localparam int RA = lobefx_cfg_pkg::RA;
   localparam int RS = lobefx_cfg_pkg::RS;
   localparam int R_W = lobefx_cfg_pkg::R_W;
   localparam int T_W = lobefx_cfg_pkg::T_W;
   localparam int TS = lobefx_cfg_pkg::TS;
   localparam int DW = R_W + 1 + RS;  // (r1 - r0) * f_r, signed, exact
-  localparam int PR_W = Q_W + R_W;  // q * r, exact
+  localparam int PR_W = QB + R_W;  // q * r, exact
   localparam int TR_W = PR_W + 1 - TS;
+  localparam int SB_W = 1 + lobefx_cfg_pkg::K_BITS + lobefx_cfg_pkg::S2_W + lobefx_cfg_pkg::COEF_W;
+  localparam int NBI = lobefx_cfg_pkg::NB_AI;
+  localparam int IPP_W = NBI * (R_W + 1 + (RS + NBI - 1) / NBI);
+  localparam int NBT = lobefx_cfg_pkg::NB_AT;
+  localparam int TPP_W = NBT * (QB + (R_W + NBT - 1) / NBT);
 
   logic [R_W-1:0] r_rom[lobefx_cfg_pkg::R_ENTRIES];
   initial $readmemh(lobefx_cfg_pkg::R_FILE, r_rom);
 
+  logic [SB_W-1:0] sb0;  // {t_le0, k, s2, coef}: they travel with the value
+  assign sb0 = {zero_in, k_in, s2_in, coef_in};
+  logic [QB-1:0] q0;
+  assign q0 = q[QB-1:0];
+  generate
+    if (QB < Q_W) begin : g_q_top
+      /* verilator lint_off UNUSEDSIGNAL */
+      wire unused_q_top = ^q[Q_W-1:QB];  // 0: stage 1 clamps q to the table's range
+      /* verilator lint_on UNUSEDSIGNAL */
+    end
+  endgenerate
+
   logic [RA:0] i_r, i_r1;
-  logic [RS-1:0] f_r;
-  assign i_r = {1'b0, q[RS+RA-1:RS]};  // q < 2^(RS+RA): stage 1 clamps it to the table's range
+  assign i_r = {1'b0, q0[RS+RA-1:RS]};
   assign i_r1 = i_r + 1'b1;
-  assign f_r = q[RS-1:0];
+  logic [R_W-1:0] r0_0, r1_0;
+  assign r0_0 = r_rom[i_r];
+  assign r1_0 = r_rom[i_r1];
 
-  logic [R_W-1:0] r0, r1;
-  assign r0 = r_rom[i_r];
-  assign r1 = r_rom[i_r1];
+  logic v1, rd1;
+  logic [SB_W-1:0] sb1;
+  logic [QB-1:0] q1;
+  logic [R_W-1:0] r0_1, r1_1;
+  lobefx_pipe #(.W(SB_W + QB + 2 * R_W), .MODE(lobefx_cfg_pkg::CUT_A_ROM)) u_cut_rom (
+      clk, rst, in_valid, in_ready, {sb0, q0, r0_0, r1_0}, v1, rd1, {sb1, q1, r0_1, r1_1});
 
-  logic signed [DW-1:0] dr, dprod;
-  assign dr = $signed({{(DW - R_W) {1'b0}}, r1}) - $signed({{(DW - R_W) {1'b0}}, r0});
-  assign dprod = dr * $signed({{(DW - RS) {1'b0}}, f_r});
+  logic [R_W:0] dr1;  // r1 - r0, signed
+  assign dr1 = $signed({1'b0, r1_1}) - $signed({1'b0, r0_1});
+
+  logic v2, rd2;
+  logic [SB_W-1:0] sb2;
+  logic [QB-1:0] q2;
+  logic [R_W-1:0] r0_2;
+  logic [R_W:0] dr2;
+  lobefx_pipe #(.W(SB_W + QB + R_W + R_W + 1), .MODE(lobefx_cfg_pkg::CUT_A_DR)) u_cut_dr (
+      clk, rst, v1, rd1, {sb1, q1, r0_1, dr1}, v2, rd2, {sb2, q2, r0_2, dr2});
+
+  logic [IPP_W-1:0] ipp2;  // (r1 - r0) * f_r in partial products
+  lobefx_mul_pp #(.WA(R_W + 1), .WB(RS), .SA(1'b1), .SB(1'b0), .NB(NBI)) u_ipp (
+      .a(dr2), .b(q2[RS-1:0]), .pp(ipp2));
+
+  logic v3, rd3;
+  logic [SB_W-1:0] sb3;
+  logic [QB-1:0] q3;
+  logic [R_W-1:0] r0_3;
+  logic [IPP_W-1:0] ipp3;
+  lobefx_pipe #(.W(SB_W + QB + R_W + IPP_W), .MODE(lobefx_cfg_pkg::CUT_A_IPP)) u_cut_ipp (
+      clk, rst, v2, rd2, {sb2, q2, r0_2, ipp2}, v3, rd3, {sb3, q3, r0_3, ipp3});
+
+  logic [DW-1:0] dprod;
+  lobefx_mul_sum #(.WA(R_W + 1), .WB(RS), .SA(1'b1), .SB(1'b0), .NB(NBI)) u_isum (
+      .pp(ipp3), .p(dprod));
   logic [DW-RS:0] dr_rnd;  // s(R_W+2): rnd((r1 - r0) * f_r, RS)
   lobefx_round #(
       .WI(DW),
@@ -59,12 +108,37 @@ module lobefx_stage_angle (
   /* verilator lint_off UNUSEDSIGNAL */
   logic [R_W+1:0] r_sum;  // between r0 and r1: the top bit is always 0
   /* verilator lint_on UNUSEDSIGNAL */
-  assign r_sum = {2'b00, r0} + dr_rnd;
-  logic [R_W-1:0] r;
-  assign r = r_sum[R_W-1:0];
+  assign r_sum = {2'b00, r0_3} + dr_rnd;
+  logic [R_W-1:0] r3;
+  assign r3 = r_sum[R_W-1:0];
 
+  logic v4, rd4;
+  logic [SB_W-1:0] sb4;
+  logic [QB-1:0] q4;
+  logic [R_W-1:0] r4;
+  lobefx_pipe #(.W(SB_W + QB + R_W), .MODE(lobefx_cfg_pkg::CUT_A_R)) u_cut_r (
+      clk, rst, v3, rd3, {sb3, q3, r3}, v4, rd4, {sb4, q4, r4});
+
+  logic [TPP_W-1:0] tpp4;  // q * r in partial products
+  lobefx_mul_pp #(.WA(QB), .WB(R_W), .SA(1'b0), .SB(1'b0), .NB(NBT)) u_tpp (
+      .a(q4), .b(r4), .pp(tpp4));
+
+  logic v5, rd5;
+  logic [SB_W-1:0] sb5;
+  logic [TPP_W-1:0] tpp5;
+  lobefx_pipe #(.W(SB_W + TPP_W), .MODE(lobefx_cfg_pkg::CUT_A_PP)) u_cut_pp (
+      clk, rst, v4, rd4, {sb4, tpp4}, v5, rd5, {sb5, tpp5});
+
+  logic [PR_W-1:0] prod5;
+  lobefx_mul_sum #(.WA(QB), .WB(R_W), .SA(1'b0), .SB(1'b0), .NB(NBT)) u_tsum (
+      .pp(tpp5), .p(prod5));
+
+  logic v6, rd6;
+  logic [SB_W-1:0] sb6;
   logic [PR_W-1:0] prod;
-  assign prod = {{R_W{1'b0}}, q} * {{Q_W{1'b0}}, r};
+  lobefx_pipe #(.W(SB_W + PR_W), .MODE(lobefx_cfg_pkg::CUT_A_PROD)) u_cut_prod (
+      clk, rst, v5, rd5, {sb5, prod5}, v6, rd6, {sb6, prod});
+
   logic [TR_W-1:0] t_r;
   lobefx_round #(
       .WI(PR_W),
@@ -76,22 +150,14 @@ module lobefx_stage_angle (
       .r(t_r)
   );
   logic [T_W-1:0] theta2_next;
-  assign theta2_next = (|t_r[TR_W-1:T_W]) ? '1 : t_r[T_W-1:0];
-
-  logic v_q;
-  assign in_ready  = !v_q || out_ready;
-  assign out_valid = v_q;
-  always_ff @(posedge clk) begin
-    if (rst) v_q <= 1'b0;
-    else if (in_ready) v_q <= in_valid;
-  end
-  always_ff @(posedge clk) begin
-    if (in_valid && in_ready) begin
-      theta2 <= theta2_next;
-      zero <= zero_in;
-      k <= k_in;
-      s2 <= s2_in;
-      coef <= coef_in;
+  generate
+    if (TR_W > T_W) begin : g_sat
+      assign theta2_next = (|t_r[TR_W-1:T_W]) ? '1 : t_r[T_W-1:0];
+    end else begin : g_fits  // q < 2^(1-RE), RE >= 1: q * r < 4 always fits
+      assign theta2_next = {{(T_W - TR_W) {1'b0}}, t_r};
     end
-  end
+  endgenerate
+
+  lobefx_pipe #(.W(SB_W + T_W), .MODE(lobefx_cfg_pkg::OUT_A)) u_out (
+      clk, rst, v6, rd6, {sb6, theta2_next}, out_valid, out_ready, {zero, k, s2, coef, theta2});
 endmodule

@@ -1,6 +1,9 @@
 // Stage 4 (core/fixed/unit_model.hpp): c = C(w) = cos(sqrt(w)). C is read from the
 // generated C table at i_c = w >> CS and i_c + 1, interpolated with the CS
-// low bits f_c (signed entries), then clamped to [0, 1]. One register stage.
+// low bits f_c (signed entries), then clamped to [0, 1]. One register stage,
+// and the cuts CUT_C_* the pipeline planner chose (lobefx_pipe): after the
+// table reads, after c1 - c0, after the interpolation's partial products,
+// after the interpolated value (before the clamp).
 module lobefx_stage_cos (
     input  logic                              clk,
     input  logic                              rst,
@@ -24,27 +27,62 @@ module lobefx_stage_cos (
   localparam int CE_W = lobefx_cfg_pkg::CE_W;
   localparam int C_W = lobefx_cfg_pkg::C_W;
   localparam int DW = CE_W + 1 + CS;  // (c1 - c0) * f_c, signed, exact
+  localparam int SB_W = 1 + lobefx_cfg_pkg::K_BITS + lobefx_cfg_pkg::COEF_W;
+  localparam int NBI = lobefx_cfg_pkg::NB_CI;
+  localparam int IPP_W = NBI * (CE_W + 1 + (CS + NBI - 1) / NBI);
 
   logic [CE_W-1:0] c_rom[lobefx_cfg_pkg::C_ENTRIES];
   initial $readmemh(lobefx_cfg_pkg::C_FILE, c_rom);
+
+  logic [SB_W-1:0] sb0;  // {t_le0 | cut, k, coef}
+  assign sb0 = {zero_in, k_in, coef_in};
 
   localparam int C_IDX_W = lobefx_cfg_pkg::C_IDX_W;
   // w < W_CUT keeps i_c + 1 below C_ENTRIES: the index needs C_IDX_W bits only.
   /* verilator lint_off UNUSEDSIGNAL */
   logic [CA:0] i_c, i_c1;
   /* verilator lint_on UNUSEDSIGNAL */
-  logic [CS-1:0] f_c;
+  logic [CS-1:0] f_c0;
   assign i_c = {1'b0, w[W_W-1:CS]};
   assign i_c1 = i_c + 1'b1;
-  assign f_c = w[CS-1:0];
+  assign f_c0 = w[CS-1:0];
 
-  logic [CE_W-1:0] c0, c1;  // sCE_W.CF
-  assign c0 = c_rom[i_c[C_IDX_W-1:0]];
-  assign c1 = c_rom[i_c1[C_IDX_W-1:0]];
+  logic [CE_W-1:0] c0_0, c1_0;  // sCE_W.CF
+  assign c0_0 = c_rom[i_c[C_IDX_W-1:0]];
+  assign c1_0 = c_rom[i_c1[C_IDX_W-1:0]];
 
-  logic signed [DW-1:0] dc, dprod;
-  assign dc = $signed({{(DW - CE_W) {c1[CE_W-1]}}, c1}) - $signed({{(DW - CE_W) {c0[CE_W-1]}}, c0});
-  assign dprod = dc * $signed({{(DW - CS) {1'b0}}, f_c});
+  logic v1, rd1;
+  logic [SB_W-1:0] sb1;
+  logic [CS-1:0] f_c1;
+  logic [CE_W-1:0] c0_1, c1_1;
+  lobefx_pipe #(.W(SB_W + CS + 2 * CE_W), .MODE(lobefx_cfg_pkg::CUT_C_ROM)) u_cut_rom (
+      clk, rst, in_valid, in_ready, {sb0, f_c0, c0_0, c1_0}, v1, rd1, {sb1, f_c1, c0_1, c1_1});
+
+  logic [CE_W:0] dc1;  // c1 - c0, signed
+  assign dc1 = $signed({c1_1[CE_W-1], c1_1}) - $signed({c0_1[CE_W-1], c0_1});
+
+  logic v2, rd2;
+  logic [SB_W-1:0] sb2;
+  logic [CS-1:0] f_c2;
+  logic [CE_W-1:0] c0_2;
+  logic [CE_W:0] dc2;
+  lobefx_pipe #(.W(SB_W + CS + CE_W + CE_W + 1), .MODE(lobefx_cfg_pkg::CUT_C_DC)) u_cut_dc (
+      clk, rst, v1, rd1, {sb1, f_c1, c0_1, dc1}, v2, rd2, {sb2, f_c2, c0_2, dc2});
+
+  logic [IPP_W-1:0] ipp2;  // (c1 - c0) * f_c in partial products
+  lobefx_mul_pp #(.WA(CE_W + 1), .WB(CS), .SA(1'b1), .SB(1'b0), .NB(NBI)) u_ipp (
+      .a(dc2), .b(f_c2), .pp(ipp2));
+
+  logic v3, rd3;
+  logic [SB_W-1:0] sb3;
+  logic [CE_W-1:0] c0_3;
+  logic [IPP_W-1:0] ipp3;
+  lobefx_pipe #(.W(SB_W + CE_W + IPP_W), .MODE(lobefx_cfg_pkg::CUT_C_IPP)) u_cut_ipp (
+      clk, rst, v2, rd2, {sb2, c0_2, ipp2}, v3, rd3, {sb3, c0_3, ipp3});
+
+  logic [DW-1:0] dprod;
+  lobefx_mul_sum #(.WA(CE_W + 1), .WB(CS), .SA(1'b1), .SB(1'b0), .NB(NBI)) u_isum (
+      .pp(ipp3), .p(dprod));
   logic [DW-CS:0] dc_rnd;  // s(CE_W+2): rnd((c1 - c0) * f_c, CS)
   lobefx_round #(
       .WI(DW),
@@ -55,25 +93,19 @@ module lobefx_stage_cos (
       .v(dprod),
       .r(dc_rnd)
   );
-  logic signed [CE_W+1:0] c_i;  // c0 + rnd(...): between c0 and c1
-  assign c_i = $signed({{2{c0[CE_W-1]}}, c0}) + $signed(dc_rnd);
+  logic signed [CE_W+1:0] c_i3;  // c0 + rnd(...): between c0 and c1
+  assign c_i3 = $signed({{2{c0_3[CE_W-1]}}, c0_3}) + $signed(dc_rnd);
+
+  logic v4, rd4;
+  logic [SB_W-1:0] sb4;
+  logic signed [CE_W+1:0] c_i;
+  lobefx_pipe #(.W(SB_W + CE_W + 2), .MODE(lobefx_cfg_pkg::CUT_C_CI)) u_cut_ci (
+      clk, rst, v3, rd3, {sb3, c_i3}, v4, rd4, {sb4, c_i});
+
   localparam logic signed [CE_W+1:0] ONE = {{(CE_W + 1) {1'b0}}, 1'b1} << CF;
   logic [C_W-1:0] c_next;  // clamp(c_i, 0, 2^CF)
   assign c_next = c_i[CE_W+1] ? '0 : (c_i > ONE ? ONE[C_W-1:0] : c_i[C_W-1:0]);
 
-  logic v_q;
-  assign in_ready  = !v_q || out_ready;
-  assign out_valid = v_q;
-  always_ff @(posedge clk) begin
-    if (rst) v_q <= 1'b0;
-    else if (in_ready) v_q <= in_valid;
-  end
-  always_ff @(posedge clk) begin
-    if (in_valid && in_ready) begin
-      c <= c_next;
-      zero <= zero_in;
-      k <= k_in;
-      coef <= coef_in;
-    end
-  end
+  lobefx_pipe #(.W(SB_W + C_W), .MODE(lobefx_cfg_pkg::OUT_C)) u_out (
+      clk, rst, v4, rd4, {sb4, c_next}, out_valid, out_ready, {zero, k, coef, c});
 endmodule

@@ -1,6 +1,7 @@
 // Stage 6 (core/fixed/unit_model.hpp, normalise on): out = coef * y, the exact
 // product rounded to uOUT_W.OF and saturated. One register stage holding y
-// and out.
+// and out, and the cut CUT_N_PP (lobefx_pipe) after the partial products
+// when the pipeline planner chose it.
 module lobefx_stage_norm (
     input  logic                              clk,
     input  logic                              rst,
@@ -19,9 +20,22 @@ module lobefx_stage_norm (
   localparam int OS = lobefx_cfg_pkg::OS;
   localparam int P_W = COEF_W + Y_W;
   localparam int OR_W = P_W + 1 - OS;
+  localparam int NBN = lobefx_cfg_pkg::NB_N;
+  localparam int PP_W = NBN * (COEF_W + (Y_W + NBN - 1) / NBN);
+
+  logic [PP_W-1:0] pp0;  // coef * y in partial products
+  lobefx_mul_pp #(.WA(COEF_W), .WB(Y_W), .SA(1'b0), .SB(1'b0), .NB(NBN)) u_pp (
+      .a(coef), .b(y_in), .pp(pp0));
+
+  logic v1, rd1;
+  logic [Y_W-1:0] y1;
+  logic [PP_W-1:0] pp1;
+  lobefx_pipe #(.W(Y_W + PP_W), .MODE(lobefx_cfg_pkg::CUT_N_PP)) u_cut_pp (
+      clk, rst, in_valid, in_ready, {y_in, pp0}, v1, rd1, {y1, pp1});
 
   logic [P_W-1:0] prod;
-  assign prod = {{Y_W{1'b0}}, coef} * {{COEF_W{1'b0}}, y_in};
+  lobefx_mul_sum #(.WA(COEF_W), .WB(Y_W), .SA(1'b0), .SB(1'b0), .NB(NBN)) u_sum (
+      .pp(pp1), .p(prod));
   logic [OR_W-1:0] o_r;
   lobefx_round #(
       .WI(P_W),
@@ -35,17 +49,6 @@ module lobefx_stage_norm (
   logic [OUT_W-1:0] out_next;
   assign out_next = (|o_r[OR_W-1:OUT_W]) ? '1 : o_r[OUT_W-1:0];
 
-  logic v_q;
-  assign in_ready  = !v_q || out_ready;
-  assign out_valid = v_q;
-  always_ff @(posedge clk) begin
-    if (rst) v_q <= 1'b0;
-    else if (in_ready) v_q <= in_valid;
-  end
-  always_ff @(posedge clk) begin
-    if (in_valid && in_ready) begin
-      y   <= y_in;
-      out <= out_next;
-    end
-  end
+  lobefx_pipe #(.W(Y_W + OUT_W), .MODE(lobefx_cfg_pkg::OUT_N)) u_out (
+      clk, rst, v1, rd1, {y1, out_next}, out_valid, out_ready, {y, out});
 endmodule

@@ -1,8 +1,9 @@
 // Stage 5 (core/fixed/unit_model.hpp): y = c^k. Register stage s = 0 .. POWER_STAGES-1
 // computes p_j, j = s + 2, = rnd(p_(j-1) * c, CF) when j <= k, else passes
-// p_(j-1) on (K_MAX = 1: one register stage that holds p_1 = c). The output
-// y = rnd(p_K_MAX, YS), forced to 0 when t_le0 | cut, is formed from the last
-// register (no logic from the inputs).
+// p_(j-1) on (K_MAX = 1: one register stage that holds p_1 = c); with
+// CUT_P_PP each multiplier's partial products get a register of their own
+// (lobefx_pipe). The output y = rnd(p_K_MAX, YS), forced to 0 when
+// t_le0 | cut, is formed from the last register (no logic from the inputs).
 module lobefx_stage_power (
     input  logic                              clk,
     input  logic                              rst,
@@ -25,34 +26,45 @@ module lobefx_stage_power (
   localparam int COEF_W = lobefx_cfg_pkg::COEF_W;
   localparam int Y_W = lobefx_cfg_pkg::Y_W;
   localparam int YS = lobefx_cfg_pkg::YS;
+  localparam int NBP = lobefx_cfg_pkg::NB_P;
+  localparam int PP_W = NBP * (C_W + (C_W + NBP - 1) / NBP);
+  // A slot: {c, k, zero, coef, p}; c and k on top, so that the last
+  // register's (never read) are its top bits, which synthesis drops.
+  localparam int SL_W = C_W + K_BITS + 1 + COEF_W + C_W;
 
   // Slot 0 is the stage input, slot s + 1 register stage s's output; the
-  // multi-bit slots are packed flat (Yosys 0.23 reads no 2-D packed arrays).
+  // slots are packed flat (Yosys 0.23 reads no 2-D packed arrays).
   logic [NST:0] v;
-  logic [NST-1:0] vq;  // the valid registers
-  logic [NST-1:0] rdy;  // stage s takes a value: some stage from s on is free, or the output moves
-  logic [(NST+1)*C_W-1:0] p;
-  logic [(NST+1)*C_W-1:0] cc;
-  logic [(NST+1)*K_BITS-1:0] kk;
-  logic [NST:0] z;
-  logic [(NST+1)*COEF_W-1:0] co;
+  logic [NST:0] rdy;  // rdy[s]: register stage s takes a value (rdy[NST] = out_ready)
+  logic [(NST+1)*SL_W-1:0] sl;
 
   assign v[0] = in_valid;
-  assign p[(0)*C_W+:C_W] = c;
-  assign cc[(0)*C_W+:C_W] = c;
-  assign kk[(0)*K_BITS+:K_BITS] = k_in;
-  assign z[0] = zero_in;
-  assign co[(0)*COEF_W+:COEF_W] = coef_in;
   assign in_ready = rdy[0];
+  assign rdy[NST] = out_ready;
+  assign sl[0+:SL_W] = {c, k_in, zero_in, coef_in, c};
 
   genvar s;
   generate
     for (s = 0; s < NST; s++) begin : g_st
-      logic [C_W-1:0] p_next;
+      logic [C_W-1:0] p_in, c_in;
+      logic [K_BITS-1:0] k_s;
+      logic [COEF_W:0] zc;  // {zero, coef}
+      assign {c_in, k_s, zc, p_in} = sl[s*SL_W+:SL_W];
+      logic [SL_W-1:0] next;
+      logic vm, rm;  // between the partial products and the rest
       if (K_MAX >= 2) begin : g_mul
         localparam int J = s + 2;
+        logic [PP_W-1:0] pp, pp_m;
+        lobefx_mul_pp #(.WA(C_W), .WB(C_W), .SA(1'b0), .SB(1'b0), .NB(NBP)) u_pp (
+            .a(p_in), .b(c_in), .pp(pp));
+        logic [C_W-1:0] p_m, c_m;
+        logic [K_BITS-1:0] k_m;
+        logic [COEF_W:0] zc_m;
+        lobefx_pipe #(.W(SL_W + PP_W), .MODE(lobefx_cfg_pkg::CUT_P_PP)) u_cut_pp (
+            clk, rst, v[s], rdy[s], {c_in, k_s, zc, p_in, pp}, vm, rm, {c_m, k_m, zc_m, p_m, pp_m});
         logic [2*C_W-1:0] prod;
-        assign prod = {{C_W{1'b0}}, p[(s)*C_W+:C_W]} * {{C_W{1'b0}}, cc[(s)*C_W+:C_W]};
+        lobefx_mul_sum #(.WA(C_W), .WB(C_W), .SA(1'b0), .SB(1'b0), .NB(NBP)) u_sum (
+            .pp(pp_m), .p(prod));
         /* verilator lint_off UNUSEDSIGNAL */
         logic [2*C_W-CF:0] pr;  // <= 2^CF: the top bits are 0
         /* verilator lint_on UNUSEDSIGNAL */
@@ -65,53 +77,35 @@ module lobefx_stage_power (
             .v(prod),
             .r(pr)
         );
-        assign p_next = ({{(32 - K_BITS) {1'b0}}, kk[(s)*K_BITS+:K_BITS]} >= J) ? pr[C_W-1:0] : p[(s)*C_W+:C_W];
+        logic [C_W-1:0] p_next;
+        assign p_next = ({{(32 - K_BITS) {1'b0}}, k_m} >= J) ? pr[C_W-1:0] : p_m;
+        assign next = {c_m, k_m, zc_m, p_next};
       end else begin : g_pass
-        assign p_next = p[(s)*C_W+:C_W];
+        assign vm = v[s];
+        assign rdy[s] = rm;
+        assign next = sl[s*SL_W+:SL_W];
       end
-      logic v_q;
-      assign vq[s] = v_q;
-      assign rdy[s] = out_ready || !(&vq[NST-1:s]);
-      assign v[s+1] = v_q;
-      always_ff @(posedge clk) begin
-        if (rst) v_q <= 1'b0;
-        else if (rdy[s]) v_q <= v[s];
-      end
-      logic [C_W-1:0] p_q, c_q;
-      logic [K_BITS-1:0] k_q;
-      logic z_q;
-      logic [COEF_W-1:0] co_q;
-      always_ff @(posedge clk) begin
-        if (v[s] && rdy[s]) begin
-          p_q <= p_next;
-          c_q <= cc[(s)*C_W+:C_W];
-          k_q <= kk[(s)*K_BITS+:K_BITS];
-          z_q <= z[s];
-          co_q <= co[(s)*COEF_W+:COEF_W];
-        end
-      end
-      assign p[(s+1)*C_W+:C_W] = p_q;
-      assign cc[(s+1)*C_W+:C_W] = c_q;
-      assign kk[(s+1)*K_BITS+:K_BITS] = k_q;
-      assign z[s+1] = z_q;
-      assign co[(s+1)*COEF_W+:COEF_W] = co_q;
+      lobefx_pipe #(.W(SL_W), .MODE(s == NST - 1 ? lobefx_cfg_pkg::OUT_P : 1)) u_reg (
+          clk, rst, vm, rm, next, v[s+1], rdy[s+1], sl[(s+1)*SL_W+:SL_W]);
     end
   endgenerate
 
+  logic [C_W-1:0] p_last;
+  logic z_last;
   /* verilator lint_off UNUSEDSIGNAL */
+  logic [C_W+K_BITS-1:0] unused_tail;  // the last register's c and k
   logic [C_W-YS:0] y_r;  // <= 2^YF: the top bit is 0
-  wire unused_tail = ^{cc[(NST)*C_W+:C_W], kk[(NST)*K_BITS+:K_BITS]};
   /* verilator lint_on UNUSEDSIGNAL */
+  assign {unused_tail, z_last, coef, p_last} = sl[NST*SL_W+:SL_W];
   lobefx_round #(
       .WI(C_W),
       .S(YS),
       .SIGNED(1'b0),
       .HALF_UP(lobefx_cfg_pkg::HALF_UP)
   ) u_rnd_y (
-      .v(p[(NST)*C_W+:C_W]),
+      .v(p_last),
       .r(y_r)
   );
-  assign y = z[NST] ? '0 : y_r[Y_W-1:0];
-  assign coef = co[(NST)*COEF_W+:COEF_W];
+  assign y = z_last ? '0 : y_r[Y_W-1:0];
   assign out_valid = v[NST];
 endmodule

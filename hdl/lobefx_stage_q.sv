@@ -3,7 +3,9 @@
 // the flag t_le0 (q >= 2, N.H <= 0, or q past the R table's range) and the
 // material's {k, s2, coef}, read from the generated material table, travel
 // with it; for a per-pixel material (PP units) s2 and coef are computed here
-// from the pixel's n. One register stage.
+// from the pixel's n. One register stage, and the cuts CUT_Q_* the
+// pipeline planner chose (lobefx_pipe): after the operands (N - H), after
+// the partial products, after the three products, after q_full.
 module lobefx_stage_q (
     input  logic                                   clk,
     input  logic                                   rst,
@@ -36,35 +38,179 @@ module lobefx_stage_q (
   localparam int COEF_W = lobefx_cfg_pkg::COEF_W;
   localparam int MAT_W = lobefx_cfg_pkg::MAT_W;
   localparam int N_MAT = lobefx_cfg_pkg::N_MAT;
+  localparam int N_W = lobefx_cfg_pkg::N_W;
+  localparam bit PP = lobefx_cfg_pkg::PP;
   localparam logic signed [PW-1:0] TWO = {{(PW - 1) {1'b0}}, 1'b1} << (2 * F + 1);  // 2.0 at 2F
+  // The three products: chord d_i * d_i with d_i = N_i - H_i, s(B+1).F; dot N_i * H_i.
+  localparam bit CHORD = lobefx_cfg_pkg::CHORD;
+  localparam int OW = CHORD ? B + 1 : B;
+  localparam int OPS_W = CHORD ? 3 * OW : 6 * OW;
+  localparam int M_W = 2 * OW;
+  localparam int NBQ = lobefx_cfg_pkg::NB_Q;
+  localparam int PPQ_W = 3 * NBQ * (OW + (OW + NBQ - 1) / NBQ);  // lobefx_mul_pp's slots
+  // Per pixel (PP): s2 = n * s2_slope and coef = n * coef_slope, n cut in NB_PPN slices.
+  // Without PP the per-pixel fields are one constant bit (synthesis drops it).
+  localparam int S2S_W = lobefx_cfg_pkg::S2S_W;
+  localparam int CS_W = lobefx_cfg_pkg::CS_W;
+  localparam int CO_W = lobefx_cfg_pkg::CO_W;
+  localparam int NBN = lobefx_cfg_pkg::NB_PPN;
+  localparam int CBN = (N_W + NBN - 1) / NBN;
+  localparam int PPF_W = PP ? 1 + S2S_W + CS_W + CO_W : 1;  // {pp, s2_slope, coef_slope, coef_offset}
+  localparam int PPT_W = PP ? 1 + CO_W : 1;                 // {pp, coef_offset}
+  localparam int NC_W = PP ? N_W : 1;
+  localparam int PPX_W = PP ? NBN * (S2S_W + CBN) + NBN * (CS_W + CBN) : 1;
+  localparam int PXP_W = PP ? (N_W + S2S_W) + (N_W + CS_W) : 1;
+  localparam int SBT_W = K_BITS + S2_W + COEF_W;  // the table's {k, s2, coef}
 
-  // Sign-extend the six components to PW bits: all products and sums below
-  // are exact in PW bits (|chord sum| < 2^(2B+2), |2 - 2p| < 2^(2B+2)).
-  logic signed [PW-1:0] enx, eny, enz, ehx, ehy, ehz;
-  assign enx = {{(PW - B) {nx[B-1]}}, nx};
-  assign eny = {{(PW - B) {ny[B-1]}}, ny};
-  assign enz = {{(PW - B) {nz[B-1]}}, nz};
-  assign ehx = {{(PW - B) {hx[B-1]}}, hx};
-  assign ehy = {{(PW - B) {hy[B-1]}}, hy};
-  assign ehz = {{(PW - B) {hz[B-1]}}, hz};
+  logic [MAT_W-1:0] mat_rom[N_MAT];
+  initial $readmemh(lobefx_cfg_pkg::MAT_FILE, mat_rom);
+  logic [MAT_W-1:0] mword;
+  assign mword = mat_rom[mat];
 
-  logic signed [PW-1:0] q_full;  // u(2B+3).2F, non-negative
+  // The operands, the table's fields and (PP) the per-pixel fields and n.
+  logic [OPS_W-1:0] ops0;
   generate
-    if (lobefx_cfg_pkg::CHORD) begin : g_chord
-      logic signed [PW-1:0] d0, d1, d2;  // d_i = N_i - H_i, s(B+1).F
-      assign d0 = enx - ehx;
-      assign d1 = eny - ehy;
-      assign d2 = enz - ehz;
-      assign q_full = d0 * d0 + d1 * d1 + d2 * d2;
+    if (CHORD) begin : g_chord
+      logic [OW-1:0] d0, d1, d2;  // d_i = N_i - H_i, exact
+      assign d0 = {nx[B-1], nx} - {hx[B-1], hx};
+      assign d1 = {ny[B-1], ny} - {hy[B-1], hy};
+      assign d2 = {nz[B-1], nz} - {hz[B-1], hz};
+      assign ops0 = {d2, d1, d0};
     end else begin : g_dot
-      logic signed [PW-1:0] p0, p1, p2, two_m;  // p_i = N_i H_i, s(2B).2F
-      assign p0 = enx * ehx;
-      assign p1 = eny * ehy;
-      assign p2 = enz * ehz;
-      assign two_m = TWO - ((p0 + p1 + p2) <<< 1);
-      assign q_full = two_m[PW-1] ? '0 : two_m;  // max(0, 2 - 2p)
+      assign ops0 = {hz, hy, hx, nz, ny, nx};
     end
   endgenerate
+  logic [SBT_W-1:0] sb0;
+  assign sb0 = {mword[MAT_W-1-:K_BITS], mword[COEF_W+:S2_W], mword[COEF_W-1:0]};
+  logic [PPF_W-1:0] ppf0;
+  logic [NC_W-1:0] n0;
+  generate
+    if (PP) begin : g_ppf
+      assign ppf0 = mword[MAT_W-K_BITS-1-:PPF_W];
+      assign n0 = n;
+    end else begin : g_no_ppf
+      /* verilator lint_off UNUSEDSIGNAL */
+      logic n_unused;  // no per-pixel material: the n input is not used
+      /* verilator lint_on UNUSEDSIGNAL */
+      assign n_unused = ^n;
+      assign ppf0 = 1'b0;
+      assign n0 = 1'b0;
+    end
+  endgenerate
+
+  logic v1, r1;
+  logic [OPS_W-1:0] ops1;
+  logic [SBT_W-1:0] sb1;
+  logic [PPF_W-1:0] ppf1;
+  logic [NC_W-1:0] n1;
+  lobefx_pipe #(.W(PPF_W + NC_W + SBT_W + OPS_W), .MODE(lobefx_cfg_pkg::CUT_Q_D)) u_cut_d (
+      clk, rst, in_valid, in_ready, {ppf0, n0, sb0, ops0}, v1, r1, {ppf1, n1, sb1, ops1});
+
+  // The partial products.
+  logic [PPQ_W-1:0] pp1;
+  genvar i;
+  generate
+    for (i = 0; i < 3; i++) begin : g_pp
+      localparam int SLOT = PPQ_W / 3;
+      logic [OW-1:0] a, b;
+      assign a = ops1[i*OW+:OW];
+      if (CHORD) begin : g_sq
+        assign b = a;
+      end else begin : g_nh
+        assign b = ops1[(3+i)*OW+:OW];
+      end
+      lobefx_mul_pp #(.WA(OW), .WB(OW), .SA(1'b1), .SB(1'b1), .NB(NBQ)) u_pp (
+          .a(a), .b(b), .pp(pp1[i*SLOT+:SLOT]));
+    end
+  endgenerate
+  logic [PPX_W-1:0] ppx1;
+  logic [PPT_W-1:0] ppt1;
+  generate
+    if (PP) begin : g_ppx
+      localparam int PPS_W = NBN * (S2S_W + CBN);
+      lobefx_mul_pp #(.WA(S2S_W), .WB(N_W), .SA(1'b0), .SB(1'b0), .NB(NBN)) u_pp_s2 (
+          .a(ppf1[CS_W+CO_W+:S2S_W]), .b(n1), .pp(ppx1[0+:PPS_W]));
+      lobefx_mul_pp #(.WA(CS_W), .WB(N_W), .SA(1'b0), .SB(1'b0), .NB(NBN)) u_pp_co (
+          .a(ppf1[CO_W+:CS_W]), .b(n1), .pp(ppx1[PPS_W+:NBN*(CS_W+CBN)]));
+      assign ppt1 = {ppf1[PPF_W-1], ppf1[CO_W-1:0]};
+    end else begin : g_no_ppx
+      /* verilator lint_off UNUSEDSIGNAL */
+      wire unused_pp = ^{ppf1, n1};
+      /* verilator lint_on UNUSEDSIGNAL */
+      assign ppx1 = 1'b0;
+      assign ppt1 = 1'b0;
+    end
+  endgenerate
+
+  logic v2, r2;
+  logic [PPQ_W-1:0] pp2;
+  logic [PPX_W-1:0] ppx2;
+  logic [PPT_W-1:0] ppt2;
+  logic [SBT_W-1:0] sb2;
+  lobefx_pipe #(.W(PPT_W + SBT_W + PPX_W + PPQ_W), .MODE(lobefx_cfg_pkg::CUT_Q_PP)) u_cut_pp (
+      clk, rst, v1, r1, {ppt1, sb1, ppx1, pp1}, v2, r2, {ppt2, sb2, ppx2, pp2});
+
+  // The products.
+  logic [3*M_W-1:0] m2;
+  generate
+    for (i = 0; i < 3; i++) begin : g_m
+      localparam int SLOT = PPQ_W / 3;
+      lobefx_mul_sum #(.WA(OW), .WB(OW), .SA(1'b1), .SB(1'b1), .NB(NBQ)) u_sum (
+          .pp(pp2[i*SLOT+:SLOT]), .p(m2[i*M_W+:M_W]));
+    end
+  endgenerate
+  logic [PXP_W-1:0] pxp2;  // {n * coef_slope, n * s2_slope}
+  generate
+    if (PP) begin : g_pxp
+      localparam int PPS_W = NBN * (S2S_W + CBN);
+      lobefx_mul_sum #(.WA(S2S_W), .WB(N_W), .SA(1'b0), .SB(1'b0), .NB(NBN)) u_sum_s2 (
+          .pp(ppx2[0+:PPS_W]), .p(pxp2[0+:N_W+S2S_W]));
+      lobefx_mul_sum #(.WA(CS_W), .WB(N_W), .SA(1'b0), .SB(1'b0), .NB(NBN)) u_sum_co (
+          .pp(ppx2[PPS_W+:NBN*(CS_W+CBN)]), .p(pxp2[N_W+S2S_W+:N_W+CS_W]));
+    end else begin : g_no_pxp
+      /* verilator lint_off UNUSEDSIGNAL */
+      wire unused_ppx = ^ppx2;
+      /* verilator lint_on UNUSEDSIGNAL */
+      assign pxp2 = 1'b0;
+    end
+  endgenerate
+
+  logic v3, r3;
+  logic [3*M_W-1:0] m3;
+  logic [PXP_W-1:0] pxp3;
+  logic [PPT_W-1:0] ppt3;
+  logic [SBT_W-1:0] sb3;
+  lobefx_pipe #(.W(PPT_W + SBT_W + PXP_W + 3 * M_W), .MODE(lobefx_cfg_pkg::CUT_Q_M)) u_cut_m (
+      clk, rst, v2, r2, {ppt2, sb2, pxp2, m2}, v3, r3, {ppt3, sb3, pxp3, m3});
+
+  // q_full, u(2B+2).2F, non-negative (its sign bit is 0: not carried).
+  logic signed [PW-1:0] e0, e1, e2;  // the products, sign-extended: the sums below are exact
+  assign e0 = {{(PW - M_W) {m3[M_W-1]}}, m3[0+:M_W]};
+  assign e1 = {{(PW - M_W) {m3[2*M_W-1]}}, m3[M_W+:M_W]};
+  assign e2 = {{(PW - M_W) {m3[3*M_W-1]}}, m3[2*M_W+:M_W]};
+  logic signed [PW-1:0] q_full3;
+  generate
+    if (CHORD) begin : g_chord_sum
+      assign q_full3 = e0 + e1 + e2;
+    end else begin : g_dot_sum
+      logic signed [PW-1:0] two_m;
+      assign two_m = TWO - ((e0 + e1 + e2) <<< 1);
+      assign q_full3 = two_m[PW-1] ? '0 : two_m;  // max(0, 2 - 2p)
+    end
+  endgenerate
+
+  logic v4, r4;
+  logic [PW-2:0] qf4;
+  logic [PXP_W-1:0] pxp4;
+  logic [PPT_W-1:0] ppt4;
+  logic [SBT_W-1:0] sb4;
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire unused_sign = q_full3[PW-1];
+  /* verilator lint_on UNUSEDSIGNAL */
+  lobefx_pipe #(.W(PPT_W + SBT_W + PXP_W + PW - 1), .MODE(lobefx_cfg_pkg::CUT_Q_FULL)) u_cut_full (
+      clk, rst, v3, r3, {ppt3, sb3, pxp3, q_full3[PW-2:0]}, v4, r4, {ppt4, sb4, pxp4, qf4});
+  logic signed [PW-1:0] q_full;
+  assign q_full = {1'b0, qf4};
 
   logic t_le0_next;
   assign t_le0_next = q_full >= TWO;
@@ -102,38 +248,27 @@ module lobefx_stage_q (
     end
   endgenerate
 
-  logic [MAT_W-1:0] mat_rom[N_MAT];
-  initial $readmemh(lobefx_cfg_pkg::MAT_FILE, mat_rom);
-  logic [MAT_W-1:0] mword;
-  assign mword = mat_rom[mat];
-
   // s2 and coef: the table's, or for a per-pixel material
   //   s2   = min(rnd(n * s2_slope, PS), 2^S2_W - 1)
   //   coef = clamp(rnd(n * coef_slope, PS) + coef_offset, 0, 2^COEF_W - 1)
+  logic [K_BITS-1:0] k_next;
   logic [S2_W-1:0] s2_next;
   logic [COEF_W-1:0] coef_next;
+  assign k_next = sb4[SBT_W-1-:K_BITS];
   generate
-    if (lobefx_cfg_pkg::PP) begin : g_pp
-      localparam int N_W = lobefx_cfg_pkg::N_W;
+    if (PP) begin : g_pp_sc
       localparam int PS = lobefx_cfg_pkg::PS;
-      localparam int S2S_W = lobefx_cfg_pkg::S2S_W;
-      localparam int CS_W = lobefx_cfg_pkg::CS_W;
-      localparam int CO_W = lobefx_cfg_pkg::CO_W;
       localparam int R2_W = N_W + S2S_W + 1 - PS;
       localparam int R3_W = N_W + CS_W + 1 - PS;
       localparam int SUM_W = (R3_W > CO_W ? R3_W : CO_W) + 2;
       logic pp;
-      logic [S2S_W-1:0] s2s;
-      logic [CS_W-1:0] cslope;
       logic [CO_W-1:0] coff;
-      assign pp = mword[COEF_W+S2_W+CO_W+CS_W+S2S_W];
-      assign s2s = mword[COEF_W+S2_W+CO_W+CS_W+:S2S_W];
-      assign cslope = mword[COEF_W+S2_W+CO_W+:CS_W];
-      assign coff = mword[COEF_W+S2_W+:CO_W];
       logic [N_W+S2S_W-1:0] ps2;
       logic [N_W+CS_W-1:0] pco;
-      assign ps2 = {{S2S_W{1'b0}}, n} * {{N_W{1'b0}}, s2s};
-      assign pco = {{CS_W{1'b0}}, n} * {{N_W{1'b0}}, cslope};
+      assign pp = ppt4[PPT_W-1];
+      assign coff = ppt4[CO_W-1:0];
+      assign ps2 = pxp4[0+:N_W+S2S_W];
+      assign pco = pxp4[N_W+S2S_W+:N_W+CS_W];
       logic [R2_W-1:0] s2_r;
       logic [R3_W-1:0] co_r;
       lobefx_round #(
@@ -168,32 +303,18 @@ module lobefx_stage_q (
       end else begin : g_co_fit
         assign coef_pp = csum[SUM_W-1] ? '0 : csum[COEF_W-1:0];
       end
-      assign s2_next = pp ? s2_pp : mword[COEF_W+:S2_W];
-      assign coef_next = (pp && lobefx_cfg_pkg::NORMALISE) ? coef_pp : mword[COEF_W-1:0];
+      assign s2_next = pp ? s2_pp : sb4[COEF_W+:S2_W];
+      assign coef_next = (pp && lobefx_cfg_pkg::NORMALISE) ? coef_pp : sb4[COEF_W-1:0];
     end else begin : g_table
       /* verilator lint_off UNUSEDSIGNAL */
-      logic n_unused;  // no per-pixel material: the n input is not used
+      wire unused_pxp = ^{pxp4, ppt4};
       /* verilator lint_on UNUSEDSIGNAL */
-      assign n_unused = ^n;
-      assign s2_next = mword[COEF_W+:S2_W];
-      assign coef_next = mword[COEF_W-1:0];
+      assign s2_next = sb4[COEF_W+:S2_W];
+      assign coef_next = sb4[COEF_W-1:0];
     end
   endgenerate
 
-  logic v_q;
-  assign in_ready  = !v_q || out_ready;
-  assign out_valid = v_q;
-  always_ff @(posedge clk) begin
-    if (rst) v_q <= 1'b0;
-    else if (in_ready) v_q <= in_valid;
-  end
-  always_ff @(posedge clk) begin
-    if (in_valid && in_ready) begin
-      q <= q_next;
-      t_le0 <= t_le0_next | q_hi;
-      k <= mword[MAT_W-1-:K_BITS];
-      s2 <= s2_next;
-      coef <= coef_next;
-    end
-  end
+  lobefx_pipe #(.W(Q_W + 1 + K_BITS + S2_W + COEF_W), .MODE(lobefx_cfg_pkg::OUT_Q)) u_out (
+      clk, rst, v4, r4, {q_next, t_le0_next | q_hi, k_next, s2_next, coef_next},
+      out_valid, out_ready, {q, t_le0, k, s2, coef});
 endmodule

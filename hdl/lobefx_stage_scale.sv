@@ -1,6 +1,8 @@
 // Stage 3 (core/fixed/unit_model.hpp): w = s2 * theta2, the exact product rounded
 // to w_r; w_r >= W_CUT (the generated (pi/2)^2) sets the cut flag and w = 0.
-// One register stage; the zero flag becomes t_le0 | cut.
+// One register stage, and the cuts CUT_S_* the pipeline planner chose
+// (lobefx_pipe): after the partial products, after w_r; the zero flag
+// becomes t_le0 | cut.
 module lobefx_stage_scale (
     input  logic                              clk,
     input  logic                              rst,
@@ -24,10 +26,26 @@ module lobefx_stage_scale (
   localparam int WS = lobefx_cfg_pkg::WS;
   localparam int P_W = S2_W + T_W;  // s2 * theta2, exact
   localparam int WR_W = P_W + 1 - WS;  // >= the spec's w_r width, so w_r is exact here
+  localparam int SB_W = 1 + lobefx_cfg_pkg::K_BITS + lobefx_cfg_pkg::COEF_W;
+  localparam int NBS = lobefx_cfg_pkg::NB_S;
+  localparam int PP_W = NBS * (S2_W + (T_W + NBS - 1) / NBS);
+
+  logic [SB_W-1:0] sb0;  // {t_le0, k, coef}
+  assign sb0 = {zero_in, k_in, coef_in};
+  logic [PP_W-1:0] pp0;  // s2 * theta2 in partial products
+  lobefx_mul_pp #(.WA(S2_W), .WB(T_W), .SA(1'b0), .SB(1'b0), .NB(NBS)) u_pp (
+      .a(s2), .b(theta2), .pp(pp0));
+
+  logic v1, rd1;
+  logic [SB_W-1:0] sb1;
+  logic [PP_W-1:0] pp1;
+  lobefx_pipe #(.W(SB_W + PP_W), .MODE(lobefx_cfg_pkg::CUT_S_PP)) u_cut_pp (
+      clk, rst, in_valid, in_ready, {sb0, pp0}, v1, rd1, {sb1, pp1});
 
   logic [P_W-1:0] prod;
-  assign prod = {{T_W{1'b0}}, s2} * {{S2_W{1'b0}}, theta2};
-  logic [WR_W-1:0] w_r;
+  lobefx_mul_sum #(.WA(S2_W), .WB(T_W), .SA(1'b0), .SB(1'b0), .NB(NBS)) u_sum (
+      .pp(pp1), .p(prod));
+  logic [WR_W-1:0] w_r1;
   lobefx_round #(
       .WI(P_W),
       .S(WS),
@@ -35,24 +53,22 @@ module lobefx_stage_scale (
       .HALF_UP(lobefx_cfg_pkg::HALF_UP)
   ) u_rnd_w (
       .v(prod),
-      .r(w_r)
+      .r(w_r1)
   );
+
+  logic v2, rd2;
+  logic [SB_W-1:0] sb2;
+  logic [WR_W-1:0] w_r;
+  lobefx_pipe #(.W(SB_W + WR_W), .MODE(lobefx_cfg_pkg::CUT_S_PROD)) u_cut_w (
+      clk, rst, v1, rd1, {sb1, w_r1}, v2, rd2, {sb2, w_r});
+
   logic cut;
   assign cut = w_r >= {{(WR_W - W_W) {1'b0}}, lobefx_cfg_pkg::W_CUT};
+  logic [W_W-1:0] w_next;
+  assign w_next = cut ? '0 : w_r[W_W-1:0];
+  logic zero_next;
+  assign zero_next = sb2[SB_W-1] | cut;
 
-  logic v_q;
-  assign in_ready  = !v_q || out_ready;
-  assign out_valid = v_q;
-  always_ff @(posedge clk) begin
-    if (rst) v_q <= 1'b0;
-    else if (in_ready) v_q <= in_valid;
-  end
-  always_ff @(posedge clk) begin
-    if (in_valid && in_ready) begin
-      w <= cut ? '0 : w_r[W_W-1:0];
-      zero <= zero_in | cut;
-      k <= k_in;
-      coef <= coef_in;
-    end
-  end
+  lobefx_pipe #(.W(SB_W + W_W), .MODE(lobefx_cfg_pkg::OUT_S)) u_out (
+      clk, rst, v2, rd2, {zero_next, sb2[SB_W-2:0], w_next}, out_valid, out_ready, {zero, k, coef, w});
 endmodule

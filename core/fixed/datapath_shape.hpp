@@ -70,8 +70,11 @@ struct DatapathShape {
 
   // Cycles from an input handshake to its output, no stall: one register
   // stage each for q, theta2, w and c, the power chain, and the normalise
-  // stage when there is one (hdl/lobefx_top.sv).
+  // stage when there is one (hdl/lobefx_top.sv), and one for every register
+  // cut of the pipeline (pipeline_config.hpp; the power stages' cut once in
+  // each power stage).
   int latency = 0;
+  int pipeline_cycles = 0;  // of those, the pipeline's cuts
 
   friend constexpr bool operator==(const DatapathShape&, const DatapathShape&) = default;
 };
@@ -138,7 +141,8 @@ constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
   S.o_max = c.out_fmt().max_raw();
   S.out_w = c.out_fmt().width;
 
-  S.latency = 4 + S.power_stages + (c.normalise ? 1 : 0);
+  S.pipeline_cycles = c.pipeline.extra_cycles(S.power_stages);
+  S.latency = 4 + S.power_stages + (c.normalise ? 1 : 0) + S.pipeline_cycles;
   return S;
 }
 
@@ -148,6 +152,14 @@ constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
 // checked against w_cut_code() in test_datapath_shape. A unit whose shape
 // differs runs the generic instances.
 inline constexpr DatapathShape kDefaultShape = shape_of(UnitConfig{}, 0x277a79938);
+
+// The same datapath (every width, shift and constant), whatever the
+// pipeline's depth: the model's paths pick their instances by it.
+constexpr bool same_datapath(DatapathShape a, const DatapathShape& b) {
+  a.latency = b.latency;
+  a.pipeline_cycles = b.pipeline_cycles;
+  return a == b;
+}
 
 // The shape of a valid configuration (validate() first): shape_of with the
 // cutoff computed; DomainError when a rounding shift is 64 or more.

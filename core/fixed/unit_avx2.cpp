@@ -302,7 +302,7 @@ std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitC
   A.b_ = S.b;
   A.code_bias_ = std::uint32_t{1} << (cfg.input_bits - 1);
   A.code_bad_bits_ = ~((std::uint32_t{1} << cfg.input_bits) - 1);
-  A.fn_ = shape == kDefaultShape ? &batch_avx2<kDefaultShape.k_max, true>
+  A.fn_ = same_datapath(shape, kDefaultShape) ? &batch_avx2<kDefaultShape.k_max, true>
                                  : batch_avx2_pick(shape.k_max, std::make_integer_sequence<int, 16>{});
   const int rsh = 32 - shape.rs - S.a, csh = 32 - shape.cs;
   for (std::size_t i = 0; i + 1 < r.entries.size(); ++i)

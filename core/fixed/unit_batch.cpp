@@ -83,7 +83,7 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
   const auto lo32 = static_cast<std::int32_t>(f.min_raw());
   const auto span = static_cast<std::uint32_t>(f.max_raw() - f.min_raw());
   const std::size_t nm = mats_.size();
-  const bool is_default = shape_ == kDefaultShape;
+  const bool is_default = same_datapath(shape_, kDefaultShape);
   // Throws DomainError at the first bad code or material of [at, at + n).
   auto check_block = [&](const InputBatch& bb, std::size_t at, std::size_t cnt) {
     // One unsigned compare per code: (x - lo) > hi - lo iff x is outside [lo, hi]

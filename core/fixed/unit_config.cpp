@@ -57,12 +57,58 @@ void UnitConfig::validate() const {
   if (per_pixel_n)
     need(n_int_bits >= 1 && n_frac_bits >= 0 && n_int_bits + n_frac_bits <= 24, "n_int_bits", n_int_bits,
          "n_int_bits >= 1, n_frac_bits >= 0, n_int_bits + n_frac_bits <= 24");
+  validate_pipeline();
   for (const auto& m : materials) {
     check_material(*this, m.n, m.k);
     if (m.per_pixel) {
       need(per_pixel_n, "per_pixel", 1, "per_pixel_n on for a per-pixel material");
       check_material(*this, m.n_lo, m.k);
     }
+  }
+}
+
+int UnitConfig::sliced_width(Mul m) const {
+  switch (m) {
+    case Mul::q_square: return mode == AngleMode::chord ? input_bits + 1 : input_bits;
+    case Mul::q_per_pixel: return per_pixel_n ? n_fmt().width : 0;
+    case Mul::angle_interp: return q_frac + 1 - r_range_bits - r_addr_bits;
+    case Mul::angle_product: return r_fmt().width;
+    case Mul::scale: return theta2_fmt().width;
+    case Mul::cos_interp: return w_frac + 2 - c_addr_bits;
+    case Mul::power: return k_max >= 2 ? c_fmt().width : 0;
+    case Mul::norm: return normalise ? y_fmt().width : 0;
+  }
+  return 0;
+}
+
+void UnitConfig::validate_pipeline() const {
+  const PipelineConfig& p = pipeline;
+  for (int i = 0; i < kCuts; ++i) {
+    const Cut c = static_cast<Cut>(i);
+    const std::string field = std::string("pipeline.cut.") + cut_info(c).name;
+    const int v = static_cast<int>(p.cut[i]);
+    need(v >= 0 && v <= 2, field.c_str(), v, "0 (none), 1 (a register) or 2 (a skid buffer)");
+    if (c == Cut::power_partial && k_max < 2)
+      need(v == 0, field.c_str(), v, "0: with k_max = 1 the power stage has no multiplier");
+    if (c == Cut::norm_partial && !normalise)
+      need(v == 0, field.c_str(), v, "0: the unit has no normalise stage");
+  }
+  for (int i = 0; i < kPipeStages; ++i) {
+    const std::string field = std::string("pipeline.out.") + stage_info(static_cast<PipeStage>(i)).name;
+    const int v = static_cast<int>(p.out[i]);
+    need(v == 1 || v == 2, field.c_str(), v, "1 (a register) or 2 (a skid buffer)");
+  }
+  for (int i = 0; i < kMuls; ++i) {
+    const Mul m = static_cast<Mul>(i);
+    const std::string field = std::string("pipeline.slices.") + mul_info(m).name;
+    const int w = sliced_width(m);
+    const int v = p.slices[i];
+    if (w == 0)
+      need(v == 1, field.c_str(), v, "1: the unit has no such multiplier");
+    else
+      need(valid_slices(w, v), field.c_str(), v,
+           "1.." + std::to_string(w) + " (the bits of " + mul_info(m).sliced + "), leaving the top slice of " +
+               "ceil(" + std::to_string(w) + " / slices) bits each at least one bit");
   }
 }
 
@@ -87,6 +133,20 @@ std::string UnitConfig::describe() const {
     << "rounding = " << fx::name(rounding) << "\n"
     << "n_max = " << format_double(n_max) << "\n"
     << "materials = " << materials.size() << "\n";
+  if (!pipeline.natural()) {
+    o << "pipeline =";
+    const char* sep = " ";
+    for (int i = 0; i < kCuts; ++i)
+      if (pipeline.cut[i] != Reg::none) {
+        o << sep << cut_info(static_cast<Cut>(i)).name << (pipeline.cut[i] == Reg::skid ? " (skid)" : "");
+        sep = ", ";
+      }
+    for (int i = 0; i < kPipeStages; ++i)
+      if (pipeline.out[i] == Reg::skid) o << sep << stage_info(static_cast<PipeStage>(i)).name << ".out (skid)", sep = ", ";
+    for (int i = 0; i < kMuls; ++i)
+      if (pipeline.slices[i] > 1) o << sep << mul_info(static_cast<Mul>(i)).name << " in " << pipeline.slices[i] << " slices", sep = ", ";
+    o << "\n";
+  }
   if (per_pixel_n)
     o << "per_pixel_n = on  (n input " << n_fmt().str() << "; s2_slope " << s2_slope_fmt().str()
       << ", coef_slope " << coef_slope_fmt().str() << ", coef_offset " << coef_offset_fmt().str() << ")\n";

@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "fixed_point.hpp"
+#include "pipeline_config.hpp"
 
 namespace lobefx {
 
@@ -101,6 +102,9 @@ struct UnitConfig {
   int n_int_bits = 10;
   int n_frac_bits = 0;
   std::vector<MaterialSpec> materials;
+  // Register cuts, skid buffers and multiplier slices (pipeline_config.hpp):
+  // the depth of the RTL, not its arithmetic; the default is the natural depth.
+  PipelineConfig pipeline;
 
   // Formats derived from the fields above (see unit_model.hpp for the stages).
   constexpr fx::Format input_fmt() const { return fx::sfmt(input_bits, input_bits - 1); }
@@ -132,6 +136,12 @@ struct UnitConfig {
 
   // Throws DomainError naming the first inconsistent field.
   void validate() const;
+  // The pipeline alone (validate() checks it too): slices within the sliced
+  // operand's width, no cut in a stage the unit does not have.
+  void validate_pipeline() const;
+  // The width of the operand multiplier m cuts into slices (0: no such
+  // multiplier in this unit).
+  int sliced_width(Mul m) const;
   // The configuration as "name = value" lines, for reports and RTL headers.
   std::string describe() const;
 };

@@ -62,40 +62,56 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
     coef_offsets.push_back(static_cast<std::uint64_t>(q.coef_offset));
     any_pp |= q.per_pixel;
   }
+  const PipelineConfig& pl = cfg.pipeline;
+  // A multiplier a * b, b cut into the pipeline's slices for m; sa/sb: signed
+  // operands; sync_a: the width synthesis is left with for a (a material
+  // constant spans its set columns only); b_eff: b's bits that can be 1 (the
+  // rest of the top is 0). A slice of b that holds only 0 bits is no
+  // multiplier at all (synthesis drops it).
+  auto add_mul = [&](const std::string& stage, Mul m, int a, int bb, bool sa, bool sb, int synth_a, int b_eff) {
+    const int nb = pl.at(m);
+    for (int j = 0; j < nb; ++j) {
+      const int lo = j * slice_width(bb, nb), wj = slice_width(bb, nb, j);
+      const int eff = std::clamp(b_eff - lo, 0, wj);
+      if (eff == 0 || synth_a == 0) continue;
+      Multiplier x{nb > 1 ? stage + " [slice " + std::to_string(j + 1) + "/" + std::to_string(nb) + "]" : stage,
+                   a, wj, sa || (sb && j == nb - 1), synth_a, eff, j, nb};
+      // A signed product takes an unsigned slice with a 0 sign bit.
+      if ((sa || sb) && !(sb && j == nb - 1)) ++x.synth_b_bits;
+      c.multipliers.push_back(x);
+    }
+  };
   const int b = cfg.input_bits;
-  auto add = [&](std::string stage, int a, int bb) { c.multipliers.push_back({stage, a, bb, false, a, bb}); };
-  for (const char* axis : {"x", "y", "z"}) {
+  const char* axes[] = {"x", "y", "z"};
+  for (const char* axis : axes) {
     if (cfg.mode == AngleMode::chord)
-      add(std::string("chord square ") + axis, b + 1, b + 1);
+      add_mul(std::string("chord square ") + axis, Mul::q_square, b + 1, b + 1, true, true, b + 1, b + 1);
     else
-      add(std::string("dot product ") + axis, b, b);
+      add_mul(std::string("dot product ") + axis, Mul::q_square, b, b, true, true, b, b);
   }
+  const int s2s_span = any_pp ? set_span(s2_slopes) : 0, cs_span = any_pp ? set_span(coef_slopes) : 0;
   if (cfg.per_pixel_n) {  // stage 1, beside the chord: s2 and coef from the pixel's n
     const int nb = cfg.n_fmt().width;
     // The slopes' columns that are 0 in every material are constants (as for s2 below).
-    add("per-pixel s2 = n * s2_slope", nb, cfg.s2_slope_fmt().width);
-    if (any_pp) c.multipliers.back().synth_b_bits = set_span(s2_slopes);
-    if (cfg.normalise) {
-      add("per-pixel coef = n * coef_slope", nb, cfg.coef_slope_fmt().width);
-      if (any_pp) c.multipliers.back().synth_b_bits = set_span(coef_slopes);
-    }
+    add_mul("per-pixel s2 = n * s2_slope", Mul::q_per_pixel, cfg.s2_slope_fmt().width, nb, false, false,
+            any_pp ? s2s_span : cfg.s2_slope_fmt().width, nb);
+    if (cfg.normalise)
+      add_mul("per-pixel coef = n * coef_slope", Mul::q_per_pixel, cfg.coef_slope_fmt().width, nb, false, false,
+              any_pp ? cs_span : cfg.coef_slope_fmt().width, nb);
   }
-  // With the R table's range cut, q's top r_range_bits are 0 past stage 1.
-  add("R interpolation", S.r_w + 1, S.rs);  // (r1 - r0) signed by f_r
-  c.multipliers.back().signed_mul = true;
-  ++c.multipliers.back().synth_b_bits;
-  add("theta2 = q * R", S.q_bits, S.r_w);
-  add("w = s2 * theta2", S.s2_w, S.t_w);
-  if (!s2s.empty() && !any_pp) c.multipliers.back().synth_a_bits = set_span(s2s);
-  add("C interpolation", S.ce_w + 1, S.cs);  // (c1 - c0) signed by f_c
-  c.multipliers.back().signed_mul = true;
-  ++c.multipliers.back().synth_b_bits;
+  // With the R table's range cut, q's top r_range_bits are 0 past stage 1;
+  // theta2 = q * r < 2^(1 - r_range_bits) * 2 then leaves theta2's top
+  // r_range_bits - 1 bits 0.
+  add_mul("R interpolation", Mul::angle_interp, S.r_w + 1, S.rs, true, false, S.r_w + 1, S.rs);
+  add_mul("theta2 = q * R", Mul::angle_product, S.q_bits, S.r_w, false, false, S.q_bits, S.r_w);
+  const int t_eff = S.t_w - std::max(0, cfg.r_range_bits - 1);
+  const int s2_span = !s2s.empty() && !any_pp ? set_span(s2s) : S.s2_w;
+  add_mul("w = s2 * theta2", Mul::scale, S.s2_w, S.t_w, false, false, s2_span, t_eff);
+  add_mul("C interpolation", Mul::cos_interp, S.ce_w + 1, S.cs, true, false, S.ce_w + 1, S.cs);
   for (int j = 2; j <= cfg.k_max; ++j)
-    add("power p" + std::to_string(j), S.c_w, S.c_w);
-  if (cfg.normalise) {
-    add("normalise coef * y", S.coef_w, S.y_w);
-    if (!coefs.empty() && !any_pp) c.multipliers.back().synth_a_bits = set_span(coefs);
-  }
+    add_mul("power p" + std::to_string(j), Mul::power, S.c_w, S.c_w, false, false, S.c_w, S.c_w);
+  const int coef_span = !coefs.empty() && !any_pp ? set_span(coefs) : S.coef_w;
+  if (cfg.normalise) add_mul("normalise coef * y", Mul::norm, S.coef_w, S.y_w, false, false, coef_span, S.y_w);
 
   const Table r = make_r_table(cfg), ct = make_c_table(cfg);
   c.r_table_bits = static_cast<long long>(r.entries.size()) * r.fmt.width;
@@ -105,46 +121,127 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
     word += 1 + cfg.s2_slope_fmt().width +
             (cfg.normalise ? cfg.coef_slope_fmt().width + cfg.coef_offset_fmt().width : 0);
   c.material_bits = static_cast<long long>(materials) * word;
-  c.r_table_stored_bits =
-      static_cast<long long>(r.entries.size()) * varying_columns(words_of(r), r.fmt.width);
-  c.c_table_stored_bits =
-      static_cast<long long>(ct.entries.size()) * varying_columns(words_of(ct), ct.fmt.width);
+  const int vr = varying_columns(words_of(r), r.fmt.width), vce = varying_columns(words_of(ct), ct.fmt.width);
+  c.r_table_stored_bits = static_cast<long long>(r.entries.size()) * vr;
+  c.c_table_stored_bits = static_cast<long long>(ct.entries.size()) * vce;
 
   const int kb = cfg.k_bits(), s2w = S.s2_w, cw = S.coef_w;
   const int vk = varying_columns(ks, kb);
-  int vs2 = varying_columns(s2s, s2w), vc = varying_columns(coefs, cw);
-  long long pp_stored = 0;
-  if (cfg.per_pixel_n)
-    pp_stored = varying_columns(pps, 1) + varying_columns(s2_slopes, cfg.s2_slope_fmt().width) +
-                varying_columns(coef_slopes, cfg.coef_slope_fmt().width) +
-                varying_columns(coef_offsets, cfg.coef_offset_fmt().width);
-  c.material_stored_bits = static_cast<long long>(cfg.materials.size()) * (vk + vs2 + vc + pp_stored);
-  if (any_pp) vs2 = s2w, vc = cw;  // the registers after stage 1 hold computed values
+  const int vs2t = varying_columns(s2s, s2w), vct = varying_columns(coefs, cw);
+  int vpp = 0, vs2s = 0, vcs = 0, vco = 0;
+  if (cfg.per_pixel_n) {
+    vpp = varying_columns(pps, 1);
+    vs2s = varying_columns(s2_slopes, cfg.s2_slope_fmt().width);
+    vcs = varying_columns(coef_slopes, cfg.coef_slope_fmt().width);
+    vco = varying_columns(coef_offsets, cfg.coef_offset_fmt().width);
+  }
+  c.material_stored_bits = static_cast<long long>(cfg.materials.size()) * (vk + vs2t + vct + vpp + vs2s + vcs + vco);
+  // Past stage 1 s2 and coef are computed (per pixel: every column can vary).
+  const int vs2 = any_pp ? s2w : vs2t, vc = any_pp ? cw : vct;
 
-  // Registers, stage by stage as hdl/lobefx_stage_*.sv declares them: each
-  // stage holds a valid bit, its result, the zero flag and the material
-  // fields still ahead of their use (s2 up to the scale stage, k through the
-  // power chain, coef to the normalise stage).
+  // Registers, as hdl/lobefx_stage_*.sv declares them (each a lobefx_pipe:
+  // a valid bit and its data): the value, the operands still to come and the
+  // fields that travel with it (t_le0, k through the power chain, s2 up to
+  // the scale stage, coef to the normalise stage). Kept: the bits that vary
+  // and are read. Material fields keep their varying columns; a table read
+  // its varying columns; a partial product a * b_j the span of a material
+  // constant a plus b_j's bits that can be 1.
   const int qw = S.q_w, tw = S.t_w, ww = S.w_w, cc = S.c_w;
   const int nst = S.power_stages;
-  const int qs = S.qs;  // < 0: q = q_full << -qs, low bits 0
-  long long declared = 0, constant = 0;
-  declared += 1 + qw + 1 + kb + s2w + cw;                // q
-  declared += 1 + tw + 1 + kb + s2w + cw;                // angle: theta2
-  declared += 1 + ww + 1 + kb + cw;                      // scale: w
-  declared += 1 + cc + 1 + kb + cw;                      // cos: c
-  declared += static_cast<long long>(nst) * (1 + cc + cc + kb + 1 + cw);  // power: p, c
-  if (cfg.normalise) declared += 1 + S.y_w + S.out_w;  // norm: y, out
-  const long long unread = cc + kb;  // the last power stage's c and k
-  constant += static_cast<long long>(kb - vk) * (4 + nst - 1);
-  constant += static_cast<long long>(s2w - vs2) * 2;
-  constant += static_cast<long long>(cw - vc) * (4 + nst);
-  // The -qs low bits of q are all 0, or all 1 when q saturates: one bit.
-  if (qs < -1) constant += -qs - 1;
-  // With the R table's range cut, q's top r_range_bits are 0 (stage 1 clamps).
-  constant += cfg.r_range_bits;
-  c.register_bits_declared = declared;
-  c.register_bits = declared - unread - constant;
+  const int qs = S.qs, qb = S.q_bits;
+  const bool chord = cfg.mode == AngleMode::chord;
+  const int ow = chord ? b + 1 : b;
+  const int pw = S.qfull_w;
+  const bool pp_unit = cfg.per_pixel_n;
+  const int nw = pp_unit ? cfg.n_fmt().width : 0;
+  // Per-pixel fields (0 bits without PP: the RTL's one constant placeholder bit).
+  const int ppf_d = pp_unit ? 1 + cfg.s2_slope_fmt().width + cfg.coef_slope_fmt().width + cfg.coef_offset_fmt().width : 1;
+  const int ppf_k = pp_unit ? vpp + vs2s + vcs + vco : 0;
+  const int ppt_d = pp_unit ? 1 + cfg.coef_offset_fmt().width : 1, ppt_k = pp_unit ? vpp + vco : 0;
+  // The partial products of a * b in the pipeline's slices: declared, kept.
+  auto pp_bits = [&](Mul m, int wa, int wb, int a_kept, int b_eff) {
+    const int nb = pl.at(m);
+    long long d = 0, k = 0;
+    for (int j = 0; j < nb; ++j) {
+      const int lo = j * slice_width(wb, nb), wj = slice_width(wb, nb, j);
+      d += wa + slice_width(wb, nb);  // its slot (a narrower product padded with 0)
+      const int eff = std::clamp(b_eff - lo, 0, wj);
+      if (eff > 0 && a_kept > 0) k += a_kept + eff;
+    }
+    return std::pair<long long, long long>{d, k};
+  };
+  const auto ppx_s2 = pp_bits(Mul::q_per_pixel, cfg.s2_slope_fmt().width, nw, s2s_span, nw);
+  const auto ppx_co = pp_bits(Mul::q_per_pixel, cfg.coef_slope_fmt().width, nw, cs_span, nw);
+  const long long ppx_d = pp_unit ? ppx_s2.first + ppx_co.first : 1, ppx_k = pp_unit ? ppx_s2.second + ppx_co.second : 0;
+  const long long pxp_d = pp_unit ? (nw + cfg.s2_slope_fmt().width) + (nw + cfg.coef_slope_fmt().width) : 1;
+  const long long pxp_k = pp_unit ? (s2s_span > 0 ? nw + s2s_span : 0) + (cs_span > 0 ? nw + cs_span : 0) : 0;
+  const int sbt_d = kb + s2w + cw, sbt_k = vk + vs2t + vct;
+  const auto ppq = pp_bits(Mul::q_square, ow, ow, ow, ow);
+
+  auto reg = [&](const std::string& where, PipeStage st, Reg kind, long long d, long long k, int copies = 1) {
+    if (kind == Reg::none) return;
+    c.registers.push_back({where, st, kind, copies, d, k});
+  };
+  auto cut = [&](Cut x, long long d, long long k, int copies = 1) {
+    reg(cut_info(x).name, cut_info(x).stage, pl.at(x), d, k, copies);
+  };
+  // Stage 1.
+  cut(Cut::q_operands, ppf_d + (pp_unit ? nw : 1) + sbt_d + (chord ? 3 : 6) * ow,
+      ppf_k + nw + sbt_k + (chord ? 3 : 6) * ow);
+  cut(Cut::q_partial, ppt_d + sbt_d + ppx_d + 3 * ppq.first, ppt_k + sbt_k + ppx_k + 3 * ppq.second);
+  cut(Cut::q_products, ppt_d + sbt_d + pxp_d + 3 * 2 * ow, ppt_k + sbt_k + pxp_k + 3 * 2 * ow);
+  cut(Cut::q_full, ppt_d + sbt_d + pxp_d + pw - 1, ppt_k + sbt_k + pxp_k + pw - 1);
+  // q: the -qs low bits of an exact left shift are all 0, or all 1 when q
+  // saturates, which is when t_le0 is set (synthesis keeps that one bit);
+  // with the R table's range cut, q's top r_range_bits are 0.
+  const int q_kept = qw - (qs < 0 ? -qs : 0) - cfg.r_range_bits;
+  reg("q.out", PipeStage::q, pl.at(PipeStage::q), qw + 1 + kb + s2w + cw, q_kept + 1 + vk + vs2 + vc);
+  // Stage 2.
+  const int sba_d = 1 + kb + s2w + cw, sba_k = 1 + vk + vs2 + vc;
+  const int rw = S.r_w;
+  cut(Cut::angle_tables, sba_d + qb + 2 * rw, sba_k + qb + 2 * vr);
+  cut(Cut::angle_diff, sba_d + qb + rw + rw + 1, sba_k + qb + vr + rw + 1);
+  const auto ipp = pp_bits(Mul::angle_interp, rw + 1, S.rs, rw + 1, S.rs);
+  cut(Cut::angle_ipartial, sba_d + qb + rw + ipp.first, sba_k + qb + vr + ipp.second);
+  cut(Cut::angle_r, sba_d + qb + rw, sba_k + qb + rw);
+  const auto tpp = pp_bits(Mul::angle_product, qb, rw, qb, rw);
+  cut(Cut::angle_partial, sba_d + tpp.first, sba_k + tpp.second);
+  cut(Cut::angle_product, sba_d + qb + rw, sba_k + qb + rw);
+  reg("angle.out", PipeStage::angle, pl.at(PipeStage::angle), sba_d + tw, sba_k + t_eff);
+  // Stage 3.
+  const int sbs_d = 1 + kb + cw, sbs_k = 1 + vk + vc;
+  const auto spp = pp_bits(Mul::scale, s2w, tw, s2_span, t_eff);
+  cut(Cut::scale_partial, sbs_d + spp.first, sbs_k + spp.second);
+  const int wr_d = s2w + tw + 1 - S.ws;
+  cut(Cut::scale_product, sbs_d + wr_d, sbs_k + wr_d);
+  reg("scale.out", PipeStage::scale, pl.at(PipeStage::scale), sbs_d + ww, sbs_k + ww);
+  // Stage 4.
+  const int cew = S.ce_w, cs = S.cs;
+  cut(Cut::cos_tables, sbs_d + cs + 2 * cew, sbs_k + cs + 2 * vce);
+  cut(Cut::cos_diff, sbs_d + cs + cew + cew + 1, sbs_k + cs + vce + cew + 1);
+  const auto cpp = pp_bits(Mul::cos_interp, cew + 1, cs, cew + 1, cs);
+  cut(Cut::cos_ipartial, sbs_d + cew + cpp.first, sbs_k + vce + cpp.second);
+  cut(Cut::cos_interp, sbs_d + cew + 2, sbs_k + cew + 2);
+  reg("cos.out", PipeStage::cos, pl.at(PipeStage::cos), sbs_d + cc, sbs_k + cc);
+  // Stage 5: each register holds {c, k, zero, coef, p}; the last one's c and
+  // k are never read. The partial products' cut holds them and p * c's.
+  const int slot_d = cc + kb + 1 + cw + cc, slot_k = cc + vk + 1 + vc + cc;
+  if (cfg.k_max >= 2) {
+    const auto ppp = pp_bits(Mul::power, cc, cc, cc, cc);
+    cut(Cut::power_partial, slot_d + ppp.first, slot_k + ppp.second, nst);
+  }
+  if (nst > 1) reg("power.regs", PipeStage::power, Reg::reg, slot_d, slot_k, nst - 1);
+  reg("power.out", PipeStage::power, pl.at(PipeStage::power), slot_d, slot_k - cc - vk);
+  // Stage 6.
+  if (cfg.normalise) {
+    const auto npp = pp_bits(Mul::norm, cw, S.y_w, coef_span, S.y_w);
+    cut(Cut::norm_partial, S.y_w + npp.first, S.y_w + npp.second);
+    reg("norm.out", PipeStage::norm, pl.at(PipeStage::norm), S.y_w + S.out_w, S.y_w + S.out_w);
+  }
+  for (const RegisterGroup& g : c.registers) {
+    c.register_bits += g.flops();
+    c.register_bits_declared += g.flops_declared();
+  }
   c.latency_cycles = S.latency;
   return c;
 }

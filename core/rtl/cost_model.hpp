@@ -10,8 +10,8 @@
 namespace lobefx {
 
 struct Multiplier {
-  std::string stage;  // where it sits, e.g. "chord square x"
-  int a_bits, b_bits; // operand widths
+  std::string stage;  // where it sits, e.g. "chord square x" ("... [slice 2/3]" when cut)
+  int a_bits, b_bits; // operand widths (b: this slice's, when the pipeline cuts b in slices)
   // The RTL multiplies (r1 - r0) and (c1 - c0) as signed values: there the
   // unsigned fraction operand b carries a zero sign bit, b_bits + 1 wide.
   bool signed_mul = false;
@@ -20,6 +20,23 @@ struct Multiplier {
   // columns between its lowest and its highest bit set in some material
   // (the zero columns above go, those below become a shift).
   int synth_a_bits = 0, synth_b_bits = 0;
+  // A multiplier the pipeline cuts into partial products (pipeline_config.hpp,
+  // hdl/lobefx_mul_pp.sv) is one entry per slice of b, each a multiplier of
+  // its own in the RTL: slice (0-based) of slices.
+  int slice = 0, slices = 1;
+};
+
+// The flip-flops of one register of the RTL (hdl/lobefx_pipe.sv): a cut the
+// pipeline takes or a stage's output register.
+struct RegisterGroup {
+  std::string where;          // "angle.tables" (a cut), "angle.out" (the output register)
+  PipeStage stage = PipeStage::q;
+  Reg kind = Reg::reg;        // reg, or skid: the data held twice and two valid bits
+  int copies = 1;             // the power stages' registers: one per power stage
+  long long declared = 0;     // data bits the RTL declares, per copy
+  long long kept = 0;         // of those, the bits that vary and are read (synthesis keeps these)
+  long long flops() const { return (kept + 1) * copies * (kind == Reg::skid ? 2 : 1); }
+  long long flops_declared() const { return (declared + 1) * copies * (kind == Reg::skid ? 2 : 1); }
 };
 
 struct UnitCost {
@@ -41,6 +58,7 @@ struct UnitCost {
   // stays: they are all 1 when q saturates).
   long long register_bits = 0;
   long long register_bits_declared = 0;  // every flip-flop bit the RTL declares
+  std::vector<RegisterGroup> registers;  // in datapath order; their flops() sum to register_bits
   int latency_cycles = 0;       // input to output handshake, no stall (DatapathShape::latency)
   int initiation_interval = 1;  // the pipeline takes one input per clock
   // Cycles from the first input to the last result (both counted) for

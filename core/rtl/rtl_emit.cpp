@@ -121,6 +121,22 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
   p("N_MAT", static_cast<long long>(model.materials().size()), "materials");
   p("MAT_IDX_W", rtl_material_index_bits(model.materials().size()), "material index port");
   p("MAT_W", c.material_word_bits(), "material word");
+  o << "  // pipeline (core/fixed/pipeline_config.hpp): the register at each cut inside the\n"
+    << "  // stages and at each stage's output, 0 none, 1 a register, 2 a skid buffer\n"
+    << "  // (registered ready); each multiplier's sliced operand in NB_* slices\n";
+  p("Q_BITS", S.q_bits, "q's bits that can be 1 past stage 1's range clamp");
+  for (int i = 0; i < kCuts; ++i)
+    p(cut_info(static_cast<Cut>(i)).package, static_cast<int>(c.pipeline.cut[i]),
+      cut_info(static_cast<Cut>(i)).what);
+  for (int i = 0; i < kPipeStages; ++i) {
+    const std::string what = std::string("stage ") + stage_info(static_cast<PipeStage>(i)).name + "'s output register";
+    p(stage_info(static_cast<PipeStage>(i)).package, static_cast<int>(c.pipeline.out[i]), what.c_str());
+  }
+  for (int i = 0; i < kMuls; ++i) {
+    const std::string what = std::string(mul_info(static_cast<Mul>(i)).name) + ": slices of " +
+                             mul_info(static_cast<Mul>(i)).sliced;
+    p(mul_info(static_cast<Mul>(i)).package, c.pipeline.slices[i], what.c_str());
+  }
   p("LATENCY", S.latency, "cycles from input to output handshake, no stall");
   s("R_FILE", paths.r_memh);
   s("C_FILE", paths.c_memh);

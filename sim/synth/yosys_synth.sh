@@ -10,5 +10,5 @@ if grep -qi "warning" "$log"; then
   echo "yosys_synth: warnings" >&2
   exit 1
 fi
-grep -A40 "=== design hierarchy ===" "$log" | grep -E "Number of cells|\\\$_DFF|Chip area" | head -20
+sed -n "/=== design hierarchy ===/,\$p" "$log" | grep -E "Number of cells|\\\$_DFF|Chip area" | head -20
 echo "yosys_synth: clean (no warnings, no latches)"
