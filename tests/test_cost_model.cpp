@@ -99,7 +99,9 @@ TEST(CostModel, PerPixelNAddsItsProducts) {
   cfg.materials = {m};
   const UnitCost c = unit_cost(cfg, 1);
   EXPECT_EQ(count_stage(c, "per-pixel"), 2);
-  EXPECT_EQ(find_stage(c, "per-pixel s2 = n * s2_slope").a_bits, cfg.n_fmt().width);
+  // n is the operand a pipeline cuts into slices: b.
+  EXPECT_EQ(find_stage(c, "per-pixel s2 = n * s2_slope").b_bits, cfg.n_fmt().width);
+  EXPECT_EQ(find_stage(c, "per-pixel s2 = n * s2_slope").a_bits, cfg.s2_slope_fmt().width);
 }
 
 TEST(CostModel, CyclesAreEvaluationsPlusLatencyPlusRefusals) {

@@ -56,10 +56,11 @@ void expect_model_matches_yosys(const std::string& scene, const std::string& con
   // The datapath widths bound what synthesis keeps (constant columns only go).
   for (const auto& m : c.multipliers) {
     EXPECT_LE(m.synth_a_bits, m.a_bits) << m.stage;
-    if (m.stage.rfind("per-pixel", 0) == 0)  // b is a material constant: its zero columns go
-      EXPECT_LE(m.synth_b_bits, m.b_bits) << m.stage;
-    else
-      EXPECT_EQ(m.synth_b_bits, m.b_bits + (m.signed_mul ? 1 : 0)) << m.stage;
+    // b gains a 0 sign bit when it is unsigned in a signed product; a signed
+    // b (the squares) does not, and theta2's top bits are 0 with the R table's
+    // range cut: the multiset above carries the exact widths.
+    EXPECT_LE(m.synth_b_bits, m.b_bits + (m.signed_mul ? 1 : 0)) << m.stage;
+    EXPECT_GE(m.synth_b_bits, m.b_bits - u.cfg.r_range_bits) << m.stage;
   }
   // Yosys drops a ROM's constant columns (opt_mem); the model counts them apart.
   EXPECT_EQ(c.table_stored_bits(), r.coarse.table_bits()) << tag << ": table bits";

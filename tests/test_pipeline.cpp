@@ -1,0 +1,98 @@
+// A unit cut deeper than its natural depth (pipeline_config.hpp): every
+// register cut, skid buffers and multipliers in partial products. The
+// arithmetic is the model's at every depth, so the verilated unit
+// co-simulates bit for bit; only the latency grows, and the cost model's
+// cycles still equal the cycles Verilator counts.
+#include <gtest/gtest.h>
+
+#include "cosim.hpp"
+#include "cost_model.hpp"
+#include "named_configs.hpp"
+#include "plan.hpp"
+#include "runtime_verilate.hpp"
+
+namespace lobefx::cosim {
+namespace {
+
+// Every cut the unit has taken, the given stage outputs as skid buffers and
+// every multiplier in `slices` (or as many as its operand allows).
+UnitConfig deepest(UnitConfig c, int slices, bool skid) {
+  for (int i = 0; i < kCuts; ++i) {
+    const Cut x = static_cast<Cut>(i);
+    if (x == Cut::power_partial && c.k_max < 2) continue;
+    if (x == Cut::norm_partial && !c.normalise) continue;
+    c.pipeline.at(x) = (skid && i % 3 == 0) ? Reg::skid : Reg::reg;
+  }
+  for (int i = 0; i < kPipeStages; ++i) c.pipeline.out[i] = (skid && i % 2 == 0) ? Reg::skid : Reg::reg;
+  for (int i = 0; i < kMuls; ++i) {
+    const int w = c.sliced_width(static_cast<Mul>(i));
+    int n = w == 0 ? 1 : std::min(slices, w);
+    while (n > 1 && !valid_slices(w, n)) --n;
+    c.pipeline.slices[i] = n;
+  }
+  c.validate();
+  return c;
+}
+
+void expect_bit_exact_with_its_latency(const UnitConfig& cfg, const std::string& what) {
+  const auto model = std::make_shared<const UnitModel>(cfg);
+  const auto unit = verilate_unit(model);
+  CosimOptions o = cosim_options_for(unit);
+  o.vectors = 4000;
+  o.stall = 0.3;
+  o.gap = 0.2;
+  o.directed = true;
+  const CosimResult r = run_cosim(o);
+  EXPECT_TRUE(r.ok()) << what << ": " << (r.first ? r.first->report() : "lost/extra");
+  const UnitCost cost = unit_cost(cfg, model->materials().size());
+  EXPECT_EQ(r.latency_cycles, static_cast<std::uint64_t>(cost.latency_cycles)) << what;
+  auto h = unit->make_harness();
+  for (std::uint64_t n : {1u, 13u, 3000u})
+    for (double stall : {0.0, 0.25}) {
+      RunOptions ro;
+      ro.stall = stall;
+      ro.seed = n;
+      const RunResult rr = h->run(random_source(*model, 5, n), ro);
+      ASSERT_TRUE(rr.ok()) << what;
+      EXPECT_EQ(static_cast<long long>(rr.busy_cycles()),
+                cost.cycles_for(static_cast<long long>(n), static_cast<long long>(rr.blocked_cycles)))
+          << what << " n=" << n << " stall=" << stall;
+    }
+}
+
+TEST(Pipeline, NarrowAtEveryCutWithSkidBuffersIsBitExact) {
+  const UnitConfig c = deepest(rtl_config("narrow"), 2, true);
+  EXPECT_GT(shape(c).latency, shape(rtl_config("narrow")).latency + 10);
+  expect_bit_exact_with_its_latency(c, "narrow, every cut");
+}
+
+TEST(Pipeline, MinimalDotModeInThreeSlicesIsBitExact) {
+  expect_bit_exact_with_its_latency(deepest(rtl_config("minimal"), 3, false), "minimal, every cut");
+}
+
+TEST(Pipeline, PerPixelPlanAtEveryCutIsBitExact) {
+  const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/glossmap.toml"), {300, 1});
+  expect_bit_exact_with_its_latency(deepest(p.cfg, 2, true), "glossmap, every cut");
+}
+
+TEST(Pipeline, BadPipelineFieldsAreRefusedByName) {
+  UnitConfig c = rtl_config("minimal");  // no normalise stage
+  c.pipeline.at(Cut::norm_partial) = Reg::reg;
+  try {
+    c.validate();
+    FAIL() << "accepted a cut in a stage the unit lacks";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("pipeline.cut.norm.partial"), std::string::npos) << e.what();
+  }
+  c = rtl_config("narrow");
+  c.pipeline.at(Mul::angle_product) = 1000;
+  try {
+    c.validate();
+    FAIL() << "accepted 1000 slices";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("pipeline.slices.angle.product"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lobefx::cosim
