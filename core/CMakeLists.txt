@@ -47,7 +47,8 @@ lobefx_layer(rtl DEPENDS fixed SOURCES
   rtl/named_configs.cpp
   rtl/hdl_files.cpp
   rtl/rtl_emit.cpp
-  rtl/cost_model.cpp)
+  rtl/cost_model.cpp
+  rtl/timing_model.cpp)
 target_compile_definitions(lobefx_rtl PRIVATE LOBEFX_HDL_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/hdl")
 
 # Plans: scene files and the planner.

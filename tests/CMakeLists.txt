@@ -59,6 +59,7 @@ lobefx_test(test_peer_lut LINK lobefx_fixed)
 # core/rtl
 lobefx_test(test_rtl_emit LINK lobefx_rtl)
 lobefx_test(test_cost_model LINK lobefx_rtl)
+lobefx_test(test_timing_model LINK lobefx_rtl)
 
 # core/plan
 lobefx_test(test_scene LINK lobefx_plan)

@@ -278,6 +278,15 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     p.cfg.materials.push_back(m.spec());
   }
   p.cfg.validate();
+  {
+    // The pipeline changes the RTL's depth, not its arithmetic.
+    const TargetModel& tm = target_model(scene.target);
+    if (scene.clock_mhz) {
+      p.pipeline = plan_pipeline(p.cfg, p.materials.size(), tm, *scene.clock_mhz);
+      p.cfg.pipeline = p.pipeline->pipeline;
+    }
+    p.timing = estimate_timing(p.cfg, p.materials.size(), tm);
+  }
   p.cost = unit_cost(p.cfg, p.materials.size());
 
   // Materials the plan does not serve, their cause and the cheapest fix,

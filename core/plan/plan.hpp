@@ -3,6 +3,7 @@
 // scene's materials and accuracy target; its UnitConfig drives both the C++
 // model and the RTL.
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "cost_model.hpp"
 #include "quant_error.hpp"
 #include "scene.hpp"
+#include "timing_model.hpp"
 #include "unit_config.hpp"
 
 namespace lobefx {
@@ -90,6 +92,10 @@ struct Plan {
   std::vector<WidthTrial> trials; // the width search, in order tried
   std::vector<QuantStats> stats;  // per material, at the chosen widths
   UnitCost cost;
+  // The pipeline cut to the scene's clock_mhz (none: the natural depth) and
+  // the delay and area model's estimate of the unit on the scene's target.
+  std::optional<PipelinePlan> pipeline;
+  TimingEstimate timing;
   std::vector<PlanWarning> warnings;  // materials the plan does not serve
 };
 

@@ -242,7 +242,7 @@ Scene parse_scene(std::string_view text, const std::string& file) {
 
   if (root.get("unit")) {
     Reader u(file, table_at(file, root, "unit"), "unit.",
-             {"output_bits", "accuracy_ulps", "input_bits", "angle"});
+             {"output_bits", "accuracy_ulps", "input_bits", "angle", "clock_mhz", "target"});
     s.output_bits = u.integer<int>("output_bits", SceneLimits::kOutputBitsMin,
                                    SceneLimits::kOutputBitsMax)
                         .value_or(s.output_bits);
@@ -254,6 +254,11 @@ Scene parse_scene(std::string_view text, const std::string& file) {
     s.angle = u.string("angle").value_or(s.angle);
     if (s.angle != "chord" && s.angle != "dot")
       u.fail("angle", *u.find("angle"), "\"chord\" or \"dot\"");
+    s.clock_mhz = u.number("clock_mhz", SceneLimits::kClockMhzMin, SceneLimits::kClockMhzMax);
+    s.target = u.string("target").value_or(s.target);
+    if (std::find(std::begin(SceneLimits::kTargets), std::end(SceneLimits::kTargets), s.target) ==
+        std::end(SceneLimits::kTargets))
+      u.fail("target", *u.find("target"), "\"asic-osu018\", \"asic-osu035\", \"asic-osu050\" or \"ice40-up5k\"");
   }
   if (root.get("frame")) {
     Reader f(file, table_at(file, root, "frame"), "frame.", {"width", "height", "lights"});

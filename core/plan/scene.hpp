@@ -3,7 +3,8 @@
 // the unit can be built for it and nothing more. Parsing only checks and
 // records; deriving a plan from a scene lives elsewhere.
 //
-//   [unit]   output_bits, accuracy_ulps, input_bits (optional), angle
+//   [unit]   output_bits, accuracy_ulps, input_bits (optional), angle,
+//            clock_mhz (optional: pipeline the unit to it), target
 //   [frame]  width, height, lights
 //   [[material]] name, n (number, or { per_pixel = [lo, hi] }),
 //                k (whole number, or "auto" with max_delta), normalise
@@ -51,6 +52,10 @@ struct Scene {
   double accuracy_ulps = 1;
   std::optional<int> input_bits;
   std::string angle = "chord";
+  // The clock the RTL is pipelined to (none: the natural depth) on the
+  // target whose delay model the plan uses (core/rtl/timing_model.hpp).
+  std::optional<double> clock_mhz;
+  std::string target = "asic-osu018";
   int width = 1920, height = 1080, lights = 1;
   std::vector<SceneMaterial> materials;
   // The [unit] and [frame] keys the file left out, as "key = default".
@@ -69,6 +74,8 @@ struct SceneLimits {
   static constexpr double kNMin = 1.5, kNMax = 1e6;  // n strictly above 1, as k < n needs
   static constexpr int kKMax = 15;  // UnitConfig::k_max limit
   static constexpr std::size_t kMaterialsMax = 256;
+  static constexpr double kClockMhzMin = 1, kClockMhzMax = 2000;
+  static constexpr const char* kTargets[] = {"asic-osu018", "asic-osu035", "asic-osu050", "ice40-up5k"};
   // Material names: these characters, at most this many of them.
   static constexpr std::size_t kNameMax = 64;
   static constexpr std::string_view kNamePunctuation = " _-.+()";

@@ -23,9 +23,11 @@ void register_emit_rtl(CLI::App& app, Context& ctx) {
   add_choice(cmd, "--config", *config, "a named configuration instead: default | narrow | minimal",
              rtl_config_names());
   add_out_dir(cmd, "--out", *out, "output directory (created if missing)")->required();
-  cmd->callback([&ctx, scene, config, out] {
+  auto pipe = std::make_shared<PipelineRequest>();
+  add_pipeline_flags(cmd, *pipe);
+  cmd->callback([&ctx, scene, config, out, pipe] {
     try {
-      const RtlFiles f = write_rtl_dir(choose_unit(*scene, *config), *out);
+      const RtlFiles f = write_rtl_dir(choose_unit(*scene, *config, *pipe), *out);
       ctx.out << f.package << "\n" << f.r_memh << "\n" << f.c_memh << "\n" << f.mat_memh << "\n";
     } catch (const std::exception& e) {
       ctx.err << "lobefx emit-rtl: " << e.what() << "\n";

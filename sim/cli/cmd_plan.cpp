@@ -8,6 +8,7 @@
 #include "flag_checks.hpp"
 #include "plan_report.hpp"
 #include "plan.hpp"
+#include "unit_rtl.hpp"
 
 namespace lobefx::cli {
 namespace {
@@ -55,7 +56,37 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
                 c["latency_cycles"].get<int>(), d["latency_cycles"].get<int>());
   o << b << "  multipliers by width (this plan):";
   for (const auto& [w, n] : c["multipliers_by_width"].items()) o << " " << n.get<int>() << "@" << w;
-  o << "\n\nConfiguration\n" << j["config"].get<std::string>();
+  o << "\n";
+  const auto& t = j["timing"];
+  std::snprintf(b, sizeof b, "\nTiming and area on %s (estimated by the delay and area model, no synthesis)\n",
+                t["target"].get<std::string>().c_str());
+  o << b;
+  if (!j["pipeline"].is_null()) {
+    const auto& p = j["pipeline"];
+    std::snprintf(b, sizeof b, "  pipelined to %.1f MHz (%.3f ns): %s, +%d cycles\n", p["clock_mhz"].get<double>(),
+                  1e3 / p["clock_mhz"].get<double>(), p["met"].get<bool>() ? "met" : "missed",
+                  p["extra_cycles"].get<int>());
+    o << b;
+    if (!p["met"].get<bool>()) o << "  misses: " << p["miss"].get<std::string>() << "\n";
+  }
+  o << "  stage    delay ns  pieces\n";
+  for (const auto& s : t["stages"]) {
+    std::snprintf(b, sizeof b, "  %-7s %9.3f  %zu\n", s["name"].get<std::string>().c_str(), s["delay_ns"].get<double>(),
+                  s["pieces"].size());
+    o << b;
+  }
+  std::snprintf(b, sizeof b,
+                "  ready chain %d registers: %.3f ns\n  critical %s %.3f ns: fmax %.1f MHz\n"
+                "  area %.0f um2 (%.3f mm2): multipliers %.0f, tables %.0f, registers %.0f, adders %.0f\n"
+                "  latency %d cycles\n",
+                t["ready_chain"]["registers"].get<int>(), t["ready_chain"]["delay_ns"].get<double>(),
+                t["critical"].get<std::string>().c_str(), t["critical_path_ns"].get<double>(),
+                t["fmax_mhz"].get<double>(), t["area_um2"].get<double>(), t["area_um2"].get<double>() * 1e-6,
+                t["area_by_kind_um2"]["multipliers"].get<double>(), t["area_by_kind_um2"]["tables"].get<double>(),
+                t["area_by_kind_um2"]["registers"].get<double>(), t["area_by_kind_um2"]["adders"].get<double>(),
+                t["latency_cycles"].get<int>());
+  o << b;
+  o << "\nConfiguration\n" << j["config"].get<std::string>();
 }
 
 }  // namespace
@@ -66,15 +97,18 @@ void register_plan(CLI::App& app, Context& ctx) {
     std::string scene;
     bool json = false;
     std::size_t samples = 2000;
+    PipelineRequest pipe;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("scene", args->scene, "scene file (TOML); the built-in scene if omitted");
   add_whole(cmd, "--samples", args->samples, "samples per material in the width search",
             FlagLimits::kPlanSamplesMin, FlagLimits::kPlanSamplesMax);
   cmd->add_flag("--json", args->json, "JSON output");
+  add_pipeline_flags(cmd, args->pipe);
   cmd->callback([&ctx, args] {
     try {
-      const Scene s = args->scene.empty() ? default_scene() : load_scene(args->scene);
+      Scene s = args->scene.empty() ? default_scene() : load_scene(args->scene);
+      apply_pipeline_flags(s, args->pipe);
       const Plan p = derive_plan(s, {args->samples, 1});
       for (const auto& w : p.warnings) ctx.err << "lobefx plan: warning: " << s.file << ": " << w.text() << "\n";
       auto j = plan_json(p);

@@ -170,8 +170,39 @@ ordered_json asic_json(const ChosenUnit& u, const UnitCost& cost, const synth::A
   j["work_dir"] = r.work_dir;
   const ordered_json a = synth::to_json(r);
   for (auto it = a.begin(); it != a.end(); ++it) j[it.key()] = it.value();
-  if (u.scene) j["frame"] = frame_json(u, cost, r.clock_mhz ? *r.clock_mhz : r.fmax_mhz);
+  // The hardware runs at the requested clock or at fmax, whichever is lower.
+  if (u.scene) j["frame"] = frame_json(u, cost, r.clock_mhz ? std::min(*r.clock_mhz, r.fmax_mhz) : r.fmax_mhz);
+  j["model"] = timing_json(u.timing);
+  j["pipeline"] = u.pipeline ? pipeline_json(*u.pipeline, u.cfg) : ordered_json(nullptr);
   return j;
+}
+
+// The delay and area model's estimate (plan's, no synthesis) beside what the
+// flow measured: the stages' delays, fmax and area, each with its error.
+void print_model_beside(const ordered_json& j, std::ostream& o) {
+  const auto& m = j["model"];
+  if (m.is_null() || m["target"].get<std::string>() != j["target"].get<std::string>()) return;
+  char b[512];
+  if (!j["pipeline"].is_null()) {
+    const auto& p = j["pipeline"];
+    std::snprintf(b, sizeof b, "\npipelined to %.1f MHz: +%d cycles (%s)\n", p["clock_mhz"].get<double>(),
+                  p["extra_cycles"].get<int>(),
+                  p["met"].get<bool>() ? "the model meets it" : ("the model misses: " + p["miss"].get<std::string>()).c_str());
+    o << b;
+  }
+  o << "\n                     model    measured   error\n";
+  auto row = [&](const char* what, double est, double meas, const char* unit) {
+    std::snprintf(b, sizeof b, "  %-14s %10.3f %10.3f %+6.1f %%  %s\n", what, est, meas, meas ? 100 * (est - meas) / meas : 0.0, unit);
+    o << b;
+  };
+  for (const auto& s : j["stages"]) {
+    if (s["delay_ns"].is_null()) continue;
+    const std::string n = s["name"].get<std::string>();
+    for (const auto& e : m["stages"])
+      if ("u_" + e["name"].get<std::string>() == n) row(n.c_str(), e["delay_ns"].get<double>(), s["delay_ns"].get<double>(), "ns");
+  }
+  row("fmax", m["fmax_mhz"].get<double>(), j["fmax_mhz"].get<double>(), "MHz");
+  row("area", m["area_um2"].get<double>() * 1e-6, j["area_um2"].get<double>() * 1e-6, "mm2");
 }
 
 void print_asic(const ordered_json& j, std::ostream& o) {
@@ -243,6 +274,7 @@ void print_asic(const ordered_json& j, std::ostream& o) {
   std::snprintf(b, sizeof b, "yosys %.1f s, sta %.1f s (wall)\n", j["flow"]["yosys_seconds"].get<double>(),
                 j["flow"]["sta_seconds"].get<double>());
   o << b;
+  print_model_beside(j, o);
 }
 
 }  // namespace
@@ -273,8 +305,9 @@ void register_synth(CLI::App& app, Context& ctx) {
              targets)
       ->capture_default_str();
   add_real(cmd, "--clock-mhz", a->clock_mhz,
-           "asic targets: the clock to report the worst slack at (default: none, fmax only)", 0,
-           FlagLimits::kClockMhzMax, true);
+           "pipeline the unit to this clock with the target's delay model; asic targets: report the worst "
+           "slack at it (default: the scene's clock_mhz, else none: the natural depth, fmax only)",
+           SceneLimits::kClockMhzMin, SceneLimits::kClockMhzMax);
   cmd->add_flag("--no-pnr", a->no_pnr, "ice40-up5k: skip nextpnr-ice40");
   add_whole(cmd, "--seed", a->opt.seed, "ice40-up5k: nextpnr seed", 0, FlagLimits::kNextpnrSeedMax);
   add_whole(cmd, "--pnr-timeout", a->opt.pnr_timeout_s, "ice40-up5k: seconds before nextpnr is stopped", 1,
@@ -288,18 +321,20 @@ void register_synth(CLI::App& app, Context& ctx) {
       const bool asic = synth::is_asic_target(a->target);
       // A flag of the other flow would be silently ignored: refuse it.
       for (const char* f : asic ? std::vector<const char*>{"--no-pnr", "--seed", "--pnr-timeout", "--nextpnr"}
-                                : std::vector<const char*>{"--clock-mhz", "--sta", "--liberty"})
+                                : std::vector<const char*>{"--sta", "--liberty"})
         if (cmd->count(f) > 0)
           throw std::invalid_argument(std::string(f) + " does not apply to --target " + a->target +
                                       (asic ? " (it is for ice40-up5k)" : " (it is for the asic-* targets)"));
-      const ChosenUnit u = choose_unit(a->scene, a->config);
+      const ChosenUnit u = choose_unit(a->scene, a->config, {a->clock_mhz, a->target});
+      // The slack at the clock the unit was pipelined to (the flag's or the scene's).
+      const double clock = a->clock_mhz > 0 ? a->clock_mhz : (u.pipeline ? u.pipeline->clock_mhz : 0);
       if (asic) {
         a->asic.yosys = a->opt.yosys;
         synth::check_asic_tools(a->target, a->asic);  // before any file is written
         write_rtl_dir(u, a->out);
         const auto r = synth::synthesise_asic(
             a->out, (std::filesystem::path(a->out) / "synth" / a->target).string(), a->target,
-            a->clock_mhz > 0 ? std::optional<double>(a->clock_mhz) : std::nullopt, a->asic);
+            clock > 0 ? std::optional<double>(clock) : std::nullopt, a->asic);
         const auto j = asic_json(u, unit_cost(u.cfg, u.materials), r);
         if (a->json)
           ctx.out << j.dump(2) << "\n";

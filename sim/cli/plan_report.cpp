@@ -1,5 +1,7 @@
 #include "plan_report.hpp"
 
+#include "datapath_shape.hpp"
+
 #include <map>
 
 namespace lobefx::cli {
@@ -89,8 +91,54 @@ nlohmann::ordered_json plan_json(const Plan& p) {
                                  {"meets", t.meets}});
   j["config"] = p.cfg.describe();
   j["cost"] = cost_json(p.cost);
+  j["timing"] = timing_json(p.timing);
+  j["timing"]["target_description"] = target_model(p.scene.target).description;
+  j["pipeline"] = p.pipeline ? pipeline_json(*p.pipeline, p.cfg) : nlohmann::ordered_json(nullptr);
   UnitConfig def = default_config();
   j["default_unit_cost"] = cost_json(unit_cost(def, def.materials.size()));
+  return j;
+}
+
+}  // namespace lobefx::cli
+
+namespace lobefx::cli {
+
+nlohmann::ordered_json timing_json(const TimingEstimate& e) {
+  nlohmann::ordered_json j;
+  j["target"] = e.target;
+  j["estimated"] = true;  // the delay and area model's, not synthesis
+  j["fmax_mhz"] = e.fmax_mhz;
+  j["critical_path_ns"] = e.critical_ns;
+  j["critical"] = e.critical;
+  j["area_um2"] = e.area_um2;
+  j["area_by_kind_um2"] = {{"multipliers", e.multiplier_area_um2}, {"tables", e.table_area_um2},
+                           {"registers", e.register_area_um2}, {"adders", e.adder_area_um2}};
+  j["latency_cycles"] = e.latency_cycles;
+  j["ready_chain"] = {{"registers", e.longest_ready_chain}, {"delay_ns", e.control_ns}};
+  j["stages"] = nlohmann::ordered_json::array();
+  for (const auto& s : e.stages) {
+    nlohmann::ordered_json st{{"name", s.name}, {"delay_ns", s.delay_ns}};
+    for (const auto& p : s.pieces) st["pieces"].push_back({{"from", p.from}, {"to", p.to}, {"delay_ns", p.delay_ns}});
+    j["stages"].push_back(st);
+  }
+  return j;
+}
+
+nlohmann::ordered_json pipeline_json(const PipelinePlan& p, const UnitConfig& cfg) {
+  nlohmann::ordered_json j;
+  j["clock_mhz"] = p.clock_mhz;
+  j["met"] = p.met;
+  j["miss"] = p.miss;
+  j["extra_cycles"] = cfg.pipeline.extra_cycles(shape(cfg).power_stages);
+  j["cuts"] = nlohmann::ordered_json::object();
+  for (int i = 0; i < kCuts; ++i)
+    if (p.pipeline.cut[i] != Reg::none) j["cuts"][cut_info(static_cast<Cut>(i)).name] = name(p.pipeline.cut[i]);
+  j["skid_outputs"] = nlohmann::ordered_json::array();
+  for (int i = 0; i < kPipeStages; ++i)
+    if (p.pipeline.out[i] == Reg::skid) j["skid_outputs"].push_back(stage_info(static_cast<PipeStage>(i)).name);
+  j["slices"] = nlohmann::ordered_json::object();
+  for (int i = 0; i < kMuls; ++i)
+    if (p.pipeline.slices[i] > 1) j["slices"][mul_info(static_cast<Mul>(i)).name] = p.pipeline.slices[i];
   return j;
 }
 

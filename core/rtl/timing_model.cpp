@@ -1,0 +1,457 @@
+#include "timing_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "datapath_shape.hpp"
+#include "tables.hpp"
+
+namespace lobefx {
+
+namespace {
+
+// The osu018 fits (sim/synth/calibration/fit.txt, from cal.csv: 66 blocks
+// mapped by the flow of sim/synth/asic_map.ys and timed by OpenSTA).
+// Regenerate: cd sim/synth/calibration && ./run.sh && python3 fit.py cal.csv > fit.txt
+// The ready chain's fit is from the stages' control paths of the default
+// unit (1.08 ns with one register to the output, 2.07 ns with nine); the
+// enable mux and the partial-product sum's carry-save level from the
+// pipelined units' STA (README, "Pipelining to a clock").
+TargetModel osu018() {
+  TargetModel m{};
+  m.target = "asic-osu018";
+  m.description = "OSU 0.18 um cells, calibrated by OpenSTA on 66 blocks (sim/synth/calibration)";
+  m.mul_c0 = -0.4649, m.mul_c1 = 1.147;
+  m.smul_c0 = -0.6647, m.smul_c1 = 1.226;
+  m.add_c0 = 0.166, m.add_c1 = 0.3659;
+  m.cmpc_c0 = 0.1216, m.cmpc_c1 = 0.1664;
+  m.rom_c0 = -0.1415, m.rom_ca = 0.1579, m.rom_cd = 0.1461;
+  m.romi_c0 = -1.401, m.romi_ca = 0.1832, m.romi_cd = 1.809;
+  m.t_reg = 0.321;
+  m.t_enable = 0.25;
+  m.power_mux = 0.3;
+  m.ctrl_c0 = 0.96, m.ctrl_c1 = 0.124;
+  m.plan_margin = 0.05;
+  m.sum_step = 0.57;
+  m.mul_a2 = 221.3, m.mul_a1 = -173.3;
+  m.smul_a2 = 230.7, m.smul_a1 = -128.9;
+  m.add_a1 = 205.2;
+  m.cmpc_a1 = 49.74;
+  m.rom_a0 = 14.03, m.rom_ae = 0.711, m.rom_ad = 1.187;
+  m.flop_area = 96 + 69;  // DFFPOSX1 and its load-enable mux
+  return m;
+}
+
+// The other OSU libraries: osu018's fits scaled by narrow's measured ratio
+// (osu035 11.41 / 7.25 ns, 800312 / 200070 um^2; osu050 13.53 ns,
+// 1797003 um^2): not calibrated block by block.
+TargetModel scaled(const std::string& target, const std::string& what, double d, double a) {
+  TargetModel m = osu018();
+  m.target = target;
+  m.description = what + ": osu018's model scaled by narrow's measured delay and area ratios (not calibrated)";
+  m.calibrated = false;
+  m.delay_scale = d;
+  m.area_scale = a;
+  return m;
+}
+
+// The iCE40UP5K (nextpnr-ice40): osu018's model scaled by narrow's stage 1
+// (47.9 ns of LUTs, carries and routing against 4.76 ns), the ready chain
+// at about 3 ns a register (a LUT and its routing); no area model (LUTs,
+// not um^2). Not calibrated.
+TargetModel ice40() {
+  TargetModel m = scaled("ice40-up5k", "iCE40UP5K", 10.0, 0.0);
+  m.description = "iCE40UP5K: osu018's delays scaled by narrow's measured stage 1 (not calibrated; area not modelled)";
+  m.ctrl_c0 = 0.5, m.ctrl_c1 = 0.3;
+  return m;
+}
+
+double lg(double x) { return std::log2(std::max(1.0, x)); }
+
+struct Seg {
+  double ns = 0;
+  int cut = -1;       // the Cut after it; -1: the stage's output register
+  int mul = -1;       // a multiplier's partial products: its Mul (the planner slices it)
+  bool table = false; // part of a table read with interpolation (scaled as one)
+};
+
+struct Blocks {
+  const TargetModel& t;
+  double L(double d) const { return std::max(0.0, d - t.t_reg); }  // logic only
+  double mul(double a, double b) const { return L(t.mul_c0 + t.mul_c1 * lg(std::sqrt(a * b))); }
+  double smul(double a, double b) const { return L(t.smul_c0 + t.smul_c1 * lg(std::sqrt(a * b))); }
+  double add(double w) const { return L(t.add_c0 + t.add_c1 * lg(w)); }
+  double cmpc(double w) const { return L(t.cmpc_c0 + t.cmpc_c1 * lg(w)); }
+  double rom(int a, int d) const { return L(t.rom_c0 + t.rom_ca * a + t.rom_cd * lg(d)); }
+  double romi(int a, int d, int s) const { return L(t.romi_c0 + t.romi_ca * a + t.romi_cd * lg(std::max(d, s))); }
+  // nb partial products summed (lobefx_mul_sum): one adder, and a step per
+  // term past the second: the mapped sum behaves as a chain, not a tree
+  // (pipelined default on osu018: 8 terms of 72 bits 5.4 ns, 6 of 65 4.4 ns).
+  double sum(int nb, int w) const { return nb <= 1 ? 0 : add(w) + t.sum_step * (nb - 2); }
+};
+
+struct StageChain {
+  PipeStage stage;
+  std::vector<Seg> segs;
+};
+
+// The segments of every stage, with cfg.pipeline's slices (and its cuts
+// where a cut un-folds a rounding from its product's adder).
+std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
+  const DatapathShape S = shape(cfg);
+  const PipelineConfig& p = cfg.pipeline;
+  const Blocks b{t};
+  const int B = cfg.input_bits, OW = cfg.mode == AngleMode::chord ? B + 1 : B;
+  auto sw = [&](Mul m, int w) { return slice_width(w, p.at(m)); };
+  auto taken = [&](Cut c) { return p.at(c) != Reg::none; };
+  std::vector<StageChain> out;
+  auto mk = [](double ns, Cut c) { return Seg{ns, static_cast<int>(c), -1, false}; };
+  auto mm = [](double ns, Cut c, Mul m) { return Seg{ns, static_cast<int>(c), static_cast<int>(m), false}; };
+  auto tb = [](double ns, Cut c) { return Seg{ns, static_cast<int>(c), -1, true}; };
+  auto end = [](double ns) { return Seg{ns, -1, -1, false}; };
+
+  {  // q
+    StageChain c{PipeStage::q, {}};
+    const int PW = S.qfull_w;
+    const int nb = p.at(Mul::q_square);
+    c.segs.push_back(mk(b.add(B), Cut::q_operands));  // N - H (dot: the material read)
+    c.segs.push_back(mm(b.mul(OW, sw(Mul::q_square, OW)), Cut::q_partial, Mul::q_square));
+    c.segs.push_back(mk(b.sum(nb, 2 * OW), Cut::q_products));
+    c.segs.push_back(mk(b.add(PW) * (cfg.mode == AngleMode::chord ? 1 : 2), Cut::q_full));
+    c.segs.push_back(end(b.cmpc(S.q_w) + (taken(Cut::q_full) ? b.add(S.q_w) : 0)));
+    out.push_back(c);
+  }
+  {  // angle
+    StageChain c{PipeStage::angle, {}};
+    const int RA = cfg.r_addr_bits, RW = S.r_w, RS = S.rs, QB = S.q_bits;
+    const int DW = RW + 1 + RS, PR = QB + RW, TR = PR + 1 - S.ts;
+    c.segs.push_back(tb(b.rom(RA, RW), Cut::angle_tables));
+    c.segs.push_back(tb(b.add(RW + 1), Cut::angle_diff));
+    c.segs.push_back(Seg{b.smul(RW + 1, sw(Mul::angle_interp, RS)), static_cast<int>(Cut::angle_ipartial),
+                         static_cast<int>(Mul::angle_interp), true});
+    c.segs.push_back(tb(b.sum(p.at(Mul::angle_interp), DW) + b.add(RW + 2), Cut::angle_r));
+    c.segs.push_back(mm(b.mul(QB, sw(Mul::angle_product, RW)), Cut::angle_partial, Mul::angle_product));
+    c.segs.push_back(mk(b.sum(p.at(Mul::angle_product), PR), Cut::angle_product));
+    c.segs.push_back(end(b.cmpc(S.t_w) + (taken(Cut::angle_product) ? b.add(TR) : 0)));
+    out.push_back(c);
+  }
+  {  // scale
+    StageChain c{PipeStage::scale, {}};
+    const int PW = S.s2_w + S.t_w;
+    c.segs.push_back(mm(b.mul(S.s2_w, sw(Mul::scale, S.t_w)), Cut::scale_partial, Mul::scale));
+    c.segs.push_back(mk(b.sum(p.at(Mul::scale), PW), Cut::scale_product));
+    c.segs.push_back(end(b.cmpc(S.wr_w)));
+    out.push_back(c);
+  }
+  {  // cos
+    StageChain c{PipeStage::cos, {}};
+    const int CA = cfg.c_addr_bits, CE = S.ce_w, CS = S.cs, DW = CE + 1 + CS;
+    c.segs.push_back(tb(b.rom(CA, CE), Cut::cos_tables));
+    c.segs.push_back(tb(b.add(CE + 1), Cut::cos_diff));
+    c.segs.push_back(Seg{b.smul(CE + 1, sw(Mul::cos_interp, CS)), static_cast<int>(Cut::cos_ipartial),
+                         static_cast<int>(Mul::cos_interp), true});
+    c.segs.push_back(tb(b.sum(p.at(Mul::cos_interp), DW) + b.add(CE + 2), Cut::cos_interp));
+    c.segs.push_back(end(b.cmpc(CE + 2) + b.add(CE + 2)));
+    out.push_back(c);
+  }
+  {  // power (one register stage of the chain; they are alike)
+    StageChain c{PipeStage::power, {}};
+    if (cfg.k_max >= 2) {
+      c.segs.push_back(mm(b.mul(S.c_w, sw(Mul::power, S.c_w)), Cut::power_partial, Mul::power));
+      c.segs.push_back(end(b.sum(p.at(Mul::power), 2 * S.c_w) + t.power_mux));
+    } else {
+      c.segs.push_back(end(t.power_mux));
+    }
+    out.push_back(c);
+  }
+  if (cfg.normalise) {
+    StageChain c{PipeStage::norm, {}};
+    c.segs.push_back(mm(b.mul(S.coef_w, sw(Mul::norm, S.y_w)), Cut::norm_partial, Mul::norm));
+    c.segs.push_back(end(b.sum(p.at(Mul::norm), S.coef_w + S.y_w) + b.cmpc(S.out_w)));
+    out.push_back(c);
+  }
+  // A table read with its interpolation is one calibrated block: its
+  // segments are scaled to the block's fit at the natural depth.
+  for (auto& c : out) {
+    if (c.stage != PipeStage::angle && c.stage != PipeStage::cos) continue;
+    const bool ang = c.stage == PipeStage::angle;
+    const int a = ang ? cfg.r_addr_bits : cfg.c_addr_bits, d = ang ? S.r_w : S.ce_w, s = ang ? S.rs : S.cs;
+    const double nat = b.rom(a, d) + b.add(d + 1) + b.smul(d + 1, s) + b.add(d + 2);
+    const double k = b.romi(a, d, s) / nat;
+    for (auto& g : c.segs)
+      if (g.table) g.ns *= k;
+  }
+  for (auto& c : out)
+    for (auto& g : c.segs) g.ns *= t.delay_scale;
+  return out;
+}
+
+const char* cut_or_out(int cut, PipeStage st) {
+  static thread_local std::string s;
+  if (cut >= 0) return cut_info(static_cast<Cut>(cut)).name;
+  s = std::string(stage_info(st).name) + ".out";
+  return s.c_str();
+}
+
+// The registers in datapath order, for the ready chain: (cut or -1 for a
+// stage output, the stage, whether the planner may make it a skid buffer).
+struct ChainReg {
+  int cut;
+  PipeStage stage;
+  bool skid_ok;
+  Reg kind;
+};
+std::vector<ChainReg> chain_regs(const UnitConfig& cfg) {
+  const PipelineConfig& p = cfg.pipeline;
+  const int nst = shape(cfg).power_stages;
+  std::vector<ChainReg> r;
+  auto cuts_of = [&](PipeStage st) {
+    for (int i = 0; i < kCuts; ++i)
+      if (cut_info(static_cast<Cut>(i)).stage == st && p.cut[i] != Reg::none)
+        r.push_back({i, st, true, p.cut[i]});
+  };
+  for (PipeStage st : {PipeStage::q, PipeStage::angle, PipeStage::scale, PipeStage::cos}) {
+    cuts_of(st);
+    r.push_back({-1, st, true, p.at(st)});
+  }
+  for (int s = 0; s < nst; ++s) {
+    if (cfg.k_max >= 2 && p.at(Cut::power_partial) != Reg::none)
+      r.push_back({static_cast<int>(Cut::power_partial), PipeStage::power, true, p.at(Cut::power_partial)});
+    r.push_back({-1, PipeStage::power, s == nst - 1, s == nst - 1 ? p.at(PipeStage::power) : Reg::reg});
+  }
+  if (cfg.normalise) {
+    cuts_of(PipeStage::norm);
+    r.push_back({-1, PipeStage::norm, true, p.at(PipeStage::norm)});
+  }
+  return r;
+}
+
+// The longest ready chain: for each register, the registers from it to the
+// next skid buffer (its in_ready is a flip-flop) or to the output.
+int longest_chain(const std::vector<ChainReg>& r, int* at = nullptr) {
+  int best = 0, next = static_cast<int>(r.size());
+  for (int i = static_cast<int>(r.size()) - 1; i >= 0; --i) {
+    if (next - i > best) {
+      best = next - i;
+      if (at) *at = i;
+    }
+    if (r[i].kind == Reg::skid) next = i;
+  }
+  return best;
+}
+
+double area_of(const UnitConfig& cfg, std::size_t materials, const TargetModel& t, TimingEstimate& e) {
+  const UnitCost c = unit_cost(cfg, materials);
+  const DatapathShape S = shape(cfg);
+  double mul = 0;
+  for (const auto& m : c.multipliers) {
+    const double a = m.synth_a_bits, b = m.synth_b_bits;
+    const double x = m.signed_mul ? t.smul_a2 * a * b + t.smul_a1 * (a + b) : t.mul_a2 * a * b + t.mul_a1 * (a + b);
+    mul += std::max(x, 0.0);
+    // The sum of a multiplier's slices: one adder over the product per
+    // slice past the first (a carry-save level each, and the final adder).
+    if (m.slice > 0) mul += t.add_a1 * (m.a_bits + m.b_bits * m.slices);
+  }
+  auto rom = [&](int a, long long stored, std::size_t entries) {
+    const double d = entries ? static_cast<double>(stored) / static_cast<double>(entries) : 0;
+    return d <= 0 ? 0.0 : 2 * t.rom_a0 * std::pow(std::ldexp(1.0, a), t.rom_ae) * std::pow(d, t.rom_ad);
+  };
+  const Table r = make_r_table(cfg), ct = make_c_table(cfg);
+  double tab = rom(cfg.r_addr_bits, c.r_table_stored_bits, r.entries.size()) +
+               rom(cfg.c_addr_bits, c.c_table_stored_bits, ct.entries.size());
+  tab += t.cmpc_a1 * static_cast<double>(c.material_stored_bits);  // a few words: muxes
+  // The adders and comparators on the datapath (differences, sums,
+  // roundings and saturations), by width.
+  const int B = cfg.input_bits;
+  double adds = 0, cmps = 0;
+  adds += (cfg.mode == AngleMode::chord ? 3 * (B + 1) : 0) + 2 * S.qfull_w + S.q_w;
+  cmps += S.q_w + S.qfull_w;
+  adds += (S.r_w + 1) + (S.r_w + 2) + S.t_w;
+  cmps += S.t_w;
+  adds += S.w_w, cmps += S.wr_w;
+  adds += (S.ce_w + 1) + 2 * (S.ce_w + 2), cmps += S.ce_w + 2;
+  adds += (cfg.k_max - 1) * S.c_w + S.y_w;
+  cmps += (cfg.k_max - 1) * S.c_w;  // the power stages' select
+  if (cfg.normalise) adds += S.out_w, cmps += S.out_w;
+  const double add_area = t.add_a1 * adds + t.cmpc_a1 * cmps;
+  const double regs = t.flop_area * static_cast<double>(c.register_bits);
+  e.multiplier_area_um2 = mul * t.area_scale;
+  e.table_area_um2 = tab * t.area_scale;
+  e.adder_area_um2 = add_area * t.area_scale;
+  e.register_area_um2 = regs * t.area_scale;
+  e.latency_cycles = c.latency_cycles;
+  return (mul + tab + add_area + regs) * t.area_scale;
+}
+
+}  // namespace
+
+const std::vector<TargetModel>& target_models() {
+  static const std::vector<TargetModel> m = {
+      osu018(),
+      scaled("asic-osu035", "OSU 0.35 um cells", 11.41 / 7.251, 800312.0 / 200070.0),
+      scaled("asic-osu050", "OSU 0.5 um cells", 13.53 / 7.251, 1797003.0 / 200070.0),
+      ice40(),
+  };
+  return m;
+}
+
+const TargetModel& target_model(const std::string& target) {
+  std::string names;
+  for (const auto& m : target_models()) {
+    if (m.target == target) return m;
+    names += (names.empty() ? "" : ", ") + m.target;
+  }
+  throw std::invalid_argument("no delay model for target '" + target + "' (models: " + names + ")");
+}
+
+TimingEstimate estimate_timing(const UnitConfig& cfg, std::size_t materials, const TargetModel& t) {
+  TimingEstimate e;
+  e.target = t.target;
+  const double reg = (t.t_reg + t.t_enable) * t.delay_scale;
+  for (const auto& ch : chains(cfg, t)) {
+    StageTiming st;
+    st.name = stage_info(ch.stage).name;
+    std::string from = "in";
+    double acc = 0;
+    for (const auto& g : ch.segs) {
+      acc += g.ns;
+      if (g.cut < 0 || cfg.pipeline.cut[g.cut] != Reg::none) {
+        const std::string to = cut_or_out(g.cut, ch.stage);
+        st.pieces.push_back({from, to, acc + reg});
+        st.delay_ns = std::max(st.delay_ns, acc + reg);
+        from = to;
+        acc = 0;
+      }
+    }
+    e.stages.push_back(st);
+  }
+  const auto regs = chain_regs(cfg);
+  e.longest_ready_chain = longest_chain(regs);
+  e.control_ns = (t.ctrl_c0 + t.ctrl_c1 * e.longest_ready_chain) * t.delay_scale;
+  e.critical = "ready chain";
+  e.critical_ns = e.control_ns;
+  for (const auto& s : e.stages)
+    if (s.delay_ns > e.critical_ns) e.critical_ns = s.delay_ns, e.critical = s.name;
+  e.fmax_mhz = 1e3 / e.critical_ns;
+  e.area_um2 = area_of(cfg, materials, t, e);
+  return e;
+}
+
+PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const TargetModel& t, double clock_mhz) {
+  if (!(clock_mhz > 0) || !std::isfinite(clock_mhz))
+    throw std::invalid_argument("clock_mhz must be a positive number of MHz");
+  PipelinePlan plan;
+  plan.clock_mhz = clock_mhz;
+  const double period = 1e3 / clock_mhz * (1 - t.plan_margin);
+  const double reg = (t.t_reg + t.t_enable) * t.delay_scale;
+  UnitConfig cfg = base;
+  cfg.pipeline = PipelineConfig{};
+  // Data: cut the worst piece until every piece fits, one register (or one
+  // more slice of a multiplier) at a time.
+  for (int iter = 0; iter < 200; ++iter) {
+    const auto ch = chains(cfg, t);
+    double worst = 0;
+    const StageChain* ws = nullptr;
+    std::size_t w0 = 0, w1 = 0;  // the worst piece: segments [w0, w1]
+    for (const auto& c : ch) {
+      std::size_t s0 = 0;
+      double acc = 0;
+      for (std::size_t i = 0; i < c.segs.size(); ++i) {
+        acc += c.segs[i].ns;
+        const int cut = c.segs[i].cut;
+        if (cut < 0 || cfg.pipeline.cut[cut] != Reg::none) {
+          if (acc + reg > worst) worst = acc + reg, ws = &c, w0 = s0, w1 = i;
+          s0 = i + 1;
+          acc = 0;
+        }
+      }
+    }
+    if (worst <= period || !ws) break;
+    const auto& g = ws->segs;
+    if (w1 > w0) {
+      // The cut inside the piece that leaves the smaller of the two halves' maxima.
+      double total = 0;
+      for (std::size_t i = w0; i <= w1; ++i) total += g[i].ns;
+      double left = 0, best = 1e300;
+      std::size_t at = w0;
+      for (std::size_t i = w0; i < w1; ++i) {
+        left += g[i].ns;
+        const double m = std::max(left, total - left);
+        if (m < best) best = m, at = i;
+      }
+      cfg.pipeline.cut[g[at].cut] = Reg::reg;
+      continue;
+    }
+    // One segment alone misses: slice its multiplier if it is one.
+    const Seg& s = g[w0];
+    if (s.mul >= 0) {
+      const Mul m = static_cast<Mul>(s.mul);
+      const int w = cfg.sliced_width(m);
+      int n = cfg.pipeline.at(m) + 1;
+      while (n <= w && !valid_slices(w, n)) ++n;
+      // More slices make each product narrower and their sum longer: take
+      // them only while the worse of the two gets shorter.
+      auto worse = [&](int k) {
+        UnitConfig c2 = cfg;
+        c2.pipeline.at(m) = k;
+        if (g[w0].cut >= 0) c2.pipeline.cut[g[w0].cut] = Reg::reg;
+        double x = 0;
+        for (const auto& sc : chains(c2, t))
+          if (sc.stage == ws->stage)
+            for (std::size_t i = 0; i < sc.segs.size(); ++i)
+              if (static_cast<int>(i) >= static_cast<int>(w0) && static_cast<int>(i) <= static_cast<int>(w0) + 1)
+                x = std::max(x, sc.segs[i].ns);
+        return x;
+      };
+      if (n <= w && n <= 8 && worse(n) < worse(cfg.pipeline.at(m)) - 1e-9) {
+        cfg.pipeline.at(m) = n;
+        if (g[w0].cut >= 0) cfg.pipeline.cut[g[w0].cut] = Reg::reg;  // the sum after the slices
+        continue;
+      }
+    }
+    // Cut as far as it goes: the check against the clock below names the miss.
+    break;
+  }
+  // Control: skid buffers where the ready chain is too long.
+  const int max_chain =
+      std::max(1, static_cast<int>(std::floor((period / t.delay_scale - t.ctrl_c0) / t.ctrl_c1)));
+  for (int iter = 0; iter < 200; ++iter) {
+    auto regs = chain_regs(cfg);
+    int at = 0;
+    if (longest_chain(regs, &at) <= max_chain) break;
+    // The skid-able register furthest from `at` within the allowed length.
+    int pick = -1;
+    for (int j = std::min<int>(at + max_chain, static_cast<int>(regs.size()) - 1); j > at; --j)
+      if (regs[j].skid_ok && regs[j].kind != Reg::skid) {
+        pick = j;
+        break;
+      }
+    if (pick < 0) {
+      if (plan.met) {
+        plan.met = false;
+        plan.miss = "the ready chain: no register left to make a skid buffer";
+      }
+      break;
+    }
+    const ChainReg& r = regs[pick];
+    if (r.cut >= 0)
+      cfg.pipeline.cut[r.cut] = Reg::skid;
+    else
+      cfg.pipeline.at(r.stage) = Reg::skid;
+  }
+  cfg.validate_pipeline();
+  plan.pipeline = cfg.pipeline;
+  plan.estimate = estimate_timing(cfg, materials, t);
+  if (plan.met && plan.estimate.critical_ns > 1e3 / clock_mhz + 1e-9) {
+    char b[200];
+    std::snprintf(b, sizeof b, "%s needs %.2f ns (cut as far as the pipeline goes), over the %.2f ns period by %.2f ns",
+                  plan.estimate.critical.c_str(),
+                  plan.estimate.critical_ns, 1e3 / clock_mhz, plan.estimate.critical_ns - 1e3 / clock_mhz);
+    plan.met = false;
+    plan.miss = b;
+  }
+  return plan;
+}
+
+}  // namespace lobefx

@@ -1,0 +1,99 @@
+#pragma once
+// Delay and area of a unit on a synthesis target, estimated without
+// synthesis from a model calibrated by static timing of small blocks on the
+// target's library (sim/synth/calibration/: the blocks, the flow, the fits),
+// and the pipeline planner that cuts the stages to a clock with it.
+//
+// Every stage is a chain of segments between the cut points of
+// pipeline_config.hpp (a table read, a difference, a multiplier's partial
+// products, their sum, a rounding and saturation). A segment's delay comes
+// from the block fits (multiplier, adder, comparator, table by width); each
+// stage's chain is scaled so that at the natural depth it equals the
+// stage-level composition of the same fits, which was checked against the
+// stages' measured delays. A register piece costs clock-to-Q + setup + the
+// load-enable mux. The ready chain (!valid || ready, through every register
+// up to a skid buffer or the output) costs a base and a step per register.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cost_model.hpp"
+#include "unit_config.hpp"
+
+namespace lobefx {
+
+// One target's coefficients. Delays in ns (including clock-to-Q + setup
+// where noted), areas in um^2; for the FPGA, LUT-logic delays scaled.
+struct TargetModel {
+  std::string target;       // asic-osu018, ...
+  std::string description;  // what the figures are, where they come from
+  bool calibrated = true;   // false: scaled from another library's fits
+  double delay_scale = 1;   // times every delay (a library scaled from osu018)
+  double area_scale = 1;
+  // Delay fits, reg -> reg including t_reg: d = c0 + c1 * log2(...).
+  double mul_c0, mul_c1;    // unsigned W1 x W2, W = sqrt(W1 W2)
+  double smul_c0, smul_c1;  // signed x unsigned
+  double add_c0, add_c1;    // W + W -> W + 1
+  double cmpc_c0, cmpc_c1;  // compare with a constant
+  double rom_c0, rom_ca, rom_cd;  // 2^A + 1 entries x D bits: c0 + ca A + cd log2 D
+  double romi_c0, romi_ca, romi_cd;  // a table read with interpolation: c0 + ca A + cd log2 max(D, S)
+  double t_reg;             // clock-to-Q + setup
+  double t_enable;          // the load-enable mux in front of a pipeline register
+  double power_mux;         // a power stage's "k >= j ? product : p" select
+  double ctrl_c0, ctrl_c1;  // the ready chain: c0 + c1 * registers in it
+  double sum_step;          // a partial product past the second in their sum
+  double plan_margin;       // the planner cuts to the period less this fraction (the model's error)
+  // Area fits (combinational, um^2).
+  double mul_a2, mul_a1;    // a2 W1 W2 + a1 (W1 + W2)
+  double smul_a2, smul_a1;
+  double add_a1;            // per bit
+  double cmpc_a1;           // per bit
+  double rom_a0, rom_ae, rom_ad;  // a0 (2^A)^ae D^ad per read
+  double flop_area;         // a register bit: the flip-flop and its load-enable mux
+};
+
+// The targets with a model; std::invalid_argument naming the allowed ones.
+const std::vector<TargetModel>& target_models();
+const TargetModel& target_model(const std::string& target);
+
+struct PieceTiming {
+  std::string from, to;  // the cut or register names bounding it ("in" for the stage input)
+  double delay_ns = 0;   // the register-to-register period it needs
+};
+struct StageTiming {
+  std::string name;      // q, angle, scale, cos, power, norm
+  double delay_ns = 0;   // its worst piece
+  std::vector<PieceTiming> pieces;
+  double area_um2 = 0;
+};
+
+struct TimingEstimate {
+  std::string target;
+  std::vector<StageTiming> stages;
+  double control_ns = 0;       // the longest ready chain
+  int longest_ready_chain = 0; // registers in it
+  double critical_ns = 0;      // max of the stages and the control
+  std::string critical;        // "angle" (a stage) or "ready chain"
+  double fmax_mhz = 0;
+  double area_um2 = 0;         // the whole unit
+  // Area by kind, for the cross-check against synthesis.
+  double multiplier_area_um2 = 0, table_area_um2 = 0, register_area_um2 = 0, adder_area_um2 = 0;
+  int latency_cycles = 0;
+};
+
+TimingEstimate estimate_timing(const UnitConfig& cfg, std::size_t materials, const TargetModel& t);
+
+// The cuts, slices and skid buffers that make every piece and the ready chain
+// fit the clock, fewest registers first (the arithmetic is unchanged: only
+// cfg.pipeline changes). met false: some piece cannot be cut further; miss
+// names it and by how much.
+struct PipelinePlan {
+  PipelineConfig pipeline;
+  double clock_mhz = 0;
+  bool met = true;
+  std::string miss;  // "" when met
+  TimingEstimate estimate;  // of the unit with this pipeline
+};
+PipelinePlan plan_pipeline(const UnitConfig& cfg, std::size_t materials, const TargetModel& t, double clock_mhz);
+
+}  // namespace lobefx
