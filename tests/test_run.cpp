@@ -147,7 +147,7 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   const fs::path dir = fs::temp_directory_path() / "lobefx_test_run";
   fs::remove_all(dir);
   const auto r = testing_cli::run(
-      {"run", "--out", dir.string(), "--samples", "300", "--cosim-vectors", "2000", "--clock-mhz", "250", "--json"});
+      {"run", "--out", dir.string(), "--samples", "300", "--cosim-vectors", "2000", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"plan.json", "config.txt", "quant.csv", "error_runtime.csv", "error_runtime.json", "error_runtime.gp",
                         "stability.csv", "spheres.png", "summary.json"}) {
@@ -185,15 +185,24 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   EXPECT_TRUE(j["synth"]["table_bits_match"].get<bool>());
   EXPECT_TRUE(j["synth"]["register_bits_match"].get<bool>());
   EXPECT_GT(j["synth"]["ice40"]["lut4"], 0);
-  EXPECT_EQ(j["clock"]["mhz"], 250);
-  EXPECT_DOUBLE_EQ(j["clock"]["ns_per_evaluation"].get<double>(), 4.0);
+  // The unit does not fit an iCE40UP5K and no standard-cell target is named:
+  // the clock is the delay model's fmax of the natural depth, an estimate.
+  const double mhz = j["clock"]["mhz"].get<double>();
+  EXPECT_EQ(mhz, j["hardware"]["model"]["fmax_mhz"].get<double>());
+  EXPECT_TRUE(j["clock"]["estimated"].get<bool>());
+  EXPECT_GT(mhz, 40.0);
+  EXPECT_DOUBLE_EQ(j["clock"]["ns_per_evaluation"].get<double>(), 1e3 / mhz);
+  EXPECT_TRUE(j["hardware"]["pipeline"].is_null());
   // The RTL's rows in error against run time, at the clock.
   std::ifstream ej(dir / "error_runtime.json");
   const auto rows = nlohmann::json::parse(ej);
   int rtl = 0;
   for (const auto& row : rows) {
     if (row["evaluator"] == "rtl") ++rtl;
-    EXPECT_EQ(row["hw_ns"].get<double>(), row["cycles_per_eval"].get<double>() > 0 ? 4.0 : 0.0);
+    EXPECT_DOUBLE_EQ(row["hw_ns"].get<double>(), row["cycles_per_eval"].get<double>() > 0 ? 1e3 / mhz : 0.0);
+    if (row["cycles_per_eval"].get<double>() > 0) {
+      EXPECT_NEAR(row["hw_frame_ms"].get<double>(), 1920.0 * 1080 / (mhz * 1e3), 1e-3);
+    }
   }
   EXPECT_EQ(rtl, 2);  // one per material
   const auto bad = testing_cli::run({"run", "/nonexistent.toml", "--out", dir.string()});
@@ -243,6 +252,38 @@ std::vector<std::string> others(const fs::path& dir, const std::set<std::string>
   for (const auto& e : fs::directory_iterator(dir))
     if (!expected.count(e.path().filename().string())) v.push_back(e.path().filename().string());
   return v;
+}
+
+// Without synthesis the hardware times come from the delay model's fmax,
+// marked as an estimate, per evaluation and per frame.
+TEST(CliRun, NoSynthTimesTheHardwareWithTheModelsEstimate) {
+  const fs::path root = fs::temp_directory_path() / "lobefx_test_run_model_clock";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  auto a = run_args(scene_with_frame(root, "small.toml", 64, 32, 2), root / "out");
+  a.push_back("--json");
+  const auto r = testing_cli::run(a);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["clock"]["estimated"].get<bool>());
+  const double mhz = j["clock"]["mhz"].get<double>();
+  EXPECT_EQ(mhz, j["hardware"]["model"]["fmax_mhz"].get<double>());
+  EXPECT_GT(mhz, 20.0);
+  EXPECT_TRUE(j["hardware"]["model"]["estimated"].get<bool>());
+  EXPECT_GT(j["hardware"]["model"]["area_um2"].get<double>(), 1e5);
+  std::ifstream ej(root / "out" / "error_runtime.json");
+  const auto rows = nlohmann::json::parse(ej);
+  int hw = 0;
+  for (const auto& row : rows)
+    if (row["cycles_per_eval"].get<double>() > 0) {
+      ++hw;
+      EXPECT_DOUBLE_EQ(row["hw_ns"].get<double>(), 1e3 / mhz);
+      EXPECT_NEAR(row["hw_frame_ms"].get<double>(), (64.0 * 32 * 2 + j["cost"]["latency_cycles"].get<double>()) / (mhz * 1e3),
+                  1e-9);
+      EXPECT_NE(row["hw_clock"].get<std::string>().find("estimated"), std::string::npos);
+    }
+  EXPECT_GT(hw, 0);
+  fs::remove_all(root);
 }
 
 // A run that fails after writing its first reports (its unit cannot be

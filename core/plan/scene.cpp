@@ -256,6 +256,7 @@ Scene parse_scene(std::string_view text, const std::string& file) {
       u.fail("angle", *u.find("angle"), "\"chord\" or \"dot\"");
     s.clock_mhz = u.number("clock_mhz", SceneLimits::kClockMhzMin, SceneLimits::kClockMhzMax);
     s.target = u.string("target").value_or(s.target);
+    s.target_given = u.find("target") != nullptr;
     if (std::find(std::begin(SceneLimits::kTargets), std::end(SceneLimits::kTargets), s.target) ==
         std::end(SceneLimits::kTargets))
       u.fail("target", *u.find("target"), "\"asic-osu018\", \"asic-osu035\", \"asic-osu050\" or \"ice40-up5k\"");

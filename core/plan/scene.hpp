@@ -56,6 +56,7 @@ struct Scene {
   // target whose delay model the plan uses (core/rtl/timing_model.hpp).
   std::optional<double> clock_mhz;
   std::string target = "asic-osu018";
+  bool target_given = false;  // named by the file or a flag (run then synthesises for it)
   int width = 1920, height = 1080, lights = 1;
   std::vector<SceneMaterial> materials;
   // The [unit] and [frame] keys the file left out, as "key = default".

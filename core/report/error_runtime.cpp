@@ -151,7 +151,12 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
   // The hardware rows at the estimated clock (one result per cycle).
   if (opt.clock_mhz > 0)
     for (auto& r : rows)
-      if (r.cycles_per_eval > 0) r.hw_ns = r.cycles_per_eval * 1e3 / opt.clock_mhz;
+      if (r.cycles_per_eval > 0) {
+        r.hw_ns = r.cycles_per_eval * 1e3 / opt.clock_mhz;
+        r.hw_frame_ms = (r.cycles_per_eval * static_cast<double>(opt.frame_evaluations) + opt.latency_cycles) /
+                        (opt.clock_mhz * 1e3);
+        r.hw_clock = opt.clock_from;
+      }
   // Pareto front per material: no other row both faster and more accurate.
   for (auto& r : rows) {
     r.pareto = std::none_of(rows.begin(), rows.end(), [&](const ErrorRuntimeRow& o) {
@@ -165,13 +170,13 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
 
 void write_error_runtime_csv(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows) {
   os << "material,n,k,evaluator,variant,max_err_blinn,max_err_fmod,cpu_ns,cycles_per_eval,"
-        "table_bits,pareto,hw_ns\n";
+        "table_bits,pareto,hw_ns,hw_frame_ms,hw_clock\n";
   for (const auto& r : rows)
     os << r.material << ',' << format_double(r.n) << ',' << r.k << ',' << r.evaluator << ','
        << r.variant << ',' << format_double(r.max_err_blinn) << ','
        << format_double(r.max_err_fmod) << ',' << format_double(r.cpu_ns) << ','
        << format_double(r.cycles_per_eval) << ',' << r.table_bits << ',' << r.pareto << ','
-       << format_double(r.hw_ns) << '\n';
+       << format_double(r.hw_ns) << ',' << format_double(r.hw_frame_ms) << ',' << r.hw_clock << '\n';
 }
 
 void write_error_runtime_json(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows) {
@@ -181,7 +186,8 @@ void write_error_runtime_json(std::ostream& os, const std::vector<ErrorRuntimeRo
                  {"variant", r.variant}, {"max_err_blinn", r.max_err_blinn},
                  {"max_err_fmod", r.max_err_fmod}, {"cpu_ns", r.cpu_ns},
                  {"cycles_per_eval", r.cycles_per_eval}, {"table_bits", r.table_bits},
-                 {"pareto", r.pareto}, {"hw_ns", r.hw_ns}});
+                 {"pareto", r.pareto}, {"hw_ns", r.hw_ns}, {"hw_frame_ms", r.hw_frame_ms},
+                 {"hw_clock", r.hw_clock}});
   os << a.dump(2) << "\n";
 }
 

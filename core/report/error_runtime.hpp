@@ -29,6 +29,8 @@ struct ErrorRuntimeRow {
   long long table_bits = 0;    // hardware tables for this material (0: none)
   bool pareto = false;         // on the front of (cpu_ns, max_err_blinn) for its material
   double hw_ns = 0;            // cycles_per_eval at the estimated clock (0: no estimate)
+  double hw_frame_ms = 0;      // the scene's frame at that clock, no stall (0: no estimate)
+  std::string hw_clock;        // where the clock comes from ("" none): the flow's fmax, the request, the model
 };
 
 struct ErrorRuntimeOptions {
@@ -39,6 +41,9 @@ struct ErrorRuntimeOptions {
   // ns per evaluation on this CPU (its errors are the plan's model's).
   double rtl_ns_per_eval = 0;
   double clock_mhz = 0;  // > 0: hw_ns of every hardware row
+  std::string clock_from;           // its source, for the rows (hw_clock)
+  long long frame_evaluations = 0;  // the frame's, for hw_frame_ms
+  int latency_cycles = 0;
   // Polled before every row; true stops error_runtime with Cancelled.
   std::function<bool()> cancelled = nullptr;
 };

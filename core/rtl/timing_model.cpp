@@ -16,8 +16,8 @@ namespace {
 // Regenerate: cd sim/synth/calibration && ./run.sh && python3 fit.py cal.csv > fit.txt
 // The ready chain's fit is from the stages' control paths of the default
 // unit (1.08 ns with one register to the output, 2.07 ns with nine); the
-// enable mux and the partial-product sum's carry-save level from the
-// pipelined units' STA (README, "Pipelining to a clock").
+// enable mux, the partial products' sum step and the ready chain's step
+// (3.41 ns through eighteen registers) from the pipelined units' STA.
 TargetModel osu018() {
   TargetModel m{};
   m.target = "asic-osu018";
@@ -31,7 +31,7 @@ TargetModel osu018() {
   m.t_reg = 0.321;
   m.t_enable = 0.25;
   m.power_mux = 0.3;
-  m.ctrl_c0 = 0.96, m.ctrl_c1 = 0.124;
+  m.ctrl_c0 = 0.96, m.ctrl_c1 = 0.135;
   m.plan_margin = 0.05;
   m.sum_step = 0.57;
   m.mul_a2 = 221.3, m.mul_a1 = -173.3;
@@ -40,6 +40,7 @@ TargetModel osu018() {
   m.cmpc_a1 = 49.74;
   m.rom_a0 = 14.03, m.rom_ae = 0.711, m.rom_ad = 1.187;
   m.flop_area = 96 + 69;  // DFFPOSX1 and its load-enable mux
+  m.comb_area_factor = 0.88;
   return m;
 }
 
@@ -167,7 +168,8 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
   }
   if (cfg.normalise) {
     StageChain c{PipeStage::norm, {}};
-    c.segs.push_back(mm(b.mul(S.coef_w, sw(Mul::norm, S.y_w)), Cut::norm_partial, Mul::norm));
+    // y = rnd(p, ys), forced to 0, is formed from the power chain's last register.
+    c.segs.push_back(mm(b.add(S.y_w) + b.mul(S.coef_w, sw(Mul::norm, S.y_w)), Cut::norm_partial, Mul::norm));
     c.segs.push_back(end(b.sum(p.at(Mul::norm), S.coef_w + S.y_w) + b.cmpc(S.out_w)));
     out.push_back(c);
   }
@@ -248,10 +250,10 @@ double area_of(const UnitConfig& cfg, std::size_t materials, const TargetModel& 
   for (const auto& m : c.multipliers) {
     const double a = m.synth_a_bits, b = m.synth_b_bits;
     const double x = m.signed_mul ? t.smul_a2 * a * b + t.smul_a1 * (a + b) : t.mul_a2 * a * b + t.mul_a1 * (a + b);
+    // A multiplier cut into slices is one entry per slice; their sum adds
+    // no area the flow can see (pipelined default on osu018: the
+    // combinational area 2.36 mm2 against 2.43 unpipelined).
     mul += std::max(x, 0.0);
-    // The sum of a multiplier's slices: one adder over the product per
-    // slice past the first (a carry-save level each, and the final adder).
-    if (m.slice > 0) mul += t.add_a1 * (m.a_bits + m.b_bits * m.slices);
   }
   auto rom = [&](int a, long long stored, std::size_t entries) {
     const double d = entries ? static_cast<double>(stored) / static_cast<double>(entries) : 0;
@@ -281,7 +283,12 @@ double area_of(const UnitConfig& cfg, std::size_t materials, const TargetModel& 
   e.adder_area_um2 = add_area * t.area_scale;
   e.register_area_um2 = regs * t.area_scale;
   e.latency_cycles = c.latency_cycles;
-  return (mul + tab + add_area + regs) * t.area_scale;
+  // The blocks' fits sum above what a whole unit maps to (shared terms,
+  // constants folded across blocks): the combinational part scaled by the
+  // ratio fitted to the measured units (narrow 0.83, default 0.96).
+  const double comb = t.comb_area_factor;
+  e.multiplier_area_um2 *= comb, e.table_area_um2 *= comb, e.adder_area_um2 *= comb;
+  return ((mul + tab + add_area) * comb + regs) * t.area_scale;
 }
 
 }  // namespace

@@ -50,6 +50,7 @@ struct TargetModel {
   double cmpc_a1;           // per bit
   double rom_a0, rom_ae, rom_ad;  // a0 (2^A)^ae D^ad per read
   double flop_area;         // a register bit: the flip-flop and its load-enable mux
+  double comb_area_factor;  // a whole unit's combinational area against the sum of its blocks' fits
 };
 
 // The targets with a model; std::invalid_argument naming the allowed ones.

@@ -17,6 +17,7 @@
 #include "report_dir.hpp"
 #include "run_steps.hpp"
 #include "sigint.hpp"
+#include "unit_rtl.hpp"
 
 namespace lobefx::cli {
 namespace {
@@ -32,6 +33,7 @@ void run_job(Context& ctx, const RunArgs& a) {
   Scene scene;
   try {
     scene = a.scene.empty() ? default_scene() : load_scene(a.scene);
+    apply_pipeline_flags(scene, {a.clock_mhz, a.target});
   } catch (const std::exception& e) {  // the message names the file
     log << "lobefx run: " << e.what() << "\n";
     ctx.exit_code = 1;
@@ -109,8 +111,13 @@ void register_run(CLI::App& app, Context& ctx) {
                   "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
   cmd->add_flag("!--no-synth", args->synth, "skip synthesis (Yosys, nextpnr-ice40)");
   add_real(cmd, "--clock-mhz", args->clock_mhz,
-           "clock for the hardware times (default: nextpnr-ice40's fmax when the unit fits an iCE40UP5K)",
-           0, FlagLimits::kClockMhzMax, true);
+           "pipeline the unit to this clock; the hardware times at it or at the measured fmax, whichever is lower "
+           "(default: the scene's clock_mhz, else the fmax: OpenSTA's, nextpnr-ice40's, or the delay model's)",
+           SceneLimits::kClockMhzMin, SceneLimits::kClockMhzMax);
+  add_choice(cmd, "--target", args->target,
+             "the target to pipeline for and time on: asic-osu018 | asic-osu035 | asic-osu050 (OpenSTA in the "
+             "synthesis step) | ice40-up5k (default: the scene's, else the asic-osu018 model without its flow)",
+             std::vector<std::string>(std::begin(SceneLimits::kTargets), std::end(SceneLimits::kTargets)));
   cmd->add_flag("--json", args->json, "print the summary as JSON");
   cmd->callback([&ctx, args] {
     try {

@@ -61,7 +61,13 @@ nlohmann::ordered_json to_json(const RunReport& r) {
     s["synth"] = sj;
   }
 
-  s["clock"] = {{"mhz", r.clock.mhz}, {"from", r.clock.from.empty() ? "none (give --clock-mhz)" : r.clock.from}};
+  s["clock"] = {{"mhz", r.clock.mhz},
+                {"from", r.clock.from.empty() ? "none (give --clock-mhz)" : r.clock.from},
+                {"estimated", r.clock.estimated}};
+  s["hardware"] = {{"target", r.plan.timing.target},
+                   {"model", timing_json(r.plan.timing)},
+                   {"pipeline", r.plan.pipeline ? pipeline_json(*r.plan.pipeline, r.plan.cfg) : nlohmann::ordered_json(nullptr)}};
+  if (r.synth && r.synth->asic) s["hardware"]["measured"] = synth::to_json(*r.synth->asic);
   if (r.clock.mhz > 0) {
     s["clock"]["ns_per_evaluation"] = 1e3 / r.clock.mhz;
     s["clock"]["frame_seconds_no_stall"] =
@@ -163,9 +169,29 @@ std::string to_screen(const RunReport& r) {
     else
       o << sr.pnr.status << " (" << sr.pnr.reason << ")\n";
   }
+  {
+    // The unit's hardware figures: measured by the flow when it ran, else the model's (marked).
+    const auto& t = r.plan.timing;
+    const bool meas = r.synth && r.synth->asic;
+    const double area = meas ? r.synth->asic->area_um2 : t.area_um2, fmax = meas ? r.synth->asic->fmax_mhz : t.fmax_mhz;
+    std::snprintf(b, sizeof b, "\nhardware on %s (%s): area %.3f mm2, fmax %.1f MHz, latency %d cycles",
+                  t.target.c_str(), meas ? "Yosys and OpenSTA" : "the delay and area model's estimate, no synthesis",
+                  area * 1e-6, fmax, c.latency_cycles);
+    o << b;
+    if (r.plan.pipeline) {
+      std::snprintf(b, sizeof b, ", pipelined to %.1f MHz (%s)", r.plan.pipeline->clock_mhz,
+                    r.plan.pipeline->met ? "the model meets it" : r.plan.pipeline->miss.c_str());
+      o << b;
+    }
+    if (meas && r.synth->asic->slack_ns) {
+      std::snprintf(b, sizeof b, "; slack %.3f ns at %.1f MHz", *r.synth->asic->slack_ns, *r.synth->asic->clock_mhz);
+      o << b;
+    }
+    o << "\n";
+  }
   if (r.clock.mhz > 0) {
-    std::snprintf(b, sizeof b, "clock %.2f MHz (%s): %.2f ns per evaluation, %.3f ms per frame (no stall)\n",
-                  r.clock.mhz, r.clock.from.c_str(), 1e3 / r.clock.mhz,
+    std::snprintf(b, sizeof b, "clock %.2f MHz (%s): %.2f ns per evaluation, latency %.1f ns, %.3f ms per frame (no stall)\n",
+                  r.clock.mhz, r.clock.from.c_str(), 1e3 / r.clock.mhz, 1e3 * c.latency_cycles / r.clock.mhz,
                   1e3 * static_cast<double>(c.cycles_for(r.frame.evaluations)) / (r.clock.mhz * 1e6));
   } else {
     std::snprintf(b, sizeof b, "clock: no estimate (the unit does not fit an iCE40UP5K; give --clock-mhz)\n");

@@ -12,6 +12,7 @@
 #include "error_runtime.hpp"
 #include "plan.hpp"
 #include "sphere_render.hpp"
+#include "asic_flow.hpp"
 #include "synth_report.hpp"
 
 namespace lobefx::cli {
@@ -42,14 +43,21 @@ struct FrameStep {
 // Step 5: synthesis of the co-simulated RTL beside the cost model.
 struct SynthStep {
   synth::SynthReport report;
+  // A standard-cell target named by the scene or --target: its flow's
+  // area, fmax and slack (the hardware times use its fmax).
+  std::optional<synth::AsicReport> asic;
   bool multiplier_widths_match = false, table_bits_match = false, register_bits_match = false;
   bool agrees() const { return multiplier_widths_match && table_bits_match && register_bits_match; }
 };
 
-// The clock of the hardware times: --clock-mhz, else nextpnr's fmax, else none.
+// The clock of the hardware times: the measured fmax (OpenSTA on a
+// standard-cell target, nextpnr-ice40 where the unit fits) or the requested
+// clock, whichever is lower; without a measurement the delay model's fmax
+// (estimated: true).
 struct ClockChoice {
   double mhz = 0;
   std::string from;  // "" none
+  bool estimated = false;
 };
 
 // Step 6: error against run time; the RTL's row timed on this CPU.

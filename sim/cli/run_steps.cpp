@@ -126,14 +126,29 @@ SynthStep synth_step(const StepContext& sc, const Plan& plan, const cosim::Veril
   s.multiplier_widths_match = model_w == yosys_w;
   s.table_bits_match = c.table_stored_bits() == s.report.coarse.table_bits();
   s.register_bits_match = c.register_bits == s.report.coarse.register_bits;
+  if (plan.scene.target_given && synth::is_asic_target(plan.scene.target)) {
+    const double clock = plan.pipeline ? plan.pipeline->clock_mhz : 0;
+    s.asic = synth::synthesise_asic(unit.dir() + "/rtl", (sc.dir / "synth" / plan.scene.target).string(),
+                                    plan.scene.target, clock > 0 ? std::optional<double>(clock) : std::nullopt);
+  }
   return s;
 }
 
-ClockChoice choose_clock(const RunArgs& a, const std::optional<SynthStep>& synth) {
-  if (a.clock_mhz > 0) return {a.clock_mhz, "--clock-mhz"};
-  if (synth && synth->report.pnr.status == "placed")
-    return {synth->report.pnr.fmax_mhz, "nextpnr-ice40 fmax on " + synth->report.pnr.device};
-  return {};
+ClockChoice choose_clock(const RunArgs& a, const Plan& plan, const std::optional<SynthStep>& synth) {
+  const double asked = a.clock_mhz > 0 ? a.clock_mhz : plan.scene.clock_mhz.value_or(0);
+  const std::string asked_from = a.clock_mhz > 0 ? "--clock-mhz" : "the scene's clock_mhz";
+  ClockChoice fmax;
+  if (synth && synth->asic)
+    fmax = {synth->asic->fmax_mhz, "OpenSTA fmax on " + synth->asic->target};
+  else if (synth && synth->report.pnr.status == "placed" && plan.scene.target == "ice40-up5k")
+    fmax = {synth->report.pnr.fmax_mhz, "nextpnr-ice40 fmax on " + synth->report.pnr.device};
+  else if (synth && synth->report.pnr.status == "placed" && !plan.scene.target_given)
+    fmax = {synth->report.pnr.fmax_mhz, "nextpnr-ice40 fmax on " + synth->report.pnr.device};
+  else
+    fmax = {plan.timing.fmax_mhz, "the delay model's fmax on " + plan.timing.target + " (estimated, no synthesis)", true};
+  if (asked > 0 && (fmax.mhz <= 0 || asked <= fmax.mhz)) return {asked, asked_from, false};
+  if (asked > 0) fmax.from += ", below " + asked_from;
+  return fmax;
 }
 
 ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit,
@@ -141,6 +156,9 @@ ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, con
   ErrorRuntimeStep s;
   ErrorRuntimeOptions eo;
   eo.clock_mhz = clock.mhz;
+  eo.clock_from = clock.from;
+  eo.frame_evaluations = static_cast<long long>(plan.scene.width) * plan.scene.height * plan.scene.lights;
+  eo.latency_cycles = plan.cost.latency_cycles;
   eo.cancelled = interrupted;
   {
     // The RTL's row: the very samples of every material through the verilated
@@ -215,7 +233,7 @@ RunReport run_steps(const StepContext& sc, const Scene& scene, Steps& steps) {
     steps.begin(5, "synthesis", "synthesis: Yosys, synth_ice40, nextpnr-ice40 where it fits");
     r.synth = synth_step(sc, r.plan, *unit);
   }
-  r.clock = choose_clock(sc.args, r.synth);
+  r.clock = choose_clock(sc.args, r.plan, r.synth);
   steps.begin(6, "error against run time", "error against run time (timed on this CPU)");
   r.error_runtime = error_runtime_step(sc, r.plan, *unit, r.clock);
   steps.begin(7, "stability", "stability on stiff and extreme cases");

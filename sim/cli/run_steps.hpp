@@ -18,7 +18,8 @@ struct RunArgs {
   std::uint64_t cosim_vectors = 20000;
   std::string cache_dir;  // units verilated at run time ("" default)
   bool synth = true;      // Yosys and nextpnr on the unit's RTL
-  double clock_mhz = 0;   // > 0: the clock of the hardware times
+  double clock_mhz = 0;   // > 0: pipeline the unit to this clock; the hardware times at it (or fmax, lower)
+  std::string target;     // the target of the pipeline and the estimates ("": the scene's)
   bool json = false;
 };
 
@@ -62,7 +63,7 @@ CosimStep cosim_step(const StepContext& sc, const std::shared_ptr<cosim::Verilat
 FrameStep frame_step(const StepContext& sc, const Scene& scene, const Plan& plan, const cosim::VerilatedUnit& unit);
 // 5: Yosys and nextpnr-ice40 on the co-simulated RTL (synth/).
 SynthStep synth_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit);
-ClockChoice choose_clock(const RunArgs& a, const std::optional<SynthStep>& synth);
+ClockChoice choose_clock(const RunArgs& a, const Plan& plan, const std::optional<SynthStep>& synth);
 // 6: error against run time, the RTL's row included (error_runtime.*).
 ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit,
                                     const ClockChoice& clock);

@@ -18,7 +18,7 @@ void add_pipeline_flags(CLI::App* cmd, PipelineRequest& r, bool with_target) {
 
 void apply_pipeline_flags(Scene& s, const PipelineRequest& r) {
   if (r.clock_mhz > 0) s.clock_mhz = r.clock_mhz;
-  if (!r.target.empty()) s.target = r.target;
+  if (!r.target.empty()) s.target = r.target, s.target_given = true;
 }
 
 ChosenUnit choose_unit(const std::string& scene, const std::string& config, const PipelineRequest& req) {
