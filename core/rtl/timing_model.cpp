@@ -434,13 +434,7 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
         pick = j;
         break;
       }
-    if (pick < 0) {
-      if (plan.met) {
-        plan.met = false;
-        plan.miss = "the ready chain: no register left to make a skid buffer";
-      }
-      break;
-    }
+    if (pick < 0) break;  // every register that can be one is a skid buffer: the check below names it
     const ChainReg& r = regs[pick];
     if (r.cut >= 0)
       cfg.pipeline.cut[r.cut] = Reg::skid;

@@ -1,0 +1,124 @@
+// Units pipelined to a clock by the planner, through the standard-cell flow
+// (Yosys onto osu018, OpenSTA): the slack at the requested clock is met, the
+// latency is the cost model's, and the delay and area model is within its
+// tolerance of the flow. The pipelined RTL lints clean under Verilator -Wall
+// and Icarus Verilog parses it. A scene's clock_mhz and target.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "asic_flow.hpp"
+#include "cli/unit_rtl.hpp"
+#include "cost_model.hpp"
+#include "scene.hpp"
+#include "tool.hpp"
+
+namespace lobefx {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("lobefx_pipe_sta_" + name);
+  fs::remove_all(d);
+  return d.string();
+}
+
+std::string text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Plans the unit for the clock, maps and times it at that clock.
+void expect_meets(const std::string& scene, const std::string& config, double mhz, bool model_checked) {
+  const std::string tag = (config.empty() ? fs::path(scene).stem().string() : config) + "_" +
+                          std::to_string(static_cast<int>(mhz));
+  const cli::ChosenUnit u = cli::choose_unit(scene, config, {mhz, "asic-osu018"});
+  ASSERT_TRUE(u.pipeline.has_value()) << tag;
+  EXPECT_TRUE(u.pipeline->met) << tag << ": " << u.pipeline->miss;
+  const std::string dir = fresh_dir(tag);
+  cli::write_rtl_dir(u, dir);
+  const synth::AsicReport r = synth::synthesise_asic(dir, dir + "/synth", "asic-osu018", mhz);
+  ASSERT_TRUE(r.slack_ns.has_value()) << tag;
+  EXPECT_GE(*r.slack_ns, 0.0) << tag << ": critical " << r.critical.from << " -> " << r.critical.to << " "
+                              << r.critical.delay_ns << " ns";
+  EXPECT_EQ(r.latency_cycles, unit_cost(u.cfg, u.materials).latency_cycles) << tag;
+  if (model_checked) {
+    EXPECT_NEAR(u.timing.fmax_mhz, r.fmax_mhz, 0.15 * r.fmax_mhz) << tag << ": the delay model's fmax";
+    EXPECT_NEAR(u.timing.area_um2, r.area_um2, 0.10 * r.area_um2) << tag << ": the area model's area";
+  }
+  fs::remove_all(dir);
+}
+
+TEST(PipelineSta, NarrowMeetsTwoClocks) {
+  expect_meets("", "narrow", 150, true);
+  expect_meets("", "narrow", 250, true);
+}
+
+TEST(PipelineSta, GlossyScenePlanMeetsTwoClocks) {
+  expect_meets(LOBEFX_SCENE_DIR "/glossy.toml", "", 100, false);
+  expect_meets(LOBEFX_SCENE_DIR "/glossy.toml", "", 200, false);
+}
+
+// The delay model's fmax against the flow's, minimal pipelined (its area is
+// outside the model's 10 %: README, "Pipelining to a clock").
+TEST(PipelineSta, MinimalDelayModelWithinFifteenPercent) {
+  const cli::ChosenUnit u = cli::choose_unit("", "minimal", {200, "asic-osu018"});
+  const std::string dir = fresh_dir("minimal_model");
+  cli::write_rtl_dir(u, dir);
+  const synth::AsicReport r = synth::synthesise_asic(dir, dir + "/synth", "asic-osu018", 200.0);
+  EXPECT_NEAR(u.timing.fmax_mhz, r.fmax_mhz, 0.15 * r.fmax_mhz);
+  EXPECT_GE(*r.slack_ns, 0.0);
+  fs::remove_all(dir);
+}
+
+TEST(PipelineRtl, LintsCleanAndIcarusParsesIt) {
+  for (const auto& [config, mhz] : std::vector<std::pair<std::string, double>>{{"narrow", 350}, {"minimal", 250}}) {
+    const cli::ChosenUnit u = cli::choose_unit("", config, {mhz, "asic-osu018"});
+    const std::string dir = fresh_dir("lint_" + config);
+    const RtlFiles f = cli::write_rtl_dir(u, dir);
+    std::vector<std::string> files = {f.package};
+    std::istringstream list(text(dir + "/lobefx.f"));
+    for (std::string l; std::getline(list, l);)
+      if (!l.empty() && l.find("lobefx_cfg_pkg") == std::string::npos) files.push_back(dir + "/" + l);
+    std::vector<std::string> vl = {"verilator", "--lint-only", "-Wall", "--top-module", "lobefx_top"};
+    vl.insert(vl.end(), files.begin(), files.end());
+    const auto r = synth::run_tool(vl, dir + "/lint.log", 300);
+    EXPECT_EQ(r.exit_code, 0) << config << "\n" << text(dir + "/lint.log");
+    EXPECT_EQ(text(dir + "/lint.log"), "") << config;
+    std::vector<std::string> iv = {"iverilog", "-g2012", "-o", dir + "/a.vvp"};
+    iv.insert(iv.end(), files.begin(), files.end());
+    const auto ri = synth::run_tool(iv, dir + "/iverilog.log", 300);
+    EXPECT_EQ(ri.exit_code, 0) << config << "\n" << text(dir + "/iverilog.log");
+    fs::remove_all(dir);
+  }
+}
+
+TEST(PipelineScene, ClockAndTargetAreRead) {
+  const Scene s = parse_scene("[unit]\nclock_mhz = 180\ntarget = \"asic-osu035\"\n[[material]]\nname = \"a\"\nn = 40\nk = 2\n");
+  ASSERT_TRUE(s.clock_mhz.has_value());
+  EXPECT_EQ(*s.clock_mhz, 180);
+  EXPECT_EQ(s.target, "asic-osu035");
+  EXPECT_TRUE(s.target_given);
+  try {
+    parse_scene("[unit]\ntarget = \"asic-osu999\"\n[[material]]\nname = \"a\"\nn = 40\nk = 2\n", "t.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.key(), "unit.target") << e.what();
+    EXPECT_NE(std::string(e.what()).find("ice40-up5k"), std::string::npos) << e.what();
+  }
+  try {
+    parse_scene("[unit]\nclock_mhz = 0\n[[material]]\nname = \"a\"\nn = 40\nk = 2\n", "t.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.key(), "unit.clock_mhz") << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lobefx
