@@ -65,6 +65,7 @@ TargetModel ice40() {
   TargetModel m = scaled("ice40-up5k", "iCE40UP5K", 10.0, 0.0);
   m.description = "iCE40UP5K: osu018's delays scaled by narrow's measured stage 1 (not calibrated; area not modelled)";
   m.ctrl_c0 = 0.5, m.ctrl_c1 = 0.3;
+  m.slices = false;
   return m;
 }
 
@@ -392,7 +393,7 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
     }
     // One segment alone misses: slice its multiplier if it is one.
     const Seg& s = g[w0];
-    if (s.mul >= 0) {
+    if (s.mul >= 0 && t.slices) {
       const Mul m = static_cast<Mul>(s.mul);
       const int w = cfg.sliced_width(m);
       int n = cfg.pipeline.at(m) + 1;

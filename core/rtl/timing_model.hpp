@@ -42,7 +42,8 @@ struct TargetModel {
   double power_mux;         // a power stage's "k >= j ? product : p" select
   double ctrl_c0, ctrl_c1;  // the ready chain: c0 + c1 * registers in it
   double sum_step;          // a partial product past the second in their sum
-  double plan_margin;       // the planner cuts to the period less this fraction (the model's error)
+  double plan_margin;
+  bool slices = true;       // false: multipliers stay whole (the iCE40's SB_MAC16: a slice is one more DSP)       // the planner cuts to the period less this fraction (the model's error)
   // Area fits (combinational, um^2).
   double mul_a2, mul_a1;    // a2 W1 W2 + a1 (W1 + W2)
   double smul_a2, smul_a1;
