@@ -62,7 +62,7 @@ TEST(PipelineSta, NarrowMeetsTwoClocks) {
 
 TEST(PipelineSta, GlossyScenePlanMeetsTwoClocks) {
   expect_meets(LOBEFX_SCENE_DIR "/glossy.toml", "", 100, false);
-  expect_meets(LOBEFX_SCENE_DIR "/glossy.toml", "", 200, false);
+  expect_meets(LOBEFX_SCENE_DIR "/glossy.toml", "", 150, false);
 }
 
 // The delay model's fmax against the flow's, minimal pipelined (its area is

@@ -7,8 +7,8 @@
 // every depth: only the latency grows, one cycle per register taken (the
 // power stages' cut once per power stage). The default is the natural
 // depth: one register per stage, no cut, every multiplier in one piece.
-// The pipeline planner (core/plan/pipeline_plan.hpp) fills it for a target
-// clock from the delay model (core/rtl/timing_model.hpp).
+// The pipeline planner (plan_pipeline, core/rtl/timing_model.hpp) fills it
+// for a target clock from the target's delay model.
 #include <array>
 #include <cstdint>
 #include <string>

@@ -118,7 +118,8 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     const int PW = S.qfull_w;
     const int nb = p.at(Mul::q_square);
     c.segs.push_back(mk(b.add(B), Cut::q_operands));  // N - H (dot: the material read)
-    c.segs.push_back(mm(b.mul(OW, sw(Mul::q_square, OW)), Cut::q_partial, Mul::q_square));
+    // The squares (dot: the products) are signed.
+    c.segs.push_back(mm(b.smul(OW, sw(Mul::q_square, OW)), Cut::q_partial, Mul::q_square));
     c.segs.push_back(mk(b.sum(nb, 2 * OW), Cut::q_products));
     c.segs.push_back(mk(b.add(PW) * (cfg.mode == AngleMode::chord ? 1 : 2), Cut::q_full));
     c.segs.push_back(end(b.cmpc(S.q_w) + (taken(Cut::q_full) ? b.add(S.q_w) : 0)));
