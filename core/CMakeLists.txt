@@ -31,6 +31,7 @@ target_link_libraries(lobefx_reference PRIVATE Boost::headers PUBLIC Threads::Th
 # model (spec, batch and AVX2 paths), its error analysis, the table peer.
 lobefx_layer(fixed DEPENDS reference SOURCES
   fixed/unit_config.cpp
+  fixed/pipeline_config.cpp
   fixed/datapath_shape.cpp
   fixed/tables.cpp
   fixed/unit_model.cpp
@@ -46,7 +47,8 @@ lobefx_layer(rtl DEPENDS fixed SOURCES
   rtl/named_configs.cpp
   rtl/hdl_files.cpp
   rtl/rtl_emit.cpp
-  rtl/cost_model.cpp)
+  rtl/cost_model.cpp
+  rtl/timing_model.cpp)
 target_compile_definitions(lobefx_rtl PRIVATE LOBEFX_HDL_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/hdl")
 
 # Plans: scene files and the planner.

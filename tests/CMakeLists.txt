@@ -59,6 +59,7 @@ lobefx_test(test_peer_lut LINK lobefx_fixed)
 # core/rtl
 lobefx_test(test_rtl_emit LINK lobefx_rtl)
 lobefx_test(test_cost_model LINK lobefx_rtl)
+lobefx_test(test_timing_model LINK lobefx_rtl)
 
 # core/plan
 lobefx_test(test_scene LINK lobefx_plan)
@@ -93,6 +94,8 @@ add_test(NAME vl_cache_named_configs COMMAND test_cosim --gtest_filter=NamedUnit
 set_tests_properties(vl_cache_named_configs PROPERTIES LABELS rtl TIMEOUT 1800 FIXTURES_SETUP vl_named)
 lobefx_test(test_cosim LINK lobefx_cosim LABEL rtl SLOW "*Slow*" REQUIRES vl_named)
 lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900 REQUIRES vl_named)
+# Units cut deeper than their natural depth, verilated at run time.
+lobefx_test(test_pipeline LINK lobefx_cosim LABEL rtl TIMEOUT 900)
 
 # sim/synth: the cost model against Yosys (nextpnr-ice40 on narrow, about
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.
@@ -102,6 +105,9 @@ lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*" TIMEOU
 # and example plan on osu018 is slow (about 3 CPU minutes; the default unit
 # alone 45 s to 2 min wall, with the machine's load).
 lobefx_test(test_asic_flow LINK lobefx_cli LABEL rtl SLOW "*AsicEveryUnit*" TIMEOUT 900)
+# Units pipelined to a clock, through the standard-cell flow (narrow about
+# 10 s a mapping, the glossy plan about 25 s, minimal about 45 s).
+lobefx_test(test_pipeline_sta LINK lobefx_cli LABEL rtl TIMEOUT 900)
 
 # The layers' link graph keeps includes downward: a source linked to
 # lobefx_fixed that includes a report header does not compile. The target is

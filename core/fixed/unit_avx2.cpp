@@ -409,7 +409,7 @@ std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitC
   A.t_ = S.t;
   A.code_bias_ = std::uint32_t{1} << (cfg.input_bits - 1);
   A.code_bad_bits_ = ~((std::uint32_t{1} << cfg.input_bits) - 1);
-  A.fn_ = shape == kDefaultShape
+  A.fn_ = same_datapath(shape, kDefaultShape)
               ? &batch_avx2<kDefaultShape.k_max, true, false>
               : batch_avx2_pick(shape.k_max, shape.per_pixel_n, std::make_integer_sequence<int, 16>{});
   A.n_max_ = cfg.per_pixel_n ? cfg.n_fmt().max_raw() : 0;

@@ -99,7 +99,7 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
   const auto lo32 = static_cast<std::int32_t>(f.min_raw());
   const auto span = static_cast<std::uint32_t>(f.max_raw() - f.min_raw());
   const std::size_t nm = mats_.size();
-  const bool is_default = shape_ == kDefaultShape;
+  const bool is_default = same_datapath(shape_, kDefaultShape);
   const bool per_pixel = cfg_.per_pixel_n;
   // n codes are read only for per-pixel materials, as eval reads them.
   const std::uint32_t* n_codes = per_pixel ? b.n : nullptr;

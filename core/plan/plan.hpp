@@ -3,6 +3,7 @@
 // scene's materials and accuracy target; its UnitConfig drives both the C++
 // model and the RTL.
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "models.hpp"
 #include "quant_error.hpp"
 #include "scene.hpp"
+#include "timing_model.hpp"
 #include "unit_config.hpp"
 
 namespace lobefx {
@@ -99,6 +101,10 @@ struct Plan {
   std::vector<WidthTrial> trials; // the width search, in order tried
   std::vector<QuantStats> stats;  // per material, at the chosen widths
   UnitCost cost;
+  // The pipeline cut to the scene's clock_mhz (none: the natural depth) and
+  // the delay and area model's estimate of the unit on the scene's target.
+  std::optional<PipelinePlan> pipeline;
+  TimingEstimate timing;
   std::vector<PlanWarning> warnings;  // materials the plan does not serve
 };
 
