@@ -3,11 +3,13 @@
 //                         with the C++ model as reference), zero-delay mode,
 //                         over a precomputed list of random vectors;
 //   BM_CosimRandom/<cfg>  the same, generating the seeded random vectors on the fly
-//                         (what `lobefx cosim` does);
+//                         (what `lobefx cosim` does: random_vectors.hpp, a chunk at a time);
+//   BM_Generate/<cfg>     the random vectors alone (RandomVectors::fill);
 //   BM_Bare/<cfg>         the bare verilated model: the same vectors in, clock,
 //                         outputs read, no checking;
 //   BM_Model/<cfg>        the C++ golden model alone (UnitModel::eval) on them.
-// At the end the ratios are printed; the goal is cosim / bare >= 0.7.
+// At the end the ratios are printed; the goals are cosim / bare >= 0.7 and,
+// with the random vectors made on the fly, cosim+random / bare >= 0.8.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -17,6 +19,7 @@
 
 #include "ratio_reporter.hpp"
 #include "cosim.hpp"
+#include "random_vectors.hpp"
 
 namespace {
 
@@ -66,6 +69,22 @@ void BM_CosimRandom(benchmark::State& state, std::string cfg) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kVectors));
 }
 
+void BM_Generate(benchmark::State& state, std::string cfg) {
+  Data& d = bench_data(cfg);
+  const RandomVectors gen(d.h->model(), 1);
+  std::vector<std::int32_t> c[6];
+  for (auto& a : c) a.resize(kVectors);
+  std::vector<std::uint16_t> mat(kVectors);
+  std::vector<std::uint32_t> n(kVectors);
+  const VectorsSoA out{{c[0].data(), c[1].data(), c[2].data(), c[3].data(), c[4].data(), c[5].data()}, mat.data(),
+                       n.data()};
+  for (auto _ : state) {
+    gen.fill(0, kVectors, out);
+    benchmark::DoNotOptimize(c[0][kVectors - 1]);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kVectors));
+}
+
 void BM_Bare(benchmark::State& state, std::string cfg) {
   Data& d = bench_data(cfg);
   for (auto _ : state) benchmark::DoNotOptimize(d.h->run_bare(d.vs));
@@ -92,6 +111,7 @@ int main(int argc, char** argv) {
   for (const std::string& c : configs()) {
     benchmark::RegisterBenchmark(("BM_Cosim/" + c).c_str(), BM_Cosim, c)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("BM_CosimRandom/" + c).c_str(), BM_CosimRandom, c)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_Generate/" + c).c_str(), BM_Generate, c)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("BM_Bare/" + c).c_str(), BM_Bare, c)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("BM_Model/" + c).c_str(), BM_Model, c)->Unit(benchmark::kMillisecond);
   }
@@ -106,12 +126,12 @@ int main(int argc, char** argv) {
   };
   for (const std::string& c : configs()) {
     const double cs = get("BM_Cosim/" + c), cr = get("BM_CosimRandom/" + c);
-    const double b = get("BM_Bare/" + c), m = get("BM_Model/" + c);
+    const double b = get("BM_Bare/" + c), m = get("BM_Model/" + c), g = get("BM_Generate/" + c);
     if (cs > 0 && b > 0 && m > 0)
       std::printf(
-          "%-8s vectors/s: cosim %.3g, cosim+random %.3g, bare %.3g, model %.3g; "
-          "cosim/bare = %.2f (goal >= 0.70), cosim+random/bare = %.2f, model/bare = %.1f\n",
-          c.c_str(), cs, cr, b, m, cs / b, cr / b, m / b);
+          "%-8s vectors/s: cosim %.3g, cosim+random %.3g, bare %.3g, model %.3g, random vectors %.3g; "
+          "cosim/bare = %.2f (goal >= 0.70), cosim+random/bare = %.2f (goal >= 0.80), model/bare = %.1f\n",
+          c.c_str(), cs, cr, b, m, g, cs / b, cr / b, m / b);
   }
   return 0;
 }

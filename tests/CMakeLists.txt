@@ -93,6 +93,8 @@ add_test(NAME vl_cache_named_configs COMMAND test_cosim --gtest_filter=NamedUnit
 set_tests_properties(vl_cache_named_configs PROPERTIES LABELS rtl TIMEOUT 1800 FIXTURES_SETUP vl_named)
 lobefx_test(test_cosim LINK lobefx_cosim LABEL rtl SLOW "*Slow*" REQUIRES vl_named)
 lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900 REQUIRES vl_named)
+# Campaigns: the random vectors in blocks, shards that add up to the whole run.
+lobefx_test(test_cosim_campaign LINK lobefx_cosim LABEL rtl REQUIRES vl_named)
 
 # sim/synth: the cost model against Yosys (nextpnr-ice40 on narrow, about
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.

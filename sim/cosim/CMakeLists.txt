@@ -56,6 +56,7 @@ target_link_libraries(lobefx_vl_runtime PUBLIC ZLIB::ZLIB Threads::Threads)
 
 add_library(lobefx_cosim
   cosim.cpp
+  random_vectors.cpp
   runtime_verilate.cpp
 )
 target_include_directories(lobefx_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,6 +1,7 @@
 #include "cosim.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -10,6 +11,7 @@
 #include <thread>
 
 #include "cosim_harness.hpp"
+#include "random_vectors.hpp"
 #include "runtime_verilate.hpp"
 #include "domain.hpp"
 #include "rtl_emit.hpp"
@@ -231,53 +233,11 @@ std::vector<InputCodes> stage_q_corners(const UnitModel& m) {
 }  // namespace
 
 Vector random_vector(const UnitModel& m, std::uint64_t seed, std::uint64_t i) {
-  detail::Rng seeder(seed);
-  detail::Rng r(seeder.next() ^ (i * 0xd1342543de82ef95ULL));
-  r.next();
-  Vector v;
-  const auto& mats = m.materials();
-  v.material = static_cast<std::uint32_t>(r.next() % mats.size());
-  const unsigned kind = static_cast<unsigned>(r.next() % 100);
-  const fx::Format f = m.config().input_fmt();
-  const MaterialConsts& mc = mats[v.material];
-  double n_px = mc.n;  // a per-pixel material: n anywhere in its range
-  if (mc.per_pixel) {
-    const std::int64_t lo = m.quantize_n(mc.n_lo), hi = m.quantize_n(mc.n);
-    v.n = static_cast<std::uint32_t>(lo + static_cast<std::int64_t>(r.next() % static_cast<std::uint64_t>(hi - lo + 1)));
-    n_px = m.n_value(v.n);
-  }
-  if (kind < 10) {  // raw codes: anything, including non-unit vectors
-    const std::uint64_t span = static_cast<std::uint64_t>(f.max_raw() - f.min_raw() + 1);
-    for (auto& c : v.in) c = f.min_raw() + static_cast<std::int64_t>(r.next() % span);
-    return v;
-  }
-  const Vec3 n = unit_vector(r), a = unit_vector(r);
-  double x;
-  const double g = cutoff_angle(n_px, mc.k);
-  if (kind < 25) x = M_PI * uniform(r);               // any angle
-  else if (kind < 30) x = g * 1e-3 * uniform(r);      // very near x = 0
-  else x = 1.25 * g * uniform(r);                     // the lobe and its cutoff
-  // Upstream quantization, half-up and saturating like UnitModel::quantize
-  // (a cheaper form of it: these are test inputs, any code is a valid one).
-  const Vec3 h = rotate_towards(n, a, x);
-  const double sc = std::ldexp(1.0, f.frac);
-  const double comps[6] = {n.x, n.y, n.z, h.x, h.y, h.z};
-  for (int j = 0; j < 6; ++j) {
-    const double t = std::floor(comps[j] * sc + 0.5);
-    v.in[j] = t >= static_cast<double>(f.max_raw()) ? f.max_raw()
-              : t <= static_cast<double>(f.min_raw()) ? f.min_raw()
-                                                        : static_cast<std::int64_t>(t);
-  }
-  return v;
+  return RandomVectors(m, seed).at(i);
 }
 
 VectorSource random_source(const UnitModel& m, std::uint64_t seed, std::uint64_t count) {
-  const UnitModel* mp = &m;
-  return [mp, seed, count](std::uint64_t i, Vector& v) {
-    if (i >= count) return false;
-    v = random_vector(*mp, seed, i);
-    return true;
-  };
+  return RandomSource{std::make_shared<const RandomVectors>(m, seed), 0, count, nullptr};
 }
 
 VectorSource list_source(std::vector<Vector> vs) {
@@ -423,69 +383,92 @@ std::string Progress::line() const {
   return s;
 }
 
+std::uint64_t campaign_blocks(std::uint64_t vectors) { return (vectors + kBlockVectors - 1) / kBlockVectors; }
+
+namespace {
+
+// The driver's seed of block b: the campaign's seed for block 0 (a run of one
+// block is the run it always was), a mix of (seed, b) for the others.
+std::uint64_t block_seed(std::uint64_t seed, std::uint64_t b) {
+  if (b == 0) return seed;
+  detail::Rng r(seed ^ (b * 0xd1b54a32d192ed03ULL));
+  return r.next();
+}
+
+}  // namespace
+
 CosimResult run_cosim(const CosimOptions& o, const Reference* ref) {
   if (o.jobs < 1) throw DomainError("jobs", o.jobs, ">= 1");
   if (!(o.stall >= 0 && o.stall < 1)) throw DomainError("stall", o.stall, "0 <= P < 1");
   if (!(o.gap >= 0 && o.gap < 1)) throw DomainError("gap", o.gap, "0 <= P < 1");
+  if (o.shard_count < 1 || o.shard_index >= o.shard_count)
+    throw std::invalid_argument("run_cosim: shard " + std::to_string(o.shard_index) + "/" +
+                                std::to_string(o.shard_count) + ": the index must be below the count");
   if (!o.model != !o.make_harness) throw std::invalid_argument("run_cosim: model and make_harness go together");
   // Waveform files that cannot be written: an error now, not after the run.
   if (!o.trace_file.empty()) detail::check_creatable(o.trace_file, "trace file");
   if (!o.mismatch_trace.empty()) detail::check_creatable(o.mismatch_trace, "mismatch trace file");
   auto model = o.model ? o.model : golden_model(o.config);
-  const std::vector<Vector> corners = o.directed ? directed_vectors(*model) : std::vector<Vector>{};
-  const int J = o.jobs;
-  std::vector<RunResult> rs(J);
+  const std::uint64_t nb = campaign_blocks(o.vectors);
+  const std::uint64_t b0 = o.shard_index * nb / o.shard_count, b1 = (o.shard_index + 1) * nb / o.shard_count;
+  // The corners go first in block 0, and number every vector after them,
+  // whether this shard holds block 0 or not.
+  auto corners = std::make_shared<const std::vector<Vector>>(o.directed ? directed_vectors(*model)
+                                                                        : std::vector<Vector>{});
+  const std::uint64_t d_all = corners->size();
+  const std::uint64_t d = b0 == 0 && b1 > 0 ? d_all : 0;  // in this run
+  auto gen = std::make_shared<const RandomVectors>(*model, o.seed);
+  auto block_source = [&](std::uint64_t b) {
+    const std::uint64_t lo = b * kBlockVectors, hi = std::min(o.vectors, lo + kBlockVectors);
+    return RandomSource{gen, lo, hi - lo, b == 0 && d > 0 ? corners : nullptr};
+  };
+  // The campaign's number of a vector at position i of block b.
+  auto global_index = [&](std::uint64_t b, std::uint64_t i) { return b == 0 ? i : d_all + b * kBlockVectors + i; };
+  const std::string mismatch_trace =
+      o.mismatch_trace.empty() ? "lobefx_cosim_" + o.config + "_mismatch.fst" : o.mismatch_trace;
+
+  const std::uint64_t total = (b1 > b0 ? std::min(o.vectors, b1 * kBlockVectors) - b0 * kBlockVectors : 0) + d;
+  const int J = static_cast<int>(std::max<std::uint64_t>(1, std::min<std::uint64_t>(o.jobs, b1 - b0)));
+  std::vector<RunResult> rs(b1 - b0);
   std::vector<std::string> errors(J);
+  std::atomic<std::uint64_t> next{b0};
   const auto t0 = std::chrono::steady_clock::now();
-  // Progress: each job reports its count (4 times an interval); the sum goes
-  // out at most once an interval.
+  // Progress: after each block, at most once an interval.
   std::mutex progress_mu;
-  std::vector<std::uint64_t> done(J, 0);
+  std::uint64_t done = 0;
   auto last_progress = t0;
-  const std::uint64_t total = o.vectors + corners.size();
-  auto job_progress = [&](int j, const Progress& p) {
+  auto block_done = [&](std::uint64_t vectors) {
+    if (!o.progress) return;
     std::lock_guard<std::mutex> lock(progress_mu);
-    done[j] = p.done;
+    done += vectors;
     const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - last_progress).count() < o.progress_interval) return;
     last_progress = now;
     Progress all;
-    for (auto d : done) all.done += d;
+    all.done = done;
     all.total = total;
     all.seconds = std::chrono::duration<double>(now - t0).count();
     o.progress(all);
   };
+  auto options_of = [&](std::uint64_t b) {
+    RunOptions ro;
+    ro.seed = block_seed(o.seed, b);
+    ro.stall = o.stall;
+    ro.gap = o.gap;
+    ro.rand_reset = o.rand_reset;
+    ro.rand_seed = o.rand_seed + static_cast<std::uint32_t>(b);
+    return ro;
+  };
   auto job = [&](int j) {
     try {
       auto h = o.make_harness ? o.make_harness() : make_harness(o.config);
-      const std::uint64_t n = o.vectors / J + (static_cast<std::uint64_t>(j) < o.vectors % J ? 1 : 0);
-      RunOptions ro;
-      ro.seed = o.seed + j;
-      ro.stall = o.stall;
-      ro.gap = o.gap;
-      ro.rand_reset = o.rand_reset;
-      ro.rand_seed = o.rand_seed + j;
-      if (j == 0) ro.trace_file = o.trace_file;
-      ro.mismatch_trace = o.mismatch_trace.empty()
-                              ? "lobefx_cosim_" + o.config + "_mismatch.fst"
-                              : o.mismatch_trace;
-      if (j > 0) ro.mismatch_trace += ".job" + std::to_string(j) + ".fst";
-      if (o.progress) {
-        ro.progress = [&job_progress, j](const Progress& p) { job_progress(j, p); };
-        ro.progress_interval = o.progress_interval / 4;
+      for (std::uint64_t b; (b = next++) < b1;) {
+        RunOptions ro = options_of(b);
+        if (b == b0) ro.trace_file = o.trace_file;
+        const VectorSource src = block_source(b);
+        rs[b - b0] = ref ? h->run(src, *ref, ro) : h->run(src, ro);
+        block_done(rs[b - b0].vectors);
       }
-      VectorSource src = random_source(*model, o.seed + j, n);
-      if (j == 0 && !corners.empty()) {
-        const std::uint64_t d = corners.size();
-        src = [&corners, d, rnd = std::move(src)](std::uint64_t i, Vector& v) {
-          if (i < d) {
-            v = corners[i];
-            return true;
-          }
-          return rnd(i - d, v);
-        };
-      }
-      rs[j] = ref ? h->run(src, *ref, ro) : h->run(src, ro);
     } catch (const std::exception& e) {
       errors[j] = e.what();
     }
@@ -502,10 +485,20 @@ CosimResult run_cosim(const CosimOptions& o, const Reference* ref) {
   CosimResult c;
   c.config = o.config;
   c.seed = o.seed;
-  c.jobs = J;
-  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  c.jobs = o.jobs;
+  c.random_vectors = o.vectors;
+  c.directed_vectors = d;
+  c.directed = o.directed;
+  c.stall = o.stall;
+  c.gap = o.gap;
+  c.shard_index = o.shard_index;
+  c.shard_count = o.shard_count;
+  c.blocks = nb;
+  c.first_block = b0;
+  c.end_block = b1;
   bool first_lat = true;
-  for (const auto& r : rs) {
+  for (std::uint64_t b = b0; b < b1; ++b) {
+    const RunResult& r = rs[b - b0];
     c.vectors += r.vectors;
     c.mismatches += r.mismatches;
     c.lost += r.lost;
@@ -517,8 +510,20 @@ CosimResult run_cosim(const CosimOptions& o, const Reference* ref) {
       c.latency_cycles = r.latency_min;
       first_lat = false;
     }
-    if (r.first && !c.first) c.first = r.first;
+    if (r.first && !c.first) {
+      // The first failing block again, now with the waveform around the
+      // mismatch and the RTL's stages of the vector (a deterministic replay).
+      RunOptions ro = options_of(b);
+      ro.mismatch_trace = mismatch_trace;
+      auto h = o.make_harness ? o.make_harness() : make_harness(o.config);
+      const VectorSource src = block_source(b);
+      const RunResult again = ref ? h->run(src, *ref, ro) : h->run(src, ro);
+      c.first = again.first ? *again.first : *r.first;
+      c.first->index = global_index(b, c.first->index);
+      c.first->block = b;
+    }
   }
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   c.throughput = c.cycles ? static_cast<double>(c.vectors) / static_cast<double>(c.cycles) : 0;
   c.vectors_per_second = c.seconds > 0 ? static_cast<double>(c.vectors) / c.seconds : 0;
   return c;

@@ -84,12 +84,17 @@ struct RunOptions {
 
 // Both sides' values of one vector, stage by stage.
 struct Mismatch {
-  std::uint64_t index = 0;  // vector number
+  std::uint64_t index = 0;  // vector number (in run_cosim: in the whole campaign)
+  std::uint64_t block = 0;  // run_cosim: the block it is in (replay: --shard block/blocks)
   std::uint64_t cycle = 0;  // cycle of its output handshake
   Vector v;
   UnitOutput rtl, model;
   std::string model_stages;  // UnitModel::trace of the vector
   std::string rtl_stages;    // the RTL's stage outputs for the vector (replay)
+  // The first stage whose RTL value differs from the model's, as the probe
+  // saw it ("stage 3 (scale): w rtl = ... model = ..."), or, where the RTL's
+  // stages are not visible, what the outputs alone say.
+  std::string stage_at_fault;
   std::string trace_file;    // FST written around it ("" none)
   std::string report() const;
 };
@@ -148,7 +153,8 @@ std::shared_ptr<const UnitModel> golden_model(const std::string& config);
 
 // Seeded random vectors: unit N, H at an angle spread around each material's
 // cutoff (most), any angle (some), raw random codes (some); materials uniform.
-// Vector i depends on (seed, i) only, so any vector is replayable.
+// Vector i depends on (seed, i) only, so any vector is replayable
+// (random_vectors.hpp: how, and made in blocks).
 VectorSource random_source(const UnitModel& m, std::uint64_t seed, std::uint64_t count);
 Vector random_vector(const UnitModel& m, std::uint64_t seed, std::uint64_t i);
 // The directed corners: x = 0, around the cutoff, t <= 0 (N.H = 0 and
@@ -172,18 +178,31 @@ std::int64_t w_r_of_q(const UnitModel& m, std::int64_t s2, std::int64_t q);
 std::int64_t c_unclamped(const UnitModel& m, std::int64_t w);
 VectorSource list_source(std::vector<Vector> vs);
 
-// lobefx cosim: J jobs of `vectors / J` random vectors each, job j seeded
-// seed + j, on independent models in parallel threads.
+// lobefx cosim: a campaign of `vectors` random vectors, vector i from (seed,
+// i), cut into blocks of kBlockVectors: block b holds vectors b K .. (b+1) K - 1
+// (block 0 the directed corners first, with `directed`). Each block is an
+// independent run on a fresh model: its own reset, its own gap, stall and
+// garbage pattern (the driver seeded by (seed, b); block 0 by seed itself), so
+// a block's counts do not depend on which thread, process or machine runs it.
+// The jobs take blocks in turn; a shard I/N runs blocks [I nb / N, (I+1) nb / N)
+// of the nb blocks (shards never overlap and together cover the campaign), and
+// the counts of the shards add up to those of the whole run (lobefx merge).
+// A mismatch's replay: the shard block/nb (that block alone).
+inline constexpr std::uint64_t kBlockVectors = std::uint64_t{1} << 18;
+std::uint64_t campaign_blocks(std::uint64_t vectors);  // nb: ceil(vectors / kBlockVectors)
+
 struct CosimOptions {
   std::string config = "default";
-  std::uint64_t vectors = 100000;
+  std::uint64_t vectors = 100000;  // random vectors of the whole campaign
   std::uint64_t seed = 1;
   double stall = 0;
   double gap = 0;
   int jobs = 1;
+  // This process's share: shard shard_index of shard_count (0 of 1: all).
+  std::uint64_t shard_index = 0, shard_count = 1;
   // Both are checked before the run: a given path that cannot be created
   // is an error (std::runtime_error naming it).
-  std::string trace_file;      // job 0 only
+  std::string trace_file;      // the shard's first block only
   std::string mismatch_trace;  // default: lobefx_cosim_<config>_mismatch.fst
   int rand_reset = 0;
   std::uint32_t rand_seed = 0;
@@ -201,6 +220,14 @@ struct CosimResult {
   std::string config;
   std::uint64_t seed = 0;
   int jobs = 1;
+  // The campaign and this run's part of it.
+  std::uint64_t random_vectors = 0;    // CosimOptions::vectors
+  std::uint64_t directed_vectors = 0;  // the corners, if this run holds block 0
+  bool directed = false;
+  double stall = 0, gap = 0;
+  std::uint64_t shard_index = 0, shard_count = 1;
+  std::uint64_t blocks = 0;                 // of the whole campaign
+  std::uint64_t first_block = 0, end_block = 0;  // this run's: [first, end)
   std::uint64_t vectors = 0, mismatches = 0, lost = 0, extra = 0;
   std::uint64_t latency_cycles = 0;  // measured minimum (no stall: the pipeline depth)
   std::uint64_t cycles = 0;          // summed over jobs

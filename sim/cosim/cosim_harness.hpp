@@ -36,6 +36,7 @@
 #include <string>
 
 #include "cosim.hpp"
+#include "random_vectors.hpp"
 #include "rtl_emit.hpp"
 
 namespace lobefx::cosim::detail {
@@ -111,41 +112,19 @@ void tick(V& top, std::uint64_t cycle, const Waves& w, Between&& between) {
   w.dump(cycle, 2 * cycle + 1);
 }
 
-// SoA buffers for UnitModel::eval_batch.
-struct Batch {
-  std::vector<std::int32_t> c[6];
-  std::vector<std::uint16_t> mat;
-  std::vector<std::uint32_t> nn;
-  std::vector<std::int64_t> y, out;
-  void eval(const UnitModel& m, const std::vector<Vector>& vs, std::size_t n, std::vector<UnitOutput>& res) {
-    for (auto& a : c) a.resize(n);
-    mat.resize(n);
-    nn.resize(n);
-    y.resize(n);
-    out.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int j = 0; j < 6; ++j) c[j][i] = static_cast<std::int32_t>(vs[i].in[j]);
-      mat[i] = static_cast<std::uint16_t>(vs[i].material);
-      nn[i] = vs[i].n;
-    }
-    InputBatch b{c[0].data(), c[1].data(), c[2].data(), c[3].data(), c[4].data(), c[5].data(), mat.data(), n,
-                 nn.data()};
-    m.eval_batch(b, y.data(), out.data());
-    for (std::size_t i = 0; i < n; ++i) res[i] = UnitOutput{y[i], out[i]};
-  }
-};
-
 // Offers the source's vectors, one held until it is taken, with a gap
 // (nothing offered) at probability gap per cycle, and garbage on the payload
 // while valid is low. Vectors are fetched and their expected outputs
 // computed in chunks ahead (ref, or the golden model in batch when ref is
-// empty): per vector the scoreboard's cost is a push and a compare.
+// empty), held as UnitModel::eval_batch takes them (structure of arrays);
+// the seeded random source fills a chunk in one call. Per vector the
+// scoreboard's cost is a push and a compare.
 class Driver {
  public:
   Driver(const VectorSource& src, const Reference& ref, const UnitModel& model, Rng& rng, double gap,
          bool garbage)
-      : src_(src), ref_(ref), model_(model), rng_(rng), p_gap_(gap), t_gap_(threshold_of(gap)),
-        garbage_(garbage), mask_((std::int64_t{1} << model.config().input_bits) - 1),
+      : src_(src), random_(src.target<RandomSource>()), ref_(ref), model_(model), rng_(rng), p_gap_(gap),
+        t_gap_(threshold_of(gap)), garbage_(garbage), mask_((std::int64_t{1} << model.config().input_bits) - 1),
         mat_mask_((1u << rtl_material_index_bits(model.materials().size())) - 1) {}
 
   // The inputs of this cycle (nothing new while in reset).
@@ -161,7 +140,15 @@ class Driver {
     }
     top.in_valid = have_ ? 1 : 0;
     if (have_) {
-      set_payload(top, chunk_[pos_], mask_);
+      const auto m = static_cast<std::uint32_t>(mask_);
+      top.in_nx = static_cast<std::uint32_t>(c_[0][pos_]) & m;
+      top.in_ny = static_cast<std::uint32_t>(c_[1][pos_]) & m;
+      top.in_nz = static_cast<std::uint32_t>(c_[2][pos_]) & m;
+      top.in_hx = static_cast<std::uint32_t>(c_[3][pos_]) & m;
+      top.in_hy = static_cast<std::uint32_t>(c_[4][pos_]) & m;
+      top.in_hz = static_cast<std::uint32_t>(c_[5][pos_]) & m;
+      top.in_mat = mat_[pos_];
+      top.in_n = n_[pos_];
     } else if (garbage_) {
       const std::uint64_t g = rng_.next(), g2 = rng_.next();
       top.in_nx = static_cast<std::uint32_t>(g & mask_);
@@ -175,7 +162,7 @@ class Driver {
   }
   // The offered vector was taken: its index and expected output.
   std::pair<std::uint64_t, UnitOutput> take() {
-    const std::pair<std::uint64_t, UnitOutput> t{next_index_, expected_[pos_]};
+    const std::pair<std::uint64_t, UnitOutput> t{next_index_, UnitOutput{y_[pos_], out_[pos_]}};
     ++pos_;
     ++next_index_;
     have_ = false;
@@ -186,20 +173,46 @@ class Driver {
   bool done() const { return src_done_ && !have_; }
 
  private:
+  static constexpr std::size_t kChunk = 256;
+  VectorsSoA soa() { return {{c_[0], c_[1], c_[2], c_[3], c_[4], c_[5]}, mat_, n_}; }
+  Vector vector_at(std::size_t i) const {
+    Vector v;
+    for (int j = 0; j < 6; ++j) v.in[j] = c_[j][i];
+    v.material = mat_[i];
+    v.n = n_[i];
+    return v;
+  }
   void refill() {
+    // Vectors next_index_ + i go to element i (the chunk starts where the
+    // last one ended: pos_ == len_).
     pos_ = 0;
     len_ = 0;
-    while (len_ < kChunk && src_(next_index_ + len_, chunk_[len_])) ++len_;
+    if (random_) {  // the seeded random vectors: a chunk in one call
+      len_ = random_->fill(next_index_, kChunk, soa());
+    } else {
+      Vector v;
+      while (len_ < kChunk && src_(next_index_ + len_, v)) {
+        for (int j = 0; j < 6; ++j) c_[j][len_] = static_cast<std::int32_t>(v.in[j]);
+        mat_[len_] = static_cast<std::uint16_t>(v.material);
+        n_[len_] = v.n;
+        ++len_;
+      }
+    }
     exhausted_ = len_ < kChunk;
     if (ref_) {
-      for (std::size_t i = 0; i < len_; ++i) expected_[i] = ref_(chunk_[i]);
-    } else {
-      batch_.eval(model_, chunk_, len_, expected_);
+      for (std::size_t i = 0; i < len_; ++i) {
+        const UnitOutput u = ref_(vector_at(i));
+        y_[i] = u.y;
+        out_[i] = u.out;
+      }
+    } else if (len_ > 0) {
+      const InputBatch b{c_[0], c_[1], c_[2], c_[3], c_[4], c_[5], mat_, len_, n_};
+      model_.eval_batch(b, y_, out_);
     }
   }
 
-  static constexpr std::size_t kChunk = 256;
   const VectorSource& src_;
+  const RandomSource* random_;  // src_'s target when it is one
   const Reference& ref_;
   const UnitModel& model_;
   Rng& rng_;
@@ -208,12 +221,13 @@ class Driver {
   bool garbage_;
   std::int64_t mask_;
   std::uint32_t mat_mask_;
-  std::vector<Vector> chunk_ = std::vector<Vector>(kChunk);
-  std::vector<UnitOutput> expected_ = std::vector<UnitOutput>(kChunk);
+  std::int32_t c_[6][kChunk];
+  std::uint16_t mat_[kChunk];
+  std::uint32_t n_[kChunk];
+  std::int64_t y_[kChunk], out_[kChunk];
   std::size_t pos_ = 0, len_ = 0;
   bool exhausted_ = false, have_ = false, src_done_ = false;
   std::uint64_t next_index_ = 0;
-  Batch batch_;
 };
 
 // Drops out_ready at probability stall per cycle.
