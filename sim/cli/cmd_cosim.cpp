@@ -1,12 +1,16 @@
 // lobefx cosim: the verilated RTL against the C++ golden model, bit for bit
 // (sim/cosim/cosim.hpp). --config names a configuration, --scene SCENE the
 // unit planned for a scene; either is verilated at run time into a cached
-// build directory on first use (sim/cosim/runtime_verilate.hpp). Prints vectors, mismatches, lost, extra,
-// latency_cycles, cycles, throughput (results per cycle) and
-// vectors_per_second; --json gives the same keys. Exit code 1 when the RTL
-// and the model disagree (the first mismatch's report goes to stderr), or
-// when a --trace / --mismatch-trace file cannot be created (before the run).
-// A run longer than a few seconds prints its progress on stderr.
+// build directory on first use (sim/cosim/runtime_verilate.hpp). --rtl DIR
+// --top MODULE verilates the user's RTL in DIR instead of hdl/ (it must have
+// lobefx_top's ports, hdl/README.md), with that unit's package and tables.
+// Prints vectors, mismatches, lost, extra, latency_cycles, cycles,
+// throughput (results per cycle) and vectors_per_second; --json gives the
+// same keys. --shard I/N runs the campaign's part I of N (lobefx merge adds
+// the parts up). Exit code 1 when the RTL and the model disagree (the first
+// mismatch's report and its replay command go to stderr), or when a --trace /
+// --mismatch-trace file cannot be created (before the run). A run longer
+// than a few seconds prints its progress on stderr.
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -20,6 +24,19 @@
 #include "runtime_verilate.hpp"
 
 namespace lobefx::cli {
+namespace {
+
+// A word for a shell command line: as it is when it is plain, else quoted.
+std::string shell_word(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./+=:,@") ==
+                        std::string::npos)
+    return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
 
 void register_cosim(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand("cosim", "co-simulate the verilated RTL against the C++ fixed-point model");
@@ -27,61 +44,108 @@ void register_cosim(CLI::App& app, Context& ctx) {
   auto json = std::make_shared<bool>(false);
   auto scene = std::make_shared<std::string>();
   auto cache_dir = std::make_shared<std::string>();
+  auto rtl = std::make_shared<std::string>();
+  auto top = std::make_shared<std::string>();
+  auto shard = std::make_shared<Shard>();
   auto* config_opt = add_choice(cmd, "--config", o->config, "configuration: default | narrow | minimal",
                                 rtl_config_names())
       ->capture_default_str();
   cmd->add_option("--scene", *scene,
                   "co-simulate the unit planned for this scene file (verilated at run time)")
       ->excludes(config_opt);
+  auto* rtl_opt = cmd->add_option("--rtl", *rtl,
+                                  "your RTL: a directory of .sv/.v files (its lobefx.f, if there is one, lists "
+                                  "them in order) with a top module that has lobefx_top's ports (hdl/README.md)");
+  auto* top_opt = cmd->add_option("--top", *top, "the top module of --rtl");
+  rtl_opt->needs(top_opt);
+  top_opt->needs(rtl_opt);
   cmd->add_option("--cache-dir", *cache_dir,
                   "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
   cmd->add_flag("--directed", o->directed, "run the directed corners ahead of the random vectors");
-  add_whole(cmd, "--vectors", o->vectors, "random vectors (all jobs together)", std::uint64_t{1},
-            FlagLimits::kCosimVectorsMax)
+  add_whole(cmd, "--vectors", o->vectors,
+            "random vectors of the whole campaign (at most 1e9 in one process: split larger ones with --shard)",
+            std::uint64_t{1}, FlagLimits::kCosimCampaignMax)
       ->capture_default_str();
-  add_seed(cmd, "--seed", o->seed, "seed of the vectors and the driver (job j: seed + j)")
+  add_seed(cmd, "--seed", o->seed, "seed of the vectors (vector i from seed and i) and of the driver")
       ->capture_default_str();
   add_real(cmd, "--stall", o->stall, "probability that out_ready is low in a cycle (back-pressure)", 0, 0.99)
       ->capture_default_str();
   add_real(cmd, "--gap", o->gap, "probability of no input offered in a cycle", 0, 0.99)
       ->capture_default_str();
-  add_whole(cmd, "--jobs", o->jobs, "independent models on this many threads", 1, FlagLimits::kJobsMax)
+  add_whole(cmd, "--jobs", o->jobs, "threads taking the campaign's blocks in turn (the counts do not depend on it)",
+            1, FlagLimits::kJobsMax)
       ->capture_default_str();
-  cmd->add_option("--trace", o->trace_file, "FST waveform of the whole run (job 0)");
+  add_shard(cmd, "--shard", *shard,
+            "run part I of N of the campaign (blocks of 262144 vectors; lobefx merge adds the parts' JSON up)");
+  cmd->add_option("--trace", o->trace_file, "FST waveform of the run's first block");
   cmd->add_option("--mismatch-trace", o->mismatch_trace,
                   "FST written around the first mismatch (default lobefx_cosim_<config>_mismatch.fst)");
   cmd->add_flag("--json", *json, "one JSON object with the same keys");
-  cmd->callback([&ctx, o, json, scene, cache_dir] {
+  cmd->callback([&ctx, o, json, scene, cache_dir, rtl, top, shard] {
     cosim::CosimResult r;
+    std::string unit_flags = scene->empty() ? "--config " + o->config : "--scene " + shell_word(*scene);
+    if (!rtl->empty()) unit_flags += " --rtl " + shell_word(*rtl) + " --top " + shell_word(*top);
     try {
       cosim::CosimOptions run = *o;
+      run.shard_index = shard->index;
+      run.shard_count = shard->count;
+      // One process runs at most kCosimVectorsMax of the campaign.
+      const std::uint64_t nb = cosim::campaign_blocks(o->vectors);
+      const std::uint64_t b0 = shard->index * nb / shard->count, b1 = (shard->index + 1) * nb / shard->count;
+      const std::uint64_t mine =
+          b1 > b0 ? std::min(o->vectors, b1 * cosim::kBlockVectors) - b0 * cosim::kBlockVectors : 0;
+      if (mine > FlagLimits::kCosimVectorsMax)
+        throw FlagError("lobefx cosim: --vectors = " + std::to_string(o->vectors) + " gives shard " +
+                        std::to_string(shard->index) + "/" + std::to_string(shard->count) + " " +
+                        std::to_string(mine) + " vectors; allowed: at most " +
+                        std::to_string(FlagLimits::kCosimVectorsMax) +
+                        " in one process (split the campaign with more shards)");
       // A run longer than a few seconds says how far it is.
       run.progress = [&ctx](const cosim::Progress& p) { ctx.err << "lobefx cosim: " << p.line() << "\n"; };
       cosim::VerilateOptions vo;
       vo.cache_dir = *cache_dir;
       vo.progress = [&ctx](const std::string& line) { ctx.err << "lobefx cosim: " << line << "\n"; };
-      const auto unit = scene->empty()
-                            ? cosim::named_unit(o->config, vo)
-                            : cosim::verilate_unit(std::make_shared<const UnitModel>(derive_plan(load_scene(*scene)).cfg), vo);
+      if (!rtl->empty()) {
+        vo.rtl_dir = *rtl;
+        vo.top = *top;
+      }
+      std::shared_ptr<const UnitModel> model =
+          scene->empty() ? cosim::golden_model(o->config)
+                         : std::make_shared<const UnitModel>(derive_plan(load_scene(*scene)).cfg);
+      vo.name = scene->empty() ? o->config : "scene";
+      const auto unit = scene->empty() && rtl->empty() ? cosim::named_unit(o->config, vo)
+                                                       : cosim::verilate_unit(model, vo);
       ctx.err << "lobefx cosim: unit " << unit->dir() << (unit->from_cache() ? " (cached)" : " (built)") << "\n";
+      if (!rtl->empty() && !unit->stage_probe())
+        ctx.err << "lobefx cosim: " << *top << " has not lobefx_top's stage signals (v1..v5, q1, t2, w3, c4, y5): a "
+                << "mismatch report gives the outputs, not the stage values\n";
       const cosim::CosimOptions u = cosim::cosim_options_for(unit);
       run.config = u.config;
       run.model = u.model;
       run.make_harness = u.make_harness;
       r = cosim::run_cosim(run);
+    } catch (const FlagError&) {
+      throw;  // answered like every bad flag value
     } catch (const std::exception& e) {  // bad scene, unplannable scene, a tool that failed, a trace path
       ctx.err << "lobefx cosim: " << e.what() << "\n";
       ctx.exit_code = 1;
       return;
     }
     if (*json) {
-      nlohmann::ordered_json j = cosim_json(r);
+      nlohmann::ordered_json j = cosim_json(r, unit_flags);
       if (!scene->empty()) j["scene"] = *scene;
+      if (!rtl->empty()) {
+        j["rtl"] = *rtl;
+        j["top"] = *top;
+      }
       ctx.out << j.dump(2) << "\n";
     } else {
       ctx.out << "config = " << r.config << "\n"
-              << "seed = " << r.seed << "  (replay: --seed " << r.seed << " --jobs " << r.jobs << ")\n"
-              << "vectors = " << r.vectors << "\n"
+              << "seed = " << r.seed << "  (replay: --seed " << r.seed << "; the counts do not depend on --jobs)\n";
+      if (r.shard_count > 1)
+        ctx.out << "shard = " << r.shard_index << "/" << r.shard_count << "  (blocks " << r.first_block << ".."
+                << (r.end_block > 0 ? r.end_block - 1 : 0) << " of " << r.blocks << ")\n";
+      ctx.out << "vectors = " << r.vectors << "\n"
               << "mismatches = " << r.mismatches << "\n"
               << "lost = " << r.lost << "\n"
               << "extra = " << r.extra << "\n"
@@ -92,7 +156,10 @@ void register_cosim(CLI::App& app, Context& ctx) {
               << "throughput = " << r.throughput << "\n"
               << "vectors_per_second = " << r.vectors_per_second << "\n";
     }
-    if (r.first) ctx.err << r.first->report();
+    if (r.first) {
+      ctx.err << r.first->report();
+      ctx.err << "replay (that block alone): " << cosim_replay(r, unit_flags, r.first->block) << "\n";
+    }
     if (!r.ok()) ctx.exit_code = 1;
   });
 }

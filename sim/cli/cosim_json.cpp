@@ -1,9 +1,22 @@
 #include "cosim_json.hpp"
 
+#include "domain.hpp"
+
 namespace lobefx::cli {
 
-nlohmann::ordered_json cosim_json(const cosim::CosimResult& r) {
-  nlohmann::ordered_json j = {{"config", r.config},
+std::string cosim_replay(const cosim::CosimResult& r, const std::string& unit_flags, std::uint64_t block) {
+  std::string s = "lobefx cosim " + unit_flags + " --seed " + std::to_string(r.seed) + " --vectors " +
+                  std::to_string(r.random_vectors);
+  if (r.directed) s += " --directed";
+  if (r.stall > 0) s += " --stall " + format_double(r.stall);
+  if (r.gap > 0) s += " --gap " + format_double(r.gap);
+  s += " --shard " + std::to_string(block) + "/" + std::to_string(r.blocks);
+  return s;
+}
+
+nlohmann::ordered_json cosim_json(const cosim::CosimResult& r, const std::string& unit_flags) {
+  nlohmann::ordered_json j = {{"kind", "cosim"},
+                              {"config", r.config},
                               {"seed", r.seed},
                               {"jobs", r.jobs},
                               {"vectors", r.vectors},
@@ -15,12 +28,29 @@ nlohmann::ordered_json cosim_json(const cosim::CosimResult& r) {
                               {"busy_cycles", r.busy_cycles},
                               {"blocked_cycles", r.blocked_cycles},
                               {"throughput", r.throughput},
-                              {"vectors_per_second", r.vectors_per_second}};
-  if (r.first)
+                              {"vectors_per_second", r.vectors_per_second},
+                              {"seconds", r.seconds},
+                              {"random_vectors", r.random_vectors},
+                              {"directed", r.directed},
+                              {"directed_vectors", r.directed_vectors},
+                              {"stall", r.stall},
+                              {"gap", r.gap},
+                              {"block_vectors", cosim::kBlockVectors},
+                              {"blocks", r.blocks},
+                              {"shard",
+                               {{"index", r.shard_index},
+                                {"count", r.shard_count},
+                                {"first_block", r.first_block},
+                                {"end_block", r.end_block}}}};
+  if (r.first) {
     j["first_mismatch"] = {{"vector", r.first->index},
+                           {"block", r.first->block},
                            {"cycle", r.first->cycle},
                            {"trace", r.first->trace_file},
-                           {"report", r.first->report()}};
+                           {"report", r.first->report()},
+                           {"stage_at_fault", r.first->stage_at_fault}};
+    if (!unit_flags.empty()) j["first_mismatch"]["replay"] = cosim_replay(r, unit_flags, r.first->block);
+  }
   return j;
 }
 

@@ -96,6 +96,39 @@ CLI::Option* add_choice(CLI::App* cmd, const std::string& flag, std::string& var
           "one of: " + list));
 }
 
+CLI::Option* add_shard(CLI::App* cmd, const std::string& flag, Shard& var, const std::string& help) {
+  const std::string where = "lobefx " + cmd->get_name() + ": " + flag;
+  const std::string range = "I/N, whole numbers with N in [1, " + to_string(FlagLimits::kShardsMax) +
+                            "] and I in [0, N-1]";
+  return cmd
+      ->add_option_function<std::string>(
+          flag,
+          [&var](const std::string& s) {  // checked by the transform below
+            const auto slash = s.find('/');
+            var.index = std::stoull(s.substr(0, slash));
+            var.count = std::stoull(s.substr(slash + 1));
+          },
+          help)
+      ->transform(CLI::Validator(
+          [where, range](std::string& s) -> std::string {
+            const auto slash = s.find('/');
+            auto whole = [](const std::string& t) {
+              if (t.empty() || t.size() > 18 || t.find_first_not_of("0123456789") != std::string::npos) return -1LL;
+              return std::stoll(t);
+            };
+            if (slash == std::string::npos)
+              throw FlagError(where + " = " + echo(s) + " is not I/N; allowed: " + range);
+            const long long i = whole(s.substr(0, slash)), n = whole(s.substr(slash + 1));
+            if (i < 0 || n < 0)
+              throw FlagError(where + " = " + echo(s) + " is not I/N; allowed: " + range);
+            if (n < 1 || n > static_cast<long long>(FlagLimits::kShardsMax) || i >= n)
+              throw FlagError(where + " = " + echo(s) + " is out of range; allowed: " + range);
+            s = std::to_string(i) + "/" + std::to_string(n);
+            return "";
+          },
+          "I/N"));
+}
+
 CLI::Option* add_out_dir(CLI::App* cmd, const std::string& flag, std::string& var,
                          const std::string& help) {
   const std::string where = "lobefx " + cmd->get_name() + ": " + flag;

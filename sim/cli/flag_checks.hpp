@@ -16,7 +16,11 @@ namespace lobefx::cli {
 
 // The limits of the count flags, documented in README "Command line".
 struct FlagLimits {
+  // cosim --vectors: the whole campaign; one process (a shard) runs at most kCosimVectorsMax.
+  static constexpr std::uint64_t kCosimCampaignMax = 1'000'000'000'000;
   static constexpr std::uint64_t kCosimVectorsMax = 1'000'000'000;
+  static constexpr std::uint64_t kShardsMax = 1'000'000;  // --shard I/N: N
+  static constexpr std::uint64_t kVectorsCountMax = 10'000'000;  // vectors --count
   static constexpr std::uint64_t kRunCosimVectorsMax = 100'000'000;
   static constexpr int kJobsMax = 256;
   static constexpr std::size_t kQuantSamplesMax = 10'000'000;
@@ -62,6 +66,13 @@ CLI::Option* add_real(CLI::App* cmd, const std::string& flag, double& var, const
 // One of `names`; a wrong one is answered with the list.
 CLI::Option* add_choice(CLI::App* cmd, const std::string& flag, std::string& var,
                         const std::string& help, std::vector<std::string> names);
+
+// --shard I/N: this process's part of a campaign, shard I of N (0 <= I < N,
+// 1 <= N <= FlagLimits::kShardsMax), both whole numbers as add_whole reads them.
+struct Shard {
+  std::uint64_t index = 0, count = 1;
+};
+CLI::Option* add_shard(CLI::App* cmd, const std::string& flag, Shard& var, const std::string& help);
 
 // A directory the command writes into (created if missing): not empty, and
 // not the name of something that exists and is not a directory.

@@ -47,6 +47,7 @@ std::string Mismatch::report() const {
     << "--- model stages (core/fixed/unit_model.hpp names) ---\n"
     << model_stages;
   if (!rtl_stages.empty()) o << "--- rtl stage outputs (lobefx_top q1 z1 t2 w3 z3 c4 y5) ---\n" << rtl_stages;
+  if (!stage_at_fault.empty()) o << "--- first stage that differs: " << stage_at_fault << "\n";
   if (!trace_file.empty()) o << "--- waveform around it: " << trace_file << "\n";
   return o.str();
 }

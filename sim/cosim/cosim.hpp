@@ -128,6 +128,9 @@ class Harness {
   const UnitModel& model() const { return *model_; }
   const std::string& config() const { return config_; }
   virtual int latency() const = 0;  // lobefx_cfg_pkg::LATENCY as verilated
+  // Whether the RTL has lobefx_top's stage signals (a user's RTL may not):
+  // without them a mismatch report has the outputs but no stage values.
+  virtual bool has_stage_probe() const = 0;
   // Runs a fresh model instance over the vectors of src, checked against
   // ref; an empty ref is the golden model (UnitModel::eval_batch, the same
   // bits as eval).

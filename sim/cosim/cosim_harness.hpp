@@ -39,6 +39,19 @@
 #include "random_vectors.hpp"
 #include "rtl_emit.hpp"
 
+// The top module's name (its internal signals are <top>__DOT__<name> in
+// the verilated root) and whether it has lobefx_top's stage signals; the
+// plugin build sets both (runtime_verilate.cpp).
+#ifndef LOBEFX_VL_TOP
+#define LOBEFX_VL_TOP lobefx_top
+#endif
+#ifndef LOBEFX_STAGE_PROBE
+#define LOBEFX_STAGE_PROBE 1
+#endif
+#define LOBEFX_SIG_CAT2(a, b) a##__DOT__##b
+#define LOBEFX_SIG_CAT(a, b) LOBEFX_SIG_CAT2(a, b)
+#define LOBEFX_SIG(name) LOBEFX_SIG_CAT(LOBEFX_VL_TOP, name)
+
 namespace lobefx::cosim::detail {
 
 // splitmix64: the driver's fast, seedable RNG.
@@ -325,9 +338,12 @@ class Scoreboard {
 // The RTL's stage outputs of vector `watch`, read at each handshake between
 // two stages of lobefx_top (the signals it marks public_flat_rd).
 struct RtlStages {
+  bool visible = LOBEFX_STAGE_PROBE;  // the RTL has the signals
   bool q_seen = false, t_seen = false, w_seen = false, c_seen = false, y_seen = false;
   std::uint64_t q = 0, t_le0 = 0, theta2 = 0, w = 0, zero3 = 0, c = 0, y5 = 0;
   std::string str() const {
+    if (!visible)
+      return "(not visible: the top module has not lobefx_top's stage signals v1..v5, q1, t2, w3, c4, y5)\n";
     std::ostringstream o;
     auto line = [&](const char* n, bool seen, std::uint64_t v) {
       o << n << " = ";
@@ -344,34 +360,72 @@ struct RtlStages {
     return o.str();
   }
 };
+
+// The first stage at fault: the first RTL stage value (top-down) that
+// differs from the model's; with no stage values, what the outputs say.
+inline std::string stage_at_fault(const RtlStages* st, const StageTrace& t, const UnitOutput& rtl) {
+  auto differs = [](const char* stage, const char* name, std::uint64_t r, std::int64_t m) {
+    return std::string(stage) + ": " + name + " rtl = " + std::to_string(r) + ", model = " + std::to_string(m);
+  };
+  if (st && st->visible) {
+    const bool z1 = t.t_le0 || t.q_hi, z3 = z1 || t.cut;
+    if (!st->q_seen) return "(the RTL's stage 1 output was not captured)";
+    if (st->q != static_cast<std::uint64_t>(t.q)) return differs("stage 1 (q, lobefx_stage_q)", "q", st->q, t.q);
+    if (st->t_le0 != static_cast<std::uint64_t>(z1))
+      return differs("stage 1 (q, lobefx_stage_q)", "t_le0|q_hi", st->t_le0, z1);
+    if (!st->t_seen) return "(the RTL's stage 2 output was not captured)";
+    if (st->theta2 != static_cast<std::uint64_t>(t.theta2))
+      return differs("stage 2 (angle, lobefx_stage_angle)", "theta2", st->theta2, t.theta2);
+    if (!st->w_seen) return "(the RTL's stage 3 output was not captured)";
+    if (st->w != static_cast<std::uint64_t>(t.w)) return differs("stage 3 (scale, lobefx_stage_scale)", "w", st->w, t.w);
+    if (st->zero3 != static_cast<std::uint64_t>(z3))
+      return differs("stage 3 (scale, lobefx_stage_scale)", "t_le0|q_hi|cut", st->zero3, z3);
+    if (!st->c_seen) return "(the RTL's stage 4 output was not captured)";
+    if (st->c != static_cast<std::uint64_t>(t.c)) return differs("stage 4 (cos, lobefx_stage_cos)", "c", st->c, t.c);
+    if (!st->y_seen) return "(the RTL's stage 5 output was not captured)";
+    if (st->y5 != static_cast<std::uint64_t>(t.y))
+      return differs("stage 5 (power, lobefx_stage_power)", "y", st->y5, t.y);
+    if (rtl.y != t.y) return differs("stage 6 (normalise, lobefx_stage_norm)", "y (passed through)", rtl.y, t.y);
+    return differs("stage 6 (normalise, lobefx_stage_norm)", "out", rtl.out, t.out);
+  }
+  const std::string why = st ? " (the RTL's stages are not visible)" : " (the RTL's stages were not captured)";
+  if (rtl.y != t.y) return "stages 1-5 (the lobe y)" + why + ": y rtl = " + std::to_string(rtl.y) +
+                           ", model = " + std::to_string(t.y);
+  return "stage 6 (normalise): y agrees, out rtl = " + std::to_string(rtl.out) + ", model = " + std::to_string(t.out);
+}
+
 template <class V>
 class StageProbe {
  public:
   StageProbe(RtlStages& st, std::uint64_t watch) : st_(st), watch_(watch) {}
   // Before the rising edge (after the low phase): the handshakes of this cycle.
   void sample(V& top) {
-    auto* r = top.rootp;
-    if (at(0, r->lobefx_top__DOT__v1 && r->lobefx_top__DOT__r1)) {
-      st_.q_seen = true;
-      st_.q = r->lobefx_top__DOT__q1;
-      st_.t_le0 = r->lobefx_top__DOT__z1;
-    }
-    if (at(1, r->lobefx_top__DOT__v2 && r->lobefx_top__DOT__r2)) {
-      st_.t_seen = true;
-      st_.theta2 = r->lobefx_top__DOT__t2;
-    }
-    if (at(2, r->lobefx_top__DOT__v3 && r->lobefx_top__DOT__r3)) {
-      st_.w_seen = true;
-      st_.w = r->lobefx_top__DOT__w3;
-      st_.zero3 = r->lobefx_top__DOT__z3;
-    }
-    if (at(3, r->lobefx_top__DOT__v4 && r->lobefx_top__DOT__r4)) {
-      st_.c_seen = true;
-      st_.c = r->lobefx_top__DOT__c4;
-    }
-    if (at(4, r->lobefx_top__DOT__v5 && r->lobefx_top__DOT__r5)) {
-      st_.y_seen = true;
-      st_.y5 = r->lobefx_top__DOT__y5;
+    if constexpr (LOBEFX_STAGE_PROBE) {
+      auto* r = top.rootp;
+      if (at(0, r->LOBEFX_SIG(v1) && r->LOBEFX_SIG(r1))) {
+        st_.q_seen = true;
+        st_.q = r->LOBEFX_SIG(q1);
+        st_.t_le0 = r->LOBEFX_SIG(z1);
+      }
+      if (at(1, r->LOBEFX_SIG(v2) && r->LOBEFX_SIG(r2))) {
+        st_.t_seen = true;
+        st_.theta2 = r->LOBEFX_SIG(t2);
+      }
+      if (at(2, r->LOBEFX_SIG(v3) && r->LOBEFX_SIG(r3))) {
+        st_.w_seen = true;
+        st_.w = r->LOBEFX_SIG(w3);
+        st_.zero3 = r->LOBEFX_SIG(z3);
+      }
+      if (at(3, r->LOBEFX_SIG(v4) && r->LOBEFX_SIG(r4))) {
+        st_.c_seen = true;
+        st_.c = r->LOBEFX_SIG(c4);
+      }
+      if (at(4, r->LOBEFX_SIG(v5) && r->LOBEFX_SIG(r5))) {
+        st_.y_seen = true;
+        st_.y5 = r->LOBEFX_SIG(y5);
+      }
+    } else {
+      (void)top;
     }
   }
   // A reset: the next vector accepted is the first to pass every stage.
@@ -398,10 +452,15 @@ class HarnessT final : public Harness {
   HarnessT(std::string name, std::shared_ptr<const UnitModel> m, int latency)
       : Harness(std::move(name), std::move(m)), latency_(latency) {}
   int latency() const override { return latency_; }
+  bool has_stage_probe() const override { return LOBEFX_STAGE_PROBE; }
 
   RunResult run(const VectorSource& src, const Reference& ref, const RunOptions& o) override {
     if (!o.trace_file.empty()) check_creatable(o.trace_file, "trace file");
     RunResult r = run_once(src, ref, o, nullptr, 0, 0, nullptr);
+    if (r.first) {  // what the outputs alone say (the replay below may say more)
+      const StageTrace t = model_->trace(r.first->v.in, r.first->v.material, r.first->v.n);
+      r.first->stage_at_fault = stage_at_fault(nullptr, t, r.first->rtl);
+    }
     if (r.first && !o.mismatch_trace.empty() && !cannot_create(o.mismatch_trace).empty()) {
       r.first->rtl_stages = "(not captured: cannot create the mismatch trace " + o.mismatch_trace + ": " +
                             cannot_create(o.mismatch_trace) + ")\n";
@@ -417,6 +476,8 @@ class HarnessT final : public Harness {
       run_once(src, ref, ro, &o.mismatch_trace, from, c + w, &st, r.first->index);
       r.first->trace_file = o.mismatch_trace;
       r.first->rtl_stages = st.str();
+      r.first->stage_at_fault =
+          stage_at_fault(&st, model_->trace(r.first->v.in, r.first->v.material, r.first->v.n), r.first->rtl);
     }
     return r;
   }

@@ -16,6 +16,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <tuple>
+#include <cctype>
 #include <mutex>
 #include <limits>
 #include <sstream>
@@ -82,8 +84,14 @@ std::vector<fs::path> files_with(const fs::path& dir, const std::string& ext) {
   return v;
 }
 
-// The sources hdl_dir()'s lobefx.f lists ($LOBEFX_HDL_DIR: a copy of hdl/, e.g. a mutant).
-std::vector<fs::path> unit_hdl_sources() {
+// The sources of the unit's RTL: hdl_dir()'s list ($LOBEFX_HDL_DIR: a copy
+// of hdl/, e.g. a mutant), or a user's RTL directory.
+std::vector<fs::path> unit_rtl_sources(const std::string& rtl_dir) {
+  if (!rtl_dir.empty()) {
+    std::vector<fs::path> v;
+    for (const auto& s : rtl_sources(rtl_dir)) v.emplace_back(s);
+    return v;
+  }
   const std::string dir = hdl_dir();
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
@@ -91,6 +99,80 @@ std::vector<fs::path> unit_hdl_sources() {
   std::vector<fs::path> v;
   for (const auto& s : hdl_sources(dir)) v.emplace_back(s);
   return v;
+}
+
+// The ports of a verilated model as its header declares them:
+// VL_IN8(&name,msb,lsb); ... VL_OUT64(&name,msb,lsb);
+struct Port {
+  bool input = false;
+  int width = 0;
+};
+std::map<std::string, Port> verilated_ports(const fs::path& header) {
+  std::map<std::string, Port> ports;
+  std::ifstream f(header);
+  for (std::string line; std::getline(f, line);) {
+    const auto a = line.find("VL_IN"), b = line.find("VL_OUT");
+    const auto at = a != std::string::npos ? a : b;
+    if (at == std::string::npos) continue;
+    const auto amp = line.find("(&", at), c1 = line.find(',', at), c2 = line.find(',', c1 + 1),
+               close = line.find(')', at);
+    if (amp == std::string::npos || c1 == std::string::npos || c2 == std::string::npos || close == std::string::npos)
+      continue;
+    try {
+      const int msb = std::stoi(line.substr(c1 + 1, c2 - c1 - 1)), lsb = std::stoi(line.substr(c2 + 1, close - c2 - 1));
+      ports[line.substr(amp + 2, c1 - amp - 2)] = Port{a != std::string::npos, msb - lsb + 1};
+    } catch (const std::exception&) {
+      continue;
+    }
+  }
+  return ports;
+}
+
+// The contract of a unit's top: lobefx_top's ports with the package's widths.
+void check_top_ports(const UnitModel& m, const std::string& top, const fs::path& header) {
+  const UnitConfig& c = m.config();
+  const int b = c.input_bits, mw = rtl_material_index_bits(m.materials().size());
+  const int nw = c.per_pixel_n ? c.n_fmt().width : 1;
+  const std::vector<std::tuple<const char*, bool, int, const char*>> want = {
+      {"clk", true, 1, "1"},          {"rst", true, 1, "1"},           {"in_valid", true, 1, "1"},
+      {"in_ready", false, 1, "1"},    {"in_nx", true, b, "B"},         {"in_ny", true, b, "B"},
+      {"in_nz", true, b, "B"},        {"in_hx", true, b, "B"},         {"in_hy", true, b, "B"},
+      {"in_hz", true, b, "B"},        {"in_mat", true, mw, "MAT_IDX_W"}, {"in_n", true, nw, "N_W"},
+      {"out_valid", false, 1, "1"},   {"out_ready", true, 1, "1"},     {"out_y", false, m.shape().y_w, "Y_W"},
+      {"out_val", false, m.shape().out_w, "OUT_W"}};
+  const auto got = verilated_ports(header);
+  const std::string contract = " (the unit's contract is lobefx_top's ports, hdl/README.md)";
+  for (const auto& [name, input, width, what] : want) {
+    const auto it = got.find(name);
+    const std::string expect = std::string(input ? "input" : "output") + " of " + std::to_string(width) +
+                               " bit" + (width > 1 ? "s" : "") + (std::string(what) != "1" ? std::string(" (lobefx_cfg_pkg::") + what + ")" : "");
+    if (it == got.end()) throw std::runtime_error(top + " has no port " + name + ", an " + expect + contract);
+    if (it->second.input != input || it->second.width != width)
+      throw std::runtime_error(top + ": port " + name + " is an " + (it->second.input ? "input" : "output") + " of " +
+                               std::to_string(it->second.width) + " bits; it must be an " + expect + contract);
+  }
+  for (const auto& [name, p] : got) {
+    bool known = false;
+    for (const auto& w : want) known = known || name == std::get<0>(w);
+    if (!known) throw std::runtime_error(top + " has a port " + name + " that lobefx_top has not" + contract);
+  }
+}
+
+// Whether the verilated root has lobefx_top's stage signals (public_flat_rd)
+// under the top's name, for the stage probe of a mismatch report.
+bool has_stage_signals(const fs::path& root_header, const std::string& top) {
+  const std::string text = read_file(root_header);
+  for (const char* sig : {"v1", "r1", "z1", "q1", "v2", "r2", "t2", "v3", "r3", "z3", "w3", "v4", "r4", "c4", "v5",
+                          "r5", "y5"}) {
+    const std::string name = top + "__DOT__" + sig;
+    bool found = false;
+    for (auto at = text.find(name); at != std::string::npos && !found; at = text.find(name, at + 1)) {
+      const char after = at + name.size() < text.size() ? text[at + name.size()] : ' ';
+      found = !(std::isalnum(static_cast<unsigned char>(after)) || after == '_');
+    }
+    if (!found) return false;
+  }
+  return true;
 }
 
 std::string quote_cmd(const std::vector<std::string>& argv) {
@@ -158,14 +240,19 @@ std::vector<std::string> split_list(const std::string& s) {
 }
 
 // Everything the built unit depends on, hashed.
-std::string cache_key(const UnitModel& model, const std::string& name, const fs::path& memh_dir) {
+std::string cache_key(const UnitModel& model, const std::string& name, const fs::path& memh_dir,
+                      const std::vector<fs::path>& sources, const std::string& top) {
   Fnv f;
   f.add(name);
+  f.add(top);
   // The package with fixed table paths (the real ones name the cache entry).
   f.add(rtl_package_text(model, name, {"", "R", "C", "M"}));
   for (const char* t : {"lobefx_r.memh", "lobefx_c.memh", "lobefx_mat.memh"})
     f.add(read_file(memh_dir / t));
-  for (const auto& p : unit_hdl_sources()) f.add(read_file(p));
+  for (const auto& p : sources) {
+    f.add(p.filename().string());
+    f.add(read_file(p));
+  }
   // The harness and the headers it compiles against (the golden model's ABI).
   for (const auto& p : files_with(LOBEFX_RT_COSIM_DIR, ".hpp")) f.add(read_file(p));
   f.add(read_file(fs::path(LOBEFX_RT_COSIM_DIR) / "cosim_plugin.cpp"));
@@ -271,6 +358,37 @@ void discard_entry(const fs::path& cache, const fs::path& entry) {
 
 }  // namespace
 
+std::vector<std::string> rtl_sources(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw std::runtime_error("the RTL directory " + dir + " does not exist");
+  std::vector<std::string> v;
+  auto keep = [](const fs::path& p) { return p.filename() != "lobefx_cfg_pkg.sv"; };
+  if (fs::exists(fs::path(dir) / kHdlListName, ec)) {
+    for (const auto& src : hdl_sources(dir))
+      if (keep(src)) v.push_back(src);
+  } else {
+    for (const auto& p : files_with(dir, ".sv")) if (keep(p)) v.push_back(fs::absolute(p).string());
+    for (const auto& p : files_with(dir, ".v")) v.push_back(fs::absolute(p).string());
+    std::sort(v.begin(), v.end());
+  }
+  if (v.empty())
+    throw std::runtime_error("the RTL directory " + dir + " holds no source (.sv or .v files, or a lobefx.f naming them)");
+  return v;
+}
+
+std::string unit_hash(const UnitModel& model) {
+  Fnv f;
+  f.add(rtl_package_text(model, "", {"", "R", "C", "M"}));
+  std::ostringstream r, c, m;
+  write_readmemh(r, model.r_table());
+  write_readmemh(c, model.c_table());
+  write_material_readmemh(m, model.config(), model.materials());
+  f.add(r.str());
+  f.add(c.str());
+  f.add(m.str());
+  return f.hex();
+}
+
 std::string default_cache_dir() {
   if (const char* e = std::getenv("LOBEFX_CACHE_DIR"); e && *e) return e;
   return LOBEFX_RT_DEFAULT_CACHE;
@@ -363,8 +481,20 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
   fs::remove_all(tmp);
   fs::create_directories(tmp / "rtl");
   // The whole RTL directory (package, tables, the sources and their list).
-  const RtlFiles emitted = emit_rtl_dir(*model, o.name, (tmp / "rtl").string(), hdl_dir());
-  const std::string key = cache_key(*model, o.name, tmp / "rtl");
+  const std::vector<fs::path> sources = unit_rtl_sources(o.rtl_dir);
+  RtlFiles emitted;
+  if (o.rtl_dir.empty()) {
+    emitted = emit_rtl_dir(*model, o.name, (tmp / "rtl").string(), hdl_dir());
+  } else {  // the user's sources beside the unit's package and tables
+    emitted = emit_rtl(*model, o.name, (tmp / "rtl").string());
+    std::vector<std::string> list = {fs::path(emitted.package).filename().string()};
+    for (const auto& src : sources) {
+      fs::copy_file(src, tmp / "rtl" / src.filename(), fs::copy_options::overwrite_existing);
+      list.push_back(src.filename().string());
+    }
+    write_hdl_list((tmp / "rtl").string(), list);
+  }
+  const std::string key = cache_key(*model, o.name, tmp / "rtl", sources, o.top);
   const fs::path entry = fs::absolute(cache / key);
   const std::string prefix = "Vlobefx_" + key;
   const fs::path so = entry / "harness.so";
@@ -373,6 +503,7 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
   unit->model_ = model;
   unit->dir_ = entry.string();
   unit->name_ = o.name;
+  unit->top_ = o.top;
   const bool present = fs::exists(entry, ec);
   std::string damage = present ? check_cache_entry(entry.string()) : "no such entry";
   if (present && !damage.empty()) {
@@ -401,7 +532,7 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
     write_file(emitted.package, rtl_package_text(*model, o.name, final_paths));
     std::vector<std::string> vl = {o.verilator.empty() ? LOBEFX_RT_VERILATOR : o.verilator, "--cc", "--build", "-j", "1",
                                    "--prefix", prefix, "--Mdir", (tmp / "vl").string(),
-                                   "--top-module", "lobefx_top", "--trace-fst",
+                                   "--top-module", o.top, "--trace-fst",
                                    "--x-assign", "unique", "--x-initial", "unique", "-O3",
                                    "-CFLAGS", LOBEFX_RT_VL_CFLAGS,
                                    "-MAKEFLAGS", std::string("CXX=") + LOBEFX_RT_CXX +
@@ -410,6 +541,10 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
     const std::vector<std::string> listed = hdl_sources(rtl.string());  // the package first
     vl.insert(vl.end(), listed.begin() + 1, listed.end());
     run_tool("verilator", vl, tmp / "verilate.log");
+    // The top keeps the unit's contract (checked here rather than left to a
+    // compile error in the harness), and may or may not show its stages.
+    check_top_ports(*model, o.top, tmp / "vl" / (prefix + ".h"));
+    const bool probe = has_stage_signals(tmp / "vl" / (prefix + "___024root.h"), o.top);
 
     if (o.progress) o.progress("building its co-simulation harness ...");
     std::vector<std::string> cc = {LOBEFX_RT_CXX};
@@ -419,6 +554,8 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
                          "-DLOBEFX_VL_PREFIX=" + prefix,
                          "-DLOBEFX_VL_HEADER=\"" + prefix + ".h\"",
                          "-DLOBEFX_VL_ROOT_HEADER=\"" + prefix + "___024root.h\"",
+                         "-DLOBEFX_VL_TOP=" + o.top,
+                         std::string("-DLOBEFX_STAGE_PROBE=") + (probe ? "1" : "0"),
                          "-DVM_TRACE=1", "-DVM_TRACE_FST=1", "-DVM_TRACE_VCD=0",
                          "-DVM_COVERAGE=0", "-DVM_SC=0",
                          std::string("-I") + LOBEFX_RT_COSIM_DIR,
@@ -448,6 +585,10 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
   unit->factory_ = reinterpret_cast<VerilatedUnit::Factory>(dlsym(h, "lobefx_cosim_make_harness"));
   if (!unit->factory_)
     throw std::runtime_error("no lobefx_cosim_make_harness in " + so.string());
+  using ProbeFn = int (*)();
+  const auto probe_fn = reinterpret_cast<ProbeFn>(dlsym(h, "lobefx_cosim_stage_probe"));
+  if (!probe_fn) throw std::runtime_error("no lobefx_cosim_stage_probe in " + so.string());
+  unit->stage_probe_ = probe_fn() != 0;
   unit->build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return unit;
 }

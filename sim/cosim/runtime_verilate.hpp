@@ -18,6 +18,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cosim.hpp"
 
@@ -28,7 +29,24 @@ struct VerilateOptions {
   std::string name = "scene";
   std::string verilator;  // "" : the one this build used
   std::function<void(const std::string&)> progress;  // a line per long step
+  // The RTL: "" is hdl_dir() (hdl/ or $LOBEFX_HDL_DIR). Another directory is
+  // the user's own RTL of the unit (rtl_sources()), verilated with the unit's
+  // generated package and tables; `top` is its top module, which must have
+  // lobefx_top's ports (hdl/README.md, the unit's contract).
+  std::string rtl_dir;
+  std::string top = "lobefx_top";
 };
+
+// The sources of an RTL directory, in order: those its lobefx.f lists, or
+// without one every .sv and .v file in it by name; a lobefx_cfg_pkg.sv is
+// left out (the unit's own package goes first). std::runtime_error naming
+// the directory when it is missing or holds no source.
+std::vector<std::string> rtl_sources(const std::string& dir);
+
+// A hash of everything that makes the unit's datapath: its generated package
+// and its tables (16 hex digits, FNV-1a). Two units with the same hash are
+// the same unit bit for bit; vector manifests and the DPI model carry it.
+std::string unit_hash(const UnitModel& model);
 
 // $LOBEFX_CACHE_DIR if set, else the build tree's vl_cache directory.
 std::string default_cache_dir();
@@ -48,6 +66,10 @@ class VerilatedUnit {
   // Why the entry that was there was rebuilt ("" : it was valid, or absent).
   const std::string& damaged() const { return damaged_; }
   double build_seconds() const { return build_seconds_; }
+  const std::string& top() const { return top_; }
+  // Whether the RTL has lobefx_top's stage signals, so that a mismatch
+  // report shows the RTL's stage values (a user's RTL may not).
+  bool stage_probe() const { return stage_probe_; }
   // A fresh harness (a fresh verilated model instance on each run).
   std::unique_ptr<Harness> make_harness() const;
 
@@ -56,8 +78,8 @@ class VerilatedUnit {
                                                       const VerilateOptions&);
   using Factory = Harness* (*)(const std::shared_ptr<const UnitModel>*, const char*);
   std::shared_ptr<const UnitModel> model_;
-  std::string dir_, name_, damaged_;
-  bool from_cache_ = false;
+  std::string dir_, name_, damaged_, top_;
+  bool from_cache_ = false, stage_probe_ = true;
   double build_seconds_ = 0;
   Factory factory_ = nullptr;  // in the loaded shared object (never unloaded)
 };
