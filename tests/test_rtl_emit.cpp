@@ -7,33 +7,38 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
 #include "domain.hpp"
 #include "rtl_emit.hpp"
 #include "unit_model.hpp"
+#include "file_text.hpp"
 
 namespace lobefx {
 namespace {
 
+using testing_files::file_text;
+
 namespace fs = std::filesystem;
 
-// Every "localparam int NAME = V;" of a package text.
+// Every "localparam int NAME = V;" of a package text. Parsed by hand: GCC 12's
+// <regex> trips -Wmaybe-uninitialized in the sanitizer build.
 std::map<std::string, long long> int_params(const std::string& pkg) {
   std::map<std::string, long long> m;
-  const std::regex re(R"(localparam int (\w+) = (-?\d+);)");
-  for (auto it = std::sregex_iterator(pkg.begin(), pkg.end(), re); it != std::sregex_iterator(); ++it)
-    m[(*it)[1]] = std::stoll((*it)[2]);
+  const std::string lead = "localparam int ";
+  std::istringstream in(pkg);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto at = line.find(lead);
+    if (at == std::string::npos) continue;
+    std::istringstream fields(line.substr(at + lead.size()));
+    std::string name, eq;
+    long long v = 0;
+    char semi = 0;
+    if (fields >> name >> eq >> v >> semi && eq == "=" && semi == ';') m[name] = v;
+  }
   return m;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
 }
 
 TEST(NamedConfigs, OneListOfValidDistinctConfigurations) {
@@ -98,7 +103,7 @@ TEST(RtlEmit, WritesThePackageAndTablesItNames) {
     EXPECT_TRUE(fs::path(path).is_absolute()) << path;
     EXPECT_TRUE(fs::exists(path)) << path;
   }
-  const std::string pkg = read(f.package);
+  const std::string pkg = file_text(f.package);
   EXPECT_NE(pkg.find("localparam R_FILE = \"" + f.r_memh + "\""), std::string::npos);
   EXPECT_NE(pkg.find("localparam MAT_FILE = \"" + f.mat_memh + "\""), std::string::npos);
   // One data line per entry, after the comment lines.
@@ -108,9 +113,9 @@ TEST(RtlEmit, WritesThePackageAndTablesItNames) {
     for (std::string l; std::getline(s, l);) n += !l.empty() && l.rfind("//", 0) != 0;
     return n;
   };
-  EXPECT_EQ(data_lines(read(f.r_memh)), m.r_table().entries.size());
-  EXPECT_EQ(data_lines(read(f.c_memh)), m.c_table().entries.size());
-  EXPECT_EQ(data_lines(read(f.mat_memh)), m.materials().size());
+  EXPECT_EQ(data_lines(file_text(f.r_memh)), m.r_table().entries.size());
+  EXPECT_EQ(data_lines(file_text(f.c_memh)), m.c_table().entries.size());
+  EXPECT_EQ(data_lines(file_text(f.mat_memh)), m.materials().size());
   fs::remove_all(d);
 }
 
