@@ -20,6 +20,8 @@ add_library(lobefx_cli
   cli/sigint.cpp
   cli/cosim_json.cpp
   cli/cmd_synth.cpp
+  cli/cmd_merge.cpp
+  cli/merge.cpp
   cli/unit_rtl.cpp
   cli/plan_report.cpp
 )

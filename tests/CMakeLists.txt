@@ -73,6 +73,7 @@ lobefx_test(test_cli_reference LINK lobefx_cli)
 lobefx_test(test_cli_quant LINK lobefx_cli)
 lobefx_test(test_cli_plan LINK lobefx_cli)
 lobefx_test(test_cli_cosim LINK lobefx_cli REQUIRES vl_named)
+lobefx_test(test_cli_merge LINK lobefx_cli REQUIRES vl_named)
 lobefx_test(test_run LINK lobefx_cli)
 # run as a process too, to be sent SIGINT
 target_compile_definitions(test_run PRIVATE LOBEFX_BIN="$<TARGET_FILE:lobefx>")

@@ -78,7 +78,7 @@ TEST(CliCosim, BadInput) {
 TEST(CliCosim, CountsAreCappedAndSeedsTakenAsTyped) {
   const Result huge = run({"cosim", "--config", "minimal", "--vectors", "18446744073709551615"});
   EXPECT_NE(huge.code, 0);
-  EXPECT_NE(huge.err.find("--vectors = 18446744073709551615 is out of range; allowed: a whole number in [1, 1000000000]"),
+  EXPECT_NE(huge.err.find("--vectors = 18446744073709551615 is out of range; allowed: a whole number in [1, 1000000000000]"),
             std::string::npos)
       << huge.err;
   EXPECT_TRUE(huge.out.empty()) << huge.out;

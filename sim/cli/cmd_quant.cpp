@@ -24,6 +24,7 @@ struct QuantArgs {
   std::size_t samples = 100000;
   std::uint64_t seed = 1;
   bool json = false;
+  Shard shard;  // --grid: this process's part of the grid points
 };
 
 nlohmann::json pair_json(const Worst& w, double n, int k) {
@@ -72,8 +73,18 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   if (a.samples < 1) throw DomainError("--samples", static_cast<double>(a.samples), ">= 1");
 
   std::vector<MaterialSpec> points;
+  std::size_t first = 0, grid_points = 0;  // the grid's index of points[0]; its size
   if (a.grid) {
-    points = quant_grid();
+    const std::vector<MaterialSpec> all = quant_grid();
+    grid_points = all.size();
+    if (a.shard.count > grid_points)
+      throw FlagError("lobefx quant: --shard = " + std::to_string(a.shard.index) + "/" +
+                      std::to_string(a.shard.count) + " is out of range; allowed: N <= " +
+                      std::to_string(grid_points) + " (the grid's points)");
+    // Shard I of N: points [I P / N, (I+1) P / N), so the shards never overlap and cover the grid.
+    first = a.shard.index * grid_points / a.shard.count;
+    const std::size_t end = (a.shard.index + 1) * grid_points / a.shard.count;
+    points.assign(all.begin() + static_cast<std::ptrdiff_t>(first), all.begin() + static_cast<std::ptrdiff_t>(end));
   } else {
     check_material(cfg, a.n, a.k);
     points = {{a.n, a.k}};
@@ -85,7 +96,12 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   if (a.json) {
     if (a.grid) {
       nlohmann::json arr = nlohmann::json::array();
-      for (const auto& s : stats) arr.push_back(stats_json(s, cfg, a.seed));
+      for (std::size_t i = 0; i < stats.size(); ++i) {
+        nlohmann::json j = stats_json(stats[i], cfg, a.seed);
+        j["grid_index"] = first + i;  // lobefx merge puts the shards' points back in order
+        j["grid_points"] = grid_points;
+        arr.push_back(std::move(j));
+      }
       ctx.out << arr.dump(2) << "\n";
     } else {
       ctx.out << stats_json(stats[0], cfg, a.seed).dump(2) << "\n";
@@ -95,6 +111,9 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   ctx.out << "lobefx quant: mode " << name(cfg.mode) << ", input " << cfg.input_fmt().str()
           << ", y u" << (cfg.y_frac + 1) << "." << cfg.y_frac << " (errors in ulps of 2^-"
           << cfg.y_frac << "), " << a.samples << " samples per (n,k), seed " << a.seed << "\n";
+  if (a.grid && a.shard.count > 1)
+    ctx.out << "shard " << a.shard.index << "/" << a.shard.count << ": grid points " << first << ".."
+            << first + points.size() - 1 << " of " << grid_points << "\n";
   ctx.out << "arith: vs F_mod(angle of the quantized vectors); datapath: vs F_mod(angle of the "
              "unit's exact q); e2e: vs F_mod(exact vectors)\n";
   ctx.out << std::setw(7) << "n" << std::setw(3) << "k" << std::setw(11) << "arith_max"
@@ -144,7 +163,10 @@ void register_quant(CLI::App& app, Context& ctx) {
   add_whole(cmd, "--samples", args->samples, "samples per (n, k); default 100000", std::size_t{1},
             FlagLimits::kQuantSamplesMax);
   add_seed(cmd, "--seed", args->seed, "seed of the sample generator; default 1");
-  cmd->add_flag("--json", args->json, "JSON: one object, or an array with --grid");
+  auto* osh = add_shard(cmd, "--shard", args->shard,
+                        "with --grid: only part I of N of the grid's points (lobefx merge puts the parts' JSON together)");
+  osh->needs(og);
+  cmd->add_flag("--json", args->json, "JSON: one object, or an array with --grid (each point with grid_index, grid_points)");
   cmd->footer(
       "Errors in ulps of y = c^k (2^-y_frac). arith: against double F_mod of the angle between "
       "the quantized vectors; datapath: of the angle the unit's exact q implies; e2e: of the "

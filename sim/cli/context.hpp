@@ -23,6 +23,7 @@ void register_cosim(CLI::App& app, Context& ctx);     // cmd_cosim.cpp
 void register_plan(CLI::App& app, Context& ctx);
 void register_run(CLI::App& app, Context& ctx);
 void register_synth(CLI::App& app, Context& ctx);   // cmd_synth.cpp
+void register_merge(CLI::App& app, Context& ctx);   // cmd_merge.cpp
 
 // eval --fixed (cmd_eval_fixed.cpp): the bit-accurate unit model on CSV rows
 // nx,ny,nz,hx,hy,hz,n,k from ctx.in; sets ctx.exit_code on the first bad row.

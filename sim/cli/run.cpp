@@ -22,6 +22,7 @@ int run(int argc, const char* const* argv, std::istream& in, std::ostream& out,
   register_plan(app, ctx);
   register_run(app, ctx);
   register_synth(app, ctx);
+  register_merge(app, ctx);
   std::string names;
   bool known = false;
   const std::string first = argc > 1 ? argv[1] : "";

@@ -1,0 +1,177 @@
+#include "merge.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <optional>
+
+namespace lobefx::cli {
+namespace {
+
+using J = nlohmann::ordered_json;
+
+std::string show(const J& v) { return v.is_null() ? std::string("(absent)") : v.dump(); }
+
+const J& need(const MergeInput& m, const J& obj, const std::string& key, const char* what) {
+  if (!obj.is_object() || !obj.contains(key))
+    throw MergeError(m.file + ": no key \"" + key + "\" (" + what + ")");
+  return obj[key];
+}
+
+std::uint64_t whole(const MergeInput& m, const J& obj, const std::string& key) {
+  const J& v = need(m, obj, key, "a whole number");
+  if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0))
+    throw MergeError(m.file + ": \"" + key + "\" = " + v.dump() + " is not a whole number");
+  return v.get<std::uint64_t>();
+}
+
+double real(const MergeInput& m, const J& obj, const std::string& key) {
+  const J& v = need(m, obj, key, "a number");
+  if (!v.is_number()) throw MergeError(m.file + ": \"" + key + "\" = " + v.dump() + " is not a number");
+  return v.get<double>();
+}
+
+// Keys that name the campaign: equal in every shard.
+void same_campaign(const std::vector<MergeInput>& in, const std::vector<std::string>& keys,
+                   const std::function<const J&(const MergeInput&)>& obj) {
+  const J& ref = obj(in[0]);
+  for (const auto& k : keys) {
+    const J a = ref.contains(k) ? ref[k] : J();
+    for (std::size_t i = 1; i < in.size(); ++i) {
+      const J& o = obj(in[i]);
+      const J b = o.contains(k) ? o[k] : J();
+      if (a != b)
+        throw MergeError(in[i].file + ": \"" + k + "\" = " + show(b) + ", but " + in[0].file + " has " + show(a) +
+                         ": not shards of one campaign");
+    }
+  }
+}
+
+J merge_cosim(const std::vector<MergeInput>& in) {
+  for (const auto& m : in) {
+    const J& kind = need(m, m.json, "kind", "lobefx cosim --json writes \"cosim\"");
+    if (kind != "cosim") throw MergeError(m.file + ": \"kind\" = " + kind.dump() + ", but " + in[0].file + " is a cosim");
+    need(m, m.json, "shard", "lobefx cosim --json of this version writes it");
+  }
+  same_campaign(in,
+                {"config", "scene", "rtl", "top", "seed", "random_vectors", "directed", "stall", "gap",
+                 "block_vectors", "blocks"},
+                [](const MergeInput& m) -> const J& { return m.json; });
+  const std::uint64_t blocks = whole(in[0], in[0].json, "blocks");
+  // Each block in exactly one file.
+  struct Range {
+    std::uint64_t b0, b1;
+    const MergeInput* m;
+  };
+  std::vector<Range> rs;
+  for (const auto& m : in) {
+    const J& s = m.json["shard"];
+    const std::uint64_t b0 = whole(m, s, "first_block"), b1 = whole(m, s, "end_block");
+    if (b0 > b1 || b1 > blocks)
+      throw MergeError(m.file + ": shard blocks [" + std::to_string(b0) + ", " + std::to_string(b1) +
+                       ") are not within the campaign's " + std::to_string(blocks) + " blocks");
+    rs.push_back({b0, b1, &m});
+  }
+  std::stable_sort(rs.begin(), rs.end(), [](const Range& a, const Range& b) { return a.b0 < b.b0; });
+  std::uint64_t at = 0;
+  const MergeInput* prev = nullptr;
+  for (const auto& r : rs) {
+    if (r.b0 == r.b1) continue;  // a shard with no block (more shards than blocks)
+    if (r.b0 < at)
+      throw MergeError(r.m->file + ": blocks " + std::to_string(r.b0) + ".." + std::to_string(std::min(at, r.b1) - 1) +
+                       " are in " + prev->file + " too (the same shard twice, or shards of different N?)");
+    if (r.b0 > at)
+      throw MergeError("blocks " + std::to_string(at) + ".." + std::to_string(r.b0 - 1) +
+                       " are in no file: a shard is missing (of " + std::to_string(blocks) + " blocks)");
+    at = r.b1;
+    prev = r.m;
+  }
+  if (at < blocks)
+    throw MergeError("blocks " + std::to_string(at) + ".." + std::to_string(blocks - 1) +
+                     " are in no file: a shard is missing (of " + std::to_string(blocks) + " blocks)");
+
+  J out = in[0].json;
+  std::uint64_t sums[8] = {};
+  const char* summed[8] = {"vectors", "mismatches", "lost", "extra", "cycles",
+                           "busy_cycles", "blocked_cycles", "directed_vectors"};
+  double seconds = 0;
+  std::optional<std::uint64_t> latency;
+  std::uint64_t jobs = 0;
+  const J* first = nullptr;
+  std::uint64_t first_vector = 0;
+  for (const auto& m : in) {
+    for (int k = 0; k < 8; ++k) sums[k] += whole(m, m.json, summed[k]);
+    jobs = std::max(jobs, whole(m, m.json, "jobs"));
+    seconds += real(m, m.json, "seconds");
+    if (whole(m, m.json, "vectors") > 0) {
+      const std::uint64_t l = whole(m, m.json, "latency_cycles");
+      latency = latency ? std::min(*latency, l) : l;
+    }
+    if (m.json.contains("first_mismatch")) {
+      const std::uint64_t v = whole(m, m.json["first_mismatch"], "vector");
+      if (!first || v < first_vector) {
+        first = &m.json["first_mismatch"];
+        first_vector = v;
+      }
+    }
+  }
+  for (int k = 0; k < 8; ++k) out[summed[k]] = sums[k];
+  out["jobs"] = jobs;
+  out["latency_cycles"] = latency.value_or(0);
+  out["throughput"] = sums[4] ? static_cast<double>(sums[0]) / static_cast<double>(sums[4]) : 0.0;
+  out["seconds"] = seconds;
+  out["vectors_per_second"] = seconds > 0 ? static_cast<double>(sums[0]) / seconds : 0.0;
+  out["shard"] = {{"index", 0}, {"count", 1}, {"first_block", 0}, {"end_block", blocks}};
+  out.erase("first_mismatch");
+  if (first) out["first_mismatch"] = *first;
+  out["merged_files"] = in.size();
+  return out;
+}
+
+J merge_quant(const std::vector<MergeInput>& in) {
+  std::map<std::uint64_t, std::pair<J, const MergeInput*>> points;
+  std::optional<std::uint64_t> total;
+  std::vector<MergeInput> flat;  // one per point, for the campaign's keys
+  for (const auto& m : in) {
+    if (!m.json.is_array())
+      throw MergeError(m.file + ": not a quant --grid --json array, but " + in[0].file + " is one");
+    if (m.json.empty())
+      throw MergeError(m.file + ": an empty grid (no points)");
+    for (const J& p : m.json) {
+      const std::uint64_t i = whole(m, p, "grid_index"), n = whole(m, p, "grid_points");
+      if (total && n != *total)
+        throw MergeError(m.file + ": \"grid_points\" = " + std::to_string(n) + ", but the other files have " +
+                         std::to_string(*total) + ": not shards of one grid");
+      total = n;
+      if (i >= n)
+        throw MergeError(m.file + ": \"grid_index\" = " + std::to_string(i) + " is not below grid_points = " +
+                         std::to_string(n));
+      if (const auto it = points.find(i); it != points.end())
+        throw MergeError(m.file + ": grid point " + std::to_string(i) + " (n = " + show(p.value("n", J())) +
+                         ", k = " + show(p.value("k", J())) + ") is in " + it->second.second->file +
+                         " too (the same shard twice, or shards of different N?)");
+      points.emplace(i, std::make_pair(p, &m));
+      flat.push_back({m.file, p});
+    }
+  }
+  same_campaign(flat, {"mode", "input_bits", "y_frac", "samples", "seed"},
+                [](const MergeInput& m) -> const J& { return m.json; });
+  std::string missing;
+  for (std::uint64_t i = 0; i < *total; ++i)
+    if (!points.count(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+  if (!missing.empty())
+    throw MergeError("grid points " + missing + " (of " + std::to_string(*total) +
+                     ") are in no file: a shard is missing");
+  J out = J::array();
+  for (auto& [i, p] : points) out.push_back(p.first);
+  return out;
+}
+
+}  // namespace
+
+nlohmann::ordered_json merge_shards(const std::vector<MergeInput>& in) {
+  if (in.empty()) throw MergeError("no file to merge");
+  return in[0].json.is_array() ? merge_quant(in) : merge_cosim(in);
+}
+
+}  // namespace lobefx::cli
