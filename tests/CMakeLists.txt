@@ -74,6 +74,14 @@ lobefx_test(test_cli_quant LINK lobefx_cli)
 lobefx_test(test_cli_plan LINK lobefx_cli)
 lobefx_test(test_cli_cosim LINK lobefx_cli REQUIRES vl_named)
 lobefx_test(test_cli_merge LINK lobefx_cli REQUIRES vl_named)
+# cosim --rtl: a user's copy of hdl/ verilated at run time (the first run builds it)
+lobefx_test(test_cli_byo_rtl LINK lobefx_cli LABEL rtl SLOW "*Slow*" TIMEOUT 900 REQUIRES vl_named)
+target_compile_definitions(test_cli_byo_rtl PRIVATE LOBEFX_HDL_SOURCE_DIR="${PROJECT_SOURCE_DIR}/hdl")
+# The Slurm array script run as Slurm runs it: four tasks merged equal the whole run.
+add_test(NAME campaign_slurm_array
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.sh $<TARGET_FILE:lobefx>
+                 ${PROJECT_SOURCE_DIR}/sim/campaign/cosim_array.sbatch ${CMAKE_CURRENT_BINARY_DIR}/slurm_array)
+set_tests_properties(campaign_slurm_array PROPERTIES LABELS rtl FIXTURES_REQUIRED vl_named)
 lobefx_test(test_run LINK lobefx_cli)
 # run as a process too, to be sent SIGINT
 target_compile_definitions(test_run PRIVATE LOBEFX_BIN="$<TARGET_FILE:lobefx>")

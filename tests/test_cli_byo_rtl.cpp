@@ -1,0 +1,189 @@
+// Bring your own RTL: `lobefx cosim --rtl DIR --top MODULE` verilates a
+// user's copy of the unit and checks it against the model, with the same
+// scoreboard and mismatch report: a copy of hdl/ passes, the copy with one
+// rounding changed is caught (exit code 1, the stage named), a top without
+// lobefx_top's ports is refused naming the port.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_runner.hpp"
+#include "file_text.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using lobefx::testing_cli::Result;
+using lobefx::testing_cli::run;
+using lobefx::testing_files::file_text;
+using J = nlohmann::json;
+
+// A fresh copy of hdl/ under the temp directory.
+fs::path copy_of_hdl(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("lobefx_test_byo_" + name);
+  fs::remove_all(d);
+  fs::copy(LOBEFX_HDL_SOURCE_DIR, d, fs::copy_options::recursive);
+  return d;
+}
+
+void replace_once(const fs::path& p, const std::string& from, const std::string& to) {
+  std::string s = file_text(p);
+  const auto at = s.find(from);
+  ASSERT_NE(at, std::string::npos) << from << " in " << p;
+  ASSERT_EQ(s.find(from, at + 1), std::string::npos) << from << " twice in " << p;
+  s.replace(at, from.size(), to);
+  std::ofstream(p, std::ios::binary) << s;
+}
+
+// Stage 3's rounding of w = s2 * theta2 changed (half-up to truncation, or
+// the other way).
+fs::path rounding_mutant(const std::string& name) {
+  const fs::path d = copy_of_hdl(name);
+  replace_once(d / "lobefx_stage_scale.sv", ".HALF_UP(lobefx_cfg_pkg::HALF_UP)\n  ) u_rnd_w",
+               ".HALF_UP(!lobefx_cfg_pkg::HALF_UP)\n  ) u_rnd_w");
+  return d;
+}
+
+std::vector<std::string> words(const std::string& cmd) {
+  std::istringstream s(cmd);
+  std::vector<std::string> v;
+  for (std::string w; s >> w;) v.push_back(w);
+  return v;
+}
+
+TEST(ByoRtl, ACopyOfHdlPasses) {
+  const fs::path d = copy_of_hdl("copy");
+  const Result r = run({"cosim", "--rtl", d.string(), "--top", "lobefx_top", "--config", "narrow", "--vectors",
+                        "20000", "--directed", "--stall", "0.1", "--gap", "0.1", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const J j = J::parse(r.out);
+  EXPECT_EQ(j["rtl"], d.string());
+  EXPECT_EQ(j["top"], "lobefx_top");
+  EXPECT_GT(j["vectors"].get<std::uint64_t>(), 20000u);  // the corners first
+  EXPECT_EQ(j["mismatches"], 0);
+  EXPECT_EQ(j["lost"], 0);
+  EXPECT_EQ(j["extra"], 0);
+  EXPECT_EQ(j["latency_cycles"], 7);
+  EXPECT_EQ(r.err.find("has not lobefx_top's stage signals"), std::string::npos) << r.err;
+}
+
+TEST(ByoRtl, OneRoundingChangedIsCaughtAndItsStageNamed) {
+  const fs::path d = rounding_mutant("rounding");
+  const std::vector<std::string> cmd = {"cosim",    "--rtl",    d.string(), "--top",     "lobefx_top",
+                                        "--config", "narrow",   "--vectors", "300000",   "--seed",
+                                        "4",        "--stall",  "0.1",       "--mismatch-trace",
+                                        (d / "m.fst").string()};
+  auto with = [&](std::vector<std::string> more) {
+    std::vector<std::string> a = cmd;
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  const Result text = run(cmd);
+  EXPECT_EQ(text.code, 1);
+  EXPECT_NE(text.err.find("MISMATCH at vector"), std::string::npos) << text.err;
+  EXPECT_NE(text.err.find("--- first stage that differs: stage 3 (scale, lobefx_stage_scale): w rtl = "),
+            std::string::npos)
+      << text.err;
+  const Result whole = run(with({"--json"}));
+  ASSERT_EQ(whole.code, 1) << whole.err;
+  const J w = J::parse(whole.out);
+  EXPECT_GT(w["mismatches"].get<std::uint64_t>(), 0u);
+  const J& f = w["first_mismatch"];
+  EXPECT_EQ(f["stage_at_fault"].get<std::string>().rfind("stage 3 (scale, lobefx_stage_scale): w", 0), 0u)
+      << f["stage_at_fault"];
+  // Two shards, merged: the same first mismatch, and its replay command
+  // (that block alone) finds it again.
+  std::vector<std::string> files;
+  for (int i = 0; i < 2; ++i) {
+    const Result s = run(with({"--json", "--shard", std::to_string(i) + "/2"}));
+    const J js = J::parse(s.out);
+    EXPECT_EQ(s.code, js["mismatches"] == 0 ? 0 : 1);
+    files.push_back((d / ("shard" + std::to_string(i) + ".json")).string());
+    std::ofstream(files.back()) << s.out;
+  }
+  const Result m = run({"merge", files[0], files[1]});
+  EXPECT_EQ(m.code, 1);
+  EXPECT_NE(m.err.find("lobefx merge: the campaign failed: mismatches = " + w["mismatches"].dump()),
+            std::string::npos)
+      << m.err;
+  const J merged = J::parse(m.out);
+  EXPECT_EQ(merged["mismatches"], w["mismatches"]);
+  EXPECT_EQ(merged["first_mismatch"]["vector"], f["vector"]);
+  EXPECT_EQ(merged["first_mismatch"]["replay"], f["replay"]);
+  std::vector<std::string> replay = words(f["replay"].get<std::string>());
+  ASSERT_GE(replay.size(), 2u);
+  EXPECT_EQ(replay[0], "lobefx");
+  replay.erase(replay.begin());
+  for (const char* a : {"--json", "--mismatch-trace"}) replay.push_back(a);
+  replay.push_back((d / "replay.fst").string());
+  const Result again = run(replay);
+  EXPECT_EQ(again.code, 1) << again.err;
+  const J a = J::parse(again.out);
+  EXPECT_EQ(a["first_mismatch"]["vector"], f["vector"]);
+  EXPECT_EQ(a["first_mismatch"]["stage_at_fault"], f["stage_at_fault"]);
+  EXPECT_EQ(a["first_mismatch"]["cycle"], f["cycle"]);
+}
+
+TEST(ByoRtl, BadRtlIsNamed) {
+  const Result none = run({"cosim", "--rtl", "/nonexistent_rtl", "--top", "x", "--config", "narrow"});
+  EXPECT_EQ(none.code, 1);
+  EXPECT_NE(none.err.find("the RTL directory /nonexistent_rtl does not exist"), std::string::npos) << none.err;
+  const fs::path empty = fs::temp_directory_path() / "lobefx_test_byo_empty";
+  fs::remove_all(empty);
+  fs::create_directories(empty);
+  const Result nosrc = run({"cosim", "--rtl", empty.string(), "--top", "x", "--config", "narrow"});
+  EXPECT_EQ(nosrc.code, 1);
+  EXPECT_NE(nosrc.err.find("holds no source"), std::string::npos) << nosrc.err;
+  // --rtl and --top go together.
+  EXPECT_NE(run({"cosim", "--rtl", empty.string(), "--config", "narrow"}).code, 0);
+  EXPECT_NE(run({"cosim", "--top", "lobefx_top", "--config", "narrow"}).code, 0);
+}
+
+// A top of another name, and one that wraps lobefx_top (so its stage signals
+// are one level down, not visible): both checked; a port renamed is refused.
+TEST(ByoRtlSlow, AnotherTopAWrapperAndABadPort) {
+  const fs::path d = copy_of_hdl("renamed");
+  replace_once(d / "lobefx_top.sv", "module lobefx_top", "module my_unit");
+  const Result r = run({"cosim", "--rtl", d.string(), "--top", "my_unit", "--config", "minimal", "--vectors", "5000",
+                        "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(J::parse(r.out)["mismatches"], 0);
+
+  const fs::path wm = rounding_mutant("wrapper");
+  std::ofstream(wm / "my_wrap.sv") << R"(module my_wrap (
+    input logic clk, input logic rst,
+    input logic in_valid, output logic in_ready,
+    input logic signed [lobefx_cfg_pkg::B-1:0] in_nx, in_ny, in_nz, in_hx, in_hy, in_hz,
+    input logic [lobefx_cfg_pkg::MAT_IDX_W-1:0] in_mat,
+    input logic [lobefx_cfg_pkg::N_W-1:0] in_n,
+    output logic out_valid, input logic out_ready,
+    output logic [lobefx_cfg_pkg::Y_W-1:0] out_y,
+    output logic [lobefx_cfg_pkg::OUT_W-1:0] out_val
+);
+  lobefx_top u (.*);
+endmodule
+)";
+  std::ofstream(wm / "lobefx.f", std::ios::app) << "my_wrap.sv\n";
+  const Result wr = run({"cosim", "--rtl", wm.string(), "--top", "my_wrap", "--config", "narrow", "--vectors",
+                         "20000", "--json"});
+  EXPECT_EQ(wr.code, 1) << wr.err;
+  EXPECT_NE(wr.err.find("my_wrap has not lobefx_top's stage signals"), std::string::npos) << wr.err;
+  const J jw = J::parse(wr.out);
+  EXPECT_EQ(jw["first_mismatch"]["stage_at_fault"].get<std::string>().rfind("stages 1-5 (the lobe y)", 0), 0u)
+      << jw["first_mismatch"]["stage_at_fault"];
+
+  const fs::path bp = copy_of_hdl("badport");
+  replace_once(bp / "lobefx_top.sv", "    input  logic                                 rst,\n",
+               "    input  logic                                 rst,\n    input  logic in_extra,\n");
+  const Result b = run({"cosim", "--rtl", bp.string(), "--top", "lobefx_top", "--config", "minimal"});
+  EXPECT_EQ(b.code, 1);
+  EXPECT_NE(b.err.find("lobefx_top has a port in_extra that lobefx_top has not"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("hdl/README.md"), std::string::npos) << b.err;
+}
+
+}  // namespace
