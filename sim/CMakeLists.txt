@@ -22,6 +22,7 @@ add_library(lobefx_cli
   cli/cmd_synth.cpp
   cli/cmd_merge.cpp
   cli/merge.cpp
+  cli/cmd_vectors.cpp
   cli/unit_rtl.cpp
   cli/plan_report.cpp
 )

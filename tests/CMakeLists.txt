@@ -123,3 +123,47 @@ add_test(NAME layering_wrong_way_include_fails
   COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_fixed_includes_report)
 set_tests_properties(layering_wrong_way_include_fails PROPERTIES
   PASS_REGULAR_EXPRESSION "error_runtime.hpp: No such file")
+
+# sim/tb/lobefx_tb.sv, the self-checking SystemVerilog bench, on golden
+# vectors (lobefx vectors) under Icarus Verilog and Verilator: the named
+# configurations and a scene plan pass, every rounding changed fails. Each
+# Verilator build of the bench takes 20-60 s: all but narrow's are slow.
+find_program(LOBEFX_IVERILOG iverilog)
+find_program(LOBEFX_VERILATOR_BIN verilator REQUIRED)
+if(LOBEFX_IVERILOG)
+  # name=the unit's flags (spaces between them)
+  set(_tb_units "default=--config default" "narrow=--config narrow" "minimal=--config minimal"
+      "scene_glossy=${PROJECT_SOURCE_DIR}/sim/scenes/glossy.toml")
+  foreach(_u IN LISTS _tb_units)
+    string(FIND "${_u}" "=" _eq)
+    string(SUBSTRING "${_u}" 0 ${_eq} _name)
+    math(EXPR _eq "${_eq} + 1")
+    string(SUBSTRING "${_u}" ${_eq} -1 _flags)
+    string(REPLACE " " ";" _flags "${_flags}")
+    foreach(_sim icarus verilator)
+      set(_tool ${LOBEFX_IVERILOG})
+      if(_sim STREQUAL verilator)
+        set(_tool ${LOBEFX_VERILATOR_BIN})
+      endif()
+      add_test(NAME tb_${_sim}_${_name}
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tb_sim_test.sh $<TARGET_FILE:lobefx>
+                       ${PROJECT_SOURCE_DIR}/sim/tb/lobefx_tb.sv ${_sim} ${_tool}
+                       ${CMAKE_CURRENT_BINARY_DIR}/tb/${_sim}_${_name} pass ${_flags})
+      set(_label rtl)
+      if(_sim STREQUAL verilator AND NOT _name STREQUAL narrow)
+        set(_label slow)
+      endif()
+      set_tests_properties(tb_${_sim}_${_name} PROPERTIES LABELS ${_label} TIMEOUT 600)
+    endforeach()
+  endforeach()
+  add_test(NAME tb_icarus_changed_rounding_caught
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tb_sim_test.sh $<TARGET_FILE:lobefx>
+                   ${PROJECT_SOURCE_DIR}/sim/tb/lobefx_tb.sv icarus ${LOBEFX_IVERILOG}
+                   ${CMAKE_CURRENT_BINARY_DIR}/tb/icarus_changed fail --config narrow)
+  add_test(NAME tb_verilator_changed_rounding_caught
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tb_sim_test.sh $<TARGET_FILE:lobefx>
+                   ${PROJECT_SOURCE_DIR}/sim/tb/lobefx_tb.sv verilator ${LOBEFX_VERILATOR_BIN}
+                   ${CMAKE_CURRENT_BINARY_DIR}/tb/verilator_changed fail --config narrow)
+  set_tests_properties(tb_icarus_changed_rounding_caught PROPERTIES LABELS rtl TIMEOUT 600)
+  set_tests_properties(tb_verilator_changed_rounding_caught PROPERTIES LABELS slow TIMEOUT 600)
+endif()

@@ -23,6 +23,7 @@ int run(int argc, const char* const* argv, std::istream& in, std::ostream& out,
   register_run(app, ctx);
   register_synth(app, ctx);
   register_merge(app, ctx);
+  register_vectors(app, ctx);
   std::string names;
   bool known = false;
   const std::string first = argc > 1 ? argv[1] : "";
