@@ -296,7 +296,7 @@ TEST(CliPaper, JsonHasEveryPublicKey) {
 
 TEST(Cli, UnknownSubcommandFails) { EXPECT_NE(run({"frobnicate"}).code, 0); }
 
-const char* kSubcommands[] = {"paper", "coef", "eval", "quant", "emit-rtl", "cosim", "plan", "run", "synth"};
+const char* kSubcommands[] = {"paper", "coef", "eval", "quant", "emit-rtl", "cosim", "plan", "run", "synth", "merge", "vectors"};
 
 TEST(Cli, UnknownOrMissingSubcommandListsThem) {
   const Result r = run({"frobnicate"});

@@ -64,7 +64,7 @@ module lobefx_tb;
   always #5 clk = ~clk;
 
   string dir;
-  int unsigned seed = 1, gap = 10, stall = 20;  // percent
+  int unsigned seed, gap, stall;  // gap and stall in percent (defaults 1, 10, 20)
   int unsigned rng;
   // xorshift32: the pattern of gaps, stalls and garbage payload.
   function automatic int unsigned next_rng();
@@ -82,15 +82,19 @@ module lobefx_tb;
     failed = 1'b1;
   endtask
 
-  int given;  // (whether a plusarg was there: the defaults stand otherwise)
   initial begin
     if (!$value$plusargs("vectors=%s", dir)) begin
       $display("LOBEFX_TB FAIL no +vectors=DIR (the directory lobefx vectors wrote)");
       $fatal(1);
     end
-    given = $value$plusargs("seed=%d", seed);
-    given = $value$plusargs("gap=%d", gap);
-    given = $value$plusargs("stall=%d", stall);
+    // (set here, not by initialisers, which one simulator ran after this block)
+    if (!$value$plusargs("seed=%d", seed)) seed = 1;
+    if (!$value$plusargs("gap=%d", gap)) gap = 10;
+    if (!$value$plusargs("stall=%d", stall)) stall = 20;
+    if (gap > 99 || stall > 99) begin
+      $display("LOBEFX_TB FAIL +gap=%0d +stall=%0d: percentages in 0..99", gap, stall);
+      $fatal(1);
+    end
     rng = seed == 0 ? 32'h9e3779b9 : seed;
     $readmemh({dir, "/nx.memh"}, nx_m);
     $readmemh({dir, "/ny.memh"}, ny_m);
