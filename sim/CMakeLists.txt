@@ -1,5 +1,6 @@
 add_subdirectory(cosim)
 add_subdirectory(synth)
+add_subdirectory(dpi)
 # The command line, as a library so that tests drive it in-process.
 add_library(lobefx_cli
   cli/run.cpp

@@ -168,3 +168,19 @@ if(LOBEFX_IVERILOG)
   set_tests_properties(tb_icarus_changed_rounding_caught PROPERTIES LABELS rtl TIMEOUT 600)
   set_tests_properties(tb_verilator_changed_rounding_caught PROPERTIES LABELS slow TIMEOUT 600)
 endif()
+
+# The DPI-C golden model (sim/dpi): its bench under Verilator, the RTL of
+# narrow and of the glossmap plan (per-pixel n) against it, and narrow with
+# every rounding changed (caught). Each Verilator build takes 20-40 s.
+foreach(_dpi "narrow;pass;narrow" "glossmap;pass;${PROJECT_SOURCE_DIR}/sim/scenes/glossmap.toml"
+        "changed_rounding_caught;fail;narrow")
+  list(GET _dpi 0 _name)
+  list(GET _dpi 1 _expect)
+  list(GET _dpi 2 _unit)
+  add_test(NAME dpi_verilator_${_name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dpi_test.sh $<TARGET_FILE:lobefx> ${LOBEFX_VERILATOR_BIN}
+                   $<TARGET_FILE:lobefx_dpi> ${PROJECT_SOURCE_DIR}/sim/dpi ${CMAKE_CURRENT_BINARY_DIR}/dpi/${_name}
+                   ${_expect} ${_unit})
+  set_tests_properties(dpi_verilator_${_name} PROPERTIES LABELS rtl TIMEOUT 600)
+endforeach()
+set_tests_properties(dpi_verilator_glossmap PROPERTIES LABELS slow)
