@@ -184,3 +184,14 @@ foreach(_dpi "narrow;pass;narrow" "glossmap;pass;${PROJECT_SOURCE_DIR}/sim/scene
   set_tests_properties(dpi_verilator_${_name} PROPERTIES LABELS rtl TIMEOUT 600)
 endforeach()
 set_tests_properties(dpi_verilator_glossmap PROPERTIES LABELS slow)
+
+# cmake --install and a consumer project built against the installed tree
+# (find_package(lobefx CONFIG REQUIRED), lobefx::model).
+set(_consumer_ld "")
+if(LOBEFX_SANITIZE)
+  set(_consumer_ld "-fsanitize=address,undefined")
+endif()
+add_test(NAME install_consumer_project
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer "${_consumer_ld}")
+set_tests_properties(install_consumer_project PROPERTIES TIMEOUT 300)
