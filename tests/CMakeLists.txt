@@ -185,6 +185,9 @@ foreach(_dpi "narrow;pass;narrow" "glossmap;pass;${PROJECT_SOURCE_DIR}/sim/scene
   set_tests_properties(dpi_verilator_${_name} PROPERTIES LABELS rtl TIMEOUT 600)
 endforeach()
 set_tests_properties(dpi_verilator_glossmap PROPERTIES LABELS slow)
+if(LOBEFX_SANITIZE)  # a sanitized liblobefx_dpi.so needs its runtime loaded first, not in a Verilator binary
+  set_tests_properties(dpi_verilator_narrow dpi_verilator_changed_rounding_caught PROPERTIES LABELS slow)
+endif()
 
 # cmake --install and a consumer project built against the installed tree
 # (find_package(lobefx CONFIG REQUIRED), lobefx::model).
