@@ -172,7 +172,8 @@ endif()
 
 # The DPI-C golden model (sim/dpi): its bench under Verilator, the RTL of
 # narrow and of the glossmap plan (per-pixel n) against it, and narrow with
-# every rounding changed (caught). Each Verilator build takes 20-40 s.
+# every rounding changed (caught). Each Verilator build takes 20-40 s: all but
+# narrow's are slow.
 foreach(_dpi "narrow;pass;narrow" "glossmap;pass;${PROJECT_SOURCE_DIR}/sim/scenes/glossmap.toml"
         "changed_rounding_caught;fail;narrow")
   list(GET _dpi 0 _name)
@@ -184,7 +185,7 @@ foreach(_dpi "narrow;pass;narrow" "glossmap;pass;${PROJECT_SOURCE_DIR}/sim/scene
                    ${_expect} ${_unit})
   set_tests_properties(dpi_verilator_${_name} PROPERTIES LABELS rtl TIMEOUT 600)
 endforeach()
-set_tests_properties(dpi_verilator_glossmap PROPERTIES LABELS slow)
+set_tests_properties(dpi_verilator_glossmap dpi_verilator_changed_rounding_caught PROPERTIES LABELS slow)
 if(LOBEFX_SANITIZE)  # a sanitized liblobefx_dpi.so needs its runtime loaded first, not in a Verilator binary
   set_tests_properties(dpi_verilator_narrow dpi_verilator_changed_rounding_caught PROPERTIES LABELS slow)
 endif()
