@@ -142,9 +142,13 @@ void register_cosim(CLI::App& app, Context& ctx) {
     } else {
       ctx.out << "config = " << r.config << "\n"
               << "seed = " << r.seed << "  (replay: --seed " << r.seed << "; the counts do not depend on --jobs)\n";
-      if (r.shard_count > 1)
-        ctx.out << "shard = " << r.shard_index << "/" << r.shard_count << "  (blocks " << r.first_block << ".."
-                << (r.end_block > 0 ? r.end_block - 1 : 0) << " of " << r.blocks << ")\n";
+      if (r.shard_count > 1) {
+        ctx.out << "shard = " << r.shard_index << "/" << r.shard_count;
+        if (r.end_block > r.first_block)
+          ctx.out << "  (blocks " << r.first_block << ".." << r.end_block - 1 << " of " << r.blocks << ")\n";
+        else
+          ctx.out << "  (no block: more shards than the campaign's " << r.blocks << " blocks)\n";
+      }
       ctx.out << "vectors = " << r.vectors << "\n"
               << "mismatches = " << r.mismatches << "\n"
               << "lost = " << r.lost << "\n"
