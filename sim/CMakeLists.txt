@@ -1,5 +1,6 @@
 add_subdirectory(cosim)
 add_subdirectory(synth)
+add_subdirectory(dpi)
 # The command line, as a library so that tests drive it in-process.
 add_library(lobefx_cli
   cli/run.cpp
@@ -20,6 +21,9 @@ add_library(lobefx_cli
   cli/sigint.cpp
   cli/cosim_json.cpp
   cli/cmd_synth.cpp
+  cli/cmd_merge.cpp
+  cli/merge.cpp
+  cli/cmd_vectors.cpp
   cli/unit_rtl.cpp
   cli/plan_report.cpp
 )

@@ -74,6 +74,17 @@ lobefx_test(test_cli_reference LINK lobefx_cli)
 lobefx_test(test_cli_quant LINK lobefx_cli)
 lobefx_test(test_cli_plan LINK lobefx_cli)
 lobefx_test(test_cli_cosim LINK lobefx_cli REQUIRES vl_named)
+lobefx_test(test_cli_merge LINK lobefx_cli REQUIRES vl_named)
+lobefx_test(test_cli_vectors LINK lobefx_cli)
+lobefx_test(test_dpi LINK lobefx_dpi lobefx_rtl)
+# cosim --rtl: a user's copy of hdl/ verilated at run time (the first run builds it)
+lobefx_test(test_cli_byo_rtl LINK lobefx_cli LABEL rtl SLOW "*Slow*" TIMEOUT 900 REQUIRES vl_named)
+target_compile_definitions(test_cli_byo_rtl PRIVATE LOBEFX_HDL_SOURCE_DIR="${PROJECT_SOURCE_DIR}/hdl")
+# The Slurm array script run as Slurm runs it: four tasks merged equal the whole run.
+add_test(NAME campaign_slurm_array
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.sh $<TARGET_FILE:lobefx>
+                 ${PROJECT_SOURCE_DIR}/sim/campaign/cosim_array.sbatch ${CMAKE_CURRENT_BINARY_DIR}/slurm_array)
+set_tests_properties(campaign_slurm_array PROPERTIES LABELS rtl FIXTURES_REQUIRED vl_named)
 lobefx_test(test_run LINK lobefx_cli)
 # run as a process too, to be sent SIGINT
 target_compile_definitions(test_run PRIVATE LOBEFX_BIN="$<TARGET_FILE:lobefx>")
@@ -96,6 +107,8 @@ lobefx_test(test_cosim LINK lobefx_cosim LABEL rtl SLOW "*Slow*" REQUIRES vl_nam
 lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900 REQUIRES vl_named)
 # Units cut deeper than their natural depth, verilated at run time.
 lobefx_test(test_pipeline LINK lobefx_cosim LABEL rtl TIMEOUT 900)
+# Campaigns: the random vectors in blocks, shards that add up to the whole run.
+lobefx_test(test_cosim_campaign LINK lobefx_cosim LABEL rtl REQUIRES vl_named)
 
 # sim/synth: the cost model against Yosys (nextpnr-ice40 on narrow, about
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.
@@ -118,3 +131,78 @@ add_test(NAME layering_wrong_way_include_fails
   COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_fixed_includes_report)
 set_tests_properties(layering_wrong_way_include_fails PROPERTIES
   PASS_REGULAR_EXPRESSION "error_runtime.hpp: No such file")
+
+# sim/tb/lobefx_tb.sv, the self-checking SystemVerilog bench, on golden
+# vectors (lobefx vectors) under Icarus Verilog and Verilator: the named
+# configurations and a scene plan pass, every rounding changed fails. Each
+# Verilator build of the bench takes 20-60 s: all but narrow's are slow.
+find_program(LOBEFX_IVERILOG iverilog)
+find_program(LOBEFX_VERILATOR_BIN verilator REQUIRED)
+if(LOBEFX_IVERILOG)
+  # name=the unit's flags (spaces between them)
+  set(_tb_units "default=--config default" "narrow=--config narrow" "minimal=--config minimal"
+      "scene_glossy=${PROJECT_SOURCE_DIR}/sim/scenes/glossy.toml")
+  foreach(_u IN LISTS _tb_units)
+    string(FIND "${_u}" "=" _eq)
+    string(SUBSTRING "${_u}" 0 ${_eq} _name)
+    math(EXPR _eq "${_eq} + 1")
+    string(SUBSTRING "${_u}" ${_eq} -1 _flags)
+    string(REPLACE " " ";" _flags "${_flags}")
+    foreach(_sim icarus verilator)
+      set(_tool ${LOBEFX_IVERILOG})
+      if(_sim STREQUAL verilator)
+        set(_tool ${LOBEFX_VERILATOR_BIN})
+      endif()
+      add_test(NAME tb_${_sim}_${_name}
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tb_sim_test.sh $<TARGET_FILE:lobefx>
+                       ${PROJECT_SOURCE_DIR}/sim/tb/lobefx_tb.sv ${_sim} ${_tool}
+                       ${CMAKE_CURRENT_BINARY_DIR}/tb/${_sim}_${_name} pass ${_flags})
+      set(_label rtl)
+      if(_sim STREQUAL verilator AND NOT _name STREQUAL narrow)
+        set(_label slow)
+      endif()
+      set_tests_properties(tb_${_sim}_${_name} PROPERTIES LABELS ${_label} TIMEOUT 600)
+    endforeach()
+  endforeach()
+  add_test(NAME tb_icarus_changed_rounding_caught
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tb_sim_test.sh $<TARGET_FILE:lobefx>
+                   ${PROJECT_SOURCE_DIR}/sim/tb/lobefx_tb.sv icarus ${LOBEFX_IVERILOG}
+                   ${CMAKE_CURRENT_BINARY_DIR}/tb/icarus_changed fail --config narrow)
+  add_test(NAME tb_verilator_changed_rounding_caught
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tb_sim_test.sh $<TARGET_FILE:lobefx>
+                   ${PROJECT_SOURCE_DIR}/sim/tb/lobefx_tb.sv verilator ${LOBEFX_VERILATOR_BIN}
+                   ${CMAKE_CURRENT_BINARY_DIR}/tb/verilator_changed fail --config narrow)
+  set_tests_properties(tb_icarus_changed_rounding_caught PROPERTIES LABELS rtl TIMEOUT 600)
+  set_tests_properties(tb_verilator_changed_rounding_caught PROPERTIES LABELS slow TIMEOUT 600)
+endif()
+
+# The DPI-C golden model (sim/dpi): its bench under Verilator, the RTL of
+# narrow and of the glossmap plan (per-pixel n) against it, and narrow with
+# every rounding changed (caught). Each Verilator build takes 20-40 s: all but
+# narrow's are slow.
+foreach(_dpi "narrow;pass;narrow" "glossmap;pass;${PROJECT_SOURCE_DIR}/sim/scenes/glossmap.toml"
+        "changed_rounding_caught;fail;narrow")
+  list(GET _dpi 0 _name)
+  list(GET _dpi 1 _expect)
+  list(GET _dpi 2 _unit)
+  add_test(NAME dpi_verilator_${_name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dpi_test.sh $<TARGET_FILE:lobefx> ${LOBEFX_VERILATOR_BIN}
+                   $<TARGET_FILE:lobefx_dpi> ${PROJECT_SOURCE_DIR}/sim/dpi ${CMAKE_CURRENT_BINARY_DIR}/dpi/${_name}
+                   ${_expect} ${_unit})
+  set_tests_properties(dpi_verilator_${_name} PROPERTIES LABELS rtl TIMEOUT 600)
+endforeach()
+set_tests_properties(dpi_verilator_glossmap dpi_verilator_changed_rounding_caught PROPERTIES LABELS slow)
+if(LOBEFX_SANITIZE)  # a sanitized liblobefx_dpi.so needs its runtime loaded first, not in a Verilator binary
+  set_tests_properties(dpi_verilator_narrow dpi_verilator_changed_rounding_caught PROPERTIES LABELS slow)
+endif()
+
+# cmake --install and a consumer project built against the installed tree
+# (find_package(lobefx CONFIG REQUIRED), lobefx::model).
+set(_consumer_ld "")
+if(LOBEFX_SANITIZE)
+  set(_consumer_ld "-fsanitize=address,undefined")
+endif()
+add_test(NAME install_consumer_project
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer "${_consumer_ld}")
+set_tests_properties(install_consumer_project PROPERTIES TIMEOUT 300)

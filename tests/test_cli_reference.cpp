@@ -308,7 +308,7 @@ TEST(CliPaper, JsonHasEveryPublicKey) {
 
 TEST(Cli, UnknownSubcommandFails) { EXPECT_NE(run({"frobnicate"}).code, 0); }
 
-const char* kSubcommands[] = {"paper", "coef", "eval", "quant", "emit-rtl", "cosim", "plan", "run", "synth"};
+const char* kSubcommands[] = {"paper", "coef", "eval", "quant", "emit-rtl", "cosim", "plan", "run", "synth", "merge", "vectors"};
 
 TEST(Cli, UnknownOrMissingSubcommandListsThem) {
   const Result r = run({"frobnicate"});
@@ -354,8 +354,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadFlag{{"quant", "--n", "100", "--k", "2147483648"}, "lobefx quant: --k = 2147483648 is out of range; allowed: a whole number in [1, 5]"},
         BadFlag{{"quant", "--n", "100", "--k", "1", "--input-bits", "1e30"}, "--input-bits = 1e30 is not a whole number; allowed: a whole number in [4, 30]"},
         BadFlag{{"quant", "--n", "100", "--k", "1", "--mode", "acos"}, "lobefx quant: --mode = acos is unknown; allowed: chord, dot"},
-        BadFlag{{"cosim", "--vectors", "-1"}, "lobefx cosim: --vectors = -1 is out of range; allowed: a whole number in [1, 1000000000]"},
-        BadFlag{{"cosim", "--vectors", "0"}, "--vectors = 0 " + kWhole + "[1, 1000000000]"},
+        BadFlag{{"cosim", "--vectors", "-1"}, "lobefx cosim: --vectors = -1 is out of range; allowed: a whole number in [1, 1000000000000]"},
+        BadFlag{{"cosim", "--vectors", "0"}, "--vectors = 0 " + kWhole + "[1, 1000000000000]"},
         BadFlag{{"cosim", "--vectors", "1e30"}, "--vectors = 1e30 is not a whole number"},
         BadFlag{{"cosim", "--vectors", "18446744073709551615"}, "--vectors = 18446744073709551615 " + kWhole},
         BadFlag{{"cosim", "--vectors", "18446744073709551616"}, "--vectors = 18446744073709551616 " + kWhole},
