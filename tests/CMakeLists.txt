@@ -106,8 +106,8 @@ lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*" TIMEOU
 # alone 45 s to 2 min wall, with the machine's load).
 lobefx_test(test_asic_flow LINK lobefx_cli LABEL rtl SLOW "*AsicEveryUnit*" TIMEOUT 900)
 # Units pipelined to a clock, through the standard-cell flow (narrow about
-# 10 s a mapping, the glossy plan about 25 s, minimal about 45 s).
-lobefx_test(test_pipeline_sta LINK lobefx_cli LABEL rtl TIMEOUT 900)
+# 10 s a mapping, the glossy plan about 25 s; minimal, about 45 s, is slow).
+lobefx_test(test_pipeline_sta LINK lobefx_cli LABEL rtl SLOW "*Minimal*" TIMEOUT 900)
 
 # The layers' link graph keeps includes downward: a source linked to
 # lobefx_fixed that includes a report header does not compile. The target is
