@@ -274,9 +274,10 @@ TEST(AsicCli, MissingStaIsAClearError) {
 }
 
 TEST(AsicCli, FlagsOfTheOtherFlowAreRefused) {
-  const auto a = testing_cli::run({"synth", "--config", "narrow", "--clock-mhz", "50", "--out", fresh_dir("f1")});
+  // (--clock-mhz applies to both: it pipelines the unit.)
+  const auto a = testing_cli::run({"synth", "--config", "narrow", "--sta", "sta", "--out", fresh_dir("f1")});
   EXPECT_EQ(a.code, 1);
-  EXPECT_NE(a.err.find("--clock-mhz does not apply to --target ice40-up5k"), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find("--sta does not apply to --target ice40-up5k"), std::string::npos) << a.err;
   const auto b = testing_cli::run(
       {"synth", "--config", "narrow", "--target", "asic-osu035", "--no-pnr", "--out", fresh_dir("f2")});
   EXPECT_EQ(b.code, 1);

@@ -361,8 +361,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadFlag{{"plan", "--samples", "0"}, "lobefx plan: --samples = 0 " + kWhole + "[16, 1000000]"},
         BadFlag{{"run", "--samples", "-1"}, "lobefx run: --samples = -1 " + kWhole + "[16, 1000000]"},
         BadFlag{{"run", "--cosim-vectors", "18446744073709551615"}, "lobefx run: --cosim-vectors = 18446744073709551615 " + kWhole + "[1, 100000000]"},
-        BadFlag{{"run", "--clock-mhz", "nan"}, "lobefx run: --clock-mhz = nan is out of range; allowed: a number in (0, 1e+05]"},
-        BadFlag{{"run", "--clock-mhz", "0"}, "lobefx run: --clock-mhz = 0 is out of range; allowed: a number in (0, 1e+05]"},
+        BadFlag{{"run", "--clock-mhz", "nan"}, "lobefx run: --clock-mhz = nan is out of range; allowed: a number in [1, 2000]"},
+        BadFlag{{"run", "--clock-mhz", "0"}, "lobefx run: --clock-mhz = 0 is out of range; allowed: a number in [1, 2000]"},
         BadFlag{{"run", "--clock-mhz", "-inf"}, "--clock-mhz = -inf is out of range"},
         BadFlag{{"run", "--clock-mhz", "fast"}, "--clock-mhz = fast is not a number"},
         // Directories written to: checked before the run, not "filesystem error:
