@@ -19,6 +19,12 @@ if(LOBEFX_WERROR)
 endif()
 if(LOBEFX_SANITIZE OR LOBEFX_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # GCC 12 reports -Wmaybe-uninitialized inside <regex> and <functional> once
+  # the sanitizers' instrumentation is inlined (false positives in libstdc++,
+  # not in our code; the Release build keeps the warning as an error).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 
