@@ -82,8 +82,10 @@ struct DatapathShape {
 // The shape of c with the cutoff code w_cut given (w_cut_code(c) computes it,
 // with MPFR); constexpr so that a known configuration's shape is a constant.
 constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
+  // A shift of 64 or more has no half in 64 bits: 0 here, and shape() refuses
+  // such a configuration (shifting by it would be undefined).
   auto half = [&](int s) -> std::int64_t {
-    return (c.rounding == fx::Rounding::half_up && s > 0) ? std::int64_t{1} << (s - 1) : 0;
+    return (c.rounding == fx::Rounding::half_up && s > 0 && s < 64) ? std::int64_t{1} << (s - 1) : 0;
   };
   DatapathShape S;
   S.chord = c.mode == AngleMode::chord;
