@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "example_scenes.hpp"
 #include "asic_flow.hpp"
 #include "cli/unit_rtl.hpp"
 #include "cli_runner.hpp"
@@ -175,15 +176,8 @@ struct Unit {
 std::vector<Unit> every_unit() {
   std::vector<Unit> v;
   for (const auto& n : rtl_config_names()) v.push_back({"config_" + n, "", n});
-  std::vector<fs::path> scenes;
-  for (const auto& e : fs::directory_iterator(LOBEFX_SCENE_DIR))
-    if (e.path().extension() == ".toml") scenes.push_back(e.path());
-  std::sort(scenes.begin(), scenes.end());
-  for (const auto& p : scenes) {
-    std::string n = "scene_" + p.stem().string();
-    std::replace_if(n.begin(), n.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }, '_');
-    v.push_back({n, p.string(), ""});
-  }
+  for (const auto& p : testing_files::example_scene_files())
+    v.push_back({testing_files::scene_test_name(p), p.string(), ""});
   return v;
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "cost_model.hpp"
+#include "example_scenes.hpp"
 #include "domain.hpp"
 #include "models.hpp"
 #include "normalisation.hpp"
@@ -355,8 +356,7 @@ TEST(Plan, ExampleScenesHaveNoWarnings) {
 // reference's own.
 TEST(Plan, MinimaxScaleBeatsThePaperForEveryExampleMaterial) {
   std::vector<Scene> scenes{default_scene()};
-  for (const char* s : {"glossy", "mixed", "glossmap", "glossmap-mixed", "extreme"})
-    scenes.push_back(load_scene(kDir + "/" + s + ".toml"));
+  for (const auto& f : testing_files::example_scene_files()) scenes.push_back(load_scene(f.string()));
   for (Scene sc : scenes) {
     for (SceneMaterial& m : sc.materials) m.scale_fit = "minimax";
     const Plan p = derive_plan(sc, {300, 1});

@@ -84,22 +84,28 @@ std::vector<double> n_grid(double n_lo, double n_hi, int grid) {
 
 }  // namespace
 
-ScaleChoice minimax_scale_over_n(double n_lo, double n_hi, int k, int grid) {
+namespace {
+
+// The a whose worst err(n, a) over the grid of n is least.
+template <class Err>
+ScaleChoice least_worst_over_n(double n_lo, double n_hi, int grid, Err err) {
   const std::vector<double> ns = n_grid(n_lo, n_hi, grid);
   return argmin_scale([&](double a) {
     double worst = 0;
-    for (double n : ns) worst = std::max(worst, max_blinn_error(n, k, a).err);
+    for (double n : ns) worst = std::max(worst, err(n, a));
     return worst;
   });
 }
 
+}  // namespace
+
+ScaleChoice minimax_scale_over_n(double n_lo, double n_hi, int k, int grid) {
+  return least_worst_over_n(n_lo, n_hi, grid, [k](double n, double a) { return max_blinn_error(n, k, a).err; });
+}
+
 ScaleChoice epicenter_scale_over_n(double n_lo, double n_hi, int k, int grid) {
-  const std::vector<double> ns = n_grid(n_lo, n_hi, grid);
-  return argmin_scale([&](double a) {
-    double worst = 0;
-    for (double n : ns) worst = std::max(worst, max_epicenter_delta(n, k, a).delta);
-    return worst;
-  });
+  return least_worst_over_n(n_lo, n_hi, grid,
+                            [k](double n, double a) { return max_epicenter_delta(n, k, a).delta; });
 }
 
 }  // namespace lobefx
