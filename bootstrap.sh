@@ -16,6 +16,7 @@ packages=(
   gnuplot-nox
   verilator make yosys nextpnr-ice40 zlib1g-dev libpng-dev
   opensta qflow-tech-osu018 qflow-tech-osu035 qflow-tech-osu050 iverilog
+  parallel
 )
 
 install_missing() {

@@ -85,6 +85,11 @@ add_test(NAME campaign_slurm_array
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.sh $<TARGET_FILE:lobefx>
                  ${PROJECT_SOURCE_DIR}/sim/campaign/cosim_array.sbatch ${CMAKE_CURRENT_BINARY_DIR}/slurm_array)
 set_tests_properties(campaign_slurm_array PROPERTIES LABELS rtl FIXTURES_REQUIRED vl_named)
+# README's GNU parallel campaign line, run as written (9 blocks in 8 shards), merged equal the whole run.
+add_test(NAME campaign_gnu_parallel
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gnu_parallel_test.sh $<TARGET_FILE:lobefx>
+                 ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/gnu_parallel 2107152)
+set_tests_properties(campaign_gnu_parallel PROPERTIES LABELS rtl FIXTURES_REQUIRED vl_named)
 lobefx_test(test_run LINK lobefx_cli)
 # run as a process too, to be sent SIGINT
 target_compile_definitions(test_run PRIVATE LOBEFX_BIN="$<TARGET_FILE:lobefx>")
