@@ -120,8 +120,10 @@ int main(int argc, char** argv) {
   lobefx::bench::RatioReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
   benchmark::Shutdown();
+  // With --benchmark_repetitions, the median of the repetitions.
   auto get = [&](const std::string& name) {
-    auto it = rep.rate.find(name);
+    auto it = rep.rate.find(name + "_median");
+    if (it == rep.rate.end()) it = rep.rate.find(name);
     return it == rep.rate.end() ? 0.0 : it->second;
   };
   for (const std::string& c : configs()) {

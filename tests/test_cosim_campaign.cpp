@@ -48,12 +48,14 @@ std::vector<std::pair<std::string, std::shared_ptr<const UnitModel>>> units() {
   return u;
 }
 
-// The AVX2 path and the scalar one give the same bits; vector i is the same
-// whichever block it is made in, and alone (random_vector).
+// The AVX-512 path, the AVX2 one and the scalar one give the same bits;
+// vector i is the same whichever block it is made in, and alone
+// (random_vector).
 TEST(RandomVectors, EveryPathGivesTheSameVectors) {
+  using Path = RandomVectors::Path;
   for (const auto& [name, m] : units()) {
     const RandomVectors gen(*m, 42);
-    const std::size_t n = 5003;  // not a multiple of the chunk or of 4
+    const std::size_t n = 5003;  // not a multiple of the chunk or of 8
     Soa a(n), b(n), c(n - 77);
     gen.fill(0, n, a.view());
     gen.fill_scalar(0, n, b.view());
@@ -64,16 +66,25 @@ TEST(RandomVectors, EveryPathGivesTheSameVectors) {
         ASSERT_TRUE(same(a.at(i), c.at(i - 77))) << name << " vector " << i;
       }
     }
+    for (const Path p : {Path::avx2, Path::avx512}) {
+      if (!gen.supports(p)) continue;
+      Soa d(n);
+      gen.fill(0, n, d.view(), p);
+      for (std::size_t i = 0; i < n; ++i) ASSERT_TRUE(same(d.at(i), b.at(i))) << name << " path " << int(p) << " vector " << i;
+    }
     for (std::size_t i : {0u, 1u, 63u, 64u, 65u, 4999u}) {
       EXPECT_TRUE(same(a.at(i), random_vector(*m, 42, i))) << name << " vector " << i;
       EXPECT_TRUE(same(a.at(i), gen.at(i))) << name << " vector " << i;
     }
     EXPECT_FALSE(same(a.at(10), random_vector(*m, 43, 10))) << name;
     // Not only the codes: the doubles they are rounded from, bit for bit.
-    if (gen.uses_avx2()) {
-      const std::vector<double> ta = gen.scaled_components(0, n, true), tb = gen.scaled_components(0, n, false);
+    const std::vector<double> tb = gen.scaled_components(0, n, Path::scalar);
+    for (const Path p : {Path::avx2, Path::avx512}) {
+      if (!gen.supports(p)) continue;
+      const std::vector<double> ta = gen.scaled_components(0, n, p);
       for (std::size_t i = 0; i < ta.size(); ++i)
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(ta[i]), std::bit_cast<std::uint64_t>(tb[i])) << name << " value " << i;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(ta[i]), std::bit_cast<std::uint64_t>(tb[i]))
+            << name << " path " << int(p) << " value " << i;
     }
   }
 }

@@ -151,18 +151,29 @@ class Driver {
         src_done_ = true;
       }
     }
-    top.in_valid = have_ ? 1 : 0;
     if (have_) {
+      // All read before any pin is written: a narrow unit's pins are bytes,
+      // and a byte store may alias anything, so each would read pos_ and the
+      // arrays again.
+      const std::size_t p = pos_;
       const auto m = static_cast<std::uint32_t>(mask_);
-      top.in_nx = static_cast<std::uint32_t>(c_[0][pos_]) & m;
-      top.in_ny = static_cast<std::uint32_t>(c_[1][pos_]) & m;
-      top.in_nz = static_cast<std::uint32_t>(c_[2][pos_]) & m;
-      top.in_hx = static_cast<std::uint32_t>(c_[3][pos_]) & m;
-      top.in_hy = static_cast<std::uint32_t>(c_[4][pos_]) & m;
-      top.in_hz = static_cast<std::uint32_t>(c_[5][pos_]) & m;
-      top.in_mat = mat_[pos_];
-      top.in_n = n_[pos_];
-    } else if (garbage_) {
+      const std::uint32_t nx = static_cast<std::uint32_t>(c_[0][p]) & m, ny = static_cast<std::uint32_t>(c_[1][p]) & m,
+                          nz = static_cast<std::uint32_t>(c_[2][p]) & m, hx = static_cast<std::uint32_t>(c_[3][p]) & m,
+                          hy = static_cast<std::uint32_t>(c_[4][p]) & m, hz = static_cast<std::uint32_t>(c_[5][p]) & m;
+      const std::uint32_t mat = mat_[p], n = n_[p];
+      top.in_valid = 1;
+      top.in_nx = nx;
+      top.in_ny = ny;
+      top.in_nz = nz;
+      top.in_hx = hx;
+      top.in_hy = hy;
+      top.in_hz = hz;
+      top.in_mat = mat;
+      top.in_n = n;
+      return;
+    }
+    top.in_valid = 0;
+    if (garbage_) {
       const std::uint64_t g = rng_.next(), g2 = rng_.next();
       top.in_nx = static_cast<std::uint32_t>(g & mask_);
       top.in_ny = static_cast<std::uint32_t>((g >> 20) & mask_);
@@ -174,12 +185,11 @@ class Driver {
     }
   }
   // The offered vector was taken: its index and expected output.
-  std::pair<std::uint64_t, UnitOutput> take() {
-    const std::pair<std::uint64_t, UnitOutput> t{next_index_, UnitOutput{y_[pos_], out_[pos_]}};
+  std::uint64_t take(UnitOutput& expected) {
+    expected = UnitOutput{y_[pos_], out_[pos_]};
     ++pos_;
-    ++next_index_;
     have_ = false;
-    return t;
+    return next_index_++;
   }
   std::uint64_t next_index() const { return next_index_; }
   // Nothing offered and nothing more to offer.
@@ -195,7 +205,7 @@ class Driver {
     v.n = n_[i];
     return v;
   }
-  void refill() {
+  [[gnu::noinline]] void refill() {
     // Vectors next_index_ + i go to element i (the chunk starts where the
     // last one ended: pos_ == len_).
     pos_ = 0;
@@ -271,15 +281,17 @@ class Ring {
   void pop_front() { ++head_; }
   void clear() { head_ = tail_; }
   void push_back(const Expected& e) {
-    if (size() == buf_.size()) {
-      std::vector<Expected> b(2 * buf_.size());
-      for (std::uint64_t i = head_; i != tail_; ++i) b[i & (b.size() - 1)] = buf_[i & (buf_.size() - 1)];
-      buf_.swap(b);
-    }
+    if (size() == buf_.size()) [[unlikely]]
+      grow();
     buf_[tail_++ & (buf_.size() - 1)] = e;
   }
 
  private:
+  [[gnu::noinline]] void grow() {
+    std::vector<Expected> b(2 * buf_.size());
+    for (std::uint64_t i = head_; i != tail_; ++i) b[i & (b.size() - 1)] = buf_[i & (buf_.size() - 1)];
+    buf_.swap(b);
+  }
   std::vector<Expected> buf_;
   std::uint64_t head_ = 0, tail_ = 0;
 };
@@ -297,7 +309,7 @@ class Scoreboard {
   void output(std::uint64_t cycle, const UnitOutput& got) {
     ++r_.outputs;
     r_.last_output_cycle = cycle;
-    if (q_.empty()) {
+    if (q_.empty()) [[unlikely]] {
       ++r_.extra;
       return;
     }
@@ -305,19 +317,8 @@ class Scoreboard {
     const std::uint64_t lat = cycle - e.cycle;
     if (r_.outputs == 1 || lat < r_.latency_min) r_.latency_min = lat;
     if (lat > r_.latency_max) r_.latency_max = lat;
-    if (got.y != e.out.y || got.out != e.out.out) {
-      if (!r_.first) {
-        Mismatch m;
-        m.index = e.index;
-        m.cycle = cycle;
-        src_(e.index, m.v);  // sources are functions of the index
-        m.rtl = got;
-        m.model = e.out;
-        m.model_stages = to_string(model_.trace(m.v.in, m.v.material, m.v.n));
-        r_.first = m;
-      }
-      ++r_.mismatches;
-    }
+    if (got.y != e.out.y || got.out != e.out.out) [[unlikely]]
+      mismatch(e, cycle, got);
     q_.pop_front();
   }
   // A reset drops what is in flight: forgotten here too.
@@ -329,6 +330,22 @@ class Scoreboard {
   void finish() { r_.lost = q_.size(); }
 
  private:
+  // Out of line: the compare above stays small enough to be inlined in the
+  // cycle loop.
+  [[gnu::noinline, gnu::cold]] void mismatch(const Expected& e, std::uint64_t cycle, const UnitOutput& got) {
+    if (!r_.first) {
+      Mismatch m;
+      m.index = e.index;
+      m.cycle = cycle;
+      src_(e.index, m.v);  // sources are functions of the index
+      m.rtl = got;
+      m.model = e.out;
+      m.model_stages = to_string(model_.trace(m.v.in, m.v.material, m.v.n));
+      r_.first = m;
+    }
+    ++r_.mismatches;
+  }
+
   RunResult& r_;
   const VectorSource& src_;
   const UnitModel& model_;
@@ -572,7 +589,8 @@ class HarnessT final : public Harness {
         if (probe) probe->reset(driver.next_index());
       }
       if (in_fire) {
-        const auto [index, expected] = driver.take();
+        UnitOutput expected;
+        const std::uint64_t index = driver.take(expected);
         board.accepted(index, cycle, expected);
         if (next_reset < o.reset_after.size() && o.reset_after[next_reset] == index) {
           reset_left = o.reset_cycles;

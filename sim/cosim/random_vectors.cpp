@@ -244,6 +244,143 @@ LFX_AVX2 void words4(Chunk& ch, std::size_t l, std::uint64_t base) {
   }
 }
 
+// The AVX-512 path: the AVX2 path's operations 8 lanes at a time (vmaxpd,
+// vminpd, the blends and the 64-bit products mean the same), so the same bits.
+// AVX-512 brings FMA, and GCC contracts a * b + c into one rounding unless
+// told not to (tested: it changes the last bit).
+#define LFX_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl"), optimize("fp-contract=off")))
+// GCC 12's AVX-512 headers pass _mm512_undefined_* as the unused merge source
+// of unmasked intrinsics, which -Wuninitialized reports (GCC bug 105593).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+LFX_AVX512 inline __m512i mix64_8(__m512i z) {
+  z = _mm512_mullo_epi64(_mm512_xor_si512(z, _mm512_srli_epi64(z, 30)), _mm512_set1_epi64(static_cast<long long>(kM1)));
+  z = _mm512_mullo_epi64(_mm512_xor_si512(z, _mm512_srli_epi64(z, 27)), _mm512_set1_epi64(static_cast<long long>(kM2)));
+  return _mm512_xor_si512(z, _mm512_srli_epi64(z, 31));
+}
+
+LFX_AVX512 inline __m512d unit_of8(__m512i w) {
+  const __m512i bits = _mm512_or_si512(_mm512_srli_epi64(w, 12), _mm512_set1_epi64(0x3ff0000000000000LL));
+  return _mm512_sub_pd(_mm512_castsi512_pd(bits), _mm512_set1_pd(1.0));
+}
+
+LFX_AVX512 inline __m512d neg_if8(__m512d v, __mmask8 m) {
+  return _mm512_mask_xor_pd(v, m, v, _mm512_set1_pd(-0.0));
+}
+
+LFX_AVX512 inline void sincos_turn8(__m512d u, __m512d& c, __m512d& s) {
+  const __m512d v = _mm512_mul_pd(u, _mm512_set1_pd(4.0));
+  const __m512d q = _mm512_roundscale_pd(v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+  const __m512d f = _mm512_sub_pd(v, q);
+  const __m512d t = _mm512_sub_pd(_mm512_mul_pd(f, _mm512_set1_pd(kHalfPi)), _mm512_set1_pd(kQuarterPi));
+  const __m512d t2 = _mm512_mul_pd(t, t);
+  __m512d ps = _mm512_mul_pd(t2, _mm512_set1_pd(S11));
+  ps = _mm512_mul_pd(t2, _mm512_add_pd(_mm512_set1_pd(S9), ps));
+  ps = _mm512_mul_pd(t2, _mm512_add_pd(_mm512_set1_pd(S7), ps));
+  ps = _mm512_mul_pd(t2, _mm512_add_pd(_mm512_set1_pd(S5), ps));
+  ps = _mm512_mul_pd(t2, _mm512_add_pd(_mm512_set1_pd(S3), ps));
+  const __m512d st = _mm512_mul_pd(t, _mm512_add_pd(_mm512_set1_pd(1.0), ps));
+  __m512d pc = _mm512_mul_pd(t2, _mm512_set1_pd(C12));
+  pc = _mm512_mul_pd(t2, _mm512_add_pd(_mm512_set1_pd(C10), pc));
+  pc = _mm512_mul_pd(t2, _mm512_add_pd(_mm512_set1_pd(C8), pc));
+  pc = _mm512_mul_pd(t2, _mm512_add_pd(_mm512_set1_pd(C6), pc));
+  pc = _mm512_mul_pd(t2, _mm512_add_pd(_mm512_set1_pd(C4), pc));
+  pc = _mm512_mul_pd(t2, _mm512_add_pd(_mm512_set1_pd(C2), pc));
+  const __m512d ct = _mm512_add_pd(_mm512_set1_pd(1.0), pc);
+  const __m512d k = _mm512_set1_pd(kSqrtHalf);
+  const __m512d s0 = _mm512_mul_pd(_mm512_add_pd(st, ct), k), c0 = _mm512_mul_pd(_mm512_sub_pd(ct, st), k);
+  const __mmask8 is1 = _mm512_cmp_pd_mask(q, _mm512_set1_pd(1.0), _CMP_EQ_OQ);
+  const __mmask8 is2 = _mm512_cmp_pd_mask(q, _mm512_set1_pd(2.0), _CMP_EQ_OQ);
+  const __mmask8 is3 = _mm512_cmp_pd_mask(q, _mm512_set1_pd(3.0), _CMP_EQ_OQ);
+  const __mmask8 ge2 = _mm512_cmp_pd_mask(q, _mm512_set1_pd(2.0), _CMP_GE_OQ);
+  const __mmask8 swap = is1 | is3, neg_c = is1 | is2;
+  c = neg_if8(_mm512_mask_blend_pd(swap, c0, s0), neg_c);
+  s = neg_if8(_mm512_mask_blend_pd(swap, s0, c0), ge2);
+}
+
+// codes4 for lanes l .. l + 7.
+LFX_AVX512 void codes8(const Chunk& ch, std::size_t l, double scale, double lo, double hi, std::int64_t c_min,
+                       std::uint64_t c_span, const VectorsSoA& out, double* t_out) {
+#define LFX_WORD8(j) _mm512_loadu_si512(reinterpret_cast<const void*>(&ch.w[j][l]))
+  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd(), neg0 = _mm512_set1_pd(-0.0);
+  const __m512d z = _mm512_sub_pd(_mm512_mul_pd(unit_of8(LFX_WORD8(2)), _mm512_set1_pd(2.0)), one);
+  const __m512d rxy = _mm512_sqrt_pd(_mm512_max_pd(zero, _mm512_sub_pd(one, _mm512_mul_pd(z, z))));
+  __m512d cp, sp;
+  sincos_turn8(unit_of8(LFX_WORD8(3)), cp, sp);
+  const __m512d nx = _mm512_mul_pd(rxy, cp), ny = _mm512_mul_pd(rxy, sp), nz = z;
+  const __m512d sg = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(nz, zero, _CMP_GE_OQ), _mm512_set1_pd(-1.0), one);
+  const __m512d a = _mm512_div_pd(_mm512_set1_pd(-1.0), _mm512_add_pd(sg, nz));
+  const __m512d b = _mm512_mul_pd(_mm512_mul_pd(nx, ny), a);
+  const __m512d sgnx = _mm512_mul_pd(sg, nx);
+  const __m512d b1x = _mm512_add_pd(one, _mm512_mul_pd(_mm512_mul_pd(sgnx, nx), a));
+  const __m512d b1y = _mm512_mul_pd(sg, b);
+  const __m512d b1z = _mm512_xor_pd(sgnx, neg0);
+  const __m512d b2x = b;
+  const __m512d b2y = _mm512_add_pd(sg, _mm512_mul_pd(_mm512_mul_pd(ny, ny), a));
+  const __m512d b2z = _mm512_xor_pd(ny, neg0);
+  __m512d cq, sq;
+  sincos_turn8(unit_of8(LFX_WORD8(4)), cq, sq);
+  const __m512d px = _mm512_add_pd(_mm512_mul_pd(cq, b1x), _mm512_mul_pd(sq, b2x));
+  const __m512d py = _mm512_add_pd(_mm512_mul_pd(cq, b1y), _mm512_mul_pd(sq, b2y));
+  const __m512d pz = _mm512_add_pd(_mm512_mul_pd(cq, b1z), _mm512_mul_pd(sq, b2z));
+  const __m512d x = _mm512_mul_pd(_mm512_loadu_pd(&ch.xs[l]), unit_of8(LFX_WORD8(5)));
+  __m512d cx, sx;
+  sincos_turn8(_mm512_mul_pd(x, _mm512_set1_pd(kInvTwoPi)), cx, sx);
+  const __m512d comp[6] = {nx,
+                           ny,
+                           nz,
+                           _mm512_add_pd(_mm512_mul_pd(cx, nx), _mm512_mul_pd(sx, px)),
+                           _mm512_add_pd(_mm512_mul_pd(cx, ny), _mm512_mul_pd(sx, py)),
+                           _mm512_add_pd(_mm512_mul_pd(cx, nz), _mm512_mul_pd(sx, pz))};
+  const __m512d vs = _mm512_set1_pd(scale), vlo = _mm512_set1_pd(lo), vhi = _mm512_set1_pd(hi);
+  const __m512d rnd = _mm512_set1_pd(kRound);
+  const __m512i rbits = _mm512_set1_epi64(kRoundBits);
+  const __mmask8 raw = _mm512_cmpgt_epi64_mask(_mm512_set1_epi64(10), _mm512_loadu_si512(&ch.kind[l]));
+  const __m512i span = _mm512_set1_epi64(static_cast<long long>(c_span));
+  const __m512i cmin = _mm512_set1_epi64(c_min);
+  for (int j = 0; j < 6; ++j) {
+    const __m512d t = _mm512_min_pd(_mm512_max_pd(_mm512_mul_pd(comp[j], vs), vlo), vhi);
+    const __m512i c = _mm512_sub_epi64(_mm512_castpd_si512(_mm512_add_pd(t, rnd)), rbits);
+    const __m512i w = LFX_WORD8(2 + j / 2);
+    const __m512i h = j % 2 ? w : _mm512_srli_epi64(w, 32);  // mul_epu32 takes the low 32 bits
+    const __m512i r = _mm512_add_epi64(cmin, _mm512_srli_epi64(_mm512_mul_epu32(h, span), 32));
+    const __m512i v = _mm512_mask_blend_epi64(raw, c, r);
+    if (t_out) _mm512_storeu_pd(t_out + j * kChunk + l, _mm512_mask_mov_pd(t, raw, zero));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out.c[j] + l), _mm512_cvtepi64_epi32(v));
+  }
+#undef LFX_WORD8
+}
+
+// draw4 for lanes l .. l + 7.
+LFX_AVX512 void draw8(Chunk& ch, std::size_t l, std::uint32_t n_mat, const double* g) {
+  const __m512i w0 = _mm512_loadu_si512(&ch.w[0][l]);
+  const __m512i mat = _mm512_srli_epi64(_mm512_mul_epu32(_mm512_srli_epi64(w0, 32), _mm512_set1_epi64(n_mat)), 32);
+  const __m512i kind = _mm512_srli_epi64(_mm512_mul_epu32(w0, _mm512_set1_epi64(100)), 32);
+  const __m512d gm = _mm512_i64gather_pd(mat, g, 8);
+  const __m512d near0 = _mm512_mul_pd(gm, _mm512_set1_pd(1e-3)), lobe = _mm512_mul_pd(_mm512_set1_pd(1.25), gm);
+  const __mmask8 lt25 = _mm512_cmpgt_epi64_mask(_mm512_set1_epi64(25), kind);
+  const __mmask8 lt30 = _mm512_cmpgt_epi64_mask(_mm512_set1_epi64(30), kind);
+  const __m512d xs = _mm512_mask_blend_pd(lt25, _mm512_mask_blend_pd(lt30, lobe, near0), _mm512_set1_pd(kPi));
+  _mm512_storeu_si512(&ch.mat[l], mat);
+  _mm512_storeu_si512(&ch.kind[l], kind);
+  _mm512_storeu_pd(&ch.xs[l], xs);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(&ch.n[l]), _mm256_setzero_si256());
+}
+
+LFX_AVX512 void words8(Chunk& ch, std::size_t l, std::uint64_t base) {
+  const long long g8 = static_cast<long long>(8 * kGolden);
+  const __m512i b = _mm512_add_epi64(_mm512_set1_epi64(static_cast<long long>(base)),
+                                     _mm512_mullo_epi64(_mm512_set1_epi64(g8), _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7)));
+  for (int j = 0; j < kWords; ++j) {
+    const __m512i s = _mm512_add_epi64(b, _mm512_set1_epi64(static_cast<long long>((j + 1) * kGolden)));
+    _mm512_storeu_si512(&ch.w[j][l], mix64_8(s));
+  }
+}
+
+#pragma GCC diagnostic pop
+
 double cutoff(double n, int k) { return kHalfPi / std::sqrt(0.95 * n / k); }
 
 }  // namespace
@@ -273,21 +410,29 @@ RandomVectors::RandomVectors(const UnitModel& m, std::uint64_t seed) {
   scale_ = std::ldexp(1.0, f.frac);
   for (char p : pp_) any_pp_ = any_pp_ || p;
   avx2_ = __builtin_cpu_supports("avx2");
+  avx512_ = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+            __builtin_cpu_supports("avx512vl");
 }
 
-template <bool kAvx2>
+template <RandomVectors::Path kPath>
 void RandomVectors::fill_chunk(std::uint64_t first, std::size_t n, const VectorsSoA& out, double* t_out) const {
+  constexpr bool kAvx2 = kPath == Path::avx2, kAvx512 = kPath == Path::avx512;
   Chunk ch;
   const std::uint64_t base = key_ + 8 * kGolden * first;
   std::size_t l = 0;
+  if constexpr (kAvx512)
+    for (; l + 8 <= n; l += 8) words8(ch, l, base + 8 * kGolden * l);
   if constexpr (kAvx2)
     for (; l + 4 <= n; l += 4) words4(ch, l, base + 8 * kGolden * l);
   for (; l < n; ++l)
     for (int j = 0; j < kWords; ++j) ch.w[j][l] = mix64(base + 8 * kGolden * l + (j + 1) * kGolden);
   l = 0;
-  if constexpr (kAvx2)
-    if (!any_pp_)
+  if (!any_pp_) {
+    if constexpr (kAvx512)
+      for (; l + 8 <= n; l += 8) draw8(ch, l, n_mat_, g_.data());
+    if constexpr (kAvx2)
       for (; l + 4 <= n; l += 4) draw4(ch, l, n_mat_, g_.data());
+  }
   for (; l < n; ++l) {
     const std::uint64_t w0 = ch.w[0][l];
     const auto mi = static_cast<std::uint32_t>(((w0 >> 32) * n_mat_) >> 32);
@@ -310,22 +455,42 @@ void RandomVectors::fill_chunk(std::uint64_t first, std::size_t n, const Vectors
   }
   const double lo = static_cast<double>(c_min_), hi = static_cast<double>(c_max_);
   l = 0;
+  if constexpr (kAvx512)
+    for (; l + 8 <= n; l += 8) codes8(ch, l, scale_, lo, hi, c_min_, c_span_, out, t_out);
   if constexpr (kAvx2)
     for (; l + 4 <= n; l += 4) codes4(ch, l, scale_, lo, hi, c_min_, c_span_, out, t_out);
   for (; l < n; ++l) codes_scalar(ch, l, scale_, lo, hi, c_min_, c_span_, out, t_out);
 }
 
-void RandomVectors::fill(std::uint64_t first, std::size_t n, const VectorsSoA& out) const {
-  for (std::size_t done = 0; done < n; done += kChunk) {
-    const std::size_t m = std::min(kChunk, n - done);
-    if (avx2_) fill_chunk<true>(first + done, m, out.at(done), nullptr);
-    else fill_chunk<false>(first + done, m, out.at(done), nullptr);
+void RandomVectors::fill_chunk(Path p, std::uint64_t first, std::size_t n, const VectorsSoA& out, double* t_out) const {
+  switch (p) {
+    case Path::avx512: return fill_chunk<Path::avx512>(first, n, out, t_out);
+    case Path::avx2: return fill_chunk<Path::avx2>(first, n, out, t_out);
+    case Path::scalar: break;
   }
+  fill_chunk<Path::scalar>(first, n, out, t_out);
+}
+
+RandomVectors::Path RandomVectors::best_path() const {
+  return avx512_ ? Path::avx512 : avx2_ ? Path::avx2 : Path::scalar;
+}
+
+bool RandomVectors::supports(Path p) const {
+  return p == Path::scalar || (p == Path::avx2 && avx2_) || (p == Path::avx512 && avx512_);
+}
+
+void RandomVectors::fill(std::uint64_t first, std::size_t n, const VectorsSoA& out) const {
+  fill(first, n, out, best_path());
+}
+
+void RandomVectors::fill(std::uint64_t first, std::size_t n, const VectorsSoA& out, Path p) const {
+  if (!supports(p)) p = Path::scalar;
+  for (std::size_t done = 0; done < n; done += kChunk)
+    fill_chunk(p, first + done, std::min(kChunk, n - done), out.at(done), nullptr);
 }
 
 void RandomVectors::fill_scalar(std::uint64_t first, std::size_t n, const VectorsSoA& out) const {
-  for (std::size_t done = 0; done < n; done += kChunk)
-    fill_chunk<false>(first + done, std::min(kChunk, n - done), out.at(done), nullptr);
+  fill(first, n, out, Path::scalar);
 }
 
 namespace {
@@ -353,13 +518,17 @@ void RandomVectors::fill(std::uint64_t first, std::size_t n, Vector* out) const 
 }
 
 std::vector<double> RandomVectors::scaled_components(std::uint64_t first, std::size_t n, bool avx2) const {
+  return scaled_components(first, n, avx2 ? (avx2_ ? Path::avx2 : Path::scalar) : Path::scalar);
+}
+
+std::vector<double> RandomVectors::scaled_components(std::uint64_t first, std::size_t n, Path p) const {
+  if (!supports(p)) p = Path::scalar;
   std::vector<double> t(6 * n);
   SoaBuf b;
   double tc[6 * kChunk];
   for (std::size_t done = 0; done < n; done += kChunk) {
     const std::size_t m = std::min(kChunk, n - done);
-    if (avx2 && avx2_) fill_chunk<true>(first + done, m, b.view(), tc);
-    else fill_chunk<false>(first + done, m, b.view(), tc);
+    fill_chunk(p, first + done, m, b.view(), tc);
     for (std::size_t l = 0; l < m; ++l)
       for (int j = 0; j < 6; ++j) t[6 * (done + l) + j] = tc[j * kChunk + l];
   }
@@ -370,7 +539,7 @@ Vector RandomVectors::at(std::uint64_t i) const {
   std::int32_t c[6];
   std::uint16_t mat;
   std::uint32_t nn;
-  fill_chunk<false>(i, 1, VectorsSoA{{&c[0], &c[1], &c[2], &c[3], &c[4], &c[5]}, &mat, &nn}, nullptr);
+  fill_chunk<Path::scalar>(i, 1, VectorsSoA{{&c[0], &c[1], &c[2], &c[3], &c[4], &c[5]}, &mat, &nn}, nullptr);
   Vector v;
   for (int j = 0; j < 6; ++j) v.in[j] = c[j];
   v.material = mat;

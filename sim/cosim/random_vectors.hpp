@@ -17,9 +17,9 @@
 //   codes     N and H rounded to the nearest input code, saturated.
 // The angles' sines and cosines are polynomials (|error| < 1e-11) rather
 // than libm's: the same IEEE operations in the same order on every path, so
-// the AVX2 path (4 vectors a step) and the scalar one give the same bits
-// (tested), whatever the machine. Cheap enough that random co-simulation runs
-// near the bare verilated model's speed (bench_cosim).
+// the AVX-512 path (8 vectors a step), the AVX2 one (4) and the scalar one
+// give the same bits (tested), whatever the machine. Cheap enough that random
+// co-simulation runs near the bare verilated model's speed (bench_cosim).
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -44,22 +44,31 @@ struct VectorsSoA {
 
 class RandomVectors {
  public:
+  // The ways to make them (the same bits on each, tested): one vector at a
+  // time, 4 (AVX2) or 8 (AVX-512 F, DQ, VL) a step.
+  enum class Path { scalar, avx2, avx512 };
   RandomVectors(const UnitModel& m, std::uint64_t seed);
-  // Vectors first .. first + n - 1, into out[0 .. n-1].
+  // Vectors first .. first + n - 1, into out[0 .. n-1], on the fastest path
+  // this machine has.
   void fill(std::uint64_t first, std::size_t n, Vector* out) const;
   void fill(std::uint64_t first, std::size_t n, const VectorsSoA& out) const;
-  // The same without the AVX2 path (tests compare the two).
+  // The same on path p (scalar where the machine does not have p).
+  void fill(std::uint64_t first, std::size_t n, const VectorsSoA& out, Path p) const;
   void fill_scalar(std::uint64_t first, std::size_t n, const VectorsSoA& out) const;
   Vector at(std::uint64_t i) const;
   bool uses_avx2() const { return avx2_; }
+  bool supports(Path p) const;
+  Path best_path() const;
   // For tests: the six components of each vector scaled to codes and
-  // saturated, before their rounding (0 for raw codes), on the AVX2 path
-  // (where the machine has it) or the scalar one: the same doubles.
+  // saturated, before their rounding (0 for raw codes), on path p (or the
+  // AVX2 path, where the machine has it, or the scalar one): the same doubles.
   std::vector<double> scaled_components(std::uint64_t first, std::size_t n, bool avx2) const;
+  std::vector<double> scaled_components(std::uint64_t first, std::size_t n, Path p) const;
 
  private:
-  template <bool kAvx2>
+  template <Path kPath>
   void fill_chunk(std::uint64_t first, std::size_t n, const VectorsSoA& out, double* t_out) const;
+  void fill_chunk(Path p, std::uint64_t first, std::size_t n, const VectorsSoA& out, double* t_out) const;
 
   std::uint64_t key_ = 0;
   std::uint32_t n_mat_ = 1;
@@ -74,6 +83,7 @@ class RandomVectors {
   double scale_ = 1;           // 2^F
   bool any_pp_ = false;
   bool avx2_ = false;
+  bool avx512_ = false;
 };
 
 // A VectorSource over RandomVectors (cosim.hpp random_source): the prefix's
