@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <set>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "cosim.hpp"
 #include "plan.hpp"
 #include "random_vectors.hpp"
+#include "runtime_verilate.hpp"
 
 namespace lobefx::cosim {
 namespace {
@@ -234,6 +236,75 @@ TEST(CosimCampaign, AMismatchIsReplayedByItsBlock) {
   other.shard_count = r.blocks;
   EXPECT_TRUE(run_cosim(other, &wrong_once).ok());
   std::filesystem::remove(w.mismatch_trace);
+}
+
+// The golden model run in batch a chunk ahead of the RTL (no per-vector
+// reference): a golden model deliberately wrong on a few vectors (one
+// material's angle scale moved by a part in 10^6) is caught at the first
+// vector where it differs from the right one, numbered in the campaign, with
+// one mismatch per vector where the two differ, as the per-vector reference
+// path finds them; the replay of its block finds it again.
+TEST(CosimCampaign, TheBatchedModelFindsAMismatchWhereItIs) {
+  auto unit = named_unit("minimal");
+  const std::shared_ptr<const UnitModel> right = unit->model();
+  UnitConfig c = right->config();
+  c.materials.back().scale *= 1 + 1e-6;
+  const auto wrong = std::make_shared<const UnitModel>(c);
+  CosimOptions o = campaign("minimal");
+  o.vectors = 2 * kBlockVectors + 999;  // three blocks
+  o.directed = false;  // (the corners are searched on the model)
+  o.jobs = 2;
+  // Where the two models differ, vector by vector.
+  std::uint64_t first = ~std::uint64_t{0}, differ = 0;
+  for (std::uint64_t i = 0; i < o.vectors; ++i) {
+    const Vector v = random_vector(*right, o.seed, i);
+    const UnitOutput a = right->eval(v.in, v.material, v.n), b = wrong->eval(v.in, v.material, v.n);
+    if (a.y != b.y || a.out != b.out) {
+      if (differ++ == 0) first = i;
+    }
+  }
+  ASSERT_GT(differ, 0u);
+  EXPECT_GT(first, 1000u) << "not past the first chunks: make the change smaller";
+  std::cout << "the models differ on " << differ << " of " << o.vectors << " vectors, first " << first << "\n";
+
+  CosimOptions batched = o;
+  batched.model = wrong;
+  batched.make_harness = [unit, wrong] { return unit->make_harness(wrong); };
+  batched.mismatch_trace = (std::filesystem::temp_directory_path() / "lobefx_test_batched_mismatch.fst").string();
+  const CosimResult r = run_cosim(batched);
+  ASSERT_TRUE(r.first.has_value());
+  EXPECT_EQ(r.mismatches, differ);
+  EXPECT_EQ(r.lost, 0u);
+  EXPECT_EQ(r.first->index, first);
+  EXPECT_EQ(r.first->block, first / kBlockVectors);
+  EXPECT_TRUE(same(r.first->v, random_vector(*right, o.seed, first)));
+  EXPECT_EQ(r.first->model.y, wrong->eval(r.first->v.in, r.first->v.material, r.first->v.n).y);
+  EXPECT_EQ(r.first->rtl.y, right->eval(r.first->v.in, r.first->v.material, r.first->v.n).y);
+
+  // The per-vector reference path: the same mismatches.
+  const Reference ref = [&](const Vector& v) { return wrong->eval(v.in, v.material, v.n); };
+  CosimOptions per_vector = o;
+  per_vector.mismatch_trace = batched.mismatch_trace;
+  const CosimResult p = run_cosim(per_vector, &ref);
+  ASSERT_TRUE(p.first.has_value());
+  EXPECT_EQ(p.mismatches, r.mismatches);
+  EXPECT_EQ(p.first->index, r.first->index);
+  EXPECT_EQ(p.first->cycle, r.first->cycle);
+
+  // Its block alone finds it again.
+  CosimOptions replay = batched;
+  replay.shard_index = r.first->block;
+  replay.shard_count = r.blocks;
+  const CosimResult again = run_cosim(replay);
+  ASSERT_TRUE(again.first.has_value());
+  EXPECT_EQ(again.first->index, r.first->index);
+  EXPECT_EQ(again.first->cycle, r.first->cycle);
+  std::filesystem::remove(batched.mismatch_trace);
+
+  // A golden model that does not drive the unit's pins is refused.
+  UnitConfig other = c;
+  other.input_bits -= 1;
+  EXPECT_THROW(unit->make_harness(std::make_shared<const UnitModel>(other)), std::invalid_argument);
 }
 
 }  // namespace

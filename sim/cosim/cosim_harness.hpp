@@ -64,8 +64,8 @@ struct Rng {
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
     return z ^ (z >> 31);
   }
-  // true with probability p (p = 0: never, without drawing).
-  bool chance(double p, std::uint64_t threshold) { return p > 0 && next() < threshold; }
+  // true with probability p (on = p > 0; off: never, without drawing).
+  bool chance(bool on, std::uint64_t threshold) { return on && next() < threshold; }
 };
 inline std::uint64_t threshold_of(double p) {
   if (p <= 0) return 0;
@@ -136,14 +136,14 @@ class Driver {
  public:
   Driver(const VectorSource& src, const Reference& ref, const UnitModel& model, Rng& rng, double gap,
          bool garbage)
-      : src_(src), random_(src.target<RandomSource>()), ref_(ref), model_(model), rng_(rng), p_gap_(gap),
+      : src_(src), random_(src.target<RandomSource>()), ref_(ref), model_(model), rng_(rng), gap_on_(gap > 0),
         t_gap_(threshold_of(gap)), garbage_(garbage), mask_((std::int64_t{1} << model.config().input_bits) - 1),
         mat_mask_((1u << rtl_material_index_bits(model.materials().size())) - 1) {}
 
   // The inputs of this cycle (nothing new while in reset).
   template <class V>
   void drive(V& top, bool in_reset) {
-    if (!have_ && !src_done_ && !in_reset && !rng_.chance(p_gap_, t_gap_)) {
+    if (!have_ && !src_done_ && !in_reset && !rng_.chance(gap_on_, t_gap_)) {
       if (pos_ == len_ && !exhausted_) refill();
       if (pos_ < len_) {
         have_ = true;
@@ -239,7 +239,7 @@ class Driver {
   const Reference& ref_;
   const UnitModel& model_;
   Rng& rng_;
-  double p_gap_;
+  bool gap_on_;
   std::uint64_t t_gap_;
   bool garbage_;
   std::int64_t mask_;
@@ -256,12 +256,12 @@ class Driver {
 // Drops out_ready at probability stall per cycle.
 class Sink {
  public:
-  Sink(Rng& rng, double stall) : rng_(rng), p_(stall), t_(threshold_of(stall)) {}
-  bool ready() { return !rng_.chance(p_, t_); }
+  Sink(Rng& rng, double stall) : rng_(rng), on_(stall > 0), t_(threshold_of(stall)) {}
+  bool ready() { return !rng_.chance(on_, t_); }
 
  private:
   Rng& rng_;
-  double p_;
+  bool on_;
   std::uint64_t t_;
 };
 

@@ -465,6 +465,22 @@ std::unique_ptr<Harness> VerilatedUnit::make_harness() const {
   return std::unique_ptr<Harness>(factory_(&model_, name_.c_str()));
 }
 
+std::unique_ptr<Harness> VerilatedUnit::make_harness(std::shared_ptr<const UnitModel> golden) const {
+  const UnitConfig &a = model_->config(), &b = golden->config();
+  auto differs = [&](const char* what, long long u, long long g) {
+    if (u != g)
+      throw std::invalid_argument("make_harness: the golden model's " + std::string(what) + " is " + std::to_string(g) +
+                                  ", the unit " + name_ + "'s " + std::to_string(u));
+  };
+  differs("input_bits", a.input_bits, b.input_bits);
+  differs("number of materials", static_cast<long long>(model_->materials().size()),
+          static_cast<long long>(golden->materials().size()));
+  differs("per_pixel_n", a.per_pixel_n, b.per_pixel_n);
+  differs("normalise", a.normalise, b.normalise);
+  differs("latency", model_->shape().latency, golden->shape().latency);
+  return std::unique_ptr<Harness>(factory_(&golden, name_.c_str()));
+}
+
 std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> model,
                                              const VerilateOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();

@@ -72,6 +72,11 @@ class VerilatedUnit {
   bool stage_probe() const { return stage_probe_; }
   // A fresh harness (a fresh verilated model instance on each run).
   std::unique_ptr<Harness> make_harness() const;
+  // The same RTL checked against another golden model (tests: a model that
+  // is deliberately wrong must be caught where it differs). It must drive
+  // the same pins: std::invalid_argument naming what differs (input bits,
+  // materials, per-pixel n, normalise, latency) otherwise.
+  std::unique_ptr<Harness> make_harness(std::shared_ptr<const UnitModel> golden) const;
 
  private:
   friend std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel>,
