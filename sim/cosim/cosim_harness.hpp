@@ -124,6 +124,15 @@ void tick(V& top, std::uint64_t cycle, const Waves& w, Between&& between) {
   top.eval();
   w.dump(cycle, 2 * cycle + 1);
 }
+// The same with nothing dumped.
+template <class V, class Between>
+void tick(V& top, Between&& between) {
+  top.clk = 0;
+  top.eval();
+  between();
+  top.clk = 1;
+  top.eval();
+}
 
 // Offers the source's vectors, one held until it is taken, with a gap
 // (nothing offered) at probability gap per cycle, and garbage on the payload
@@ -142,7 +151,7 @@ class Driver {
 
   // The inputs of this cycle (nothing new while in reset).
   template <class V>
-  void drive(V& top, bool in_reset) {
+  [[gnu::always_inline]] void drive(V& top, bool in_reset) {
     if (!have_ && !src_done_ && !in_reset && !rng_.chance(gap_on_, t_gap_)) {
       if (pos_ == len_ && !exhausted_) refill();
       if (pos_ < len_) {
@@ -503,18 +512,17 @@ class HarnessT final : public Harness {
     VerilatedContext ctx;
     V top{&ctx, "lobefx"};
     const std::int64_t mask = (std::int64_t{1} << model_->config().input_bits) - 1;
-    const Waves none;
     top.out_ready = 1;
     top.in_valid = 0;
     top.rst = 1;
-    for (std::uint64_t i = 0; i < 2; ++i) tick(top, i, none, [] {});
+    for (std::uint64_t i = 0; i < 2; ++i) tick(top, [] {});
     top.rst = 0;
     std::uint64_t cycles = 0, outs = 0;
     std::size_t next = 0;
     while (outs < vs.size()) {
       top.in_valid = next < vs.size() ? 1 : 0;
       if (next < vs.size()) set_payload(top, vs[next], mask);
-      tick(top, cycles, none, [&] {
+      tick(top, [&] {
         if (top.in_valid && top.in_ready) ++next;
         if (top.out_valid) {
           ++outs;
@@ -533,6 +541,15 @@ class HarnessT final : public Harness {
   // `watch` are captured. The first mismatch is recorded in the result.
   RunResult run_once(const VectorSource& src, const Reference& ref, const RunOptions& o, const std::string* tr,
                      std::uint64_t from, std::uint64_t to, RtlStages* st, std::uint64_t watch = 0) {
+    // A run with no waveform, no stage capture and no reset in mid-stream
+    // (a campaign's) has a cycle loop without their checks.
+    if (tr || st || !o.trace_file.empty() || !o.reset_after.empty())
+      return run_once<true>(src, ref, o, tr, from, to, st, watch);
+    return run_once<false>(src, ref, o, tr, from, to, st, watch);
+  }
+  template <bool kFull>
+  RunResult run_once(const VectorSource& src, const Reference& ref, const RunOptions& o, const std::string* tr,
+                     std::uint64_t from, std::uint64_t to, RtlStages* st, std::uint64_t watch) {
     const auto t0 = std::chrono::steady_clock::now();
     VerilatedContext ctx;
     ctx.randReset(o.rand_reset);
@@ -573,16 +590,19 @@ class HarnessT final : public Harness {
       top.out_ready = sink.ready() ? 1 : 0;
       bool in_fire = false, out_fire = false;
       UnitOutput got{};
-      tick(top, cycle, waves, [&] {
+      auto between = [&] {
         in_fire = top.in_valid && top.in_ready && !in_reset;
         out_fire = top.out_valid && top.out_ready && !in_reset;
-        if (probe && !in_reset) probe->sample(top);
+        if constexpr (kFull)
+          if (probe && !in_reset) probe->sample(top);
         if (top.out_valid && !top.out_ready && !in_reset) ++r.blocked_cycles;
         if (out_fire) {
           got.y = static_cast<std::int64_t>(top.out_y);
           got.out = static_cast<std::int64_t>(top.out_val);
         }
-      });
+      };
+      if constexpr (kFull) tick(top, cycle, waves, between);
+      else tick(top, between);
       if (in_reset) {
         --reset_left;
         board.flush();
@@ -592,10 +612,11 @@ class HarnessT final : public Harness {
         UnitOutput expected;
         const std::uint64_t index = driver.take(expected);
         board.accepted(index, cycle, expected);
-        if (next_reset < o.reset_after.size() && o.reset_after[next_reset] == index) {
-          reset_left = o.reset_cycles;
-          ++next_reset;
-        }
+        if constexpr (kFull)
+          if (next_reset < o.reset_after.size() && o.reset_after[next_reset] == index) {
+            reset_left = o.reset_cycles;
+            ++next_reset;
+          }
       }
       if (out_fire) board.output(cycle, got);
       ++cycle;
@@ -610,7 +631,8 @@ class HarnessT final : public Harness {
           o.progress(p);
         }
       }
-      if (window && cycle > to) stop = true;
+      if constexpr (kFull)
+        if (window && cycle > to) stop = true;
       if (driver.done() && reset_left == 0) {
         // Drain: wait for what is expected (at most max_idle_cycles without an
         // output), then 2 * latency + 4 more cycles to catch extra outputs.
