@@ -61,6 +61,7 @@ target_link_libraries(lobefx_plan PRIVATE tomlplusplus::tomlplusplus)
 lobefx_layer(report DEPENDS plan SOURCES
   report/stability.cpp
   report/error_runtime.cpp
+  report/hardware_front.cpp
   report/png_image.cpp
   report/sphere_render.cpp)
 target_link_libraries(lobefx_report PRIVATE PNG::PNG nlohmann_json::nlohmann_json)

@@ -86,6 +86,8 @@ add_test(NAME campaign_slurm_array
                  ${PROJECT_SOURCE_DIR}/sim/campaign/cosim_array.sbatch ${CMAKE_CURRENT_BINARY_DIR}/slurm_array)
 set_tests_properties(campaign_slurm_array PROPERTIES LABELS rtl FIXTURES_REQUIRED vl_named)
 lobefx_test(test_run LINK lobefx_cli)
+# The hardware front and the recommendation (the plan command in-process).
+lobefx_test(test_hardware_front LINK lobefx_cli)
 # run as a process too, to be sent SIGINT
 target_compile_definitions(test_run PRIVATE LOBEFX_BIN="$<TARGET_FILE:lobefx>")
 add_dependencies(test_run lobefx)

@@ -179,6 +179,20 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
     EXPECT_EQ(std::string(sig + 1, 3), "PNG");
     EXPECT_GT(fs::file_size(dir / "error_runtime.png"), 2000u);
   }
+  // And the hardware fronts beside it: error against area, against frame time.
+  ASSERT_EQ(j["plots_front"].size(), 2u);
+  for (const char* f : {"error_area.png", "error_frame.png"}) {
+    std::ifstream png(dir / f, std::ios::binary);
+    char sig[8] = {};
+    png.read(sig, 8);
+    EXPECT_EQ(std::string(sig + 1, 3), "PNG") << f;
+    EXPECT_GT(fs::file_size(dir / f), 2000u) << f;
+  }
+  // The recommendation ends the run: the built-in scene has no budget, so the front.
+  ASSERT_TRUE(j.contains("recommendation"));
+  EXPECT_TRUE(j["recommendation"]["meets"].is_null());
+  EXPECT_FALSE(j["recommendation"]["front"].empty());
+  EXPECT_EQ(j["recommendation"]["unit"], j["recommendation"]["front"][0]);
   // Synthesis of the co-simulated RTL agrees with the cost model.
   ASSERT_TRUE(j.contains("synth"));
   EXPECT_TRUE(j["synth"]["multiplier_widths_match"].get<bool>());
@@ -281,8 +295,14 @@ TEST(CliRun, NoSynthTimesTheHardwareWithTheModelsEstimate) {
       EXPECT_NEAR(row["hw_frame_ms"].get<double>(), (64.0 * 32 * 2 + j["cost"]["latency_cycles"].get<double>()) / (mhz * 1e3),
                   1e-9);
       EXPECT_NE(row["hw_clock"].get<std::string>().find("estimated"), std::string::npos);
+      // No flow ran: every area is the model's, or the peer's from its table bits.
+      EXPECT_GT(row["area_um2"].get<double>(), 0) << row["variant"];
+      EXPECT_GT(row["fmax_mhz"].get<double>(), 0) << row["variant"];
+      EXPECT_EQ(row["area_from"], row["evaluator"] == "lut" ? "table-bits" : "model") << row["variant"];
+      if (row["evaluator"] == "rtl") EXPECT_EQ(row["area_um2"], j["hardware"]["model"]["area_um2"]);
     }
   EXPECT_GT(hw, 0);
+  EXPECT_FALSE(j["recommendation"]["unit"].get<std::string>().empty());
   fs::remove_all(root);
 }
 

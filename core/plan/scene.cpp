@@ -257,7 +257,7 @@ Scene parse_scene(std::string_view text, const std::string& file) {
 
   if (root.get("unit")) {
     Reader u(file, table_at(file, root, "unit"), "unit.",
-             {"output_bits", "accuracy_ulps", "input_bits", "angle", "clock_mhz", "target"});
+             {"output_bits", "accuracy_ulps", "input_bits", "angle", "clock_mhz", "target", "max_err_blinn"});
     s.output_bits = u.integer<int>("output_bits", SceneLimits::kOutputBitsMin,
                                    SceneLimits::kOutputBitsMax)
                         .value_or(s.output_bits);
@@ -270,6 +270,7 @@ Scene parse_scene(std::string_view text, const std::string& file) {
     if (s.angle != "chord" && s.angle != "dot")
       u.fail("angle", *u.find("angle"), "\"chord\" or \"dot\"");
     s.clock_mhz = u.number("clock_mhz", SceneLimits::kClockMhzMin, SceneLimits::kClockMhzMax);
+    s.max_err_blinn = u.number("max_err_blinn", SceneLimits::kMaxErrBlinnMin, SceneLimits::kMaxErrBlinnMax, true);
     s.target = u.string("target").value_or(s.target);
     s.target_given = u.find("target") != nullptr;
     if (std::find(std::begin(SceneLimits::kTargets), std::end(SceneLimits::kTargets), s.target) ==

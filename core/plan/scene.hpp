@@ -4,7 +4,8 @@
 // records; deriving a plan from a scene lives elsewhere.
 //
 //   [unit]   output_bits, accuracy_ulps, input_bits (optional), angle,
-//            clock_mhz (optional: pipeline the unit to it), target
+//            clock_mhz (optional: pipeline the unit to it), target,
+//            max_err_blinn (optional: the recommendation's budget)
 //   [frame]  width, height, lights
 //   [[material]] name, n (number, or { per_pixel = [lo, hi] }),
 //                k (whole number, or "auto" with max_delta), normalise,
@@ -66,6 +67,10 @@ struct Scene {
   bool target_given = false;  // named by the file or a flag (run then synthesises for it)
   int width = 1920, height = 1080, lights = 1;
   std::vector<SceneMaterial> materials;
+  // [unit] max_err_blinn: the worst |unit - Blinn| over the materials a unit
+  // may have, lobe units; the recommendation picks the cheapest unit within
+  // it (none: it shows the front).
+  std::optional<double> max_err_blinn;
   // The [unit] and [frame] keys the file left out, as "key = default".
   std::vector<std::string> defaults;
 };
@@ -78,6 +83,7 @@ struct SceneLimits {
   static constexpr int kOutputBitsMin = 8, kOutputBitsMax = 24;
   static constexpr int kInputBitsMin = 8, kInputBitsMax = 30;
   static constexpr double kAccuracyMin = 0.5, kAccuracyMax = 1e6;
+  static constexpr double kMaxErrBlinnMin = 0, kMaxErrBlinnMax = 1;  // (0, 1], lobe units
   static constexpr int kFrameMax = 16384, kLightsMax = 64;
   static constexpr double kNMin = 1.5, kNMax = 1e6;  // n strictly above 1, as k < n needs
   static constexpr int kKMax = 15;  // UnitConfig::k_max limit

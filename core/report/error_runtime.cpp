@@ -5,11 +5,14 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <set>
 
 #include "domain.hpp"
+#include "hardware_front.hpp"
 #include "models.hpp"
 #include "peer_lut.hpp"
 #include "quant_error.hpp"
@@ -64,7 +67,7 @@ double batch_ns_per_eval(const UnitModel& u, const std::vector<InputCodes>& code
   return ns[2];
 }
 
-constexpr std::uint64_t kSampleSeed = 7;
+constexpr std::uint64_t kSampleSeed = kErrorRuntimeSeed;
 
 // The n input of the plan's unit for material m's rows (labelled with m.n):
 // its code for a per-pixel material, else unused.
@@ -104,6 +107,45 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
   std::vector<ErrorRuntimeRow> rows;
   const UnitCost cost = plan.cost;
   const UnitModel planned(plan.cfg);  // built once: its tables take MPFR time
+  const TargetModel& tm = target_model(plan.timing.target);
+  auto hw = [](ErrorRuntimeRow& r, double area, double fmax, const char* from) {
+    r.area_um2 = area, r.fmax_mhz = fmax, r.area_from = area > 0 ? from : "";
+  };
+  // The model's figures of the plan's unit at other widths (all its
+  // materials, its pipeline), once per (mode, input bits); none (0) where
+  // the model refuses that configuration.
+  std::map<std::pair<int, int>, TimingEstimate> variant_timing;
+  auto variant_estimate = [&](AngleMode mode, int b) -> const TimingEstimate& {
+    const auto key = std::pair{static_cast<int>(mode), b};
+    auto it = variant_timing.find(key);
+    if (it != variant_timing.end()) return it->second;
+    UnitConfig c = plan.cfg;
+    c.mode = mode;
+    c.input_bits = b;
+    TimingEstimate e;
+    try {
+      e = estimate_timing(c, plan.materials.size(), tm);
+    } catch (const std::exception&) {
+      e = TimingEstimate{};
+    }
+    return variant_timing.emplace(key, e).first->second;
+  };
+  // The plan's unit at the paper's scale, beside the tuned one (F_mod at
+  // both): only when some material is tuned.
+  std::unique_ptr<const UnitModel> paper;
+  TimingEstimate paper_timing;
+  if (std::any_of(plan.cfg.materials.begin(), plan.cfg.materials.end(),
+                  [](const MaterialSpec& s) { return s.scale != kModA; })) {
+    UnitConfig c = plan.cfg;
+    for (auto& s : c.materials) s.scale = kModA;
+    try {
+      paper = std::make_unique<const UnitModel>(c);
+      paper_timing = estimate_timing(c, plan.materials.size(), tm);
+    } catch (const std::exception&) {  // widths sized for the tuned scales only: no such row
+      paper.reset();
+    }
+  }
+  const bool flow = opt.flow_area_um2 > 0;
   for (std::size_t mi = 0; mi < plan.materials.size(); ++mi) naming(plan.materials[mi], [&] {
     const PlannedMaterial& m = plan.materials[mi];
     const auto pairs = lobe_samples(m.n, m.k, opt.samples, kSampleSeed, m.scale);
@@ -161,6 +203,8 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
             [&](std::size_t i) { return unit.y_value(unit.eval(codes[i], 0, vnc).y); }, 1,
             cost.r_table_bits + cost.c_table_bits,
             [&] { return batch_ns_per_eval(unit, codes, 0, vnc, opt.timing_evals); });
+        const TimingEstimate& e = variant_estimate(mode, b);
+        hw(rows.back(), e.area_um2, e.fmax_mhz, "model");
       }
 
     // The peer: cos^n by N.H with 12-bit entries, as shipped (256 entries) and
@@ -173,6 +217,8 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
       const CosPowerLut lut(n, e, w, plan.cfg.input_bits);
       row("lut", std::to_string(e) + "x" + std::to_string(w) + " by N.H",
           [&](std::size_t i) { return lut.value(lut.eval(codes[i])); }, 1, lut.table_bits());
+      const PeerEstimate pe = estimate_peer_lut(e, w, plan.cfg.input_bits, 1, tm);
+      hw(rows.back(), pe.area_um2, pe.fmax_mhz, "table-bits");
     }
 
     // The plan's own unit (its material table, this material's slot), and
@@ -182,12 +228,23 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
     row("fixed", "plan " + std::string(name(plan.cfg.mode)) + " B=" + std::to_string(plan.cfg.input_bits),
         [&](std::size_t i) { return planned.y_value(planned.eval(codes[i], mat, nc).y); }, 1, unit_bits,
         [&] { return batch_ns_per_eval(planned, codes, mat, nc, opt.timing_evals); });
+    if (flow)
+      hw(rows.back(), opt.flow_area_um2, opt.flow_fmax_mhz, "flow");
+    else
+      hw(rows.back(), plan.timing.area_um2, plan.timing.fmax_mhz, "model");
     if (opt.rtl_ns_per_eval > 0) {
       ErrorRuntimeRow r = rows.back();
       r.evaluator = "rtl";
       r.variant = "verilated plan (bit-exact)";  // no comma: a CSV field
       r.cpu_ns = opt.rtl_ns_per_eval;
       rows.push_back(r);
+    }
+    if (paper) {  // the same unit at a = 0.95 (its own input codes: the same quantizer)
+      const std::int64_t pnc = n_code_of(*paper, m);
+      row("fixed", "plan " + std::string(name(plan.cfg.mode)) + " B=" + std::to_string(plan.cfg.input_bits) + " a=0.95",
+          [&](std::size_t i) { return paper->y_value(paper->eval(codes[i], mat, pnc).y); }, 1, unit_bits,
+          [&] { return batch_ns_per_eval(*paper, codes, mat, pnc, opt.timing_evals); });
+      hw(rows.back(), paper_timing.area_um2, paper_timing.fmax_mhz, "model");
     }
   });
   // The hardware rows at the estimated clock (one result per cycle).
@@ -207,18 +264,28 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
              (o.cpu_ns < r.cpu_ns || o.max_err_blinn < r.max_err_blinn);
     });
   }
+  mark_hardware_front(rows);
   return rows;
+}
+
+// A field with no comma: the clock's source is prose ("(estimated, no
+// synthesis)"), and a comma in it would shift every column after it.
+static std::string csv_field(std::string s) {
+  std::replace(s.begin(), s.end(), ',', ';');
+  return s;
 }
 
 void write_error_runtime_csv(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows) {
   os << "material,n,k,evaluator,variant,max_err_blinn,max_err_fmod,cpu_ns,cycles_per_eval,"
-        "table_bits,pareto,hw_ns,hw_frame_ms,hw_clock\n";
+        "table_bits,pareto,hw_ns,hw_frame_ms,hw_clock,area_um2,area_from,fmax_mhz,hw_pareto,hw_pareto_frame\n";
   for (const auto& r : rows)
     os << r.material << ',' << format_double(r.n) << ',' << r.k << ',' << r.evaluator << ','
        << r.variant << ',' << format_double(r.max_err_blinn) << ','
        << format_double(r.max_err_fmod) << ',' << format_double(r.cpu_ns) << ','
        << format_double(r.cycles_per_eval) << ',' << r.table_bits << ',' << r.pareto << ','
-       << format_double(r.hw_ns) << ',' << format_double(r.hw_frame_ms) << ',' << r.hw_clock << '\n';
+       << format_double(r.hw_ns) << ',' << format_double(r.hw_frame_ms) << ',' << csv_field(r.hw_clock) << ','
+       << format_double(r.area_um2) << ',' << r.area_from << ',' << format_double(r.fmax_mhz) << ','
+       << r.hw_pareto << ',' << r.hw_pareto_frame << '\n';
 }
 
 void write_error_runtime_json(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows) {
@@ -229,7 +296,8 @@ void write_error_runtime_json(std::ostream& os, const std::vector<ErrorRuntimeRo
                  {"max_err_fmod", r.max_err_fmod}, {"cpu_ns", r.cpu_ns},
                  {"cycles_per_eval", r.cycles_per_eval}, {"table_bits", r.table_bits},
                  {"pareto", r.pareto}, {"hw_ns", r.hw_ns}, {"hw_frame_ms", r.hw_frame_ms},
-                 {"hw_clock", r.hw_clock}});
+                 {"hw_clock", r.hw_clock}, {"area_um2", r.area_um2}, {"area_from", r.area_from},
+                 {"fmax_mhz", r.fmax_mhz}, {"hw_pareto", r.hw_pareto}, {"hw_pareto_frame", r.hw_pareto_frame}});
   os << a.dump(2) << "\n";
 }
 

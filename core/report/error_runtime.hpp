@@ -6,6 +6,7 @@
 // estimated clock. The RTL's row is the verilated unit of the plan: its
 // outputs are the plan's model's bits (the caller co-simulates the very
 // samples to make sure), its CPU time the simulator's, measured by the caller.
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -31,7 +32,22 @@ struct ErrorRuntimeRow {
   double hw_ns = 0;            // cycles_per_eval at the estimated clock (0: no estimate)
   double hw_frame_ms = 0;      // the scene's frame at that clock, no stall (0: no estimate)
   std::string hw_clock;        // where the clock comes from ("" none): the flow's fmax, the request, the model
+  // The hardware rows' unit (0 / "": not hardware): its area and fmax on the
+  // plan's target, measured by the run's flow where it measured that very
+  // unit ("flow"), else the delay and area model's ("model"), else, for a
+  // peer with no RTL, its table bits and multipliers through the same
+  // per-kind fits ("table-bits"). The fronts: not dominated in (area_um2,
+  // max_err_blinn), and in (hw_frame_ms, max_err_blinn), per material.
+  double area_um2 = 0;
+  std::string area_from;
+  double fmax_mhz = 0;
+  bool hw_pareto = false;
+  bool hw_pareto_frame = false;
 };
+
+// The samples' seed (lobe_samples), shared with the whole-unit candidates
+// (hardware_front.hpp) so that their errors are the rows'.
+inline constexpr std::uint64_t kErrorRuntimeSeed = 7;
 
 struct ErrorRuntimeOptions {
   std::size_t samples = 4000;       // vector pairs per material
@@ -44,6 +60,8 @@ struct ErrorRuntimeOptions {
   std::string clock_from;           // its source, for the rows (hw_clock)
   long long frame_evaluations = 0;  // the frame's, for hw_frame_ms
   int latency_cycles = 0;
+  // > 0: the run's flow measured the plan's unit (its rows' area_from "flow").
+  double flow_area_um2 = 0, flow_fmax_mhz = 0;
   // Polled before every row; true stops error_runtime with Cancelled.
   std::function<bool()> cancelled = nullptr;
 };

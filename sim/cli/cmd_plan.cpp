@@ -6,6 +6,7 @@
 
 #include "context.hpp"
 #include "flag_checks.hpp"
+#include "hardware_front.hpp"
 #include "plan_report.hpp"
 #include "plan.hpp"
 #include "unit_rtl.hpp"
@@ -121,10 +122,14 @@ void register_plan(CLI::App& app, Context& ctx) {
       for (const auto& w : p.warnings) ctx.err << "lobefx plan: warning: " << s.file << ": " << w.text() << "\n";
       auto j = plan_json(p);
       j["scene_defaults"] = s.defaults;
-      if (args->json)
+      const Recommendation rec = recommend(p);
+      j["recommendation"] = recommendation_json(rec);
+      if (args->json) {
         ctx.out << j.dump(2) << "\n";
-      else
+      } else {
         print_text(j, ctx.out);
+        ctx.out << "\n" << recommendation_text(rec);
+      }
     } catch (const std::exception& e) {  // a bad or unplannable scene
       ctx.err << "lobefx plan: " << e.what() << "\n";
       ctx.exit_code = 1;

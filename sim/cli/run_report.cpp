@@ -84,6 +84,10 @@ nlohmann::ordered_json to_json(const RunReport& r) {
                             {"fixed_mean_ulp", st.fixed_mean_ulp},
                             {"model_max_ulp", st.model_max_ulp}});
   s["plot"] = r.error_runtime.plotted ? (std::filesystem::path(r.dest) / "error_runtime.png").string() : "";
+  s["plots_front"] = nlohmann::ordered_json::array();
+  if (r.error_runtime.plotted_front)
+    for (const char* f : {"error_area.png", "error_frame.png"})
+      s["plots_front"].push_back((std::filesystem::path(r.dest) / f).string());
 
   nlohmann::ordered_json frame = nlohmann::ordered_json::array();
   for (const auto& f : r.frame.runs)
@@ -103,6 +107,7 @@ nlohmann::ordered_json to_json(const RunReport& r) {
                {"frame_cycles_no_stall", c.cycles_for(r.frame.evaluations)},
                {"frame_on_rtl", frame},
                {"frame_cycles_match", r.frame.ok()}};
+  s["recommendation"] = recommendation_json(r.error_runtime.recommendation);
   return s;
 }
 
@@ -132,6 +137,14 @@ std::string to_screen(const RunReport& r) {
     if (row.pareto) {
       std::snprintf(b, sizeof b, "  %-12s %-8s %-18s %10.3g  %8.1f ns\n", row.material.c_str(), row.evaluator.c_str(),
                     row.variant.c_str(), row.max_err_blinn, row.cpu_ns);
+      o << b;
+    }
+  o << "\nhardware front (max |value - Blinn| against area; the flow's area where it ran, else the model's):\n";
+  for (const auto& row : r.error_runtime.rows)
+    if (row.hw_pareto) {
+      std::snprintf(b, sizeof b, "  %-12s %-8s %-24s %10.3g  %8.4f mm2 (%s), fmax %.1f MHz\n", row.material.c_str(),
+                    row.evaluator.c_str(), row.variant.c_str(), row.max_err_blinn, row.area_um2 * 1e-6,
+                    row.area_from.c_str(), row.fmax_mhz);
       o << b;
     }
   const auto& cs = r.cosim.result;
@@ -199,7 +212,9 @@ std::string to_screen(const RunReport& r) {
   }
   o << b;
   o << "\nreports: plan.json config.txt quant.csv error_runtime.csv error_runtime.json"
-    << (r.error_runtime.plotted ? " error_runtime.png" : "") << " stability.csv spheres.png summary.json\n";
+    << (r.error_runtime.plotted ? " error_runtime.png" : "")
+    << (r.error_runtime.plotted_front ? " error_area.png error_frame.png" : "") << " stability.csv spheres.png summary.json\n";
+  o << "\n" << recommendation_text(r.error_runtime.recommendation);
   return o.str();
 }
 

@@ -10,6 +10,7 @@
 
 #include "cosim.hpp"
 #include "error_runtime.hpp"
+#include "hardware_front.hpp"
 #include "plan.hpp"
 #include "sphere_render.hpp"
 #include "asic_flow.hpp"
@@ -67,6 +68,8 @@ struct ErrorRuntimeStep {
   std::uint64_t rtl_cycles = 0;
   double rtl_ns_per_eval = 0;
   bool plotted = false;  // gnuplot drew error_runtime.png
+  bool plotted_front = false;  // and error_area.png, error_frame.png
+  Recommendation recommendation;
 };
 
 // Step 7: stiff and extreme cases.

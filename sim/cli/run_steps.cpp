@@ -152,9 +152,13 @@ ClockChoice choose_clock(const RunArgs& a, const Plan& plan, const std::optional
 }
 
 ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit,
-                                    const ClockChoice& clock) {
+                                    const ClockChoice& clock, const std::optional<SynthStep>& synth) {
   ErrorRuntimeStep s;
   ErrorRuntimeOptions eo;
+  if (synth && synth->asic && synth->asic->target == plan.timing.target) {  // the flow measured this very unit
+    eo.flow_area_um2 = synth->asic->area_um2;
+    eo.flow_fmax_mhz = synth->asic->fmax_mhz;
+  }
   eo.clock_mhz = clock.mhz;
   eo.clock_from = clock.from;
   eo.frame_evaluations = static_cast<long long>(plan.scene.width) * plan.scene.height * plan.scene.lights;
@@ -193,9 +197,24 @@ ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, con
     auto g = open_report(sc.dir / "error_runtime.gp");
     g << "# cd to the report directory, then: gnuplot error_runtime.gp\n";
     write_error_runtime_gnuplot(g, "error_runtime.csv", "error_runtime.png", s.rows);
+    auto ga = open_report(sc.dir / "error_area.gp");
+    ga << "# cd to the report directory, then: gnuplot error_area.gp\n";
+    write_hardware_front_gnuplot(ga, "error_runtime.csv", "error_area.png", s.rows, FrontAxis::area);
+    auto gf = open_report(sc.dir / "error_frame.gp");
+    gf << "# cd to the report directory, then: gnuplot error_frame.gp\n";
+    write_hardware_front_gnuplot(gf, "error_runtime.csv", "error_frame.png", s.rows, FrontAxis::frame);
   }
   // (every file above closed: gnuplot reads the CSV)
   s.plotted = shell_ok("cd '" + sc.dir.string() + "' && gnuplot error_runtime.gp >/dev/null 2>&1");
+  s.plotted_front = shell_ok("cd '" + sc.dir.string() + "' && gnuplot error_area.gp >/dev/null 2>&1") &&
+                    shell_ok("cd '" + sc.dir.string() + "' && gnuplot error_frame.gp >/dev/null 2>&1");
+  // The whole units for the scene, on the same samples and at the same clock.
+  CandidateOptions co;
+  co.samples = eo.samples;
+  co.clock_mhz = clock.mhz;
+  co.flow_area_um2 = eo.flow_area_um2;
+  co.flow_fmax_mhz = eo.flow_fmax_mhz;
+  s.recommendation = recommend(plan, co);
   return s;
 }
 
@@ -235,7 +254,7 @@ RunReport run_steps(const StepContext& sc, const Scene& scene, Steps& steps) {
   }
   r.clock = choose_clock(sc.args, r.plan, r.synth);
   steps.begin(6, "error against run time", "error against run time (timed on this CPU)");
-  r.error_runtime = error_runtime_step(sc, r.plan, *unit, r.clock);
+  r.error_runtime = error_runtime_step(sc, r.plan, *unit, r.clock, r.synth);
   steps.begin(7, "stability", "stability on stiff and extreme cases");
   r.stability = stability_step(sc, r.plan);
   steps.begin(8, "the picture", "rendering the sphere picture");

@@ -64,9 +64,10 @@ FrameStep frame_step(const StepContext& sc, const Scene& scene, const Plan& plan
 // 5: Yosys and nextpnr-ice40 on the co-simulated RTL (synth/).
 SynthStep synth_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit);
 ClockChoice choose_clock(const RunArgs& a, const Plan& plan, const std::optional<SynthStep>& synth);
-// 6: error against run time, the RTL's row included (error_runtime.*).
+// 6: error against run time, the RTL's row included (error_runtime.*), its
+// hardware fronts (error_area.png, error_frame.png) and the recommendation.
 ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit,
-                                    const ClockChoice& clock);
+                                    const ClockChoice& clock, const std::optional<SynthStep>& synth);
 // 7: stiff and extreme cases (stability.csv).
 StabilityStep stability_step(const StepContext& sc, const Plan& plan);
 // 8: the sphere picture (spheres.png).

@@ -1,0 +1,362 @@
+#include "hardware_front.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <ostream>
+#include <set>
+#include <sstream>
+
+#include "domain.hpp"
+#include "models.hpp"
+#include "peer_lut.hpp"
+#include "quant_error.hpp"
+#include "unit_model.hpp"
+#include "vec3.hpp"
+
+namespace lobefx {
+
+std::vector<bool> pareto_front(const std::vector<std::pair<double, double>>& p) {
+  std::vector<bool> on(p.size(), true);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = 0; j < p.size() && on[i]; ++j)
+      if (j != i && p[j].first <= p[i].first && p[j].second <= p[i].second &&
+          (p[j].first < p[i].first || p[j].second < p[i].second))
+        on[i] = false;
+  return on;
+}
+
+void mark_hardware_front(std::vector<ErrorRuntimeRow>& rows) {
+  std::set<std::string> materials;
+  for (const auto& r : rows) materials.insert(r.material);
+  auto mark = [&](const std::string& m, double ErrorRuntimeRow::*x, bool ErrorRuntimeRow::*flag) {
+    std::vector<ErrorRuntimeRow*> in;
+    std::vector<std::pair<double, double>> pts;
+    for (auto& r : rows)
+      if (r.material == m && r.cycles_per_eval > 0 && r.*x > 0) {
+        in.push_back(&r);
+        pts.emplace_back(r.*x, r.max_err_blinn);
+      }
+    const auto on = pareto_front(pts);
+    for (std::size_t i = 0; i < in.size(); ++i) in[i]->*flag = on[i];
+  };
+  for (const auto& m : materials) {
+    mark(m, &ErrorRuntimeRow::area_um2, &ErrorRuntimeRow::hw_pareto);
+    mark(m, &ErrorRuntimeRow::hw_frame_ms, &ErrorRuntimeRow::hw_pareto_frame);
+  }
+}
+
+PeerEstimate estimate_peer_lut(int entries, int entry_bits, int input_bits, std::size_t tables,
+                               const TargetModel& t) {
+  const double B = input_bits, W = entry_bits, T = 24;  // T: t's and the weight's fraction bits
+  const double ibits = std::max(1.0, std::ceil(std::log2(std::max(2, entries - 1) + 1.0)));
+  const double A = std::max(1.0, std::ceil(std::log2(static_cast<double>(entries) * static_cast<double>(tables))));
+  auto smul_area = [&](double a, double b) { return std::max(0.0, t.smul_a2 * a * b + t.smul_a1 * (a + b)); };
+  auto mul_area = [&](double a, double b) { return std::max(0.0, t.mul_a2 * a * b + t.mul_a1 * (a + b)); };
+  auto smul_ns = [&](double a, double b) { return t.smul_c0 + t.smul_c1 * std::log2(std::sqrt(a * b)); };
+  auto mul_ns = [&](double a, double b) { return t.mul_c0 + t.mul_c1 * std::log2(std::sqrt(a * b)); };
+  auto add_ns = [&](double w) { return t.add_c0 + t.add_c1 * std::log2(w); };
+  const double mul = 3 * smul_area(B, B) + mul_area(T + 1, ibits) + smul_area(W + 1, T);
+  // Two reads (T[i] and T[i + 1]) of one table holding every material's entries.
+  const double tab = 2 * t.rom_a0 * std::pow(std::ldexp(1.0, static_cast<int>(A)), t.rom_ae) * std::pow(W, t.rom_ad);
+  const double adds = (2 * B + 1) + (2 * B + 2) + (T + 1) + (W + 1) + (W + T) + W;
+  const double cmps = (T + 1) + W;
+  const double add_area = t.add_a1 * adds + t.cmpc_a1 * cmps;
+  // A register after every block: the inputs, the products, their sum, t,
+  // the index and weight, the two entries, the difference, the product, y.
+  const double regs = 6 * B + 3 * 2 * B + (2 * B + 2) + (T + 1) + (ibits + T) + (2 * W + T) + (2 * W + 1 + T) +
+                      (2 * W + T + 1) + W;
+  PeerEstimate e;
+  e.area_um2 = ((mul + tab + add_area) * t.comb_area_factor + t.flop_area * regs) * t.area_scale;
+  const double stages[] = {smul_ns(B, B),
+                           2 * add_ns(2 * B + 2) - t.t_reg,  // the three products' sum
+                           add_ns(T + 1),                    // rounding and clamp of t
+                           mul_ns(T + 1, ibits),
+                           t.rom_c0 + t.rom_ca * A + t.rom_cd * std::log2(W),
+                           add_ns(W + 1),
+                           smul_ns(W + 1, T),
+                           add_ns(W + T)};
+  e.latency_cycles = static_cast<int>(std::size(stages));
+  e.fmax_mhz = 1e3 / (*std::max_element(std::begin(stages), std::end(stages)) * t.delay_scale);
+  return e;
+}
+
+namespace {
+
+// A unit the bit-accurate model stands for: its configuration from the
+// plan's (nullopt: not a distinct candidate for this plan).
+struct ModelCandidateSpec {
+  const char* unit;
+  const char* description;
+  std::function<std::optional<UnitConfig>(const Plan&)> config;
+};
+
+bool any_tuned(const Plan& p) {
+  return std::any_of(p.cfg.materials.begin(), p.cfg.materials.end(),
+                     [](const MaterialSpec& m) { return m.scale != kModA; });
+}
+
+// The whole units a scene could be built with, one line each.
+const std::vector<ModelCandidateSpec>& model_candidates() {
+  static const std::vector<ModelCandidateSpec> c = {
+      {"F_mod a=0.95", "the plan's unit at the paper's scale a = 0.95 for every material",
+       [](const Plan& p) -> std::optional<UnitConfig> {
+         UnitConfig c = p.cfg;
+         for (auto& m : c.materials) m.scale = kModA;
+         return c;
+       }},
+      {"F(a) tuned", "the plan's unit at its tuned scales",
+       [](const Plan& p) -> std::optional<UnitConfig> {
+         if (!any_tuned(p)) return std::nullopt;  // the same unit as the paper's
+         return p.cfg;
+       }},
+  };
+  return c;
+}
+
+// The table peers: entries x entry bits, one table per material.
+const std::vector<std::pair<int, int>>& peer_candidates() {
+  static const std::vector<std::pair<int, int>> c = {{256, 12}};
+  return c;
+}
+
+double frame_ms(const Plan& p, double clock_mhz, int latency) {
+  if (clock_mhz <= 0) return 0;
+  const double evals = static_cast<double>(p.scene.width) * p.scene.height * p.scene.lights;
+  return (evals + latency) / (clock_mhz * 1e3);
+}
+
+}  // namespace
+
+std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOptions& opt,
+                                           std::vector<std::string>* refused) {
+  const TargetModel& tm = target_model(plan.timing.target);
+  const double base_clock =
+      opt.clock_mhz > 0 ? opt.clock_mhz : (plan.pipeline ? plan.pipeline->clock_mhz : plan.timing.fmax_mhz);
+  auto clock_of = [&](double fmax) { return fmax > 0 && fmax < base_clock ? fmax : base_clock; };
+  // The samples of every material, as error_runtime draws them.
+  std::vector<std::vector<VectorPair>> pairs;
+  std::vector<std::vector<double>> fb;
+  for (const auto& m : plan.materials) {
+    pairs.push_back(lobe_samples(m.n, m.k, opt.samples, kErrorRuntimeSeed, m.scale));
+    fb.emplace_back();
+    for (const auto& p : pairs.back()) fb.back().push_back(blinn(angle_between(p.N, p.H), m.n));
+  }
+  auto worst = [&](UnitCandidate& c, const std::function<double(std::size_t, const VectorPair&)>& value) {
+    for (std::size_t mi = 0; mi < plan.materials.size(); ++mi) {
+      double e = 0;
+      for (std::size_t i = 0; i < pairs[mi].size(); ++i) e = std::max(e, std::abs(value(mi, pairs[mi][i]) - fb[mi][i]));
+      c.max_err_blinn_by_material.push_back(e);
+      if (mi == 0 || e > c.max_err_blinn) c.max_err_blinn = e, c.worst_material = plan.materials[mi].name;
+    }
+  };
+  const std::string plan_desc = plan.cfg.describe();
+  const auto planned = std::make_shared<const UnitModel>(plan.cfg);
+  std::vector<UnitCandidate> out;
+  for (const auto& spec : model_candidates()) {
+    const auto cfg = spec.config(plan);
+    if (!cfg) continue;
+    UnitCandidate c;
+    c.unit = spec.unit;
+    c.description = spec.description;
+    c.plan_unit = cfg->describe() == plan_desc;
+    std::shared_ptr<const UnitModel> u = planned;
+    if (!c.plan_unit) try {
+        u = std::make_shared<const UnitModel>(*cfg);
+      } catch (const std::exception& e) {  // e.g. a scale the plan's widths were not sized for
+        if (refused) refused->push_back(c.unit + ": " + e.what());
+        continue;
+      }
+    worst(c, [&](std::size_t mi, const VectorPair& p) {
+      const auto& m = plan.materials[mi];
+      const std::int64_t nc = m.per_pixel ? u->quantize_n(m.n) : 0;
+      return u->y_value(u->eval(u->quantize(p.N, p.H), static_cast<std::uint32_t>(mi), nc).y);
+    });
+    int latency = plan.cost.latency_cycles;
+    if (c.plan_unit && opt.flow_area_um2 > 0) {
+      c.area_um2 = opt.flow_area_um2, c.fmax_mhz = opt.flow_fmax_mhz, c.area_from = "flow";
+    } else if (c.plan_unit) {
+      c.area_um2 = plan.timing.area_um2, c.fmax_mhz = plan.timing.fmax_mhz, c.area_from = "model";
+    } else {
+      const TimingEstimate e = estimate_timing(*cfg, plan.materials.size(), tm);
+      c.area_um2 = e.area_um2, c.fmax_mhz = e.fmax_mhz, c.area_from = "model";
+      latency = e.latency_cycles;
+    }
+    c.clock_mhz = clock_of(c.fmax_mhz);
+    c.frame_ms = frame_ms(plan, c.clock_mhz, latency);
+    out.push_back(std::move(c));
+  }
+  for (auto [entries, bits] : peer_candidates()) {
+    UnitCandidate c;
+    c.unit = "lut " + std::to_string(entries) + "x" + std::to_string(bits);
+    c.description = "a cos^n table by N.H per material, " + std::to_string(entries) + " entries of " +
+                    std::to_string(bits) + " bits, interpolated (no RTL: area from its table bits and multipliers)";
+    std::vector<CosPowerLut> luts;
+    for (const auto& m : plan.materials) luts.emplace_back(m.n, entries, bits, plan.cfg.input_bits);
+    worst(c, [&](std::size_t mi, const VectorPair& p) {
+      return luts[mi].value(luts[mi].eval(planned->quantize(p.N, p.H)));
+    });
+    const PeerEstimate e = estimate_peer_lut(entries, bits, plan.cfg.input_bits, plan.materials.size(), tm);
+    c.area_um2 = e.area_um2, c.fmax_mhz = e.fmax_mhz, c.area_from = "table-bits";
+    c.clock_mhz = clock_of(c.fmax_mhz);
+    c.frame_ms = frame_ms(plan, c.clock_mhz, e.latency_cycles);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+namespace {
+
+std::string figures(const UnitCandidate& c) {
+  char b[160];
+  std::snprintf(b, sizeof b, "%s (%.4f mm2, worst |value - Blinn| %.3g on %s)", c.unit.c_str(), c.area_um2 * 1e-6,
+                c.max_err_blinn, c.worst_material.c_str());
+  return b;
+}
+
+}  // namespace
+
+Recommendation recommend(std::vector<UnitCandidate> cands, std::optional<double> budget) {
+  Recommendation r;
+  r.budget = budget;
+  std::vector<std::pair<double, double>> pts;
+  for (const auto& c : cands) pts.emplace_back(c.area_um2, c.max_err_blinn);
+  const auto on = pareto_front(pts);
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    cands[i].on_front = on[i];
+    cands[i].meets = budget && cands[i].max_err_blinn <= *budget;
+  }
+  std::vector<const UnitCandidate*> front;
+  for (const auto& c : cands)
+    if (c.on_front) front.push_back(&c);
+  std::sort(front.begin(), front.end(), [](const UnitCandidate* a, const UnitCandidate* b) {
+    return a->area_um2 < b->area_um2 || (a->area_um2 == b->area_um2 && a->max_err_blinn < b->max_err_blinn);
+  });
+  for (const auto* c : front) r.front.push_back(c->unit);
+  auto choose = [&r](const UnitCandidate& c) {
+    r.unit = c.unit, r.area_um2 = c.area_um2, r.max_err_blinn = c.max_err_blinn, r.meets = c.meets;
+  };
+  if (cands.empty()) {
+    r.reason = "no candidate unit";
+  } else if (budget) {
+    const UnitCandidate* best = nullptr;
+    for (const auto& c : cands)
+      if (c.meets && (!best || c.area_um2 < best->area_um2 ||
+                      (c.area_um2 == best->area_um2 && c.max_err_blinn < best->max_err_blinn)))
+        best = &c;
+    const std::string want = "[unit] max_err_blinn = " + format_double(*budget);
+    if (best) {
+      choose(*best);
+      std::size_t meeting = 0;
+      for (const auto& c : cands) meeting += c.meets;
+      r.reason = "the cheapest of the " + std::to_string(meeting) + " of " + std::to_string(cands.size()) +
+                 " candidates within " + want + ": " + figures(*best);
+    } else {
+      const UnitCandidate* closest = &cands.front();
+      for (const auto& c : cands)
+        if (c.max_err_blinn < closest->max_err_blinn ||
+            (c.max_err_blinn == closest->max_err_blinn && c.area_um2 < closest->area_um2))
+          closest = &c;
+      choose(*closest);
+      r.reason = "none of the " + std::to_string(cands.size()) + " candidates meets " + want +
+                 "; the closest is " + figures(*closest);
+    }
+  } else {
+    choose(*front.front());
+    std::string list;
+    for (const auto* c : front) list += (list.empty() ? "" : ", ") + figures(*c);
+    r.reason = "no [unit] max_err_blinn: the front of area against error is " + list +
+               "; the cheapest is named; set max_err_blinn to choose";
+  }
+  r.candidates = std::move(cands);
+  return r;
+}
+
+Recommendation recommend(const Plan& plan, const CandidateOptions& opt) {
+  std::vector<std::string> refused;
+  auto cands = unit_candidates(plan, opt, &refused);
+  Recommendation r = recommend(std::move(cands), plan.scene.max_err_blinn);
+  r.refused = std::move(refused);
+  return r;
+}
+
+nlohmann::ordered_json recommendation_json(const Recommendation& r) {
+  nlohmann::ordered_json j;
+  j["unit"] = r.unit;
+  j["reason"] = r.reason;
+  j["area_um2"] = r.area_um2;
+  j["max_err_blinn"] = r.max_err_blinn;
+  // Without a budget there is nothing to meet.
+  j["meets"] = r.budget ? nlohmann::ordered_json(r.meets) : nlohmann::ordered_json(nullptr);
+  j["budget_max_err_blinn"] = r.budget ? nlohmann::ordered_json(*r.budget) : nlohmann::ordered_json(nullptr);
+  j["front"] = r.front;
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const auto& c : r.candidates)
+    a.push_back({{"unit", c.unit}, {"description", c.description}, {"max_err_blinn", c.max_err_blinn},
+                 {"max_err_blinn_by_material", c.max_err_blinn_by_material}, {"worst_material", c.worst_material},
+                 {"area_um2", c.area_um2}, {"area_from", c.area_from}, {"fmax_mhz", c.fmax_mhz},
+                 {"clock_mhz", c.clock_mhz}, {"frame_ms", c.frame_ms}, {"on_front", c.on_front},
+                 {"meets", c.meets}, {"plan_unit", c.plan_unit}});
+  j["candidates"] = a;
+  j["refused"] = r.refused;
+  return j;
+}
+
+std::string recommendation_text(const Recommendation& r) {
+  std::ostringstream o;
+  char b[256];
+  o << "Recommendation (whole units for the scene's materials; worst max |value - Blinn| over them"
+    << (r.budget ? ", [unit] max_err_blinn = " + format_double(*r.budget) : std::string(", no [unit] max_err_blinn"))
+    << ")\n";
+  o << "  unit           worst err  on               area mm2  from        fmax MHz  frame ms  front"
+    << (r.budget ? "  meets" : "") << "\n";
+  for (const auto& c : r.candidates) {
+    std::snprintf(b, sizeof b, "  %-13s %10.4g  %-14s %10.4f  %-10s %9.1f %9.3f  %-5s", c.unit.c_str(), c.max_err_blinn,
+                  c.worst_material.c_str(), c.area_um2 * 1e-6, c.area_from.c_str(), c.fmax_mhz, c.frame_ms,
+                  c.on_front ? "yes" : "no");
+    o << b << (r.budget ? (c.meets ? "  yes" : "  no") : "") << "\n";
+  }
+  for (const auto& x : r.refused) o << "  not a candidate: " << x << "\n";
+  o << "  -> " << (r.unit.empty() ? "none" : r.unit) << ": " << r.reason << "\n";
+  return o.str();
+}
+
+void write_hardware_front_gnuplot(std::ostream& os, const std::string& csv_file, const std::string& png_file,
+                                  const std::vector<ErrorRuntimeRow>& rows, FrontAxis axis) {
+  std::set<std::string> materials;
+  for (const auto& r : rows) materials.insert(r.material);
+  // CSV columns (write_error_runtime_csv): 4 evaluator, 5 variant, 6 the
+  // error (floored at 1e-7 for the log axis), 13 hw_frame_ms, 15 area_um2,
+  // 18 hw_pareto, 19 hw_pareto_frame.
+  const bool area = axis == FrontAxis::area;
+  const std::string x = area ? "$15" : "$13", front = area ? "$18" : "$19";
+  os << "set terminal pngcairo size 1300,800\nset output '" << png_file << "'\n"
+     << "set datafile separator ','\nset logscale xy\nset grid\n"
+     << (area ? "set xlabel 'area (um^2; the flow where it ran, else the delay and area model)'\n"
+              : "set xlabel 'hardware time per frame (ms) at the plan clock'\n")
+     << "set ylabel 'max |value - Blinn| (lobe units)'\n"
+     << "set title 'Error against " << (area ? "area" : "frame time")
+     << " of the hardware rows; filled = Pareto front of its material'\n"
+     << "set key outside right\n";
+  os << "plot ";
+  bool first = true;
+  int i = 1;
+  for (const auto& m : materials) {
+    if (!first) os << ", \\\n     ";
+    first = false;
+    const std::string sel = "(strcol(1) eq '" + m + "' && " + x + " > 0";
+    const std::string y = "($6 > 1e-7 ? $6 : 1e-7)";
+    os << "'" << csv_file << "' using (" << sel << " ? " << x << " : 1/0)):" << y << " with points pt 6 lc " << i
+       << " title '" << m << "', \\\n     '" << csv_file << "' using (" << sel << " && " << front << " == 1 ? " << x
+       << " : 1/0)):" << y << " with points pt 7 ps 1.5 lc " << i << " notitle, \\\n     '" << csv_file
+       << "' using (" << sel << " ? " << x << " : 1/0)):" << y
+       << ":(strcol(4).' '.strcol(5)) with labels font ',7' left offset char 0.6,0.4 tc lc " << i << " notitle";
+    ++i;
+  }
+  os << "\n";
+}
+
+}  // namespace lobefx

@@ -1,0 +1,235 @@
+// The hardware front of error against run time and the recommendation of a unit.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "error_runtime.hpp"
+#include "hardware_front.hpp"
+#include "plan.hpp"
+#include "scene.hpp"
+
+namespace lobefx {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(ParetoFront, KeepsExactlyTheUndominatedPoints) {
+  // (cost, error): (3, 3) is beaten by (2, 3), (2, 4) by (2, 3); equal points both stay.
+  const std::vector<std::pair<double, double>> p = {{1, 5}, {2, 3}, {3, 3}, {2, 4}, {4, 1}, {4, 1}, {5, 0.5}};
+  const std::vector<bool> want = {true, true, false, false, true, true, true};
+  EXPECT_EQ(pareto_front(p), want);
+  EXPECT_TRUE(pareto_front({}).empty());
+  EXPECT_EQ(pareto_front({{7, 7}}), std::vector<bool>{true});
+}
+
+ErrorRuntimeRow hw_row(const std::string& mat, const std::string& ev, double err, double area, double frame_ms) {
+  ErrorRuntimeRow r;
+  r.material = mat;
+  r.evaluator = ev;
+  r.max_err_blinn = err;
+  r.cycles_per_eval = area > 0 ? 1 : 0;
+  r.area_um2 = area;
+  r.hw_frame_ms = frame_ms;
+  return r;
+}
+
+TEST(HardwareFront, PerMaterialOverHardwareRowsOnly) {
+  std::vector<ErrorRuntimeRow> rows = {
+      hw_row("a", "blinn", 0, 0, 0),           // a CPU row: never on a hardware front
+      hw_row("a", "small", 0.1, 100, 5),       // cheapest
+      hw_row("a", "big", 0.001, 400, 5),       // most accurate
+      hw_row("a", "waste", 0.01, 500, 6),      // dominated by big in both
+      hw_row("a", "mid", 0.01, 200, 4),        // on both fronts (the fastest frame too)
+      hw_row("b", "other", 0.0001, 50, 1),     // another material: dominates nothing of a
+  };
+  mark_hardware_front(rows);
+  auto get = [&](const std::string& ev) {
+    return *std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r.evaluator == ev; });
+  };
+  EXPECT_FALSE(get("blinn").hw_pareto);
+  EXPECT_FALSE(get("blinn").hw_pareto_frame);
+  EXPECT_TRUE(get("small").hw_pareto);
+  EXPECT_TRUE(get("big").hw_pareto);
+  EXPECT_TRUE(get("mid").hw_pareto);
+  EXPECT_FALSE(get("waste").hw_pareto);
+  EXPECT_TRUE(get("other").hw_pareto);
+  // Frame time: mid (4 ms, 0.01) and big (5 ms, 0.001) stay; small (5 ms, 0.1) is beaten by mid.
+  EXPECT_TRUE(get("mid").hw_pareto_frame);
+  EXPECT_TRUE(get("big").hw_pareto_frame);
+  EXPECT_FALSE(get("small").hw_pareto_frame);
+  EXPECT_FALSE(get("waste").hw_pareto_frame);
+}
+
+UnitCandidate cand(const std::string& unit, double area, double err) {
+  UnitCandidate c;
+  c.unit = unit;
+  c.area_um2 = area;
+  c.max_err_blinn = err;
+  c.worst_material = "m";
+  return c;
+}
+
+std::vector<UnitCandidate> three() {
+  return {cand("mid", 2e5, 0.01), cand("cheap", 1e5, 0.05), cand("costly", 3e5, 0.001), cand("waste", 2.5e5, 0.02)};
+}
+
+TEST(Recommend, CheapestWithinTheBudget) {
+  const Recommendation r = recommend(three(), 0.02);
+  EXPECT_EQ(r.unit, "mid");  // waste (0.02) meets it too but costs more
+  EXPECT_TRUE(r.meets);
+  EXPECT_EQ(r.area_um2, 2e5);
+  EXPECT_EQ(r.max_err_blinn, 0.01);
+  EXPECT_NE(r.reason.find("cheapest"), std::string::npos) << r.reason;
+  EXPECT_EQ(recommend(three(), 0.05).unit, "cheap");  // the budget is inclusive
+  EXPECT_EQ(recommend(three(), 0.001).unit, "costly");
+  const auto j = recommendation_json(r);
+  for (const char* k : {"unit", "reason", "area_um2", "max_err_blinn", "meets"}) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["meets"], true);
+  EXPECT_EQ(j["candidates"].size(), 4u);
+}
+
+TEST(Recommend, NoneMeetsNamesTheClosest) {
+  const Recommendation r = recommend(three(), 1e-6);
+  EXPECT_FALSE(r.meets);
+  EXPECT_EQ(r.unit, "costly");
+  EXPECT_EQ(r.max_err_blinn, 0.001);
+  EXPECT_NE(r.reason.find("none of the 4 candidates meets"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("closest"), std::string::npos) << r.reason;
+  for (const auto& c : r.candidates) EXPECT_FALSE(c.meets);
+}
+
+TEST(Recommend, WithoutABudgetTheFront) {
+  const Recommendation r = recommend(three(), std::nullopt);
+  EXPECT_EQ(r.front, (std::vector<std::string>{"cheap", "mid", "costly"}));  // cheapest first, waste off it
+  EXPECT_EQ(r.unit, "cheap");
+  EXPECT_FALSE(r.budget);
+  const auto j = recommendation_json(r);
+  EXPECT_TRUE(j["meets"].is_null());
+  for (const auto& c : j["candidates"]) EXPECT_EQ(c["on_front"].get<bool>(), c["unit"] != "waste") << c["unit"];
+  EXPECT_NE(r.reason.find("front"), std::string::npos);
+  EXPECT_EQ(recommend({}, 0.1).unit, "");
+}
+
+TEST(PeerEstimate, GrowsWithItsTables) {
+  const TargetModel& t = target_model("asic-osu018");
+  const PeerEstimate a = estimate_peer_lut(256, 12, 16, 1, t);
+  EXPECT_GT(a.area_um2, 0);
+  EXPECT_GT(a.fmax_mhz, 0);
+  EXPECT_GT(a.latency_cycles, 0);
+  EXPECT_GT(estimate_peer_lut(4096, 12, 16, 1, t).area_um2, a.area_um2);
+  EXPECT_GT(estimate_peer_lut(256, 16, 16, 1, t).area_um2, a.area_um2);
+  EXPECT_GT(estimate_peer_lut(256, 12, 16, 4, t).area_um2, a.area_um2);  // a table per material
+  EXPECT_GT(estimate_peer_lut(256, 12, 24, 1, t).area_um2, a.area_um2);  // wider dot product
+}
+
+// A scene file in a temporary directory.
+fs::path scene_file(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / ("lobefx_front_" + name + ".toml");
+  std::ofstream(p) << text;
+  return p;
+}
+
+const char* kTwo =
+    "[frame]\nwidth = 64\nheight = 32\n"
+    "[[material]]\nname = \"lacquer\"\nn = 300\nk = 3\nscale = \"minimax\"\n"
+    "[[material]]\nname = \"satin\"\nn = 40\nk = 2\n";
+
+TEST(SceneBudget, ParsedAndRefusedOutsideItsRange) {
+  EXPECT_FALSE(parse_scene(kTwo).max_err_blinn);
+  EXPECT_EQ(*parse_scene(std::string("[unit]\nmax_err_blinn = 0.01\n") + kTwo).max_err_blinn, 0.01);
+  EXPECT_EQ(*parse_scene(std::string("[unit]\nmax_err_blinn = 1\n") + kTwo).max_err_blinn, 1.0);
+  for (const char* bad : {"0", "-0.1", "1.5", "\"low\"", "nan"}) {
+    try {
+      parse_scene(std::string("[unit]\noutput_bits = 16\nmax_err_blinn = ") + bad + "\n" + kTwo, "s.toml");
+      FAIL() << bad;
+    } catch (const SceneError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(e.key(), "unit.max_err_blinn") << m;
+      EXPECT_EQ(e.line(), 3) << m;
+      EXPECT_NE(m.find("s.toml"), std::string::npos) << m;
+      EXPECT_NE(m.find("(0, 1]"), std::string::npos) << m;
+    }
+  }
+}
+
+// On a real plan: the candidates' errors are error_runtime's rows' (the same
+// samples through the same models), the plan's unit among them.
+TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
+  const Plan p = derive_plan(parse_scene(kTwo, "two.toml"), {300, 1});
+  ErrorRuntimeOptions eo;
+  eo.samples = 400;
+  eo.timing_evals = 2000;
+  eo.input_bits = {12};
+  const auto rows = error_runtime(p, eo);
+  CandidateOptions co;
+  co.samples = eo.samples;
+  const auto cands = unit_candidates(p, co);
+  ASSERT_EQ(cands.size(), 3u);  // paper, tuned (lacquer is tuned), lut
+  const std::string plan_variant = "plan chord B=" + std::to_string(p.cfg.input_bits);
+  auto row_err = [&](const std::string& mat, const std::string& ev, const std::string& variant) {
+    for (const auto& r : rows)
+      if (r.material == mat && r.evaluator == ev && r.variant == variant) return r.max_err_blinn;
+    ADD_FAILURE() << mat << " " << ev << " " << variant;
+    return -1.0;
+  };
+  for (const auto& c : cands) {
+    ASSERT_EQ(c.max_err_blinn_by_material.size(), 2u) << c.unit;
+    EXPECT_GT(c.area_um2, 0) << c.unit;
+    EXPECT_GT(c.frame_ms, 0) << c.unit;
+    EXPECT_EQ(c.max_err_blinn, std::max(c.max_err_blinn_by_material[0], c.max_err_blinn_by_material[1]));
+    for (std::size_t mi = 0; mi < 2; ++mi) {
+      const std::string& m = p.materials[mi].name;
+      const double want = c.unit == "F(a) tuned"     ? row_err(m, "fixed", plan_variant)
+                          : c.unit == "F_mod a=0.95" ? row_err(m, "fixed", plan_variant + " a=0.95")
+                                                     : row_err(m, "lut", "256x12 by N.H");
+      EXPECT_EQ(c.max_err_blinn_by_material[mi], want) << c.unit << " " << m;
+    }
+  }
+  EXPECT_TRUE(cands[1].plan_unit);
+  EXPECT_EQ(cands[1].area_um2, p.timing.area_um2);
+  EXPECT_EQ(cands[2].area_from, "table-bits");
+  // Every hardware row has an area and fmax; the plan's rows the plan's figures.
+  for (const auto& r : rows) {
+    if (r.cycles_per_eval == 0) {
+      EXPECT_EQ(r.area_um2, 0) << r.evaluator;
+      continue;
+    }
+    EXPECT_GT(r.area_um2, 0) << r.evaluator << " " << r.variant;
+    EXPECT_GT(r.fmax_mhz, 0) << r.evaluator << " " << r.variant;
+    EXPECT_EQ(r.area_from, r.evaluator == "lut" ? "table-bits" : "model") << r.variant;
+    if (r.variant == plan_variant) EXPECT_EQ(r.area_um2, p.timing.area_um2);
+  }
+  // Each material has at least one row on its area front.
+  for (const auto& m : p.materials)
+    EXPECT_TRUE(std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return r.material == m.name && r.hw_pareto; }));
+}
+
+TEST(CliPlan, RecommendationOnScreenAndInJson) {
+  const fs::path none = scene_file("none", std::string("[unit]\nmax_err_blinn = 1e-9\n") + kTwo);
+  const auto j = testing_cli::run({"plan", none.string(), "--json", "--samples", "300"});
+  ASSERT_EQ(j.code, 0) << j.err;
+  const auto rec = nlohmann::json::parse(j.out)["recommendation"];
+  EXPECT_EQ(rec["meets"], false);
+  EXPECT_NE(rec["reason"].get<std::string>().find("none of the"), std::string::npos) << rec["reason"];
+  EXPECT_NE(rec["reason"].get<std::string>().find("closest"), std::string::npos) << rec["reason"];
+  double least = 1;
+  for (const auto& c : rec["candidates"]) least = std::min(least, c["max_err_blinn"].get<double>());
+  EXPECT_EQ(rec["max_err_blinn"].get<double>(), least);  // the closest
+  const fs::path easy = scene_file("easy", std::string("[unit]\nmax_err_blinn = 1\n") + kTwo);
+  const auto t = testing_cli::run({"plan", easy.string(), "--samples", "300"});
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("Recommendation"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("cheapest"), std::string::npos) << t.out;
+  const fs::path bad = scene_file("bad", std::string("[unit]\nmax_err_blinn = 2\n") + kTwo);
+  const auto b = testing_cli::run({"plan", bad.string()});
+  EXPECT_NE(b.code, 0);
+  EXPECT_NE(b.err.find("unit.max_err_blinn"), std::string::npos) << b.err;
+  for (const auto& f : {none, easy, bad}) fs::remove(f);
+}
+
+}  // namespace
+}  // namespace lobefx
