@@ -201,7 +201,9 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
     EXPECT_GT(r.area_um2, 0) << r.evaluator << " " << r.variant;
     EXPECT_GT(r.fmax_mhz, 0) << r.evaluator << " " << r.variant;
     EXPECT_EQ(r.area_from, r.evaluator == "lut" ? "table-bits" : "model") << r.variant;
-    if (r.variant == plan_variant) EXPECT_EQ(r.area_um2, p.timing.area_um2);
+    if (r.variant == plan_variant) {
+      EXPECT_EQ(r.area_um2, p.timing.area_um2);
+    }
   }
   // Each material has at least one row on its area front.
   for (const auto& m : p.materials)

@@ -299,7 +299,9 @@ TEST(CliRun, NoSynthTimesTheHardwareWithTheModelsEstimate) {
       EXPECT_GT(row["area_um2"].get<double>(), 0) << row["variant"];
       EXPECT_GT(row["fmax_mhz"].get<double>(), 0) << row["variant"];
       EXPECT_EQ(row["area_from"], row["evaluator"] == "lut" ? "table-bits" : "model") << row["variant"];
-      if (row["evaluator"] == "rtl") EXPECT_EQ(row["area_um2"], j["hardware"]["model"]["area_um2"]);
+      if (row["evaluator"] == "rtl") {
+        EXPECT_EQ(row["area_um2"], j["hardware"]["model"]["area_um2"]);
+      }
     }
   EXPECT_GT(hw, 0);
   EXPECT_FALSE(j["recommendation"]["unit"].get<std::string>().empty());
