@@ -168,7 +168,8 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
   CandidateOptions co;
   co.samples = eo.samples;
   const auto cands = unit_candidates(p, co);
-  ASSERT_EQ(cands.size(), 3u);  // paper, tuned (lacquer is tuned), lut
+  ASSERT_EQ(cands.size(), 4u);  // paper, tuned (lacquer is tuned), two luts
+  const std::string equal = std::to_string((p.cost.r_table_bits + p.cost.c_table_bits) / 12) + "x12";
   const std::string plan_variant = "plan chord B=" + std::to_string(p.cfg.input_bits);
   auto row_err = [&](const std::string& mat, const std::string& ev, const std::string& variant) {
     for (const auto& r : rows)
@@ -185,13 +186,16 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
       const std::string& m = p.materials[mi].name;
       const double want = c.unit == "F(a) tuned"     ? row_err(m, "fixed", plan_variant)
                           : c.unit == "F_mod a=0.95" ? row_err(m, "fixed", plan_variant + " a=0.95")
-                                                     : row_err(m, "lut", "256x12 by N.H");
+                          : c.unit == "lut 256x12"   ? row_err(m, "lut", "256x12 by N.H")
+                                                     : row_err(m, "lut", equal + " by N.H");
       EXPECT_EQ(c.max_err_blinn_by_material[mi], want) << c.unit << " " << m;
     }
   }
   EXPECT_TRUE(cands[1].plan_unit);
   EXPECT_EQ(cands[1].area_um2, p.timing.area_um2);
   EXPECT_EQ(cands[2].area_from, "table-bits");
+  EXPECT_EQ(cands[3].unit, "lut " + equal);
+  EXPECT_GT(cands[3].area_um2, cands[2].area_um2);
   // Every hardware row has an area and fmax; the plan's rows the plan's figures.
   for (const auto& r : rows) {
     if (r.cycles_per_eval == 0) {

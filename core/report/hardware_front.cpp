@@ -117,10 +117,12 @@ const std::vector<ModelCandidateSpec>& model_candidates() {
   return c;
 }
 
-// The table peers: entries x entry bits, one table per material.
-const std::vector<std::pair<int, int>>& peer_candidates() {
-  static const std::vector<std::pair<int, int>> c = {{256, 12}};
-  return c;
+// The table peers, one table per material: (entries, entry bits) for a
+// plan; error_runtime's two, as shipped and with as many entries as the
+// unit's R and C tables have bits.
+std::vector<std::pair<int, int>> peer_candidates(const Plan& p) {
+  const long long unit_bits = p.cost.r_table_bits + p.cost.c_table_bits;
+  return {{256, 12}, {static_cast<int>(std::max<long long>(2, unit_bits / 12)), 12}};
 }
 
 double frame_ms(const Plan& p, double clock_mhz, int latency) {
@@ -189,7 +191,7 @@ std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOpti
     c.frame_ms = frame_ms(plan, c.clock_mhz, latency);
     out.push_back(std::move(c));
   }
-  for (auto [entries, bits] : peer_candidates()) {
+  for (auto [entries, bits] : peer_candidates(plan)) {
     UnitCandidate c;
     c.unit = "lut " + std::to_string(entries) + "x" + std::to_string(bits);
     c.description = "a cos^n table by N.H per material, " + std::to_string(entries) + " entries of " +
@@ -353,7 +355,7 @@ void write_hardware_front_gnuplot(std::ostream& os, const std::string& csv_file,
        << " title '" << m << "', \\\n     '" << csv_file << "' using (" << sel << " && " << front << " == 1 ? " << x
        << " : 1/0)):" << y << " with points pt 7 ps 1.5 lc " << i << " notitle, \\\n     '" << csv_file
        << "' using (" << sel << " ? " << x << " : 1/0)):" << y
-       << ":(strcol(4).' '.strcol(5)) with labels font ',7' left offset char 0.6,0.4 tc lc " << i << " notitle";
+       << ":(strcol(4).' '.strcol(5)) with labels font ',7' left offset char 0.6,0.4 tc lt " << i << " notitle";
     ++i;
   }
   os << "\n";
