@@ -34,7 +34,8 @@ const std::set<std::string>& report_entries() {
       "plan.json",        "config.txt",         "quant.csv",          "cosim_mismatch.txt",
       "cosim_mismatch.fst", "error_runtime.csv", "error_runtime.json", "error_runtime.gp",
       "error_runtime.png", "stability.csv",      "spheres.png",        "summary.json",
-      "synth",             "error.txt"};
+      "synth",             "error.txt",
+      "error_area.gp",     "error_area.png",     "error_frame.gp",     "error_frame.png"};
   return s;
 }
 
