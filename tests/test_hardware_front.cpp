@@ -214,6 +214,20 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
     EXPECT_TRUE(std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return r.material == m.name && r.hw_pareto; }));
 }
 
+// A gloss-mapped n: the table peer (one fixed n per table) is no whole unit for it.
+TEST(UnitCandidates, NoTablePeerForAPerPixelN) {
+  const Plan p = derive_plan(
+      parse_scene("[[material]]\nname = \"gloss\"\nn = { per_pixel = [8, 512] }\nk = 2\n", "g.toml"), {300, 1});
+  std::vector<std::string> refused;
+  CandidateOptions co;
+  co.samples = 300;
+  const auto cands = unit_candidates(p, co, &refused);
+  ASSERT_EQ(cands.size(), 1u);
+  EXPECT_EQ(cands[0].unit, "F_mod a=0.95");
+  ASSERT_EQ(refused.size(), 2u);
+  EXPECT_NE(refused[0].find("per-pixel"), std::string::npos) << refused[0];
+}
+
 TEST(CliPlan, RecommendationOnScreenAndInJson) {
   const fs::path none = scene_file("none", std::string("[unit]\nmax_err_blinn = 1e-9\n") + kTwo);
   const auto j = testing_cli::run({"plan", none.string(), "--json", "--samples", "300"});

@@ -191,9 +191,17 @@ std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOpti
     c.frame_ms = frame_ms(plan, c.clock_mhz, latency);
     out.push_back(std::move(c));
   }
+  const auto per_pixel = std::find_if(plan.materials.begin(), plan.materials.end(),
+                                      [](const PlannedMaterial& m) { return m.per_pixel; });
   for (auto [entries, bits] : peer_candidates(plan)) {
     UnitCandidate c;
     c.unit = "lut " + std::to_string(entries) + "x" + std::to_string(bits);
+    if (per_pixel != plan.materials.end()) {  // its rows are at one n: no whole unit for the scene
+      if (refused)
+        refused->push_back(c.unit + ": material '" + per_pixel->name +
+                           "' has a per-pixel n, and the peer has a table per fixed n only");
+      continue;
+    }
     c.description = "a cos^n table by N.H per material, " + std::to_string(entries) + " entries of " +
                     std::to_string(bits) + " bits, interpolated (no RTL: area from its table bits and multipliers)";
     std::vector<CosPowerLut> luts;
