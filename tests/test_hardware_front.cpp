@@ -214,6 +214,41 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
     EXPECT_TRUE(std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return r.material == m.name && r.hw_pareto; }));
 }
 
+// Where the run's flow measured the plan's unit, its rows and its candidate
+// carry the flow's figures; every other unit stays the model's.
+TEST(UnitCandidates, TheFlowsFiguresForThePlansUnitOnly) {
+  const Plan p = derive_plan(parse_scene(kTwo, "two.toml"), {300, 1});
+  ErrorRuntimeOptions eo;
+  eo.samples = 200;
+  eo.timing_evals = 1000;
+  eo.input_bits = {12};
+  eo.flow_area_um2 = 1234.5;
+  eo.flow_fmax_mhz = 55.5;
+  const std::string plan_variant = "plan chord B=" + std::to_string(p.cfg.input_bits);
+  int flow = 0;
+  for (const auto& r : error_runtime(p, eo)) {
+    if (r.cycles_per_eval == 0) continue;
+    const bool mine = r.variant == plan_variant;
+    EXPECT_EQ(r.area_from, mine ? "flow" : r.evaluator == "lut" ? "table-bits" : "model") << r.variant;
+    if (mine) {
+      ++flow;
+      EXPECT_EQ(r.area_um2, 1234.5);
+      EXPECT_EQ(r.fmax_mhz, 55.5);
+    }
+  }
+  EXPECT_EQ(flow, 2);  // one per material
+  CandidateOptions co;
+  co.samples = 200;
+  co.flow_area_um2 = eo.flow_area_um2;
+  co.flow_fmax_mhz = eo.flow_fmax_mhz;
+  co.clock_mhz = 100;
+  for (const auto& c : unit_candidates(p, co)) {
+    EXPECT_EQ(c.area_from == "flow", c.plan_unit) << c.unit;
+    // At the plan's clock, or the unit's own fmax where that is lower.
+    EXPECT_EQ(c.clock_mhz, std::min(100.0, c.fmax_mhz)) << c.unit;
+  }
+}
+
 // A gloss-mapped n: the table peer (one fixed n per table) is no whole unit for it.
 TEST(UnitCandidates, NoTablePeerForAPerPixelN) {
   const Plan p = derive_plan(
