@@ -91,6 +91,8 @@ add_test(NAME campaign_gnu_parallel
                  ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/gnu_parallel 2107152)
 set_tests_properties(campaign_gnu_parallel PROPERTIES LABELS rtl FIXTURES_REQUIRED vl_named)
 lobefx_test(test_run LINK lobefx_cli)
+# The hardware front and the recommendation (the plan command in-process).
+lobefx_test(test_hardware_front LINK lobefx_cli)
 # run as a process too, to be sent SIGINT
 target_compile_definitions(test_run PRIVATE LOBEFX_BIN="$<TARGET_FILE:lobefx>")
 add_dependencies(test_run lobefx)
