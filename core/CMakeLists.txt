@@ -48,6 +48,7 @@ lobefx_layer(rtl DEPENDS fixed SOURCES
   rtl/hdl_files.cpp
   rtl/rtl_emit.cpp
   rtl/cost_model.cpp
+  rtl/area_model.cpp
   rtl/timing_model.cpp)
 target_compile_definitions(lobefx_rtl PRIVATE LOBEFX_HDL_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/hdl")
 

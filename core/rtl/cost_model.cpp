@@ -78,6 +78,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
                    a, wj, sa || (sb && j == nb - 1), synth_a, eff, j, nb};
       // A signed product takes an unsigned slice with a 0 sign bit.
       if ((sa || sb) && !(sb && j == nb - 1)) ++x.synth_b_bits;
+      x.mul = m;
       c.multipliers.push_back(x);
     }
   };

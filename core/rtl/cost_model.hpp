@@ -24,6 +24,7 @@ struct Multiplier {
   // hdl/lobefx_mul_pp.sv) is one entry per slice of b, each a multiplier of
   // its own in the RTL: slice (0-based) of slices.
   int slice = 0, slices = 1;
+  Mul mul = Mul::q_square;  // which of the datapath's multipliers (pipeline_config.hpp)
 };
 
 // The flip-flops of one register of the RTL (hdl/lobefx_pipe.sv): a cut the

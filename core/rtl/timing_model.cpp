@@ -40,7 +40,8 @@ TargetModel osu018() {
   m.cmpc_a1 = 49.74;
   m.rom_a0 = 14.03, m.rom_ae = 0.711, m.rom_ad = 1.187;
   m.flop_area = 96 + 69;  // DFFPOSX1 and its load-enable mux
-  m.comb_area_factor = 0.88;
+  for (double& f : m.area_factor) f = 0.88;
+  m.area_factor[static_cast<int>(AreaKind::reg)] = 1;
   return m;
 }
 
@@ -245,52 +246,21 @@ int longest_chain(const std::vector<ChainReg>& r, int* at = nullptr) {
   return best;
 }
 
+// The unit's area: its stages' (area_model.hpp), by kind.
 double area_of(const UnitConfig& cfg, std::size_t materials, const TargetModel& t, TimingEstimate& e) {
-  const UnitCost c = unit_cost(cfg, materials);
-  const DatapathShape S = shape(cfg);
-  double mul = 0;
-  for (const auto& m : c.multipliers) {
-    const double a = m.synth_a_bits, b = m.synth_b_bits;
-    const double x = m.signed_mul ? t.smul_a2 * a * b + t.smul_a1 * (a + b) : t.mul_a2 * a * b + t.mul_a1 * (a + b);
-    // A multiplier cut into slices is one entry per slice; their sum adds
-    // no area the flow can see (pipelined default on osu018: the
-    // combinational area 2.36 mm2 against 2.43 unpipelined).
-    mul += std::max(x, 0.0);
+  double total = 0;
+  auto k = [](const StageArea& s, AreaKind x) { return s.area[static_cast<int>(x)]; };
+  for (const StageArea& s : stage_areas(cfg, materials, t)) {
+    for (auto& st : e.stages)
+      if (st.name == stage_info(s.stage).name) st.area = s, st.area_um2 = s.total;
+    e.multiplier_area_um2 += k(s, AreaKind::mul) + k(s, AreaKind::cmul) + k(s, AreaKind::smul) + k(s, AreaKind::interp);
+    e.table_area_um2 += k(s, AreaKind::table);
+    e.adder_area_um2 += k(s, AreaKind::adder) + k(s, AreaKind::compare);
+    e.register_area_um2 += k(s, AreaKind::reg);
+    total += s.total;
   }
-  auto rom = [&](int a, long long stored, std::size_t entries) {
-    const double d = entries ? static_cast<double>(stored) / static_cast<double>(entries) : 0;
-    return d <= 0 ? 0.0 : 2 * t.rom_a0 * std::pow(std::ldexp(1.0, a), t.rom_ae) * std::pow(d, t.rom_ad);
-  };
-  const Table r = make_r_table(cfg), ct = make_c_table(cfg);
-  double tab = rom(cfg.r_addr_bits, c.r_table_stored_bits, r.entries.size()) +
-               rom(cfg.c_addr_bits, c.c_table_stored_bits, ct.entries.size());
-  tab += t.cmpc_a1 * static_cast<double>(c.material_stored_bits);  // a few words: muxes
-  // The adders and comparators on the datapath (differences, sums,
-  // roundings and saturations), by width.
-  const int B = cfg.input_bits;
-  double adds = 0, cmps = 0;
-  adds += (cfg.mode == AngleMode::chord ? 3 * (B + 1) : 0) + 2 * S.qfull_w + S.q_w;
-  cmps += S.q_w + S.qfull_w;
-  adds += (S.r_w + 1) + (S.r_w + 2) + S.t_w;
-  cmps += S.t_w;
-  adds += S.w_w, cmps += S.wr_w;
-  adds += (S.ce_w + 1) + 2 * (S.ce_w + 2), cmps += S.ce_w + 2;
-  adds += (cfg.k_max - 1) * S.c_w + S.y_w;
-  cmps += (cfg.k_max - 1) * S.c_w;  // the power stages' select
-  if (cfg.normalise) adds += S.out_w, cmps += S.out_w;
-  const double add_area = t.add_a1 * adds + t.cmpc_a1 * cmps;
-  const double regs = t.flop_area * static_cast<double>(c.register_bits);
-  e.multiplier_area_um2 = mul * t.area_scale;
-  e.table_area_um2 = tab * t.area_scale;
-  e.adder_area_um2 = add_area * t.area_scale;
-  e.register_area_um2 = regs * t.area_scale;
-  e.latency_cycles = c.latency_cycles;
-  // The blocks' fits sum above what a whole unit maps to (shared terms,
-  // constants folded across blocks): the combinational part scaled by the
-  // ratio fitted to the measured units (narrow 0.83, default 0.96).
-  const double comb = t.comb_area_factor;
-  e.multiplier_area_um2 *= comb, e.table_area_um2 *= comb, e.adder_area_um2 *= comb;
-  return ((mul + tab + add_area) * comb + regs) * t.area_scale;
+  e.latency_cycles = unit_cost(cfg, materials).latency_cycles;
+  return total;
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "area_model.hpp"
 #include "cost_model.hpp"
 #include "unit_config.hpp"
 
@@ -51,7 +52,9 @@ struct TargetModel {
   double cmpc_a1;           // per bit
   double rom_a0, rom_ae, rom_ad;  // a0 (2^A)^ae D^ad per read
   double flop_area;         // a register bit: the flip-flop and its load-enable mux
-  double comb_area_factor;  // a whole unit's combinational area against the sum of its blocks' fits
+  // Each kind's measured area against its blocks' fits (area_model.hpp),
+  // fitted to the stages of the named configurations and example plans.
+  double area_factor[kAreaKinds] = {1, 1, 1, 1, 1, 1, 1, 1};
 };
 
 // The targets with a model; std::invalid_argument naming the allowed ones.
@@ -67,6 +70,7 @@ struct StageTiming {
   double delay_ns = 0;   // its worst piece
   std::vector<PieceTiming> pieces;
   double area_um2 = 0;
+  StageArea area;        // its area by kind (area_model.hpp)
 };
 
 struct TimingEstimate {
@@ -78,7 +82,8 @@ struct TimingEstimate {
   std::string critical;        // "angle" (a stage) or "ready chain"
   double fmax_mhz = 0;
   double area_um2 = 0;         // the whole unit
-  // Area by kind, for the cross-check against synthesis.
+  // Area by kind, for the cross-check against synthesis (multipliers: the
+  // tables' interpolations included; adders: the comparisons included).
   double multiplier_area_um2 = 0, table_area_um2 = 0, register_area_um2 = 0, adder_area_um2 = 0;
   int latency_cycles = 0;
 };

@@ -123,6 +123,16 @@ nlohmann::ordered_json timing_json(const TimingEstimate& e) {
   for (const auto& s : e.stages) {
     nlohmann::ordered_json st{{"name", s.name}, {"delay_ns", s.delay_ns}};
     for (const auto& p : s.pieces) st["pieces"].push_back({{"from", p.from}, {"to", p.to}, {"delay_ns", p.delay_ns}});
+    // The stage's area by kind, and the block fits' sums before each kind's
+    // factor (what sim/synth/calibration/fit_units.py fits the factors to).
+    st["area_um2"] = s.area_um2;
+    st["register_bits"] = s.area.register_bits;
+    st["area_by_kind_um2"] = nlohmann::ordered_json::object();
+    st["area_blocks_um2"] = nlohmann::ordered_json::object();
+    for (int k = 0; k < kAreaKinds; ++k) {
+      st["area_by_kind_um2"][name(static_cast<AreaKind>(k))] = s.area.area[k];
+      st["area_blocks_um2"][name(static_cast<AreaKind>(k))] = s.area.block[k];
+    }
     j["stages"].push_back(st);
   }
   return j;

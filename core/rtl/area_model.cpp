@@ -1,0 +1,123 @@
+#include "area_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cost_model.hpp"
+#include "datapath_shape.hpp"
+#include "tables.hpp"
+#include "timing_model.hpp"
+
+namespace lobefx {
+
+const char* name(AreaKind k) {
+  static const char* const n[kAreaKinds] = {"mul", "cmul", "smul", "interp", "table", "adder", "compare", "reg"};
+  return n[static_cast<int>(k)];
+}
+
+namespace {
+
+PipeStage stage_of(Mul m) {
+  switch (m) {
+    case Mul::q_square:
+    case Mul::q_per_pixel: return PipeStage::q;
+    case Mul::angle_interp:
+    case Mul::angle_product: return PipeStage::angle;
+    case Mul::scale: return PipeStage::scale;
+    case Mul::cos_interp: return PipeStage::cos;
+    case Mul::power: return PipeStage::power;
+    case Mul::norm: return PipeStage::norm;
+  }
+  return PipeStage::q;
+}
+
+AreaKind kind_of(Mul m) {
+  switch (m) {
+    case Mul::q_square: return AreaKind::smul;
+    case Mul::angle_interp:
+    case Mul::cos_interp: return AreaKind::interp;
+    case Mul::angle_product:
+    case Mul::power: return AreaKind::mul;
+    case Mul::q_per_pixel:
+    case Mul::scale:
+    case Mul::norm: return AreaKind::cmul;
+  }
+  return AreaKind::mul;
+}
+
+}  // namespace
+
+std::vector<StageArea> stage_areas(const UnitConfig& cfg, std::size_t materials, const TargetModel& t) {
+  const UnitCost c = unit_cost(cfg, materials);
+  const DatapathShape S = shape(cfg);
+  std::vector<StageArea> out;
+  for (int i = 0; i < kPipeStages; ++i) {
+    const auto st = static_cast<PipeStage>(i);
+    if (st == PipeStage::norm && !cfg.normalise) continue;
+    out.push_back(StageArea{});
+    out.back().stage = st;
+  }
+  auto at = [&](PipeStage st) -> StageArea& {
+    for (auto& s : out)
+      if (s.stage == st) return s;
+    return out.back();  // norm without normalise: not reached (nothing is put there)
+  };
+  auto put = [&](PipeStage st, AreaKind k, double um2) { at(st).block[static_cast<int>(k)] += um2; };
+
+  // Multipliers: one entry per slice when the pipeline cuts one; their sum
+  // adds no area the flow can see (pipelined default on osu018: the
+  // combinational area 2.36 mm2 against 2.43 unpipelined).
+  for (const auto& m : c.multipliers) {
+    const double a = m.synth_a_bits, b = m.synth_b_bits;
+    const double x = m.signed_mul ? t.smul_a2 * a * b + t.smul_a1 * (a + b) : t.mul_a2 * a * b + t.mul_a1 * (a + b);
+    put(stage_of(m.mul), kind_of(m.mul), std::max(x, 0.0));
+  }
+  // Tables: two reads (T[i], T[i + 1]) of the stored (varying) columns.
+  auto rom = [&](int a, long long stored, std::size_t entries) {
+    const double d = entries ? static_cast<double>(stored) / static_cast<double>(entries) : 0;
+    return d <= 0 ? 0.0 : 2 * t.rom_a0 * std::pow(std::ldexp(1.0, a), t.rom_ae) * std::pow(d, t.rom_ad);
+  };
+  const Table r = make_r_table(cfg), ct = make_c_table(cfg);
+  put(PipeStage::angle, AreaKind::table, rom(cfg.r_addr_bits, c.r_table_stored_bits, r.entries.size()));
+  put(PipeStage::cos, AreaKind::table, rom(cfg.c_addr_bits, c.c_table_stored_bits, ct.entries.size()));
+  // The material table: a few words, muxes.
+  put(PipeStage::q, AreaKind::table, t.cmpc_a1 * static_cast<double>(c.material_stored_bits));
+  // Adders and comparisons with a constant on the datapath, by width.
+  const int B = cfg.input_bits;
+  auto add = [&](PipeStage st, AreaKind k, double bits) { put(st, k, t.add_a1 * bits); };
+  auto cmp = [&](PipeStage st, double bits) { put(st, AreaKind::compare, t.cmpc_a1 * bits); };
+  add(PipeStage::q, AreaKind::adder, (cfg.mode == AngleMode::chord ? 3 * (B + 1) : 0) + 2 * S.qfull_w + S.q_w);
+  cmp(PipeStage::q, S.q_w + S.qfull_w);
+  add(PipeStage::angle, AreaKind::interp, (S.r_w + 1) + (S.r_w + 2));  // the difference, the rounded sum
+  add(PipeStage::angle, AreaKind::adder, S.t_w);
+  cmp(PipeStage::angle, S.t_w);
+  add(PipeStage::scale, AreaKind::adder, S.w_w);
+  cmp(PipeStage::scale, S.wr_w);
+  add(PipeStage::cos, AreaKind::interp, (S.ce_w + 1) + (S.ce_w + 2));
+  add(PipeStage::cos, AreaKind::adder, S.ce_w + 2);
+  cmp(PipeStage::cos, S.ce_w + 2);
+  add(PipeStage::power, AreaKind::adder, (cfg.k_max - 1) * S.c_w);
+  cmp(PipeStage::power, (cfg.k_max - 1) * S.c_w);  // the power stages' select
+  // y = rnd(p, ys) is formed in the normalise stage (the output without it).
+  add(cfg.normalise ? PipeStage::norm : PipeStage::power, AreaKind::adder, S.y_w);
+  if (cfg.normalise) {
+    add(PipeStage::norm, AreaKind::adder, S.out_w);
+    cmp(PipeStage::norm, S.out_w);
+  }
+  // Registers: each group sits in its stage's module.
+  for (const auto& g : c.registers) {
+    if (g.stage == PipeStage::norm && !cfg.normalise) continue;
+    at(g.stage).register_bits += g.flops();
+    put(g.stage, AreaKind::reg, t.flop_area * static_cast<double>(g.flops()));
+  }
+  for (auto& s : out) {
+    s.total = 0;
+    for (int k = 0; k < kAreaKinds; ++k) {
+      s.area[k] = s.block[k] * t.area_factor[k] * t.area_scale;
+      s.total += s.area[k];
+    }
+  }
+  return out;
+}
+
+}  // namespace lobefx
