@@ -1,15 +1,29 @@
-// The delay and area model of a target (timing_model.hpp) and the pipeline
-// planner: at the natural depth nothing is cut, a plan meets its clock in
-// the model with the arithmetic unchanged, and the latency grows by exactly
-// the registers the plan takes.
+// The delay and area model of a target (timing_model.hpp, area_model.hpp)
+// and the pipeline planner: at the natural depth nothing is cut, a plan
+// meets its clock in the model with the arithmetic unchanged, the latency
+// grows by exactly the registers the plan takes; and against the flow
+// (Yosys, OpenSTA on osu018) the model's area is within 10 % and its fmax
+// within 15 %, at the natural depth and pipelined, for narrow and minimal
+// here and for every named configuration and example plan in the slow
+// sweep.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "asic_flow.hpp"
+#include "cli/unit_rtl.hpp"
 #include "datapath_shape.hpp"
+#include "example_scenes.hpp"
 #include "named_configs.hpp"
 #include "timing_model.hpp"
 
 namespace lobefx {
 namespace {
+
+namespace fs = std::filesystem;
 
 const TargetModel& osu018() { return target_model("asic-osu018"); }
 
@@ -91,6 +105,87 @@ TEST(TimingModel, UnknownTargetListsTheModels) {
   const UnitConfig c = rtl_config("narrow");
   EXPECT_THROW(plan_pipeline(c, 4, osu018(), 0), std::invalid_argument);
 }
+
+TEST(AreaModel, TheStagesSumToTheUnitAndTheKinds) {
+  for (const auto& n : rtl_config_names()) {
+    const UnitConfig c = rtl_config(n);
+    const TimingEstimate e = estimate_timing(c, c.materials.size(), osu018());
+    double stages = 0;
+    long long bits = 0;
+    for (const auto& s : e.stages) {
+      EXPECT_GT(s.area_um2, 0) << n << " " << s.name;
+      EXPECT_EQ(stage_info(s.area.stage).name, s.name) << n;
+      stages += s.area_um2;
+      bits += s.area.register_bits;
+    }
+    EXPECT_NEAR(stages, e.area_um2, 1e-6 * e.area_um2) << n;
+    EXPECT_NEAR(e.multiplier_area_um2 + e.table_area_um2 + e.adder_area_um2 + e.register_area_um2, e.area_um2,
+                1e-6 * e.area_um2)
+        << n;
+    EXPECT_EQ(bits, unit_cost(c, c.materials.size()).register_bits) << n;
+  }
+}
+
+// One unit through the flow: the model's area within 10 % of Yosys's, its
+// fmax within 15 % of STA's, and its flip-flops within 1 % of the netlist's.
+struct FlowCase {
+  std::string name, scene, config;
+  double clock_mhz = 0;  // 0: the natural depth
+};
+void PrintTo(const FlowCase& c, std::ostream* os) { *os << c.name; }
+
+void expect_model_near_flow(const FlowCase& c) {
+  const cli::ChosenUnit u = cli::choose_unit(c.scene, c.config, {c.clock_mhz, "asic-osu018"});
+  const fs::path dir = fs::temp_directory_path() / ("lobefx_test_timing_" + c.name);
+  fs::remove_all(dir);
+  cli::write_rtl_dir(u, dir.string());
+  const synth::AsicReport r = synth::synthesise_asic(dir.string(), (dir / "synth").string(), "asic-osu018");
+  const TimingEstimate& e = u.timing;
+  ASSERT_EQ(e.target, "asic-osu018");
+  const double area = (e.area_um2 - r.area_um2) / r.area_um2, fmax = (e.fmax_mhz - r.fmax_mhz) / r.fmax_mhz;
+  EXPECT_LE(std::abs(area), 0.10) << c.name << ": model " << e.area_um2 << " um2, flow " << r.area_um2;
+  EXPECT_LE(std::abs(fmax), 0.15) << c.name << ": model " << e.fmax_mhz << " MHz, flow " << r.fmax_mhz;
+  long long bits = 0;
+  for (const auto& s : e.stages) bits += s.area.register_bits;
+  EXPECT_LE(std::abs(static_cast<double>(bits - r.registers)), 0.01 * static_cast<double>(r.registers))
+      << c.name << ": model " << bits << " flip-flops, flow " << r.registers;
+  std::printf("%-28s area %+6.1f %% (model %.0f, flow %.0f um2)  fmax %+6.1f %% (model %.1f, flow %.1f MHz)  "
+              "flip-flops %lld / %lld\n",
+              c.name.c_str(), 100 * area, e.area_um2, r.area_um2, 100 * fmax, e.fmax_mhz, r.fmax_mhz, bits,
+              r.registers);
+}
+
+class ModelAgainstFlow : public ::testing::TestWithParam<FlowCase> {};
+TEST_P(ModelAgainstFlow, AreaWithin10FmaxWithin15Percent) { expect_model_near_flow(GetParam()); }
+
+std::vector<FlowCase> with_clocks(const std::string& name, const std::string& scene, const std::string& config) {
+  std::vector<FlowCase> v = {{name + "_natural", scene, config, 0}};
+  for (double f : {150.0, 200.0}) v.push_back({name + "_" + std::to_string(static_cast<int>(f)) + "MHz", scene, config, f});
+  return v;
+}
+
+std::vector<FlowCase> small_units() {
+  std::vector<FlowCase> v = with_clocks("narrow", "", "narrow");
+  for (const auto& c : with_clocks("minimal", "", "minimal")) v.push_back(c);
+  return v;
+}
+
+// Every named configuration and example plan (the built-in scene's too)
+// but the two above: the default unit's mapping alone takes minutes.
+std::vector<FlowCase> every_unit() {
+  std::vector<FlowCase> v;
+  for (const auto& n : rtl_config_names())
+    if (n != "narrow" && n != "minimal")
+      for (const auto& c : with_clocks("config_" + n, "", n)) v.push_back(c);
+  for (const auto& c : with_clocks("builtin_scene", "", "")) v.push_back(c);
+  for (const auto& p : testing_files::example_scene_files())
+    for (const auto& c : with_clocks(testing_files::scene_test_name(p), p.string(), "")) v.push_back(c);
+  return v;
+}
+
+std::string case_name(const ::testing::TestParamInfo<FlowCase>& i) { return i.param.name; }
+INSTANTIATE_TEST_SUITE_P(Small, ModelAgainstFlow, ::testing::ValuesIn(small_units()), case_name);
+INSTANTIATE_TEST_SUITE_P(EveryUnit, ModelAgainstFlow, ::testing::ValuesIn(every_unit()), case_name);
 
 }  // namespace
 }  // namespace lobefx
