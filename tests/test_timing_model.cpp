@@ -122,7 +122,8 @@ TEST(AreaModel, TheStagesSumToTheUnitAndTheKinds) {
     EXPECT_NEAR(e.multiplier_area_um2 + e.table_area_um2 + e.adder_area_um2 + e.register_area_um2, e.area_um2,
                 1e-6 * e.area_um2)
         << n;
-    EXPECT_EQ(bits, unit_cost(c, c.materials.size()).register_bits) << n;
+    // The per-stage mapping keeps at least the bits the cost model counts (a flat one's).
+    EXPECT_GE(bits, unit_cost(c, c.materials.size()).register_bits) << n;
   }
 }
 

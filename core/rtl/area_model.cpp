@@ -67,19 +67,35 @@ std::vector<StageArea> stage_areas(const UnitConfig& cfg, std::size_t materials,
   // Multipliers: one entry per slice when the pipeline cuts one; their sum
   // adds no area the flow can see (pipelined default on osu018: the
   // combinational area 2.36 mm2 against 2.43 unpipelined).
-  for (const auto& m : c.multipliers) {
-    const double a = m.synth_a_bits, b = m.synth_b_bits;
-    const double x = m.signed_mul ? t.smul_a2 * a * b + t.smul_a1 * (a + b) : t.mul_a2 * a * b + t.mul_a1 * (a + b);
-    put(stage_of(m.mul), kind_of(m.mul), std::max(x, 0.0));
-  }
-  // Tables: two reads (T[i], T[i + 1]) of the stored (varying) columns.
+  // A table read with its interpolation is one calibrated block (romi: its
+  // multiplier by (r1 - r0) shrinks with the table, whose differences take
+  // few values): the R and C tables' interpolations are priced as that block
+  // less its two reads.
+  const Table r = make_r_table(cfg), ct = make_c_table(cfg);
   auto rom = [&](int a, long long stored, std::size_t entries) {
     const double d = entries ? static_cast<double>(stored) / static_cast<double>(entries) : 0;
     return d <= 0 ? 0.0 : 2 * t.rom_a0 * std::pow(std::ldexp(1.0, a), t.rom_ae) * std::pow(d, t.rom_ad);
   };
-  const Table r = make_r_table(cfg), ct = make_c_table(cfg);
-  put(PipeStage::angle, AreaKind::table, rom(cfg.r_addr_bits, c.r_table_stored_bits, r.entries.size()));
-  put(PipeStage::cos, AreaKind::table, rom(cfg.c_addr_bits, c.c_table_stored_bits, ct.entries.size()));
+  const double rom_r = rom(cfg.r_addr_bits, c.r_table_stored_bits, r.entries.size());
+  const double rom_c = rom(cfg.c_addr_bits, c.c_table_stored_bits, ct.entries.size());
+  auto romi = [&](int a, int d, int s) {
+    return t.romi_a0 * std::pow(std::ldexp(1.0, a), t.romi_aa) * std::pow(d, t.romi_ad) * std::pow(s, t.romi_as);
+  };
+  put(PipeStage::angle, AreaKind::interp, std::max(0.0, romi(cfg.r_addr_bits, S.r_w, S.rs) - rom_r));
+  put(PipeStage::cos, AreaKind::interp, std::max(0.0, romi(cfg.c_addr_bits, S.ce_w, S.cs) - rom_c));
+  for (const auto& m : c.multipliers) {
+    if (kind_of(m.mul) == AreaKind::interp) continue;  // in the romi block above
+    // A material constant operand reaches the stage through a port: the
+    // per-stage mapping cannot see which of its columns are 0 (nor the top
+    // bits of theta2 that are), so it multiplies the whole width.
+    const bool port = kind_of(m.mul) == AreaKind::cmul && m.mul != Mul::q_per_pixel;
+    const double a = port ? m.a_bits : m.synth_a_bits, b = port ? m.b_bits : m.synth_b_bits;
+    const double x = m.signed_mul ? t.smul_a2 * a * b + t.smul_a1 * (a + b) : t.mul_a2 * a * b + t.mul_a1 * (a + b);
+    put(stage_of(m.mul), kind_of(m.mul), std::max(x, 0.0));
+  }
+  // Tables: two reads (T[i], T[i + 1]) of the stored (varying) columns.
+  put(PipeStage::angle, AreaKind::table, rom_r);
+  put(PipeStage::cos, AreaKind::table, rom_c);
   // The material table: a few words, muxes.
   put(PipeStage::q, AreaKind::table, t.cmpc_a1 * static_cast<double>(c.material_stored_bits));
   // Adders and comparisons with a constant on the datapath, by width.
@@ -88,12 +104,10 @@ std::vector<StageArea> stage_areas(const UnitConfig& cfg, std::size_t materials,
   auto cmp = [&](PipeStage st, double bits) { put(st, AreaKind::compare, t.cmpc_a1 * bits); };
   add(PipeStage::q, AreaKind::adder, (cfg.mode == AngleMode::chord ? 3 * (B + 1) : 0) + 2 * S.qfull_w + S.q_w);
   cmp(PipeStage::q, S.q_w + S.qfull_w);
-  add(PipeStage::angle, AreaKind::interp, (S.r_w + 1) + (S.r_w + 2));  // the difference, the rounded sum
   add(PipeStage::angle, AreaKind::adder, S.t_w);
   cmp(PipeStage::angle, S.t_w);
   add(PipeStage::scale, AreaKind::adder, S.w_w);
   cmp(PipeStage::scale, S.wr_w);
-  add(PipeStage::cos, AreaKind::interp, (S.ce_w + 1) + (S.ce_w + 2));
   add(PipeStage::cos, AreaKind::adder, S.ce_w + 2);
   cmp(PipeStage::cos, S.ce_w + 2);
   add(PipeStage::power, AreaKind::adder, (cfg.k_max - 1) * S.c_w);
@@ -104,11 +118,22 @@ std::vector<StageArea> stage_areas(const UnitConfig& cfg, std::size_t materials,
     add(PipeStage::norm, AreaKind::adder, S.out_w);
     cmp(PipeStage::norm, S.out_w);
   }
-  // Registers: each group sits in its stage's module.
+  // Registers: each group sits in its stage's module. Past stage 1 the
+  // fields that travel with the value come in through the stage's ports:
+  // the per-stage mapping keeps every declared bit of them (it cannot see
+  // that a material's column is constant), all but the last power stage's
+  // c and k, which nothing reads. Stage 1 reads the material table itself:
+  // its constant columns go.
   for (const auto& g : c.registers) {
     if (g.stage == PipeStage::norm && !cfg.normalise) continue;
-    at(g.stage).register_bits += g.flops();
-    put(g.stage, AreaKind::reg, t.flop_area * static_cast<double>(g.flops()));
+    long long kept = g.flops();
+    if (g.stage != PipeStage::q) {
+      kept = g.flops_declared();
+      if (g.where == "power.out") kept -= static_cast<long long>(S.c_w + cfg.k_bits()) * (g.kind == Reg::skid ? 2 : 1);
+    }
+    at(g.stage).register_bits += kept;
+    at(g.stage).register_bits_declared += g.flops_declared();
+    put(g.stage, AreaKind::reg, t.flop_area * static_cast<double>(kept));
   }
   for (auto& s : out) {
     s.total = 0;

@@ -39,7 +39,8 @@ struct StageArea {
   double block[kAreaKinds] = {};  // the block fits' sum, um^2 (before the kind's factor)
   double area[kAreaKinds] = {};   // scaled by the kind's factor and the target's area scale
   double total = 0;               // sum of area
-  long long register_bits = 0;    // the cost model's flip-flops in this stage
+  long long register_bits = 0;    // the flip-flops the per-stage mapping keeps in this stage
+  long long register_bits_declared = 0;  // every flip-flop the RTL declares in it
 };
 
 // Every stage of the unit (normalise only when cfg.normalise), in pipeline order.

@@ -27,18 +27,20 @@ TargetModel osu018() {
   m.add_c0 = 0.166, m.add_c1 = 0.3659;
   m.cmpc_c0 = 0.1216, m.cmpc_c1 = 0.1664;
   m.rom_c0 = -0.1415, m.rom_ca = 0.1579, m.rom_cd = 0.1461;
-  m.romi_c0 = -1.401, m.romi_ca = 0.1832, m.romi_cd = 1.809;
+  m.romi_c0 = -1.044, m.romi_ca = 0.3729, m.romi_cd = 1.378;
   m.t_reg = 0.321;
   m.t_enable = 0.25;
   m.power_mux = 0.3;
   m.ctrl_c0 = 0.96, m.ctrl_c1 = 0.135;
   m.plan_margin = 0.05;
   m.sum_step = 0.57;
+  m.chain_product = 0.5;
   m.mul_a2 = 221.3, m.mul_a1 = -173.3;
   m.smul_a2 = 230.7, m.smul_a1 = -128.9;
   m.add_a1 = 205.2;
   m.cmpc_a1 = 49.74;
   m.rom_a0 = 14.03, m.rom_ae = 0.711, m.rom_ad = 1.187;
+  m.romi_a0 = 337.6, m.romi_aa = 0.227, m.romi_ad = 0.749, m.romi_as = 0.981;
   m.flop_area = 96 + 69;  // DFFPOSX1 and its load-enable mux
   for (double& f : m.area_factor) f = 0.88;
   m.area_factor[static_cast<int>(AreaKind::reg)] = 1;
@@ -187,6 +189,14 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     for (auto& g : c.segs)
       if (g.table) g.ns *= k;
   }
+  // q * r after the R table's read in the same piece starts before the read
+  // ends (the partial products of q's bits and r's early bits): only a part
+  // of its delay adds (fitted to the stages' STA at the natural depth).
+  for (auto& c : out)
+    for (std::size_t i = 1; i < c.segs.size(); ++i)
+      if (c.segs[i].mul == static_cast<int>(Mul::angle_product) && c.segs[i - 1].cut >= 0 &&
+          !taken(static_cast<Cut>(c.segs[i - 1].cut)))
+        c.segs[i].ns *= t.chain_product;
   for (auto& c : out)
     for (auto& g : c.segs) g.ns *= t.delay_scale;
   return out;

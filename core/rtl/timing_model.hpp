@@ -43,6 +43,7 @@ struct TargetModel {
   double power_mux;         // a power stage's "k >= j ? product : p" select
   double ctrl_c0, ctrl_c1;  // the ready chain: c0 + c1 * registers in it
   double sum_step;          // a partial product past the second in their sum
+  double chain_product = 1; // the part of q * r's delay that adds after the R table's read in one piece
   double plan_margin;
   bool slices = true;       // false: multipliers stay whole (the iCE40's SB_MAC16: a slice is one more DSP)       // the planner cuts to the period less this fraction (the model's error)
   // Area fits (combinational, um^2).
@@ -51,6 +52,7 @@ struct TargetModel {
   double add_a1;            // per bit
   double cmpc_a1;           // per bit
   double rom_a0, rom_ae, rom_ad;  // a0 (2^A)^ae D^ad per read
+  double romi_a0, romi_aa, romi_ad, romi_as;  // a table read with interpolation: a0 (2^A)^aa D^ad S^as
   double flop_area;         // a register bit: the flip-flop and its load-enable mux
   // Each kind's measured area against its blocks' fits (area_model.hpp),
   // fitted to the stages of the named configurations and example plans.

@@ -127,6 +127,7 @@ nlohmann::ordered_json timing_json(const TimingEstimate& e) {
     // factor (what sim/synth/calibration/fit_units.py fits the factors to).
     st["area_um2"] = s.area_um2;
     st["register_bits"] = s.area.register_bits;
+    st["register_bits_declared"] = s.area.register_bits_declared;
     st["area_by_kind_um2"] = nlohmann::ordered_json::object();
     st["area_blocks_um2"] = nlohmann::ordered_json::object();
     for (int k = 0; k < kAreaKinds; ++k) {

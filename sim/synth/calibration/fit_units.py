@@ -4,11 +4,12 @@
 every named configuration and example plan (units.sh), and the model
 against the flow for every unit.
 
-The model's block areas for each measured unit come from `LOBEFX plan ...
+The model's block areas for each measured plan come from `LOBEFX plan ...
 --target asic-osu018 --json` at the same clock (timing.stages[].area_blocks_um2:
-the block fits' sums by kind, before the factors); a unit whose plan's
-pipeline is not the one measured is left out of the fit and named (measure
-it again with units.sh).
+the block fits' sums by kind, before the factors); a plan whose pipeline is
+not the one measured is left out of the fit and named (measure it again with
+units.sh). plan takes no named configuration: for those, the model's
+estimate in the flow's JSON (the lobefx that measured it).
 
 The fit: every stage's measured area = sum over kinds of factor * block
 area, least squares on the relative error (rows weighted 1 / area). Held
@@ -18,9 +19,13 @@ fitted without any of the HELD units (--held a,b,...; default the plans
 glossmap-mixed, mixed, tuned)."""
 import glob, json, math, os, subprocess, sys
 
+CONFIGS = ("default", "narrow", "minimal")
 KINDS = ["mul", "cmul", "smul", "interp", "table", "adder", "compare", "reg"]
-# Kinds fitted together (too few stages tell them apart): one factor each group.
-GROUPS = [("mul",), ("cmul",), ("smul",), ("interp", "table"), ("adder", "compare"), ("reg",)]
+# Kinds fitted (one factor each group); the others keep FIXED factors: a
+# register bit is the calibrated flip-flop and enable mux, and the adders and
+# comparisons are too small a part of any stage for the fit to tell apart.
+GROUPS = [("mul",), ("cmul",), ("smul",), ("interp",), ("table",)]
+FIXED = {"adder": 1.0, "compare": 1.0, "reg": 1.0}
 
 args = sys.argv[1:]
 held = ["glossmap-mixed", "mixed", "tuned"]
@@ -34,10 +39,8 @@ files = sorted(args[1:] or glob.glob(os.path.join(here, "units", "*.json")))
 
 def plan_json(j):
     cmd = [lobefx, "plan"]
-    if j["scene"]:
+    if j["scene"] and j["scene"] != "<built-in>":
         cmd.append(j["scene"] if os.path.isabs(j["scene"]) else os.path.join(root, j["scene"]))
-    elif j["unit"] != "built-in scene":
-        cmd += ["--config", j["unit"]]
     if j["pipeline"]:
         cmd += ["--clock-mhz", str(j["pipeline"]["clock_mhz"])]
     cmd += ["--target", "asic-osu018", "--json"]
@@ -54,11 +57,18 @@ for f in files:
     j = json.load(open(f))
     base = os.path.basename(f)[:-5]
     name, depth = base.rsplit("_", 1)
-    p = plan_json(j)
-    if not same_pipeline(p["pipeline"], j["pipeline"]):
-        print(f"# {base}: the plan's pipeline is not the one measured: left out (run units.sh again)")
-        continue
-    t = p["timing"]
+    if j["scene"] is None and j["unit"] in CONFIGS:
+        # plan takes no named configuration: the model's estimate the flow's JSON holds
+        t = j["model"]
+        if "area_blocks_um2" not in t["stages"][0]:
+            print(f"# {base}: measured by a lobefx without the stages' block areas: left out (run units.sh again)")
+            continue
+    else:
+        p = plan_json(j)
+        if not same_pipeline(p["pipeline"], j["pipeline"]):
+            print(f"# {base}: the plan's pipeline is not the one measured: left out (run units.sh again)")
+            continue
+        t = p["timing"]
     stages = []
     for s in j["stages"]:
         m = [e for e in t["stages"] if "u_" + e["name"] == s["name"]]
@@ -89,16 +99,26 @@ def grouped(blocks):
     return [sum(blocks[KINDS.index(k)] for k in g) for g in GROUPS]
 
 
+def fixed(blocks):
+    return sum(f * blocks[KINDS.index(k)] for k, f in FIXED.items())
+
+
 def fit(us):
     X, y = [], []
     for u in us:
         for s in u["stages"]:
-            X.append([v / s["area"] for v in grouped(s["blocks"])]); y.append(1.0)
+            # Rows weighted by the unit's area over the stage's: each unit's total counts alike.
+            w = 1.0 / u["area"]
+            X.append([v * w for v in grouped(s["blocks"])]); y.append((s["area"] - fixed(s["blocks"])) * w)
     return lstsq(X, y)
 
 
+def stage_pred(s, c):
+    return sum(ci * v for ci, v in zip(c, grouped(s["blocks"]))) + fixed(s["blocks"])
+
+
 def predict(u, c):
-    return sum(sum(ci * v for ci, v in zip(c, grouped(s["blocks"]))) for s in u["stages"])
+    return sum(stage_pred(s, c) for s in u["stages"])
 
 
 c_all = fit(units)
@@ -109,6 +129,8 @@ c_held = fit([u for u in units if u["name"] not in held])
 print("# factors (area_model.hpp kinds; measured stage area = sum factor * block fits), all units:")
 for g, ci in zip(GROUPS, c_all):
     print(f"  {'+'.join(g):16s} {ci:.4f}")
+for k, v in FIXED.items():
+    print(f"  {k:16s} {v:.4f} (fixed)")
 print(f"# fitted without {', '.join(held)}: " + ", ".join(f"{'+'.join(g)} {ci:.3f}" for g, ci in zip(GROUPS, c_held)))
 print(f"# {len(units)} measured units ({sum(len(u['stages']) for u in units)} stages)")
 print("# per unit: measured area; the model today (the JSON's plan, the factors in the code); the fit on all units"
@@ -131,7 +153,7 @@ print("# worst |error|: " + ", ".join(f"{k} {v:.1f}%" for k, v in worst.items())
 print("# per stage, kind by kind (block fits' sums, um^2) and the measured area, for the kinds the model gets wrong:")
 for u in units:
     for s in u["stages"]:
-        pred = sum(ci * v for ci, v in zip(c_all, grouped(s["blocks"])))
+        pred = stage_pred(s, c_all)
         print(f"  {u['name']:14s} {u['depth']:>7s} {s['name']:8s} flow {s['area']:9.0f} fit {100*(pred-s['area'])/s['area']:+6.1f}%  "
               f"regs {s['regs']:4d}/{s['model_regs']:4d}  delay {s['delay'] or 0:6.3f}/{s['model_delay']:6.3f}  "
               + " ".join(f"{k}={v:.0f}" for k, v in zip(KINDS, s["blocks"]) if v))
