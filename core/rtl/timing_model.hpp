@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "area_model.hpp"
 #include "cost_model.hpp"
 #include "unit_config.hpp"
 
@@ -42,6 +43,7 @@ struct TargetModel {
   double power_mux;         // a power stage's "k >= j ? product : p" select
   double ctrl_c0, ctrl_c1;  // the ready chain: c0 + c1 * registers in it
   double sum_step;          // a partial product past the second in their sum
+  double chain_product = 1; // the part of q * r's delay that adds after the R table's read in one piece
   double plan_margin;
   bool slices = true;       // false: multipliers stay whole (the iCE40's SB_MAC16: a slice is one more DSP)       // the planner cuts to the period less this fraction (the model's error)
   // Area fits (combinational, um^2).
@@ -50,8 +52,11 @@ struct TargetModel {
   double add_a1;            // per bit
   double cmpc_a1;           // per bit
   double rom_a0, rom_ae, rom_ad;  // a0 (2^A)^ae D^ad per read
+  double romi_a0, romi_aa, romi_ad, romi_as;  // a table read with interpolation: a0 (2^A)^aa D^ad S^as
   double flop_area;         // a register bit: the flip-flop and its load-enable mux
-  double comb_area_factor;  // a whole unit's combinational area against the sum of its blocks' fits
+  // Each kind's measured area against its blocks' fits (area_model.hpp),
+  // fitted to the stages of the named configurations and example plans.
+  double area_factor[kAreaKinds] = {1, 1, 1, 1, 1, 1, 1, 1};
 };
 
 // The targets with a model; std::invalid_argument naming the allowed ones.
@@ -67,6 +72,7 @@ struct StageTiming {
   double delay_ns = 0;   // its worst piece
   std::vector<PieceTiming> pieces;
   double area_um2 = 0;
+  StageArea area;        // its area by kind (area_model.hpp)
 };
 
 struct TimingEstimate {
@@ -78,7 +84,8 @@ struct TimingEstimate {
   std::string critical;        // "angle" (a stage) or "ready chain"
   double fmax_mhz = 0;
   double area_um2 = 0;         // the whole unit
-  // Area by kind, for the cross-check against synthesis.
+  // Area by kind, for the cross-check against synthesis (multipliers: the
+  // tables' interpolations included; adders: the comparisons included).
   double multiplier_area_um2 = 0, table_area_um2 = 0, register_area_um2 = 0, adder_area_um2 = 0;
   int latency_cycles = 0;
 };
