@@ -1,7 +1,9 @@
 lobefx_round.sv
 lobefx_pipe.sv
 lobefx_mul_pp.sv
+lobefx_mul_group.sv
 lobefx_mul_sum.sv
+lobefx_mul_tail.sv
 lobefx_stage_q.sv
 lobefx_stage_angle.sv
 lobefx_stage_scale.sv

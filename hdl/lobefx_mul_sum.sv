@@ -1,4 +1,5 @@
-// p = a * b from the partial products of lobefx_mul_pp (the same parameters):
+// p = a * b from the partial products of lobefx_mul_pp (the same parameters)
+// or the group sums of lobefx_mul_group (NB its NG, CB its GS * CB):
 // p = sum of pp_j << (j * CB), each pp_j sign-extended when signed, in
 // WA + WB bits (two's complement when SA or SB), exact.
 module lobefx_mul_sum #(
@@ -7,7 +8,7 @@ module lobefx_mul_sum #(
     parameter bit SA = 1'b0,
     parameter bit SB = 1'b0,
     parameter int NB = 1,
-    localparam int CB = (WB + NB - 1) / NB,
+    parameter int CB = (WB + NB - 1) / NB,  // lobefx_mul_group's sums: GS * its CB
     localparam int PPW = WA + CB
 ) (
     /* verilator lint_off UNUSEDSIGNAL */

@@ -3,8 +3,9 @@
 // RS low bits f_r; the exact product q * r is rounded to uT_W.TF and
 // saturated. One register stage, and the cuts CUT_A_* the pipeline planner
 // chose (lobefx_pipe): after the table reads, after r1 - r0, after the
-// interpolation's partial products, after r, after the partial products of
-// q * r, after q * r (before its rounding); t_le0 and the material fields
+// interpolation's partial products and their sums in groups, after r, after
+// the partial products of q * r and their sums in groups (lobefx_mul_tail),
+// after q * r (before its rounding); t_le0 and the material fields
 // pass through.
 module lobefx_stage_angle (
     input  logic                              clk,
@@ -92,9 +93,14 @@ module lobefx_stage_angle (
   lobefx_pipe #(.W(SB_W + QB + R_W + IPP_W), .MODE(lobefx_cfg_pkg::CUT_A_IPP)) u_cut_ipp (
       clk, rst, v2, rd2, {sb2, q2, r0_2, ipp2}, v3, rd3, {sb3, q3, r0_3, ipp3});
 
+  logic v3s, rd3s;
+  logic [SB_W-1:0] sb3s;
+  logic [QB-1:0] q3s;
+  logic [R_W-1:0] r0_3s;
   logic [DW-1:0] dprod;
-  lobefx_mul_sum #(.WA(R_W + 1), .WB(RS), .SA(1'b1), .SB(1'b0), .NB(NBI)) u_isum (
-      .pp(ipp3), .p(dprod));
+  lobefx_mul_tail #(.WA(R_W + 1), .WB(RS), .SA(1'b1), .SB(1'b0), .NB(NBI), .NG(lobefx_cfg_pkg::NG_AI),
+                    .W(SB_W + QB + R_W), .MODE(lobefx_cfg_pkg::CUT_A_ISUM)) u_isum (
+      clk, rst, v3, rd3, {sb3, q3, r0_3}, ipp3, v3s, rd3s, {sb3s, q3s, r0_3s}, dprod);
   logic [DW-RS:0] dr_rnd;  // s(R_W+2): rnd((r1 - r0) * f_r, RS)
   lobefx_round #(
       .WI(DW),
@@ -108,7 +114,7 @@ module lobefx_stage_angle (
   /* verilator lint_off UNUSEDSIGNAL */
   logic [R_W+1:0] r_sum;  // between r0 and r1: the top bit is always 0
   /* verilator lint_on UNUSEDSIGNAL */
-  assign r_sum = {2'b00, r0_3} + dr_rnd;
+  assign r_sum = {2'b00, r0_3s} + dr_rnd;
   logic [R_W-1:0] r3;
   assign r3 = r_sum[R_W-1:0];
 
@@ -117,7 +123,7 @@ module lobefx_stage_angle (
   logic [QB-1:0] q4;
   logic [R_W-1:0] r4;
   lobefx_pipe #(.W(SB_W + QB + R_W), .MODE(lobefx_cfg_pkg::CUT_A_R)) u_cut_r (
-      clk, rst, v3, rd3, {sb3, q3, r3}, v4, rd4, {sb4, q4, r4});
+      clk, rst, v3s, rd3s, {sb3s, q3s, r3}, v4, rd4, {sb4, q4, r4});
 
   logic [TPP_W-1:0] tpp4;  // q * r in partial products
   lobefx_mul_pp #(.WA(QB), .WB(R_W), .SA(1'b0), .SB(1'b0), .NB(NBT)) u_tpp (
@@ -129,15 +135,18 @@ module lobefx_stage_angle (
   lobefx_pipe #(.W(SB_W + TPP_W), .MODE(lobefx_cfg_pkg::CUT_A_PP)) u_cut_pp (
       clk, rst, v4, rd4, {sb4, tpp4}, v5, rd5, {sb5, tpp5});
 
+  logic v5s, rd5s;
+  logic [SB_W-1:0] sb5s;
   logic [PR_W-1:0] prod5;
-  lobefx_mul_sum #(.WA(QB), .WB(R_W), .SA(1'b0), .SB(1'b0), .NB(NBT)) u_tsum (
-      .pp(tpp5), .p(prod5));
+  lobefx_mul_tail #(.WA(QB), .WB(R_W), .SA(1'b0), .SB(1'b0), .NB(NBT), .NG(lobefx_cfg_pkg::NG_AT),
+                    .W(SB_W), .MODE(lobefx_cfg_pkg::CUT_A_SUM)) u_tsum (
+      clk, rst, v5, rd5, sb5, tpp5, v5s, rd5s, sb5s, prod5);
 
   logic v6, rd6;
   logic [SB_W-1:0] sb6;
   logic [PR_W-1:0] prod;
   lobefx_pipe #(.W(SB_W + PR_W), .MODE(lobefx_cfg_pkg::CUT_A_PROD)) u_cut_prod (
-      clk, rst, v5, rd5, {sb5, prod5}, v6, rd6, {sb6, prod});
+      clk, rst, v5s, rd5s, {sb5s, prod5}, v6, rd6, {sb6, prod});
 
   logic [TR_W-1:0] t_r;
   lobefx_round #(

@@ -80,9 +80,13 @@ module lobefx_stage_cos (
   lobefx_pipe #(.W(SB_W + CE_W + IPP_W), .MODE(lobefx_cfg_pkg::CUT_C_IPP)) u_cut_ipp (
       clk, rst, v2, rd2, {sb2, c0_2, ipp2}, v3, rd3, {sb3, c0_3, ipp3});
 
+  logic v3s, rd3s;
+  logic [SB_W-1:0] sb3s;
+  logic [CE_W-1:0] c0_3s;
   logic [DW-1:0] dprod;
-  lobefx_mul_sum #(.WA(CE_W + 1), .WB(CS), .SA(1'b1), .SB(1'b0), .NB(NBI)) u_isum (
-      .pp(ipp3), .p(dprod));
+  lobefx_mul_tail #(.WA(CE_W + 1), .WB(CS), .SA(1'b1), .SB(1'b0), .NB(NBI), .NG(lobefx_cfg_pkg::NG_CI),
+                    .W(SB_W + CE_W), .MODE(lobefx_cfg_pkg::CUT_C_ISUM)) u_isum (
+      clk, rst, v3, rd3, {sb3, c0_3}, ipp3, v3s, rd3s, {sb3s, c0_3s}, dprod);
   logic [DW-CS:0] dc_rnd;  // s(CE_W+2): rnd((c1 - c0) * f_c, CS)
   lobefx_round #(
       .WI(DW),
@@ -94,13 +98,13 @@ module lobefx_stage_cos (
       .r(dc_rnd)
   );
   logic signed [CE_W+1:0] c_i3;  // c0 + rnd(...): between c0 and c1
-  assign c_i3 = $signed({{2{c0_3[CE_W-1]}}, c0_3}) + $signed(dc_rnd);
+  assign c_i3 = $signed({{2{c0_3s[CE_W-1]}}, c0_3s}) + $signed(dc_rnd);
 
   logic v4, rd4;
   logic [SB_W-1:0] sb4;
   logic signed [CE_W+1:0] c_i;
   lobefx_pipe #(.W(SB_W + CE_W + 2), .MODE(lobefx_cfg_pkg::CUT_C_CI)) u_cut_ci (
-      clk, rst, v3, rd3, {sb3, c_i3}, v4, rd4, {sb4, c_i});
+      clk, rst, v3s, rd3s, {sb3s, c_i3}, v4, rd4, {sb4, c_i});
 
   localparam logic signed [CE_W+1:0] ONE = {{(CE_W + 1) {1'b0}}, 1'b1} << CF;
   logic [C_W-1:0] c_next;  // clamp(c_i, 0, 2^CF)

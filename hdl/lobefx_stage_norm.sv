@@ -1,7 +1,8 @@
 // Stage 6 (core/fixed/unit_model.hpp, normalise on): out = coef * y, the exact
 // product rounded to uOUT_W.OF and saturated. One register stage holding y
-// and out, and the cut CUT_N_PP (lobefx_pipe) after the partial products
-// when the pipeline planner chose it.
+// and out, and the cuts CUT_N_* (lobefx_pipe) the pipeline planner chose:
+// before the product (after y's rounding), after the partial products,
+// after their sums in groups (lobefx_mul_tail).
 module lobefx_stage_norm (
     input  logic                              clk,
     input  logic                              rst,
@@ -23,19 +24,30 @@ module lobefx_stage_norm (
   localparam int NBN = lobefx_cfg_pkg::NB_N;
   localparam int PP_W = NBN * (COEF_W + (Y_W + NBN - 1) / NBN);
 
+  // y is rounded from the power chain's last register: CUT_N_Y keeps that
+  // rounding out of the product's path.
+  logic vy, rdy;
+  logic [Y_W-1:0] y0;
+  logic [COEF_W-1:0] coef0;
+  lobefx_pipe #(.W(Y_W + COEF_W), .MODE(lobefx_cfg_pkg::CUT_N_Y)) u_cut_y (
+      clk, rst, in_valid, in_ready, {y_in, coef}, vy, rdy, {y0, coef0});
+
   logic [PP_W-1:0] pp0;  // coef * y in partial products
   lobefx_mul_pp #(.WA(COEF_W), .WB(Y_W), .SA(1'b0), .SB(1'b0), .NB(NBN)) u_pp (
-      .a(coef), .b(y_in), .pp(pp0));
+      .a(coef0), .b(y0), .pp(pp0));
 
   logic v1, rd1;
   logic [Y_W-1:0] y1;
   logic [PP_W-1:0] pp1;
   lobefx_pipe #(.W(Y_W + PP_W), .MODE(lobefx_cfg_pkg::CUT_N_PP)) u_cut_pp (
-      clk, rst, in_valid, in_ready, {y_in, pp0}, v1, rd1, {y1, pp1});
+      clk, rst, vy, rdy, {y0, pp0}, v1, rd1, {y1, pp1});
 
+  logic vs, rds;
+  logic [Y_W-1:0] ys;
   logic [P_W-1:0] prod;
-  lobefx_mul_sum #(.WA(COEF_W), .WB(Y_W), .SA(1'b0), .SB(1'b0), .NB(NBN)) u_sum (
-      .pp(pp1), .p(prod));
+  lobefx_mul_tail #(.WA(COEF_W), .WB(Y_W), .SA(1'b0), .SB(1'b0), .NB(NBN), .NG(lobefx_cfg_pkg::NG_N),
+                    .W(Y_W), .MODE(lobefx_cfg_pkg::CUT_N_SUM)) u_sum (
+      clk, rst, v1, rd1, y1, pp1, vs, rds, ys, prod);
   logic [OR_W-1:0] o_r;
   lobefx_round #(
       .WI(P_W),
@@ -50,5 +62,5 @@ module lobefx_stage_norm (
   assign out_next = (|o_r[OR_W-1:OUT_W]) ? '1 : o_r[OUT_W-1:0];
 
   lobefx_pipe #(.W(Y_W + OUT_W), .MODE(lobefx_cfg_pkg::OUT_N)) u_out (
-      clk, rst, v1, rd1, {y1, out_next}, out_valid, out_ready, {y, out});
+      clk, rst, vs, rds, {ys, out_next}, out_valid, out_ready, {y, out});
 endmodule

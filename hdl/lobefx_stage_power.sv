@@ -2,7 +2,7 @@
 // computes p_j, j = s + 2, = rnd(p_(j-1) * c, CF) when j <= k, else passes
 // p_(j-1) on (K_MAX = 1: one register stage that holds p_1 = c); with
 // CUT_P_PP each multiplier's partial products get a register of their own
-// (lobefx_pipe). The output y = rnd(p_K_MAX, YS), forced to 0 when
+// (lobefx_pipe), with CUT_P_SUM their sums in groups (lobefx_mul_tail). The output y = rnd(p_K_MAX, YS), forced to 0 when
 // t_le0 | cut, is formed from the last register (no logic from the inputs).
 module lobefx_stage_power (
     input  logic                              clk,
@@ -51,7 +51,7 @@ module lobefx_stage_power (
       logic [COEF_W:0] zc;  // {zero, coef}
       assign {c_in, k_s, zc, p_in} = sl[s*SL_W+:SL_W];
       logic [SL_W-1:0] next;
-      logic vm, rm;  // between the partial products and the rest
+      logic vn, rn;  // into the stage's register
       if (K_MAX >= 2) begin : g_mul
         localparam int J = s + 2;
         logic [PP_W-1:0] pp, pp_m;
@@ -60,11 +60,17 @@ module lobefx_stage_power (
         logic [C_W-1:0] p_m, c_m;
         logic [K_BITS-1:0] k_m;
         logic [COEF_W:0] zc_m;
+        logic vm, rm;  // between the partial products and their sums
         lobefx_pipe #(.W(SL_W + PP_W), .MODE(lobefx_cfg_pkg::CUT_P_PP)) u_cut_pp (
             clk, rst, v[s], rdy[s], {c_in, k_s, zc, p_in, pp}, vm, rm, {c_m, k_m, zc_m, p_m, pp_m});
+        logic [C_W-1:0] p_s, c_s;
+        logic [K_BITS-1:0] k_s2;
+        logic [COEF_W:0] zc_s;
+        logic vs, rs;
         logic [2*C_W-1:0] prod;
-        lobefx_mul_sum #(.WA(C_W), .WB(C_W), .SA(1'b0), .SB(1'b0), .NB(NBP)) u_sum (
-            .pp(pp_m), .p(prod));
+        lobefx_mul_tail #(.WA(C_W), .WB(C_W), .SA(1'b0), .SB(1'b0), .NB(NBP), .NG(lobefx_cfg_pkg::NG_P),
+                          .W(SL_W), .MODE(lobefx_cfg_pkg::CUT_P_SUM)) u_sum (
+            clk, rst, vm, rm, {c_m, k_m, zc_m, p_m}, pp_m, vs, rs, {c_s, k_s2, zc_s, p_s}, prod);
         /* verilator lint_off UNUSEDSIGNAL */
         logic [2*C_W-CF:0] pr;  // <= 2^CF: the top bits are 0
         /* verilator lint_on UNUSEDSIGNAL */
@@ -78,15 +84,17 @@ module lobefx_stage_power (
             .r(pr)
         );
         logic [C_W-1:0] p_next;
-        assign p_next = ({{(32 - K_BITS) {1'b0}}, k_m} >= J) ? pr[C_W-1:0] : p_m;
-        assign next = {c_m, k_m, zc_m, p_next};
+        assign p_next = ({{(32 - K_BITS) {1'b0}}, k_s2} >= J) ? pr[C_W-1:0] : p_s;
+        assign next = {c_s, k_s2, zc_s, p_next};
+        assign vn = vs;
+        assign rs = rn;
       end else begin : g_pass
-        assign vm = v[s];
-        assign rdy[s] = rm;
+        assign vn = v[s];
+        assign rdy[s] = rn;
         assign next = sl[s*SL_W+:SL_W];
       end
       lobefx_pipe #(.W(SL_W), .MODE(s == NST - 1 ? lobefx_cfg_pkg::OUT_P : 1)) u_reg (
-          clk, rst, vm, rm, next, v[s+1], rdy[s+1], sl[(s+1)*SL_W+:SL_W]);
+          clk, rst, vn, rn, next, v[s+1], rdy[s+1], sl[(s+1)*SL_W+:SL_W]);
     end
   endgenerate
 

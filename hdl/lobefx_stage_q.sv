@@ -5,7 +5,8 @@
 // with it; for a per-pixel material (PP units) s2 and coef are computed here
 // from the pixel's n. One register stage, and the cuts CUT_Q_* the
 // pipeline planner chose (lobefx_pipe): after the operands (N - H), after
-// the partial products, after the three products, after q_full.
+// the partial products, after their sums in groups, after the three
+// products, after q_full.
 module lobefx_stage_q (
     input  logic                                   clk,
     input  logic                                   rst,
@@ -150,26 +151,65 @@ module lobefx_stage_q (
   lobefx_pipe #(.W(PPT_W + SBT_W + PPX_W + PPQ_W), .MODE(lobefx_cfg_pkg::CUT_Q_PP)) u_cut_pp (
       clk, rst, v1, r1, {ppt1, sb1, ppx1, pp1}, v2, r2, {ppt2, sb2, ppx2, pp2});
 
-  // The products.
+  // The partial products' sums in groups (lobefx_mul_group), then the cut
+  // CUT_Q_SUM inside the adder trees.
+  localparam int NGQ = lobefx_cfg_pkg::NG_Q;
+  localparam int GSQ = (NBQ + NGQ - 1) / NGQ;
+  localparam int GPQ_W = 3 * NGQ * (OW + GSQ * ((OW + NBQ - 1) / NBQ));
+  localparam int NGN = lobefx_cfg_pkg::NG_PPN;
+  localparam int GSN = (NBN + NGN - 1) / NGN;
+  localparam int GPX_W = PP ? NGN * (S2S_W + GSN * CBN) + NGN * (CS_W + GSN * CBN) : 1;
+  logic [GPQ_W-1:0] gp2;
+  generate
+    for (i = 0; i < 3; i++) begin : g_g
+      lobefx_mul_group #(.WA(OW), .WB(OW), .SA(1'b1), .SB(1'b1), .NB(NBQ), .NG(NGQ)) u_grp (
+          .pp(pp2[i*(PPQ_W/3)+:PPQ_W/3]), .gp(gp2[i*(GPQ_W/3)+:GPQ_W/3]));
+    end
+  endgenerate
+  logic [GPX_W-1:0] gpx2;
+  generate
+    if (PP) begin : g_gpx
+      localparam int PPS_W = NBN * (S2S_W + CBN);
+      localparam int GPS_W = NGN * (S2S_W + GSN * CBN);
+      lobefx_mul_group #(.WA(S2S_W), .WB(N_W), .SA(1'b0), .SB(1'b0), .NB(NBN), .NG(NGN)) u_grp_s2 (
+          .pp(ppx2[0+:PPS_W]), .gp(gpx2[0+:GPS_W]));
+      lobefx_mul_group #(.WA(CS_W), .WB(N_W), .SA(1'b0), .SB(1'b0), .NB(NBN), .NG(NGN)) u_grp_co (
+          .pp(ppx2[PPS_W+:NBN*(CS_W+CBN)]), .gp(gpx2[GPS_W+:NGN*(CS_W+GSN*CBN)]));
+    end else begin : g_no_gpx
+      /* verilator lint_off UNUSEDSIGNAL */
+      wire unused_ppx = ^ppx2;
+      /* verilator lint_on UNUSEDSIGNAL */
+      assign gpx2 = 1'b0;
+    end
+  endgenerate
+
+  logic v2s, r2s;
+  logic [GPQ_W-1:0] gp2s;
+  logic [GPX_W-1:0] gpx2s;
+  logic [PPT_W-1:0] ppt2s;
+  logic [SBT_W-1:0] sb2s;
+  lobefx_pipe #(.W(PPT_W + SBT_W + GPX_W + GPQ_W), .MODE(lobefx_cfg_pkg::CUT_Q_SUM)) u_cut_sum (
+      clk, rst, v2, r2, {ppt2, sb2, gpx2, gp2}, v2s, r2s, {ppt2s, sb2s, gpx2s, gp2s});
+
+  // The products: the groups' sums.
   logic [3*M_W-1:0] m2;
   generate
     for (i = 0; i < 3; i++) begin : g_m
-      localparam int SLOT = PPQ_W / 3;
-      lobefx_mul_sum #(.WA(OW), .WB(OW), .SA(1'b1), .SB(1'b1), .NB(NBQ)) u_sum (
-          .pp(pp2[i*SLOT+:SLOT]), .p(m2[i*M_W+:M_W]));
+      lobefx_mul_sum #(.WA(OW), .WB(OW), .SA(1'b1), .SB(1'b1), .NB(NGQ), .CB(GSQ * ((OW + NBQ - 1) / NBQ))) u_sum (
+          .pp(gp2s[i*(GPQ_W/3)+:GPQ_W/3]), .p(m2[i*M_W+:M_W]));
     end
   endgenerate
   logic [PXP_W-1:0] pxp2;  // {n * coef_slope, n * s2_slope}
   generate
     if (PP) begin : g_pxp
-      localparam int PPS_W = NBN * (S2S_W + CBN);
-      lobefx_mul_sum #(.WA(S2S_W), .WB(N_W), .SA(1'b0), .SB(1'b0), .NB(NBN)) u_sum_s2 (
-          .pp(ppx2[0+:PPS_W]), .p(pxp2[0+:N_W+S2S_W]));
-      lobefx_mul_sum #(.WA(CS_W), .WB(N_W), .SA(1'b0), .SB(1'b0), .NB(NBN)) u_sum_co (
-          .pp(ppx2[PPS_W+:NBN*(CS_W+CBN)]), .p(pxp2[N_W+S2S_W+:N_W+CS_W]));
+      localparam int GPS_W = NGN * (S2S_W + GSN * CBN);
+      lobefx_mul_sum #(.WA(S2S_W), .WB(N_W), .SA(1'b0), .SB(1'b0), .NB(NGN), .CB(GSN * CBN)) u_sum_s2 (
+          .pp(gpx2s[0+:GPS_W]), .p(pxp2[0+:N_W+S2S_W]));
+      lobefx_mul_sum #(.WA(CS_W), .WB(N_W), .SA(1'b0), .SB(1'b0), .NB(NGN), .CB(GSN * CBN)) u_sum_co (
+          .pp(gpx2s[GPS_W+:NGN*(CS_W+GSN*CBN)]), .p(pxp2[N_W+S2S_W+:N_W+CS_W]));
     end else begin : g_no_pxp
       /* verilator lint_off UNUSEDSIGNAL */
-      wire unused_ppx = ^ppx2;
+      wire unused_gpx = ^gpx2s;
       /* verilator lint_on UNUSEDSIGNAL */
       assign pxp2 = 1'b0;
     end
@@ -181,7 +221,7 @@ module lobefx_stage_q (
   logic [PPT_W-1:0] ppt3;
   logic [SBT_W-1:0] sb3;
   lobefx_pipe #(.W(PPT_W + SBT_W + PXP_W + 3 * M_W), .MODE(lobefx_cfg_pkg::CUT_Q_M)) u_cut_m (
-      clk, rst, v2, r2, {ppt2, sb2, pxp2, m2}, v3, r3, {ppt3, sb3, pxp3, m3});
+      clk, rst, v2s, r2s, {ppt2s, sb2s, pxp2, m2}, v3, r3, {ppt3, sb3, pxp3, m3});
 
   // q_full, u(2B+2).2F, non-negative (its sign bit is 0: not carried).
   logic signed [PW-1:0] e0, e1, e2;  // the products, sign-extended: the sums below are exact

@@ -1,7 +1,8 @@
 // Stage 3 (core/fixed/unit_model.hpp): w = s2 * theta2, the exact product rounded
 // to w_r; w_r >= W_CUT (the generated (pi/2)^2) sets the cut flag and w = 0.
 // One register stage, and the cuts CUT_S_* the pipeline planner chose
-// (lobefx_pipe): after the partial products, after w_r; the zero flag
+// (lobefx_pipe): after the partial products, after their sums in groups
+// (lobefx_mul_tail), after w_r; the zero flag
 // becomes t_le0 | cut.
 module lobefx_stage_scale (
     input  logic                              clk,
@@ -42,9 +43,12 @@ module lobefx_stage_scale (
   lobefx_pipe #(.W(SB_W + PP_W), .MODE(lobefx_cfg_pkg::CUT_S_PP)) u_cut_pp (
       clk, rst, in_valid, in_ready, {sb0, pp0}, v1, rd1, {sb1, pp1});
 
+  logic vs, rds;
+  logic [SB_W-1:0] sbs;
   logic [P_W-1:0] prod;
-  lobefx_mul_sum #(.WA(S2_W), .WB(T_W), .SA(1'b0), .SB(1'b0), .NB(NBS)) u_sum (
-      .pp(pp1), .p(prod));
+  lobefx_mul_tail #(.WA(S2_W), .WB(T_W), .SA(1'b0), .SB(1'b0), .NB(NBS), .NG(lobefx_cfg_pkg::NG_S),
+                    .W(SB_W), .MODE(lobefx_cfg_pkg::CUT_S_SUM)) u_sum (
+      clk, rst, v1, rd1, sb1, pp1, vs, rds, sbs, prod);
   logic [WR_W-1:0] w_r1;
   lobefx_round #(
       .WI(P_W),
@@ -60,7 +64,7 @@ module lobefx_stage_scale (
   logic [SB_W-1:0] sb2;
   logic [WR_W-1:0] w_r;
   lobefx_pipe #(.W(SB_W + WR_W), .MODE(lobefx_cfg_pkg::CUT_S_PROD)) u_cut_w (
-      clk, rst, v1, rd1, {sb1, w_r1}, v2, rd2, {sb2, w_r});
+      clk, rst, vs, rds, {sbs, w_r1}, v2, rd2, {sb2, w_r});
 
   logic cut;
   assign cut = w_r >= {{(WR_W - W_W) {1'b0}}, lobefx_cfg_pkg::W_CUT};

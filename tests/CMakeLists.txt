@@ -105,8 +105,9 @@ add_test(NAME vl_cache_named_configs COMMAND test_cosim --gtest_filter=NamedUnit
 set_tests_properties(vl_cache_named_configs PROPERTIES LABELS rtl TIMEOUT 1800 FIXTURES_SETUP vl_named)
 lobefx_test(test_cosim LINK lobefx_cosim LABEL rtl SLOW "*Slow*" REQUIRES vl_named)
 lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900 REQUIRES vl_named)
-# Units cut deeper than their natural depth, verilated at run time.
-lobefx_test(test_pipeline LINK lobefx_cosim LABEL rtl TIMEOUT 900)
+# Units cut deeper than their natural depth, verilated at run time (the
+# default unit planned for 250 MHz, a minute or more to verilate, is slow).
+lobefx_test(test_pipeline LINK lobefx_cosim LABEL rtl SLOW "*Default*" TIMEOUT 900)
 # Campaigns: the random vectors in blocks, shards that add up to the whole run.
 lobefx_test(test_cosim_campaign LINK lobefx_cosim LABEL rtl REQUIRES vl_named)
 
@@ -119,8 +120,9 @@ lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*" TIMEOU
 # alone 45 s to 2 min wall, with the machine's load).
 lobefx_test(test_asic_flow LINK lobefx_cli LABEL rtl SLOW "*AsicEveryUnit*" TIMEOUT 900)
 # Units pipelined to a clock, through the standard-cell flow (narrow about
-# 10 s a mapping, the glossy plan about 25 s; minimal, about 45 s, is slow).
-lobefx_test(test_pipeline_sta LINK lobefx_cli LABEL rtl SLOW "*Minimal*" TIMEOUT 900)
+# 10 s a mapping, the glossy plan about 25 s; minimal, about 45 s, and the
+# default unit at 250 MHz, minutes, are slow).
+lobefx_test(test_pipeline_sta LINK lobefx_cli LABEL rtl SLOW "*Minimal*:*Default*" TIMEOUT 2400)
 
 # The layers' link graph keeps includes downward: a source linked to
 # lobefx_fixed that includes a report header does not compile. The target is

@@ -10,17 +10,19 @@
 #include "named_configs.hpp"
 #include "plan.hpp"
 #include "runtime_verilate.hpp"
+#include "timing_model.hpp"
 
 namespace lobefx::cosim {
 namespace {
 
-// Every cut the unit has taken, the given stage outputs as skid buffers and
-// every multiplier in `slices` (or as many as its operand allows).
-UnitConfig deepest(UnitConfig c, int slices, bool skid) {
+// Every cut the unit has taken, the given stage outputs as skid buffers,
+// every multiplier in `slices` (or as many as its operand allows) and its
+// partial products summed in `groups` (or as many as its slices allow).
+UnitConfig deepest(UnitConfig c, int slices, bool skid, int groups = 1) {
   for (int i = 0; i < kCuts; ++i) {
     const Cut x = static_cast<Cut>(i);
-    if (x == Cut::power_partial && c.k_max < 2) continue;
-    if (x == Cut::norm_partial && !c.normalise) continue;
+    if ((x == Cut::power_partial || x == Cut::power_sum) && c.k_max < 2) continue;
+    if ((x == Cut::norm_y || x == Cut::norm_partial || x == Cut::norm_sum) && !c.normalise) continue;
     c.pipeline.at(x) = (skid && i % 3 == 0) ? Reg::skid : Reg::reg;
   }
   for (int i = 0; i < kPipeStages; ++i) c.pipeline.out[i] = (skid && i % 2 == 0) ? Reg::skid : Reg::reg;
@@ -29,6 +31,9 @@ UnitConfig deepest(UnitConfig c, int slices, bool skid) {
     int n = w == 0 ? 1 : std::min(slices, w);
     while (n > 1 && !valid_slices(w, n)) --n;
     c.pipeline.slices[i] = n;
+    int g = std::min(groups, n);
+    while (g > 1 && !valid_groups(n, g)) --g;
+    c.pipeline.groups[i] = g;
   }
   c.validate();
   return c;
@@ -75,6 +80,31 @@ TEST(Pipeline, PerPixelPlanAtEveryCutIsBitExact) {
   expect_bit_exact_with_its_latency(deepest(p.cfg, 2, true), "glossmap, every cut");
 }
 
+// The sum cuts with groups of several partial products (lobefx_mul_group's
+// adder before the register, lobefx_mul_sum's after it), signed and
+// unsigned products, and y's rounding registered before coef * y.
+TEST(Pipeline, NarrowWithSumCutsInGroupsIsBitExact) {
+  const UnitConfig c = deepest(rtl_config("narrow"), 5, false, 2);
+  EXPECT_GT(c.pipeline.at(Mul::angle_product), 2);
+  EXPECT_EQ(c.pipeline.groups_of(Mul::angle_product), 2);
+  expect_bit_exact_with_its_latency(c, "narrow, 5 slices in 2 groups");
+}
+
+TEST(Pipeline, MinimalDotModeInThreeGroupsWithSkidBuffersIsBitExact) {
+  expect_bit_exact_with_its_latency(deepest(rtl_config("minimal"), 7, true, 3), "minimal, 7 slices in 3 groups");
+}
+
+// The planner's choice for the default unit at 250 MHz, as lobefx synth
+// maps it.
+TEST(Pipeline, DefaultPlannedFor250MHzIsBitExact) {
+  UnitConfig c = rtl_config("default");
+  const PipelinePlan p = plan_pipeline(c, c.materials.size(), target_model("asic-osu018"), 250);
+  c.pipeline = p.pipeline;
+  c.validate();
+  EXPECT_NE(c.pipeline.at(Cut::norm_y), Reg::none);
+  expect_bit_exact_with_its_latency(c, "default at 250 MHz");
+}
+
 TEST(Pipeline, BadPipelineFieldsAreRefusedByName) {
   UnitConfig c = rtl_config("minimal");  // no normalise stage
   c.pipeline.at(Cut::norm_partial) = Reg::reg;
@@ -92,6 +122,18 @@ TEST(Pipeline, BadPipelineFieldsAreRefusedByName) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("pipeline.slices.angle.product"), std::string::npos) << e.what();
   }
+  c = rtl_config("narrow");
+  c.pipeline.at(Mul::scale) = 2;
+  c.pipeline.groups_of(Mul::scale) = 3;
+  try {
+    c.validate();
+    FAIL() << "accepted 3 groups of 2 slices";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("pipeline.groups.scale"), std::string::npos) << e.what();
+  }
+  c = rtl_config("minimal");
+  c.pipeline.at(Cut::norm_y) = Reg::reg;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "cli/unit_rtl.hpp"
 #include "cost_model.hpp"
 #include "scene.hpp"
+#include "synth_report.hpp"
 #include "tool.hpp"
 
 namespace lobefx {
@@ -65,6 +66,11 @@ TEST(PipelineSta, GlossyScenePlanMeetsTwoClocks) {
   expect_meets(LOBEFX_SCENE_DIR "/glossy.toml", "", 150, false);
 }
 
+// The default unit at 250 MHz: the planner cuts inside the partial
+// products' sums and between y's rounding and coef * y; the mapped unit
+// meets the clock (the whole default mapping takes minutes: slow).
+TEST(PipelineSta, DefaultMeets250MHz) { expect_meets("", "default", 250, false); }
+
 // The delay model's fmax against the flow's, minimal pipelined (its area is
 // outside the model's 10 %: README, "Pipelining to a clock").
 TEST(PipelineSta, MinimalDelayModelWithinFifteenPercent) {
@@ -98,6 +104,38 @@ TEST(PipelineRtl, LintsCleanAndIcarusParsesIt) {
     fs::remove_all(dir);
   }
 }
+
+// Every cut taken, the multipliers in four slices summed in two groups: the
+// cost model's register bits are the flip-flops Yosys keeps (constant and
+// unread bits go), as at the natural depth (test_synth).
+void expect_cut_registers_match_yosys(const std::string& config) {
+  {
+    cli::ChosenUnit u = cli::choose_unit("", config);
+    PipelineConfig& p = u.cfg.pipeline;
+    for (int i = 0; i < kCuts; ++i) p.cut[i] = Reg::reg;
+    if (u.cfg.k_max < 2) p.at(Cut::power_partial) = p.at(Cut::power_sum) = Reg::none;
+    for (int i = 0; i < kMuls; ++i) {
+      const int w = u.cfg.sliced_width(static_cast<Mul>(i));
+      int n = w == 0 ? 1 : std::min(4, w);
+      while (n > 1 && !valid_slices(w, n)) --n;
+      p.slices[i] = n;
+      p.groups[i] = n >= 2 ? 2 : 1;
+    }
+    u.cfg.validate();
+    const std::string dir = fresh_dir("regs_" + config);
+    cli::write_rtl_dir(u, dir);
+    synth::SynthOptions opt;
+    opt.ice40 = false;
+    const synth::SynthReport r = synth::synthesise(dir, dir + "/synth", opt);
+    const UnitCost c = unit_cost(u.cfg, u.materials);
+    EXPECT_EQ(c.register_bits, r.coarse.register_bits) << config;
+    EXPECT_LE(c.register_bits, c.register_bits_declared) << config;
+    fs::remove_all(dir);
+  }
+}
+TEST(PipelineRtl, CutRegistersMatchYosys) { expect_cut_registers_match_yosys("narrow"); }
+// About two minutes of Yosys: slow.
+TEST(PipelineRtl, DefaultCutRegistersMatchYosys) { expect_cut_registers_match_yosys("default"); }
 
 TEST(PipelineScene, ClockAndTargetAreRead) {
   const Scene s = parse_scene("[unit]\nclock_mhz = 180\ntarget = \"asic-osu035\"\n[[material]]\nname = \"a\"\nn = 40\nk = 2\n");

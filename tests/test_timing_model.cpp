@@ -4,6 +4,9 @@
 // the registers the plan takes.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <stdexcept>
+
 #include "datapath_shape.hpp"
 #include "named_configs.hpp"
 #include "timing_model.hpp"
@@ -78,6 +81,87 @@ TEST(TimingModel, LongReadyChainsGetSkidBuffers) {
   for (Reg r : p.pipeline.out) skids += r == Reg::skid;
   EXPECT_GT(skids, 0);
   EXPECT_LE(p.estimate.control_ns, 1e3 / 350);
+}
+
+// The block fits the segments are made of (timing_model.cpp's Blocks).
+double logic_ns(const TargetModel& t, double d) { return std::max(0.0, d - t.t_reg); }
+double add_ns(const TargetModel& t, int w) { return logic_ns(t, t.add_c0 + t.add_c1 * std::log2(w)); }
+double sum_ns(const TargetModel& t, int n, int w) { return n <= 1 ? 0 : add_ns(t, w) + t.sum_step * (n - 2); }
+double reg_ns(const TargetModel& t) { return t.t_reg + t.t_enable; }
+
+const PieceTiming& piece(const TimingEstimate& e, const std::string& stage, const std::string& to) {
+  for (const auto& s : e.stages)
+    if (s.name == stage)
+      for (const auto& p : s.pieces)
+        if (p.to == to) return p;
+  throw std::runtime_error("no piece of " + stage + " ending at " + to);
+}
+
+// A register level in the sum of a multiplier's partial products: the
+// groups' sums before it, the sum of the groups after it, each from the
+// adder fit and the sum's step per term.
+TEST(TimingModel, TheSumCutSplitsThePartialProductsSum) {
+  const TargetModel& t = osu018();
+  UnitConfig c = rtl_config("default");
+  const DatapathShape S = shape(c);
+  const int pw = S.s2_w + S.t_w;
+  c.pipeline.at(Mul::scale) = 8;
+  c.pipeline.at(Cut::scale_partial) = Reg::reg;
+  c.pipeline.at(Cut::scale_product) = Reg::reg;
+  c.validate();
+  const double whole = piece(estimate_timing(c, 4, t), "scale", "scale.product").delay_ns;
+  EXPECT_NEAR(whole, sum_ns(t, 8, pw) + reg_ns(t), 1e-9);
+  c.pipeline.at(Cut::scale_sum) = Reg::reg;
+  for (int g : {1, 2, 3, 4, 8}) {
+    c.pipeline.groups_of(Mul::scale) = g;
+    c.validate();
+    const TimingEstimate e = estimate_timing(c, 4, t);
+    EXPECT_NEAR(piece(e, "scale", "scale.sum").delay_ns, sum_ns(t, group_size(8, g), pw) + reg_ns(t), 1e-9) << g;
+    EXPECT_NEAR(piece(e, "scale", "scale.product").delay_ns, sum_ns(t, g, pw) + reg_ns(t), 1e-9) << g;
+    if (g > 1 && g < 8) {
+      EXPECT_LT(piece(e, "scale", "scale.sum").delay_ns, whole) << g;
+    }
+    EXPECT_EQ(e.latency_cycles, shape(c).latency);
+  }
+  c.pipeline.groups_of(Mul::scale) = 5;  // ceil(8 / 5) = 2 slices a group leaves the fifth group none
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+}
+
+// norm.y: y's rounding (from the power chain's last register) alone, the
+// product after it.
+TEST(TimingModel, TheNormCutTakesYsRoundingOutOfTheProduct) {
+  const TargetModel& t = osu018();
+  UnitConfig c = rtl_config("default");
+  const DatapathShape S = shape(c);
+  c.pipeline.at(Cut::norm_partial) = Reg::reg;
+  const double before = piece(estimate_timing(c, 4, t), "norm", "norm.partial").delay_ns;
+  c.pipeline.at(Cut::norm_y) = Reg::reg;
+  const TimingEstimate e = estimate_timing(c, 4, t);
+  EXPECT_NEAR(piece(e, "norm", "norm.y").delay_ns, add_ns(t, S.y_w) + reg_ns(t), 1e-9);
+  EXPECT_NEAR(piece(e, "norm", "norm.partial").delay_ns, before - add_ns(t, S.y_w), 1e-9);
+  EXPECT_EQ(e.latency_cycles, shape(rtl_config("default")).latency + 2);
+}
+
+// The default unit at 250 MHz: the planner needs the new cuts (a level in
+// a sum, y's rounding apart) and meets the clock in the model.
+TEST(TimingModel, DefaultMeets250MHzWithSumCuts) {
+  const UnitConfig c = rtl_config("default");
+  const PipelinePlan p = plan_pipeline(c, c.materials.size(), osu018(), 250);
+  EXPECT_TRUE(p.met) << p.miss;
+  EXPECT_LE(p.estimate.critical_ns, 4.0);
+  int grouped = 0;
+  for (int i = 0; i < kMuls; ++i)
+    if (p.pipeline.groups[i] > 1) {
+      ++grouped;
+      EXPECT_NE(p.pipeline.at(sum_cut(static_cast<Mul>(i))), Reg::none) << mul_info(static_cast<Mul>(i)).name;
+    }
+  EXPECT_GT(grouped, 0);
+  EXPECT_NE(p.pipeline.at(Cut::norm_y), Reg::none);
+  UnitConfig d = c;
+  d.pipeline = p.pipeline;
+  EXPECT_NO_THROW(d.validate());
+  EXPECT_TRUE(same_datapath(shape(c), shape(d)));
+  EXPECT_EQ(p.estimate.latency_cycles, shape(d).latency);
 }
 
 TEST(TimingModel, UnknownTargetListsTheModels) {

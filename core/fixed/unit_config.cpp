@@ -2,6 +2,7 @@
 
 #include <mpfr.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -91,9 +92,9 @@ void UnitConfig::validate_pipeline() const {
     const std::string field = std::string("pipeline.cut.") + cut_info(c).name;
     const int v = static_cast<int>(p.cut[i]);
     need(v >= 0 && v <= 2, field.c_str(), v, "0 (none), 1 (a register) or 2 (a skid buffer)");
-    if (c == Cut::power_partial && k_max < 2)
+    if ((c == Cut::power_partial || c == Cut::power_sum) && k_max < 2)
       need(v == 0, field.c_str(), v, "0: with k_max = 1 the power stage has no multiplier");
-    if (c == Cut::norm_partial && !normalise)
+    if ((c == Cut::norm_y || c == Cut::norm_partial || c == Cut::norm_sum) && !normalise)
       need(v == 0, field.c_str(), v, "0: the unit has no normalise stage");
   }
   for (int i = 0; i < kPipeStages; ++i) {
@@ -112,6 +113,11 @@ void UnitConfig::validate_pipeline() const {
       need(valid_slices(w, v), field.c_str(), v,
            "1.." + std::to_string(w) + " (the bits of " + mul_info(m).sliced + "), leaving the top slice of " +
                "ceil(" + std::to_string(w) + " / slices) bits each at least one bit");
+    const std::string gfield = std::string("pipeline.groups.") + mul_info(m).name;
+    const int g = p.groups[i];
+    need(valid_groups(std::max(v, 1), g), gfield.c_str(), g,
+         "1.." + std::to_string(std::max(v, 1)) + " (the multiplier's slices), leaving the top group of " +
+             "ceil(slices / groups) slices each at least one slice");
   }
 }
 
@@ -147,7 +153,10 @@ std::string UnitConfig::describe() const {
     for (int i = 0; i < kPipeStages; ++i)
       if (pipeline.out[i] == Reg::skid) o << sep << stage_info(static_cast<PipeStage>(i)).name << ".out (skid)", sep = ", ";
     for (int i = 0; i < kMuls; ++i)
-      if (pipeline.slices[i] > 1) o << sep << mul_info(static_cast<Mul>(i)).name << " in " << pipeline.slices[i] << " slices", sep = ", ";
+      if (pipeline.slices[i] > 1) {
+        o << sep << mul_info(static_cast<Mul>(i)).name << " in " << pipeline.slices[i] << " slices", sep = ", ";
+        if (pipeline.groups[i] > 1) o << " summed in " << pipeline.groups[i] << " groups";
+      }
     o << "\n";
   }
   if (per_pixel_n)

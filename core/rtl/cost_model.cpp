@@ -170,6 +170,21 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
     }
     return std::pair<long long, long long>{d, k};
   };
+  // The partial products' sums in the pipeline's groups for m (at its sum
+  // cut): group g is a * b_g, b_g the bits of its slices; declared in
+  // lobefx_mul_group's slots, kept as a partial product of that width.
+  auto group_bits = [&](Mul m, int wa, int wb, int a_kept, int b_eff) {
+    const int nb = pl.at(m), ng = pl.groups_of(m);
+    const int gw = group_size(nb, ng) * slice_width(wb, nb);
+    long long d = 0, k = 0;
+    for (int g = 0; g < ng; ++g) {
+      const int lo = g * gw, wg = g == ng - 1 ? wb - lo : gw;
+      d += wa + gw;
+      const int eff = std::clamp(b_eff - lo, 0, wg);
+      if (eff > 0 && a_kept > 0) k += a_kept + eff;
+    }
+    return std::pair<long long, long long>{d, k};
+  };
   const auto ppx_s2 = pp_bits(Mul::q_per_pixel, cfg.s2_slope_fmt().width, nw, s2s_span, nw);
   const auto ppx_co = pp_bits(Mul::q_per_pixel, cfg.coef_slope_fmt().width, nw, cs_span, nw);
   const long long ppx_d = pp_unit ? ppx_s2.first + ppx_co.first : 1, ppx_k = pp_unit ? ppx_s2.second + ppx_co.second : 0;
@@ -177,6 +192,10 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   const long long pxp_k = pp_unit ? (s2s_span > 0 ? nw + s2s_span : 0) + (cs_span > 0 ? nw + cs_span : 0) : 0;
   const int sbt_d = kb + s2w + cw, sbt_k = vk + vs2t + vct;
   const auto ppq = pp_bits(Mul::q_square, ow, ow, ow, ow);
+  const auto gq = group_bits(Mul::q_square, ow, ow, ow, ow);
+  const auto gpx_s2 = group_bits(Mul::q_per_pixel, cfg.s2_slope_fmt().width, nw, s2s_span, nw);
+  const auto gpx_co = group_bits(Mul::q_per_pixel, cfg.coef_slope_fmt().width, nw, cs_span, nw);
+  const long long gpx_d = pp_unit ? gpx_s2.first + gpx_co.first : 1, gpx_k = pp_unit ? gpx_s2.second + gpx_co.second : 0;
 
   auto reg = [&](const std::string& where, PipeStage st, Reg kind, long long d, long long k, int copies = 1) {
     if (kind == Reg::none) return;
@@ -189,6 +208,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   cut(Cut::q_operands, ppf_d + (pp_unit ? nw : 1) + sbt_d + (chord ? 3 : 6) * ow,
       ppf_k + nw + sbt_k + (chord ? 3 : 6) * ow);
   cut(Cut::q_partial, ppt_d + sbt_d + ppx_d + 3 * ppq.first, ppt_k + sbt_k + ppx_k + 3 * ppq.second);
+  cut(Cut::q_sum, ppt_d + sbt_d + gpx_d + 3 * gq.first, ppt_k + sbt_k + gpx_k + 3 * gq.second);
   cut(Cut::q_products, ppt_d + sbt_d + pxp_d + 3 * 2 * ow, ppt_k + sbt_k + pxp_k + 3 * 2 * ow);
   cut(Cut::q_full, ppt_d + sbt_d + pxp_d + pw - 1, ppt_k + sbt_k + pxp_k + pw - 1);
   // q: the -qs low bits of an exact left shift are all 0, or all 1 when q
@@ -203,15 +223,21 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   cut(Cut::angle_diff, sba_d + qb + rw + rw + 1, sba_k + qb + vr + rw + 1);
   const auto ipp = pp_bits(Mul::angle_interp, rw + 1, S.rs, rw + 1, S.rs);
   cut(Cut::angle_ipartial, sba_d + qb + rw + ipp.first, sba_k + qb + vr + ipp.second);
+  const auto gi = group_bits(Mul::angle_interp, rw + 1, S.rs, rw + 1, S.rs);
+  cut(Cut::angle_isum, sba_d + qb + rw + gi.first, sba_k + qb + vr + gi.second);
   cut(Cut::angle_r, sba_d + qb + rw, sba_k + qb + rw);
   const auto tpp = pp_bits(Mul::angle_product, qb, rw, qb, rw);
   cut(Cut::angle_partial, sba_d + tpp.first, sba_k + tpp.second);
+  const auto gt = group_bits(Mul::angle_product, qb, rw, qb, rw);
+  cut(Cut::angle_sum, sba_d + gt.first, sba_k + gt.second);
   cut(Cut::angle_product, sba_d + qb + rw, sba_k + qb + rw);
   reg("angle.out", PipeStage::angle, pl.at(PipeStage::angle), sba_d + tw, sba_k + t_eff);
   // Stage 3.
   const int sbs_d = 1 + kb + cw, sbs_k = 1 + vk + vc;
   const auto spp = pp_bits(Mul::scale, s2w, tw, s2_span, t_eff);
   cut(Cut::scale_partial, sbs_d + spp.first, sbs_k + spp.second);
+  const auto gsc = group_bits(Mul::scale, s2w, tw, s2_span, t_eff);
+  cut(Cut::scale_sum, sbs_d + gsc.first, sbs_k + gsc.second);
   const int wr_d = s2w + tw + 1 - S.ws;
   cut(Cut::scale_product, sbs_d + wr_d, sbs_k + wr_d);
   reg("scale.out", PipeStage::scale, pl.at(PipeStage::scale), sbs_d + ww, sbs_k + ww);
@@ -221,6 +247,8 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   cut(Cut::cos_diff, sbs_d + cs + cew + cew + 1, sbs_k + cs + vce + cew + 1);
   const auto cpp = pp_bits(Mul::cos_interp, cew + 1, cs, cew + 1, cs);
   cut(Cut::cos_ipartial, sbs_d + cew + cpp.first, sbs_k + vce + cpp.second);
+  const auto gc = group_bits(Mul::cos_interp, cew + 1, cs, cew + 1, cs);
+  cut(Cut::cos_isum, sbs_d + cew + gc.first, sbs_k + vce + gc.second);
   cut(Cut::cos_interp, sbs_d + cew + 2, sbs_k + cew + 2);
   reg("cos.out", PipeStage::cos, pl.at(PipeStage::cos), sbs_d + cc, sbs_k + cc);
   // Stage 5: each register holds {c, k, zero, coef, p}; the last one's c and
@@ -229,13 +257,18 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   if (cfg.k_max >= 2) {
     const auto ppp = pp_bits(Mul::power, cc, cc, cc, cc);
     cut(Cut::power_partial, slot_d + ppp.first, slot_k + ppp.second, nst);
+    const auto gp = group_bits(Mul::power, cc, cc, cc, cc);
+    cut(Cut::power_sum, slot_d + gp.first, slot_k + gp.second, nst);
   }
   if (nst > 1) reg("power.regs", PipeStage::power, Reg::reg, slot_d, slot_k, nst - 1);
   reg("power.out", PipeStage::power, pl.at(PipeStage::power), slot_d, slot_k - cc - vk);
   // Stage 6.
   if (cfg.normalise) {
+    cut(Cut::norm_y, S.y_w + cw, S.y_w + vc);
     const auto npp = pp_bits(Mul::norm, cw, S.y_w, coef_span, S.y_w);
     cut(Cut::norm_partial, S.y_w + npp.first, S.y_w + npp.second);
+    const auto gn = group_bits(Mul::norm, cw, S.y_w, coef_span, S.y_w);
+    cut(Cut::norm_sum, S.y_w + gn.first, S.y_w + gn.second);
     reg("norm.out", PipeStage::norm, pl.at(PipeStage::norm), S.y_w + S.out_w, S.y_w + S.out_w);
   }
   for (const RegisterGroup& g : c.registers) {

@@ -123,7 +123,8 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
   p("MAT_W", c.material_word_bits(), "material word");
   o << "  // pipeline (core/fixed/pipeline_config.hpp): the register at each cut inside the\n"
     << "  // stages and at each stage's output, 0 none, 1 a register, 2 a skid buffer\n"
-    << "  // (registered ready); each multiplier's sliced operand in NB_* slices\n";
+    << "  // (registered ready); each multiplier's sliced operand in NB_* slices, their\n"
+    << "  // partial products summed in NG_* groups (a cut CUT_*_SUM after the groups)\n";
   p("Q_BITS", S.q_bits, "q's bits that can be 1 past stage 1's range clamp");
   for (int i = 0; i < kCuts; ++i)
     p(cut_info(static_cast<Cut>(i)).package, static_cast<int>(c.pipeline.cut[i]),
@@ -136,6 +137,11 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
     const std::string what = std::string(mul_info(static_cast<Mul>(i)).name) + ": slices of " +
                              mul_info(static_cast<Mul>(i)).sliced;
     p(mul_info(static_cast<Mul>(i)).package, c.pipeline.slices[i], what.c_str());
+  }
+  for (int i = 0; i < kMuls; ++i) {
+    const std::string what = std::string(mul_info(static_cast<Mul>(i)).name) +
+                             ": its partial products summed in NG_* groups before the sum cut";
+    p(mul_info(static_cast<Mul>(i)).groups, c.pipeline.groups[i], what.c_str());
   }
   p("LATENCY", S.latency, "cycles from input to output handshake, no stall");
   s("R_FILE", paths.r_memh);

@@ -71,11 +71,17 @@ TargetModel ice40() {
 
 double lg(double x) { return std::log2(std::max(1.0, x)); }
 
+// The planner's most slices for one multiplier: past 8 a wide product (36 x
+// 36 bits in the default unit) still needs a few more to reach 250 MHz, each
+// a partial product's register.
+constexpr int kMaxSlices = 16;
+
 struct Seg {
   double ns = 0;
   int cut = -1;       // the Cut after it; -1: the stage's output register
   int mul = -1;       // a multiplier's partial products: its Mul (the planner slices it)
   bool table = false; // part of a table read with interpolation (scaled as one)
+  int sum_of = -1;    // the sums of a multiplier's partial products in groups: its Mul (the planner groups them)
 };
 
 struct Blocks {
@@ -112,15 +118,22 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
   auto mm = [](double ns, Cut c, Mul m) { return Seg{ns, static_cast<int>(c), static_cast<int>(m), false}; };
   auto tb = [](double ns, Cut c) { return Seg{ns, static_cast<int>(c), -1, true}; };
   auto end = [](double ns) { return Seg{ns, -1, -1, false}; };
+  // The partial products of m summed in its groups (lobefx_mul_group), up to
+  // m's sum cut; the groups' sum (gsum) begins the next segment.
+  auto grp = [&](Mul m, int w, bool table = false) {
+    const int nb = p.at(m), ng = p.groups_of(m);
+    return Seg{b.sum(group_size(nb, ng), w), static_cast<int>(sum_cut(m)), -1, table, static_cast<int>(m)};
+  };
+  auto gsum = [&](Mul m, int w) { return b.sum(p.groups_of(m), w); };
 
   {  // q
     StageChain c{PipeStage::q, {}};
     const int PW = S.qfull_w;
-    const int nb = p.at(Mul::q_square);
     c.segs.push_back(mk(b.add(B), Cut::q_operands));  // N - H (dot: the material read)
     // The squares (dot: the products) are signed.
     c.segs.push_back(mm(b.smul(OW, sw(Mul::q_square, OW)), Cut::q_partial, Mul::q_square));
-    c.segs.push_back(mk(b.sum(nb, 2 * OW), Cut::q_products));
+    c.segs.push_back(grp(Mul::q_square, 2 * OW));
+    c.segs.push_back(mk(gsum(Mul::q_square, 2 * OW), Cut::q_products));
     c.segs.push_back(mk(b.add(PW) * (cfg.mode == AngleMode::chord ? 1 : 2), Cut::q_full));
     c.segs.push_back(end(b.cmpc(S.q_w) + (taken(Cut::q_full) ? b.add(S.q_w) : 0)));
     out.push_back(c);
@@ -133,9 +146,11 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     c.segs.push_back(tb(b.add(RW + 1), Cut::angle_diff));
     c.segs.push_back(Seg{b.smul(RW + 1, sw(Mul::angle_interp, RS)), static_cast<int>(Cut::angle_ipartial),
                          static_cast<int>(Mul::angle_interp), true});
-    c.segs.push_back(tb(b.sum(p.at(Mul::angle_interp), DW) + b.add(RW + 2), Cut::angle_r));
+    c.segs.push_back(grp(Mul::angle_interp, DW, true));
+    c.segs.push_back(tb(gsum(Mul::angle_interp, DW) + b.add(RW + 2), Cut::angle_r));
     c.segs.push_back(mm(b.mul(QB, sw(Mul::angle_product, RW)), Cut::angle_partial, Mul::angle_product));
-    c.segs.push_back(mk(b.sum(p.at(Mul::angle_product), PR), Cut::angle_product));
+    c.segs.push_back(grp(Mul::angle_product, PR));
+    c.segs.push_back(mk(gsum(Mul::angle_product, PR), Cut::angle_product));
     c.segs.push_back(end(b.cmpc(S.t_w) + (taken(Cut::angle_product) ? b.add(TR) : 0)));
     out.push_back(c);
   }
@@ -143,7 +158,8 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     StageChain c{PipeStage::scale, {}};
     const int PW = S.s2_w + S.t_w;
     c.segs.push_back(mm(b.mul(S.s2_w, sw(Mul::scale, S.t_w)), Cut::scale_partial, Mul::scale));
-    c.segs.push_back(mk(b.sum(p.at(Mul::scale), PW), Cut::scale_product));
+    c.segs.push_back(grp(Mul::scale, PW));
+    c.segs.push_back(mk(gsum(Mul::scale, PW), Cut::scale_product));
     c.segs.push_back(end(b.cmpc(S.wr_w)));
     out.push_back(c);
   }
@@ -154,7 +170,8 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     c.segs.push_back(tb(b.add(CE + 1), Cut::cos_diff));
     c.segs.push_back(Seg{b.smul(CE + 1, sw(Mul::cos_interp, CS)), static_cast<int>(Cut::cos_ipartial),
                          static_cast<int>(Mul::cos_interp), true});
-    c.segs.push_back(tb(b.sum(p.at(Mul::cos_interp), DW) + b.add(CE + 2), Cut::cos_interp));
+    c.segs.push_back(grp(Mul::cos_interp, DW, true));
+    c.segs.push_back(tb(gsum(Mul::cos_interp, DW) + b.add(CE + 2), Cut::cos_interp));
     c.segs.push_back(end(b.cmpc(CE + 2) + b.add(CE + 2)));
     out.push_back(c);
   }
@@ -162,7 +179,8 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     StageChain c{PipeStage::power, {}};
     if (cfg.k_max >= 2) {
       c.segs.push_back(mm(b.mul(S.c_w, sw(Mul::power, S.c_w)), Cut::power_partial, Mul::power));
-      c.segs.push_back(end(b.sum(p.at(Mul::power), 2 * S.c_w) + t.power_mux));
+      c.segs.push_back(grp(Mul::power, 2 * S.c_w));
+      c.segs.push_back(end(gsum(Mul::power, 2 * S.c_w) + t.power_mux));
     } else {
       c.segs.push_back(end(t.power_mux));
     }
@@ -170,9 +188,12 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
   }
   if (cfg.normalise) {
     StageChain c{PipeStage::norm, {}};
-    // y = rnd(p, ys), forced to 0, is formed from the power chain's last register.
-    c.segs.push_back(mm(b.add(S.y_w) + b.mul(S.coef_w, sw(Mul::norm, S.y_w)), Cut::norm_partial, Mul::norm));
-    c.segs.push_back(end(b.sum(p.at(Mul::norm), S.coef_w + S.y_w) + b.cmpc(S.out_w)));
+    // y = rnd(p, ys), forced to 0, is formed from the power chain's last
+    // register; norm.y registers it before the product.
+    c.segs.push_back(mk(b.add(S.y_w), Cut::norm_y));
+    c.segs.push_back(mm(b.mul(S.coef_w, sw(Mul::norm, S.y_w)), Cut::norm_partial, Mul::norm));
+    c.segs.push_back(grp(Mul::norm, S.coef_w + S.y_w));
+    c.segs.push_back(end(gsum(Mul::norm, S.coef_w + S.y_w) + b.cmpc(S.out_w)));
     out.push_back(c);
   }
   // A table read with its interpolation is one calibrated block: its
@@ -220,8 +241,8 @@ std::vector<ChainReg> chain_regs(const UnitConfig& cfg) {
     r.push_back({-1, st, true, p.at(st)});
   }
   for (int s = 0; s < nst; ++s) {
-    if (cfg.k_max >= 2 && p.at(Cut::power_partial) != Reg::none)
-      r.push_back({static_cast<int>(Cut::power_partial), PipeStage::power, true, p.at(Cut::power_partial)});
+    for (Cut x : {Cut::power_partial, Cut::power_sum})
+      if (cfg.k_max >= 2 && p.at(x) != Reg::none) r.push_back({static_cast<int>(x), PipeStage::power, true, p.at(x)});
     r.push_back({-1, PipeStage::power, s == nst - 1, s == nst - 1 ? p.at(PipeStage::power) : Reg::reg});
   }
   if (cfg.normalise) {
@@ -392,30 +413,63 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
       cfg.pipeline.cut[g[at].cut] = Reg::reg;
       continue;
     }
-    // One segment alone misses: slice its multiplier if it is one.
+    // One segment alone misses: slice its multiplier if it is one, or sum
+    // its partial products in more groups if it is their sum.
     const Seg& s = g[w0];
+    // The worst of segments w0 .. w0 + last with the multiplier's slices and
+    // groups set by `set`, the cut after w0 taken.
+    auto worse = [&](auto set, std::size_t last) {
+      UnitConfig c2 = cfg;
+      set(c2.pipeline);
+      if (g[w0].cut >= 0) c2.pipeline.cut[g[w0].cut] = Reg::reg;
+      double x = 0;
+      for (const auto& sc : chains(c2, t))
+        if (sc.stage == ws->stage)
+          for (std::size_t i = w0; i < sc.segs.size() && i <= w0 + last; ++i) x = std::max(x, sc.segs[i].ns);
+      return x;
+    };
     if (s.mul >= 0 && t.slices) {
       const Mul m = static_cast<Mul>(s.mul);
       const int w = cfg.sliced_width(m);
       int n = cfg.pipeline.at(m) + 1;
       while (n <= w && !valid_slices(w, n)) ++n;
-      // More slices make each product narrower and their sum longer: take
-      // them only while the worse of the two gets shorter.
-      auto worse = [&](int k) {
-        UnitConfig c2 = cfg;
-        c2.pipeline.at(m) = k;
-        if (g[w0].cut >= 0) c2.pipeline.cut[g[w0].cut] = Reg::reg;
-        double x = 0;
-        for (const auto& sc : chains(c2, t))
-          if (sc.stage == ws->stage)
-            for (std::size_t i = 0; i < sc.segs.size(); ++i)
-              if (static_cast<int>(i) >= static_cast<int>(w0) && static_cast<int>(i) <= static_cast<int>(w0) + 1)
-                x = std::max(x, sc.segs[i].ns);
-        return x;
+      // k slices in the groups that make the worst of the partial products,
+      // their groups' sums and the groups' sum (the three segments from w0)
+      // shortest, fewest groups first.
+      auto best_groups = [&](int k) {
+        int best = 1;
+        double x = 1e300;
+        for (int ng = 1; ng <= k; ++ng) {
+          if (!valid_groups(k, ng)) continue;
+          const double y = worse([&](PipelineConfig& pc) { pc.at(m) = k, pc.groups_of(m) = ng; }, 2);
+          if (y < x - 1e-9) x = y, best = ng;
+        }
+        return std::pair<int, double>{best, x};
       };
-      if (n <= w && n <= 8 && worse(n) < worse(cfg.pipeline.at(m)) - 1e-9) {
+      // More slices make each product narrower and their sum longer: take
+      // them only while the worst of the three gets shorter.
+      const auto now = best_groups(cfg.pipeline.at(m));
+      const auto next = n <= w && n <= kMaxSlices ? best_groups(n) : now;
+      if (n <= w && n <= kMaxSlices && next.second < now.second - 1e-9) {
         cfg.pipeline.at(m) = n;
+        cfg.pipeline.groups_of(m) = next.first;
         if (g[w0].cut >= 0) cfg.pipeline.cut[g[w0].cut] = Reg::reg;  // the sum after the slices
+        // A register level in the sum when it is summed in groups.
+        if (next.first > 1) cfg.pipeline.at(sum_cut(m)) = Reg::reg;
+        continue;
+      }
+    }
+    if (s.sum_of >= 0) {
+      // More groups make each group's sum shorter and the groups' sum after
+      // the cut longer: take them only while the worse of the two gets shorter.
+      const Mul m = static_cast<Mul>(s.sum_of);
+      const int nb = cfg.pipeline.at(m);
+      int n = cfg.pipeline.groups_of(m) + 1;
+      while (n <= nb && !valid_groups(nb, n)) ++n;
+      auto groups = [&](int k) { return [m, k](PipelineConfig& pc) { pc.groups_of(m) = k; }; };
+      if (n <= nb && worse(groups(n), 1) < worse(groups(cfg.pipeline.groups_of(m)), 1) - 1e-9) {
+        cfg.pipeline.groups_of(m) = n;
+        cfg.pipeline.cut[g[w0].cut] = Reg::reg;  // the register level in the sum
         continue;
       }
     }
