@@ -130,7 +130,7 @@ void expect_cut_registers_match_yosys(const std::string& config) {
     const UnitCost c = unit_cost(u.cfg, u.materials);
     EXPECT_EQ(c.register_bits, r.coarse.register_bits) << config;
     EXPECT_LE(c.register_bits, c.register_bits_declared) << config;
-    fs::remove_all(dir);
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);  // kept to look at when it fails
   }
 }
 TEST(PipelineRtl, CutRegistersMatchYosys) { expect_cut_registers_match_yosys("narrow"); }

@@ -234,9 +234,14 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   reg("angle.out", PipeStage::angle, pl.at(PipeStage::angle), sba_d + tw, sba_k + t_eff);
   // Stage 3.
   const int sbs_d = 1 + kb + cw, sbs_k = 1 + vk + vc;
-  const auto spp = pp_bits(Mul::scale, s2w, tw, s2_span, t_eff);
+  // A partial product's register keeps every column of a material constant:
+  // its constant columns are known only once the material table is
+  // optimised, after the last pass that removes flip-flops (Yosys keeps
+  // the product's full width there; the multiplier itself narrows).
+  const int s2_top = S.s2_w, coef_top = S.coef_w;
+  const auto spp = pp_bits(Mul::scale, s2w, tw, s2_top, t_eff);
   cut(Cut::scale_partial, sbs_d + spp.first, sbs_k + spp.second);
-  const auto gsc = group_bits(Mul::scale, s2w, tw, s2_span, t_eff);
+  const auto gsc = group_bits(Mul::scale, s2w, tw, s2_top, t_eff);
   cut(Cut::scale_sum, sbs_d + gsc.first, sbs_k + gsc.second);
   const int wr_d = s2w + tw + 1 - S.ws;
   cut(Cut::scale_product, sbs_d + wr_d, sbs_k + wr_d);
@@ -254,20 +259,26 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   // Stage 5: each register holds {c, k, zero, coef, p}; the last one's c and
   // k are never read. The partial products' cut holds them and p * c's.
   const int slot_d = cc + kb + 1 + cw + cc, slot_k = cc + vk + 1 + vc + cc;
+  // In the last power stage the cuts' c is never read (the last register's
+  // c goes unread): Yosys drops it there.
   if (cfg.k_max >= 2) {
     const auto ppp = pp_bits(Mul::power, cc, cc, cc, cc);
-    cut(Cut::power_partial, slot_d + ppp.first, slot_k + ppp.second, nst);
     const auto gp = group_bits(Mul::power, cc, cc, cc, cc);
-    cut(Cut::power_sum, slot_d + gp.first, slot_k + gp.second, nst);
+    if (nst > 1) {
+      cut(Cut::power_partial, slot_d + ppp.first, slot_k + ppp.second, nst - 1);
+      cut(Cut::power_sum, slot_d + gp.first, slot_k + gp.second, nst - 1);
+    }
+    cut(Cut::power_partial, slot_d + ppp.first, slot_k - cc + ppp.second);
+    cut(Cut::power_sum, slot_d + gp.first, slot_k - cc + gp.second);
   }
   if (nst > 1) reg("power.regs", PipeStage::power, Reg::reg, slot_d, slot_k, nst - 1);
   reg("power.out", PipeStage::power, pl.at(PipeStage::power), slot_d, slot_k - cc - vk);
   // Stage 6.
   if (cfg.normalise) {
     cut(Cut::norm_y, S.y_w + cw, S.y_w + vc);
-    const auto npp = pp_bits(Mul::norm, cw, S.y_w, coef_span, S.y_w);
+    const auto npp = pp_bits(Mul::norm, cw, S.y_w, coef_top, S.y_w);
     cut(Cut::norm_partial, S.y_w + npp.first, S.y_w + npp.second);
-    const auto gn = group_bits(Mul::norm, cw, S.y_w, coef_span, S.y_w);
+    const auto gn = group_bits(Mul::norm, cw, S.y_w, coef_top, S.y_w);
     cut(Cut::norm_sum, S.y_w + gn.first, S.y_w + gn.second);
     reg("norm.out", PipeStage::norm, pl.at(PipeStage::norm), S.y_w + S.out_w, S.y_w + S.out_w);
   }

@@ -142,8 +142,8 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     StageChain c{PipeStage::angle, {}};
     const int RA = cfg.r_addr_bits, RW = S.r_w, RS = S.rs, QB = S.q_bits;
     const int DW = RW + 1 + RS, PR = QB + RW, TR = PR + 1 - S.ts;
-    c.segs.push_back(tb(b.rom(RA, RW), Cut::angle_tables));
-    c.segs.push_back(tb(b.add(RW + 1), Cut::angle_diff));
+    c.segs.push_back(mk(b.rom(RA, RW), Cut::angle_tables));
+    c.segs.push_back(mk(b.add(RW + 1), Cut::angle_diff));
     c.segs.push_back(Seg{b.smul(RW + 1, sw(Mul::angle_interp, RS)), static_cast<int>(Cut::angle_ipartial),
                          static_cast<int>(Mul::angle_interp), true});
     c.segs.push_back(grp(Mul::angle_interp, DW, true));
@@ -166,8 +166,8 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
   {  // cos
     StageChain c{PipeStage::cos, {}};
     const int CA = cfg.c_addr_bits, CE = S.ce_w, CS = S.cs, DW = CE + 1 + CS;
-    c.segs.push_back(tb(b.rom(CA, CE), Cut::cos_tables));
-    c.segs.push_back(tb(b.add(CE + 1), Cut::cos_diff));
+    c.segs.push_back(mk(b.rom(CA, CE), Cut::cos_tables));
+    c.segs.push_back(mk(b.add(CE + 1), Cut::cos_diff));
     c.segs.push_back(Seg{b.smul(CE + 1, sw(Mul::cos_interp, CS)), static_cast<int>(Cut::cos_ipartial),
                          static_cast<int>(Mul::cos_interp), true});
     c.segs.push_back(grp(Mul::cos_interp, DW, true));
@@ -196,14 +196,17 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     c.segs.push_back(end(gsum(Mul::norm, S.coef_w + S.y_w) + b.cmpc(S.out_w)));
     out.push_back(c);
   }
-  // A table read with its interpolation is one calibrated block: its
-  // segments are scaled to the block's fit at the natural depth.
+  // A table read with its interpolation is one calibrated block: at the
+  // natural depth its segments add up to the block's fit. The read and the
+  // difference keep their own fits (the default unit's C read and c1 - c0
+  // measured 4.16 ns register to register at 250 MHz, their fits 4.06 ns);
+  // the interpolation after them is scaled to make up the block.
   for (auto& c : out) {
     if (c.stage != PipeStage::angle && c.stage != PipeStage::cos) continue;
     const bool ang = c.stage == PipeStage::angle;
     const int a = ang ? cfg.r_addr_bits : cfg.c_addr_bits, d = ang ? S.r_w : S.ce_w, s = ang ? S.rs : S.cs;
-    const double nat = b.rom(a, d) + b.add(d + 1) + b.smul(d + 1, s) + b.add(d + 2);
-    const double k = b.romi(a, d, s) / nat;
+    const double read = b.rom(a, d) + b.add(d + 1), interp = b.smul(d + 1, s) + b.add(d + 2);
+    const double k = interp > 0 ? std::max(0.0, b.romi(a, d, s) - read) / interp : 1;
     for (auto& g : c.segs)
       if (g.table) g.ns *= k;
   }
@@ -477,8 +480,12 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
     break;
   }
   // Control: skid buffers where the ready chain is too long.
-  const int max_chain =
-      std::max(1, static_cast<int>(std::floor((period / t.delay_scale - t.ctrl_c0) / t.ctrl_c1)));
+  // Within the chains the fit was measured on (up to eighteen registers):
+  // past it the ready chain grows faster (the default unit at 250 MHz,
+  // twenty-one registers: 4.04 ns in STA, 3.79 ns in the fit).
+  constexpr int kFittedChain = 16;
+  const int max_chain = std::clamp(
+      static_cast<int>(std::floor((period / t.delay_scale - t.ctrl_c0) / t.ctrl_c1)), 1, kFittedChain);
   for (int iter = 0; iter < 200; ++iter) {
     auto regs = chain_regs(cfg);
     int at = 0;
