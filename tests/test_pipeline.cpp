@@ -50,7 +50,16 @@ void expect_bit_exact_with_its_latency(const UnitConfig& cfg, const std::string&
   const CosimResult r = run_cosim(o);
   EXPECT_TRUE(r.ok()) << what << ": " << (r.first ? r.first->report() : "lost/extra");
   const UnitCost cost = unit_cost(cfg, model->materials().size());
-  EXPECT_EQ(r.latency_cycles, static_cast<std::uint64_t>(cost.latency_cycles)) << what;
+  // With the output stalled 30 % of the time and the input idle 20 %, a deep
+  // unit fills up after its first stall: its shortest latency can be the
+  // first sample's, stalled too. Without output stalls every sample takes
+  // exactly the unit's latency.
+  EXPECT_GE(r.latency_cycles, static_cast<std::uint64_t>(cost.latency_cycles)) << what;
+  o.stall = 0;
+  o.vectors = 500;
+  const CosimResult r0 = run_cosim(o);
+  EXPECT_TRUE(r0.ok()) << what << ": " << (r0.first ? r0.first->report() : "lost/extra");
+  EXPECT_EQ(r0.latency_cycles, static_cast<std::uint64_t>(cost.latency_cycles)) << what;
   auto h = unit->make_harness();
   for (std::uint64_t n : {1u, 13u, 3000u})
     for (double stall : {0.0, 0.25}) {

@@ -351,8 +351,11 @@ TimingEstimate estimate_timing(const UnitConfig& cfg, std::size_t materials, con
       acc += g.ns;
       if (g.cut < 0 || cfg.pipeline.cut[g.cut] != Reg::none) {
         const std::string to = cut_or_out(g.cut, ch.stage);
-        st.pieces.push_back({from, to, acc + reg});
-        st.delay_ns = std::max(st.delay_ns, acc + reg);
+        // A skid buffer's data passes one more mux (its skid register or the input).
+        const Reg kind = g.cut >= 0 ? cfg.pipeline.cut[g.cut] : cfg.pipeline.at(ch.stage);
+        const double r = reg + (kind == Reg::skid ? t.t_enable * t.delay_scale : 0);
+        st.pieces.push_back({from, to, acc + r});
+        st.delay_ns = std::max(st.delay_ns, acc + r);
         from = to;
         acc = 0;
       }
@@ -490,13 +493,19 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
     auto regs = chain_regs(cfg);
     int at = 0;
     if (longest_chain(regs, &at) <= max_chain) break;
-    // The skid-able register furthest from `at` within the allowed length.
+    // The skid-able register furthest from `at` within the allowed length,
+    // a stage's output first: it holds the value and its side band, where a
+    // cut inside a stage may hold partial products (a skid buffer doubles
+    // the register and puts a mux in front of it).
     int pick = -1;
-    for (int j = std::min<int>(at + max_chain, static_cast<int>(regs.size()) - 1); j > at; --j)
-      if (regs[j].skid_ok && regs[j].kind != Reg::skid) {
-        pick = j;
-        break;
-      }
+    for (bool out_only : {true, false}) {
+      for (int j = std::min<int>(at + max_chain, static_cast<int>(regs.size()) - 1); j > at; --j)
+        if (regs[j].skid_ok && regs[j].kind != Reg::skid && (!out_only || regs[j].cut < 0)) {
+          pick = j;
+          break;
+        }
+      if (pick >= 0) break;
+    }
     if (pick < 0) break;  // every register that can be one is a skid buffer: the check below names it
     const ChainReg& r = regs[pick];
     if (r.cut >= 0)
