@@ -6,7 +6,8 @@
 //
 // Every stage is a chain of segments between the cut points of
 // pipeline_config.hpp (a table read, a difference, a multiplier's partial
-// products, their sum, a rounding and saturation). A segment's delay comes
+// products, their sums in groups, the groups' sum, a rounding and
+// saturation). A segment's delay comes
 // from the block fits (multiplier, adder, comparator, table by width); each
 // stage's chain is scaled so that at the natural depth it equals the
 // stage-level composition of the same fits, which was checked against the
