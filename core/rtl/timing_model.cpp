@@ -64,8 +64,11 @@ TargetModel scaled(const std::string& target, const std::string& what, double d,
 TargetModel ice40() {
   TargetModel m = scaled("ice40-up5k", "iCE40UP5K", 10.0, 0.0);
   m.description = "iCE40UP5K: osu018's delays scaled by narrow's measured stage 1 (not calibrated; area not modelled)";
-  m.ctrl_c0 = 0.5, m.ctrl_c1 = 0.3;
+  m.delay_scale = 5.66;
+  m.ctrl_c0 = 0.5, m.ctrl_c1 = 0.18;
   m.slices = false;
+  m.dsp_ns = 4.0;
+  m.block_regs = true;
   return m;
 }
 
@@ -81,8 +84,13 @@ struct Seg {
 struct Blocks {
   const TargetModel& t;
   double L(double d) const { return std::max(0.0, d - t.t_reg); }  // logic only
-  double mul(double a, double b) const { return L(t.mul_c0 + t.mul_c1 * lg(std::sqrt(a * b))); }
-  double smul(double a, double b) const { return L(t.smul_c0 + t.smul_c1 * lg(std::sqrt(a * b))); }
+  bool dsp(double a, double b) const { return t.dsp_ns > 0 && a <= 16 && b <= 16 && a + b >= 11; }
+  double mul(double a, double b) const {
+    return dsp(a, b) ? t.dsp_ns / t.delay_scale : L(t.mul_c0 + t.mul_c1 * lg(std::sqrt(a * b)));
+  }
+  double smul(double a, double b) const {
+    return dsp(a, b) ? t.dsp_ns / t.delay_scale : L(t.smul_c0 + t.smul_c1 * lg(std::sqrt(a * b)));
+  }
   double add(double w) const { return L(t.add_c0 + t.add_c1 * lg(w)); }
   double cmpc(double w) const { return L(t.cmpc_c0 + t.cmpc_c1 * lg(w)); }
   double rom(int a, int d) const { return L(t.rom_c0 + t.rom_ca * a + t.rom_cd * lg(d)); }
@@ -90,7 +98,9 @@ struct Blocks {
   // nb partial products summed (lobefx_mul_sum): one adder, and a step per
   // term past the second: the mapped sum behaves as a chain, not a tree
   // (pipelined default on osu018: 8 terms of 72 bits 5.4 ns, 6 of 65 4.4 ns).
-  double sum(int nb, int w) const { return nb <= 1 ? 0 : add(w) + t.sum_step * (nb - 2); }
+  // With block_regs one product's register is at the SB_MAC16's output: the
+  // rounding its adder folded in is an adder of LUTs and carries after it.
+  double sum(int nb, int w) const { return nb <= 1 ? (t.block_regs ? add(w) : 0) : add(w) + t.sum_step * (nb - 2); }
 };
 
 struct StageChain {
@@ -176,9 +186,10 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     out.push_back(c);
   }
   // A table read with its interpolation is one calibrated block: its
-  // segments are scaled to the block's fit at the natural depth.
+  // segments are scaled to the block's fit at the natural depth (not on a
+  // target with a DSP: the read, the SB_MAC16 and the adders are apart).
   for (auto& c : out) {
-    if (c.stage != PipeStage::angle && c.stage != PipeStage::cos) continue;
+    if ((c.stage != PipeStage::angle && c.stage != PipeStage::cos) || t.dsp_ns > 0) continue;
     const bool ang = c.stage == PipeStage::angle;
     const int a = ang ? cfg.r_addr_bits : cfg.c_addr_bits, d = ang ? S.r_w : S.ce_w, s = ang ? S.rs : S.cs;
     const double nat = b.rom(a, d) + b.add(d + 1) + b.smul(d + 1, s) + b.add(d + 2);
@@ -356,6 +367,14 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
   const double reg = (t.t_reg + t.t_enable) * t.delay_scale;
   UnitConfig cfg = base;
   cfg.pipeline = PipelineConfig{};
+  std::vector<int> block;  // cuts block_regs takes: plain registers (a skid buffer's mux would not pack)
+  if (t.block_regs) {
+    block = {static_cast<int>(Cut::angle_tables), static_cast<int>(Cut::cos_tables)};
+    for (const auto& c : chains(cfg, t))
+      for (const auto& g : c.segs)
+        if (g.mul >= 0 && g.cut >= 0) block.push_back(g.cut);
+    for (int c : block) cfg.pipeline.cut[c] = Reg::reg;
+  }
   // Data: cut the worst piece until every piece fits, one register (or one
   // more slice of a multiplier) at a time.
   for (int iter = 0; iter < 200; ++iter) {
@@ -432,7 +451,8 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
     // The skid-able register furthest from `at` within the allowed length.
     int pick = -1;
     for (int j = std::min<int>(at + max_chain, static_cast<int>(regs.size()) - 1); j > at; --j)
-      if (regs[j].skid_ok && regs[j].kind != Reg::skid) {
+      if (regs[j].skid_ok && regs[j].kind != Reg::skid &&
+          std::find(block.begin(), block.end(), regs[j].cut) == block.end()) {
         pick = j;
         break;
       }

@@ -44,6 +44,16 @@ struct TargetModel {
   double sum_step;          // a partial product past the second in their sum
   double plan_margin;
   bool slices = true;       // false: multipliers stay whole (the iCE40's SB_MAC16: a slice is one more DSP)       // the planner cuts to the period less this fraction (the model's error)
+  // The iCE40's SB_MAC16: a product of up to 16 x 16 bits and 11 or more
+  // (Yosys's mul2dsp for synth_ice40 -dsp) costs dsp_ns (the target's ns,
+  // not scaled) whatever its width; 0: multipliers are logic.
+  double dsp_ns = 0;
+  // The planner always takes the cuts after the table reads and after every
+  // product, registers the iCE40 has anyway: synth_ice40's memory_dff moves
+  // the register before a LUT ROM past it otherwise, and ice40_dsp packs a
+  // register at a product into its SB_MAC16 (without one, the DSP's clock is
+  // tied off and nextpnr leaves its paths out of the clock's fmax).
+  bool block_regs = false;
   // Area fits (combinational, um^2).
   double mul_a2, mul_a1;    // a2 W1 W2 + a1 (W1 + W2)
   double smul_a2, smul_a1;

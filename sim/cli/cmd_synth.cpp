@@ -344,6 +344,7 @@ void register_synth(CLI::App& app, Context& ctx) {
       }
       write_rtl_dir(u, a->out);
       a->opt.pnr = !a->no_pnr;
+      a->opt.freq_mhz = clock;  // nextpnr's placement target
       const auto r = synth::synthesise(a->out, (std::filesystem::path(a->out) / "synth").string(), a->opt);
       const auto j = report_json(u, unit_cost(u.cfg, u.materials), r, a->opt);
       if (a->json)

@@ -3,6 +3,7 @@
 #include "hdl_files.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -203,7 +204,7 @@ SynthReport synthesise(const std::string& rtl_dir, const std::string& work_dir, 
   all.push_back(wrap.string());
   write_text(script, read_line(all) + "hierarchy -check -top " + kWrapName +
                          "\nsetattr -mod -set keep_hierarchy 1 lobefx_top\n"
-                         "synth_ice40 -dsp -top " + kWrapName + " -json " + net.string() + "\n"
+                         "synth_ice40 -dsp -abc9 -device u -top " + kWrapName + " -json " + net.string() + "\n"
                          "tee -q -o " + stat.string() + " stat -json\n");
   run_yosys(opt, script, log);
   const json st = read_json(opt.yosys, opt.yosys + " -s " + script.string(), log.string(), stat);
@@ -249,10 +250,17 @@ SynthReport synthesise(const std::string& rtl_dir, const std::string& work_dir, 
   p.report = rep.string();
   fs::remove(plog);
   fs::remove(rep);
-  const ToolRun run = run_tool({opt.nextpnr, "--" + dev.name, "--package", dev.package, "--json", net.string(),
-                                "--pcf-allow-unconstrained", "--timing-allow-fail", "--seed",
-                                std::to_string(opt.seed), "--report", rep.string(), "-l", plog.string(), "-q"},
-                               (wd / "pnr.out").string(), opt.pnr_timeout_s);
+  std::vector<std::string> cmd = {opt.nextpnr, "--" + dev.name, "--package", dev.package, "--json", net.string(),
+                                  "--pcf-allow-unconstrained", "--timing-allow-fail", "--opt-timing", "--seed",
+                                  std::to_string(opt.seed), "--report", rep.string(), "-l", plog.string(), "-q"};
+  // The placer's timing target: nextpnr's default is 12 MHz, below which it
+  // stops weighing the critical paths.
+  if (opt.freq_mhz > 0) {
+    char f[32];
+    std::snprintf(f, sizeof f, "%.3f", opt.freq_mhz);
+    cmd.insert(cmd.end() - 3, {"--freq", f});
+  }
+  const ToolRun run = run_tool(cmd, (wd / "pnr.out").string(), opt.pnr_timeout_s);
   if (run.timed_out) {
     p.status = "timeout";
     p.reason = "nextpnr-ice40 stopped after " + std::to_string(opt.pnr_timeout_s) + " s (" + run.command + ")";

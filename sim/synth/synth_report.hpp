@@ -4,11 +4,13 @@
 //   coarse   proc/flatten/opt/wreduce/memory -nomap -nordff: the $mul cells with their
 //            real operand widths, the $mem_v2 tables (ROMs from $readmemh),
 //            the flip-flop bits;
-//   ice40    synth_ice40 -dsp of lobefx_top (kept as its own module inside a
+//   ice40    synth_ice40 -dsp -abc9 -device u of lobefx_top (kept as its own module inside a
 //            pin wrapper, so its counts are the unit's alone): SB_LUT4,
 //            SB_CARRY, flip-flops, SB_MAC16, SB_RAM40_4K;
 //   pnr      nextpnr-ice40 on an iCE40UP5K (sg48) when the counts fit it:
-//            the maximum frequency of clk and the utilisation.
+//            the maximum frequency of clk and the utilisation (--opt-timing,
+//            --freq at the clock asked for). ABC9 maps the LUTs by the UP5K's
+//            delays: narrow at every cut 44.98 MHz with ABC, 54.64 with ABC9.
 // Why UP5K: the unit is a chain of 10-12 multipliers, and the UP5K is the
 // iCE40 with DSPs (8 SB_MAC16); the HX8K has 7680 LUTs but no DSP, so every
 // multiplier would be built from LUTs. The unit has 6B + 30 or so I/O pins,
@@ -30,6 +32,7 @@ struct SynthOptions {
   bool ice40 = true;           // false: the coarse count only (no synth_ice40, no pnr)
   bool pnr = true;
   int seed = 1;               // nextpnr --seed: a repeatable placement
+  double freq_mhz = 0;        // nextpnr --freq (the clock the unit was pipelined to); 0: nextpnr's 12 MHz
   int yosys_timeout_s = 1800;
   int pnr_timeout_s = 900;
 };
