@@ -10,6 +10,7 @@
 #include "named_configs.hpp"
 #include "plan.hpp"
 #include "runtime_verilate.hpp"
+#include "timing_model.hpp"
 
 namespace lobefx::cosim {
 namespace {
@@ -73,6 +74,24 @@ TEST(Pipeline, MinimalDotModeInThreeSlicesIsBitExact) {
 TEST(Pipeline, PerPixelPlanAtEveryCutIsBitExact) {
   const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/glossmap.toml"), {300, 1});
   expect_bit_exact_with_its_latency(deepest(p.cfg, 2, true), "glossmap, every cut");
+}
+
+// The iCE40 plan at 50 MHz: registers after the table reads and after every
+// product (block_regs, plain registers so that synth_ice40 packs them),
+// multipliers whole; the arithmetic is the model's and the latency the
+// cost model's.
+TEST(Pipeline, NarrowPlannedForIce40At50MHzIsBitExact) {
+  UnitConfig c = rtl_config("narrow");
+  const PipelinePlan p = plan_pipeline(c, c.materials.size(), target_model("ice40-up5k"), 50);
+  EXPECT_TRUE(p.met) << p.miss;
+  for (Cut x : {Cut::angle_tables, Cut::cos_tables, Cut::angle_ipartial, Cut::angle_partial, Cut::scale_partial,
+                Cut::cos_ipartial, Cut::power_partial, Cut::norm_partial})
+    EXPECT_EQ(p.pipeline.at(x), Reg::reg) << cut_info(x).name;
+  for (int i = 0; i < kMuls; ++i) EXPECT_EQ(p.pipeline.slices[i], 1) << i;
+  c.pipeline = p.pipeline;
+  c.validate();
+  EXPECT_GT(shape(c).latency, shape(rtl_config("narrow")).latency);
+  expect_bit_exact_with_its_latency(c, "narrow, ice40-up5k at 50 MHz");
 }
 
 TEST(Pipeline, BadPipelineFieldsAreRefusedByName) {

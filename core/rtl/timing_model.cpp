@@ -65,7 +65,11 @@ TargetModel ice40() {
   TargetModel m = scaled("ice40-up5k", "iCE40UP5K", 10.0, 0.0);
   m.description = "iCE40UP5K: osu018's delays scaled by narrow's measured stage 1 (not calibrated; area not modelled)";
   m.delay_scale = 5.66;
-  m.ctrl_c0 = 0.5, m.ctrl_c1 = 0.18;
+  // The products too narrow for an SB_MAC16 (narrow's 5 x 5 squares) are LUTs.
+  m.mul_c0 *= 1.5, m.mul_c1 *= 1.5, m.smul_c0 *= 1.5, m.smul_c1 *= 1.5;
+  // A compare with a constant is a carry chain as long as an adder's.
+  m.cmpc_c0 = m.add_c0, m.cmpc_c1 = m.add_c1;
+  m.ctrl_c0 = 0.883, m.ctrl_c1 = 0.327;
   m.slices = false;
   m.dsp_ns = 4.0;
   m.block_regs = true;
@@ -377,6 +381,7 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
   }
   // Data: cut the worst piece until every piece fits, one register (or one
   // more slice of a multiplier) at a time.
+  std::vector<std::pair<PipeStage, std::size_t>> stuck;  // block_regs: segments no cut or slice shortens
   for (int iter = 0; iter < 200; ++iter) {
     const auto ch = chains(cfg, t);
     double worst = 0;
@@ -389,7 +394,8 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
         acc += c.segs[i].ns;
         const int cut = c.segs[i].cut;
         if (cut < 0 || cfg.pipeline.cut[cut] != Reg::none) {
-          if (acc + reg > worst) worst = acc + reg, ws = &c, w0 = s0, w1 = i;
+          const bool skip = std::find(stuck.begin(), stuck.end(), std::pair{c.stage, i}) != stuck.end();
+          if (acc + reg > worst && !skip) worst = acc + reg, ws = &c, w0 = s0, w1 = i;
           s0 = i + 1;
           acc = 0;
         }
@@ -439,7 +445,9 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
       }
     }
     // Cut as far as it goes: the check against the clock below names the miss.
-    break;
+    // On the iCE40 (whole multipliers) the other pieces are still cut.
+    if (!t.block_regs) break;
+    stuck.push_back({ws->stage, w0});
   }
   // Control: skid buffers where the ready chain is too long.
   const int max_chain =
