@@ -112,7 +112,7 @@ lobefx_test(test_cosim_campaign LINK lobefx_cosim LABEL rtl REQUIRES vl_named)
 
 # sim/synth: the cost model against Yosys (nextpnr-ice40 on narrow, about
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.
-lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*" TIMEOUT 600)
+lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*:SynthPnr.NarrowPlannedTo50MHz*" TIMEOUT 600)
 # The standard-cell flow (Yosys onto osu018/osu035, OpenSTA) on narrow (about
 # 5 s a mapping) and the glossy plan (about 20 s); every named configuration
 # and example plan on osu018 is slow (about 3 CPU minutes; the default unit

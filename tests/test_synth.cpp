@@ -104,6 +104,30 @@ TEST(SynthPnr, NarrowFitsUp5kWithPositiveFmax) {
   EXPECT_EQ(r.pnr.io_used, 4);  // the pin wrapper
 }
 
+// narrow pipelined by the ice40-up5k model to 50 MHz: nextpnr places it at
+// 50 MHz or more on the UP5K, with every SB_MAC16 clocked (a DSP without a
+// register would be timed apart from clk) and within the device.
+TEST(SynthPnr, NarrowPlannedTo50MHzMeetsItOnUp5k) {
+  const cli::ChosenUnit u = cli::choose_unit("", "narrow", {50, "ice40-up5k"});
+  ASSERT_TRUE(u.pipeline.has_value());
+  EXPECT_TRUE(u.pipeline->met) << u.pipeline->miss;
+  const std::string dir = fresh_dir("pnr50");
+  cli::write_rtl_dir(u, dir);
+  synth::SynthOptions opt;
+  opt.freq_mhz = 50;
+  const synth::SynthReport r = synth::synthesise(dir, dir + "/synth", opt);
+  ASSERT_EQ(r.pnr.status, "placed") << r.pnr.reason;
+  EXPECT_GE(r.pnr.fmax_mhz, 50.0) << "see " << r.pnr.log;
+  EXPECT_GT(r.ice40.mac16, 0);
+  EXPECT_EQ(r.ice40.mac16_unclocked, 0);
+  EXPECT_LE(r.pnr.dsp_used, r.pnr.dsp_available);
+  EXPECT_LE(r.pnr.lc_used, r.pnr.lc_available);
+  EXPECT_LE(r.pnr.ram_used, r.pnr.ram_available);
+  std::ifstream log(r.pnr.log);
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.find("PACKER_GND_NET_$glb_clk"), std::string::npos) << "a path timed in the tied-off clock";
+}
+
 TEST(SynthPnr, MinimalDoesNotFitUp5kAndSaysWhy) {
   const std::string dir = fresh_dir("nofit");
   cli::write_rtl_dir(cli::choose_unit("", "minimal"), dir);

@@ -218,6 +218,17 @@ SynthReport synthesise(const std::string& rtl_dir, const std::string& work_dir, 
   }
   if (r.ice40.cells.empty())
     throw ToolError(opt.yosys, opt.yosys + " -s " + script.string(), log.string(), "no lobefx_top in " + stat.string());
+  if (r.ice40.mac16 > 0) {
+    const json nl = read_json(opt.yosys, opt.yosys + " -s " + script.string(), log.string(), net);
+    for (const auto& [mname, m] : nl.at("modules").items()) {
+      if (mname != "lobefx_top") continue;
+      for (const auto& [cname, cell] : m.at("cells").items()) {
+        if (cell.at("type") != "SB_MAC16") continue;
+        const json& clk = cell.at("connections").at("CLK");
+        r.ice40.mac16_unclocked += !clk.empty() && clk[0].is_string();  // "0"/"1": a constant, not a net
+      }
+    }
+  }
 
   PnrResult& p = r.pnr;
   const Ice40Device& dev = up5k();

@@ -58,6 +58,10 @@ struct CoarseCount {
 
 struct Ice40Count {
   long long lut4 = 0, carry = 0, dff = 0, mac16 = 0, ram40 = 0;
+  // SB_MAC16 with no register packed (its CLK tied off): nextpnr-ice40 times
+  // them in a clock of their own, so the paths through them are not in
+  // clk's fmax.
+  long long mac16_unclocked = 0;
   std::map<std::string, long long> cells;  // every cell type of lobefx_top
 };
 
