@@ -57,20 +57,27 @@ TargetModel scaled(const std::string& target, const std::string& what, double d,
   return m;
 }
 
-// The iCE40UP5K (nextpnr-ice40): osu018's model scaled by narrow's stage 1
-// (47.9 ns of LUTs, carries and routing against 4.76 ns), the ready chain
-// at about 3 ns a register (a LUT and its routing); no area model (LUTs,
-// not um^2). Not calibrated.
+// The iCE40UP5K (nextpnr-ice40 after synth_ice40 -dsp -abc9): osu018's
+// shapes with the LUT logic scaled to nextpnr's paths on narrow at several
+// depths (sim/synth/calibration/ice40_cal.csv, ice40_run.sh). Every cut
+// runs at 54.6 MHz, its worst piece cos's clamp (18.3 ns): the scale is the
+// one that puts the model's worst piece of every cut there. The 5 x 5
+// squares in LUTs measure 1.5 times osu018's shape (16.7 ns), a compare with
+// a constant is a carry chain as long as an adder's (scale's rounding and
+// saturation after its SB_MAC16, 27.3 ns uncut), the ready chain 27.2 ns
+// through 12 registers (5 ns, then 1.85 a register). An SB_MAC16 product
+// costs the route into it: nextpnr times the DSP's ports as registers
+// (0.1 ns setup), not its multiplier. Fitted on one unit's points, not
+// block by block; no area model (LUTs, not um^2).
 TargetModel ice40() {
-  TargetModel m = scaled("ice40-up5k", "iCE40UP5K", 10.0, 0.0);
-  m.description = "iCE40UP5K: osu018's delays scaled by narrow's measured stage 1 (not calibrated; area not modelled)";
-  m.delay_scale = 5.66;
-  // The products too narrow for an SB_MAC16 (narrow's 5 x 5 squares) are LUTs.
+  TargetModel m = scaled("ice40-up5k", "iCE40UP5K", 5.66, 0.0);
+  m.description =
+      "iCE40UP5K: osu018's shapes scaled to nextpnr-ice40 on narrow at 6 depths (sim/synth/calibration/ice40_cal.csv; "
+      "area not modelled)";
   m.mul_c0 *= 1.5, m.mul_c1 *= 1.5, m.smul_c0 *= 1.5, m.smul_c1 *= 1.5;
-  // A compare with a constant is a carry chain as long as an adder's.
   m.cmpc_c0 = m.add_c0, m.cmpc_c1 = m.add_c1;
-  m.ctrl_c0 = 0.883, m.ctrl_c1 = 0.327;
-  m.slices = false;
+  m.ctrl_c0 = 5.0 / 5.66, m.ctrl_c1 = 1.85 / 5.66;
+  m.slices = false;  // a slice is one more SB_MAC16: narrow's 7 whole ones leave 1 of the 8
   m.dsp_ns = 4.0;
   m.block_regs = true;
   return m;

@@ -78,6 +78,7 @@ ordered_json report_json(const ChosenUnit& u, const UnitCost& cost, const synth:
   ice["dff"] = r.ice40.dff;
   ice["mac16"] = r.ice40.mac16;
   ice["ram40_4k"] = r.ice40.ram40;
+  ice["mac16_unclocked"] = r.ice40.mac16_unclocked;  // timed apart from clk by nextpnr
   for (const auto& [t, n] : r.ice40.cells) ice["cells"][t] = n;
   j["ice40"] = ice;
   const auto& p = r.pnr;
