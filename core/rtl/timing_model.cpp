@@ -60,15 +60,29 @@ TargetModel scaled(const std::string& target, const std::string& what, double d,
   return m;
 }
 
-// The iCE40UP5K (nextpnr-ice40): osu018's model scaled by narrow's stage 1
-// (47.9 ns of LUTs, carries and routing against 4.76 ns), the ready chain
-// at about 3 ns a register (a LUT and its routing); no area model (LUTs,
-// not um^2). Not calibrated.
+// The iCE40UP5K (nextpnr-ice40 after synth_ice40 -dsp -abc9): osu018's
+// shapes with the LUT logic scaled to nextpnr's paths on narrow at several
+// depths (sim/synth/calibration/ice40_cal.csv, ice40_run.sh). Every cut
+// runs at 54.6 MHz, its worst piece cos's clamp (18.3 ns): the scale is the
+// one that puts the model's worst piece of every cut there. The 5 x 5
+// squares in LUTs measure 1.5 times osu018's shape (16.7 ns), a compare with
+// a constant is a carry chain as long as an adder's (scale's rounding and
+// saturation after its SB_MAC16, 27.3 ns uncut), the ready chain 27.2 ns
+// through 12 registers (5 ns, then 1.85 a register). An SB_MAC16 product
+// costs the route into it: nextpnr times the DSP's ports as registers
+// (0.1 ns setup), not its multiplier. Fitted on one unit's points, not
+// block by block; no area model (LUTs, not um^2).
 TargetModel ice40() {
-  TargetModel m = scaled("ice40-up5k", "iCE40UP5K", 10.0, 0.0);
-  m.description = "iCE40UP5K: osu018's delays scaled by narrow's measured stage 1 (not calibrated; area not modelled)";
-  m.ctrl_c0 = 0.5, m.ctrl_c1 = 0.3;
-  m.slices = false;
+  TargetModel m = scaled("ice40-up5k", "iCE40UP5K", 5.66, 0.0);
+  m.description =
+      "iCE40UP5K: osu018's shapes scaled to nextpnr-ice40 on narrow at 6 depths (sim/synth/calibration/ice40_cal.csv; "
+      "area not modelled)";
+  m.mul_c0 *= 1.5, m.mul_c1 *= 1.5, m.smul_c0 *= 1.5, m.smul_c1 *= 1.5;
+  m.cmpc_c0 = m.add_c0, m.cmpc_c1 = m.add_c1;
+  m.ctrl_c0 = 5.0 / 5.66, m.ctrl_c1 = 1.85 / 5.66;
+  m.slices = false;  // a slice is one more SB_MAC16: narrow's 7 whole ones leave 1 of the 8
+  m.dsp_ns = 4.0;
+  m.block_regs = true;
   return m;
 }
 
@@ -90,8 +104,13 @@ struct Seg {
 struct Blocks {
   const TargetModel& t;
   double L(double d) const { return std::max(0.0, d - t.t_reg); }  // logic only
-  double mul(double a, double b) const { return L(t.mul_c0 + t.mul_c1 * lg(std::sqrt(a * b))); }
-  double smul(double a, double b) const { return L(t.smul_c0 + t.smul_c1 * lg(std::sqrt(a * b))); }
+  bool dsp(double a, double b) const { return t.dsp_ns > 0 && a <= 16 && b <= 16 && a + b >= 11; }
+  double mul(double a, double b) const {
+    return dsp(a, b) ? t.dsp_ns / t.delay_scale : L(t.mul_c0 + t.mul_c1 * lg(std::sqrt(a * b)));
+  }
+  double smul(double a, double b) const {
+    return dsp(a, b) ? t.dsp_ns / t.delay_scale : L(t.smul_c0 + t.smul_c1 * lg(std::sqrt(a * b)));
+  }
   double add(double w) const { return L(t.add_c0 + t.add_c1 * lg(w)); }
   double cmpc(double w) const { return L(t.cmpc_c0 + t.cmpc_c1 * lg(w)); }
   double rom(int a, int d) const { return L(t.rom_c0 + t.rom_ca * a + t.rom_cd * lg(d)); }
@@ -99,7 +118,9 @@ struct Blocks {
   // nb partial products summed (lobefx_mul_sum): one adder, and a step per
   // term past the second: the mapped sum behaves as a chain, not a tree
   // (pipelined default on osu018: 8 terms of 72 bits 5.4 ns, 6 of 65 4.4 ns).
-  double sum(int nb, int w) const { return nb <= 1 ? 0 : add(w) + t.sum_step * (nb - 2); }
+  // With block_regs one product's register is at the SB_MAC16's output: the
+  // rounding its adder folded in is an adder of LUTs and carries after it.
+  double sum(int nb, int w) const { return nb <= 1 ? (t.block_regs ? add(w) : 0) : add(w) + t.sum_step * (nb - 2); }
 };
 
 struct StageChain {
@@ -204,8 +225,9 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
   // difference keep their own fits (the default unit's C read and c1 - c0
   // measured 4.16 ns register to register at 250 MHz, their fits 4.06 ns);
   // the interpolation after them is scaled to make up the block.
+  // Not on a target with a DSP: the read, the SB_MAC16 and the adders are apart.
   for (auto& c : out) {
-    if (c.stage != PipeStage::angle && c.stage != PipeStage::cos) continue;
+    if ((c.stage != PipeStage::angle && c.stage != PipeStage::cos) || t.dsp_ns > 0) continue;
     const bool ang = c.stage == PipeStage::angle;
     const int a = ang ? cfg.r_addr_bits : cfg.c_addr_bits, d = ang ? S.r_w : S.ce_w, s = ang ? S.rs : S.cs;
     const double read = b.rom(a, d) + b.add(d + 1), interp = b.smul(d + 1, s) + b.add(d + 2);
@@ -363,8 +385,17 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
   const double reg = (t.t_reg + t.t_enable) * t.delay_scale;
   UnitConfig cfg = base;
   cfg.pipeline = PipelineConfig{};
+  std::vector<int> block;  // cuts block_regs takes: plain registers (a skid buffer's mux would not pack)
+  if (t.block_regs) {
+    block = {static_cast<int>(Cut::angle_tables), static_cast<int>(Cut::cos_tables)};
+    for (const auto& c : chains(cfg, t))
+      for (const auto& g : c.segs)
+        if (g.mul >= 0 && g.cut >= 0) block.push_back(g.cut);
+    for (int c : block) cfg.pipeline.cut[c] = Reg::reg;
+  }
   // Data: cut the worst piece until every piece fits, one register (or one
   // more slice of a multiplier) at a time.
+  std::vector<std::pair<PipeStage, std::size_t>> stuck;  // block_regs: segments no cut or slice shortens
   for (int iter = 0; iter < 200; ++iter) {
     const auto ch = chains(cfg, t);
     double worst = 0;
@@ -377,7 +408,8 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
         acc += c.segs[i].ns;
         const int cut = c.segs[i].cut;
         if (cut < 0 || cfg.pipeline.cut[cut] != Reg::none) {
-          if (acc + reg > worst) worst = acc + reg, ws = &c, w0 = s0, w1 = i;
+          const bool skip = std::find(stuck.begin(), stuck.end(), std::pair{c.stage, i}) != stuck.end();
+          if (acc + reg > worst && !skip) worst = acc + reg, ws = &c, w0 = s0, w1 = i;
           s0 = i + 1;
           acc = 0;
         }
@@ -460,7 +492,9 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
       }
     }
     // Cut as far as it goes: the check against the clock below names the miss.
-    break;
+    // On the iCE40 (whole multipliers) the other pieces are still cut.
+    if (!t.block_regs) break;
+    stuck.push_back({ws->stage, w0});
   }
   // Control: skid buffers where the ready chain is too long.
   // Within the chains the fit was measured on (up to eighteen registers):
@@ -480,7 +514,8 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
     int pick = -1;
     for (bool out_only : {true, false}) {
       for (int j = std::min<int>(at + max_chain, static_cast<int>(regs.size()) - 1); j > at; --j)
-        if (regs[j].skid_ok && regs[j].kind != Reg::skid && (!out_only || regs[j].cut < 0)) {
+        if (regs[j].skid_ok && regs[j].kind != Reg::skid && (!out_only || regs[j].cut < 0) &&
+            std::find(block.begin(), block.end(), regs[j].cut) == block.end()) {
           pick = j;
           break;
         }
