@@ -17,6 +17,7 @@ struct DatapathShape {
   bool half_up = true;
   bool normalise = true;
   bool per_pixel_n = false;
+  bool blinn = false;  // lobe = blinn: stage 4 is the exp stage, no stage 5
   int k_max = 5;
 
   // Stage 1: N, H sB.F; q_full u(2B+3).2F; q = sat(rnd(q_full, qs)) uq_w.q_frac.
@@ -40,25 +41,29 @@ struct DatapathShape {
   std::int64_t t_max = 0;
   int t_w = 0;
 
-  // Stage 3: w = s2 * theta2, cut at w_cut.
+  // Stage 3: w = s2 * theta2, cut at w_cut (Blinn: w = n L, cut at (y_frac + 2) 2^w_frac).
   int s2_w = 0;
   int ws = 0;
   std::uint64_t w_half = 0;
   std::int64_t w_cut = 0;  // rnd((pi/2)^2 2^w_frac)
   int wr_w = 0, w_w = 0;
 
-  // Stage 4: the C table, interpolated, clamped to [0, 1].
+  // Stage 4: the C table, interpolated, clamped to [0, 1]. Blinn: the 2^-f
+  // table over w's fraction (cs = w_frac - c_addr_bits), e = w >> w_frac,
+  // y_pre = rnd(c, ys + e) (ys below).
   int cs = 0;  // f_c bits: i_c = w >> cs
   std::int64_t c_mask = 0, c_half = 0;
   std::int64_t one = 0;  // 1.0 in c's format
   int ce_w = 0, c_w = 0;
+  int wf = 0;                // Blinn: w_frac (e = w >> wf)
+  std::int64_t f_mask = 0;   // Blinn: 2^wf - 1
 
   // Stage 5: the power chain, y = rnd(p_k_max, ys).
   int pf = 0;
   std::int64_t p_half = 0;
   int ys = 0;
   std::int64_t y_half = 0;
-  int power_stages = 0;  // register stages of the chain: max(1, k_max - 1)
+  int power_stages = 0;  // register stages of the chain: max(1, k_max - 1); Blinn 0
   int y_w = 0;
 
   // Stage 6: out = sat(rnd(coef * y, os)).
@@ -92,6 +97,7 @@ constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
   S.half_up = c.rounding == fx::Rounding::half_up;
   S.normalise = c.normalise;
   S.per_pixel_n = c.per_pixel_n;
+  S.blinn = c.blinn();
   S.k_max = c.k_max;
 
   S.input_bits = c.input_bits;
@@ -120,10 +126,12 @@ constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
   S.ws = c.s2_frac + c.theta2_frac - c.w_frac;
   S.w_half = static_cast<std::uint64_t>(half(S.ws));
   S.w_cut = w_cut;
-  S.wr_w = c.s2_int + 2 + c.w_frac;
+  S.wr_w = c.s2_int + (c.blinn() ? c.l_int_bits() : 2) + c.w_frac;
   S.w_w = c.w_fmt().width;
 
-  S.cs = c.w_frac + 2 - c.c_addr_bits;
+  S.cs = c.w_frac + (c.blinn() ? 0 : 2) - c.c_addr_bits;
+  S.wf = c.w_frac;
+  S.f_mask = (std::int64_t{1} << c.w_frac) - 1;
   S.c_mask = (std::int64_t{1} << S.cs) - 1;
   S.c_half = half(S.cs);
   S.one = std::int64_t{1} << c.c_frac;
@@ -134,7 +142,7 @@ constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
   S.p_half = half(S.pf);
   S.ys = c.c_frac - c.y_frac;
   S.y_half = half(S.ys);
-  S.power_stages = c.k_max > 1 ? c.k_max - 1 : 1;
+  S.power_stages = c.blinn() ? 0 : (c.k_max > 1 ? c.k_max - 1 : 1);
   S.y_w = c.y_fmt().width;
 
   S.coef_w = c.coef_fmt().width;

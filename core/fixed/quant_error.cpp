@@ -49,8 +49,17 @@ void note(Worst& w, double e, const VectorPair& v) {
 }  // namespace
 
 std::vector<VectorPair> lobe_samples(double n, int k, std::size_t count, std::uint64_t seed, double a) {
+  return samples_to(gran(n, k, a), count, seed);
+}
+
+double blinn_zero_angle(double n, int y_frac) { return std::acos(std::exp2(-(y_frac + 2) / n)); }
+
+std::vector<VectorPair> blinn_samples(double n, int y_frac, std::size_t count, std::uint64_t seed) {
+  return samples_to(blinn_zero_angle(n, y_frac), count, seed);
+}
+
+std::vector<VectorPair> samples_to(double g, std::size_t count, std::uint64_t seed) {
   Rng r{seed * 0x2545f4914f6cdd1dULL + 12345};
-  const double g = gran(n, k, a);
   std::vector<VectorPair> out;
   out.reserve(count);
   for (std::size_t i = 0; i < count; ++i) {
@@ -97,16 +106,25 @@ void analyse_at(const UnitModel& model, std::uint32_t mi, double n, int k, doubl
                 double c_exact, std::size_t samples, std::uint64_t seed, QuantStats& s, Sums& sum) {
   const UnitConfig& cfg = model.config();
   const double ulp = std::ldexp(1.0, -cfg.y_frac);
-  s.model_max_rel = std::max(s.model_max_rel, max_epicenter_delta(n, k, a).delta);
-  auto lobe = [&](double x) { return angle_based(x, n, k, a); };
-  for (const VectorPair& v : lobe_samples(n, k, samples, seed, a)) {
+  const bool bl = cfg.blinn();
+  // A Blinn unit's references are cos^n itself (its model error is 0).
+  if (!bl) s.model_max_rel = std::max(s.model_max_rel, max_epicenter_delta(n, k, a).delta);
+  auto lobe = [&](double x) { return bl ? blinn(x, n) : angle_based(x, n, k, a); };
+  // Blinn's datapath reference: (1 - q/2)^n of the exact q, the cos of the
+  // implied angle without the detour through it.
+  auto datapath_ref = [&](const InputCodes& codes) {
+    if (!bl) return lobe(model.implied_angle(codes));
+    const double q = model.q_exact(codes);
+    return q >= 2 ? 0.0 : std::exp(n * std::log1p(-std::max(q, 0.0) / 2));
+  };
+  for (const VectorPair& v : bl ? blinn_samples(n, cfg.y_frac, samples, seed) : lobe_samples(n, k, samples, seed, a)) {
     const InputCodes codes = model.quantize(v.N, v.H);
     const UnitOutput o = model.eval(codes, mi, n_code);
     const double y = model.y_value(o.y);
     const Vec3 Nq = model.component_values(codes, false), Hq = model.component_values(codes, true);
     const double ref_e2e = lobe(angle_between(v.N, v.H));
     const double ea = std::fabs(y - lobe(angle_between(Nq, Hq))) / ulp;
-    const double ed = std::fabs(y - lobe(model.implied_angle(codes))) / ulp;
+    const double ed = std::fabs(y - datapath_ref(codes)) / ulp;
     const double ee = std::fabs(y - ref_e2e) / ulp;
     sum.a += ea * ea, sum.d += ed * ed, sum.e += ee * ee;
     ++sum.count;
@@ -137,7 +155,8 @@ QuantStats analyse(const UnitModel& base, double n, int k, std::size_t samples,
                    std::uint64_t seed, bool normalise, double a) {
   UnitModel model = base;
   const std::uint32_t mi = model.add_material(MaterialSpec{n, k, normalise, false, n, a});
-  const double c_exact = model.config().normalise ? (normalise ? coef(n, k, a) : 1.0) : 0;
+  const double c_exact =
+      model.config().normalise ? (normalise ? (model.config().blinn() ? blinn_coef(n) : coef(n, k, a)) : 1.0) : 0;
   QuantStats s;
   s.n = n;
   s.k = k;
@@ -163,7 +182,9 @@ QuantStats analyse(const UnitModel& base, const MaterialSpec& m, std::size_t sam
     const double nj = m.n_lo * std::pow(m.n / m.n_lo, static_cast<double>(j) / (kPerPixelPoints - 1));
     const std::int64_t code = model.quantize_n(nj);
     const double nv = model.n_value(code);
-    const double c_exact = model.config().normalise ? (m.normalise ? coef(nv, m.k, m.scale) : 1.0) : 0;
+    const double c_exact = model.config().normalise
+                               ? (m.normalise ? (model.config().blinn() ? blinn_coef(nv) : coef(nv, m.k, m.scale)) : 1.0)
+                               : 0;
     analyse_at(model, mi, nv, m.k, m.scale, code, c_exact, samples, seed + static_cast<std::uint64_t>(j), s, sum);
   }
   s.samples = sum.count;

@@ -3,7 +3,8 @@
 // three kinds kept apart. y errors are in ulps of y_fmt() (2^-y_frac of the
 // un-normalised lobe y in [0, 1]):
 // The references are those of the material's lobe: F(a) with its scale a
-// (F_mod at the paper's a = 0.95, the default).
+// (F_mod at the paper's a = 0.95, the default); for a Blinn unit (lobe =
+// blinn) cos^n itself, the datapath one as (1 - q/2)^n of the exact q.
 //   arith     fixed y against double F_mod of the angle between the quantized
 //             vectors the unit received (angle_between, atan2 form). It
 //             includes the effect of their length error, which the unit
@@ -41,6 +42,13 @@ struct VectorPair {
 // (a: the material's scale, whose cutoff gran(n, k, a) the samples straddle.)
 std::vector<VectorPair> lobe_samples(double n, int k, std::size_t count, std::uint64_t seed,
                                      double a = 0.95);
+
+// Samples as lobe_samples does, straddling the angle g instead of the cutoff.
+std::vector<VectorPair> samples_to(double g, std::size_t count, std::uint64_t seed);
+// A Blinn unit's samples straddle the angle where cos^n falls to 2^-(y_frac+2),
+// the unit's zero cut: acos(2^(-(y_frac + 2)/n)).
+double blinn_zero_angle(double n, int y_frac);
+std::vector<VectorPair> blinn_samples(double n, int y_frac, std::size_t count, std::uint64_t seed);
 
 struct Worst {
   double ulp = -1;  // the error it reached (-1: none recorded yet)

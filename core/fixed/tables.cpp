@@ -2,6 +2,8 @@
 
 #include <mpfr.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 #include <vector>
@@ -47,6 +49,25 @@ void r_value(Mp& r, long num, int sh) {
   mpfr_div(r.v, r.v, q.v, MPFR_RNDN);
 }
 
+// L(q)/q into r, L(q) = -log2(1 - q/2), L(0)/0 = 1/(2 ln 2); q = num * 2^-sh < 2.
+void lq_value(Mp& r, long num, int sh) {
+  if (num == 0) {
+    mpfr_const_log2(r.v, MPFR_RNDN);
+    mpfr_mul_2ui(r.v, r.v, 1, MPFR_RNDN);
+    mpfr_ui_div(r.v, 1, r.v, MPFR_RNDN);
+    return;
+  }
+  Mp q, l2;
+  mpfr_set_si_2exp(q.v, num, -sh, MPFR_RNDN);
+  mpfr_div_2ui(r.v, q.v, 1, MPFR_RNDN);
+  mpfr_neg(r.v, r.v, MPFR_RNDN);
+  mpfr_log1p(r.v, r.v, MPFR_RNDN);  // ln(1 - q/2) < 0
+  mpfr_const_log2(l2.v, MPFR_RNDN);
+  mpfr_div(r.v, r.v, l2.v, MPFR_RNDN);
+  mpfr_neg(r.v, r.v, MPFR_RNDN);
+  mpfr_div(r.v, r.v, q.v, MPFR_RNDN);
+}
+
 void c_value(Mp& c, long num, int sh) {
   mpfr_set_si_2exp(c.v, num, -sh, MPFR_RNDN);
   mpfr_sqrt(c.v, c.v, MPFR_RNDN);
@@ -62,6 +83,7 @@ std::string formula(const char* fmt, int v) {
 }  // namespace
 
 std::int64_t w_cut_code(const UnitConfig& cfg) {
+  if (cfg.blinn()) return static_cast<std::int64_t>(cfg.y_frac + 2) << cfg.w_frac;
   Mp v;
   mpfr_const_pi(v.v, MPFR_RNDN);
   mpfr_div_2ui(v.v, v.v, 1, MPFR_RNDN);
@@ -80,6 +102,23 @@ Table make_r_table(const UnitConfig& cfg) {
   t.step = std::ldexp(1.0, -sh);
   const long count = (1L << cfg.r_addr_bits) + 1;
   t.entries.reserve(count);
+  if (cfg.blinn()) {
+    t.name = "LQ";
+    t.formula = formula("L(q)/q, L(q) = -log2(1 - q/2), saturated; q = i * 2^-%d", sh);
+    // L(q)/q grows without bound towards q = 2: entries saturate (only the
+    // one at q = 2 with r_addr_bits <= 15), and any sample there is cut.
+    const std::int64_t top = t.fmt.max_raw();
+    for (long i = 0; i < count; ++i) {
+      if (std::ldexp(static_cast<double>(i), -sh) >= 2) {
+        t.entries.push_back(top);
+        continue;
+      }
+      Mp r;
+      lq_value(r, i, sh);
+      t.entries.push_back(std::min(round_scaled(r, cfg.r_frac), top));
+    }
+    return t;
+  }
   for (long i = 0; i < count; ++i) {
     Mp r;
     r_value(r, i, sh);
@@ -95,6 +134,19 @@ Table make_c_table(const UnitConfig& cfg) {
   t.formula = formula("C(w) = cos(sqrt(w)), w = i * 2^-%d", cfg.c_addr_bits - 2);
   t.fmt = cfg.c_entry_fmt();
   t.addr_bits = cfg.c_addr_bits;
+  if (cfg.blinn()) {
+    // E(f) = 2^-f at f_i = i 2^-CA, i = 0 .. 2^CA: w's fraction in [0, 1).
+    t.name = "E";
+    t.formula = formula("E(f) = 2^-f, f = i * 2^-%d", cfg.c_addr_bits);
+    t.step = std::ldexp(1.0, -cfg.c_addr_bits);
+    for (long i = 0; i <= (1L << cfg.c_addr_bits); ++i) {
+      Mp e;
+      mpfr_set_si_2exp(e.v, -i, -cfg.c_addr_bits, MPFR_RNDN);
+      mpfr_exp2(e.v, e.v, MPFR_RNDN);
+      t.entries.push_back(round_scaled(e, cfg.c_frac));
+    }
+    return t;
+  }
   t.step = std::ldexp(1.0, 2 - cfg.c_addr_bits);
   // The last interval is the one holding the largest w let through.
   const DatapathShape S = shape_of(cfg, w_cut_code(cfg));
@@ -116,6 +168,19 @@ double r_exact(double q) {
   mpfr_asin(r.v, r.v, MPFR_RNDN);
   mpfr_mul_2ui(r.v, r.v, 1, MPFR_RNDN);
   mpfr_sqr(r.v, r.v, MPFR_RNDN);
+  mpfr_div(r.v, r.v, x.v, MPFR_RNDN);
+  return mpfr_get_d(r.v, MPFR_RNDN);
+}
+
+double lq_exact(double q) {
+  if (q == 0) return 1 / (2 * std::log(2.0));
+  Mp r, x, l2;
+  mpfr_set_d(x.v, -q / 2, MPFR_RNDN);  // exact
+  mpfr_log1p(r.v, x.v, MPFR_RNDN);
+  mpfr_const_log2(l2.v, MPFR_RNDN);
+  mpfr_div(r.v, r.v, l2.v, MPFR_RNDN);
+  mpfr_neg(r.v, r.v, MPFR_RNDN);
+  mpfr_set_d(x.v, q, MPFR_RNDN);
   mpfr_div(r.v, r.v, x.v, MPFR_RNDN);
   return mpfr_get_d(r.v, MPFR_RNDN);
 }

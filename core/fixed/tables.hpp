@@ -12,6 +12,11 @@
 //            largest w the unit lets through (w_cut - 1); the last entry lies
 //            past (pi/2)^2 and is slightly negative, so interpolation in the
 //            last interval stays exact. Format c_entry_fmt() (signed).
+//   lobe = blinn: the LQ table L(q)/q, L(q) = -log2(1 - q/2), at the R
+//            table's abscissae (format r_fmt(); entries saturate, the one at
+//            q = 2 does), in the R slot; the E table 2^-f at f_i = i *
+//            2^-c_addr_bits, i = 0 .. 2^c_addr_bits, in the C slot (format
+//            c_entry_fmt(); the RTL reads it from the C file).
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -34,13 +39,15 @@ struct Table {
 Table make_r_table(const UnitConfig& cfg);
 Table make_c_table(const UnitConfig& cfg);
 
-// w_cut = round_half_up((pi/2)^2 * 2^w_frac): w >= w_cut means the lobe is 0.
+// w_cut = round_half_up((pi/2)^2 * 2^w_frac): w >= w_cut means the lobe is 0
+// (Blinn: (y_frac + 2) 2^w_frac, where 2^-w rounds to 0).
 std::int64_t w_cut_code(const UnitConfig& cfg);
 
 // High-precision (MPFR) values of the tabulated functions, for tests and error
 // analysis: R(q) and C(w) rounded to double.
 double r_exact(double q);
 double c_exact(double w);
+double lq_exact(double q);  // L(q)/q, q in [0, 2)
 
 // $readmemh text: "//" comment lines naming the table and format, then one
 // entry per line, fmt.width bits in two's complement, ceil(width/4) hex digits.

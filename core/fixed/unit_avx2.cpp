@@ -400,7 +400,7 @@ Avx2Batch::Fn batch_avx2_pick(int k_max, bool per_pixel, std::integer_sequence<i
 
 std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitConfig& cfg, const Table& r,
                                          const Table& c) {
-  if (!simd_fits(shape, cfg, r, c)) return std::nullopt;
+  if (cfg.blinn() || !simd_fits(shape, cfg, r, c)) return std::nullopt;  // Blinn: the scalar path
   Avx2Batch A;
   A.K_ = shape;
   const SimdShape S = simd_shape(shape);

@@ -132,6 +132,17 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
       if (n_codes) (void)pixel_consts(mats_[bb.material[i]], n_codes[i]);  // throws for a bad n code
     }
   };
+  if (shape_.blinn) {
+    // A Blinn unit runs the spec itself, sample by sample, for now (no
+    // blocked or AVX2 kernel of its exp stage yet): the same integers.
+    for (std::size_t i = 0; i < b.size; ++i) {
+      const std::uint32_t nc = n_codes ? n_codes[i] : 0;
+      const UnitOutput o = eval({b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]}, b.material[i], nc);
+      y[i] = o.y;
+      if (out) out[i] = o.out;
+    }
+    return;
+  }
   for (std::size_t base = 0; base < b.size; base += kBlock) {
     const std::size_t n = std::min(kBlock, b.size - base);
     std::size_t done = 0;

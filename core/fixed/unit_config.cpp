@@ -22,6 +22,14 @@ AngleMode parse_angle_mode(const std::string& s) {
   throw DomainError("mode", std::string_view(s), "chord or dot");
 }
 
+const char* name(Lobe l) { return l == Lobe::fmod ? "fmod" : "blinn"; }
+
+Lobe parse_lobe(const std::string& s) {
+  if (s == "fmod") return Lobe::fmod;
+  if (s == "blinn") return Lobe::blinn;
+  throw DomainError("lobe", std::string_view(s), "fmod or blinn");
+}
+
 namespace {
 
 void need(bool ok, const char* field, double value, const std::string& allowed) {
@@ -42,12 +50,24 @@ void UnitConfig::validate() const {
   need(s2_frac >= 4 && s2_int >= 1 && s2_int + s2_frac <= 62, "s2_frac", s2_frac,
        "s2_int >= 1, s2_frac >= 4, s2_int + s2_frac <= 62");
   need(std::isfinite(n_max) && n_max >= 2, "n_max", n_max, "finite n_max >= 2");
-  need(kModA * n_max < std::ldexp(1.0, s2_int), "n_max", n_max,
-       "0.95 n_max < 2^s2_int (s2 must fit its format)");
+  if (blinn()) {
+    need(n_max < std::ldexp(1.0, s2_int), "n_max", n_max, "n_max < 2^s2_int (s2 = n must fit its format)");
+    need(k_max == 1, "k_max", k_max, "1 for lobe = blinn (no power stage)");
+    need(r_frac <= 58, "r_frac", r_frac, "8..58 for lobe = blinn (L/q entries u(r_frac+3))");
+  } else {
+    need(kModA * n_max < std::ldexp(1.0, s2_int), "n_max", n_max,
+         "0.95 n_max < 2^s2_int (s2 must fit its format)");
+  }
   need(w_frac >= 8 && w_frac <= 60, "w_frac", w_frac, "8..60");
-  need(s2_int + 2 + w_frac <= 62, "w_frac", w_frac, "s2_int + 2 + w_frac <= 62 (w_r width)");
-  need(c_addr_bits >= 3 && c_addr_bits <= 16 && c_addr_bits <= w_frac + 1, "c_addr_bits",
-       c_addr_bits, "3..16 and <= w_frac + 1");
+  const int wr_int = blinn() ? s2_int + l_int_bits() : s2_int + 2;
+  need(wr_int + w_frac <= 62, "w_frac", w_frac,
+       std::string(blinn() ? "s2_int + l_int_bits" : "s2_int + 2") + " + w_frac <= 62 (w_r width)");
+  if (blinn())
+    need(c_addr_bits >= 3 && c_addr_bits <= 16 && c_addr_bits <= w_frac, "c_addr_bits", c_addr_bits,
+         "3..16 and <= w_frac (lobe = blinn: the 2^-f table over w's fraction)");
+  else
+    need(c_addr_bits >= 3 && c_addr_bits <= 16 && c_addr_bits <= w_frac + 1, "c_addr_bits",
+         c_addr_bits, "3..16 and <= w_frac + 1");
   need(c_frac >= 8 && c_frac <= 30, "c_frac", c_frac, "8..30 (the power chain multiplies in 64 bits)");
   need(theta2_frac <= q_frac + r_frac, "theta2_frac", theta2_frac, "<= q_frac + r_frac");
   need(w_frac <= s2_frac + theta2_frac, "w_frac", w_frac, "<= s2_frac + theta2_frac");
@@ -77,8 +97,9 @@ int UnitConfig::sliced_width(Mul m) const {
     case Mul::angle_interp: return q_frac + 1 - r_range_bits - r_addr_bits;
     case Mul::angle_product: return r_fmt().width;
     case Mul::scale: return theta2_fmt().width;
-    case Mul::cos_interp: return w_frac + 2 - c_addr_bits;
-    case Mul::power: return k_max >= 2 ? c_fmt().width : 0;
+    // Blinn: the exp stage is not cut into slices (yet): no sliced multiplier.
+    case Mul::cos_interp: return blinn() ? 0 : w_frac + 2 - c_addr_bits;
+    case Mul::power: return k_max >= 2 && !blinn() ? c_fmt().width : 0;
     case Mul::norm: return normalise ? y_fmt().width : 0;
   }
   return 0;
@@ -95,7 +116,14 @@ void UnitConfig::validate_pipeline() const {
       need(v == 0, field.c_str(), v, "0: with k_max = 1 the power stage has no multiplier");
     if (c == Cut::norm_partial && !normalise)
       need(v == 0, field.c_str(), v, "0: the unit has no normalise stage");
+    // The Blinn unit's exp stage has only its output register (out.cos).
+    if (blinn() && (c == Cut::cos_tables || c == Cut::cos_diff || c == Cut::cos_ipartial ||
+                    c == Cut::cos_interp || c == Cut::power_partial))
+      need(v == 0, field.c_str(), v, "0: lobe = blinn has no cos or power stage (its exp stage is uncut)");
   }
+  if (blinn())
+    need(p.at(PipeStage::power) == Reg::reg, "pipeline.out.power", static_cast<int>(p.at(PipeStage::power)),
+         "1: lobe = blinn has no power stage");
   for (int i = 0; i < kPipeStages; ++i) {
     const std::string field = std::string("pipeline.out.") + stage_info(static_cast<PipeStage>(i)).name;
     const int v = static_cast<int>(p.out[i]);
@@ -117,6 +145,7 @@ void UnitConfig::validate_pipeline() const {
 
 std::string UnitConfig::describe() const {
   std::ostringstream o;
+  if (blinn()) o << "lobe = blinn  (cos^n = 2^(-n L(q)): L(q)/q table, 2^-f table and shift, no power stage)\n";
   o << "input_bits = " << input_bits << "  (N, H " << input_fmt().str() << ")\n"
     << "mode = " << name(mode) << "\n"
     << "q_frac = " << q_frac << "  (q " << q_fmt().str() << ")\n"
@@ -171,6 +200,16 @@ UnitConfig default_config() {
 }
 
 void check_material(const UnitConfig& cfg, double n, int k, double scale) {
+  if (cfg.blinn()) {
+    check_n(n);
+    if (k != 1) throw DomainError("k", k, "1 for lobe = blinn (cos^n has no power k)");
+    if (!(n >= kBlinnNMin)) throw DomainError("n", n, "n >= 2 for lobe = blinn");
+    if (!(n <= cfg.n_max)) throw DomainError("n", n, "n <= n_max = " + format_double(cfg.n_max));
+    if (!(n < std::ldexp(1.0, cfg.s2_int)))
+      throw DomainError("n", n, "n < 2^s2_int = " + format_double(std::ldexp(1.0, cfg.s2_int)) +
+                                    " (s2 = n must fit its format)");
+    return;
+  }
   check_n(n);
   check_k(k, n);
   check_a(scale);
@@ -207,7 +246,21 @@ std::int64_t scaled_s2(double n, int k, int frac, double a) {
   return r;
 }
 
+
 }  // namespace
+
+double blinn_coef(double n) {
+  mpfr_t v, pi;
+  mpfr_inits2(160, v, pi, static_cast<mpfr_ptr>(nullptr));
+  mpfr_set_d(v, n, MPFR_RNDN);
+  mpfr_add_ui(v, v, 2, MPFR_RNDN);
+  mpfr_const_pi(pi, MPFR_RNDN);
+  mpfr_mul_2ui(pi, pi, 1, MPFR_RNDN);
+  mpfr_div(v, v, pi, MPFR_RNDN);
+  const double r = mpfr_get_d(v, MPFR_RNDN);
+  mpfr_clears(v, pi, static_cast<mpfr_ptr>(nullptr));
+  return r;
+}
 
 int UnitConfig::material_word_bits() const {
   int w = k_bits() + s2_fmt().width + coef_fmt().width;
@@ -232,6 +285,19 @@ MaterialConsts quantize_material(const UnitConfig& cfg, const MaterialSpec& spec
   m.k = spec.k;
   m.per_pixel = true;
   m.scale = spec.scale;
+  if (cfg.blinn()) {
+    // s2 = n exactly; coef = n / (2 pi) + 1 / pi is a line: no fit error but its rounding.
+    m.s2_slope = std::int64_t{1} << cfg.s2_slope_fmt().frac;
+    if (cfg.normalise) {
+      const double slope = spec.normalise ? blinn_coef(-1) : 0.0;
+      const double offset = spec.normalise ? blinn_coef(0) : 1.0;
+      if (!(blinn_coef(spec.n) < std::ldexp(1.0, cfg.coef_int)))
+        throw DomainError("coef(n)", blinn_coef(spec.n), "< 2^coef_int = " + format_double(std::ldexp(1.0, cfg.coef_int)));
+      m.coef_slope = fx::from_double(slope, cfg.coef_slope_fmt(), fx::Rounding::half_up, fx::Overflow::saturate);
+      m.coef_offset = fx::from_double(offset, cfg.coef_offset_fmt(), fx::Rounding::half_up, fx::Overflow::saturate);
+    }
+    return m;
+  }
   m.s2_slope = scaled_s2(1, spec.k, cfg.s2_slope_fmt().frac, spec.scale);
   if (cfg.normalise) {
     LinearCoefFit f{0.0, 1.0, 0.0, spec.n_lo};  // normalise = false: coef = 0 n + 1
@@ -254,9 +320,9 @@ MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool no
   m.n = n;
   m.k = k;
   m.scale = scale;
-  m.s2 = scaled_s2(n, k, cfg.s2_frac, scale);
+  m.s2 = cfg.blinn() ? scaled_s2(n, 1, cfg.s2_frac, 1.0) : scaled_s2(n, k, cfg.s2_frac, scale);
   if (cfg.normalise) {
-    const double c = normalise ? coef(n, k, scale) : 1.0;
+    const double c = normalise ? (cfg.blinn() ? blinn_coef(n) : coef(n, k, scale)) : 1.0;
     const fx::Format f = cfg.coef_fmt();
     if (!(c < std::ldexp(1.0, cfg.coef_int)))
       throw DomainError("coef(n, k)", c, "< 2^coef_int = " + format_double(std::ldexp(1.0, cfg.coef_int)));

@@ -58,6 +58,16 @@ enum class AngleMode : std::uint8_t { chord, dot };
 const char* name(AngleMode m);
 AngleMode parse_angle_mode(const std::string& s);  // "chord" | "dot", else DomainError
 
+// The lobe the unit computes: the paper's angle-based F(a) (stages 4 and 5:
+// C table and power chain) or exact Blinn cos^n = 2^(-n L(q)) (stage 4: the
+// 2^-f table and a shift; no power stage). unit_model.hpp specifies both.
+enum class Lobe : std::uint8_t { fmod, blinn };
+const char* name(Lobe l);
+Lobe parse_lobe(const std::string& s);  // "fmod" | "blinn", else DomainError
+// A Blinn unit serves n >= kBlinnNMin: its L format holds L up to where
+// kBlinnNMin L passes the output's range (the zero cut).
+inline constexpr double kBlinnNMin = 2;
+
 // A material as a scene gives it.
 struct MaterialSpec {
   double n = 100;  // shininess
@@ -76,6 +86,7 @@ struct MaterialSpec {
 };
 
 struct UnitConfig {
+  Lobe lobe = Lobe::fmod;
   int input_bits = 24;
   AngleMode mode = AngleMode::chord;
   int q_frac = 34;
@@ -114,10 +125,25 @@ struct UnitConfig {
   constexpr fx::Format input_fmt() const { return fx::sfmt(input_bits, input_bits - 1); }
   constexpr int qfull_frac() const { return 2 * (input_bits - 1); }
   constexpr fx::Format q_fmt() const { return fx::ufmt(q_frac + 1, q_frac); }
-  constexpr fx::Format r_fmt() const { return fx::ufmt(r_frac + 1, r_frac); }
-  constexpr fx::Format theta2_fmt() const { return fx::ufmt(theta2_frac + 2, theta2_frac); }
+  constexpr bool blinn() const { return lobe == Lobe::blinn; }
+  // Blinn: L(q)/q < 8 up to q = 2 - 2^-14 (its entries saturate there); L <
+  // 2^l_int_bits() > (y_frac + 2) / kBlinnNMin; w < W_CUT = (y_frac + 2) 2^w_frac.
+  constexpr int l_int_bits() const {
+    int b = 1;
+    while ((1 << b) <= (y_frac + 2) / 2) ++b;
+    return b;
+  }
+  constexpr int e_bits() const {  // w's integer part e <= y_frac + 1
+    int b = 1;
+    while ((1 << b) <= y_frac + 1) ++b;
+    return b;
+  }
+  constexpr fx::Format r_fmt() const { return fx::ufmt(r_frac + (blinn() ? 3 : 1), r_frac); }
+  constexpr fx::Format theta2_fmt() const {
+    return fx::ufmt(theta2_frac + (blinn() ? l_int_bits() : 2), theta2_frac);
+  }
   constexpr fx::Format s2_fmt() const { return fx::ufmt(s2_int + s2_frac, s2_frac); }
-  constexpr fx::Format w_fmt() const { return fx::ufmt(w_frac + 2, w_frac); }
+  constexpr fx::Format w_fmt() const { return fx::ufmt(w_frac + (blinn() ? e_bits() : 2), w_frac); }
   constexpr fx::Format c_entry_fmt() const { return fx::sfmt(c_frac + 2, c_frac); }
   constexpr fx::Format c_fmt() const { return fx::ufmt(c_frac + 1, c_frac); }
   constexpr fx::Format y_fmt() const { return fx::ufmt(y_frac + 1, y_frac); }
@@ -132,7 +158,10 @@ struct UnitConfig {
   constexpr fx::Format n_fmt() const { return fx::ufmt(n_int_bits + n_frac_bits, n_frac_bits); }
   // 0.95 / k < 1 and the coef slope < 1, with n_int_bits more fraction bits
   // than s2 and coef so that n times them keeps their precision.
-  constexpr fx::Format s2_slope_fmt() const { return fx::ufmt(s2_frac + n_int_bits, s2_frac + n_int_bits); }
+  // Blinn: s2 = n, its slope exactly 1.0 (one integer bit).
+  constexpr fx::Format s2_slope_fmt() const {
+    return fx::ufmt(s2_frac + n_int_bits + (blinn() ? 1 : 0), s2_frac + n_int_bits);
+  }
   constexpr fx::Format coef_slope_fmt() const { return fx::ufmt(coef_frac + n_int_bits, coef_frac + n_int_bits); }
   constexpr fx::Format coef_offset_fmt() const { return fx::sfmt(coef_int + coef_frac + 1, coef_frac); }
   // Bits of one material word: {k, [pp, s2_slope, coef_slope, coef_offset], s2, coef}.
@@ -170,12 +199,15 @@ struct MaterialConsts {
 };
 
 // Checks n, k and a against the configuration (n in [k/a, n_max], k in
-// 1..k_max, k < n, a n / k < 2^s2_int) and quantizes the constants; s2 =
+// 1..k_max, k < n, a n / k < 2^s2_int; Blinn: n in [2, n_max], n < 2^s2_int, k = 1) and quantizes the constants; s2 =
 // a n / k is computed with MPFR (a = 0.95 as the exact 95/100), coef from
 // normalisation.hpp (relative error ~1e-13) before its one rounding.
 MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool normalise = true,
                                  double scale = 0.95);
 MaterialConsts quantize_material(const UnitConfig& cfg, const MaterialSpec& m);
+// The Blinn lobe's coef (n + 2) / (2 pi) (MPFR, to the nearest double): the
+// paper's 1 / (2 pi Int) with cos^n in Int, Int = 1 / (n + 2).
+double blinn_coef(double n);
 // The same check without the (slow) quantization.
 void check_material(const UnitConfig& cfg, double n, int k, double scale = 0.95);
 

@@ -115,15 +115,21 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
   const std::int64_t w_r = stage_w(K, m.s2, theta2);
   const bool cut = w_r >= K.w_cut;
   const std::int64_t w = cut ? 0 : w_r;
-  const std::int64_t c_i = stage_c_interp(K, C, w);
-  const std::int64_t c = clamp_c(K, c_i);
-  std::int64_t p = c;
-  if constexpr (kTrace) t->p[0] = p;
-  for (int j = 2; j <= K.k_max; ++j) {
-    if (j <= m.k) p = power_step(K, p, c);
-    if constexpr (kTrace) t->p[j - 1] = p;
+  std::int64_t c_i, c, y_pre;
+  if (K.blinn) {
+    c_i = c = stage_exp_c(K, C, w);
+    y_pre = stage_exp_y(K, c, w);
+  } else {
+    c_i = stage_c_interp(K, C, w);
+    c = clamp_c(K, c_i);
+    std::int64_t p = c;
+    if constexpr (kTrace) t->p[0] = p;
+    for (int j = 2; j <= K.k_max; ++j) {
+      if (j <= m.k) p = power_step(K, p, c);
+      if constexpr (kTrace) t->p[j - 1] = p;
+    }
+    y_pre = stage_y(K, p);
   }
-  const std::int64_t y_pre = stage_y(K, p);
   const std::int64_t y = (t_le0 || q_hi || cut) ? 0 : y_pre;
   const std::int64_t out = K.normalise ? stage_out(K, m.coef, y) : 0;
 
@@ -142,7 +148,10 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
     t->i_r = q >> K.rs, t->f_r = q & K.r_mask;
     t->r0 = R[t->i_r], t->r1 = R[t->i_r + 1], t->r = r, t->theta2 = theta2;
     t->s2 = m.s2, t->w_r = w_r, t->cut = cut, t->w = w;
-    t->i_c = w >> K.cs, t->f_c = w & K.c_mask;
+    t->blinn = K.blinn;
+    const std::int64_t f = K.blinn ? (w & K.f_mask) : w;
+    t->e = K.blinn ? w >> K.wf : 0;
+    t->i_c = f >> K.cs, t->f_c = f & K.c_mask;
     t->c0 = C[t->i_c], t->c1 = C[t->i_c + 1], t->c_i = c_i, t->c = c;
     t->y_pre = y_pre, t->y = y, t->coef = m.coef, t->out = out;
   }
@@ -157,6 +166,7 @@ std::int64_t UnitModel::r_interp(std::int64_t q) const {
 
 std::int64_t UnitModel::c_interp(std::int64_t w) const {
   if (w < 0 || w >= shape_.w_cut) throw DomainError("w code", static_cast<double>(w), "0 <= w < w_cut");
+  if (shape_.blinn) return stage_exp_c(shape_, c_.entries.data(), w);
   return clamp_c(shape_, stage_c_interp(shape_, c_.entries.data(), w));
 }
 
@@ -243,7 +253,8 @@ std::string to_string(const StageTrace& t) {
   line("c1", t.c1);
   line("c_i", t.c_i);
   line("c", t.c);
-  for (int j = 0; j < t.k_max && j < 16; ++j) {
+  if (t.blinn) line("e", t.e);
+  for (int j = 0; j < (t.blinn ? 0 : t.k_max) && j < 16; ++j) {
     o << "p_" << (j + 1) << " = " << t.p[j] << " (0x" << std::hex << t.p[j] << std::dec << ")\n";
   }
   line("y_pre", t.y_pre);

@@ -60,6 +60,40 @@
 // Stage 6, normalise (normalise = on only):
 //   out    = sat(rnd(coef * y, KF + YF - OF)) u(KI+OF).OF  saturated to 2^(KI+OF) - 1
 //
+//
+// ------------------------ lobe = blinn: exact cos^n ------------------------
+// In both modes cos(theta) = 1 - q/2, so cos^n = 2^(-n L(q)), L(q) =
+// -log2(1 - q/2). Stage 1 and the flags t_le0, q_hi as above; k_max = 1 and
+// every material's k = 1; the materials' s2 is n itself (u(SI+SF).SF, n in
+// [2, n_max]); per pixel, s2_slope = 1.0 in u(SF+NI+1).(SF+NI), so s2 = n
+// exactly, and coef_slope = rnd(1/(2 pi)), coef_offset = rnd(1/pi).
+// LI = l_int_bits (2^LI > (YF + 2)/2), EB = e_bits (2^EB > YF + 1).
+// Stage 2, L = q * (L(q)/q), the table of L(q)/q like R above:
+//   r0, r1 = LQ[i_r], LQ[i_r + 1]             u(RF+3).RF  (LQ table, tables.hpp;
+//                                              entries saturate at 2^(RF+3) - 1:
+//                                              only the one at q = 2 does)
+//   r      = r0 + rnd((r1 - r0) * f_r, rs)    u(RF+3).RF
+//   l      = sat(rnd(q * r, QF + RF - TF))    u(TF+LI).TF   (theta2's slot)
+// Stage 3, w = n L:
+//   w_r    = rnd(s2 * l, SF + TF - WF)        u(SI+LI+WF).WF
+//   cut    = w_r >= W_CUT                     flag: output 0; W_CUT = (YF + 2) 2^WF
+//                                              (2^-w < 2^-(YF+2): rounds to 0)
+//   w      = cut ? 0 : w_r                    u(EB+WF).WF
+// Stage 4, exp, 2^-w (no power stage):
+//   e      = w >> WF,  f = w & (2^WF - 1)     e in 0..YF+1
+//   cs     = WF - CA
+//   i_c    = f >> cs,  f_c = f & (2^cs - 1)
+//   c0, c1 = E[i_c], E[i_c + 1]               s(CF+2).CF  (E table: 2^-f, 2^CA + 1 entries)
+//   c      = c0 + rnd((c1 - c0) * f_c, cs)    u(CF+1).CF  in [1/2, 1]: no clamp
+//   y_pre  = rnd(c, CF - YF + e)              u(YF+1).YF  (one rounding: the shift by e
+//                                              and the drop to YF together)
+//   y      = (t_le0 | q_hi | cut) ? 0 : y_pre             THE OUTPUT LOBE
+// Stage 6, normalise, as above with coef = rnd((n + 2)/(2 pi)) (or per pixel
+//   the multiply-add of its line; exact but for the rounding of its constants).
+// Blinn defaults (default_config() with lobe = blinn, k_max = 1): LQ 513 x
+// u31.28; l u38.34; w_r u50.32, W_CUT = 18 << 32, w u37.32; E 1025 x s30.28,
+// cs = 22; the shift CF - YF + e = 12..29.
+// ==========================================================================
 // Defaults (B = 24): N, H s24.23; d s25.23; sq u48.46; q_full u50.46; q u35.34;
 // R 513 x u29.28, rs = 26; theta2 u36.34 (q*r product u64.62); s2 u36.22;
 // w_r from a u72.56 product to u48.32, W_CUT = 0x277a79938 (u34.32);
@@ -104,6 +138,8 @@ struct StageTrace {
   std::array<std::int64_t, 16> p{};  // p[j-1] = p_j, j = 1..k_max
   std::int64_t y_pre = 0, y = 0;
   std::int64_t coef = 0, out = 0;
+  bool blinn = false;  // lobe = blinn: i_c.. c are the exp stage's, e its shift
+  std::int64_t e = 0;
 };
 // "name = value" per line, decimal and hex.
 std::string to_string(const StageTrace& t);

@@ -66,6 +66,17 @@ inline std::int64_t power_step(const DatapathShape& K, std::int64_t p, std::int6
   return (p * c + K.p_half) >> K.pf;
 }
 inline std::int64_t stage_y(const DatapathShape& K, std::int64_t p) { return (p + K.y_half) >> K.ys; }
+// Blinn stage 4: 2^-f interpolated from the table at w's fraction (no clamp:
+// the entries fall monotonically within [1/2, 1]), then y_pre = rnd(c, ys + e)
+// with e = w >> wf <= y_frac + 1, so the shift is at most c_frac + 1.
+inline std::int64_t stage_exp_c(const DatapathShape& K, const std::int64_t* E, std::int64_t w) {
+  return stage_c_interp(K, E, w & K.f_mask);
+}
+inline std::int64_t stage_exp_y(const DatapathShape& K, std::int64_t c, std::int64_t w) {
+  const int s = K.ys + static_cast<int>(w >> K.wf);
+  const std::int64_t half = K.half_up && s > 0 ? std::int64_t{1} << (s - 1) : 0;
+  return (c + half) >> s;
+}
 inline std::int64_t stage_out(const DatapathShape& K, std::int64_t coef, std::int64_t y) {
   assume_small(K.os);
   const auto o = static_cast<std::int64_t>((static_cast<u128>(coef) * static_cast<u128>(y) + K.o_half) >> K.os);
