@@ -37,8 +37,9 @@ int auto_k(double n, double max_delta, const std::string& material) {
 }
 
 UnitConfig sized_config(int output_bits, int guard, int input_bits, AngleMode mode, int k_max,
-                        bool normalise, double n_max, double coef_max, double s2_max) {
+                        bool normalise, double n_max, double coef_max, double s2_max, Lobe lobe) {
   UnitConfig c;
+  c.lobe = lobe;
   c.input_bits = input_bits;
   c.mode = mode;
   c.k_max = k_max;
@@ -46,7 +47,8 @@ UnitConfig sized_config(int output_bits, int guard, int input_bits, AngleMode mo
   c.n_max = n_max;
   c.y_frac = output_bits;
   const int f = output_bits + guard;  // precision carried through the datapath
-  c.s2_int = bits_for(std::max(kModA * n_max, s2_max));
+  // Blinn: s2 = n, and w = n L magnifies L's rounding by n as s2 does theta2's.
+  c.s2_int = lobe == Lobe::blinn ? bits_for(n_max) : bits_for(std::max(kModA * n_max, s2_max));
   // w = s2 * theta2 magnifies theta2's rounding by s2: carry log2(s2) more bits.
   c.w_frac = f;
   c.theta2_frac = f + c.s2_int;
@@ -149,6 +151,8 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   Plan p;
   p.scene = scene;
   const AngleMode mode = parse_angle_mode(scene.angle);
+  const Lobe lobe = parse_lobe(scene.lobe);
+  const bool bl = lobe == Lobe::blinn;
   int k_max = 1;
   bool any_normalise = false;
   double n_max = 2, coef_max = 1, s2_max = 0;
@@ -159,43 +163,49 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     m.n = sm.n;
     m.per_pixel = sm.per_pixel;
     m.n_lo = sm.per_pixel ? sm.n_lo : sm.n;
-    m.k_auto = sm.k == 0;
+    m.k_auto = !bl && sm.k == 0;
     // Per pixel: the k that meets max_delta at both ends of the n range.
     try {
-      if (!m.k_auto)
+      if (bl)
+        m.k = 1;  // cos^n: no power stage
+      else if (!m.k_auto)
         m.k = sm.k;
       else if (sm.scale_fit.empty() && sm.scale == kModA)
         m.k = std::max(auto_k(sm.n, sm.max_delta, sm.name), auto_k(m.n_lo, sm.max_delta, sm.name));
       else
         m.k = auto_k_scaled(sm);
-      m.scale = scale_of(sm, m.k);
+      m.scale = bl ? kModA : scale_of(sm, m.k);
     } catch (const PlanError&) {
       throw;
     } catch (const std::exception& e) {  // a fit outside its domain
       throw PlanError(scene.file + ":" + std::to_string(sm.line) + ": " + for_material(sm.name, e.what()));
     }
-    m.scale_fit = sm.scale_fit;
-    if (m.scale * m.n_lo < m.k) {
+    m.scale_fit = bl ? "" : sm.scale_fit;
+    if (!bl && m.scale * m.n_lo < m.k) {
       const std::string a = format_double(m.scale);
       throw PlanError(scene.file + ":" + std::to_string(sm.line) + ": material \"" + sm.name +
                       "\": n = " + format_double(m.n_lo) + " with k = " + std::to_string(m.k) + " has " + a +
                       " n < k; allowed: n >= k / " + a);
     }
-    m.model_max_delta = epicenter_delta_of(sm, m.k, m.scale);
-    m.max_err_blinn = blinn_error_of(sm, m.k, m.scale);
-    m.max_err_blinn_paper = m.scale == kModA ? m.max_err_blinn : blinn_error_of(sm, m.k, kModA);
+    // A Blinn unit's lobe is cos^n itself: no model error; its "cutoff" is
+    // where cos^n of its widest lobe falls to 2^-(output_bits + 2) (the zero cut).
+    m.model_max_delta = bl ? 0 : epicenter_delta_of(sm, m.k, m.scale);
+    m.max_err_blinn = bl ? 0 : blinn_error_of(sm, m.k, m.scale);
+    m.max_err_blinn_paper = bl || m.scale == kModA ? m.max_err_blinn : blinn_error_of(sm, m.k, kModA);
     m.normalise = sm.normalise;
-    m.gran = gran(m.n_lo, m.k, m.scale);
+    m.gran = bl ? blinn_zero_angle(m.n_lo, scene.output_bits) : gran(m.n_lo, m.k, m.scale);
     const double h = std::sin(std::min(m.gran, std::acos(-1.0) / 2) / 2);
     m.q_max = 4 * h * h;
     k_max = std::max(k_max, m.k);
     any_normalise |= m.normalise;
     n_max = std::max(n_max, m.n);
-    s2_max = std::max(s2_max, m.scale * m.n / m.k);
+    s2_max = std::max(s2_max, bl ? m.n : m.scale * m.n / m.k);
     // Every material gets a coef slot: its coef, or 1 when it is not normalised;
     // per pixel, the top of its fitted line too.
-    coef_max = std::max(coef_max, m.normalise ? coef(m.n, m.k, m.scale) : 1.0);
-    if (m.per_pixel) {
+    coef_max = std::max(coef_max, m.normalise ? (bl ? blinn_coef(m.n) : coef(m.n, m.k, m.scale)) : 1.0);
+    if (m.per_pixel && bl) {
+      n_pp_max = std::max(n_pp_max, m.n);  // coef = (n + 2) / (2 pi) is a line: no fit error
+    } else if (m.per_pixel) {
       n_pp_max = std::max(n_pp_max, m.n);
       if (m.normalise) {
         const LinearCoefFit f = fit_coef_linear(m.k, m.n_lo, m.n, m.scale);
@@ -223,7 +233,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   while (std::ldexp(1.0, -r_range) >= 1.05 * p.q_max) ++r_range;  // 2^(1-(e+1)) still covers
   auto config_for = [&](const Widths& w) {
     UnitConfig c = sized_config(scene.output_bits, w.guard, w.in_bits, mode, k_max,
-                                any_normalise, n_max, coef_max, s2_max);
+                                any_normalise, n_max, coef_max, s2_max, lobe);
     c.r_range_bits = std::min(r_range, c.q_frac - c.r_addr_bits);
     if (n_pp_max > 0) {  // the n input: integers up to the largest per-pixel n
       c.per_pixel_n = true;
@@ -357,6 +367,10 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   {
     // The pipeline changes the RTL's depth, not its arithmetic.
     const TargetModel& tm = target_model(scene.target);
+    if (scene.clock_mhz && bl)
+      throw PlanError(scene.file + ": clock_mhz = " + format_double(*scene.clock_mhz) +
+                      " with lobe = \"blinn\": not planned yet (the exp stage has only its output "
+                      "register, the pipeline planner knows no cut of it); allowed: leave clock_mhz out");
     if (scene.clock_mhz) {
       p.pipeline = plan_pipeline(p.cfg, p.materials.size(), tm, *scene.clock_mhz);
       p.cfg.pipeline = p.pipeline->pipeline;
@@ -479,6 +493,26 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   }
 
   const bool one = p.materials.size() == 1;
+  if (bl) {
+    p.stages = {
+        {mode == AngleMode::chord ? "chord |N-H|^2" : "dot 2-2N.H", true, "always"},
+        {"angle L = q*(L(q)/q)", true, "lobe = blinn: L(q) = -log2(1 - q/2), cos^n = 2^(-n L)"},
+        {"scale w = n*L", true, "always; w >= output_bits + 2 means 0"},
+        {"exp 2^-w", true, "a table of 2^-f over w's fraction and a right shift by its integer part"},
+        {"power c^k", false, "lobe = blinn: cos^n needs no power stage"},
+        {"normalise coef*y", any_normalise,
+         !any_normalise ? "no material asks for energy conservation"
+                        : "coef = (n+2)/(2 pi), the paper's 1/(2 pi Int) with cos^n in Int"},
+        {"per-pixel s2, coef from n", n_pp_max > 0,
+         n_pp_max > 0 ? "n arrives with each pixel: s2 = n (its slope exactly 1) and coef = n/(2 pi) + 1/pi "
+                        "(exact line) in stage 1, " + std::string(any_normalise ? "2 multipliers" : "1 multiplier") +
+                            ", no extra cycle"
+                      : "every n is fixed: s2 = n and coef come from the material table"},
+        {"material table", !one,
+         one ? "one material: its s2 = n and coef are constants" : std::to_string(p.materials.size()) + " materials"},
+    };
+    return p;
+  }
   p.stages = {
       {mode == AngleMode::chord ? "chord |N-H|^2" : "dot 2-2N.H", true, "always"},
       {"angle q*R(q)", true, "always"},

@@ -153,7 +153,7 @@ const toml::table& table_at(const std::string& file, const toml::table& root,
   return *n->as_table();
 }
 
-SceneMaterial read_material(const std::string& file, const toml::table& t, std::size_t index) {
+SceneMaterial read_material(const std::string& file, const toml::table& t, std::size_t index, bool blinn) {
   const std::string prefix = "material[" + std::to_string(index + 1) + "].";
   Reader r(file, t, prefix, {"name", "n", "k", "max_delta", "normalise", "scale"});
   SceneMaterial m;
@@ -192,6 +192,16 @@ SceneMaterial read_material(const std::string& file, const toml::table& t, std::
     m.n = m.n_lo = r.number_of("n", *n, lo, hi);
   }
 
+  if (blinn) {
+    // cos^n has no power k, no epicenter budget and no angle scale.
+    for (const char* key : {"k", "max_delta", "scale"})
+      if (const toml::node* x = r.find(key))
+        r.fail(key, *x, "no " + std::string(key) + " with lobe = \"blinn\" (the unit computes cos^n exactly): leave it out");
+    if (m.n_lo < 2) r.fail("n", *n, "n >= 2 with lobe = \"blinn\"");
+    m.k = 1;
+    m.normalise = r.boolean("normalise").value_or(true);
+    return m;
+  }
   const toml::node* k = r.find("k");
   if (!k) r.missing("k", "a whole number, or \"auto\" with max_delta");
   const auto max_delta = r.number("max_delta", 0, 1, true);
@@ -247,6 +257,7 @@ Scene parse_scene(std::string_view text, const std::string& file) {
     noted(t, "unit", "output_bits", std::to_string(s.output_bits));
     noted(t, "unit", "accuracy_ulps", format_double(s.accuracy_ulps));
     noted(t, "unit", "angle", '"' + s.angle + '"');
+    noted(t, "unit", "lobe", '"' + s.lobe + '"');
   }
   {
     const toml::table& t = root.get("frame") ? table_at(file, root, "frame") : empty;
@@ -257,7 +268,7 @@ Scene parse_scene(std::string_view text, const std::string& file) {
 
   if (root.get("unit")) {
     Reader u(file, table_at(file, root, "unit"), "unit.",
-             {"output_bits", "accuracy_ulps", "input_bits", "angle", "clock_mhz", "target"});
+             {"output_bits", "accuracy_ulps", "input_bits", "angle", "lobe", "clock_mhz", "target"});
     s.output_bits = u.integer<int>("output_bits", SceneLimits::kOutputBitsMin,
                                    SceneLimits::kOutputBitsMax)
                         .value_or(s.output_bits);
@@ -269,6 +280,8 @@ Scene parse_scene(std::string_view text, const std::string& file) {
     s.angle = u.string("angle").value_or(s.angle);
     if (s.angle != "chord" && s.angle != "dot")
       u.fail("angle", *u.find("angle"), "\"chord\" or \"dot\"");
+    s.lobe = u.string("lobe").value_or(s.lobe);
+    if (s.lobe != "fmod" && s.lobe != "blinn") u.fail("lobe", *u.find("lobe"), "\"fmod\" or \"blinn\"");
     s.clock_mhz = u.number("clock_mhz", SceneLimits::kClockMhzMin, SceneLimits::kClockMhzMax);
     s.target = u.string("target").value_or(s.target);
     s.target_given = u.find("target") != nullptr;
@@ -295,7 +308,7 @@ Scene parse_scene(std::string_view text, const std::string& file) {
                      "at most " + std::to_string(SceneLimits::kMaterialsMax));
   std::set<std::string> names;
   for (std::size_t i = 0; i < arr->size(); ++i) {
-    SceneMaterial m = read_material(file, *arr->get(i)->as_table(), i);
+    SceneMaterial m = read_material(file, *arr->get(i)->as_table(), i, s.lobe == "blinn");
     if (!names.insert(m.name).second)
       throw SceneError(file, m.line, "material[" + std::to_string(i + 1) + "].name",
                        '"' + echo(m.name) + '"', "a name not used by another material");

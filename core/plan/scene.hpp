@@ -4,6 +4,8 @@
 // records; deriving a plan from a scene lives elsewhere.
 //
 //   [unit]   output_bits, accuracy_ulps, input_bits (optional), angle,
+//            lobe ("fmod", the default, or "blinn": exact cos^n, whose
+//            materials give no k, max_delta or scale),
 //            clock_mhz (optional: pipeline the unit to it), target
 //   [frame]  width, height, lights
 //   [[material]] name, n (number, or { per_pixel = [lo, hi] }),
@@ -59,6 +61,7 @@ struct Scene {
   double accuracy_ulps = 1;
   std::optional<int> input_bits;
   std::string angle = "chord";
+  std::string lobe = "fmod";  // "fmod" | "blinn"
   // The clock the RTL is pipelined to (none: the natural depth) on the
   // target whose delay model the plan uses (core/rtl/timing_model.hpp).
   std::optional<double> clock_mhz;

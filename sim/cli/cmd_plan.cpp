@@ -15,7 +15,9 @@ namespace {
 
 void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
   char b[256];
-  o << "Plan for " << j["scene"].get<std::string>() << "\n";
+  const bool blinn = j.value("lobe", std::string("fmod")) == "blinn";
+  o << "Plan for " << j["scene"].get<std::string>() << "  (lobe "
+    << (blinn ? "blinn: exact cos^n" : "fmod: the paper's F(a)") << ")\n";
   if (!j["scene_defaults"].empty()) {
     o << "  defaults taken for what the scene leaves out:";
     const char* sep = " ";
@@ -36,9 +38,13 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
                   m["datapath_max_ulp"].get<double>(), m["arith_max_ulp"].get<double>(), m["e2e_max_ulp"].get<double>());
     o << b;
   }
-  o << "\nLobe against Blinn (max |F(a) - cos^n| over the whole lobe, lobe units)\n";
-  o << "  name          scale a  chosen by   at a        at a = 0.95\n";
+  if (blinn)
+    o << "\n(lobe = blinn: the unit computes cos^n itself; its datapath error is against cos^n, its F(a) delta 0)\n";
+  else
+    o << "\nLobe against Blinn (max |F(a) - cos^n| over the whole lobe, lobe units)\n";
+  if (!blinn) o << "  name          scale a  chosen by   at a        at a = 0.95\n";
   for (const auto& m : j["materials"]) {
+    if (blinn) break;
     std::snprintf(b, sizeof b, "  %-12s %8.4f  %-10s %9.4g  %11.4g\n", m["name"].get<std::string>().c_str(),
                   m["scale"].get<double>(), m["scale_fit"].get<std::string>().c_str(),
                   m["max_err_blinn"].get<double>(), m["max_err_blinn_paper"].get<double>());

@@ -20,6 +20,7 @@ struct QuantArgs {
   int k = 0;
   bool grid = false;
   std::string mode = "chord";
+  std::string lobe = "fmod";
   int input_bits = 0;  // 0: the default configuration's
   std::size_t samples = 100000;
   std::uint64_t seed = 1;
@@ -37,6 +38,7 @@ nlohmann::json stats_json(const QuantStats& s, const UnitConfig& cfg, std::uint6
   return {{"n", s.n},
           {"k", s.k},
           {"mode", name(cfg.mode)},
+          {"lobe", name(cfg.lobe)},
           {"input_bits", cfg.input_bits},
           {"y_frac", cfg.y_frac},
           {"samples", s.samples},
@@ -68,6 +70,8 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   UnitConfig cfg = default_config();
   cfg.materials.clear();
   cfg.mode = parse_angle_mode(a.mode);
+  cfg.lobe = parse_lobe(a.lobe);
+  if (cfg.blinn()) cfg.k_max = 1;  // no power stage
   if (a.input_bits) cfg.input_bits = a.input_bits;
   cfg.validate();
   if (a.samples < 1) throw DomainError("--samples", static_cast<double>(a.samples), ">= 1");
@@ -75,7 +79,9 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   std::vector<MaterialSpec> points;
   std::size_t first = 0, grid_points = 0;  // the grid's index of points[0]; its size
   if (a.grid) {
-    const std::vector<MaterialSpec> all = quant_grid();
+    std::vector<MaterialSpec> all = quant_grid();
+    if (cfg.blinn())  // cos^n: one point per n (k = 1)
+      std::erase_if(all, [](const MaterialSpec& m) { return m.k != 1; });
     grid_points = all.size();
     if (a.shard.count > grid_points)
       throw FlagError("lobefx quant: --shard = " + std::to_string(a.shard.index) + "/" +
@@ -108,14 +114,18 @@ void run_quant(Context& ctx, const QuantArgs& a) {
     }
     return;
   }
-  ctx.out << "lobefx quant: mode " << name(cfg.mode) << ", input " << cfg.input_fmt().str()
+  ctx.out << "lobefx quant: lobe " << name(cfg.lobe) << ", mode " << name(cfg.mode) << ", input " << cfg.input_fmt().str()
           << ", y u" << (cfg.y_frac + 1) << "." << cfg.y_frac << " (errors in ulps of 2^-"
           << cfg.y_frac << "), " << a.samples << " samples per (n,k), seed " << a.seed << "\n";
   if (a.grid && a.shard.count > 1)
     ctx.out << "shard " << a.shard.index << "/" << a.shard.count << ": grid points " << first << ".."
             << first + points.size() - 1 << " of " << grid_points << "\n";
-  ctx.out << "arith: vs F_mod(angle of the quantized vectors); datapath: vs F_mod(angle of the "
-             "unit's exact q); e2e: vs F_mod(exact vectors)\n";
+  if (cfg.blinn())
+    ctx.out << "arith: vs cos^n(angle of the quantized vectors); datapath: vs (1 - q/2)^n of the "
+               "unit's exact q; e2e: vs cos^n(exact vectors)\n";
+  else
+    ctx.out << "arith: vs F_mod(angle of the quantized vectors); datapath: vs F_mod(angle of the "
+               "unit's exact q); e2e: vs F_mod(exact vectors)\n";
   ctx.out << std::setw(7) << "n" << std::setw(3) << "k" << std::setw(11) << "arith_max"
           << std::setw(11) << "arith_rms" << std::setw(11) << "dpath_max" << std::setw(11)
           << "e2e_max" << std::setw(11) << "e2e_rms" << std::setw(12) << "model_rel"
@@ -158,6 +168,9 @@ void register_quant(CLI::App& app, Context& ctx) {
   og->excludes(on);
   og->excludes(ok);
   add_choice(cmd, "--mode", args->mode, "angle stage: chord (default) or dot", {"chord", "dot"});
+  add_choice(cmd, "--lobe", args->lobe,
+             "fmod (default): the paper's F_mod unit; blinn: exact cos^n (k = 1; --grid: one point per n)",
+             {"fmod", "blinn"});
   add_whole(cmd, "--input-bits", args->input_bits,
             "width B of each N, H component (sB.(B-1)); default 24", 4, 30);
   add_whole(cmd, "--samples", args->samples, "samples per (n, k); default 100000", std::size_t{1},

@@ -50,6 +50,7 @@ nlohmann::ordered_json plan_json(const Plan& p) {
   j["scene"] = p.scene.file;
   j["k_max"] = p.cfg.k_max;
   j["angle"] = name(p.cfg.mode);
+  j["lobe"] = name(p.cfg.lobe);
   j["q_max"] = p.q_max;
   j["r_range_bits"] = p.cfg.r_range_bits;  // the R table covers q < 2^(1 - r_range_bits)
   j["r_addr_bits"] = p.cfg.r_addr_bits;
