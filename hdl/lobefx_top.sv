@@ -4,7 +4,8 @@
 // collapse and the unit accepts one input per clock while out_ready is high).
 // Synchronous active-high reset clears the valid bits only. Latency:
 // lobefx_cfg_pkg::LATENCY register stages from the input handshake to the
-// output handshake. Without the normalise stage out_val is 0.
+// output handshake. Without the normalise stage out_val is 0. A Blinn unit
+// (lobefx_cfg_pkg::BLINN) has lobefx_stage_exp in place of stages 4 and 5.
 module lobefx_top (
     input  logic                                 clk,
     input  logic                                 rst,
@@ -119,6 +120,14 @@ module lobefx_top (
   logic [C_W-1:0] c4  /*verilator public_flat_rd*/;
   logic [K_BITS-1:0] k4;
   logic [COEF_W-1:0] co4;
+  logic v5  /*verilator public_flat_rd*/;
+  logic r5  /*verilator public_flat_rd*/;
+  logic [Y_W-1:0] y5  /*verilator public_flat_rd*/;
+  logic [COEF_W-1:0] co5;
+  // lobe = blinn: stage 4 is lobefx_stage_exp (2^-w) and there is no power
+  // stage; v4/r4/c4 then mirror its output handshake for the stage probe.
+  generate
+    if (!lobefx_cfg_pkg::BLINN) begin : g_fmod
   lobefx_stage_cos u_cos (
       .clk(clk),
       .rst(rst),
@@ -136,10 +145,6 @@ module lobefx_top (
       .coef(co4)
   );
 
-  logic v5  /*verilator public_flat_rd*/;
-  logic r5  /*verilator public_flat_rd*/;
-  logic [Y_W-1:0] y5  /*verilator public_flat_rd*/;
-  logic [COEF_W-1:0] co5;
   lobefx_stage_power u_power (
       .clk(clk),
       .rst(rst),
@@ -154,6 +159,31 @@ module lobefx_top (
       .y(y5),
       .coef(co5)
   );
+    end else begin : g_blinn
+      lobefx_stage_exp u_exp (
+          .clk(clk),
+          .rst(rst),
+          .in_valid(v3),
+          .in_ready(r3),
+          .w(w3),
+          .zero_in(z3),
+          .coef_in(co3),
+          .out_valid(v5),
+          .out_ready(r5),
+          .c(c4),
+          .y(y5),
+          .coef(co5)
+      );
+      assign v4 = v5;
+      assign r4 = r5;
+      assign z4 = 1'b0;
+      assign k4 = k3;
+      assign co4 = co5;
+      /* verilator lint_off UNUSEDSIGNAL */
+      wire unused_blinn = ^{z4, k4, co4};  // no power stage reads them
+      /* verilator lint_on UNUSEDSIGNAL */
+    end
+  endgenerate
 
   generate
     if (lobefx_cfg_pkg::NORMALISE) begin : g_norm

@@ -63,6 +63,7 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
   b("CHORD", S.chord, "1: q = |N-H|^2, 0: q = 2 - 2 N.H");
   b("HALF_UP", S.half_up, "1: rnd adds half before the shift, 0: truncate");
   b("NORMALISE", S.normalise, "stage 6 present");
+  b("BLINN", S.blinn, "lobe = blinn: stage 4 is lobefx_stage_exp (2^-w), no power stage");
   o << "  // stage 1\n";
   p("QFULL_W", S.qfull_w, "q_full held unsigned in 2B+3 bits (both modes)");
   p("QS", S.qs, "q = rnd(q_full, QS); QS < 0: exact left shift by -QS");
@@ -87,7 +88,8 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
   p("WR_W", S.wr_w, "w_r width");
   p("WS", S.ws, "w_r = rnd(s2 * theta2, WS)");
   o << "  localparam logic [W_W-1:0] W_CUT = " << S.w_w << "'h"
-    << hex_word(S.w_cut, S.w_w) << ";  // rnd((pi/2)^2 2^WF)\n";
+    << hex_word(S.w_cut, S.w_w) << (S.blinn ? ";  // (YF + 2) 2^WF: 2^-w rounds to 0 past it\n"
+                                            : ";  // rnd((pi/2)^2 2^WF)\n");
   o << "  // stage 4\n";
   p("CA", c.c_addr_bits, "c_addr_bits");
   p("CF", c.c_frac, "c_frac");

@@ -14,6 +14,7 @@
 #include "random_vectors.hpp"
 #include "runtime_verilate.hpp"
 #include "domain.hpp"
+#include "quant_error.hpp"
 #include "rtl_emit.hpp"
 
 namespace lobefx::cosim {
@@ -83,7 +84,6 @@ Vec3 rotate_towards(const Vec3& n, const Vec3& a, double x) {
 }
 
 double cutoff_angle(double n, int k) { return (M_PI / 2) / std::sqrt(0.95 * n / k); }
-double cutoff_angle(const MaterialConsts& m) { return cutoff_angle(m.per_pixel ? m.n_lo : m.n, m.k); }
 
 // Integer square root: the largest r with r * r <= v (v >= 0).
 std::int64_t isqrt(std::int64_t v) {
@@ -195,12 +195,13 @@ namespace {
 // The largest q the R table covers (q_lim of unit_model.hpp).
 std::int64_t q_limit(const UnitConfig& c) { return (std::int64_t{1} << (c.q_frac + 1 - c.r_range_bits)) - 1; }
 
-// The smallest q code whose w reaches the cut for this s2 (q_lim + 1: none).
-std::int64_t first_cut_q(const UnitModel& m, std::int64_t s2) {
+// The smallest q code whose w reaches the cut (or `at`) for this s2 (q_lim + 1: none).
+std::int64_t first_cut_q(const UnitModel& m, std::int64_t s2, std::int64_t at = -1) {
+  if (at < 0) at = m.w_cut();
   std::int64_t a = 0, b = q_limit(m.config()) + 1;  // w_r(b) >= cut by convention
   while (a < b) {
     const std::int64_t mid = a + (b - a) / 2;
-    if (w_r_of_q(m, s2, mid) >= m.w_cut()) b = mid;
+    if (w_r_of_q(m, s2, mid) >= at) b = mid;
     else a = mid + 1;
   }
   return a;
@@ -264,19 +265,24 @@ std::vector<Vector> directed_vectors(const UnitModel& m) {
     double g;
   };
   std::vector<Case> cases;
+  // A Blinn unit's lobe reaches to where cos^n falls to 2^-(y_frac + 2).
+  const bool bl = m.config().blinn();
+  auto cut_angle = [&](double n, int k) {
+    return bl ? blinn_zero_angle(std::max(n, 2.0), m.config().y_frac) : cutoff_angle(n, k);
+  };
   for (std::uint32_t mi = 0; mi < m.materials().size(); ++mi) {
     const MaterialConsts& mc = m.materials()[mi];
     if (!mc.per_pixel) {
-      cases.push_back({mi, 0, cutoff_angle(mc)});
+      cases.push_back({mi, 0, cut_angle(mc.n, mc.k)});
       continue;
     }
     for (double nv : {mc.n_lo, mc.n}) {
       const auto code = static_cast<std::uint32_t>(m.quantize_n(nv));
-      cases.push_back({mi, code, cutoff_angle(m.n_value(code), mc.k)});
+      cases.push_back({mi, code, cut_angle(m.n_value(code), mc.k)});
     }
     const auto top = static_cast<std::uint32_t>(m.config().n_fmt().max_raw());
-    cases.push_back({mi, top, cutoff_angle(m.n_value(top), mc.k)});
-    cases.push_back({mi, 0, cutoff_angle(mc.n, mc.k)});  // n = 0: s2 = 0, coef = the offset
+    cases.push_back({mi, top, cut_angle(m.n_value(top), mc.k)});
+    cases.push_back({mi, 0, cut_angle(mc.n, mc.k)});  // n = 0: s2 = 0, coef = the offset
   }
   const std::vector<InputCodes> q_corners = stage_q_corners(m);
   for (const Case& cs : cases) {
@@ -337,8 +343,24 @@ std::vector<Vector> directed_vectors(const UnitModel& m) {
         add(*c);
         break;
       }
-    // Below the cut, where C's interpolation dips under 0 (clamped to 0).
-    if (qc <= q_lim && c_unclamped(m, m.w_cut() - 1) < 0) {
+    // Blinn: each step of the shift by w's integer part e (the first q whose
+    // w reaches e 2^w_frac, and the q below it).
+    if (bl)
+      for (std::int64_t e = 1; (e << m.config().w_frac) < m.w_cut(); ++e) {
+        const std::int64_t qe = first_cut_q(m, s2, e << m.config().w_frac);
+        for (std::int64_t q = qe; q <= q_lim && q < qe + 64; ++q)
+          if (const auto c = codes_for_q(m, q)) {
+            add(*c);
+            break;
+          }
+        for (std::int64_t q = std::min(qe, q_lim + 1) - 1; q >= 0 && q > qe - 65; --q)
+          if (const auto c = codes_for_q(m, q)) {
+            add(*c);
+            break;
+          }
+      }
+    // Below the cut, where C's interpolation dips under 0 (clamped to 0; not Blinn's E).
+    if (!bl && qc <= q_lim && c_unclamped(m, m.w_cut() - 1) < 0) {
       for (std::int64_t q = qc - 1; q >= 0 && q > qc - (1 << 16); --q) {
         const std::int64_t w = w_r_of_q(m, s2, q);
         if (w >= m.w_cut() || c_unclamped(m, w) >= 0) {

@@ -381,10 +381,12 @@ inline std::string stage_at_fault(const RtlStages* st, const StageTrace& t, cons
     if (st->zero3 != static_cast<std::uint64_t>(z3))
       return differs("stage 3 (scale, lobefx_stage_scale)", "t_le0|q_hi|cut", st->zero3, z3);
     if (!st->c_seen) return "(the RTL's stage 4 output was not captured)";
-    if (st->c != static_cast<std::uint64_t>(t.c)) return differs("stage 4 (cos, lobefx_stage_cos)", "c", st->c, t.c);
+    // A Blinn unit's stage 4 is lobefx_stage_exp: c4 and y5 are both its output.
+    const char* s4 = t.blinn ? "stage 4 (exp, lobefx_stage_exp)" : "stage 4 (cos, lobefx_stage_cos)";
+    if (st->c != static_cast<std::uint64_t>(t.c)) return differs(s4, "c", st->c, t.c);
     if (!st->y_seen) return "(the RTL's stage 5 output was not captured)";
     if (st->y5 != static_cast<std::uint64_t>(t.y))
-      return differs("stage 5 (power, lobefx_stage_power)", "y", st->y5, t.y);
+      return differs(t.blinn ? s4 : "stage 5 (power, lobefx_stage_power)", "y", st->y5, t.y);
     if (rtl.y != t.y) return differs("stage 6 (normalise, lobefx_stage_norm)", "y (passed through)", rtl.y, t.y);
     return differs("stage 6 (normalise, lobefx_stage_norm)", "out", rtl.out, t.out);
   }
