@@ -12,6 +12,7 @@
 #include "models.hpp"
 #include "plan.hpp"
 #include "quant_error.hpp"
+#include "scene.hpp"
 #include "unit_model.hpp"
 
 namespace lobefx {
@@ -257,6 +258,66 @@ TEST(BlinnModel, BatchEqualsScalar) {
       ASSERT_EQ(out[i], o.out) << i;
     }
   }
+}
+
+// The scene key [unit] lobe and the Blinn materials' keys: errors name the
+// file, line, key, value and what is allowed.
+TEST(BlinnScene, LobeKeyAndItsErrors) {
+  EXPECT_EQ(default_scene().lobe, "fmod");
+  const Scene s = parse_scene("[unit]\nlobe = \"blinn\"\n[[material]]\nname = \"m\"\nn = 40\n", "s.toml");
+  EXPECT_EQ(s.lobe, "blinn");
+  EXPECT_EQ(s.materials.at(0).k, 1);
+  try {
+    parse_scene("[unit]\nlobe = \"phong\"\n[[material]]\nname = \"m\"\nn = 40\nk = 1\n", "s.toml");
+    FAIL() << "lobe = phong accepted";
+  } catch (const SceneError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(e.key(), "unit.lobe") << m;
+    EXPECT_EQ(e.line(), 2) << m;
+    EXPECT_NE(m.find("s.toml"), std::string::npos) << m;
+    EXPECT_NE(m.find("phong"), std::string::npos) << m;
+    EXPECT_NE(m.find("\"fmod\" or \"blinn\""), std::string::npos) << m;
+  }
+  for (const char* extra : {"k = 2", "max_delta = 0.1", "scale = 0.9"}) {
+    try {
+      parse_scene(std::string("[unit]\nlobe = \"blinn\"\n[[material]]\nname = \"m\"\nn = 40\n") + extra + "\n",
+                  "s.toml");
+      FAIL() << extra << " accepted with lobe = blinn";
+    } catch (const SceneError& e) {
+      EXPECT_EQ(e.line(), 6) << e.what();
+      EXPECT_NE(std::string(e.what()).find("lobe = \"blinn\""), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(parse_scene("[unit]\nlobe = \"blinn\"\n[[material]]\nname = \"m\"\nn = 1.8\n"), SceneError);
+}
+
+// The plan of the built-in scene's materials as a Blinn unit: the power stage
+// left out, its datapath error against cos^n within the target, and fewer
+// multipliers than the F_mod unit of the same materials (lacquer has k = 3).
+TEST(BlinnPlan, TheBuiltInMaterialsAsABlinnUnit) {
+  const Scene fm = default_scene();
+  Scene bs = parse_scene(
+      "[unit]\nlobe = \"blinn\"\n[[material]]\nname = \"lacquer\"\nn = 300\n"
+      "[[material]]\nname = \"satin\"\nn = 40\n",
+      "blinn");
+  const Plan pb = derive_plan(bs, {300, 1});
+  const Plan pf = derive_plan(fm, {300, 1});
+  EXPECT_TRUE(pb.cfg.blinn());
+  EXPECT_EQ(pb.cfg.k_max, 1);
+  ASSERT_GE(pf.cfg.k_max, 2);
+  bool power_left_out = false;
+  for (const auto& st : pb.stages)
+    if (st.stage.find("power") != std::string::npos) power_left_out = !st.kept;
+  EXPECT_TRUE(power_left_out);
+  for (const QuantStats& s : pb.stats) EXPECT_LE(s.datapath_max_ulp, bs.accuracy_ulps) << s.n;
+  EXPECT_LT(pb.cost.multipliers.size(), pf.cost.multipliers.size());
+  EXPECT_GT(pb.cfg.r_range_bits, 0);  // n >= 40 reaches q < 1: the table range is cut
+  // The plan's own widths confirmed on fresh samples against cos^n over its n.
+  const UnitModel u(pb.cfg);
+  for (double n : {40.0, 300.0}) EXPECT_LE(analyse(u, n, 1, 20000, 99).datapath_max_ulp, 1.0) << n;
+  // A Blinn scene with a clock to pipeline to is refused by name (not planned yet).
+  bs.clock_mhz = 100;
+  EXPECT_THROW(derive_plan(bs, {300, 1}), PlanError);
 }
 
 }  // namespace

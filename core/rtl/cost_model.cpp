@@ -93,8 +93,11 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   if (cfg.per_pixel_n) {  // stage 1, beside the chord: s2 and coef from the pixel's n
     const int nb = cfg.n_fmt().width;
     // The slopes' columns that are 0 in every material are constants (as for s2 below).
-    add_mul("per-pixel s2 = n * s2_slope", Mul::q_per_pixel, cfg.s2_slope_fmt().width, nb, false, false,
-            any_pp ? s2s_span : cfg.s2_slope_fmt().width, nb);
+    // Blinn: s2 = n, its slope the constant 1.0 in every material (or 0):
+    // one column, wires after synthesis, not a multiplier.
+    if (!cfg.blinn())
+      add_mul("per-pixel s2 = n * s2_slope", Mul::q_per_pixel, cfg.s2_slope_fmt().width, nb, false, false,
+              any_pp ? s2s_span : cfg.s2_slope_fmt().width, nb);
     if (cfg.normalise)
       add_mul("per-pixel coef = n * coef_slope", Mul::q_per_pixel, cfg.coef_slope_fmt().width, nb, false, false,
               any_pp ? cs_span : cfg.coef_slope_fmt().width, nb);
@@ -102,12 +105,14 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   // With the R table's range cut, q's top r_range_bits are 0 past stage 1;
   // theta2 = q * r < 2^(1 - r_range_bits) * 2 then leaves theta2's top
   // r_range_bits - 1 bits 0.
-  add_mul("R interpolation", Mul::angle_interp, S.r_w + 1, S.rs, true, false, S.r_w + 1, S.rs);
-  add_mul("theta2 = q * R", Mul::angle_product, S.q_bits, S.r_w, false, false, S.q_bits, S.r_w);
+  const bool bl = cfg.blinn();
+  add_mul(bl ? "L/q interpolation" : "R interpolation", Mul::angle_interp, S.r_w + 1, S.rs, true, false, S.r_w + 1, S.rs);
+  add_mul(bl ? "L = q * (L/q)" : "theta2 = q * R", Mul::angle_product, S.q_bits, S.r_w, false, false, S.q_bits, S.r_w);
   const int t_eff = S.t_w - std::max(0, cfg.r_range_bits - 1);
   const int s2_span = !s2s.empty() && !any_pp ? set_span(s2s) : S.s2_w;
-  add_mul("w = s2 * theta2", Mul::scale, S.s2_w, S.t_w, false, false, s2_span, t_eff);
-  add_mul("C interpolation", Mul::cos_interp, S.ce_w + 1, S.cs, true, false, S.ce_w + 1, S.cs);
+  add_mul(bl ? "w = n * L" : "w = s2 * theta2", Mul::scale, S.s2_w, S.t_w, false, false, s2_span, t_eff);
+  // Blinn: the exp stage's 2^-f interpolation; then a shifter, no power chain (k_max = 1).
+  add_mul(bl ? "2^-f interpolation" : "C interpolation", Mul::cos_interp, S.ce_w + 1, S.cs, true, false, S.ce_w + 1, S.cs);
   for (int j = 2; j <= cfg.k_max; ++j)
     add_mul("power p" + std::to_string(j), Mul::power, S.c_w, S.c_w, false, false, S.c_w, S.c_w);
   const int coef_span = !coefs.empty() && !any_pp ? set_span(coefs) : S.coef_w;
@@ -215,6 +220,11 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   const int wr_d = s2w + tw + 1 - S.ws;
   cut(Cut::scale_product, sbs_d + wr_d, sbs_k + wr_d);
   reg("scale.out", PipeStage::scale, pl.at(PipeStage::scale), sbs_d + ww, sbs_k + ww);
+  if (S.blinn) {
+    // Stage 4 of a Blinn unit: lobefx_stage_exp's output register {c, y,
+    // coef} only (c is the stage probe's, never read); no stage 5.
+    reg("exp.out", PipeStage::cos, pl.at(PipeStage::cos), cc + S.y_w + cw, S.y_w + vc);
+  } else {
   // Stage 4.
   const int cew = S.ce_w, cs = S.cs;
   cut(Cut::cos_tables, sbs_d + cs + 2 * cew, sbs_k + cs + 2 * vce);
@@ -232,6 +242,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   }
   if (nst > 1) reg("power.regs", PipeStage::power, Reg::reg, slot_d, slot_k, nst - 1);
   reg("power.out", PipeStage::power, pl.at(PipeStage::power), slot_d, slot_k - cc - vk);
+  }
   // Stage 6.
   if (cfg.normalise) {
     const auto npp = pp_bits(Mul::norm, cw, S.y_w, coef_span, S.y_w);

@@ -1,0 +1,83 @@
+// The Blinn unit's RTL (hdl/lobefx_stage_exp.sv selected in lobefx_top.sv)
+// verilated at run time and co-simulated bit for bit against the model:
+// directed corners (the zero cut, every step of the shift, t <= 0, the range
+// cut), random vectors with stalls and gaps, per-pixel n at its range ends and
+// the n input's extreme codes; the latency the cost model states.
+#include <gtest/gtest.h>
+
+#include "cosim.hpp"
+#include "cost_model.hpp"
+#include "plan.hpp"
+#include "runtime_verilate.hpp"
+
+namespace lobefx::cosim {
+namespace {
+
+UnitConfig blinn_unit() {
+  UnitConfig c = default_config();
+  c.lobe = Lobe::blinn;
+  c.k_max = 1;
+  c.materials = {{2, 1}, {20, 1}, {1000, 1}, {10000, 1}, {50, 1, false}};
+  return c;
+}
+
+void expect_bit_exact(const UnitConfig& cfg, const std::string& what) {
+  const auto model = std::make_shared<const UnitModel>(cfg);
+  const auto unit = verilate_unit(model);
+  auto h = unit->make_harness();
+  EXPECT_EQ(h->latency(), model->shape().latency) << what;
+  EXPECT_EQ(unit_cost(cfg, model->materials().size()).latency_cycles, model->shape().latency) << what;
+  const auto vs = directed_vectors(*model);
+  bool cut = false, one = false, steps = false;
+  for (const auto& v : vs) {
+    const StageTrace t = model->trace(v.in, v.material, v.n);
+    cut |= t.cut && !t.t_le0;
+    one |= t.y == (std::int64_t{1} << cfg.y_frac);
+    steps |= t.e == cfg.y_frac + 1 && !t.cut;  // the last step of the shift
+  }
+  EXPECT_TRUE(cut && one && steps) << what << ": the corners reach the cut, y = 1 and e = y_frac + 1";
+  for (double stall : {0.0, 0.5}) {
+    RunOptions o;
+    o.stall = stall;
+    o.gap = stall / 2;
+    const RunResult r = h->run(list_source(vs), o);
+    EXPECT_TRUE(r.ok()) << what << " directed, stall " << stall << "\n" << (r.first ? r.first->report() : "");
+    EXPECT_EQ(r.outputs, vs.size()) << what;
+  }
+  RunOptions o;
+  o.seed = 3;
+  o.stall = 0.3;
+  o.gap = 0.2;
+  const std::uint64_t n = 30000;
+  const RunResult r = h->run(random_source(*model, 9, n), o);
+  EXPECT_TRUE(r.ok()) << what << " random\n" << (r.first ? r.first->report() : "");
+  EXPECT_EQ(r.outputs, n) << what;
+  EXPECT_GT(r.latency_max, r.latency_min) << what << ": back-pressure stalled it";
+}
+
+TEST(BlinnCosim, DefaultWidthsChord) { expect_bit_exact(blinn_unit(), "blinn chord"); }
+
+TEST(BlinnCosim, DotModeTruncatingWithASkidAtTheExpStage) {
+  UnitConfig c = blinn_unit();
+  c.mode = AngleMode::dot;
+  c.rounding = fx::Rounding::truncate;
+  c.pipeline.at(PipeStage::cos) = Reg::skid;
+  expect_bit_exact(c, "blinn dot, truncate, exp.out skid");
+}
+
+TEST(BlinnCosim, PerPixelNAtItsRangeEnds) {
+  UnitConfig c = blinn_unit();
+  c.per_pixel_n = true;
+  c.n_int_bits = 14;
+  c.materials = {{10000, 1, true, true, 2}, {300, 1}, {40, 1, false, true, 3}};
+  expect_bit_exact(c, "blinn per-pixel n");
+}
+
+TEST(BlinnCosim, TheBlinnScenePlan) {
+  const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/blinn.toml"), {300, 1});
+  ASSERT_TRUE(p.cfg.blinn());
+  expect_bit_exact(p.cfg, "blinn.toml's plan");
+}
+
+}  // namespace
+}  // namespace lobefx::cosim
