@@ -257,7 +257,6 @@ Scene parse_scene(std::string_view text, const std::string& file) {
     noted(t, "unit", "output_bits", std::to_string(s.output_bits));
     noted(t, "unit", "accuracy_ulps", format_double(s.accuracy_ulps));
     noted(t, "unit", "angle", '"' + s.angle + '"');
-    noted(t, "unit", "lobe", '"' + s.lobe + '"');
   }
   {
     const toml::table& t = root.get("frame") ? table_at(file, root, "frame") : empty;
