@@ -246,7 +246,6 @@ std::int64_t scaled_s2(double n, int k, int frac, double a) {
   return r;
 }
 
-
 }  // namespace
 
 double blinn_coef(double n) {
