@@ -53,6 +53,7 @@ target_compile_definitions(test_fixed_point PRIVATE SC_CPLUSPLUS=201703L)
 lobefx_test(test_datapath_shape LINK lobefx_fixed)
 lobefx_test(test_tables LINK lobefx_fixed)
 lobefx_test(test_unit_model LINK lobefx_plan)  # the example scenes' plans
+lobefx_test(test_blinn LINK lobefx_plan)
 lobefx_test(test_quant LINK lobefx_fixed SLOW "QuantSlow.*")
 lobefx_test(test_peer_lut LINK lobefx_fixed)
 
@@ -120,6 +121,8 @@ lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900 REQUIR
 lobefx_test(test_pipeline LINK lobefx_cosim LABEL rtl SLOW "*Default*" TIMEOUT 900)
 # Campaigns: the random vectors in blocks, shards that add up to the whole run.
 lobefx_test(test_cosim_campaign LINK lobefx_cosim LABEL rtl REQUIRES vl_named)
+# The Blinn unit (lobe = blinn), verilated at run time.
+lobefx_test(test_blinn_cosim LINK lobefx_cosim LABEL rtl TIMEOUT 1200)
 
 # sim/synth: the cost model against Yosys (nextpnr-ice40 on narrow, about
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.
