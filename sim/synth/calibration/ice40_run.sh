@@ -8,7 +8,9 @@
 #   nextpnr-ice40 --up5k --package sg48 --seed 1 --opt-timing --freq 50 on
 #   the 4-pin wrapper. One CSV row per case: the counts, nextpnr's fmax of
 #   clk, its critical path (ns, first and last cell), and the SB_MAC16 whose
-#   clock is tied off (timed apart from clk by nextpnr).
+#   clock is tied off (timed apart from clk by nextpnr). The committed CSV
+#   also has every_cut under two other nextpnr flag sets (the flags column),
+#   run by hand the same way. About 1-4 minutes a case.
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 LOBEFX=$(realpath "$1"); OUTCSV=${2:-$HERE/ice40_cal.csv}
@@ -17,7 +19,7 @@ mkdir -p "$WORK"; rm -rf "$WORK/rtl"
 "$LOBEFX" emit-rtl --config narrow --out "$WORK/rtl" > /dev/null
 # The pin wrapper is the one synth_report.cpp writes: take it from a run.
 "$LOBEFX" synth --config narrow --no-pnr --out "$WORK/wrap" > /dev/null
-echo "case,lut4,carry,dff,mac16,mac16_unclocked,fmax_mhz,critical_ns,from,to" > "$OUTCSV"
+echo "case,lut4,carry,dff,mac16,mac16_unclocked,fmax_mhz,critical_ns,from,to,nextpnr" > "$OUTCSV"
 grep -v '^#' "$HERE/ice40_cases.txt" | while read -r name params; do
   [ -z "$name" ] && continue
   d="$WORK/$name"; rm -rf "$d"; mkdir -p "$d"
@@ -42,10 +44,9 @@ r = json.load(open(d + "/pnr.json"))
 fmax = next(v["achieved"] for k, v in r["fmax"].items() if k.startswith("clk"))
 cp = next(p for p in r["critical_paths"] if p["from"].startswith("posedge clk") and p["to"].startswith("posedge clk"))
 steps = cp["path"]
-ns = steps[-1]["delay"] if "delay" in steps[-1] else 0
 tot = sum(s["delay"] for s in steps)
 print(f'{name},{c.get("SB_LUT4",0)},{c.get("SB_CARRY",0)},{sum(v for k,v in c.items() if k.startswith("SB_DFF"))},'
-      f'{c.get("SB_MAC16",0)},{unclk},{fmax:.2f},{tot:.2f},{steps[0]["from"]["cell"].split("_SB_")[0]},{steps[-1]["to"]["cell"].split("_SB_")[0]}')
+      f'{c.get("SB_MAC16",0)},{unclk},{fmax:.2f},{tot:.2f},{steps[0]["from"]["cell"].split("_SB_")[0]},{steps[-1]["to"]["cell"].split("_SB_")[0]},--opt-timing --freq 50')
 EOP
   tail -1 "$OUTCSV"
 done
