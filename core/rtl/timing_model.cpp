@@ -72,7 +72,7 @@ TargetModel scaled(const std::string& target, const std::string& what, double d,
 TargetModel ice40() {
   TargetModel m = scaled("ice40-up5k", "iCE40UP5K", 5.66, 0.0);
   m.description =
-      "iCE40UP5K: osu018's shapes scaled to nextpnr-ice40 on narrow at 6 depths (sim/synth/calibration/ice40_cal.csv; "
+      "iCE40UP5K: osu018's shapes scaled to nextpnr-ice40 on narrow at 7 depths (sim/synth/calibration/ice40_cal.csv; "
       "area not modelled)";
   m.mul_c0 *= 1.5, m.mul_c1 *= 1.5, m.smul_c0 *= 1.5, m.smul_c1 *= 1.5;
   m.cmpc_c0 = m.add_c0, m.cmpc_c1 = m.add_c1;
