@@ -11,7 +11,7 @@
 namespace lobefx {
 
 const char* name(AreaKind k) {
-  static const char* const n[kAreaKinds] = {"mul", "cmul", "smul", "interp", "table", "adder", "compare", "reg"};
+  static const char* const n[kAreaKinds] = {"mul", "cmul", "smul", "interp", "table", "adder", "compare", "reg", "square"};
   return n[static_cast<int>(k)];
 }
 
@@ -91,7 +91,8 @@ std::vector<StageArea> stage_areas(const UnitConfig& cfg, std::size_t materials,
     const bool port = kind_of(m.mul) == AreaKind::cmul && m.mul != Mul::q_per_pixel;
     const double a = port ? m.a_bits : m.synth_a_bits, b = port ? m.b_bits : m.synth_b_bits;
     const double x = m.signed_mul ? t.smul_a2 * a * b + t.smul_a1 * (a + b) : t.mul_a2 * a * b + t.mul_a1 * (a + b);
-    put(stage_of(m.mul), kind_of(m.mul), std::max(x, 0.0));
+    const AreaKind k = m.mul == Mul::q_square && cfg.mode == AngleMode::chord ? AreaKind::square : kind_of(m.mul);
+    put(stage_of(m.mul), k, std::max(x, 0.0));
   }
   // Tables: two reads (T[i], T[i + 1]) of the stored (varying) columns.
   put(PipeStage::angle, AreaKind::table, rom_r);

@@ -24,14 +24,15 @@ struct TargetModel;
 enum class AreaKind : int {
   mul,       // unsigned multipliers of two varying operands (q * r, the power chain's p * c)
   cmul,      // multipliers with a material constant operand (s2 * theta2, coef * y, the per-pixel slopes)
-  smul,      // signed multipliers: the squares (dot products) of stage 1
+  smul,      // signed multipliers of two operands: stage 1's dot products N_i H_i
   interp,    // a table's interpolation: (r1 - r0) * f, its rounding and sum
   table,     // the R and C tables' reads, the material table
   adder,     // adders, subtracters and the roundings on the datapath
   compare,   // comparisons with a constant: saturations, clamps, the power chain's select
   reg,       // flip-flops and their load-enable muxes
+  square,    // stage 1's chord squares d_i d_i (one operand: a squarer maps to less)
 };
-inline constexpr int kAreaKinds = 8;
+inline constexpr int kAreaKinds = 9;
 const char* name(AreaKind k);
 
 struct StageArea {

@@ -263,7 +263,8 @@ double area_of(const UnitConfig& cfg, std::size_t materials, const TargetModel& 
   for (const StageArea& s : stage_areas(cfg, materials, t)) {
     for (auto& st : e.stages)
       if (st.name == stage_info(s.stage).name) st.area = s, st.area_um2 = s.total;
-    e.multiplier_area_um2 += k(s, AreaKind::mul) + k(s, AreaKind::cmul) + k(s, AreaKind::smul) + k(s, AreaKind::interp);
+    e.multiplier_area_um2 += k(s, AreaKind::mul) + k(s, AreaKind::cmul) + k(s, AreaKind::smul) + k(s, AreaKind::square) +
+                            k(s, AreaKind::interp);
     e.table_area_um2 += k(s, AreaKind::table);
     e.adder_area_um2 += k(s, AreaKind::adder) + k(s, AreaKind::compare);
     e.register_area_um2 += k(s, AreaKind::reg);

@@ -56,7 +56,7 @@ struct TargetModel {
   double flop_area;         // a register bit: the flip-flop and its load-enable mux
   // Each kind's measured area against its blocks' fits (area_model.hpp),
   // fitted to the stages of the named configurations and example plans.
-  double area_factor[kAreaKinds] = {1, 1, 1, 1, 1, 1, 1, 1};
+  double area_factor[kAreaKinds] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
 };
 
 // The targets with a model; std::invalid_argument naming the allowed ones.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""fit_units.py LOBEFX [units/*.json] : the area model's per-kind factors
+"""fit_units.py [--md] [--held a,b] LOBEFX [units/*.json] : the area model's per-kind factors
 (core/rtl/area_model.hpp), fitted to the stages' areas the flow measured on
 every named configuration and example plan (units.sh), and the model
 against the flow for every unit.
@@ -20,14 +20,17 @@ glossmap-mixed, mixed, tuned)."""
 import glob, json, math, os, subprocess, sys
 
 CONFIGS = ("default", "narrow", "minimal")
-KINDS = ["mul", "cmul", "smul", "interp", "table", "adder", "compare", "reg"]
+CHORD_CONFIGS = ("default", "narrow")  # minimal is dot mode
+KINDS = ["mul", "cmul", "smul", "interp", "table", "adder", "compare", "reg", "square"]
 # Kinds fitted (one factor each group); the others keep FIXED factors: a
 # register bit is the calibrated flip-flop and enable mux, and the adders and
 # comparisons are too small a part of any stage for the fit to tell apart.
-GROUPS = [("mul",), ("cmul",), ("smul",), ("interp",), ("table",)]
+GROUPS = [("mul",), ("cmul",), ("smul",), ("square",), ("interp",), ("table",)]
 FIXED = {"adder": 1.0, "compare": 1.0, "reg": 1.0}
 
 args = sys.argv[1:]
+md = "--md" in args
+if md: args.remove("--md")
 held = ["glossmap-mixed", "mixed", "tuned"]
 if "--held" in args:
     i = args.index("--held"); held = args[i + 1].split(","); del args[i:i + 2]
@@ -74,7 +77,11 @@ for f in files:
         m = [e for e in t["stages"] if "u_" + e["name"] == s["name"]]
         if not m: continue  # lobefx_top's own cells
         m = m[0]
-        stages.append({"name": s["name"], "area": s["area_um2"], "blocks": [m["area_blocks_um2"][k] for k in KINDS],
+        b = dict(m["area_blocks_um2"])
+        if "square" not in b and j["unit"] in CHORD_CONFIGS:
+            # measured before the chord squares had a kind of their own: their smul is the squares
+            b["square"], b["smul"] = b["smul"], 0.0
+        stages.append({"name": s["name"], "area": s["area_um2"], "blocks": [b.get(k, 0.0) for k in KINDS],
                        "regs": s["registers"], "model_regs": m["register_bits"], "delay": s["delay_ns"],
                        "model_delay": m["delay_ns"]})
     units.append({"name": name, "depth": depth, "stages": stages, "area": j["area_um2"], "fmax": j["fmax_mhz"],
@@ -150,6 +157,14 @@ for u in units:
     print(f"{u['name']:16s} {u['depth']:>7s} {u['area']:9.0f} {e(code):+6.1f}% {e(a_all):+6.1f}% {e(a_loo):+6.1f}% "
           f"{e(a_held):+6.1f}%{'*' if u['name'] in held else ' '} {rf:4d}/{rm:4d}  {u['fmax']:8.1f} {fe:+6.1f}%")
 print("# worst |error|: " + ", ".join(f"{k} {v:.1f}%" for k, v in worst.items()) + "  (* held out of the 'held' fit)")
+if md:  # the README's table: the model as the code has it against the flow
+    print("| unit | depth | area µm²: flow | model | error | fmax MHz: flow | model | error |")
+    print("|---|---|---|---|---|---|---|---|")
+    for u in units:
+        ea, ef = 100 * (u["model_area"] - u["area"]) / u["area"], 100 * (u["model_fmax"] - u["fmax"]) / u["fmax"]
+        print(f"| {u['name']} | {u['depth']} | {u['area']:.0f} | {u['model_area']:.0f} | {ea:+.1f} % | {u['fmax']:.1f} | "
+              f"{u['model_fmax']:.1f} | {ef:+.1f} % |")
+    sys.exit(0)
 print("# per stage, kind by kind (block fits' sums, um^2) and the measured area, for the kinds the model gets wrong:")
 for u in units:
     for s in u["stages"]:
