@@ -34,7 +34,7 @@ TargetModel osu018() {
   m.ctrl_c0 = 0.96, m.ctrl_c1 = 0.135;
   m.plan_margin = 0.05;
   m.sum_step = 0.57;
-  m.chain_product = 0.5;
+  m.chain_product = 0.7;  // narrow 0.4 .. minimal 0.9 at the natural depth: the least worst fmax error
   m.mul_a2 = 221.3, m.mul_a1 = -173.3;
   m.smul_a2 = 230.7, m.smul_a1 = -128.9;
   m.add_a1 = 205.2;
@@ -42,8 +42,13 @@ TargetModel osu018() {
   m.rom_a0 = 14.03, m.rom_ae = 0.711, m.rom_ad = 1.187;
   m.romi_a0 = 337.6, m.romi_aa = 0.227, m.romi_ad = 0.749, m.romi_as = 0.981;
   m.flop_area = 96 + 69;  // DFFPOSX1 and its load-enable mux
-  for (double& f : m.area_factor) f = 0.88;
-  m.area_factor[static_cast<int>(AreaKind::reg)] = 1;
+  // Each kind's factor (sim/synth/calibration/fit_units.py, fitted to the
+  // stages of every named configuration and example plan on osu018,
+  // units/*.json; adders, comparisons and registers kept at their blocks').
+  auto f = [&](AreaKind k) -> double& { return m.area_factor[static_cast<int>(k)]; };
+  f(AreaKind::mul) = 0.827, f(AreaKind::cmul) = 0.940, f(AreaKind::smul) = 1.105, f(AreaKind::square) = 0.883;
+  f(AreaKind::interp) = 0.594, f(AreaKind::table) = 1.043;
+  f(AreaKind::adder) = f(AreaKind::compare) = f(AreaKind::reg) = 1;
   return m;
 }
 
