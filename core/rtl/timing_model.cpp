@@ -11,7 +11,7 @@ namespace lobefx {
 
 namespace {
 
-// The osu018 fits (sim/synth/calibration/fit.txt, from cal.csv: 66 blocks
+// The osu018 fits (sim/synth/calibration/fit.txt, from cal.csv: 72 blocks
 // mapped by the flow of sim/synth/asic_map.ys and timed by OpenSTA).
 // Regenerate: cd sim/synth/calibration && ./run.sh && python3 fit.py cal.csv > fit.txt
 // The ready chain's fit is from the stages' control paths of the default
@@ -21,7 +21,7 @@ namespace {
 TargetModel osu018() {
   TargetModel m{};
   m.target = "asic-osu018";
-  m.description = "OSU 0.18 um cells, calibrated by OpenSTA on 66 blocks (sim/synth/calibration)";
+  m.description = "OSU 0.18 um cells, calibrated by OpenSTA on 72 blocks (sim/synth/calibration)";
   m.mul_c0 = -0.4649, m.mul_c1 = 1.147;
   m.smul_c0 = -0.6647, m.smul_c1 = 1.226;
   m.add_c0 = 0.166, m.add_c1 = 0.3659;
