@@ -11,7 +11,7 @@ namespace lobefx {
 
 namespace {
 
-// The osu018 fits (sim/synth/calibration/fit.txt, from cal.csv: 66 blocks
+// The osu018 fits (sim/synth/calibration/fit.txt, from cal.csv: 72 blocks
 // mapped by the flow of sim/synth/asic_map.ys and timed by OpenSTA).
 // Regenerate: cd sim/synth/calibration && ./run.sh && python3 fit.py cal.csv > fit.txt
 // The ready chain's fit is from the stages' control paths of the default
@@ -21,7 +21,7 @@ namespace {
 TargetModel osu018() {
   TargetModel m{};
   m.target = "asic-osu018";
-  m.description = "OSU 0.18 um cells, calibrated by OpenSTA on 66 blocks (sim/synth/calibration)";
+  m.description = "OSU 0.18 um cells, calibrated by OpenSTA on 72 blocks (sim/synth/calibration)";
   m.mul_c0 = -0.4649, m.mul_c1 = 1.147;
   m.smul_c0 = -0.6647, m.smul_c1 = 1.226;
   m.add_c0 = 0.166, m.add_c1 = 0.3659;
@@ -34,7 +34,7 @@ TargetModel osu018() {
   m.ctrl_c0 = 0.96, m.ctrl_c1 = 0.135;
   m.plan_margin = 0.05;
   m.sum_step = 0.57;
-  m.chain_product = 0.5;
+  m.chain_product = 0.7;  // narrow 0.4 .. minimal 0.9 at the natural depth: the least worst fmax error
   m.mul_a2 = 221.3, m.mul_a1 = -173.3;
   m.smul_a2 = 230.7, m.smul_a1 = -128.9;
   m.add_a1 = 205.2;
@@ -42,8 +42,13 @@ TargetModel osu018() {
   m.rom_a0 = 14.03, m.rom_ae = 0.711, m.rom_ad = 1.187;
   m.romi_a0 = 337.6, m.romi_aa = 0.227, m.romi_ad = 0.749, m.romi_as = 0.981;
   m.flop_area = 96 + 69;  // DFFPOSX1 and its load-enable mux
-  for (double& f : m.area_factor) f = 0.88;
-  m.area_factor[static_cast<int>(AreaKind::reg)] = 1;
+  // Each kind's factor (sim/synth/calibration/fit_units.py, fitted to the
+  // stages of every named configuration and example plan on osu018,
+  // units/*.json; adders, comparisons and registers kept at their blocks').
+  auto f = [&](AreaKind k) -> double& { return m.area_factor[static_cast<int>(k)]; };
+  f(AreaKind::mul) = 0.827, f(AreaKind::cmul) = 0.940, f(AreaKind::smul) = 1.105, f(AreaKind::square) = 0.883;
+  f(AreaKind::interp) = 0.594, f(AreaKind::table) = 1.043;
+  f(AreaKind::adder) = f(AreaKind::compare) = f(AreaKind::reg) = 1;
   return m;
 }
 
@@ -309,7 +314,8 @@ double area_of(const UnitConfig& cfg, std::size_t materials, const TargetModel& 
   for (const StageArea& s : stage_areas(cfg, materials, t)) {
     for (auto& st : e.stages)
       if (st.name == stage_info(s.stage).name) st.area = s, st.area_um2 = s.total;
-    e.multiplier_area_um2 += k(s, AreaKind::mul) + k(s, AreaKind::cmul) + k(s, AreaKind::smul) + k(s, AreaKind::interp);
+    e.multiplier_area_um2 += k(s, AreaKind::mul) + k(s, AreaKind::cmul) + k(s, AreaKind::smul) + k(s, AreaKind::square) +
+                            k(s, AreaKind::interp);
     e.table_area_um2 += k(s, AreaKind::table);
     e.adder_area_um2 += k(s, AreaKind::adder) + k(s, AreaKind::compare);
     e.register_area_um2 += k(s, AreaKind::reg);
