@@ -60,9 +60,10 @@ lobefx_test(test_peer_lut LINK lobefx_fixed)
 # core/rtl
 lobefx_test(test_rtl_emit LINK lobefx_rtl)
 lobefx_test(test_cost_model LINK lobefx_rtl)
-# The model against the flow: narrow and minimal (a minute or two); every
-# other configuration and example plan at three depths is slow (the default
-# unit's mappings take minutes each).
+# The model against the flow: narrow and minimal at three depths (a minute or
+# two); every other configuration and example plan at the natural depth and
+# at 200 MHz is slow (the default unit at its natural depth only: its
+# mappings take minutes each).
 lobefx_test(test_timing_model LINK lobefx_cli LABEL rtl SLOW "EveryUnit/*" TIMEOUT 3600)
 
 # core/plan

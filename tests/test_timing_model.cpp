@@ -254,15 +254,22 @@ std::vector<FlowCase> small_units() {
 }
 
 // Every named configuration and example plan (the built-in scene's too)
-// but the two above: the default unit's mapping alone takes minutes.
+// but the two above, at the natural depth and pipelined to 200 MHz; the
+// default unit at its natural depth only (its pipelined mappings take many
+// minutes each: PipelineSta.DefaultMeets250MHz maps it at 250 MHz), and a
+// Blinn unit at its natural depth only (its exp stage has no cuts yet, so a
+// clock is refused for it).
 std::vector<FlowCase> every_unit() {
   std::vector<FlowCase> v;
+  auto add = [&](const std::string& name, const std::string& scene, const std::string& config, bool pipelined) {
+    v.push_back({name + "_natural", scene, config, 0});
+    if (pipelined) v.push_back({name + "_200MHz", scene, config, 200});
+  };
   for (const auto& n : rtl_config_names())
-    if (n != "narrow" && n != "minimal")
-      for (const auto& c : with_clocks("config_" + n, "", n)) v.push_back(c);
-  for (const auto& c : with_clocks("builtin_scene", "", "")) v.push_back(c);
+    if (n != "narrow" && n != "minimal") add("config_" + n, "", n, n != "default");
+  add("builtin_scene", "", "", true);
   for (const auto& p : testing_files::example_scene_files())
-    for (const auto& c : with_clocks(testing_files::scene_test_name(p), p.string(), "")) v.push_back(c);
+    add(testing_files::scene_test_name(p), p.string(), "", testing_files::scene_test_name(p) != "scene_blinn");
   return v;
 }
 

@@ -14,6 +14,7 @@
 #include "models.hpp"
 #include "peer_lut.hpp"
 #include "quant_error.hpp"
+#include "area_model.hpp"
 #include "unit_model.hpp"
 #include "vec3.hpp"
 
@@ -59,18 +60,21 @@ PeerEstimate estimate_peer_lut(int entries, int entry_bits, int input_bits, std:
   auto smul_ns = [&](double a, double b) { return t.smul_c0 + t.smul_c1 * std::log2(std::sqrt(a * b)); };
   auto mul_ns = [&](double a, double b) { return t.mul_c0 + t.mul_c1 * std::log2(std::sqrt(a * b)); };
   auto add_ns = [&](double w) { return t.add_c0 + t.add_c1 * std::log2(w); };
-  const double mul = 3 * smul_area(B, B) + mul_area(T + 1, ibits) + smul_area(W + 1, T);
+  // Each kind of block scaled by its fitted factor, as area_model.cpp does.
+  auto f = [&](AreaKind k) { return t.area_factor[static_cast<int>(k)]; };
+  const double mul = 3 * smul_area(B, B) * f(AreaKind::smul) + mul_area(T + 1, ibits) * f(AreaKind::mul) +
+                     smul_area(W + 1, T) * f(AreaKind::interp);
   // Two reads (T[i] and T[i + 1]) of one table holding every material's entries.
   const double tab = 2 * t.rom_a0 * std::pow(std::ldexp(1.0, static_cast<int>(A)), t.rom_ae) * std::pow(W, t.rom_ad);
   const double adds = (2 * B + 1) + (2 * B + 2) + (T + 1) + (W + 1) + (W + T) + W;
   const double cmps = (T + 1) + W;
-  const double add_area = t.add_a1 * adds + t.cmpc_a1 * cmps;
+  const double add_area = t.add_a1 * adds * f(AreaKind::adder) + t.cmpc_a1 * cmps * f(AreaKind::compare);
   // A register after every block: the inputs, the products, their sum, t,
   // the index and weight, the two entries, the difference, the product, y.
   const double regs = 6 * B + 3 * 2 * B + (2 * B + 2) + (T + 1) + (ibits + T) + (2 * W + T) + (2 * W + 1 + T) +
                       (2 * W + T + 1) + W;
   PeerEstimate e;
-  e.area_um2 = ((mul + tab + add_area) * t.comb_area_factor + t.flop_area * regs) * t.area_scale;
+  e.area_um2 = (mul + tab * f(AreaKind::table) + add_area + t.flop_area * regs * f(AreaKind::reg)) * t.area_scale;
   const double stages[] = {smul_ns(B, B),
                            2 * add_ns(2 * B + 2) - t.t_reg,  // the three products' sum
                            add_ns(T + 1),                    // rounding and clamp of t
