@@ -61,9 +61,8 @@ lobefx_test(test_peer_lut LINK lobefx_fixed)
 lobefx_test(test_rtl_emit LINK lobefx_rtl)
 lobefx_test(test_cost_model LINK lobefx_rtl)
 # The model against the flow: narrow and minimal at three depths (a minute or
-# two); every other configuration and example plan at the natural depth and
-# at 200 MHz is slow (the default unit at its natural depth only: its
-# mappings take minutes each).
+# two); every other configuration and example plan at the natural depth (and
+# the built-in plan at 200 MHz) is slow: a minute or more a mapping.
 lobefx_test(test_timing_model LINK lobefx_cli LABEL rtl SLOW "EveryUnit/*" TIMEOUT 3600)
 
 # core/plan

@@ -254,22 +254,18 @@ std::vector<FlowCase> small_units() {
 }
 
 // Every named configuration and example plan (the built-in scene's too)
-// but the two above, at the natural depth and pipelined to 200 MHz; the
-// default unit at its natural depth only (its pipelined mappings take many
-// minutes each: PipelineSta.DefaultMeets250MHz maps it at 250 MHz), and a
-// Blinn unit at its natural depth only (its exp stage has no cuts yet, so a
-// clock is refused for it).
+// but the two above, at the natural depth, and the built-in scene's plan
+// pipelined to 200 MHz as well: narrow and minimal above are the pipelined
+// cases, and every mapping here costs a minute or more (the default unit's
+// several; PipelineSta.DefaultMeets250MHz maps it pipelined).
 std::vector<FlowCase> every_unit() {
   std::vector<FlowCase> v;
-  auto add = [&](const std::string& name, const std::string& scene, const std::string& config, bool pipelined) {
-    v.push_back({name + "_natural", scene, config, 0});
-    if (pipelined) v.push_back({name + "_200MHz", scene, config, 200});
-  };
   for (const auto& n : rtl_config_names())
-    if (n != "narrow" && n != "minimal") add("config_" + n, "", n, n != "default");
-  add("builtin_scene", "", "", true);
+    if (n != "narrow" && n != "minimal") v.push_back({"config_" + n + "_natural", "", n, 0});
+  v.push_back({"builtin_scene_natural", "", "", 0});
+  v.push_back({"builtin_scene_200MHz", "", "", 200});
   for (const auto& p : testing_files::example_scene_files())
-    add(testing_files::scene_test_name(p), p.string(), "", testing_files::scene_test_name(p) != "scene_blinn");
+    v.push_back({testing_files::scene_test_name(p) + "_natural", p.string(), "", 0});
   return v;
 }
 
