@@ -55,7 +55,9 @@ void expect_consistent(const synth::AsicReport& r, const cli::ChosenUnit& u) {
     worst = std::max(worst, s.worst.delay_ns);
   }
   // In pipeline order, the instances lobefx_top holds (generate scope dropped).
-  std::vector<std::string> expected = kStages;
+  // A Blinn unit's stage 4 is the exp stage, and it has no power stage.
+  std::vector<std::string> expected =
+      u.cfg.lobe == Lobe::blinn ? std::vector<std::string>{"u_q", "u_angle", "u_scale", "u_exp", "u_norm"} : kStages;
   if (!u.cfg.normalise) expected.pop_back();
   EXPECT_EQ(names, expected);
   if (u.cfg.normalise) {

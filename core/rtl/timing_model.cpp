@@ -151,7 +151,10 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
   // m's sum cut; the groups' sum (gsum) begins the next segment.
   auto grp = [&](Mul m, int w, bool table = false) {
     const int nb = p.at(m), ng = p.groups_of(m);
-    return Seg{b.sum(group_size(nb, ng), w), static_cast<int>(sum_cut(m)), -1, table, static_cast<int>(m)};
+    // A whole product has no group sum (with block_regs its rounding adder,
+    // after the SB_MAC16's register, is in gsum: counted once).
+    const double ns = nb <= 1 ? 0.0 : b.sum(group_size(nb, ng), w);
+    return Seg{ns, static_cast<int>(sum_cut(m)), -1, table, static_cast<int>(m)};
   };
   auto gsum = [&](Mul m, int w) { return b.sum(p.groups_of(m), w); };
 
@@ -519,6 +522,9 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
     // the register and puts a mux in front of it).
     int pick = -1;
     for (bool out_only : {true, false}) {
+      // Not on the iCE40: a skid buffer at a stage's output (before a table
+      // read or a product) keeps synth_ice40 from packing the register.
+      if (out_only && t.block_regs) continue;
       for (int j = std::min<int>(at + max_chain, static_cast<int>(regs.size()) - 1); j > at; --j)
         if (regs[j].skid_ok && regs[j].kind != Reg::skid && (!out_only || regs[j].cut < 0) &&
             std::find(block.begin(), block.end(), regs[j].cut) == block.end()) {
