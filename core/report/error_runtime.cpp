@@ -301,16 +301,15 @@ void write_error_runtime_json(std::ostream& os, const std::vector<ErrorRuntimeRo
   os << a.dump(2) << "\n";
 }
 
-void write_error_runtime_gnuplot(std::ostream& os, const std::string& csv_file,
-                                 const std::string& png_file,
-                                 const std::vector<ErrorRuntimeRow>& rows) {
+void write_error_plot_gnuplot(std::ostream& os, const std::string& csv_file, const std::string& png_file,
+                              const std::vector<ErrorRuntimeRow>& rows, const ErrorPlotSpec& p) {
   std::set<std::string> materials;
   for (const auto& r : rows) materials.insert(r.material);
-  os << "set terminal pngcairo size 1100,700\nset output '" << png_file << "'\n"
+  os << "set terminal pngcairo size " << p.size << "\nset output '" << png_file << "'\n"
      << "set datafile separator ','\nset logscale xy\nset grid\n"
-     << "set xlabel 'CPU time per evaluation (ns), this machine'\n"
+     << "set xlabel '" << p.xlabel << "'\n"
      << "set ylabel 'max |value - Blinn| (lobe units)'\n"
-     << "set title 'Error against run time; filled = Pareto front of its material'\n"
+     << "set title '" << p.title << "; filled = Pareto front of its material'\n"
      << "set key outside right\n";
   os << "plot ";
   bool first = true;
@@ -318,16 +317,28 @@ void write_error_runtime_gnuplot(std::ostream& os, const std::string& csv_file,
   for (const auto& m : materials) {
     if (!first) os << ", \\\n     ";
     first = false;
-    // Column 8 is cpu_ns, 6 the error (floored at 1e-7 so that Blinn itself,
-    // error 0, shows on the log axis), 11 the Pareto flag; the front is filled.
-    const std::string sel = "(strcol(1) eq '" + m + "'";
-    os << "'" << csv_file << "' using (" << sel << " ? $8 : 1/0)):($6 > 1e-7 ? $6 : 1e-7) "
-       << "with points pt 6 lc " << i << " title '" << m << "', '" << csv_file << "' using ("
-       << sel << " && $11 == 1) ? $8 : 1/0):($6 > 1e-7 ? $6 : 1e-7) with points pt 7 ps 1.5 lc "
-       << i << " notitle";
+    // Column 6 is the error, floored at 1e-7 so that Blinn itself (error 0)
+    // shows on the log axis; the front is filled.
+    const std::string sel = "(strcol(1) eq '" + m + "'" + (p.x_positive_only ? " && " + p.x_col + " > 0" : "");
+    const std::string y = "($6 > 1e-7 ? $6 : 1e-7)";
+    os << "'" << csv_file << "' using (" << sel << " ? " << p.x_col << " : 1/0)):" << y << " with points pt 6 lc "
+       << i << " title '" << m << "', \\\n     '" << csv_file << "' using (" << sel << " && " << p.front_col
+       << " == 1 ? " << p.x_col << " : 1/0)):" << y << " with points pt 7 ps 1.5 lc " << i << " notitle";
+    if (p.labels)
+      os << ", \\\n     '" << csv_file << "' using (" << sel << " ? " << p.x_col << " : 1/0)):" << y
+         << ":(strcol(4).' '.strcol(5)) with labels font ',7' left offset char 0.6,0.4 tc lt " << i << " notitle";
     ++i;
   }
   os << "\n";
+}
+
+void write_error_runtime_gnuplot(std::ostream& os, const std::string& csv_file,
+                                 const std::string& png_file,
+                                 const std::vector<ErrorRuntimeRow>& rows) {
+  // Column 8 is cpu_ns, 11 the Pareto flag.
+  write_error_plot_gnuplot(os, csv_file, png_file, rows,
+                           {"$8", "$11", "CPU time per evaluation (ns), this machine", "Error against run time",
+                            "1100,700", false, false});
 }
 
 }  // namespace lobefx

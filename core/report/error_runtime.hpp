@@ -83,7 +83,18 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
 void write_error_runtime_csv(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows);
 // The same rows as a JSON array of objects with the CSV's keys.
 void write_error_runtime_json(std::ostream& os, const std::vector<ErrorRuntimeRow>& rows);
-// A gnuplot script plotting every material's rows, log-log, Pareto front marked.
+// A gnuplot script plotting every material's rows, error (column 6) against
+// the CSV column x_col, log-log, the rows with front_col == 1 filled.
+struct ErrorPlotSpec {
+  std::string x_col, front_col;  // "$8" ...
+  std::string xlabel, title;
+  std::string size;               // pngcairo "W,H"
+  bool x_positive_only = false;   // leave out rows whose x is 0 (not known)
+  bool labels = false;            // each point labelled evaluator + variant
+};
+void write_error_plot_gnuplot(std::ostream& os, const std::string& csv_file, const std::string& png_file,
+                              const std::vector<ErrorRuntimeRow>& rows, const ErrorPlotSpec& spec);
+// The error against CPU time per evaluation.
 void write_error_runtime_gnuplot(std::ostream& os, const std::string& csv_file,
                                  const std::string& png_file,
                                  const std::vector<ErrorRuntimeRow>& rows);

@@ -340,37 +340,16 @@ std::string recommendation_text(const Recommendation& r) {
 
 void write_hardware_front_gnuplot(std::ostream& os, const std::string& csv_file, const std::string& png_file,
                                   const std::vector<ErrorRuntimeRow>& rows, FrontAxis axis) {
-  std::set<std::string> materials;
-  for (const auto& r : rows) materials.insert(r.material);
-  // CSV columns (write_error_runtime_csv): 4 evaluator, 5 variant, 6 the
-  // error (floored at 1e-7 for the log axis), 13 hw_frame_ms, 15 area_um2,
+  // CSV columns (write_error_runtime_csv): 13 hw_frame_ms, 15 area_um2,
   // 18 hw_pareto, 19 hw_pareto_frame.
   const bool area = axis == FrontAxis::area;
-  const std::string x = area ? "$15" : "$13", front = area ? "$18" : "$19";
-  os << "set terminal pngcairo size 1300,800\nset output '" << png_file << "'\n"
-     << "set datafile separator ','\nset logscale xy\nset grid\n"
-     << (area ? "set xlabel 'area (um^2; the flow where it ran, else the delay and area model)'\n"
-              : "set xlabel 'hardware time per frame (ms) at the plan clock'\n")
-     << "set ylabel 'max |value - Blinn| (lobe units)'\n"
-     << "set title 'Error against " << (area ? "area" : "frame time")
-     << " of the hardware rows; filled = Pareto front of its material'\n"
-     << "set key outside right\n";
-  os << "plot ";
-  bool first = true;
-  int i = 1;
-  for (const auto& m : materials) {
-    if (!first) os << ", \\\n     ";
-    first = false;
-    const std::string sel = "(strcol(1) eq '" + m + "' && " + x + " > 0";
-    const std::string y = "($6 > 1e-7 ? $6 : 1e-7)";
-    os << "'" << csv_file << "' using (" << sel << " ? " << x << " : 1/0)):" << y << " with points pt 6 lc " << i
-       << " title '" << m << "', \\\n     '" << csv_file << "' using (" << sel << " && " << front << " == 1 ? " << x
-       << " : 1/0)):" << y << " with points pt 7 ps 1.5 lc " << i << " notitle, \\\n     '" << csv_file
-       << "' using (" << sel << " ? " << x << " : 1/0)):" << y
-       << ":(strcol(4).' '.strcol(5)) with labels font ',7' left offset char 0.6,0.4 tc lt " << i << " notitle";
-    ++i;
-  }
-  os << "\n";
+  write_error_plot_gnuplot(
+      os, csv_file, png_file, rows,
+      {area ? "$15" : "$13", area ? "$18" : "$19",
+       area ? "area (um^2; the flow where it ran, else the delay and area model)"
+            : "hardware time per frame (ms) at the plan clock",
+       std::string("Error against ") + (area ? "area" : "frame time") + " of the hardware rows", "1300,800", true,
+       true});
 }
 
 }  // namespace lobefx
