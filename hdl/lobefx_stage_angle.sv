@@ -35,7 +35,6 @@ module lobefx_stage_angle (
   localparam int DW = R_W + 1 + RS;  // (r1 - r0) * f_r, signed, exact
   localparam int PR_W = QB + R_W;  // q * r, exact
   localparam int TR_W = PR_W + 1 - TS;
-  localparam int SB_W = 1 + lobefx_cfg_pkg::K_BITS + lobefx_cfg_pkg::S2_W + lobefx_cfg_pkg::COEF_W;
   localparam int NBI = lobefx_cfg_pkg::NB_AI;
   localparam int IPP_W = NBI * (R_W + 1 + (RS + NBI - 1) / NBI);
   localparam int NBT = lobefx_cfg_pkg::NB_AT;
@@ -44,8 +43,26 @@ module lobefx_stage_angle (
   logic [R_W-1:0] r_rom[lobefx_cfg_pkg::R_ENTRIES];
   initial $readmemh(lobefx_cfg_pkg::R_FILE, r_rom);
 
-  logic [SB_W-1:0] sb0;  // {t_le0, k, s2, coef}: they travel with the value
-  assign sb0 = {zero_in, k_in, s2_in, coef_in};
+  // The fields that travel with the sample through stage 2 (stage 1's
+  // output; the stage's side band, one struct signal per level, fields read
+  // by name).
+  typedef struct packed {
+    logic                              zero;
+    logic [lobefx_cfg_pkg::K_BITS-1:0] k;
+    logic [lobefx_cfg_pkg::S2_W-1:0]   s2;
+    logic [lobefx_cfg_pkg::COEF_W-1:0] coef;
+  } sb_zero_k_s2_coef_t;
+
+  sb_zero_k_s2_coef_t sb0;  // zero = t_le0
+`ifdef YOSYS  // Yosys 0.23 reads $bits of a signal only, Icarus 11 of a type only
+  localparam int SB_W = $bits(sb0);
+`else
+  localparam int SB_W = $bits(sb_zero_k_s2_coef_t);
+`endif
+  assign sb0.zero = zero_in;
+  assign sb0.k = k_in;
+  assign sb0.s2 = s2_in;
+  assign sb0.coef = coef_in;
   logic [QB-1:0] q0;
   assign q0 = q[QB-1:0];
   generate
@@ -64,7 +81,7 @@ module lobefx_stage_angle (
   assign r1_0 = r_rom[i_r1];
 
   logic v1, rd1;
-  logic [SB_W-1:0] sb1;
+  sb_zero_k_s2_coef_t sb1;
   logic [QB-1:0] q1;
   logic [R_W-1:0] r0_1, r1_1;
   lobefx_pipe #(.W(SB_W + QB + 2 * R_W), .MODE(lobefx_cfg_pkg::CUT_A_ROM)) u_cut_rom (
@@ -74,7 +91,7 @@ module lobefx_stage_angle (
   assign dr1 = $signed({1'b0, r1_1}) - $signed({1'b0, r0_1});
 
   logic v2, rd2;
-  logic [SB_W-1:0] sb2;
+  sb_zero_k_s2_coef_t sb2;
   logic [QB-1:0] q2;
   logic [R_W-1:0] r0_2;
   logic [R_W:0] dr2;
@@ -86,7 +103,7 @@ module lobefx_stage_angle (
       .a(dr2), .b(q2[RS-1:0]), .pp(ipp2));
 
   logic v3, rd3;
-  logic [SB_W-1:0] sb3;
+  sb_zero_k_s2_coef_t sb3;
   logic [QB-1:0] q3;
   logic [R_W-1:0] r0_3;
   logic [IPP_W-1:0] ipp3;
@@ -94,7 +111,7 @@ module lobefx_stage_angle (
       clk, rst, v2, rd2, {sb2, q2, r0_2, ipp2}, v3, rd3, {sb3, q3, r0_3, ipp3});
 
   logic v3s, rd3s;
-  logic [SB_W-1:0] sb3s;
+  sb_zero_k_s2_coef_t sb3s;
   logic [QB-1:0] q3s;
   logic [R_W-1:0] r0_3s;
   logic [DW-1:0] dprod;
@@ -119,7 +136,7 @@ module lobefx_stage_angle (
   assign r3 = r_sum[R_W-1:0];
 
   logic v4, rd4;
-  logic [SB_W-1:0] sb4;
+  sb_zero_k_s2_coef_t sb4;
   logic [QB-1:0] q4;
   logic [R_W-1:0] r4;
   lobefx_pipe #(.W(SB_W + QB + R_W), .MODE(lobefx_cfg_pkg::CUT_A_R)) u_cut_r (
@@ -130,20 +147,20 @@ module lobefx_stage_angle (
       .a(q4), .b(r4), .pp(tpp4));
 
   logic v5, rd5;
-  logic [SB_W-1:0] sb5;
+  sb_zero_k_s2_coef_t sb5;
   logic [TPP_W-1:0] tpp5;
   lobefx_pipe #(.W(SB_W + TPP_W), .MODE(lobefx_cfg_pkg::CUT_A_PP)) u_cut_pp (
       clk, rst, v4, rd4, {sb4, tpp4}, v5, rd5, {sb5, tpp5});
 
   logic v5s, rd5s;
-  logic [SB_W-1:0] sb5s;
+  sb_zero_k_s2_coef_t sb5s;
   logic [PR_W-1:0] prod5;
   lobefx_mul_tail #(.WA(QB), .WB(R_W), .SA(1'b0), .SB(1'b0), .NB(NBT), .NG(lobefx_cfg_pkg::NG_AT),
                     .W(SB_W), .MODE(lobefx_cfg_pkg::CUT_A_SUM)) u_tsum (
       clk, rst, v5, rd5, sb5, tpp5, v5s, rd5s, sb5s, prod5);
 
   logic v6, rd6;
-  logic [SB_W-1:0] sb6;
+  sb_zero_k_s2_coef_t sb6;
   logic [PR_W-1:0] prod;
   lobefx_pipe #(.W(SB_W + PR_W), .MODE(lobefx_cfg_pkg::CUT_A_PROD)) u_cut_prod (
       clk, rst, v5s, rd5s, {sb5s, prod5}, v6, rd6, {sb6, prod});
@@ -167,6 +184,11 @@ module lobefx_stage_angle (
     end
   endgenerate
 
+  sb_zero_k_s2_coef_t sb_out;
   lobefx_pipe #(.W(SB_W + T_W), .MODE(lobefx_cfg_pkg::OUT_A)) u_out (
-      clk, rst, v6, rd6, {sb6, theta2_next}, out_valid, out_ready, {zero, k, s2, coef, theta2});
+      clk, rst, v6, rd6, {sb6, theta2_next}, out_valid, out_ready, {sb_out, theta2});
+  assign zero = sb_out.zero;
+  assign k = sb_out.k;
+  assign s2 = sb_out.s2;
+  assign coef = sb_out.coef;
 endmodule

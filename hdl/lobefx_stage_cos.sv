@@ -27,15 +27,29 @@ module lobefx_stage_cos (
   localparam int CE_W = lobefx_cfg_pkg::CE_W;
   localparam int C_W = lobefx_cfg_pkg::C_W;
   localparam int DW = CE_W + 1 + CS;  // (c1 - c0) * f_c, signed, exact
-  localparam int SB_W = 1 + lobefx_cfg_pkg::K_BITS + lobefx_cfg_pkg::COEF_W;
   localparam int NBI = lobefx_cfg_pkg::NB_CI;
   localparam int IPP_W = NBI * (CE_W + 1 + (CS + NBI - 1) / NBI);
 
   logic [CE_W-1:0] c_rom[lobefx_cfg_pkg::C_ENTRIES];
   initial $readmemh(lobefx_cfg_pkg::C_FILE, c_rom);
 
-  logic [SB_W-1:0] sb0;  // {t_le0 | cut, k, coef}
-  assign sb0 = {zero_in, k_in, coef_in};
+  // The fields that travel with the sample through stages 3 to 5 (the
+  // stages' side band; one struct signal per level, fields read by name).
+  typedef struct packed {
+    logic                              zero;
+    logic [lobefx_cfg_pkg::K_BITS-1:0] k;
+    logic [lobefx_cfg_pkg::COEF_W-1:0] coef;
+  } sb_zero_k_coef_t;
+
+  sb_zero_k_coef_t sb0;  // zero = t_le0 | cut
+`ifdef YOSYS  // Yosys 0.23 reads $bits of a signal only, Icarus 11 of a type only
+  localparam int SB_W = $bits(sb0);
+`else
+  localparam int SB_W = $bits(sb_zero_k_coef_t);
+`endif
+  assign sb0.zero = zero_in;
+  assign sb0.k = k_in;
+  assign sb0.coef = coef_in;
 
   localparam int C_IDX_W = lobefx_cfg_pkg::C_IDX_W;
   // w < W_CUT keeps i_c + 1 below C_ENTRIES: the index needs C_IDX_W bits only.
@@ -52,7 +66,7 @@ module lobefx_stage_cos (
   assign c1_0 = c_rom[i_c1[C_IDX_W-1:0]];
 
   logic v1, rd1;
-  logic [SB_W-1:0] sb1;
+  sb_zero_k_coef_t sb1;
   logic [CS-1:0] f_c1;
   logic [CE_W-1:0] c0_1, c1_1;
   lobefx_pipe #(.W(SB_W + CS + 2 * CE_W), .MODE(lobefx_cfg_pkg::CUT_C_ROM)) u_cut_rom (
@@ -62,7 +76,7 @@ module lobefx_stage_cos (
   assign dc1 = $signed({c1_1[CE_W-1], c1_1}) - $signed({c0_1[CE_W-1], c0_1});
 
   logic v2, rd2;
-  logic [SB_W-1:0] sb2;
+  sb_zero_k_coef_t sb2;
   logic [CS-1:0] f_c2;
   logic [CE_W-1:0] c0_2;
   logic [CE_W:0] dc2;
@@ -74,14 +88,14 @@ module lobefx_stage_cos (
       .a(dc2), .b(f_c2), .pp(ipp2));
 
   logic v3, rd3;
-  logic [SB_W-1:0] sb3;
+  sb_zero_k_coef_t sb3;
   logic [CE_W-1:0] c0_3;
   logic [IPP_W-1:0] ipp3;
   lobefx_pipe #(.W(SB_W + CE_W + IPP_W), .MODE(lobefx_cfg_pkg::CUT_C_IPP)) u_cut_ipp (
       clk, rst, v2, rd2, {sb2, c0_2, ipp2}, v3, rd3, {sb3, c0_3, ipp3});
 
   logic v3s, rd3s;
-  logic [SB_W-1:0] sb3s;
+  sb_zero_k_coef_t sb3s;
   logic [CE_W-1:0] c0_3s;
   logic [DW-1:0] dprod;
   lobefx_mul_tail #(.WA(CE_W + 1), .WB(CS), .SA(1'b1), .SB(1'b0), .NB(NBI), .NG(lobefx_cfg_pkg::NG_CI),
@@ -101,7 +115,7 @@ module lobefx_stage_cos (
   assign c_i3 = $signed({{2{c0_3s[CE_W-1]}}, c0_3s}) + $signed(dc_rnd);
 
   logic v4, rd4;
-  logic [SB_W-1:0] sb4;
+  sb_zero_k_coef_t sb4;
   logic signed [CE_W+1:0] c_i;
   lobefx_pipe #(.W(SB_W + CE_W + 2), .MODE(lobefx_cfg_pkg::CUT_C_CI)) u_cut_ci (
       clk, rst, v3s, rd3s, {sb3s, c_i3}, v4, rd4, {sb4, c_i});
@@ -110,6 +124,10 @@ module lobefx_stage_cos (
   logic [C_W-1:0] c_next;  // clamp(c_i, 0, 2^CF)
   assign c_next = c_i[CE_W+1] ? '0 : (c_i > ONE ? ONE[C_W-1:0] : c_i[C_W-1:0]);
 
+  sb_zero_k_coef_t sb_out;
   lobefx_pipe #(.W(SB_W + C_W), .MODE(lobefx_cfg_pkg::OUT_C)) u_out (
-      clk, rst, v4, rd4, {sb4, c_next}, out_valid, out_ready, {zero, k, coef, c});
+      clk, rst, v4, rd4, {sb4, c_next}, out_valid, out_ready, {sb_out, c});
+  assign zero = sb_out.zero;
+  assign k = sb_out.k;
+  assign coef = sb_out.coef;
 endmodule

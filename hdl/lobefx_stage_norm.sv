@@ -32,22 +32,35 @@ module lobefx_stage_norm (
   lobefx_pipe #(.W(Y_W + COEF_W), .MODE(lobefx_cfg_pkg::CUT_N_Y)) u_cut_y (
       clk, rst, in_valid, in_ready, {y_in, coef}, vy, rdy, {y0, coef0});
 
+  // What travels with the sample past the product's operands through stage
+  // 6 to its output: y (one struct signal per level, read by name).
+  typedef struct packed {
+    logic [Y_W-1:0] y;
+  } sb_y_t;
+  sb_y_t sb0;
+`ifdef YOSYS  // Yosys 0.23 reads $bits of a signal only, Icarus 11 of a type only
+  localparam int SB_W = $bits(sb0);
+`else
+  localparam int SB_W = $bits(sb_y_t);
+`endif
+  assign sb0.y = y0;
+
   logic [PP_W-1:0] pp0;  // coef * y in partial products
   lobefx_mul_pp #(.WA(COEF_W), .WB(Y_W), .SA(1'b0), .SB(1'b0), .NB(NBN)) u_pp (
       .a(coef0), .b(y0), .pp(pp0));
 
   logic v1, rd1;
-  logic [Y_W-1:0] y1;
+  sb_y_t sb1;
   logic [PP_W-1:0] pp1;
-  lobefx_pipe #(.W(Y_W + PP_W), .MODE(lobefx_cfg_pkg::CUT_N_PP)) u_cut_pp (
-      clk, rst, vy, rdy, {y0, pp0}, v1, rd1, {y1, pp1});
+  lobefx_pipe #(.W(SB_W + PP_W), .MODE(lobefx_cfg_pkg::CUT_N_PP)) u_cut_pp (
+      clk, rst, vy, rdy, {sb0, pp0}, v1, rd1, {sb1, pp1});
 
   logic vs, rds;
-  logic [Y_W-1:0] ys;
+  sb_y_t sbs;
   logic [P_W-1:0] prod;
   lobefx_mul_tail #(.WA(COEF_W), .WB(Y_W), .SA(1'b0), .SB(1'b0), .NB(NBN), .NG(lobefx_cfg_pkg::NG_N),
-                    .W(Y_W), .MODE(lobefx_cfg_pkg::CUT_N_SUM)) u_sum (
-      clk, rst, v1, rd1, y1, pp1, vs, rds, ys, prod);
+                    .W(SB_W), .MODE(lobefx_cfg_pkg::CUT_N_SUM)) u_sum (
+      clk, rst, v1, rd1, sb1, pp1, vs, rds, sbs, prod);
   logic [OR_W-1:0] o_r;
   lobefx_round #(
       .WI(P_W),
@@ -61,6 +74,8 @@ module lobefx_stage_norm (
   logic [OUT_W-1:0] out_next;
   assign out_next = (|o_r[OR_W-1:OUT_W]) ? '1 : o_r[OUT_W-1:0];
 
-  lobefx_pipe #(.W(Y_W + OUT_W), .MODE(lobefx_cfg_pkg::OUT_N)) u_out (
-      clk, rst, vs, rds, {ys, out_next}, out_valid, out_ready, {y, out});
+  sb_y_t sb_out;
+  lobefx_pipe #(.W(SB_W + OUT_W), .MODE(lobefx_cfg_pkg::OUT_N)) u_out (
+      clk, rst, vs, rds, {sbs, out_next}, out_valid, out_ready, {sb_out, out});
+  assign y = sb_out.y;
 endmodule

@@ -28,12 +28,29 @@ module lobefx_stage_power (
   localparam int YS = lobefx_cfg_pkg::YS;
   localparam int NBP = lobefx_cfg_pkg::NB_P;
   localparam int PP_W = NBP * (C_W + (C_W + NBP - 1) / NBP);
-  // A slot: {c, k, zero, coef, p}; c and k on top, so that the last
-  // register's (never read) are its top bits, which synthesis drops.
-  localparam int SL_W = C_W + K_BITS + 1 + COEF_W + C_W;
+  // A slot: what travels with the sample through stage 5's registers, the
+  // side band {k, zero, coef} of stages 3 to 5 with c and the power p_j so
+  // far; c and k on top, so that the last register's (never read) are its
+  // top bits, which synthesis drops.
+  typedef struct packed {
+    logic [C_W-1:0]    c;
+    logic [K_BITS-1:0] k;
+    logic              zero;
+    logic [COEF_W-1:0] coef;
+    logic [C_W-1:0]    p;
+  } power_slot_t;
+  power_slot_t sl_in, sl_out;  // slot 0 and slot NST
+`ifdef YOSYS  // Yosys 0.23 reads $bits of a signal only, Icarus 11 of a type only
+  localparam int SL_W = $bits(sl_in);
+`else
+  localparam int SL_W = $bits(power_slot_t);
+`endif
 
   // Slot 0 is the stage input, slot s + 1 register stage s's output; the
-  // slots are packed flat (Yosys 0.23 reads no 2-D packed arrays).
+  // slots are packed flat (Yosys 0.23 reads no 2-D packed arrays), and inside
+  // the loop they are unpacked by position in power_slot_t's order (Yosys
+  // 0.23 cannot read a member of a struct signal declared in a generate loop,
+  // Icarus 11 one of an array element).
   logic [NST:0] v;
   logic [NST:0] rdy;  // rdy[s]: register stage s takes a value (rdy[NST] = out_ready)
   logic [(NST+1)*SL_W-1:0] sl;
@@ -41,7 +58,12 @@ module lobefx_stage_power (
   assign v[0] = in_valid;
   assign in_ready = rdy[0];
   assign rdy[NST] = out_ready;
-  assign sl[0+:SL_W] = {c, k_in, zero_in, coef_in, c};
+  assign sl_in.c = c;
+  assign sl_in.k = k_in;
+  assign sl_in.zero = zero_in;
+  assign sl_in.coef = coef_in;
+  assign sl_in.p = c;  // p_1
+  assign sl[0+:SL_W] = sl_in;
 
   genvar s;
   generate
@@ -98,22 +120,22 @@ module lobefx_stage_power (
     end
   endgenerate
 
-  logic [C_W-1:0] p_last;
-  logic z_last;
   /* verilator lint_off UNUSEDSIGNAL */
   logic [C_W+K_BITS-1:0] unused_tail;  // the last register's c and k
   logic [C_W-YS:0] y_r;  // <= 2^YF: the top bit is 0
   /* verilator lint_on UNUSEDSIGNAL */
-  assign {unused_tail, z_last, coef, p_last} = sl[NST*SL_W+:SL_W];
+  assign sl_out = sl[NST*SL_W+:SL_W];
+  assign unused_tail = {sl_out.c, sl_out.k};
+  assign coef = sl_out.coef;
   lobefx_round #(
       .WI(C_W),
       .S(YS),
       .SIGNED(1'b0),
       .HALF_UP(lobefx_cfg_pkg::HALF_UP)
   ) u_rnd_y (
-      .v(p_last),
+      .v(sl_out.p),
       .r(y_r)
   );
-  assign y = z_last ? '0 : y_r[Y_W-1:0];
+  assign y = sl_out.zero ? '0 : y_r[Y_W-1:0];
   assign out_valid = v[NST];
 endmodule

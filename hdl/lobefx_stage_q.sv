@@ -61,7 +61,21 @@ module lobefx_stage_q (
   localparam int NC_W = PP ? N_W : 1;
   localparam int PPX_W = PP ? NBN * (S2S_W + CBN) + NBN * (CS_W + CBN) : 1;
   localparam int PXP_W = PP ? (N_W + S2S_W) + (N_W + CS_W) : 1;
-  localparam int SBT_W = K_BITS + S2_W + COEF_W;  // the table's {k, s2, coef}
+  // The material table's fields, carried with the sample through stage 1's
+  // cuts (one struct signal per level, fields read by name).
+  typedef struct packed {
+    logic [K_BITS-1:0] k;
+    logic [S2_W-1:0]   s2;
+    logic [COEF_W-1:0] coef;
+  } sb_k_s2_coef_t;
+  // Stage 1's output: the fields that travel with the sample through stage 2
+  // (lobefx_stage_angle carries the same).
+  typedef struct packed {
+    logic              zero;
+    logic [K_BITS-1:0] k;
+    logic [S2_W-1:0]   s2;
+    logic [COEF_W-1:0] coef;
+  } sb_zero_k_s2_coef_t;
 
   logic [MAT_W-1:0] mat_rom[N_MAT];
   initial $readmemh(lobefx_cfg_pkg::MAT_FILE, mat_rom);
@@ -81,8 +95,15 @@ module lobefx_stage_q (
       assign ops0 = {hz, hy, hx, nz, ny, nx};
     end
   endgenerate
-  logic [SBT_W-1:0] sb0;
-  assign sb0 = {mword[MAT_W-1-:K_BITS], mword[COEF_W+:S2_W], mword[COEF_W-1:0]};
+  sb_k_s2_coef_t sb0;
+`ifdef YOSYS  // Yosys 0.23 reads $bits of a signal only, Icarus 11 of a type only
+  localparam int SB_W = $bits(sb0);
+`else
+  localparam int SB_W = $bits(sb_k_s2_coef_t);
+`endif
+  assign sb0.k = mword[MAT_W-1-:K_BITS];
+  assign sb0.s2 = mword[COEF_W+:S2_W];
+  assign sb0.coef = mword[COEF_W-1:0];
   logic [PPF_W-1:0] ppf0;
   logic [NC_W-1:0] n0;
   generate
@@ -101,10 +122,10 @@ module lobefx_stage_q (
 
   logic v1, r1;
   logic [OPS_W-1:0] ops1;
-  logic [SBT_W-1:0] sb1;
+  sb_k_s2_coef_t sb1;
   logic [PPF_W-1:0] ppf1;
   logic [NC_W-1:0] n1;
-  lobefx_pipe #(.W(PPF_W + NC_W + SBT_W + OPS_W), .MODE(lobefx_cfg_pkg::CUT_Q_D)) u_cut_d (
+  lobefx_pipe #(.W(PPF_W + NC_W + SB_W + OPS_W), .MODE(lobefx_cfg_pkg::CUT_Q_D)) u_cut_d (
       clk, rst, in_valid, in_ready, {ppf0, n0, sb0, ops0}, v1, r1, {ppf1, n1, sb1, ops1});
 
   // The partial products.
@@ -147,8 +168,8 @@ module lobefx_stage_q (
   logic [PPQ_W-1:0] pp2;
   logic [PPX_W-1:0] ppx2;
   logic [PPT_W-1:0] ppt2;
-  logic [SBT_W-1:0] sb2;
-  lobefx_pipe #(.W(PPT_W + SBT_W + PPX_W + PPQ_W), .MODE(lobefx_cfg_pkg::CUT_Q_PP)) u_cut_pp (
+  sb_k_s2_coef_t sb2;
+  lobefx_pipe #(.W(PPT_W + SB_W + PPX_W + PPQ_W), .MODE(lobefx_cfg_pkg::CUT_Q_PP)) u_cut_pp (
       clk, rst, v1, r1, {ppt1, sb1, ppx1, pp1}, v2, r2, {ppt2, sb2, ppx2, pp2});
 
   // The partial products' sums in groups (lobefx_mul_group), then the cut
@@ -187,8 +208,8 @@ module lobefx_stage_q (
   logic [GPQ_W-1:0] gp2s;
   logic [GPX_W-1:0] gpx2s;
   logic [PPT_W-1:0] ppt2s;
-  logic [SBT_W-1:0] sb2s;
-  lobefx_pipe #(.W(PPT_W + SBT_W + GPX_W + GPQ_W), .MODE(lobefx_cfg_pkg::CUT_Q_SUM)) u_cut_sum (
+  sb_k_s2_coef_t sb2s;
+  lobefx_pipe #(.W(PPT_W + SB_W + GPX_W + GPQ_W), .MODE(lobefx_cfg_pkg::CUT_Q_SUM)) u_cut_sum (
       clk, rst, v2, r2, {ppt2, sb2, gpx2, gp2}, v2s, r2s, {ppt2s, sb2s, gpx2s, gp2s});
 
   // The products: the groups' sums.
@@ -219,8 +240,8 @@ module lobefx_stage_q (
   logic [3*M_W-1:0] m3;
   logic [PXP_W-1:0] pxp3;
   logic [PPT_W-1:0] ppt3;
-  logic [SBT_W-1:0] sb3;
-  lobefx_pipe #(.W(PPT_W + SBT_W + PXP_W + 3 * M_W), .MODE(lobefx_cfg_pkg::CUT_Q_M)) u_cut_m (
+  sb_k_s2_coef_t sb3;
+  lobefx_pipe #(.W(PPT_W + SB_W + PXP_W + 3 * M_W), .MODE(lobefx_cfg_pkg::CUT_Q_M)) u_cut_m (
       clk, rst, v2s, r2s, {ppt2s, sb2s, pxp2, m2}, v3, r3, {ppt3, sb3, pxp3, m3});
 
   // q_full, u(2B+2).2F, non-negative (its sign bit is 0: not carried).
@@ -243,11 +264,11 @@ module lobefx_stage_q (
   logic [PW-2:0] qf4;
   logic [PXP_W-1:0] pxp4;
   logic [PPT_W-1:0] ppt4;
-  logic [SBT_W-1:0] sb4;
+  sb_k_s2_coef_t sb4;
   /* verilator lint_off UNUSEDSIGNAL */
   wire unused_sign = q_full3[PW-1];
   /* verilator lint_on UNUSEDSIGNAL */
-  lobefx_pipe #(.W(PPT_W + SBT_W + PXP_W + PW - 1), .MODE(lobefx_cfg_pkg::CUT_Q_FULL)) u_cut_full (
+  lobefx_pipe #(.W(PPT_W + SB_W + PXP_W + PW - 1), .MODE(lobefx_cfg_pkg::CUT_Q_FULL)) u_cut_full (
       clk, rst, v3, r3, {ppt3, sb3, pxp3, q_full3[PW-2:0]}, v4, r4, {ppt4, sb4, pxp4, qf4});
   logic signed [PW-1:0] q_full;
   assign q_full = {1'b0, qf4};
@@ -294,7 +315,7 @@ module lobefx_stage_q (
   logic [K_BITS-1:0] k_next;
   logic [S2_W-1:0] s2_next;
   logic [COEF_W-1:0] coef_next;
-  assign k_next = sb4[SBT_W-1-:K_BITS];
+  assign k_next = sb4.k;
   generate
     if (PP) begin : g_pp_sc
       localparam int PS = lobefx_cfg_pkg::PS;
@@ -343,18 +364,31 @@ module lobefx_stage_q (
       end else begin : g_co_fit
         assign coef_pp = csum[SUM_W-1] ? '0 : csum[COEF_W-1:0];
       end
-      assign s2_next = pp ? s2_pp : sb4[COEF_W+:S2_W];
-      assign coef_next = (pp && lobefx_cfg_pkg::NORMALISE) ? coef_pp : sb4[COEF_W-1:0];
+      assign s2_next = pp ? s2_pp : sb4.s2;
+      assign coef_next = (pp && lobefx_cfg_pkg::NORMALISE) ? coef_pp : sb4.coef;
     end else begin : g_table
       /* verilator lint_off UNUSEDSIGNAL */
       wire unused_pxp = ^{pxp4, ppt4};
       /* verilator lint_on UNUSEDSIGNAL */
-      assign s2_next = sb4[COEF_W+:S2_W];
-      assign coef_next = sb4[COEF_W-1:0];
+      assign s2_next = sb4.s2;
+      assign coef_next = sb4.coef;
     end
   endgenerate
 
-  lobefx_pipe #(.W(Q_W + 1 + K_BITS + S2_W + COEF_W), .MODE(lobefx_cfg_pkg::OUT_Q)) u_out (
-      clk, rst, v4, r4, {q_next, t_le0_next | q_hi, k_next, s2_next, coef_next},
-      out_valid, out_ready, {q, t_le0, k, s2, coef});
+  sb_zero_k_s2_coef_t sb_next, sb_out;
+`ifdef YOSYS
+  localparam int OSB_W = $bits(sb_next);
+`else
+  localparam int OSB_W = $bits(sb_zero_k_s2_coef_t);
+`endif
+  assign sb_next.zero = t_le0_next | q_hi;
+  assign sb_next.k = k_next;
+  assign sb_next.s2 = s2_next;
+  assign sb_next.coef = coef_next;
+  lobefx_pipe #(.W(Q_W + OSB_W), .MODE(lobefx_cfg_pkg::OUT_Q)) u_out (
+      clk, rst, v4, r4, {q_next, sb_next}, out_valid, out_ready, {q, sb_out});
+  assign t_le0 = sb_out.zero;
+  assign k = sb_out.k;
+  assign s2 = sb_out.s2;
+  assign coef = sb_out.coef;
 endmodule
