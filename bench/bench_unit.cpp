@@ -61,9 +61,21 @@ const Data& data() {
   return d;
 }
 
+// "built-in" is the scene lobefx plans without a scene file; "blinn-glossmap"
+// glossmap.toml as a Blinn unit (its per-pixel n through the exp stage);
+// any other name a file of sim/scenes.
+Scene bench_scene(const std::string& scene) {
+  if (scene == "built-in") return default_scene();
+  if (scene == "blinn-glossmap") {
+    Scene s = load_scene(std::string(LOBEFX_SCENE_DIR) + "/glossmap.toml");
+    s.lobe = "blinn";
+    return s;
+  }
+  return load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + scene + ".toml");
+}
+
 // A scene's planned unit and kCount samples over its materials (lobe_samples
-// at each sample's n), with the n codes of the per-pixel ones. "built-in" is
-// the scene lobefx plans without a scene file.
+// at each sample's n), with the n codes of the per-pixel ones.
 struct PlanData {
   UnitModel model;
   std::vector<InputCodes> codes;
@@ -71,9 +83,7 @@ struct PlanData {
   std::vector<std::uint16_t> mat;
   std::vector<std::uint32_t> n;
   explicit PlanData(const std::string& scene)
-      : model(derive_plan(scene == "built-in" ? default_scene()
-                                              : load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + scene + ".toml"))
-                  .cfg) {
+      : model(derive_plan(bench_scene(scene)).cfg) {
     const auto& mats = model.materials();
     for (std::size_t i = 0; i < kCount; ++i) {
       const auto m = static_cast<std::uint16_t>(i % mats.size());
@@ -98,8 +108,10 @@ const PlanData& plan_data(const std::string& scene) {
   return it->second;
 }
 // Every example scene's plan (each with the R range cut; the gloss maps with
-// per-pixel n) and the built-in scene's.
-const char* const kPlanScenes[] = {"built-in", "glossy", "extreme", "mixed", "glossmap", "glossmap-mixed"};
+// per-pixel n) and the built-in scene's; the Blinn units (lobe = blinn: the
+// exp stage) with fixed and with per-pixel n.
+const char* const kPlanScenes[] = {"built-in", "glossy",         "extreme", "mixed",
+                                   "glossmap", "glossmap-mixed", "blinn",   "blinn-glossmap"};
 
 void BM_FmodDouble_Angle(benchmark::State& state) {
   const Data& d = data();

@@ -1,6 +1,7 @@
 // UnitModel::eval_batch: the spec's stages (unit_stages.hpp) a block of
-// samples at a time, and the AVX2 path (unit_avx2.hpp) where it serves the
-// unit. Bit-identical to eval() (test_unit_model).
+// samples at a time (a Blinn unit's exp stage too), and the AVX2 path
+// (unit_avx2.hpp) where it serves the unit. Bit-identical to eval()
+// (test_unit_model, test_unit_batch_blinn).
 #include <algorithm>
 #include <string>
 
@@ -35,8 +36,9 @@ struct PixelRound {
 // but each loop's iterations are independent, so the CPU overlaps them.
 // Inlined once with the unit's shape and once with kDefaultShape, whose
 // constants the compiler then folds; kPerPixel: s2 and coef per sample from
-// the n codes (codes already checked).
-template <bool kPerPixel>
+// the n codes (codes already checked); kBlinn: stage 2 reads the L/q table,
+// stage 4 is the exp stage (2^-f and the shift by e) and there is no stage 5.
+template <bool kPerPixel, bool kBlinn = false>
 [[gnu::always_inline]] inline void batch_run(const DatapathShape& K, const std::int64_t* R,
                                              const std::int64_t* C,
                                              const std::vector<MaterialConsts>& mats, const PixelRound& P,
@@ -73,16 +75,21 @@ template <bool kPerPixel>
     zero[i] |= cut;
     q[i] = cut ? 0 : w_r;  // q now holds w
   }
-  for (std::size_t i = 0; i < n; ++i) v[i] = clamp_c(K, stage_c_interp(K, C, q[i]));  // v: c
-  for (std::size_t i = 0; i < n; ++i) {
-    // K_MAX - 1 multiplier stages, each bypassed once j > k (as in hardware).
-    const std::int64_t c = v[i];
-    std::int64_t p = c;
-    for (int j = 2; j <= K.k_max; ++j) {
-      const std::int64_t next = power_step(K, p, c);
-      p = j <= kk[i] ? next : p;
+  if constexpr (kBlinn) {
+    for (std::size_t i = 0; i < n; ++i) v[i] = stage_exp_c(K, C, q[i]);  // v: c = 2^-f
+    for (std::size_t i = 0; i < n; ++i) y[base + i] = zero[i] ? 0 : stage_exp_y(K, v[i], q[i]);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) v[i] = clamp_c(K, stage_c_interp(K, C, q[i]));  // v: c
+    for (std::size_t i = 0; i < n; ++i) {
+      // K_MAX - 1 multiplier stages, each bypassed once j > k (as in hardware).
+      const std::int64_t c = v[i];
+      std::int64_t p = c;
+      for (int j = 2; j <= K.k_max; ++j) {
+        const std::int64_t next = power_step(K, p, c);
+        p = j <= kk[i] ? next : p;
+      }
+      y[base + i] = zero[i] ? 0 : stage_y(K, p);
     }
-    y[base + i] = zero[i] ? 0 : stage_y(K, p);
   }
   if (out) {
     for (std::size_t i = 0; i < n; ++i) out[base + i] = K.normalise ? stage_out(K, coef[i], y[base + i]) : 0;
@@ -132,17 +139,6 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
       if (n_codes) (void)pixel_consts(mats_[bb.material[i]], n_codes[i]);  // throws for a bad n code
     }
   };
-  if (shape_.blinn) {
-    // A Blinn unit runs the spec itself, sample by sample, for now (no
-    // blocked or AVX2 kernel of its exp stage yet): the same integers.
-    for (std::size_t i = 0; i < b.size; ++i) {
-      const std::uint32_t nc = n_codes ? n_codes[i] : 0;
-      const UnitOutput o = eval({b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]}, b.material[i], nc);
-      y[i] = o.y;
-      if (out) out[i] = o.out;
-    }
-    return;
-  }
   for (std::size_t base = 0; base < b.size; base += kBlock) {
     const std::size_t n = std::min(kBlock, b.size - base);
     std::size_t done = 0;
@@ -157,7 +153,11 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
     }
     if (done < n) {
       check_block(b, base + done, n - done);
-      if (per_pixel)
+      if (shape_.blinn && per_pixel)
+        batch_run<true, true>(shape_, R, C, mats_, P, b, base + done, n - done, y, out);
+      else if (shape_.blinn)
+        batch_run<false, true>(shape_, R, C, mats_, P, b, base + done, n - done, y, out);
+      else if (per_pixel)
         batch_run<true>(shape_, R, C, mats_, P, b, base + done, n - done, y, out);
       else if (is_default)
         batch_run<false>(kDefaultShape, R, C, mats_, P, b, base + done, n - done, y, out);
