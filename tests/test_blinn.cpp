@@ -233,7 +233,7 @@ TEST(BlinnModel, BatchEqualsScalar) {
       c.materials.push_back({5000, 1, true, true, 2});
     }
     const UnitModel u(c);
-    EXPECT_FALSE(u.batch_uses_avx2());
+    EXPECT_EQ(u.batch_uses_avx2(), static_cast<bool>(__builtin_cpu_supports("avx2")));
     std::mt19937_64 rng(5);
     const std::size_t n = 1001;
     std::vector<std::int32_t> v[6];

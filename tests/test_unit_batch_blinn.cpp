@@ -3,7 +3,10 @@
 // plan, per-pixel n over its whole range, narrow and odd widths, both modes
 // and roundings, random and directed inputs (every shift e of the exp stage,
 // both sides of the zero cut, N.H <= 0, q past the table's range); and bad
-// inputs named as eval names them, wherever they sit in the batch.
+// inputs named as eval names them, wherever they sit in the batch. Every
+// kernel the machine has: the AVX2 one (where the CPU and the unit's widths
+// allow it; the planned units' always) and the blocked one (the units it
+// does not fit, and every batch's last n % 8 samples).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -209,9 +212,12 @@ void expect_batch_equals_scalar(const UnitModel& u, const Inputs& in, const std:
   }
 }
 
+bool cpu_avx2() { return __builtin_cpu_supports("avx2"); }
+
 TEST(BlinnBatch, EqualsScalarForTheBlinnScenesPlan) {
   const UnitModel u(derive_plan(scene_file("blinn.toml")).cfg);
   EXPECT_GT(u.config().r_range_bits, 0);
+  EXPECT_EQ(u.batch_uses_avx2(), cpu_avx2());
   expect_batch_equals_scalar(u, blinn_inputs(u, 6000, 7), "blinn.toml");
 }
 
@@ -221,6 +227,7 @@ TEST(BlinnBatch, EqualsScalarForAPlannedPerPixelNUnit) {
   s.lobe = "blinn";
   const UnitModel u(derive_plan(s).cfg);
   ASSERT_TRUE(u.config().per_pixel_n);
+  EXPECT_EQ(u.batch_uses_avx2(), cpu_avx2());  // its l saturates past the lobe: the kernel clamps it
   expect_batch_equals_scalar(u, blinn_inputs(u, 6000, 8), "glossmap.toml as blinn");
 }
 
@@ -233,6 +240,7 @@ TEST(BlinnBatch, EqualsScalarForPerPixelNOverItsRange) {
       c.mode = mode;
       c.rounding = r;
       const UnitModel u(c);
+      EXPECT_EQ(u.batch_uses_avx2(), cpu_avx2());
       const std::string label = std::string("per-pixel ") + (mode == AngleMode::chord ? "chord" : "dot") +
                                  (r == fx::Rounding::half_up ? " half_up" : " truncate");
       expect_batch_equals_scalar(u, blinn_inputs(u, 4000, 9), label);
@@ -245,6 +253,7 @@ TEST(BlinnBatch, EqualsScalarForNarrowWidths) {
   Scene s = scene_file("blinn.toml");
   s.output_bits = SceneLimits::kOutputBitsMin;
   const UnitModel planned(derive_plan(s).cfg);
+  EXPECT_EQ(planned.batch_uses_avx2(), cpu_avx2());
   expect_batch_equals_scalar(planned, blinn_inputs(planned, 3000, 10), "blinn.toml at 8 output bits");
 
   UnitConfig c = blinn_config();
@@ -278,7 +287,7 @@ TEST(BlinnBatch, EqualsScalarForNarrowWidths) {
 TEST(BlinnBatch, EqualsScalarForRandomConfigurations) {
   std::mt19937_64 g(77);
   auto ri = [&](int lo, int hi) { return lo + static_cast<int>(g() % static_cast<unsigned>(hi - lo + 1)); };
-  int built = 0;
+  int built = 0, avx2 = 0;
   for (int r = 0; r < 60; ++r) {
     UnitConfig c = blinn_config();
     c.input_bits = ri(10, 28);
@@ -318,6 +327,7 @@ TEST(BlinnBatch, EqualsScalarForRandomConfigurations) {
       continue;
     }
     ++built;
+    avx2 += u->batch_uses_avx2();
     const std::string label = "random Blinn configuration " + std::to_string(r) + "\n" + c.describe();
     const Inputs in = blinn_inputs(*u, 700, 200 + static_cast<std::uint64_t>(r));
     std::vector<std::int64_t> y(in.codes.size()), out(in.codes.size());
@@ -329,6 +339,12 @@ TEST(BlinnBatch, EqualsScalarForRandomConfigurations) {
     }
   }
   EXPECT_GE(built, 30);
+  if (cpu_avx2()) {  // both kernels over whole blocks
+    EXPECT_GE(avx2, 10);
+    EXPECT_GE(built - avx2, 5);
+  }
+  RecordProperty("built", built);
+  RecordProperty("avx2", avx2);
 }
 
 // A bad code, material or per-pixel n code anywhere in a 300-sample batch,

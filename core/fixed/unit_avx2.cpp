@@ -90,8 +90,13 @@ bool simd_fits(const DatapathShape& K, const UnitConfig& c, const Table& r, cons
     rmax = std::max(rmax, r.entries[i]);
   }
   // theta2 never saturates, and its high dword times s2's fits the lanes.
-  const U tmax = ((qmax * static_cast<U>(rmax) + (static_cast<U>(K.t_half) << S.a)) >> 32);
-  if (tmax > static_cast<U>(K.t_max)) return false;
+  // Blinn's l does saturate (q * L(q)/q past the lobe's cut, q near 2): the
+  // kernel clamps it, from a product below 2^62.
+  U tmax = ((qmax * static_cast<U>(rmax) + (static_cast<U>(K.t_half) << S.a)) >> 32);
+  if (tmax > static_cast<U>(K.t_max)) {
+    if (!K.blinn || tmax >= two62) return false;
+    tmax = static_cast<U>(K.t_max);
+  }
   const U s2max = (U{1} << (c.s2_int + c.s2_frac)) << S.b;
   if (s2max >= (U{1} << (64 - std::max(K.k_max - 1, 2)))) return false;
   if (K.ws > 32) {  // sh tl + sl th + w_half 2^-32 + hi32(sl tl) in 64 bits; w_r < 2^62
@@ -151,7 +156,10 @@ LFX_AVX2 inline __m256i lookup4(const long long* t, __m256i idx) {
 // them (before any material look-up) as it loads the codes.
 // kDefault: the kernel is kDefaultShape (k_max 5), whose shifts and
 // constants the compiler then folds (immediate shifts, fewer live registers).
-template <int kKMax, bool kDefault, bool kPerPixel>
+// kBlinn (k_max 1): stage 2 reads the L/q table, stage 4 is the exp stage:
+// the 2^-f table at w's fraction, then y = rnd(c, ys + e), e = w >> wf per
+// lane (variable shifts; a half of 2^(s-1), which vpsllvq makes 0 for s = 0).
+template <int kKMax, bool kDefault, bool kPerPixel, bool kBlinn = false>
 LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::size_t base, std::size_t n,
                          std::int64_t* y, std::int64_t* out) {
   const DatapathShape& K = kDefault ? kDefaultShape : *A.K;
@@ -171,7 +179,7 @@ LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::siz
   const __m256i r_mask = set1((std::int64_t{1} << (r_shift - S.t)) - 1);
   const bool w_wide = K.ws > 32;
   const __m256i r_half = set1(K.r_half << (32 - K.rs)), hi_mask = set1(~std::int64_t{0xffffffff});
-  const __m256i t_half = set1(static_cast<std::int64_t>(K.t_half << S.a));
+  const __m256i t_half = set1(static_cast<std::int64_t>(K.t_half << S.a)), t_max = set1(K.t_max);
   // w's rounding constant: w_half 2^b, or w_half 2^-32 for ws > 32 (then b = 0).
   const __m256i w_half = set1(static_cast<std::int64_t>(K.ws > 32 ? K.w_half >> 32 : K.w_half << S.b));
   const __m256i w_cut = set1(K.w_cut);
@@ -189,6 +197,8 @@ LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::siz
   // g-th eight, group 2g + 1 the odd ones (dwords moved down by a shuffle).
   constexpr std::size_t kMax = 128 / 4;
   __m256i TH[kMax], CC[kMax / 2], KF[kMax / 2];
+  __m256i EX[kBlinn ? kMax : 1];  // Blinn: e per group (0 where w is 0)
+  const __m256i f_mask = set1(K.f_mask);
   const __m256i sign = set1(std::numeric_limits<std::int64_t>::min());
   const std::size_t steps = n / 4;  // n <= 128, a multiple of 8
   auto ld8 = [&](const std::int32_t* p) LFX_AVX2 __attribute__((always_inline)) {
@@ -251,7 +261,8 @@ LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::siz
                                           _mm256_add_epi64(_mm256_mul_epu32(rp, _mm256_and_si256(S.t ? srl(Q, S.t) : Q, r_mask)), r_half));
       const __m256i r = hi_both(rv);
       const __m256i th = _mm256_add_epi64(_mm256_mul_epu32(hi_both(Q), r), hi32(_mm256_add_epi64(_mm256_mul_epu32(Q, r), t_half)));
-      TH[j] = _mm256_or_si256(th, _mm256_andnot_si256(front, sign));  // theta2, and t_le0 | q_hi as the sign bit
+      const __m256i thc = kBlinn ? sel_neg(th, t_max, _mm256_sub_epi64(t_max, th)) : th;  // Blinn: l = sat(..)
+      TH[j] = _mm256_or_si256(thc, _mm256_andnot_si256(front, sign));  // theta2, and t_le0 | q_hi as the sign bit
     }
   }
   if (!_mm256_testz_si256(acc, _mm256_set1_epi32(static_cast<std::int32_t>(A.code_bad_bits))) || n_mat == 0 ||
@@ -306,8 +317,10 @@ LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::siz
     const __m256i live = _mm256_sub_epi64(wr, w_cut);  // sign set: not cut
     OK[e] = _mm256_andnot_si256(TH[j], live);  // sign set: neither behind nor cut
     const __m256i w = sel_neg(zero_b, wr, live);
-    // Stage 4 up to the interpolation: c_i in the high dword.
-    const __m256i cp = lookup4(Cp, srl(w, K.cs));
+    // Stage 4 up to the interpolation: c_i in the high dword (Blinn: the
+    // table at w's fraction f; f_c is w's low cs bits either way).
+    const __m256i cp = lookup4(Cp, srl(kBlinn ? _mm256_and_si256(w, f_mask) : w, K.cs));
+    if constexpr (kBlinn) EX[j] = srl(w, K.wf);
     CVs[e] = _mm256_sub_epi64(_mm256_add_epi64(_mm256_and_si256(cp, hi_mask), c_half),
                               _mm256_mul_epu32(cp, _mm256_and_si256(w, c_mask)));
     MH[e] = mhi;
@@ -351,6 +364,13 @@ LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::siz
       }
       YY[0] = srl(_mm256_add_epi64(pe, y_half), K.ys);
       YY[1] = srl(_mm256_add_epi64(po, y_half), K.ys);
+    } else if constexpr (kBlinn) {
+      const __m256i ys = set1(K.ys), one64 = set1(1);
+      for (int e = 0; e < 2; ++e) {
+        const __m256i sh = _mm256_add_epi64(EX[2 * g + e], ys);
+        const __m256i half = K.half_up ? _mm256_sllv_epi64(one64, _mm256_sub_epi64(sh, one64)) : zero;
+        YY[e] = _mm256_srlv_epi64(_mm256_add_epi64(e ? hi32(CC[g]) : _mm256_and_si256(CC[g], low32), half), sh);
+      }
     } else {
       YY[0] = srl(_mm256_add_epi64(_mm256_and_si256(CC[g], low32), y_half), K.ys);
       YY[1] = srl(_mm256_add_epi64(hi32(CC[g]), y_half), K.ys);
@@ -400,7 +420,7 @@ Avx2Batch::Fn batch_avx2_pick(int k_max, bool per_pixel, std::integer_sequence<i
 
 std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitConfig& cfg, const Table& r,
                                          const Table& c) {
-  if (cfg.blinn() || !simd_fits(shape, cfg, r, c)) return std::nullopt;  // Blinn: the scalar path
+  if (!simd_fits(shape, cfg, r, c)) return std::nullopt;
   Avx2Batch A;
   A.K_ = shape;
   const SimdShape S = simd_shape(shape);
@@ -409,9 +429,12 @@ std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitC
   A.t_ = S.t;
   A.code_bias_ = std::uint32_t{1} << (cfg.input_bits - 1);
   A.code_bad_bits_ = ~((std::uint32_t{1} << cfg.input_bits) - 1);
-  A.fn_ = same_datapath(shape, kDefaultShape)
-              ? &batch_avx2<kDefaultShape.k_max, true, false>
-              : batch_avx2_pick(shape.k_max, shape.per_pixel_n, std::make_integer_sequence<int, 16>{});
+  if (shape.blinn)
+    A.fn_ = shape.per_pixel_n ? &batch_avx2<1, false, true, true> : &batch_avx2<1, false, false, true>;
+  else
+    A.fn_ = same_datapath(shape, kDefaultShape)
+                ? &batch_avx2<kDefaultShape.k_max, true, false>
+                : batch_avx2_pick(shape.k_max, shape.per_pixel_n, std::make_integer_sequence<int, 16>{});
   A.n_max_ = cfg.per_pixel_n ? cfg.n_fmt().max_raw() : 0;
   A.ps_half_ = shape.half_up ? std::int64_t{1} << (shape.ps - 1) : 0;
   A.s2_slope_wide_ = cfg.s2_slope_fmt().width > 32;
