@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -168,9 +169,18 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
   CandidateOptions co;
   co.samples = eo.samples;
   const auto cands = unit_candidates(p, co);
-  ASSERT_EQ(cands.size(), 4u);  // paper, tuned (lacquer is tuned), two luts
+  // paper, tuned (lacquer is tuned), the scene as a Blinn unit and at the
+  // minimax scale (satin is not minimax), two luts
+  ASSERT_EQ(cands.size(), 6u);
   const std::string equal = std::to_string((p.cost.r_table_bits + p.cost.c_table_bits) / 12) + "x12";
   const std::string plan_variant = "plan chord B=" + std::to_string(p.cfg.input_bits);
+  const Replanned bl = replan_blinn(p), mm = replan_minimax(p);
+  ASSERT_TRUE(bl.plan) << bl.why;
+  ASSERT_TRUE(mm.plan) << mm.why;
+  EXPECT_TRUE(bl.plan->cfg.blinn());
+  for (const auto& m : mm.plan->materials) EXPECT_EQ(m.scale_fit, "minimax") << m.name;
+  const std::string blinn_variant = "plan chord B=" + std::to_string(bl.plan->cfg.input_bits) + " blinn";
+  const std::string minimax_variant = "plan chord B=" + std::to_string(mm.plan->cfg.input_bits) + " minimax";
   auto row_err = [&](const std::string& mat, const std::string& ev, const std::string& variant) {
     for (const auto& r : rows)
       if (r.material == mat && r.evaluator == ev && r.variant == variant) return r.max_err_blinn;
@@ -186,6 +196,8 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
       const std::string& m = p.materials[mi].name;
       const double want = c.unit == "F(a) tuned"     ? row_err(m, "fixed", plan_variant)
                           : c.unit == "F_mod a=0.95" ? row_err(m, "fixed", plan_variant + " a=0.95")
+                          : c.unit == "Blinn"        ? row_err(m, "fixed", blinn_variant)
+                          : c.unit == "F(a) minimax" ? row_err(m, "fixed", minimax_variant)
                           : c.unit == "lut 256x12"   ? row_err(m, "lut", "256x12 by N.H")
                                                      : row_err(m, "lut", equal + " by N.H");
       EXPECT_EQ(c.max_err_blinn_by_material[mi], want) << c.unit << " " << m;
@@ -193,9 +205,21 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
   }
   EXPECT_TRUE(cands[1].plan_unit);
   EXPECT_EQ(cands[1].area_um2, p.timing.area_um2);
-  EXPECT_EQ(cands[2].area_from, "table-bits");
-  EXPECT_EQ(cands[3].unit, "lut " + equal);
-  EXPECT_GT(cands[3].area_um2, cands[2].area_um2);
+  // The re-planned units: the model's area and fmax of their own plans.
+  EXPECT_EQ(cands[2].unit, "Blinn");
+  EXPECT_EQ(cands[3].unit, "F(a) minimax");
+  for (std::size_t i : {2u, 3u}) {
+    const Plan& rp = *(i == 2 ? bl : mm).plan;
+    EXPECT_FALSE(cands[i].plan_unit) << cands[i].unit;
+    EXPECT_EQ(cands[i].area_from, "model") << cands[i].unit;
+    EXPECT_EQ(cands[i].area_um2, rp.timing.area_um2) << cands[i].unit;
+    EXPECT_EQ(cands[i].fmax_mhz, rp.timing.fmax_mhz) << cands[i].unit;
+  }
+  // A Blinn unit has no model error against Blinn: its datapath's only.
+  EXPECT_LT(cands[2].max_err_blinn, 1e-3);
+  EXPECT_EQ(cands[4].area_from, "table-bits");
+  EXPECT_EQ(cands[5].unit, "lut " + equal);
+  EXPECT_GT(cands[5].area_um2, cands[4].area_um2);
   // Every hardware row has an area and fmax; the plan's rows the plan's figures.
   for (const auto& r : rows) {
     if (r.cycles_per_eval == 0) {
@@ -208,7 +232,14 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
     if (r.variant == plan_variant) {
       EXPECT_EQ(r.area_um2, p.timing.area_um2);
     }
+    if (r.variant == blinn_variant || r.variant == minimax_variant) {
+      const Plan& rp = *(r.variant == blinn_variant ? bl : mm).plan;
+      EXPECT_EQ(r.area_um2, rp.timing.area_um2) << r.variant;
+      EXPECT_EQ(r.fmax_mhz, rp.timing.fmax_mhz) << r.variant;
+    }
   }
+  for (const std::string& v : {blinn_variant, minimax_variant})
+    EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [&](const auto& r) { return r.variant == v; }), 2) << v;
   // Each material has at least one row on its area front.
   for (const auto& m : p.materials)
     EXPECT_TRUE(std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return r.material == m.name && r.hw_pareto; }));
@@ -257,10 +288,71 @@ TEST(UnitCandidates, NoTablePeerForAPerPixelN) {
   CandidateOptions co;
   co.samples = 300;
   const auto cands = unit_candidates(p, co, &refused);
-  ASSERT_EQ(cands.size(), 1u);
+  ASSERT_EQ(cands.size(), 3u);
   EXPECT_EQ(cands[0].unit, "F_mod a=0.95");
+  EXPECT_EQ(cands[1].unit, "Blinn");  // the per-pixel n through the Blinn unit's n input
+  EXPECT_EQ(cands[2].unit, "F(a) minimax");
   ASSERT_EQ(refused.size(), 2u);
   EXPECT_NE(refused[0].find("per-pixel"), std::string::npos) << refused[0];
+}
+
+// Two hand-made whole units: a budget only the Blinn unit meets picks it, a
+// loose one the cheaper F_mod unit.
+TEST(Recommend, BlinnOnlyWhereTheBudgetNeedsIt) {
+  UnitCandidate fm, bl;
+  fm.unit = "F_mod a=0.95", fm.area_um2 = 8e5, fm.max_err_blinn = 0.09;
+  bl.unit = "Blinn", bl.area_um2 = 9e5, bl.max_err_blinn = 3e-5;
+  EXPECT_EQ(recommend({fm, bl}, 1e-3).unit, "Blinn");
+  EXPECT_EQ(recommend({fm, bl}, 0.1).unit, "F_mod a=0.95");
+}
+
+// The built-in scene and mixed.toml: with a max_err_blinn only the Blinn
+// unit meets the recommendation is it; with a loose one the cheapest unit
+// within it, an F_mod unit where one is cheaper than the Blinn unit.
+TEST(Recommend, TheScenesBlinnUnitUnderATightBudget) {
+  for (const std::string name : {"built-in", "mixed.toml"}) {
+    const Scene s = name == "built-in" ? default_scene() : load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + name);
+    const Plan p = derive_plan(s, {300, 1});
+    CandidateOptions co;
+    co.samples = 1000;
+    std::vector<std::string> refused;
+    const auto cands = unit_candidates(p, co, &refused);
+    EXPECT_TRUE(refused.empty()) << name << ": " << (refused.empty() ? "" : refused[0]);
+    const auto bl = std::find_if(cands.begin(), cands.end(), [](const auto& c) { return c.unit == "Blinn"; });
+    ASSERT_NE(bl, cands.end()) << name;
+    EXPECT_TRUE(std::any_of(cands.begin(), cands.end(), [](const auto& c) { return c.unit == "F(a) minimax"; }))
+        << name;
+    double others = 1;  // the least error of every other candidate
+    for (const auto& c : cands)
+      if (c.unit != "Blinn") others = std::min(others, c.max_err_blinn);
+    ASSERT_LT(bl->max_err_blinn, others) << name;
+    const double tight = std::sqrt(bl->max_err_blinn * others);  // between the Blinn unit's and the rest's
+    const Recommendation r = recommend(cands, tight);
+    EXPECT_EQ(r.unit, "Blinn") << name << ": " << r.reason;
+    EXPECT_TRUE(r.meets) << name;
+    EXPECT_NE(r.reason.find("the cheapest of the 1 of"), std::string::npos) << r.reason;
+    // Loose: every candidate meets it; the cheapest wins, not the Blinn unit
+    // where some unit (an F_mod one, a table peer) is cheaper.
+    double cheapest = bl->area_um2;
+    bool fmod_cheaper = false;
+    for (const auto& c : cands) {
+      cheapest = std::min(cheapest, c.area_um2);
+      fmod_cheaper |= c.unit.rfind("F", 0) == 0 && c.area_um2 < bl->area_um2;
+    }
+    const Recommendation loose = recommend(cands, 1.0);
+    EXPECT_EQ(loose.area_um2, cheapest) << name << ": " << loose.reason;
+    if (cheapest < bl->area_um2) {
+      EXPECT_NE(loose.unit, "Blinn") << name;
+    }
+    // Among the model's units alone (no table peer): an F_mod unit within
+    // the budget where it is cheaper than the Blinn unit, else the Blinn unit.
+    std::vector<UnitCandidate> units;
+    for (const auto& c : cands)
+      if (c.area_from != "table-bits") units.push_back(c);
+    const Recommendation lu = recommend(units, 1.0);
+    EXPECT_EQ(lu.unit != "Blinn", fmod_cheaper) << name << ": " << lu.reason;
+    RecordProperty(name + " blinn area", std::to_string(bl->area_um2));
+  }
 }
 
 TEST(CliPlan, RecommendationOnScreenAndInJson) {

@@ -145,6 +145,24 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
       paper.reset();
     }
   }
+  // The scene planned as a Blinn unit and at the minimax scale (the
+  // recommendation's candidates, hardware_front.hpp), where they are other
+  // units than the plan's: their rows beside the plan's, with their own
+  // widths, input quantization and the model's area and fmax.
+  struct Replan {
+    std::string variant;
+    std::unique_ptr<const UnitModel> unit;
+    TimingEstimate timing;
+    long long table_bits;
+  };
+  std::vector<Replan> replans;
+  for (const Replanned& r : {replan_blinn(plan), replan_minimax(plan)}) {
+    if (!r.plan) continue;
+    const UnitConfig& c = r.plan->cfg;
+    replans.push_back({"plan " + std::string(name(c.mode)) + " B=" + std::to_string(c.input_bits) + " " + r.variant,
+                       std::make_unique<const UnitModel>(c), r.plan->timing,
+                       r.plan->cost.r_table_bits + r.plan->cost.c_table_bits});
+  }
   const bool flow = opt.flow_area_um2 > 0;
   for (std::size_t mi = 0; mi < plan.materials.size(); ++mi) naming(plan.materials[mi], [&] {
     const PlannedMaterial& m = plan.materials[mi];
@@ -245,6 +263,15 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
           [&](std::size_t i) { return paper->y_value(paper->eval(codes[i], mat, pnc).y); }, 1, unit_bits,
           [&] { return batch_ns_per_eval(*paper, codes, mat, pnc, opt.timing_evals); });
       hw(rows.back(), paper_timing.area_um2, paper_timing.fmax_mhz, "model");
+    }
+    for (const Replan& rp : replans) {
+      const UnitModel& u = *rp.unit;
+      std::vector<InputCodes> rcodes;
+      for (const auto& p : pairs) rcodes.push_back(u.quantize(p.N, p.H));
+      const std::int64_t rnc = n_code_of(u, m);
+      row("fixed", rp.variant, [&](std::size_t i) { return u.y_value(u.eval(rcodes[i], mat, rnc).y); }, 1,
+          rp.table_bits, [&] { return batch_ns_per_eval(u, rcodes, mat, rnc, opt.timing_evals); });
+      hw(rows.back(), rp.timing.area_um2, rp.timing.fmax_mhz, "model");
     }
   });
   // The hardware rows at the estimated clock (one result per cycle).

@@ -90,13 +90,67 @@ PeerEstimate estimate_peer_lut(int entries, int entry_bits, int input_bits, std:
 
 namespace {
 
+bool all_minimax(const Scene& s) {
+  return std::all_of(s.materials.begin(), s.materials.end(),
+                     [](const SceneMaterial& m) { return m.scale_fit == "minimax"; });
+}
+
+}  // namespace
+
+Replanned replan_blinn(const Plan& plan) {
+  Replanned r{"Blinn", "blinn", std::nullopt, ""};
+  if (plan.cfg.blinn()) {
+    r.why = "the plan's unit is a Blinn unit";
+    return r;
+  }
+  Scene s = plan.scene;
+  s.lobe = "blinn";
+  try {
+    r.plan = derive_plan(s);
+  } catch (const std::exception& e) {  // e.g. a clock the planner cannot pipeline a Blinn unit to
+    r.why = e.what();
+  }
+  return r;
+}
+
+Replanned replan_minimax(const Plan& plan) {
+  Replanned r{"F(a) minimax", "minimax", std::nullopt, ""};
+  if (plan.cfg.blinn()) {
+    r.why = "the plan's unit is a Blinn unit (no angle scale)";
+    return r;
+  }
+  if (all_minimax(plan.scene)) {
+    r.why = "every material has scale = \"minimax\" already (F(a) tuned)";
+    return r;
+  }
+  Scene s = plan.scene;
+  for (auto& m : s.materials) m.scale_fit = "minimax";
+  try {
+    r.plan = derive_plan(s);
+  } catch (const std::exception& e) {
+    r.why = e.what();
+  }
+  return r;
+}
+
+namespace {
+
 // A unit the bit-accurate model stands for: its configuration from the
-// plan's (nullopt: not a distinct candidate for this plan).
+// plan's (nullopt: not a distinct candidate for this plan; with why set:
+// not a candidate, and why).
 struct ModelCandidateSpec {
   const char* unit;
   const char* description;
-  std::function<std::optional<UnitConfig>(const Plan&)> config;
+  std::function<std::optional<UnitConfig>(const Plan&, std::string& why)> config;
 };
+
+std::optional<UnitConfig> replanned_config(const Replanned& r, std::string& why) {
+  if (!r.plan) {
+    why = r.why;
+    return std::nullopt;
+  }
+  return r.plan->cfg;
+}
 
 bool any_tuned(const Plan& p) {
   return std::any_of(p.cfg.materials.begin(), p.cfg.materials.end(),
@@ -107,15 +161,26 @@ bool any_tuned(const Plan& p) {
 const std::vector<ModelCandidateSpec>& model_candidates() {
   static const std::vector<ModelCandidateSpec> c = {
       {"F_mod a=0.95", "the plan's unit at the paper's scale a = 0.95 for every material",
-       [](const Plan& p) -> std::optional<UnitConfig> {
+       [](const Plan& p, std::string&) -> std::optional<UnitConfig> {
+         if (p.cfg.blinn()) return std::nullopt;  // the plan's unit is the Blinn candidate
          UnitConfig c = p.cfg;
          for (auto& m : c.materials) m.scale = kModA;
          return c;
        }},
       {"F(a) tuned", "the plan's unit at its tuned scales",
-       [](const Plan& p) -> std::optional<UnitConfig> {
-         if (!any_tuned(p)) return std::nullopt;  // the same unit as the paper's
+       [](const Plan& p, std::string&) -> std::optional<UnitConfig> {
+         if (p.cfg.blinn() || !any_tuned(p)) return std::nullopt;  // the same unit as the paper's
          return p.cfg;
+       }},
+      {"Blinn", "the scene planned as a Blinn unit (lobe = \"blinn\": exact cos^n, no power stage)",
+       [](const Plan& p, std::string& why) -> std::optional<UnitConfig> {
+         if (p.cfg.blinn()) return p.cfg;
+         return replanned_config(replan_blinn(p), why);
+       }},
+      {"F(a) minimax", "the scene planned with scale = \"minimax\" for every material (fitted against Blinn)",
+       [](const Plan& p, std::string& why) -> std::optional<UnitConfig> {
+         if (p.cfg.blinn() || all_minimax(p.scene)) return std::nullopt;  // none, or F(a) tuned is it
+         return replanned_config(replan_minimax(p), why);
        }},
   };
   return c;
@@ -163,8 +228,12 @@ std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOpti
   const auto planned = std::make_shared<const UnitModel>(plan.cfg);
   std::vector<UnitCandidate> out;
   for (const auto& spec : model_candidates()) {
-    const auto cfg = spec.config(plan);
-    if (!cfg) continue;
+    std::string why;
+    const auto cfg = spec.config(plan, why);
+    if (!cfg) {
+      if (refused && !why.empty()) refused->push_back(std::string(spec.unit) + ": " + why);
+      continue;
+    }
     UnitCandidate c;
     c.unit = spec.unit;
     c.description = spec.description;

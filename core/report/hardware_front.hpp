@@ -56,6 +56,21 @@ struct UnitCandidate {
   bool plan_unit = false;      // the plan's own unit (the one run verilates)
 };
 
+// The plan's scene planned once more as another whole unit, for the
+// candidates and error_runtime's rows: "Blinn" (lobe = "blinn": cos^n
+// itself, no model error against Blinn) and "F(a) minimax" (every
+// material's scale = "minimax", the scale fitted against Blinn over the
+// lobe). plan is empty, with why, where the scene is that unit already or
+// the planner refuses it.
+struct Replanned {
+  std::string unit;     // the candidate's name
+  std::string variant;  // error_runtime's row: "blinn", "minimax"
+  std::optional<Plan> plan;
+  std::string why;
+};
+Replanned replan_blinn(const Plan& plan);
+Replanned replan_minimax(const Plan& plan);
+
 struct CandidateOptions {
   std::size_t samples = 4000;  // vector pairs per material, error_runtime's
   double clock_mhz = 0;        // the plan's clock (0: the plan's pipeline clock or model fmax)
@@ -64,7 +79,8 @@ struct CandidateOptions {
 };
 
 // The candidates: the plan's unit at the paper's scale, at the tuned scale
-// (when some material is tuned), the table peer; their errors on
+// (when some material is tuned), the scene as a Blinn unit and at the
+// minimax scale (replan_blinn, replan_minimax), the table peer; their errors on
 // error_runtime's samples, so that they equal its rows'.
 // A unit the model refuses for this plan's widths is no candidate: refused
 // (when given) gets "unit: why".
