@@ -47,8 +47,9 @@ TEST(ErrorRuntime, EveryEvaluatorAndAParetoFront) {
   opt.clock_mhz = 50;
   const auto rows = error_runtime(p, opt);
   // Per material: 4 double models, 2 widths x 2 modes of the unit, 2 table
-  // peers, the plan's own unit and its RTL.
-  EXPECT_EQ(rows.size(), p.materials.size() * (4 + 4 + 2 + 2));
+  // peers, the plan's own unit and its RTL, the scene planned as a Blinn unit
+  // and at the minimax scale.
+  EXPECT_EQ(rows.size(), p.materials.size() * (4 + 4 + 2 + 2 + 2));
   for (const auto& r : rows) {
     EXPECT_GT(r.cpu_ns, 0) << r.evaluator;
     if (r.evaluator == "blinn") {
@@ -84,7 +85,16 @@ TEST(ErrorRuntime, PerPixelRowsUseTheirN) {
   bool seen = false;
   for (const auto& r : error_runtime(p, opt))
     if (r.evaluator == "fixed" && r.variant.rfind("plan ", 0) == 0) {
-      EXPECT_LT(r.max_err_fmod, 1e-3);  // n = 0 would make the lobe 1 everywhere
+      // n = 0 would make the lobe 1 everywhere; the Blinn unit's lobe is
+      // Blinn's, the minimax unit's within F(a)'s distance of it.
+      const bool blinn = r.variant.ends_with(" blinn"), minimax = r.variant.ends_with(" minimax");
+      if (blinn) {
+        EXPECT_LT(r.max_err_blinn, 1e-3) << r.variant;
+      } else if (minimax) {
+        EXPECT_LT(r.max_err_blinn, 0.2) << r.variant;
+      } else {
+        EXPECT_LT(r.max_err_fmod, 1e-3) << r.variant;
+      }
       seen = true;
     }
   EXPECT_TRUE(seen);
