@@ -23,6 +23,7 @@
 #include "cli_runner.hpp"
 #include "domain.hpp"
 #include "error_runtime.hpp"
+#include "hardware_front.hpp"
 #include "normalisation.hpp"
 #include "sphere_render.hpp"
 #include "unit_model.hpp"
@@ -153,6 +154,65 @@ TEST(ErrorRuntime, AFailureNamesItsMaterial) {
   }
 }
 
+// At the plan's own fmax the built-in scene's Blinn re-plan (a lower fmax)
+// cannot keep up: its row, like every hardware row, runs at its own fmax
+// where that is below the clock, says so in hw_clock, and its hw_ns and
+// frame time are the recommendation's candidate's.
+TEST(ErrorRuntime, AUnitBelowTheClockRunsAtItsOwnFmax) {
+  const Plan p = derive_plan(default_scene(), {300, 1});
+  ErrorRuntimeOptions opt;
+  opt.samples = 300;
+  opt.timing_evals = 300;
+  opt.input_bits = {12, 24};
+  opt.clock_mhz = p.timing.fmax_mhz;
+  opt.clock_from = "the plan's fmax";
+  opt.frame_evaluations = static_cast<long long>(p.scene.width) * p.scene.height * p.scene.lights;
+  opt.latency_cycles = p.cost.latency_cycles;
+  const auto rows = error_runtime(p, opt);
+  CandidateOptions co;
+  co.samples = opt.samples;
+  co.clock_mhz = opt.clock_mhz;
+  const auto cands = unit_candidates(p, co);
+  const auto cand = [&](const std::string& unit) -> const UnitCandidate& {
+    const auto it = std::find_if(cands.begin(), cands.end(), [&](const UnitCandidate& c) { return c.unit == unit; });
+    EXPECT_NE(it, cands.end()) << unit;
+    return it != cands.end() ? *it : cands.front();
+  };
+  ASSERT_LT(cand("Blinn").fmax_mhz, opt.clock_mhz);  // so that the check means something
+  int hw = 0, own = 0, blinn = 0;
+  for (const auto& r : rows) {
+    if (r.cycles_per_eval <= 0) continue;
+    ++hw;
+    ASSERT_GT(r.fmax_mhz, 0) << r.variant;
+    const bool slower = r.fmax_mhz < opt.clock_mhz;
+    own += slower;
+    EXPECT_DOUBLE_EQ(r.hw_ns, 1e3 / std::min(opt.clock_mhz, r.fmax_mhz)) << r.variant;
+    if (slower) {
+      EXPECT_NE(r.hw_clock.find("its own fmax (" + r.area_from), std::string::npos) << r.hw_clock;
+      EXPECT_NE(r.hw_clock.find(opt.clock_from), std::string::npos) << r.hw_clock;
+    } else {
+      EXPECT_EQ(r.hw_clock, opt.clock_from) << r.variant;
+    }
+    // The rows of whole units are the candidates' figures.
+    const std::string plan_row = "plan " + std::string(name(p.cfg.mode)) + " B=" + std::to_string(p.cfg.input_bits);
+    for (auto [variant, unit] : {std::pair{plan_row, "F_mod a=0.95"}, std::pair{plan_row + " blinn", "Blinn"},
+                                 std::pair{plan_row + " minimax", "F(a) minimax"}})
+      if (r.evaluator == "fixed" && r.variant == variant) {
+        const UnitCandidate& c = cand(unit);
+        EXPECT_DOUBLE_EQ(r.fmax_mhz, c.fmax_mhz) << unit;
+        EXPECT_DOUBLE_EQ(r.hw_ns, 1e3 / c.clock_mhz) << unit;
+        EXPECT_DOUBLE_EQ(r.hw_frame_ms, c.frame_ms) << unit;
+        blinn += std::string(unit) == "Blinn";
+      }
+    if (r.evaluator == "lut" && r.variant.rfind("256x12 ", 0) == 0) {
+      EXPECT_DOUBLE_EQ(r.hw_frame_ms, cand("lut 256x12").frame_ms);
+    }
+  }
+  EXPECT_GT(hw, 0);
+  EXPECT_GE(own, static_cast<int>(p.materials.size()));  // the Blinn rows at least
+  EXPECT_EQ(blinn, static_cast<int>(p.materials.size()));
+}
+
 TEST(CliRun, BuiltInSceneWritesEveryReport) {
   const fs::path dir = fs::temp_directory_path() / "lobefx_test_run";
   fs::remove_all(dir);
@@ -223,9 +283,11 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   int rtl = 0;
   for (const auto& row : rows) {
     if (row["evaluator"] == "rtl") ++rtl;
-    EXPECT_DOUBLE_EQ(row["hw_ns"].get<double>(), row["cycles_per_eval"].get<double>() > 0 ? 1e3 / mhz : 0.0);
+    // A row whose unit closes timing below the clock runs at its own fmax.
+    const double row_mhz = std::min(mhz, row["fmax_mhz"].get<double>());
+    EXPECT_DOUBLE_EQ(row["hw_ns"].get<double>(), row["cycles_per_eval"].get<double>() > 0 ? 1e3 / row_mhz : 0.0);
     if (row["cycles_per_eval"].get<double>() > 0) {
-      EXPECT_NEAR(row["hw_frame_ms"].get<double>(), 1920.0 * 1080 / (mhz * 1e3), 1e-3);
+      EXPECT_NEAR(row["hw_frame_ms"].get<double>(), 1920.0 * 1080 / (row_mhz * 1e3), 1e-3);
     }
   }
   EXPECT_EQ(rtl, 2);  // one per material
@@ -301,9 +363,21 @@ TEST(CliRun, NoSynthTimesTheHardwareWithTheModelsEstimate) {
   for (const auto& row : rows)
     if (row["cycles_per_eval"].get<double>() > 0) {
       ++hw;
-      EXPECT_DOUBLE_EQ(row["hw_ns"].get<double>(), 1e3 / mhz);
-      EXPECT_NEAR(row["hw_frame_ms"].get<double>(), (64.0 * 32 * 2 + j["cost"]["latency_cycles"].get<double>()) / (mhz * 1e3),
-                  1e-9);
+      // The clock, or the row's own fmax where that is lower; the plan's own
+      // rows at the plan's latency, the others at their own pipeline's.
+      const double row_mhz = std::min(mhz, row["fmax_mhz"].get<double>());
+      const std::string v = row["variant"];
+      const bool plans_own = row["evaluator"] == "rtl" || (v.starts_with("plan ") && !v.ends_with(" blinn") &&
+                                                            !v.ends_with(" minimax") && !v.ends_with(" a=0.95"));
+      EXPECT_DOUBLE_EQ(row["hw_ns"].get<double>(), 1e3 / row_mhz) << v;
+      const double frame = 64.0 * 32 * 2 / (row_mhz * 1e3);
+      if (plans_own) {
+        EXPECT_NEAR(row["hw_frame_ms"].get<double>(), frame + j["cost"]["latency_cycles"].get<double>() / (row_mhz * 1e3),
+                    1e-9) << v;
+      } else {
+        EXPECT_TRUE(row["hw_frame_ms"].get<double>() > frame && row["hw_frame_ms"].get<double>() < frame + 64 / (row_mhz * 1e3))
+            << v << " " << row["hw_frame_ms"];
+      }
       EXPECT_NE(row["hw_clock"].get<std::string>().find("estimated"), std::string::npos);
       // No flow ran: every area is the model's, or the peer's from its table bits.
       EXPECT_GT(row["area_um2"].get<double>(), 0) << row["variant"];

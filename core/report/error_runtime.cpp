@@ -108,8 +108,13 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
   const UnitCost cost = plan.cost;
   const UnitModel planned(plan.cfg);  // built once: its tables take MPFR time
   const TargetModel& tm = target_model(plan.timing.target);
-  auto hw = [](ErrorRuntimeRow& r, double area, double fmax, const char* from) {
+  // Each hardware row's own pipeline latency, by row index (the frame's fill
+  // at its clock, as the candidates count it; the plan's where none is known).
+  std::map<std::size_t, int> latency_of;
+  auto hw = [&](double area, double fmax, const char* from, int latency) {
+    ErrorRuntimeRow& r = rows.back();
     r.area_um2 = area, r.fmax_mhz = fmax, r.area_from = area > 0 ? from : "";
+    latency_of[rows.size() - 1] = latency;
   };
   // The model's figures of the plan's unit at other widths (all its
   // materials, its pipeline), once per (mode, input bits); none (0) where
@@ -222,7 +227,7 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
             cost.r_table_bits + cost.c_table_bits,
             [&] { return batch_ns_per_eval(unit, codes, 0, vnc, opt.timing_evals); });
         const TimingEstimate& e = variant_estimate(mode, b);
-        hw(rows.back(), e.area_um2, e.fmax_mhz, "model");
+        hw(e.area_um2, e.fmax_mhz, "model", e.latency_cycles);
       }
 
     // The peer: cos^n by N.H with 12-bit entries, as shipped (256 entries) and
@@ -236,7 +241,7 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
       row("lut", std::to_string(e) + "x" + std::to_string(w) + " by N.H",
           [&](std::size_t i) { return lut.value(lut.eval(codes[i])); }, 1, lut.table_bits());
       const PeerEstimate pe = estimate_peer_lut(e, w, plan.cfg.input_bits, 1, tm);
-      hw(rows.back(), pe.area_um2, pe.fmax_mhz, "table-bits");
+      hw(pe.area_um2, pe.fmax_mhz, "table-bits", pe.latency_cycles);
     }
 
     // The plan's own unit (its material table, this material's slot), and
@@ -247,22 +252,23 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
         [&](std::size_t i) { return planned.y_value(planned.eval(codes[i], mat, nc).y); }, 1, unit_bits,
         [&] { return batch_ns_per_eval(planned, codes, mat, nc, opt.timing_evals); });
     if (flow)
-      hw(rows.back(), opt.flow_area_um2, opt.flow_fmax_mhz, "flow");
+      hw(opt.flow_area_um2, opt.flow_fmax_mhz, "flow", opt.latency_cycles);
     else
-      hw(rows.back(), plan.timing.area_um2, plan.timing.fmax_mhz, "model");
+      hw(plan.timing.area_um2, plan.timing.fmax_mhz, "model", opt.latency_cycles);
     if (opt.rtl_ns_per_eval > 0) {
       ErrorRuntimeRow r = rows.back();
       r.evaluator = "rtl";
       r.variant = "verilated plan (bit-exact)";  // no comma: a CSV field
       r.cpu_ns = opt.rtl_ns_per_eval;
       rows.push_back(r);
+      latency_of[rows.size() - 1] = latency_of[rows.size() - 2];
     }
     if (paper) {  // the same unit at a = 0.95 (its own input codes: the same quantizer)
       const std::int64_t pnc = n_code_of(*paper, m);
       row("fixed", "plan " + std::string(name(plan.cfg.mode)) + " B=" + std::to_string(plan.cfg.input_bits) + " a=0.95",
           [&](std::size_t i) { return paper->y_value(paper->eval(codes[i], mat, pnc).y); }, 1, unit_bits,
           [&] { return batch_ns_per_eval(*paper, codes, mat, pnc, opt.timing_evals); });
-      hw(rows.back(), paper_timing.area_um2, paper_timing.fmax_mhz, "model");
+      hw(paper_timing.area_um2, paper_timing.fmax_mhz, "model", paper_timing.latency_cycles);
     }
     for (const Replan& rp : replans) {
       const UnitModel& u = *rp.unit;
@@ -271,18 +277,26 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
       const std::int64_t rnc = n_code_of(u, m);
       row("fixed", rp.variant, [&](std::size_t i) { return u.y_value(u.eval(rcodes[i], mat, rnc).y); }, 1,
           rp.table_bits, [&] { return batch_ns_per_eval(u, rcodes, mat, rnc, opt.timing_evals); });
-      hw(rows.back(), rp.timing.area_um2, rp.timing.fmax_mhz, "model");
+      hw(rp.timing.area_um2, rp.timing.fmax_mhz, "model", rp.timing.latency_cycles);
     }
   });
-  // The hardware rows at the estimated clock (one result per cycle).
+  // The hardware rows at the estimated clock (one result per cycle), or at
+  // the row's own fmax where that is lower: a unit cannot run faster than
+  // it closes timing (as the candidates, unit_candidates, count it).
   if (opt.clock_mhz > 0)
-    for (auto& r : rows)
-      if (r.cycles_per_eval > 0) {
-        r.hw_ns = r.cycles_per_eval * 1e3 / opt.clock_mhz;
-        r.hw_frame_ms = (r.cycles_per_eval * static_cast<double>(opt.frame_evaluations) + opt.latency_cycles) /
-                        (opt.clock_mhz * 1e3);
-        r.hw_clock = opt.clock_from;
-      }
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      ErrorRuntimeRow& r = rows[i];
+      if (r.cycles_per_eval <= 0) continue;
+      const bool own = r.fmax_mhz > 0 && r.fmax_mhz < opt.clock_mhz;
+      const double mhz = own ? r.fmax_mhz : opt.clock_mhz;
+      const auto l = latency_of.find(i);
+      const int latency = l != latency_of.end() && l->second > 0 ? l->second : opt.latency_cycles;
+      r.hw_ns = r.cycles_per_eval * 1e3 / mhz;
+      r.hw_frame_ms = (r.cycles_per_eval * static_cast<double>(opt.frame_evaluations) + latency) / (mhz * 1e3);
+      r.hw_clock = own ? "its own fmax (" + r.area_from + (r.area_from == "flow" ? "" : "; estimated") +
+                             "), lower than " + opt.clock_from
+                       : opt.clock_from;
+    }
   // Pareto front per material: no other row both faster and more accurate.
   for (auto& r : rows) {
     r.pareto = std::none_of(rows.begin(), rows.end(), [&](const ErrorRuntimeRow& o) {

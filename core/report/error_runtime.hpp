@@ -29,9 +29,10 @@ struct ErrorRuntimeRow {
   double cycles_per_eval = 0;  // hardware, at one result per clock (0: not hardware)
   long long table_bits = 0;    // hardware tables for this material (0: none)
   bool pareto = false;         // on the front of (cpu_ns, max_err_blinn) for its material
-  double hw_ns = 0;            // cycles_per_eval at the estimated clock (0: no estimate)
-  double hw_frame_ms = 0;      // the scene's frame at that clock, no stall (0: no estimate)
-  std::string hw_clock;        // where the clock comes from ("" none): the flow's fmax, the request, the model
+  // The clock: the estimated one, or the row's own fmax where that is lower.
+  double hw_ns = 0;            // cycles_per_eval at the clock (0: no estimate)
+  double hw_frame_ms = 0;      // the scene's frame at that clock and the row's latency, no stall (0: no estimate)
+  std::string hw_clock;        // where the clock comes from ("" none): the flow's fmax, the request, the model, the row's fmax
   // The hardware rows' unit (0 / "": not hardware): its area and fmax on the
   // plan's target, measured by the run's flow where it measured that very
   // unit ("flow"), else the delay and area model's ("model"), else, for a
