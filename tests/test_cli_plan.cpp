@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
 
 #include "cli_runner.hpp"
 
@@ -79,6 +81,37 @@ TEST(CliPlan, GlossMapKeepsThePerPixelStage) {
             std::string::npos)
       << pp.out;
   EXPECT_NE(pp.out.find("per_pixel_n = on"), std::string::npos) << pp.out;
+}
+
+// The line after the stages gives the planned unit's own K_MAX, the one its
+// configuration has: 1 for a Blinn unit (no power stage), the materials'
+// largest k for an F_mod unit, on mixed.toml's materials either way.
+TEST(CliPlan, TheKMaxLineIsTheUnitsOwn) {
+  const auto dir = std::filesystem::temp_directory_path() / "lobefx_test_cli_plan_kmax";
+  std::filesystem::create_directories(dir);
+  const auto blinn_mixed = dir / "mixed-blinn.toml";
+  std::ofstream(blinn_mixed) << "[unit]\noutput_bits = 14\naccuracy_ulps = 1\nangle = \"chord\"\nlobe = \"blinn\"\n"
+                                "[frame]\nwidth = 2560\nheight = 1440\nlights = 4\n"
+                                "[[material]]\nname = \"rubber\"\nn = 8\nnormalise = true\n"
+                                "[[material]]\nname = \"plastic\"\nn = 60\nnormalise = true\n"
+                                "[[material]]\nname = \"lacquer\"\nn = 400\nnormalise = true\n"
+                                "[[material]]\nname = \"chrome-trim\"\nn = 2000\nnormalise = false\n";
+  for (auto [scene, k_max] : {std::pair{blinn_mixed.string(), 1},
+                              std::pair{std::string(LOBEFX_SCENE_DIR) + "/blinn.toml", 1},
+                              std::pair{std::string(LOBEFX_SCENE_DIR) + "/mixed.toml", 4}}) {
+    const auto r = run({"plan", scene, "--samples", "300"});
+    ASSERT_EQ(r.code, 0) << scene << ": " << r.err;
+    const auto line = r.out.find("\nK_MAX = ");
+    ASSERT_NE(line, std::string::npos) << r.out;
+    EXPECT_EQ(std::stoi(r.out.substr(line + 9)), k_max) << scene;
+    const auto cfg = r.out.find("\nk_max = ", r.out.find("\nConfiguration\n"));
+    ASSERT_NE(cfg, std::string::npos) << r.out;
+    EXPECT_EQ(std::stoi(r.out.substr(cfg + 9)), k_max) << scene;
+    const auto j = run({"plan", scene, "--samples", "300", "--json"});
+    ASSERT_EQ(j.code, 0) << j.err;
+    EXPECT_EQ(nlohmann::json::parse(j.out)["k_max"].get<int>(), k_max) << scene;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
