@@ -3,9 +3,12 @@
 // table (C_FILE) at i_c = f >> CS and i_c + 1, interpolated with the CS low
 // bits f_c, then y_pre = rnd(c, YS + e) (one rounding: the shift by e and the
 // drop to YF bits together; e <= YF + 1 below W_CUT), y = 0 when the zero
-// flag is set. No power stage follows. Only the output register (OUT_C) for
-// now: the pipeline planner knows no cut inside this stage. The registered c
-// is a port for the harness's stage probe (unused otherwise).
+// flag is set. No power stage follows. The interpolation is the cos stage's
+// (lobefx_stage_cos.sv), with its cuts CUT_C_* (lobefx_pipe): after the table
+// reads, after c1 - c0, after the interpolation's partial products, after
+// their sums in groups, after the interpolated value (before the shift and
+// rounding); e travels with the side band {zero, coef} to the shift. The
+// registered c is a port for the harness's stage probe (unused otherwise).
 module lobefx_stage_exp (
     input  logic                              clk,
     input  logic                              rst,
@@ -33,27 +36,63 @@ module lobefx_stage_exp (
   localparam int DW = CE_W + 1 + CS;  // (c1 - c0) * f_c, signed, exact
   localparam int SW = 8;  // the shift YS + e <= CF + 1 <= 31
   localparam int AW = C_W + 1;  // c + half < 2^(CF+2)
+  localparam int SB_W = 1 + EW + COEF_W;
+  localparam int NBI = lobefx_cfg_pkg::NB_CI;
+  localparam int IPP_W = NBI * (CE_W + 1 + (CS + NBI - 1) / NBI);
 
   logic [CE_W-1:0] e_rom[lobefx_cfg_pkg::C_ENTRIES];
   initial $readmemh(lobefx_cfg_pkg::C_FILE, e_rom);
 
-  logic [EW-1:0] e;
+  logic [SB_W-1:0] sb0;  // {zero, e, coef}
+  assign sb0 = {zero_in, w[W_W-1:WF], coef_in};
+
   logic [CA-1:0] i_c;
   logic [CA:0] i_c1;
-  logic [CS-1:0] f_c;
-  assign e = w[W_W-1:WF];
+  logic [CS-1:0] f_c0;
   assign i_c = w[WF-1:CS];
   assign i_c1 = {1'b0, i_c} + 1'b1;
-  assign f_c = w[CS-1:0];
+  assign f_c0 = w[CS-1:0];
 
-  logic [CE_W-1:0] c0, c1;  // sCE_W.CF, in [1/2, 1]
-  assign c0 = e_rom[{1'b0, i_c}];
-  assign c1 = e_rom[i_c1];
+  logic [CE_W-1:0] c0_0, c1_0;  // sCE_W.CF, in [1/2, 1]
+  assign c0_0 = e_rom[{1'b0, i_c}];
+  assign c1_0 = e_rom[i_c1];
 
-  logic signed [CE_W:0] dc;  // c1 - c0 <= 0
-  assign dc = $signed({c1[CE_W-1], c1}) - $signed({c0[CE_W-1], c0});
-  logic signed [DW-1:0] dprod;
-  assign dprod = DW'(dc) * $signed({{(DW - CS) {1'b0}}, f_c});
+  logic v1, rd1;
+  logic [SB_W-1:0] sb1;
+  logic [CS-1:0] f_c1;
+  logic [CE_W-1:0] c0_1, c1_1;
+  lobefx_pipe #(.W(SB_W + CS + 2 * CE_W), .MODE(lobefx_cfg_pkg::CUT_C_ROM)) u_cut_rom (
+      clk, rst, in_valid, in_ready, {sb0, f_c0, c0_0, c1_0}, v1, rd1, {sb1, f_c1, c0_1, c1_1});
+
+  logic [CE_W:0] dc1;  // c1 - c0 <= 0, signed
+  assign dc1 = $signed({c1_1[CE_W-1], c1_1}) - $signed({c0_1[CE_W-1], c0_1});
+
+  logic v2, rd2;
+  logic [SB_W-1:0] sb2;
+  logic [CS-1:0] f_c2;
+  logic [CE_W-1:0] c0_2;
+  logic [CE_W:0] dc2;
+  lobefx_pipe #(.W(SB_W + CS + CE_W + CE_W + 1), .MODE(lobefx_cfg_pkg::CUT_C_DC)) u_cut_dc (
+      clk, rst, v1, rd1, {sb1, f_c1, c0_1, dc1}, v2, rd2, {sb2, f_c2, c0_2, dc2});
+
+  logic [IPP_W-1:0] ipp2;  // (c1 - c0) * f_c in partial products
+  lobefx_mul_pp #(.WA(CE_W + 1), .WB(CS), .SA(1'b1), .SB(1'b0), .NB(NBI)) u_ipp (
+      .a(dc2), .b(f_c2), .pp(ipp2));
+
+  logic v3, rd3;
+  logic [SB_W-1:0] sb3;
+  logic [CE_W-1:0] c0_3;
+  logic [IPP_W-1:0] ipp3;
+  lobefx_pipe #(.W(SB_W + CE_W + IPP_W), .MODE(lobefx_cfg_pkg::CUT_C_IPP)) u_cut_ipp (
+      clk, rst, v2, rd2, {sb2, c0_2, ipp2}, v3, rd3, {sb3, c0_3, ipp3});
+
+  logic v3s, rd3s;
+  logic [SB_W-1:0] sb3s;
+  logic [CE_W-1:0] c0_3s;
+  logic [DW-1:0] dprod;
+  lobefx_mul_tail #(.WA(CE_W + 1), .WB(CS), .SA(1'b1), .SB(1'b0), .NB(NBI), .NG(lobefx_cfg_pkg::NG_CI),
+                    .W(SB_W + CE_W), .MODE(lobefx_cfg_pkg::CUT_C_ISUM)) u_isum (
+      clk, rst, v3, rd3, {sb3, c0_3}, ipp3, v3s, rd3s, {sb3s, c0_3s}, dprod);
   logic [DW-CS:0] dc_rnd;  // rnd((c1 - c0) * f_c, CS)
   lobefx_round #(
       .WI(DW),
@@ -65,11 +104,21 @@ module lobefx_stage_exp (
       .r(dc_rnd)
   );
   /* verilator lint_off UNUSEDSIGNAL */
-  logic signed [CE_W+1:0] c_i;  // c0 + rnd(...): between c1 and c0, positive
+  logic signed [CE_W+1:0] c_i3;  // c0 + rnd(...): between c1 and c0, positive
   /* verilator lint_on UNUSEDSIGNAL */
-  assign c_i = $signed({{2{c0[CE_W-1]}}, c0}) + $signed(dc_rnd);
+  assign c_i3 = $signed({{2{c0_3s[CE_W-1]}}, c0_3s}) + $signed(dc_rnd);
+
+  // The interpolated c in [1/2, 1] needs its low C_W bits only.
+  logic v4, rd4;
+  logic [SB_W-1:0] sb4;
   logic [C_W-1:0] c_next;
-  assign c_next = c_i[C_W-1:0];
+  lobefx_pipe #(.W(SB_W + C_W), .MODE(lobefx_cfg_pkg::CUT_C_CI)) u_cut_ci (
+      clk, rst, v3s, rd3s, {sb3s, c_i3[C_W-1:0]}, v4, rd4, {sb4, c_next});
+
+  logic zero4;
+  logic [EW-1:0] e;
+  logic [COEF_W-1:0] coef4;
+  assign {zero4, e, coef4} = sb4;
 
   // y_pre = (c + 2^(s-1)) >> s, s = YS + e (no half when s = 0 or truncating).
   logic [SW-1:0] s;
@@ -82,8 +131,8 @@ module lobefx_stage_exp (
   /* verilator lint_on UNUSEDSIGNAL */
   assign shifted = sum >> s;
   logic [Y_W-1:0] y_next;
-  assign y_next = zero_in ? '0 : shifted[Y_W-1:0];
+  assign y_next = zero4 ? '0 : shifted[Y_W-1:0];
 
   lobefx_pipe #(.W(C_W + Y_W + COEF_W), .MODE(lobefx_cfg_pkg::OUT_C)) u_out (
-      clk, rst, in_valid, in_ready, {c_next, y_next, coef_in}, out_valid, out_ready, {c, y, coef});
+      clk, rst, v4, rd4, {c_next, y_next, coef4}, out_valid, out_ready, {c, y, coef});
 endmodule

@@ -315,9 +315,14 @@ TEST(BlinnPlan, TheBuiltInMaterialsAsABlinnUnit) {
   // The plan's own widths confirmed on fresh samples against cos^n over its n.
   const UnitModel u(pb.cfg);
   for (double n : {40.0, 300.0}) EXPECT_LE(analyse(u, n, 1, 20000, 99).datapath_max_ulp, 1.0) << n;
-  // A Blinn scene with a clock to pipeline to is refused by name (not planned yet).
-  bs.clock_mhz = 100;
-  EXPECT_THROW(derive_plan(bs, {300, 1}), PlanError);
+  // A Blinn scene with a clock is pipelined to it (the exp stage takes the
+  // cos stage's cuts): the same arithmetic, deeper.
+  bs.clock_mhz = 250;
+  const Plan pc = derive_plan(bs, {300, 1});
+  ASSERT_TRUE(pc.pipeline.has_value());
+  EXPECT_TRUE(pc.pipeline->met) << pc.pipeline->miss;
+  EXPECT_GT(shape(pc.cfg).latency, shape(pb.cfg).latency);
+  EXPECT_TRUE(same_datapath(shape(pc.cfg), shape(pb.cfg)));
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 // verilated at run time and co-simulated bit for bit against the model:
 // directed corners (the zero cut, every step of the shift, t <= 0, the range
 // cut), random vectors with stalls and gaps, per-pixel n at its range ends and
-// the n input's extreme codes; the latency the cost model states.
+// the n input's extreme codes; the exp stage cut to a clock (every cut, and
+// the planner's for the Blinn scene on osu018 and the iCE40); the latency
+// the cost model states.
 #include <gtest/gtest.h>
 
 #include "cosim.hpp"
@@ -77,6 +79,60 @@ TEST(BlinnCosim, TheBlinnScenePlan) {
   const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/blinn.toml"), {300, 1});
   ASSERT_TRUE(p.cfg.blinn());
   expect_bit_exact(p.cfg, "blinn.toml's plan");
+}
+
+// The Blinn scene planned for a clock on a target: the planner cuts the exp
+// stage as it cuts the cos stage (the same interpolation, then the shift).
+UnitConfig scene_planned_for(const std::string& target, double mhz) {
+  Scene s = load_scene(std::string(LOBEFX_SCENE_DIR) + "/blinn.toml");
+  s.clock_mhz = mhz;
+  s.target = target;
+  s.target_given = true;
+  const Plan p = derive_plan(s, {300, 1});
+  EXPECT_TRUE(p.pipeline.has_value() && p.pipeline->met) << target << " " << mhz << ": "
+                                                         << (p.pipeline ? p.pipeline->miss : "no plan");
+  return p.cfg;
+}
+
+int exp_cuts(const UnitConfig& c) {
+  int n = 0;
+  for (Cut x : {Cut::cos_tables, Cut::cos_diff, Cut::cos_ipartial, Cut::cos_isum, Cut::cos_interp})
+    n += c.pipeline.at(x) != Reg::none;
+  return n;
+}
+
+TEST(BlinnCosim, ScenePlannedFor150And250MHzOnOsu018) {
+  const UnitConfig natural = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/blinn.toml"), {300, 1}).cfg;
+  const UnitConfig c150 = scene_planned_for("asic-osu018", 150), c250 = scene_planned_for("asic-osu018", 250);
+  EXPECT_GT(shape(c150).latency, shape(natural).latency);
+  EXPECT_GT(shape(c250).latency, shape(c150).latency);
+  EXPECT_GT(exp_cuts(c250), 0) << "250 MHz cuts the exp stage";
+  expect_bit_exact(c150, "blinn.toml at 150 MHz");
+  expect_bit_exact(c250, "blinn.toml at 250 MHz");
+}
+
+TEST(BlinnCosim, ScenePlannedForIce40At50MHz) {
+  const UnitConfig c = scene_planned_for("ice40-up5k", 50);
+  // block_regs: the register after the 2^-f table's reads and the product's.
+  EXPECT_EQ(c.pipeline.at(Cut::cos_tables), Reg::reg);
+  EXPECT_EQ(c.pipeline.at(Cut::cos_ipartial), Reg::reg);
+  expect_bit_exact(c, "blinn.toml, ice40-up5k at 50 MHz");
+}
+
+// Every cut of the exp stage, skid buffers among them, the interpolation in
+// three slices summed in two groups.
+TEST(BlinnCosim, EveryExpCutInSlicesAndGroupsWithSkidBuffers) {
+  UnitConfig c = blinn_unit();
+  c.pipeline.at(Cut::cos_tables) = Reg::skid;
+  c.pipeline.at(Cut::cos_diff) = Reg::reg;
+  c.pipeline.at(Cut::cos_ipartial) = Reg::reg;
+  c.pipeline.at(Cut::cos_isum) = Reg::skid;
+  c.pipeline.at(Cut::cos_interp) = Reg::reg;
+  c.pipeline.at(Mul::cos_interp) = 3;
+  c.pipeline.groups_of(Mul::cos_interp) = 2;
+  c.validate();
+  EXPECT_EQ(exp_cuts(c), 5);
+  expect_bit_exact(c, "blinn, every exp cut");
 }
 
 }  // namespace

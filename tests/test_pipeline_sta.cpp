@@ -61,6 +61,11 @@ TEST(PipelineSta, NarrowMeetsTwoClocks) {
   expect_meets("", "narrow", 250, true);
 }
 
+// The Blinn scene's unit, its exp stage cut by the planner (the cos stage's
+// cuts, then the shift by e): the slack is met and the latency is the cost
+// model's.
+TEST(PipelineSta, BlinnScenePlanMeets250MHz) { expect_meets(LOBEFX_SCENE_DIR "/blinn.toml", "", 250, false); }
+
 TEST(PipelineSta, GlossyScenePlanMeetsTwoClocks) {
   expect_meets(LOBEFX_SCENE_DIR "/glossy.toml", "", 100, false);
   expect_meets(LOBEFX_SCENE_DIR "/glossy.toml", "", 150, false);
@@ -108,9 +113,9 @@ TEST(PipelineRtl, LintsCleanAndIcarusParsesIt) {
 // Every cut taken, the multipliers in four slices summed in two groups: the
 // cost model's register bits are the flip-flops Yosys keeps (constant and
 // unread bits go), as at the natural depth (test_synth).
-void expect_cut_registers_match_yosys(const std::string& config) {
+void expect_cut_registers_match_yosys(const std::string& config, const std::string& scene = "") {
   {
-    cli::ChosenUnit u = cli::choose_unit("", config);
+    cli::ChosenUnit u = cli::choose_unit(scene, config);
     PipelineConfig& p = u.cfg.pipeline;
     for (int i = 0; i < kCuts; ++i) p.cut[i] = Reg::reg;
     if (u.cfg.k_max < 2) p.at(Cut::power_partial) = p.at(Cut::power_sum) = Reg::none;
@@ -122,7 +127,7 @@ void expect_cut_registers_match_yosys(const std::string& config) {
       p.groups[i] = n >= 2 ? 2 : 1;
     }
     u.cfg.validate();
-    const std::string dir = fresh_dir("regs_" + config);
+    const std::string dir = fresh_dir("regs_" + (config.empty() ? fs::path(scene).stem().string() : config));
     cli::write_rtl_dir(u, dir);
     synth::SynthOptions opt;
     opt.ice40 = false;
@@ -134,6 +139,10 @@ void expect_cut_registers_match_yosys(const std::string& config) {
   }
 }
 TEST(PipelineRtl, CutRegistersMatchYosys) { expect_cut_registers_match_yosys("narrow"); }
+// The Blinn unit: the exp stage's cuts (the cos stage's, with e in the side band).
+TEST(PipelineRtl, BlinnCutRegistersMatchYosys) {
+  expect_cut_registers_match_yosys("", LOBEFX_SCENE_DIR "/blinn.toml");
+}
 // About two minutes of Yosys: slow.
 TEST(PipelineRtl, DefaultCutRegistersMatchYosys) { expect_cut_registers_match_yosys("default"); }
 

@@ -98,8 +98,8 @@ int UnitConfig::sliced_width(Mul m) const {
     case Mul::angle_interp: return q_frac + 1 - r_range_bits - r_addr_bits;
     case Mul::angle_product: return r_fmt().width;
     case Mul::scale: return theta2_fmt().width;
-    // Blinn: the exp stage is not cut into slices (yet): no sliced multiplier.
-    case Mul::cos_interp: return blinn() ? 0 : w_frac + 2 - c_addr_bits;
+    // Blinn: the exp stage's 2^-f interpolation, f_c of w's fraction.
+    case Mul::cos_interp: return w_frac + (blinn() ? 0 : 2) - c_addr_bits;
     case Mul::power: return k_max >= 2 && !blinn() ? c_fmt().width : 0;
     case Mul::norm: return normalise ? y_fmt().width : 0;
   }
@@ -117,10 +117,6 @@ void UnitConfig::validate_pipeline() const {
       need(v == 0, field.c_str(), v, "0: with k_max = 1 the power stage has no multiplier");
     if ((c == Cut::norm_y || c == Cut::norm_partial || c == Cut::norm_sum) && !normalise)
       need(v == 0, field.c_str(), v, "0: the unit has no normalise stage");
-    // The Blinn unit's exp stage has only its output register (out.cos).
-    if (blinn() && (c == Cut::cos_tables || c == Cut::cos_diff || c == Cut::cos_ipartial ||
-                    c == Cut::cos_interp || c == Cut::power_partial))
-      need(v == 0, field.c_str(), v, "0: lobe = blinn has no cos or power stage (its exp stage is uncut)");
   }
   if (blinn())
     need(p.at(PipeStage::power) == Reg::reg, "pipeline.out.power", static_cast<int>(p.at(PipeStage::power)),

@@ -367,10 +367,6 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   {
     // The pipeline changes the RTL's depth, not its arithmetic.
     const TargetModel& tm = target_model(scene.target);
-    if (scene.clock_mhz && bl)
-      throw PlanError(scene.file + ": clock_mhz = " + format_double(*scene.clock_mhz) +
-                      " with lobe = \"blinn\": not planned yet (the exp stage has only its output "
-                      "register, the pipeline planner knows no cut of it); allowed: leave clock_mhz out");
     if (scene.clock_mhz) {
       p.pipeline = plan_pipeline(p.cfg, p.materials.size(), tm, *scene.clock_mhz);
       p.cfg.pipeline = p.pipeline->pipeline;

@@ -253,8 +253,20 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   cut(Cut::scale_product, sbs_d + wr_d, sbs_k + wr_d);
   reg("scale.out", PipeStage::scale, pl.at(PipeStage::scale), sbs_d + ww, sbs_k + ww);
   if (S.blinn) {
-    // Stage 4 of a Blinn unit: lobefx_stage_exp's output register {c, y,
-    // coef} only (c is the stage probe's, never read); no stage 5.
+    // Stage 4 of a Blinn unit, lobefx_stage_exp: the cos stage's cuts with
+    // the side band {zero, e, coef} (e, w's integer part, for the shift at
+    // the end; every column can vary), the interpolated c in C_W bits; the
+    // output register {c, y, coef} (c is the stage probe's, never read); no
+    // stage 5.
+    const int cew = S.ce_w, cs = S.cs, ew = ww - S.wf;
+    const int sbe_d = 1 + ew + cw, sbe_k = 1 + ew + vc;
+    cut(Cut::cos_tables, sbe_d + cs + 2 * cew, sbe_k + cs + 2 * vce);
+    cut(Cut::cos_diff, sbe_d + cs + cew + cew + 1, sbe_k + cs + vce + cew + 1);
+    const auto epp = pp_bits(Mul::cos_interp, cew + 1, cs, cew + 1, cs);
+    cut(Cut::cos_ipartial, sbe_d + cew + epp.first, sbe_k + vce + epp.second);
+    const auto ge = group_bits(Mul::cos_interp, cew + 1, cs, cew + 1, cs);
+    cut(Cut::cos_isum, sbe_d + cew + ge.first, sbe_k + vce + ge.second);
+    cut(Cut::cos_interp, sbe_d + cc, sbe_k + cc);
     reg("exp.out", PipeStage::cos, pl.at(PipeStage::cos), cc + S.y_w + cw, S.y_w + vc);
   } else {
   // Stage 4.

@@ -11,7 +11,7 @@ namespace lobefx {
 
 namespace {
 
-// The osu018 fits (sim/synth/calibration/fit.txt, from cal.csv: 72 blocks
+// The osu018 fits (sim/synth/calibration/fit.txt, from cal.csv: 76 blocks
 // mapped by the flow of sim/synth/asic_map.ys and timed by OpenSTA).
 // Regenerate: cd sim/synth/calibration && ./run.sh && python3 fit.py cal.csv > fit.txt
 // The ready chain's fit is from the stages' control paths of the default
@@ -21,11 +21,12 @@ namespace {
 TargetModel osu018() {
   TargetModel m{};
   m.target = "asic-osu018";
-  m.description = "OSU 0.18 um cells, calibrated by OpenSTA on 72 blocks (sim/synth/calibration)";
+  m.description = "OSU 0.18 um cells, calibrated by OpenSTA on 76 blocks (sim/synth/calibration)";
   m.mul_c0 = -0.4649, m.mul_c1 = 1.147;
   m.smul_c0 = -0.6647, m.smul_c1 = 1.226;
   m.add_c0 = 0.166, m.add_c1 = 0.3659;
   m.cmpc_c0 = 0.1216, m.cmpc_c1 = 0.1664;
+  m.shr_c0 = -0.199, m.shr_c1 = 0.8773;  // the 4 shr blocks (cases.txt), fitted with the rest
   m.rom_c0 = -0.1415, m.rom_ca = 0.1579, m.rom_cd = 0.1461;
   m.romi_c0 = -1.044, m.romi_ca = 0.3729, m.romi_cd = 1.378;
   m.t_reg = 0.321;
@@ -119,6 +120,7 @@ struct Blocks {
   double add(double w) const { return L(t.add_c0 + t.add_c1 * lg(w)); }
   double cmpc(double w) const { return L(t.cmpc_c0 + t.cmpc_c1 * lg(w)); }
   double rom(int a, int d) const { return L(t.rom_c0 + t.rom_ca * a + t.rom_cd * lg(d)); }
+  double shr(double w) const { return L(t.shr_c0 + t.shr_c1 * lg(w)); }
   double romi(int a, int d, int s) const { return L(t.romi_c0 + t.romi_ca * a + t.romi_cd * lg(std::max(d, s))); }
   // nb partial products summed (lobefx_mul_sum): one adder, and a step per
   // term past the second: the mapped sum behaves as a chain, not a tree
@@ -195,7 +197,7 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     c.segs.push_back(end(b.cmpc(S.wr_w)));
     out.push_back(c);
   }
-  {  // cos
+  {  // cos (a Blinn unit: the exp stage, the same interpolation)
     StageChain c{PipeStage::cos, {}};
     const int CA = cfg.c_addr_bits, CE = S.ce_w, CS = S.cs, DW = CE + 1 + CS;
     c.segs.push_back(mk(b.rom(CA, CE), Cut::cos_tables));
@@ -204,7 +206,9 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
                          static_cast<int>(Mul::cos_interp), true});
     c.segs.push_back(grp(Mul::cos_interp, DW, true));
     c.segs.push_back(tb(gsum(Mul::cos_interp, DW) + b.add(CE + 2), Cut::cos_interp));
-    c.segs.push_back(end(b.cmpc(CE + 2) + b.add(CE + 2)));
+    // F_mod: the clamp to [0, 1]; Blinn: y = rnd(c, YS + e), the rounding
+    // add and the shift by e (lobefx_stage_exp), then y = 0 on the zero flag.
+    c.segs.push_back(end(S.blinn ? b.shr(S.c_w) : b.cmpc(CE + 2) + b.add(CE + 2)));
     out.push_back(c);
   }
   {  // power (one register stage of the chain; they are alike)

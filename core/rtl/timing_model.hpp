@@ -37,6 +37,7 @@ struct TargetModel {
   double smul_c0, smul_c1;  // signed x unsigned
   double add_c0, add_c1;    // W + W -> W + 1
   double cmpc_c0, cmpc_c1;  // compare with a constant
+  double shr_c0, shr_c1;    // W-bit rnd(a, s): a + 2^(s-1), then >> s (s variable; the exp stage's end)
   double rom_c0, rom_ca, rom_cd;  // 2^A + 1 entries x D bits: c0 + ca A + cd log2 D
   double romi_c0, romi_ca, romi_cd;  // a table read with interpolation: c0 + ca A + cd log2 max(D, S)
   double t_reg;             // clock-to-Q + setup

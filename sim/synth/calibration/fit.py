@@ -67,6 +67,9 @@ print("# stage table: two reads T[i], T[i+1] + (r1-r0)*f (signed (D+1) x S) + ro
 fit("romi", K("romi"), lambda r: [1, A(r), lg(max(D(r), S(r)))], ["1", "A", "log2(max(D,S))"], "delay_ns", "delay")
 fit("romi", K("romi"), lambda r: [2 ** A(r) * D(r), D(r) * S(r)], ["2^A*D", "D*S"], "comb_area_um2", "area")
 powfit("romi", K("romi"), lambda r: [2 ** A(r), D(r), S(r)], ["(2^A)", "D", "S"], "comb_area_um2", "area")
+print("# the Blinn exp stage's end: a + 2^(s-1), >> s, s = (W - Y) + e (W-bit a, E-bit e, Y-bit y)")
+fit("shr", K("shr"), lambda r: [1, lg(W1(r))], ["1", "log2(W)"], "delay_ns", "delay")
+fit("shr", K("shr"), lambda r: [W1(r) * lg(W1(r))], ["W*log2(W)"], "comb_area_um2", "area")
 print("# registers")
 for r in rows:
     if r["kind"] in ("reg", "rege"):

@@ -10,6 +10,8 @@ the one reg->reg path is clk->Q + logic + setup.
   rom A D         2^A + 1 entries of D bits ($readmemh), read at i (no interp)
   romi A D S      stage-table lookup: i = x >> S, f = x[S-1:0], r0 = T[i],
                   r1 = T[i+1], r = r0 + rnd((r1 - r0) * f, S)   (as lobefx_stage_cos)
+  shr W E Y       the Blinn exp stage's end: s = (W - Y) + e (e of E bits),
+                  y = (a + 2^(s-1)) >> s in Y bits (no half when s = 0), a of W bits
   reg W           W-bit register -> register (nothing between)
   rege W          W-bit register -> register with load enable (as the stages)
 """
@@ -85,6 +87,16 @@ elif kind == "romi":
   wire signed [{DW}:0] ds = {{dp[{DW-1}], dp}} + ({DW+1}'d1 << {S-1});
   wire signed [{DW-S}:0] dq = ds[{DW}:{S}];
   always @(posedge clk) begin x_q <= x; y <= {{1'b0, r0}} + dq[{D}:0]; end
+endmodule""")
+elif kind == "shr":
+    W, E, Y = p
+    v.append(f"""module cal_top(input clk, input [{W-1}:0] a, input [{E-1}:0] e, output reg [{Y-1}:0] y);
+  reg [{W-1}:0] a_q; reg [{E-1}:0] e_q;
+  wire [7:0] s = 8'd{W - Y} + {{{{(8-{E}){{1'b0}}}}, e_q}};
+  wire [{W}:0] half = s != 8'd0 ? ({W+1}'d1 << (s - 8'd1)) : {W+1}'d0;
+  wire [{W}:0] sum = {{1'b0, a_q}} + half;
+  wire [{W}:0] sh = sum >> s;
+  always @(posedge clk) begin a_q <= a; e_q <= e; y <= sh[{Y-1}:0]; end
 endmodule""")
 elif kind == "reg":
     W = p[0]
