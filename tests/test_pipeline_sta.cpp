@@ -133,7 +133,9 @@ void expect_cut_registers_match_yosys(const std::string& config, const std::stri
     opt.ice40 = false;
     const synth::SynthReport r = synth::synthesise(dir, dir + "/synth", opt);
     const UnitCost c = unit_cost(u.cfg, u.materials);
-    EXPECT_EQ(c.register_bits, r.coarse.register_bits) << config;
+    std::string groups;  // the model's, to find the one that differs
+    for (const RegisterGroup& g : c.registers) groups += "\n  " + g.where + " " + std::to_string(g.flops());
+    EXPECT_EQ(c.register_bits, r.coarse.register_bits) << config << scene << groups;
     EXPECT_LE(c.register_bits, c.register_bits_declared) << config;
     if (!::testing::Test::HasFailure()) fs::remove_all(dir);  // kept to look at when it fails
   }

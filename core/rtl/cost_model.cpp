@@ -244,7 +244,15 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   // its constant columns are known only once the material table is
   // optimised, after the last pass that removes flip-flops (Yosys keeps
   // the product's full width there; the multiplier itself narrows).
-  const int s2_top = S.s2_w, coef_top = S.coef_w;
+  // Blinn: s2 = n, an integer or a few fraction bits: its low columns are 0
+  // in every material, and Yosys drops those (the product's low bits are 0).
+  int s2_low0 = 0;
+  if (S.blinn && !any_pp && !s2s.empty()) {
+    std::uint64_t any = 0;
+    for (std::uint64_t w : s2s) any |= w;
+    while (s2_low0 < S.s2_w && !((any >> s2_low0) & 1)) ++s2_low0;
+  }
+  const int s2_top = S.s2_w - s2_low0, coef_top = S.coef_w;
   const auto spp = pp_bits(Mul::scale, s2w, tw, s2_top, t_eff);
   cut(Cut::scale_partial, sbs_d + spp.first, sbs_k + spp.second);
   const auto gsc = group_bits(Mul::scale, s2w, tw, s2_top, t_eff);
