@@ -83,14 +83,18 @@ TEST(BlinnCosim, TheBlinnScenePlan) {
 
 // The Blinn scene planned for a clock on a target: the planner cuts the exp
 // stage as it cuts the cos stage (the same interpolation, then the shift).
-UnitConfig scene_planned_for(const std::string& target, double mhz) {
+Plan scene_plan_for(const std::string& target, double mhz) {
   Scene s = load_scene(std::string(LOBEFX_SCENE_DIR) + "/blinn.toml");
   s.clock_mhz = mhz;
   s.target = target;
   s.target_given = true;
-  const Plan p = derive_plan(s, {300, 1});
-  EXPECT_TRUE(p.pipeline.has_value() && p.pipeline->met) << target << " " << mhz << ": "
-                                                         << (p.pipeline ? p.pipeline->miss : "no plan");
+  Plan p = derive_plan(s, {300, 1});
+  EXPECT_TRUE(p.pipeline.has_value()) << target << " " << mhz;
+  return p;
+}
+UnitConfig scene_planned_for(const std::string& target, double mhz) {
+  const Plan p = scene_plan_for(target, mhz);
+  EXPECT_TRUE(p.pipeline && p.pipeline->met) << target << " " << mhz << ": " << (p.pipeline ? p.pipeline->miss : "");
   return p.cfg;
 }
 
@@ -111,12 +115,19 @@ TEST(BlinnCosim, ScenePlannedFor150And250MHzOnOsu018) {
   expect_bit_exact(c250, "blinn.toml at 250 MHz");
 }
 
-TEST(BlinnCosim, ScenePlannedForIce40At50MHz) {
-  const UnitConfig c = scene_planned_for("ice40-up5k", 50);
+// On the iCE40 at 50 MHz the Blinn scene does not plan: its products are
+// past an SB_MAC16's 16 x 16 bits and the iCE40 keeps multipliers whole, so
+// the plan names its worst miss (the scale stage's n * L, 29 x 24 bits); the
+// RTL it cuts still co-simulates bit for bit.
+TEST(BlinnCosim, ScenePlannedForIce40At50MHzNamesItsMiss) {
+  const Plan p = scene_plan_for("ice40-up5k", 50);
+  ASSERT_TRUE(p.pipeline.has_value());
+  EXPECT_FALSE(p.pipeline->met);
+  EXPECT_NE(p.pipeline->miss.find("scale needs"), std::string::npos) << p.pipeline->miss;
   // block_regs: the register after the 2^-f table's reads and the product's.
-  EXPECT_EQ(c.pipeline.at(Cut::cos_tables), Reg::reg);
-  EXPECT_EQ(c.pipeline.at(Cut::cos_ipartial), Reg::reg);
-  expect_bit_exact(c, "blinn.toml, ice40-up5k at 50 MHz");
+  EXPECT_EQ(p.cfg.pipeline.at(Cut::cos_tables), Reg::reg);
+  EXPECT_EQ(p.cfg.pipeline.at(Cut::cos_ipartial), Reg::reg);
+  expect_bit_exact(p.cfg, "blinn.toml, ice40-up5k at 50 MHz");
 }
 
 // Every cut of the exp stage, skid buffers among them, the interpolation in

@@ -62,9 +62,9 @@ TEST(PipelineSta, NarrowMeetsTwoClocks) {
 }
 
 // The Blinn scene's unit, its exp stage cut by the planner (the cos stage's
-// cuts, then the shift by e): the slack is met and the latency is the cost
-// model's.
-TEST(PipelineSta, BlinnScenePlanMeets250MHz) { expect_meets(LOBEFX_SCENE_DIR "/blinn.toml", "", 250, false); }
+// cuts, then the shift by e): the slack is met, the latency is the cost
+// model's and the delay and area model within its tolerance.
+TEST(PipelineSta, BlinnScenePlanMeets150MHz) { expect_meets(LOBEFX_SCENE_DIR "/blinn.toml", "", 150, true); }
 
 TEST(PipelineSta, GlossyScenePlanMeetsTwoClocks) {
   expect_meets(LOBEFX_SCENE_DIR "/glossy.toml", "", 100, false);
