@@ -238,9 +238,17 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
   // measured 4.16 ns register to register at 250 MHz, their fits 4.06 ns);
   // the interpolation after them is scaled to make up the block.
   // Not on a target with a DSP: the read, the SB_MAC16 and the adders are apart.
+  // In a Blinn unit not once a cut parts the read from the product either:
+  // synthesis then sees a register of r1 - r0's full width, not the table's
+  // few differences, and the product costs its own fit (the Blinn scene's L/q
+  // product, 24 x 22 bits after angle.diff: 5.29 ns in STA at 200 and 250 MHz,
+  // 5.13 ns unscaled, 3.73 ns scaled). An F_mod unit's plans keep the scaling
+  // (their STA meets its clocks).
   for (auto& c : out) {
     if ((c.stage != PipeStage::angle && c.stage != PipeStage::cos) || t.dsp_ns > 0) continue;
     const bool ang = c.stage == PipeStage::angle;
+    if (S.blinn && (taken(ang ? Cut::angle_tables : Cut::cos_tables) || taken(ang ? Cut::angle_diff : Cut::cos_diff)))
+      continue;
     const int a = ang ? cfg.r_addr_bits : cfg.c_addr_bits, d = ang ? S.r_w : S.ce_w, s = ang ? S.rs : S.cs;
     const double read = b.rom(a, d) + b.add(d + 1), interp = b.smul(d + 1, s) + b.add(d + 2);
     const double k = interp > 0 ? std::max(0.0, b.romi(a, d, s) - read) / interp : 1;
