@@ -122,7 +122,8 @@ lobefx_test(test_pipeline LINK lobefx_cosim LABEL rtl SLOW "*Default*" TIMEOUT 9
 # Campaigns: the random vectors in blocks, shards that add up to the whole run.
 lobefx_test(test_cosim_campaign LINK lobefx_cosim LABEL rtl REQUIRES vl_named)
 # The Blinn unit (lobe = blinn), verilated at run time.
-lobefx_test(test_blinn_cosim LINK lobefx_cosim LABEL rtl TIMEOUT 1200)
+# The Blinn scene planned for two clocks verilates two deep units (2.5 min): slow.
+lobefx_test(test_blinn_cosim LINK lobefx_cosim LABEL rtl SLOW "*ScenePlannedFor150And250*" TIMEOUT 1200)
 
 # sim/synth: the cost model against Yosys (nextpnr-ice40 on narrow, about
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.
@@ -134,8 +135,8 @@ lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*:SynthPn
 lobefx_test(test_asic_flow LINK lobefx_cli LABEL rtl SLOW "*AsicEveryUnit*" TIMEOUT 900)
 # Units pipelined to a clock, through the standard-cell flow (narrow about
 # 10 s a mapping, the glossy plan about 25 s; minimal, about 45 s, and the
-# default unit at 250 MHz, minutes, are slow).
-lobefx_test(test_pipeline_sta LINK lobefx_cli LABEL rtl SLOW "*Minimal*:*Default*" TIMEOUT 2400)
+# default unit at 250 MHz, minutes, and the Blinn scene's plan, 90 s, are slow).
+lobefx_test(test_pipeline_sta LINK lobefx_cli LABEL rtl SLOW "*Minimal*:*Default*:*BlinnScenePlan*" TIMEOUT 2400)
 
 # The layers' link graph keeps includes downward: a source linked to
 # lobefx_fixed that includes a report header does not compile. The target is
