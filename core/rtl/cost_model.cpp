@@ -244,7 +244,15 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   // its constant columns are known only once the material table is
   // optimised, after the last pass that removes flip-flops (Yosys keeps
   // the product's full width there; the multiplier itself narrows).
-  const int s2_top = S.s2_w, coef_top = S.coef_w;
+  // Blinn: s2 = n, an integer or a few fraction bits: its low columns are 0
+  // in every material, and Yosys drops those (the product's low bits are 0).
+  int s2_low0 = 0;
+  if (S.blinn && !any_pp && !s2s.empty()) {
+    std::uint64_t any = 0;
+    for (std::uint64_t w : s2s) any |= w;
+    while (s2_low0 < S.s2_w && !((any >> s2_low0) & 1)) ++s2_low0;
+  }
+  const int s2_top = S.s2_w - s2_low0, coef_top = S.coef_w;
   const auto spp = pp_bits(Mul::scale, s2w, tw, s2_top, t_eff);
   cut(Cut::scale_partial, sbs_d + spp.first, sbs_k + spp.second);
   const auto gsc = group_bits(Mul::scale, s2w, tw, s2_top, t_eff);
@@ -253,8 +261,20 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   cut(Cut::scale_product, sbs_d + wr_d, sbs_k + wr_d);
   reg("scale.out", PipeStage::scale, pl.at(PipeStage::scale), sbs_d + ww, sbs_k + ww);
   if (S.blinn) {
-    // Stage 4 of a Blinn unit: lobefx_stage_exp's output register {c, y,
-    // coef} only (c is the stage probe's, never read); no stage 5.
+    // Stage 4 of a Blinn unit, lobefx_stage_exp: the cos stage's cuts with
+    // the side band {zero, e, coef} (e, w's integer part, for the shift at
+    // the end; every column can vary), the interpolated c in C_W bits; the
+    // output register {c, y, coef} (c is the stage probe's, never read); no
+    // stage 5.
+    const int cew = S.ce_w, cs = S.cs, ew = ww - S.wf;
+    const int sbe_d = 1 + ew + cw, sbe_k = 1 + ew + vc;
+    cut(Cut::cos_tables, sbe_d + cs + 2 * cew, sbe_k + cs + 2 * vce);
+    cut(Cut::cos_diff, sbe_d + cs + cew + cew + 1, sbe_k + cs + vce + cew + 1);
+    const auto epp = pp_bits(Mul::cos_interp, cew + 1, cs, cew + 1, cs);
+    cut(Cut::cos_ipartial, sbe_d + cew + epp.first, sbe_k + vce + epp.second);
+    const auto ge = group_bits(Mul::cos_interp, cew + 1, cs, cew + 1, cs);
+    cut(Cut::cos_isum, sbe_d + cew + ge.first, sbe_k + vce + ge.second);
+    cut(Cut::cos_interp, sbe_d + cc, sbe_k + cc);
     reg("exp.out", PipeStage::cos, pl.at(PipeStage::cos), cc + S.y_w + cw, S.y_w + vc);
   } else {
   // Stage 4.
