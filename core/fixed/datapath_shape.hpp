@@ -18,6 +18,7 @@ struct DatapathShape {
   bool normalise = true;
   bool per_pixel_n = false;
   bool blinn = false;  // lobe = blinn: stage 4 is the exp stage, no stage 5
+  bool lut = false;    // lobe = lut: stage 2 reads y from the material's table; no stages 3-5
   int k_max = 5;
 
   // Stage 1: N, H sB.F; q_full u(2B+3).2F; q = sat(rnd(q_full, qs)) uq_w.q_frac.
@@ -58,7 +59,8 @@ struct DatapathShape {
   int wf = 0;                // Blinn: w_frac (e = w >> wf)
   std::int64_t f_mask = 0;   // Blinn: 2^wf - 1
 
-  // Stage 5: the power chain, y = rnd(p_k_max, ys).
+  // Stage 5: the power chain, y = rnd(p_k_max, ys). lut: y = rnd(y_full, ys),
+  // ys = r_frac - y_frac.
   int pf = 0;
   std::int64_t p_half = 0;
   int ys = 0;
@@ -98,6 +100,7 @@ constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
   S.normalise = c.normalise;
   S.per_pixel_n = c.per_pixel_n;
   S.blinn = c.blinn();
+  S.lut = c.lut();
   S.k_max = c.k_max;
 
   S.input_bits = c.input_bits;
@@ -140,9 +143,9 @@ constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
 
   S.pf = c.c_frac;
   S.p_half = half(S.pf);
-  S.ys = c.c_frac - c.y_frac;
+  S.ys = c.lut() ? c.r_frac - c.y_frac : c.c_frac - c.y_frac;
   S.y_half = half(S.ys);
-  S.power_stages = c.blinn() ? 0 : (c.k_max > 1 ? c.k_max - 1 : 1);
+  S.power_stages = c.blinn() || c.lut() ? 0 : (c.k_max > 1 ? c.k_max - 1 : 1);
   S.y_w = c.y_fmt().width;
 
   S.coef_w = c.coef_fmt().width;
@@ -152,7 +155,8 @@ constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
   S.out_w = c.out_fmt().width;
 
   S.pipeline_cycles = c.pipeline.extra_cycles(S.power_stages);
-  S.latency = 4 + S.power_stages + (c.normalise ? 1 : 0) + S.pipeline_cycles;
+  // lut: the q and lut stages' registers (no scale, cos or power stage).
+  S.latency = (c.lut() ? 2 : 4) + S.power_stages + (c.normalise ? 1 : 0) + S.pipeline_cycles;
   return S;
 }
 

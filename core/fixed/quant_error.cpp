@@ -106,8 +106,8 @@ void analyse_at(const UnitModel& model, std::uint32_t mi, double n, int k, doubl
                 double c_exact, std::size_t samples, std::uint64_t seed, QuantStats& s, Sums& sum) {
   const UnitConfig& cfg = model.config();
   const double ulp = std::ldexp(1.0, -cfg.y_frac);
-  const bool bl = cfg.blinn();
-  // A Blinn unit's references are cos^n itself (its model error is 0).
+  const bool bl = cfg.cos_power();
+  // A Blinn or lut unit's references are cos^n itself (its model error is 0).
   if (!bl) s.model_max_rel = std::max(s.model_max_rel, max_epicenter_delta(n, k, a).delta);
   auto lobe = [&](double x) { return bl ? blinn(x, n) : angle_based(x, n, k, a); };
   // Blinn's datapath reference: (1 - q/2)^n of the exact q, the cos of the
@@ -156,7 +156,7 @@ QuantStats analyse(const UnitModel& base, double n, int k, std::size_t samples,
   UnitModel model = base;
   const std::uint32_t mi = model.add_material(MaterialSpec{n, k, normalise, false, n, a});
   const double c_exact =
-      model.config().normalise ? (normalise ? (model.config().blinn() ? blinn_coef(n) : coef(n, k, a)) : 1.0) : 0;
+      model.config().normalise ? (normalise ? (model.config().cos_power() ? blinn_coef(n) : coef(n, k, a)) : 1.0) : 0;
   QuantStats s;
   s.n = n;
   s.k = k;
@@ -183,7 +183,7 @@ QuantStats analyse(const UnitModel& base, const MaterialSpec& m, std::size_t sam
     const std::int64_t code = model.quantize_n(nj);
     const double nv = model.n_value(code);
     const double c_exact = model.config().normalise
-                               ? (m.normalise ? (model.config().blinn() ? blinn_coef(nv) : coef(nv, m.k, m.scale)) : 1.0)
+                               ? (m.normalise ? (model.config().cos_power() ? blinn_coef(nv) : coef(nv, m.k, m.scale)) : 1.0)
                                : 0;
     analyse_at(model, mi, nv, m.k, m.scale, code, c_exact, samples, seed + static_cast<std::uint64_t>(j), s, sum);
   }

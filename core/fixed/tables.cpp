@@ -68,6 +68,15 @@ void lq_value(Mp& r, long num, int sh) {
   mpfr_div(r.v, r.v, q.v, MPFR_RNDN);
 }
 
+// (1 - q/2)^n into r, q = num * 2^-sh <= 2 (1 - q/2 is exact at 256 bits).
+void lut_value(Mp& r, long num, int sh, double n) {
+  Mp b, e;
+  mpfr_set_si_2exp(b.v, num, -sh - 1, MPFR_RNDN);
+  mpfr_ui_sub(b.v, 1, b.v, MPFR_RNDN);
+  mpfr_set_d(e.v, n, MPFR_RNDN);
+  mpfr_pow(r.v, b.v, e.v, MPFR_RNDN);
+}
+
 void c_value(Mp& c, long num, int sh) {
   mpfr_set_si_2exp(c.v, num, -sh, MPFR_RNDN);
   mpfr_sqrt(c.v, c.v, MPFR_RNDN);
@@ -91,6 +100,19 @@ std::int64_t w_cut_code(const UnitConfig& cfg) {
   return round_scaled(v, cfg.w_frac);
 }
 
+std::vector<std::int64_t> make_lut_entries(const UnitConfig& cfg, double n) {
+  const int sh = cfg.r_addr_bits + cfg.r_range_bits - 1;
+  const long count = (1L << cfg.r_addr_bits) + 1;
+  std::vector<std::int64_t> e;
+  e.reserve(count);
+  for (long i = 0; i < count; ++i) {
+    Mp r;
+    lut_value(r, i, sh, n);
+    e.push_back(round_scaled(r, cfg.r_frac));
+  }
+  return e;
+}
+
 Table make_r_table(const UnitConfig& cfg) {
   cfg.validate();
   Table t;
@@ -102,6 +124,15 @@ Table make_r_table(const UnitConfig& cfg) {
   t.step = std::ldexp(1.0, -sh);
   const long count = (1L << cfg.r_addr_bits) + 1;
   t.entries.reserve(count);
+  if (cfg.lut()) {
+    t.name = "LUT";
+    t.formula = formula("cos^n = (1 - q/2)^n per material, 2^r_addr_bits + 1 entries each, q = i * 2^-%d", sh);
+    for (const MaterialSpec& m : cfg.materials) {
+      const std::vector<std::int64_t> e = make_lut_entries(cfg, m.n);
+      t.entries.insert(t.entries.end(), e.begin(), e.end());
+    }
+    return t;
+  }
   if (cfg.blinn()) {
     t.name = "LQ";
     t.formula = formula("L(q)/q, L(q) = -log2(1 - q/2), saturated; q = i * 2^-%d", sh);
@@ -134,6 +165,12 @@ Table make_c_table(const UnitConfig& cfg) {
   t.formula = formula("C(w) = cos(sqrt(w)), w = i * 2^-%d", cfg.c_addr_bits - 2);
   t.fmt = cfg.c_entry_fmt();
   t.addr_bits = cfg.c_addr_bits;
+  if (cfg.lut()) {
+    t.formula = "unused (lobe = lut)";
+    t.step = 1;
+    t.entries = {0, 0};
+    return t;
+  }
   if (cfg.blinn()) {
     // E(f) = 2^-f at f_i = i 2^-CA, i = 0 .. 2^CA: w's fraction in [0, 1).
     t.name = "E";
@@ -183,6 +220,24 @@ double lq_exact(double q) {
   mpfr_set_d(x.v, q, MPFR_RNDN);
   mpfr_div(r.v, r.v, x.v, MPFR_RNDN);
   return mpfr_get_d(r.v, MPFR_RNDN);
+}
+
+double lut_exact(double q, double n) {
+  Mp b, e, r;
+  mpfr_set_d(b.v, q, MPFR_RNDN);
+  mpfr_div_2ui(b.v, b.v, 1, MPFR_RNDN);
+  mpfr_ui_sub(b.v, 1, b.v, MPFR_RNDN);
+  mpfr_set_d(e.v, n, MPFR_RNDN);
+  mpfr_pow(r.v, b.v, e.v, MPFR_RNDN);
+  return mpfr_get_d(r.v, MPFR_RNDN);
+}
+
+int lut_range_bits(double n_min, int y_frac) {
+  // (1 - q/2)^n = 2^-(y_frac + 1) at q_z = 2 (1 - 2^(-(y_frac + 1)/n)) = -2 expm1(-(y_frac + 1) ln 2 / n).
+  const double qz = -2 * std::expm1(-(y_frac + 1) * std::log(2.0) / n_min);
+  int re = 0;
+  while (std::ldexp(1.0, 1 - (re + 1)) >= qz) ++re;
+  return re;
 }
 
 double c_exact(double w) {

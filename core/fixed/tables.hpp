@@ -17,6 +17,10 @@
 //            q = 2 does), in the R slot; the E table 2^-f at f_i = i *
 //            2^-c_addr_bits, i = 0 .. 2^c_addr_bits, in the C slot (format
 //            c_entry_fmt(); the RTL reads it from the C file).
+//   lobe = lut: the LUT table in the R slot, each material's cos^n table
+//            T_m[i] = (1 - q_i/2)^n at the R table's abscissae q_i, format
+//            r_fmt(), one after the other (material m from m (2^r_addr_bits + 1));
+//            the C table is two zero entries (no stage reads it).
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -37,6 +41,8 @@ struct Table {
 };
 
 Table make_r_table(const UnitConfig& cfg);
+// One material's lut table (2^r_addr_bits + 1 entries, r_fmt()) for cos^n.
+std::vector<std::int64_t> make_lut_entries(const UnitConfig& cfg, double n);
 Table make_c_table(const UnitConfig& cfg);
 
 // w_cut = round_half_up((pi/2)^2 * 2^w_frac): w >= w_cut means the lobe is 0
@@ -48,6 +54,11 @@ std::int64_t w_cut_code(const UnitConfig& cfg);
 double r_exact(double q);
 double c_exact(double w);
 double lq_exact(double q);  // L(q)/q, q in [0, 2)
+double lut_exact(double q, double n);  // (1 - q/2)^n, q in [0, 2]
+// The largest range cut r_range_bits whose table range q < 2^(1 - RE) still
+// holds every q where cos^n (n >= n_min) is at least half an ulp of y
+// (2^-(y_frac + 1)): past it the lut unit's output 0 is within half an ulp.
+int lut_range_bits(double n_min, int y_frac);
 
 // $readmemh text: "//" comment lines naming the table and format, then one
 // entry per line, fmt.width bits in two's complement, ceil(width/4) hex digits.

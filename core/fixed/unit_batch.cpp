@@ -132,6 +132,15 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
       if (n_codes) (void)pixel_consts(mats_[bb.material[i]], n_codes[i]);  // throws for a bad n code
     }
   };
+  if (shape_.lut) {
+    // The lut unit runs the spec, sample by sample (no batch kernel of it).
+    for (std::size_t i = 0; i < b.size; ++i) {
+      const UnitOutput o = eval({b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]}, b.material[i]);
+      y[i] = o.y;
+      if (out) out[i] = o.out;
+    }
+    return;
+  }
   if (shape_.blinn) {
     // A Blinn unit runs the spec itself, sample by sample, for now (no
     // blocked or AVX2 kernel of its exp stage yet): the same integers.

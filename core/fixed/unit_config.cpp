@@ -23,12 +23,13 @@ AngleMode parse_angle_mode(const std::string& s) {
   throw DomainError("mode", std::string_view(s), "chord or dot");
 }
 
-const char* name(Lobe l) { return l == Lobe::fmod ? "fmod" : "blinn"; }
+const char* name(Lobe l) { return l == Lobe::fmod ? "fmod" : l == Lobe::blinn ? "blinn" : "lut"; }
 
 Lobe parse_lobe(const std::string& s) {
   if (s == "fmod") return Lobe::fmod;
   if (s == "blinn") return Lobe::blinn;
-  throw DomainError("lobe", std::string_view(s), "fmod or blinn");
+  if (s == "lut") return Lobe::lut;
+  throw DomainError("lobe", std::string_view(s), "fmod, blinn or lut");
 }
 
 namespace {
@@ -55,6 +56,11 @@ void UnitConfig::validate() const {
     need(n_max < std::ldexp(1.0, s2_int), "n_max", n_max, "n_max < 2^s2_int (s2 = n must fit its format)");
     need(k_max == 1, "k_max", k_max, "1 for lobe = blinn (no power stage)");
     need(r_frac <= 58, "r_frac", r_frac, "8..58 for lobe = blinn (L/q entries u(r_frac+3))");
+  } else if (lut()) {
+    need(k_max == 1, "k_max", k_max, "1 for lobe = lut (no power stage)");
+    need(r_frac >= y_frac && r_frac <= 40, "r_frac", r_frac,
+         "y_frac..40 for lobe = lut (table entries u(r_frac+1).r_frac, rounded to y)");
+    need(!per_pixel_n, "per_pixel_n", 1, "off for lobe = lut (one table per fixed n)");
   } else {
     need(kModA * n_max < std::ldexp(1.0, s2_int), "n_max", n_max,
          "0.95 n_max < 2^s2_int (s2 must fit its format)");
@@ -83,6 +89,7 @@ void UnitConfig::validate() const {
          "n_int_bits >= 1, n_frac_bits >= 0, n_int_bits + n_frac_bits <= 24");
   validate_pipeline();
   for (const auto& m : materials) {
+    if (lut()) need(!m.per_pixel, "per_pixel", 1, "off for lobe = lut (one table per fixed n)");
     check_material(*this, m.n, m.k, m.scale);
     if (m.per_pixel) {
       need(per_pixel_n, "per_pixel", 1, "per_pixel_n on for a per-pixel material");
@@ -96,11 +103,12 @@ int UnitConfig::sliced_width(Mul m) const {
     case Mul::q_square: return mode == AngleMode::chord ? input_bits + 1 : input_bits;
     case Mul::q_per_pixel: return per_pixel_n ? n_fmt().width : 0;
     case Mul::angle_interp: return q_frac + 1 - r_range_bits - r_addr_bits;
-    case Mul::angle_product: return r_fmt().width;
-    case Mul::scale: return theta2_fmt().width;
+    // lut: stage 2 is the table read and its interpolation alone.
+    case Mul::angle_product: return lut() ? 0 : r_fmt().width;
+    case Mul::scale: return lut() ? 0 : theta2_fmt().width;
     // Blinn: the exp stage is not cut into slices (yet): no sliced multiplier.
-    case Mul::cos_interp: return blinn() ? 0 : w_frac + 2 - c_addr_bits;
-    case Mul::power: return k_max >= 2 && !blinn() ? c_fmt().width : 0;
+    case Mul::cos_interp: return blinn() || lut() ? 0 : w_frac + 2 - c_addr_bits;
+    case Mul::power: return k_max >= 2 && !blinn() && !lut() ? c_fmt().width : 0;
     case Mul::norm: return normalise ? y_fmt().width : 0;
   }
   return 0;
@@ -121,10 +129,19 @@ void UnitConfig::validate_pipeline() const {
     if (blinn() && (c == Cut::cos_tables || c == Cut::cos_diff || c == Cut::cos_ipartial ||
                     c == Cut::cos_interp || c == Cut::power_partial))
       need(v == 0, field.c_str(), v, "0: lobe = blinn has no cos or power stage (its exp stage is uncut)");
+    // The lut unit's stage 2 is the angle stage's table read and interpolation.
+    if (lut() && (c == Cut::angle_partial || c == Cut::angle_sum || c == Cut::angle_product ||
+                  cut_info(c).stage == PipeStage::scale || cut_info(c).stage == PipeStage::cos ||
+                  cut_info(c).stage == PipeStage::power))
+      need(v == 0, field.c_str(), v, "0: lobe = lut has no q * r product, scale, cos or power stage");
   }
   if (blinn())
     need(p.at(PipeStage::power) == Reg::reg, "pipeline.out.power", static_cast<int>(p.at(PipeStage::power)),
          "1: lobe = blinn has no power stage");
+  if (lut())
+    for (PipeStage s : {PipeStage::scale, PipeStage::cos, PipeStage::power})
+      need(p.at(s) == Reg::reg, (std::string("pipeline.out.") + stage_info(s).name).c_str(),
+           static_cast<int>(p.at(s)), "1: lobe = lut has no scale, cos or power stage");
   for (int i = 0; i < kPipeStages; ++i) {
     const std::string field = std::string("pipeline.out.") + stage_info(static_cast<PipeStage>(i)).name;
     const int v = static_cast<int>(p.out[i]);
@@ -152,6 +169,7 @@ void UnitConfig::validate_pipeline() const {
 std::string UnitConfig::describe() const {
   std::ostringstream o;
   if (blinn()) o << "lobe = blinn  (cos^n = 2^(-n L(q)): L(q)/q table, 2^-f table and shift, no power stage)\n";
+  if (lut()) o << "lobe = lut  (cos^n from a table over q per material, interpolated; no stages 3 to 5)\n";
   o << "input_bits = " << input_bits << "  (N, H " << input_fmt().str() << ")\n"
     << "mode = " << name(mode) << "\n"
     << "q_frac = " << q_frac << "  (q " << q_fmt().str() << ")\n"
@@ -209,6 +227,13 @@ UnitConfig default_config() {
 }
 
 void check_material(const UnitConfig& cfg, double n, int k, double scale) {
+  if (cfg.lut()) {
+    check_n(n);
+    if (k != 1) throw DomainError("k", k, "1 for lobe = lut (its table holds cos^n, no power k)");
+    if (!(n >= kBlinnNMin)) throw DomainError("n", n, "n >= 2 for lobe = lut");
+    if (!(n <= cfg.n_max)) throw DomainError("n", n, "n <= n_max = " + format_double(cfg.n_max));
+    return;
+  }
   if (cfg.blinn()) {
     check_n(n);
     if (k != 1) throw DomainError("k", k, "1 for lobe = blinn (cos^n has no power k)");
@@ -279,6 +304,7 @@ int UnitConfig::material_word_bits() const {
 
 MaterialConsts quantize_material(const UnitConfig& cfg, const MaterialSpec& spec) {
   if (!spec.per_pixel) return quantize_material(cfg, spec.n, spec.k, spec.normalise, spec.scale);
+  if (cfg.lut()) throw DomainError("per_pixel", 1, "off for lobe = lut (one table per fixed n)");
   if (!cfg.per_pixel_n)
     throw DomainError("per_pixel", 1, "a unit with per_pixel_n (an n input) for a per-pixel material");
   check_material(cfg, spec.n_lo, spec.k, spec.scale);
@@ -328,9 +354,10 @@ MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool no
   m.n = n;
   m.k = k;
   m.scale = scale;
-  m.s2 = cfg.blinn() ? scaled_s2(n, 1, cfg.s2_frac, 1.0) : scaled_s2(n, k, cfg.s2_frac, scale);
+  // lut: s2 carries the material's table base, set as UnitModel adds it.
+  m.s2 = cfg.lut() ? 0 : cfg.blinn() ? scaled_s2(n, 1, cfg.s2_frac, 1.0) : scaled_s2(n, k, cfg.s2_frac, scale);
   if (cfg.normalise) {
-    const double c = normalise ? (cfg.blinn() ? blinn_coef(n) : coef(n, k, scale)) : 1.0;
+    const double c = normalise ? (cfg.cos_power() ? blinn_coef(n) : coef(n, k, scale)) : 1.0;
     const fx::Format f = cfg.coef_fmt();
     if (!(c < std::ldexp(1.0, cfg.coef_int)))
       throw DomainError("coef(n, k)", c, "< 2^coef_int = " + format_double(std::ldexp(1.0, cfg.coef_int)));

@@ -60,10 +60,12 @@ AngleMode parse_angle_mode(const std::string& s);  // "chord" | "dot", else Doma
 
 // The lobe the unit computes: the paper's angle-based F(a) (stages 4 and 5:
 // C table and power chain) or exact Blinn cos^n = 2^(-n L(q)) (stage 4: the
-// 2^-f table and a shift; no power stage). unit_model.hpp specifies both.
-enum class Lobe : std::uint8_t { fmod, blinn };
+// 2^-f table and a shift; no power stage) or the table peer cos^n read from
+// one table over q per material (lut: stage 2 only, no stages 3 to 5).
+// unit_model.hpp specifies all three.
+enum class Lobe : std::uint8_t { fmod, blinn, lut };
 const char* name(Lobe l);
-Lobe parse_lobe(const std::string& s);  // "fmod" | "blinn", else DomainError
+Lobe parse_lobe(const std::string& s);  // "fmod" | "blinn" | "lut", else DomainError
 // A Blinn unit serves n >= kBlinnNMin: its L format holds L up to where
 // kBlinnNMin L passes the output's range (the zero cut).
 inline constexpr double kBlinnNMin = 2;
@@ -126,6 +128,10 @@ struct UnitConfig {
   constexpr int qfull_frac() const { return 2 * (input_bits - 1); }
   constexpr fx::Format q_fmt() const { return fx::ufmt(q_frac + 1, q_frac); }
   constexpr bool blinn() const { return lobe == Lobe::blinn; }
+  constexpr bool lut() const { return lobe == Lobe::lut; }
+  // The unit evaluates Blinn's cos^n (exactly or from its tables): its
+  // references are cos^n and its coef (n + 2) / (2 pi).
+  constexpr bool cos_power() const { return blinn() || lut(); }
   // Blinn: L(q)/q < 8 up to q = 2 - 2^-14 (its entries saturate there); L <
   // 2^l_int_bits() > (y_frac + 2) / kBlinnNMin; w < W_CUT = (y_frac + 2) 2^w_frac.
   constexpr int l_int_bits() const {
@@ -199,7 +205,8 @@ struct MaterialConsts {
 };
 
 // Checks n, k and a against the configuration (n in [k/a, n_max], k in
-// 1..k_max, k < n, a n / k < 2^s2_int; Blinn: n in [2, n_max], n < 2^s2_int, k = 1) and quantizes the constants; s2 =
+// 1..k_max, k < n, a n / k < 2^s2_int; Blinn: n in [2, n_max], n < 2^s2_int, k = 1;
+// lut: n in [2, n_max], k = 1, s2 = 0: UnitModel sets it to the table's base) and quantizes the constants; s2 =
 // a n / k is computed with MPFR (a = 0.95 as the exact 95/100), coef from
 // normalisation.hpp (relative error ~1e-13) before its one rounding.
 MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool normalise = true,

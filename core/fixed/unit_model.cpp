@@ -17,22 +17,42 @@ using fx::i128;
 
 namespace {
 
-std::int64_t max_step(const Table& t) {
+std::int64_t max_step_of(const std::vector<std::int64_t>& e) {
   std::int64_t m = 0;
-  for (std::size_t i = 1; i < t.entries.size(); ++i) m = std::max(m, std::abs(t.entries[i] - t.entries[i - 1]));
+  for (std::size_t i = 1; i < e.size(); ++i) m = std::max(m, std::abs(e[i] - e[i - 1]));
   return m;
 }
+std::int64_t max_step(const Table& t) { return max_step_of(t.entries); }
 
 }  // namespace
 
 void UnitModel::push_material(MaterialConsts m) {
+  if (cfg_.lut()) {
+    // The material's table goes after the others'; its word carries the base.
+    const std::int64_t base = static_cast<std::int64_t>(r_.entries.size());
+    const std::vector<std::int64_t> e = make_lut_entries(cfg_, m.n);
+    if (base + static_cast<std::int64_t>(e.size()) - 1 > cfg_.s2_fmt().max_raw())
+      throw DomainError("materials", static_cast<double>(mats_.size() + 1),
+                        "a lut table base m (2^r_addr_bits + 1) that fits s2's field " + cfg_.s2_fmt().str());
+    if (max_step_of(e) >= (std::int64_t{1} << (62 - shape_.rs)))
+      throw DomainError("r_addr_bits", cfg_.r_addr_bits, "a lut table whose steps times 2^rs fit 62 bits");
+    m.s2 = base;
+    r_.entries.insert(r_.entries.end(), e.begin(), e.end());
+  }
   mats_.push_back(std::move(m));
   if (avx2_) avx2_->add_material(mats_.back());
 }
 
 UnitModel::UnitModel(UnitConfig cfg) : cfg_(std::move(cfg)) {
   cfg_.validate();
-  r_ = make_r_table(cfg_);
+  if (cfg_.lut()) {
+    // The tables arrive with the materials (push_material).
+    UnitConfig none = cfg_;
+    none.materials.clear();
+    r_ = make_r_table(none);
+  } else {
+    r_ = make_r_table(cfg_);
+  }
   c_ = make_c_table(cfg_);
   shape_ = lobefx::shape(cfg_);
   // The interpolation products are formed in 64 bits: check they fit.
@@ -40,7 +60,7 @@ UnitModel::UnitModel(UnitConfig cfg) : cfg_(std::move(cfg)) {
     throw DomainError("r_addr_bits", cfg_.r_addr_bits, "an R table whose steps times 2^rs fit 62 bits");
   if (max_step(c_) >= (std::int64_t{1} << (62 - shape_.cs)))
     throw DomainError("c_addr_bits", cfg_.c_addr_bits, "a C table whose steps times 2^cs fit 62 bits");
-  avx2_ = detail::Avx2Batch::make(shape_, cfg_, r_, c_);
+  if (!cfg_.lut()) avx2_ = detail::Avx2Batch::make(shape_, cfg_, r_, c_);
   for (const auto& m : cfg_.materials) push_material(quantize_material(cfg_, m));
 }
 
@@ -110,6 +130,23 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
   const bool t_le0 = q_full >= K.two;
   std::int64_t q = stage_q(K, q_full);
   const bool q_hi = clamp_q_range(K, q);  // output 0
+  if (K.lut) {
+    const std::int64_t i = q >> K.rs, a = m.s2 + i;
+    const std::int64_t y_full = interp(R[a], R[a + 1], q & K.r_mask, K.rs, K.r_half);
+    const std::int64_t y_pre = K.ys > 0 ? (y_full + K.y_half) >> K.ys : y_full;
+    const std::int64_t y = (t_le0 || q_hi) ? 0 : y_pre;
+    const std::int64_t out = K.normalise ? stage_out(K, m.coef, y) : 0;
+    if constexpr (kTrace) {
+      t->k = m.k;
+      t->k_max = cfg_.k_max;
+      for (int j = 0; j < 3; ++j) t->d[j] = K.chord ? in[j] - in[j + 3] : in[j] * in[j + 3];
+      t->q_full = q_full, t->t_le0 = t_le0, t->q_hi = q_hi, t->q = q;
+      t->i_r = i, t->f_r = q & K.r_mask, t->r0 = R[a], t->r1 = R[a + 1], t->r = y_full;
+      t->s2 = m.s2, t->lut = true;
+      t->y_pre = y_pre, t->y = y, t->coef = m.coef, t->out = out;
+    }
+    return {y, out};
+  }
   const std::int64_t r = stage_r(K, R, q);
   const std::int64_t theta2 = stage_theta2(K, q, r);
   const std::int64_t w_r = stage_w(K, m.s2, theta2);
@@ -161,10 +198,12 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
 std::int64_t UnitModel::r_interp(std::int64_t q) const {
   if (q < 0 || q > shape_.q_lim)
     throw DomainError("q code", static_cast<double>(q), "0.." + std::to_string(shape_.q_lim) + " (the R table's range)");
+  if (shape_.lut && mats_.empty()) throw DomainError("materials", 0, "at least one for a lut unit's table");
   return stage_r(shape_, r_.entries.data(), q);
 }
 
 std::int64_t UnitModel::c_interp(std::int64_t w) const {
+  if (shape_.lut) throw DomainError("lobe", std::string_view("lut"), "fmod or blinn (a unit with a stage 4 table)");
   if (w < 0 || w >= shape_.w_cut) throw DomainError("w code", static_cast<double>(w), "0 <= w < w_cut");
   if (shape_.blinn) return stage_exp_c(shape_, c_.entries.data(), w);
   return clamp_c(shape_, stage_c_interp(shape_, c_.entries.data(), w));
@@ -254,7 +293,7 @@ std::string to_string(const StageTrace& t) {
   line("c_i", t.c_i);
   line("c", t.c);
   if (t.blinn) line("e", t.e);
-  for (int j = 0; j < (t.blinn ? 0 : t.k_max) && j < 16; ++j) {
+  for (int j = 0; j < (t.blinn || t.lut ? 0 : t.k_max) && j < 16; ++j) {
     o << "p_" << (j + 1) << " = " << t.p[j] << " (0x" << std::hex << t.p[j] << std::dec << ")\n";
   }
   line("y_pre", t.y_pre);

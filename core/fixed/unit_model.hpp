@@ -90,6 +90,26 @@
 //   y      = (t_le0 | q_hi | cut) ? 0 : y_pre             THE OUTPUT LOBE
 // Stage 6, normalise, as above with coef = rnd((n + 2)/(2 pi)) (or per pixel
 //   the multiply-add of its line; exact but for the rounding of its constants).
+//
+// ------------------ lobe = lut: the table peer, cos^n read ------------------
+// The fixed-function design: one table of cos^n per material over q (in both
+// modes cos = 1 - q/2, so a table over q is a table over N.H), linearly
+// interpolated. Stage 1, t_le0, q_hi and the range cut RE as above; k_max = 1,
+// every k = 1; no per-pixel n (a table per fixed n). TN = 2^RA + 1 entries a
+// material; material m's word carries its table base s2 = m TN (s2's field,
+// no multiplier for the address).
+// Stage 2, lut (the angle stage's table read and interpolation):
+//   T_m[i] = rnd((1 - i 2^(rs-QF-1))^n 2^RF), i = 0 .. 2^RA  u(RF+1).RF
+//                                              (MPFR, half-up once: 1.0 is exact;
+//                                              the LUT table, tables.hpp)
+//   i_r, f_r as above; a = s2 + i_r           (the material's base plus i_r)
+//   t0, t1 = LUT[a], LUT[a + 1]               u(RF+1).RF
+//   y_full = t0 + rnd((t1 - t0) * f_r, rs)    u(RF+1).RF  (between t1 and t0)
+//   y_pre  = rnd(y_full, RF - YF)             u(YF+1).YF  (r_frac >= y_frac)
+//   y      = (t_le0 | q_hi) ? 0 : y_pre       THE OUTPUT LOBE
+// No stages 3, 4 and 5. Stage 6 as above with coef = rnd((n + 2)/(2 pi)).
+// The trace's r0, r1, r are t0, t1, y_full. The C table is unused (two
+// zero entries, so that every file the RTL names exists).
 // Blinn defaults (default_config() with lobe = blinn, k_max = 1): LQ 513 x
 // u31.28; l u38.34; w_r u50.32, W_CUT = 18 << 32, w u37.32; E 1025 x s30.28,
 // cs = 22; the shift CF - YF + e = 12..29.
@@ -140,6 +160,7 @@ struct StageTrace {
   std::int64_t coef = 0, out = 0;
   bool blinn = false;  // lobe = blinn: i_c.. c are the exp stage's, e its shift
   std::int64_t e = 0;
+  bool lut = false;  // lobe = lut: r0, r1, r are t0, t1, y_full; stages 3-5 are 0
 };
 // "name = value" per line, decimal and hex.
 std::string to_string(const StageTrace& t);
@@ -185,6 +206,7 @@ class UnitModel {
 
   // Stages 2 and 4 alone (table lookup with interpolation), for exhaustive
   // tests: r from q (q_fmt() code) and c (clamped to [0, 1]) from w (< w_cut()).
+  // lut: r_interp is y_full of material 0's table; c_interp refuses.
   std::int64_t r_interp(std::int64_t q) const;
   std::int64_t c_interp(std::int64_t w) const;
 
