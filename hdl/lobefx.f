@@ -10,5 +10,6 @@ lobefx_stage_scale.sv
 lobefx_stage_cos.sv
 lobefx_stage_power.sv
 lobefx_stage_exp.sv
+lobefx_stage_lut.sv
 lobefx_stage_norm.sv
 lobefx_top.sv

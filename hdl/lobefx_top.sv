@@ -5,7 +5,8 @@
 // Synchronous active-high reset clears the valid bits only. Latency:
 // lobefx_cfg_pkg::LATENCY register stages from the input handshake to the
 // output handshake. Without the normalise stage out_val is 0. A Blinn unit
-// (lobefx_cfg_pkg::BLINN) has lobefx_stage_exp in place of stages 4 and 5.
+// (lobefx_cfg_pkg::BLINN) has lobefx_stage_exp in place of stages 4 and 5; a lut
+// unit (lobefx_cfg_pkg::LUT) has lobefx_stage_lut in place of stages 2 to 5.
 module lobefx_top (
     input  logic                                 clk,
     input  logic                                 rst,
@@ -71,48 +72,91 @@ module lobefx_top (
   logic [K_BITS-1:0] k2;
   logic [S2_W-1:0] s2_2;
   logic [COEF_W-1:0] co2;
-  lobefx_stage_angle u_angle (
-      .clk(clk),
-      .rst(rst),
-      .in_valid(v1),
-      .in_ready(r1),
-      .q(q1),
-      .zero_in(z1),
-      .k_in(k1),
-      .s2_in(s2_1),
-      .coef_in(co1),
-      .out_valid(v2),
-      .out_ready(r2),
-      .theta2(t2),
-      .zero(z2),
-      .k(k2),
-      .s2(s2_2),
-      .coef(co2)
-  );
-
   logic v3  /*verilator public_flat_rd*/;
   logic r3  /*verilator public_flat_rd*/;
   logic z3  /*verilator public_flat_rd*/;
   logic [W_W-1:0] w3  /*verilator public_flat_rd*/;
   logic [K_BITS-1:0] k3;
   logic [COEF_W-1:0] co3;
-  lobefx_stage_scale u_scale (
-      .clk(clk),
-      .rst(rst),
-      .in_valid(v2),
-      .in_ready(r2),
-      .theta2(t2),
-      .zero_in(z2),
-      .k_in(k2),
-      .s2(s2_2),
-      .coef_in(co2),
-      .out_valid(v3),
-      .out_ready(r3),
-      .w(w3),
-      .zero(z3),
-      .k(k3),
-      .coef(co3)
-  );
+  logic [Y_W-1:0] y5  /*verilator public_flat_rd*/;
+  logic [COEF_W-1:0] co5;
+  logic v5  /*verilator public_flat_rd*/;
+  logic r5  /*verilator public_flat_rd*/;
+  // lobe = lut: stage 2 is lobefx_stage_lut (cos^n from the material's table)
+  // and goes straight to stage 6; v2..v4 then mirror its output handshake
+  // for the stage probe, the values they would carry held at 0.
+  generate
+    if (!lobefx_cfg_pkg::LUT) begin : g_angle
+    lobefx_stage_angle u_angle (
+        .clk(clk),
+        .rst(rst),
+        .in_valid(v1),
+        .in_ready(r1),
+        .q(q1),
+        .zero_in(z1),
+        .k_in(k1),
+        .s2_in(s2_1),
+        .coef_in(co1),
+        .out_valid(v2),
+        .out_ready(r2),
+        .theta2(t2),
+        .zero(z2),
+        .k(k2),
+        .s2(s2_2),
+        .coef(co2)
+    );
+
+    lobefx_stage_scale u_scale (
+        .clk(clk),
+        .rst(rst),
+        .in_valid(v2),
+        .in_ready(r2),
+        .theta2(t2),
+        .zero_in(z2),
+        .k_in(k2),
+        .s2(s2_2),
+        .coef_in(co2),
+        .out_valid(v3),
+        .out_ready(r3),
+        .w(w3),
+        .zero(z3),
+        .k(k3),
+        .coef(co3)
+    );
+    end else begin : g_lut
+      lobefx_stage_lut u_lut (
+          .clk(clk),
+          .rst(rst),
+          .in_valid(v1),
+          .in_ready(r1),
+          .q(q1),
+          .zero_in(z1),
+          .k_in(k1),
+          .s2_in(s2_1),
+          .coef_in(co1),
+          .out_valid(v5),
+          .out_ready(r5),
+          .y(y5),
+          .coef(co5)
+      );
+      assign v2 = v5;
+      assign r2 = r5;
+      assign z2 = 1'b0;
+      assign t2 = '0;
+      assign k2 = k1;
+      assign s2_2 = '0;
+      assign co2 = co5;
+      assign v3 = v5;
+      assign r3 = r5;
+      assign z3 = 1'b0;
+      assign w3 = '0;
+      assign k3 = k2;
+      assign co3 = co5;
+      /* verilator lint_off UNUSEDSIGNAL */
+      wire unused_lut = ^{z2, s2_2, co2, co3};  // no scale stage reads them
+      /* verilator lint_on UNUSEDSIGNAL */
+    end
+  endgenerate
 
   logic v4  /*verilator public_flat_rd*/;
   logic r4  /*verilator public_flat_rd*/;
@@ -120,14 +164,20 @@ module lobefx_top (
   logic [C_W-1:0] c4  /*verilator public_flat_rd*/;
   logic [K_BITS-1:0] k4;
   logic [COEF_W-1:0] co4;
-  logic v5  /*verilator public_flat_rd*/;
-  logic r5  /*verilator public_flat_rd*/;
-  logic [Y_W-1:0] y5  /*verilator public_flat_rd*/;
-  logic [COEF_W-1:0] co5;
   // lobe = blinn: stage 4 is lobefx_stage_exp (2^-w) and there is no power
   // stage; v4/r4/c4 then mirror its output handshake for the stage probe.
   generate
-    if (!lobefx_cfg_pkg::BLINN) begin : g_fmod
+    if (lobefx_cfg_pkg::LUT) begin : g_lut_tail
+      assign v4 = v5;
+      assign r4 = r5;
+      assign z4 = 1'b0;
+      assign c4 = '0;
+      assign k4 = k3;
+      assign co4 = co5;
+      /* verilator lint_off UNUSEDSIGNAL */
+      wire unused_lut_tail = ^{z4, k4, co4};  // no power stage reads them
+      /* verilator lint_on UNUSEDSIGNAL */
+    end else if (!lobefx_cfg_pkg::BLINN) begin : g_fmod
   lobefx_stage_cos u_cos (
       .clk(clk),
       .rst(rst),

@@ -124,6 +124,8 @@ lobefx_test(test_pipeline LINK lobefx_cosim LABEL rtl SLOW "*Default*" TIMEOUT 9
 lobefx_test(test_cosim_campaign LINK lobefx_cosim LABEL rtl REQUIRES vl_named)
 # The Blinn unit (lobe = blinn), verilated at run time.
 lobefx_test(test_blinn_cosim LINK lobefx_cosim LABEL rtl TIMEOUT 1200)
+# The lut unit (lobe = lut), verilated at run time.
+lobefx_test(test_lut_cosim LINK lobefx_cli LABEL rtl TIMEOUT 1200)
 
 # sim/synth: the cost model against Yosys (nextpnr-ice40 on narrow, about
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.

@@ -76,12 +76,16 @@ std::vector<StageArea> stage_areas(const UnitConfig& cfg, std::size_t materials,
     const double d = entries ? static_cast<double>(stored) / static_cast<double>(entries) : 0;
     return d <= 0 ? 0.0 : 2 * t.rom_a0 * std::pow(std::ldexp(1.0, a), t.rom_ae) * std::pow(d, t.rom_ad);
   };
-  const double rom_r = rom(cfg.r_addr_bits, c.r_table_stored_bits, r.entries.size());
+  // lut: one ROM of every material's table, addressed by base + i_r.
+  int ra = cfg.r_addr_bits;
+  if (cfg.lut())
+    while ((std::size_t{1} << ra) < r.entries.size()) ++ra;
+  const double rom_r = rom(ra, c.r_table_stored_bits, r.entries.size());
   const double rom_c = rom(cfg.c_addr_bits, c.c_table_stored_bits, ct.entries.size());
   auto romi = [&](int a, int d, int s) {
     return t.romi_a0 * std::pow(std::ldexp(1.0, a), t.romi_aa) * std::pow(d, t.romi_ad) * std::pow(s, t.romi_as);
   };
-  put(PipeStage::angle, AreaKind::interp, std::max(0.0, romi(cfg.r_addr_bits, S.r_w, S.rs) - rom_r));
+  put(PipeStage::angle, AreaKind::interp, std::max(0.0, romi(ra, S.r_w, S.rs) - rom_r));
   put(PipeStage::cos, AreaKind::interp, std::max(0.0, romi(cfg.c_addr_bits, S.ce_w, S.cs) - rom_c));
   for (const auto& m : c.multipliers) {
     if (kind_of(m.mul) == AreaKind::interp) continue;  // in the romi block above
@@ -135,6 +139,16 @@ std::vector<StageArea> stage_areas(const UnitConfig& cfg, std::size_t materials,
     at(g.stage).register_bits += kept;
     at(g.stage).register_bits_declared += g.flops_declared();
     put(g.stage, AreaKind::reg, t.flop_area * static_cast<double>(kept));
+  }
+  if (S.lut) {
+    // The lut unit: stage 2 is the table read, its interpolation and y's
+    // rounding (an adder of y's width); no stages 3 to 5.
+    std::erase_if(out, [](const StageArea& a) {
+      return a.stage == PipeStage::scale || a.stage == PipeStage::cos || a.stage == PipeStage::power;
+    });
+    StageArea& a = at(PipeStage::angle);
+    a.block[static_cast<int>(AreaKind::adder)] = t.add_a1 * S.y_w;
+    a.block[static_cast<int>(AreaKind::compare)] = 0;
   }
   for (auto& s : out) {
     s.total = 0;

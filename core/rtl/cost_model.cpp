@@ -62,6 +62,9 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
     coef_offsets.push_back(static_cast<std::uint64_t>(q.coef_offset));
     any_pp |= q.per_pixel;
   }
+  // lut: s2 carries the material's table base m (2^r_addr_bits + 1).
+  if (cfg.lut())
+    for (std::size_t i = 0; i < s2s.size(); ++i) s2s[i] = i * ((std::uint64_t{1} << cfg.r_addr_bits) + 1);
   const PipelineConfig& pl = cfg.pipeline;
   // A multiplier a * b, b cut into the pipeline's slices for m; sa/sb: signed
   // operands; sync_a: the width synthesis is left with for a (a material
@@ -119,9 +122,18 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   const int coef_span = !coefs.empty() && !any_pp ? set_span(coefs) : S.coef_w;
   if (cfg.normalise) add_mul("normalise coef * y", Mul::norm, S.coef_w, S.y_w, false, false, coef_span, S.y_w);
 
+  if (cfg.lut()) {
+    // The lut unit: stage 1's products, the table's interpolation and the
+    // normalise product only.
+    std::erase_if(c.multipliers, [](const Multiplier& x) {
+      return x.mul != Mul::q_square && x.mul != Mul::q_per_pixel && x.mul != Mul::angle_interp && x.mul != Mul::norm;
+    });
+    for (Multiplier& x : c.multipliers)
+      if (x.mul == Mul::angle_interp) x.stage.replace(0, std::string("R interpolation").size(), "cos^n interpolation");
+  }
   const Table r = make_r_table(cfg), ct = make_c_table(cfg);
   c.r_table_bits = static_cast<long long>(r.entries.size()) * r.fmt.width;
-  c.c_table_bits = static_cast<long long>(ct.entries.size()) * ct.fmt.width;
+  c.c_table_bits = cfg.lut() ? 0 : static_cast<long long>(ct.entries.size()) * ct.fmt.width;  // lut: no C ROM
   int word = cfg.k_bits() + cfg.s2_fmt().width + (cfg.normalise ? cfg.coef_fmt().width : 0);
   if (cfg.per_pixel_n)
     word += 1 + cfg.s2_slope_fmt().width +
@@ -129,7 +141,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   c.material_bits = static_cast<long long>(materials) * word;
   const int vr = varying_columns(words_of(r), r.fmt.width), vce = varying_columns(words_of(ct), ct.fmt.width);
   c.r_table_stored_bits = static_cast<long long>(r.entries.size()) * vr;
-  c.c_table_stored_bits = static_cast<long long>(ct.entries.size()) * vce;
+  c.c_table_stored_bits = cfg.lut() ? 0 : static_cast<long long>(ct.entries.size()) * vce;
 
   const int kb = cfg.k_bits(), s2w = S.s2_w, cw = S.coef_w;
   const int vk = varying_columns(ks, kb);
@@ -222,6 +234,33 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   // with the R table's range cut, q's top r_range_bits are 0.
   const int q_kept = qw - (qs < 0 ? -qs : 0) - cfg.r_range_bits;
   reg("q.out", PipeStage::q, pl.at(PipeStage::q), qw + 1 + kb + s2w + cw, q_kept + 1 + vk + vs2 + vc);
+  if (S.lut) {
+    // Stage 2 of a lut unit (lobefx_stage_lut): {t_le0, coef} travel with
+    // f_r and the table reads, then y_full; its output register {coef, y}.
+    const int sbl_d = 1 + cw, sbl_k = 1 + vc, rw = S.r_w, rs = S.rs;
+    cut(Cut::angle_tables, sbl_d + rs + 2 * rw, sbl_k + rs + 2 * vr);
+    cut(Cut::angle_diff, sbl_d + rs + rw + rw + 1, sbl_k + rs + vr + rw + 1);
+    const auto ipp = pp_bits(Mul::angle_interp, rw + 1, rs, rw + 1, rs);
+    cut(Cut::angle_ipartial, sbl_d + rw + ipp.first, sbl_k + vr + ipp.second);
+    const auto gi = group_bits(Mul::angle_interp, rw + 1, rs, rw + 1, rs);
+    cut(Cut::angle_isum, sbl_d + rw + gi.first, sbl_k + vr + gi.second);
+    cut(Cut::angle_r, sbl_d + rw, sbl_k + rw);
+    reg("lut.out", PipeStage::angle, pl.at(PipeStage::angle), cw + S.y_w, vc + S.y_w);
+    if (cfg.normalise) {  // stage 6 as the other units'
+      cut(Cut::norm_y, S.y_w + cw, S.y_w + vc);
+      const auto npp = pp_bits(Mul::norm, cw, S.y_w, S.coef_w, S.y_w);
+      cut(Cut::norm_partial, S.y_w + npp.first, S.y_w + npp.second);
+      const auto gn = group_bits(Mul::norm, cw, S.y_w, S.coef_w, S.y_w);
+      cut(Cut::norm_sum, S.y_w + gn.first, S.y_w + gn.second);
+      reg("norm.out", PipeStage::norm, pl.at(PipeStage::norm), S.y_w + S.out_w, S.y_w + S.out_w);
+    }
+    for (const RegisterGroup& g : c.registers) {
+      c.register_bits += g.flops();
+      c.register_bits_declared += g.flops_declared();
+    }
+    c.latency_cycles = S.latency;
+    return c;
+  }
   // Stage 2.
   const int sba_d = 1 + kb + s2w + cw, sba_k = 1 + vk + vs2 + vc;
   const int rw = S.r_w;

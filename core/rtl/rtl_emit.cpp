@@ -64,6 +64,7 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
   b("HALF_UP", S.half_up, "1: rnd adds half before the shift, 0: truncate");
   b("NORMALISE", S.normalise, "stage 6 present");
   b("BLINN", S.blinn, "lobe = blinn: stage 4 is lobefx_stage_exp (2^-w), no power stage");
+  b("LUT", S.lut, "lobe = lut: stage 2 is lobefx_stage_lut (cos^n per material), no stages 3 to 5");
   o << "  // stage 1\n";
   p("QFULL_W", S.qfull_w, "q_full held unsigned in 2B+3 bits (both modes)");
   p("QS", S.qs, "q = rnd(q_full, QS); QS < 0: exact left shift by -QS");
@@ -75,7 +76,8 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
   p("R_W", S.r_w, "R entries and r uR_W.RF");
   p("RE", c.r_range_bits, "r_range_bits: the R table covers q < 2^(1-RE)");
   p("RS", S.rs, "rs: f_r bits");
-  p("R_ENTRIES", static_cast<long long>(model.r_table().entries.size()), "2^RA + 1");
+  p("R_ENTRIES", static_cast<long long>(model.r_table().entries.size()),
+    S.lut ? "2^RA + 1 per material (the LUT table, material m's from m (2^RA + 1))" : "2^RA + 1");
   p("TF", c.theta2_frac, "theta2_frac");
   p("T_W", S.t_w, "theta2 uT_W.TF");
   p("TS", S.ts, "theta2 = sat(rnd(q * r, TS))");
@@ -104,7 +106,7 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
   p("POWER_STAGES", S.power_stages, "register stages of the power chain");
   p("YF", c.y_frac, "y_frac");
   p("Y_W", S.y_w, "y uY_W.YF");
-  p("YS", S.ys, "y_pre = rnd(p_K_MAX, YS)");
+  p("YS", S.ys, S.lut ? "y_pre = rnd(y_full, YS), YS = RF - YF" : "y_pre = rnd(p_K_MAX, YS)");
   o << "  // stage 6\n";
   p("KI", c.coef_int, "coef_int");
   p("KF", c.coef_frac, "coef_frac");

@@ -228,6 +228,22 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     c.segs.push_back(end(gsum(Mul::norm, S.coef_w + S.y_w) + b.cmpc(S.out_w)));
     out.push_back(c);
   }
+  if (S.lut) {
+    // The lut unit's stage 2: the angle stage's table read and interpolation
+    // (one ROM of every material's table: its address bits), then y's
+    // rounding and the zero flag's mux; no stages 3 to 5.
+    int la = cfg.r_addr_bits;
+    while ((std::size_t{1} << la) < cfg.materials.size() * ((std::size_t{1} << cfg.r_addr_bits) + 1)) ++la;
+    for (auto& c : out)
+      if (c.stage == PipeStage::angle) {
+        c.segs.resize(5);
+        c.segs[0].ns = b.rom(la, S.r_w);
+        c.segs.push_back(end(b.add(S.r_w) + t.power_mux));
+      }
+    std::erase_if(out, [](const StageChain& c) {
+      return c.stage == PipeStage::scale || c.stage == PipeStage::cos || c.stage == PipeStage::power;
+    });
+  }
   // A table read with its interpolation is one calibrated block: at the
   // natural depth its segments add up to the block's fit. The read and the
   // difference keep their own fits (the default unit's C read and c1 - c0
@@ -293,6 +309,8 @@ std::vector<ChainReg> chain_regs(const UnitConfig& cfg) {
     cuts_of(PipeStage::norm);
     r.push_back({-1, PipeStage::norm, true, p.at(PipeStage::norm)});
   }
+  if (cfg.lut())  // no scale or cos stage: their registers are not there
+    std::erase_if(r, [](const ChainReg& x) { return x.stage == PipeStage::scale || x.stage == PipeStage::cos; });
   return r;
 }
 
@@ -397,6 +415,7 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
   std::vector<int> block;  // cuts block_regs takes: plain registers (a skid buffer's mux would not pack)
   if (t.block_regs) {
     block = {static_cast<int>(Cut::angle_tables), static_cast<int>(Cut::cos_tables)};
+    if (base.lut()) block.pop_back();  // lut: no cos stage
     for (const auto& c : chains(cfg, t))
       for (const auto& g : c.segs)
         if (g.mul >= 0 && g.cut >= 0) block.push_back(g.cut);

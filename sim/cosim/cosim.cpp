@@ -266,9 +266,9 @@ std::vector<Vector> directed_vectors(const UnitModel& m) {
   };
   std::vector<Case> cases;
   // A Blinn unit's lobe reaches to where cos^n falls to 2^-(y_frac + 2).
-  const bool bl = m.config().blinn();
+  const bool bl = m.config().blinn(), lut = m.config().lut();
   auto cut_angle = [&](double n, int k) {
-    return bl ? blinn_zero_angle(std::max(n, 2.0), m.config().y_frac) : cutoff_angle(n, k);
+    return bl || lut ? blinn_zero_angle(std::max(n, 2.0), m.config().y_frac) : cutoff_angle(n, k);
   };
   for (std::uint32_t mi = 0; mi < m.materials().size(); ++mi) {
     const MaterialConsts& mc = m.materials()[mi];
@@ -328,6 +328,16 @@ std::vector<Vector> directed_vectors(const UnitModel& m) {
     }
     // Stage 1's saturation of q and the R table's range cut.
     for (const InputCodes& c : q_corners) add(c);
+    // lut: the ends of the table's intervals (q = i 2^rs and the code below),
+    // the first 256 of them; it has no w and no cut.
+    if (lut) {
+      const int rs = m.shape().rs;
+      for (std::int64_t i = 1; i <= std::min<std::int64_t>(256, std::int64_t{1} << m.config().r_addr_bits); ++i)
+        for (std::int64_t q : {(i << rs) - 1, i << rs})
+          if (q <= q_limit(m.config()))
+            if (const auto c = codes_for_q(m, q)) add(*c);
+      continue;
+    }
     // The cut: the first q whose w reaches it and the nearest q below (each
     // the nearest one that input codes can give).
     const std::int64_t s2 = m.pixel_consts(m.materials()[mi], cs.n_code).s2;

@@ -399,6 +399,11 @@ inline std::string stage_at_fault(const RtlStages* st, const StageTrace& t, cons
     if (st->q != static_cast<std::uint64_t>(t.q)) return differs("stage 1 (q, lobefx_stage_q)", "q", st->q, t.q);
     if (st->t_le0 != static_cast<std::uint64_t>(z1))
       return differs("stage 1 (q, lobefx_stage_q)", "t_le0|q_hi", st->t_le0, z1);
+    // A lut unit's stage 2 (lobefx_stage_lut) gives y itself (y5).
+    if (t.lut) {
+      if (!st->y_seen) return "(the RTL's stage 2 output was not captured)";
+      if (st->y5 != static_cast<std::uint64_t>(t.y)) return differs("stage 2 (lut, lobefx_stage_lut)", "y", st->y5, t.y);
+    } else {
     if (!st->t_seen) return "(the RTL's stage 2 output was not captured)";
     if (st->theta2 != static_cast<std::uint64_t>(t.theta2))
       return differs("stage 2 (angle, lobefx_stage_angle)", "theta2", st->theta2, t.theta2);
@@ -413,6 +418,7 @@ inline std::string stage_at_fault(const RtlStages* st, const StageTrace& t, cons
     if (!st->y_seen) return "(the RTL's stage 5 output was not captured)";
     if (st->y5 != static_cast<std::uint64_t>(t.y))
       return differs(t.blinn ? s4 : "stage 5 (power, lobefx_stage_power)", "y", st->y5, t.y);
+    }
     if (rtl.y != t.y) return differs("stage 6 (normalise, lobefx_stage_norm)", "y (passed through)", rtl.y, t.y);
     return differs("stage 6 (normalise, lobefx_stage_norm)", "out", rtl.out, t.out);
   }
