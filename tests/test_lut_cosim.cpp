@@ -97,6 +97,21 @@ TEST(LutCosim, TheLutScenePlan) {
   expect_bit_exact(p.cfg, "lut.toml's plan");
 }
 
+// The scene's plan pipelined to a clock (the planner cuts the lut stage as
+// the angle stage's table read and interpolation): bit for bit, latency as
+// the cost model states.
+TEST(LutCosim, TheLutScenePlanAt250MHz) {
+  Scene s = load_scene(std::string(LOBEFX_SCENE_DIR) + "/lut.toml");
+  s.clock_mhz = 250;
+  const Plan p = derive_plan(s, {300, 1});
+  ASSERT_TRUE(p.cfg.lut());
+  ASSERT_TRUE(p.pipeline.has_value());
+  EXPECT_FALSE(p.cfg.pipeline.natural());
+  EXPECT_GT(shape(p.cfg).latency, 3);
+  EXPECT_TRUE(p.pipeline->met) << "the delay model's plan meets 250 MHz";
+  expect_bit_exact(p.cfg, "lut.toml's plan at 250 MHz");
+}
+
 // Every cut of the lut stage taken, its interpolation in three slices summed
 // in two groups: the cost model's register bits are the flip-flops Yosys
 // keeps (constant and unread bits go), and at the natural depth too.

@@ -12,7 +12,9 @@
 
 #include "domain.hpp"
 #include "models.hpp"
+#include "plan.hpp"
 #include "quant_error.hpp"
+#include "scene.hpp"
 #include "tables.hpp"
 #include "unit_model.hpp"
 
@@ -308,6 +310,62 @@ TEST(LutModel, RangeBitsHoldTheLobe) {
   }
   EXPECT_EQ(lut_range_bits(2, 16), 0);
   EXPECT_EQ(lut_range_bits(10000, 16), 9);
+}
+
+SceneError scene_error(const std::string& text) {
+  try {
+    parse_scene(text, "lut.toml");
+  } catch (const SceneError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return SceneError("", 0, "", "", "");
+}
+
+TEST(LutScene, KeyAndRefusalsNameFileLineKeyValueAndAllowed) {
+  const Scene s = parse_scene("[unit]\nlobe = \"lut\"\n[[material]]\nname = \"a\"\nn = 40\n");
+  EXPECT_EQ(s.lobe, "lut");
+  EXPECT_EQ(s.materials.at(0).k, 1);
+  SceneError e = scene_error("[unit]\nlobe = \"table\"\n[[material]]\nname = \"a\"\nn = 40\n");
+  EXPECT_EQ(e.key(), "unit.lobe");
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_NE(std::string(e.what()).find("\"lut\""), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("table"), std::string::npos) << e.what();
+  e = scene_error("[unit]\nlobe = \"lut\"\n[[material]]\nname = \"a\"\nn = { per_pixel = [10, 100] }\n");
+  EXPECT_EQ(e.key(), "material[1].n");
+  EXPECT_NE(std::string(e.what()).find("one table per fixed n"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("lut.toml:5"), std::string::npos) << e.what();
+  e = scene_error("[unit]\nlobe = \"lut\"\n[[material]]\nname = \"a\"\nn = 40\nk = 2\n");
+  EXPECT_EQ(e.key(), "material[1].k");
+  EXPECT_NE(std::string(e.what()).find("lobe = \"lut\""), std::string::npos) << e.what();
+  e = scene_error("[unit]\nlobe = \"lut\"\n[[material]]\nname = \"a\"\nn = 1.5\n");
+  EXPECT_EQ(e.key(), "material[1].n");
+  EXPECT_NE(std::string(e.what()).find("n >= 2"), std::string::npos) << e.what();
+}
+
+// The plan of a lut scene: the table's address and entry bits chosen against
+// the accuracy (datapath error against cos^n), the range cut where every
+// material's cos^n has reached 0, k = 1, the Blinn coef, no stages 3 to 5.
+TEST(LutScene, PlanMeetsTheAccuracyAgainstCosN) {
+  const Scene s = parse_scene(
+      "[unit]\noutput_bits = 8\naccuracy_ulps = 1\nlobe = \"lut\"\n"
+      "[[material]]\nname = \"a\"\nn = 300\n[[material]]\nname = \"b\"\nn = 40\nnormalise = false\n");
+  const Plan p = derive_plan(s, {300, 1});
+  ASSERT_TRUE(p.cfg.lut());
+  EXPECT_EQ(p.cfg.k_max, 1);
+  EXPECT_GE(p.cfg.r_frac, p.cfg.y_frac);
+  EXPECT_EQ(p.cfg.r_range_bits, 2);  // n = 40 reaches 0 (2^-10) at q = 0.32 < 0.5
+  for (const QuantStats& st : p.stats) EXPECT_LE(st.datapath_max_ulp, 1.0) << st.n;
+  // One address bit less misses the target (the search stopped at the smallest).
+  UnitConfig smaller = p.cfg;
+  --smaller.r_addr_bits;
+  smaller.materials.clear();
+  EXPECT_GT(analyse(UnitModel(smaller), 300, 1, 300, 1).datapath_max_ulp, 1.0);
+  const UnitModel u(p.cfg);
+  EXPECT_EQ(u.shape().latency, 3);
+  for (const auto& st : p.stages)
+    if (st.stage.find("power") != std::string::npos || st.stage.find("scale") != std::string::npos)
+      EXPECT_FALSE(st.kept) << st.stage;
 }
 
 }  // namespace

@@ -153,6 +153,8 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   const AngleMode mode = parse_angle_mode(scene.angle);
   const Lobe lobe = parse_lobe(scene.lobe);
   const bool bl = lobe == Lobe::blinn;
+  // lut: the table peer evaluates cos^n too (k = 1, coef (n + 2)/(2 pi)).
+  const bool lut = lobe == Lobe::lut, cp = bl || lut;
   int k_max = 1;
   bool any_normalise = false;
   double n_max = 2, coef_max = 1, s2_max = 0;
@@ -163,10 +165,10 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     m.n = sm.n;
     m.per_pixel = sm.per_pixel;
     m.n_lo = sm.per_pixel ? sm.n_lo : sm.n;
-    m.k_auto = !bl && sm.k == 0;
+    m.k_auto = !cp && sm.k == 0;
     // Per pixel: the k that meets max_delta at both ends of the n range.
     try {
-      if (bl)
+      if (cp)
         m.k = 1;  // cos^n: no power stage
       else if (!m.k_auto)
         m.k = sm.k;
@@ -174,14 +176,14 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
         m.k = std::max(auto_k(sm.n, sm.max_delta, sm.name), auto_k(m.n_lo, sm.max_delta, sm.name));
       else
         m.k = auto_k_scaled(sm);
-      m.scale = bl ? kModA : scale_of(sm, m.k);
+      m.scale = cp ? kModA : scale_of(sm, m.k);
     } catch (const PlanError&) {
       throw;
     } catch (const std::exception& e) {  // a fit outside its domain
       throw PlanError(scene.file + ":" + std::to_string(sm.line) + ": " + for_material(sm.name, e.what()));
     }
-    m.scale_fit = bl ? "" : sm.scale_fit;
-    if (!bl && m.scale * m.n_lo < m.k) {
+    m.scale_fit = cp ? "" : sm.scale_fit;
+    if (!cp && m.scale * m.n_lo < m.k) {
       const std::string a = format_double(m.scale);
       throw PlanError(scene.file + ":" + std::to_string(sm.line) + ": material \"" + sm.name +
                       "\": n = " + format_double(m.n_lo) + " with k = " + std::to_string(m.k) + " has " + a +
@@ -189,21 +191,21 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     }
     // A Blinn unit's lobe is cos^n itself: no model error; its "cutoff" is
     // where cos^n of its widest lobe falls to 2^-(output_bits + 2) (the zero cut).
-    m.model_max_delta = bl ? 0 : epicenter_delta_of(sm, m.k, m.scale);
-    m.max_err_blinn = bl ? 0 : blinn_error_of(sm, m.k, m.scale);
-    m.max_err_blinn_paper = bl || m.scale == kModA ? m.max_err_blinn : blinn_error_of(sm, m.k, kModA);
+    m.model_max_delta = cp ? 0 : epicenter_delta_of(sm, m.k, m.scale);
+    m.max_err_blinn = cp ? 0 : blinn_error_of(sm, m.k, m.scale);
+    m.max_err_blinn_paper = cp || m.scale == kModA ? m.max_err_blinn : blinn_error_of(sm, m.k, kModA);
     m.normalise = sm.normalise;
-    m.gran = bl ? blinn_zero_angle(m.n_lo, scene.output_bits) : gran(m.n_lo, m.k, m.scale);
+    m.gran = cp ? blinn_zero_angle(m.n_lo, scene.output_bits) : gran(m.n_lo, m.k, m.scale);
     const double h = std::sin(std::min(m.gran, std::acos(-1.0) / 2) / 2);
     m.q_max = 4 * h * h;
     k_max = std::max(k_max, m.k);
     any_normalise |= m.normalise;
     n_max = std::max(n_max, m.n);
-    s2_max = std::max(s2_max, bl ? m.n : m.scale * m.n / m.k);
+    s2_max = std::max(s2_max, cp ? m.n : m.scale * m.n / m.k);
     // Every material gets a coef slot: its coef, or 1 when it is not normalised;
     // per pixel, the top of its fitted line too.
-    coef_max = std::max(coef_max, m.normalise ? (bl ? blinn_coef(m.n) : coef(m.n, m.k, m.scale)) : 1.0);
-    if (m.per_pixel && bl) {
+    coef_max = std::max(coef_max, m.normalise ? (cp ? blinn_coef(m.n) : coef(m.n, m.k, m.scale)) : 1.0);
+    if (m.per_pixel && cp) {
       n_pp_max = std::max(n_pp_max, m.n);  // coef = (n + 2) / (2 pi) is a line: no fit error
     } else if (m.per_pixel) {
       n_pp_max = std::max(n_pp_max, m.n);
@@ -240,8 +242,23 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
       c.n_int_bits = bits_for(n_pp_max + 1);
       c.n_frac_bits = 0;
     }
+    if (lut) {
+      // The table peer: entries at the datapath's precision, as many as
+      // linear interpolation of the narrowest lobe over the range needs (the
+      // search shrinks them), the table base in s2's field.
+      c.r_addr_bits = std::min(16, c.q_frac - c.r_range_bits);
+      c.c_addr_bits = 3;
+      c.r_frac = std::max(c.r_frac, c.y_frac);
+    }
     if (w.r_addr > 0) c.r_addr_bits = w.r_addr;
     if (w.c_addr > 0) c.c_addr_bits = w.c_addr;
+    if (lut) {
+      const long long entries = static_cast<long long>(scene.materials.size()) * ((1LL << c.r_addr_bits) + 1);
+      int b = 1;
+      while ((1LL << b) < entries) ++b;
+      c.s2_frac = 4;
+      c.s2_int = std::max(1, b - c.s2_frac);
+    }
     return c;
   };
   std::size_t samples = opt.samples;
@@ -493,6 +510,20 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   }
 
   const bool one = p.materials.size() == 1;
+  if (lut) {
+    p.stages = {
+        {mode == AngleMode::chord ? "chord |N-H|^2" : "dot 2-2N.H", true, "always"},
+        {"lut cos^n from its table", true,
+         "lobe = lut: one table of cos^n = (1 - q/2)^n per material over q, interpolated (" +
+             std::to_string(p.materials.size() * ((std::size_t{1} << p.cfg.r_addr_bits) + 1)) + " entries)"},
+        {"scale, cos, power", false, "lobe = lut: the table holds cos^n itself"},
+        {"normalise coef*y", any_normalise,
+         !any_normalise ? "no material asks for energy conservation"
+                        : "coef = (n+2)/(2 pi), the paper's 1/(2 pi Int) with cos^n in Int"},
+        {"material table", true, "each material's table base and coef"},
+    };
+    return p;
+  }
   if (bl) {
     p.stages = {
         {mode == AngleMode::chord ? "chord |N-H|^2" : "dot 2-2N.H", true, "always"},

@@ -153,7 +153,9 @@ const toml::table& table_at(const std::string& file, const toml::table& root,
   return *n->as_table();
 }
 
-SceneMaterial read_material(const std::string& file, const toml::table& t, std::size_t index, bool blinn) {
+SceneMaterial read_material(const std::string& file, const toml::table& t, std::size_t index,
+                            const std::string& lobe) {
+  const bool blinn = lobe == "blinn" || lobe == "lut";  // both evaluate cos^n
   const std::string prefix = "material[" + std::to_string(index + 1) + "].";
   Reader r(file, t, prefix, {"name", "n", "k", "max_delta", "normalise", "scale"});
   SceneMaterial m;
@@ -196,8 +198,12 @@ SceneMaterial read_material(const std::string& file, const toml::table& t, std::
     // cos^n has no power k, no epicenter budget and no angle scale.
     for (const char* key : {"k", "max_delta", "scale"})
       if (const toml::node* x = r.find(key))
-        r.fail(key, *x, "no " + std::string(key) + " with lobe = \"blinn\" (the unit computes cos^n exactly): leave it out");
-    if (m.n_lo < 2) r.fail("n", *n, "n >= 2 with lobe = \"blinn\"");
+        r.fail(key, *x, "no " + std::string(key) + " with lobe = \"" + lobe +
+                            (lobe == "lut" ? "\" (the unit's tables hold cos^n): leave it out"
+                                           : "\" (the unit computes cos^n exactly): leave it out"));
+    if (m.n_lo < 2) r.fail("n", *n, "n >= 2 with lobe = \"" + lobe + "\"");
+    if (lobe == "lut" && m.per_pixel)
+      r.fail("n", *n, "a number with lobe = \"lut\" (one table per fixed n: no per-pixel n)");
     m.k = 1;
     m.normalise = r.boolean("normalise").value_or(true);
     return m;
@@ -280,7 +286,8 @@ Scene parse_scene(std::string_view text, const std::string& file) {
     if (s.angle != "chord" && s.angle != "dot")
       u.fail("angle", *u.find("angle"), "\"chord\" or \"dot\"");
     s.lobe = u.string("lobe").value_or(s.lobe);
-    if (s.lobe != "fmod" && s.lobe != "blinn") u.fail("lobe", *u.find("lobe"), "\"fmod\" or \"blinn\"");
+    if (s.lobe != "fmod" && s.lobe != "blinn" && s.lobe != "lut")
+      u.fail("lobe", *u.find("lobe"), "\"fmod\", \"blinn\" or \"lut\"");
     s.clock_mhz = u.number("clock_mhz", SceneLimits::kClockMhzMin, SceneLimits::kClockMhzMax);
     s.max_err_blinn = u.number("max_err_blinn", SceneLimits::kMaxErrBlinnMin, SceneLimits::kMaxErrBlinnMax, true);
     s.target = u.string("target").value_or(s.target);
@@ -308,7 +315,7 @@ Scene parse_scene(std::string_view text, const std::string& file) {
                      "at most " + std::to_string(SceneLimits::kMaterialsMax));
   std::set<std::string> names;
   for (std::size_t i = 0; i < arr->size(); ++i) {
-    SceneMaterial m = read_material(file, *arr->get(i)->as_table(), i, s.lobe == "blinn");
+    SceneMaterial m = read_material(file, *arr->get(i)->as_table(), i, s.lobe);
     if (!names.insert(m.name).second)
       throw SceneError(file, m.line, "material[" + std::to_string(i + 1) + "].name",
                        '"' + echo(m.name) + '"', "a name not used by another material");

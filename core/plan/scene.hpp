@@ -4,8 +4,9 @@
 // records; deriving a plan from a scene lives elsewhere.
 //
 //   [unit]   output_bits, accuracy_ulps, input_bits (optional), angle,
-//            lobe ("fmod", the default, or "blinn": exact cos^n, whose
-//            materials give no k, max_delta or scale),
+//            lobe ("fmod", the default, "blinn": exact cos^n, or "lut": cos^n
+//            from a table per material; their materials give no k,
+//            max_delta or scale, a lut's no per-pixel n),
 //            clock_mhz (optional: pipeline the unit to it), target,
 //            max_err_blinn (optional: the recommendation's budget)
 //   [frame]  width, height, lights
@@ -62,7 +63,7 @@ struct Scene {
   double accuracy_ulps = 1;
   std::optional<int> input_bits;
   std::string angle = "chord";
-  std::string lobe = "fmod";  // "fmod" | "blinn"
+  std::string lobe = "fmod";  // "fmod" | "blinn" | "lut"
   // The clock the RTL is pipelined to (none: the natural depth) on the
   // target whose delay model the plan uses (core/rtl/timing_model.hpp).
   std::optional<double> clock_mhz;

@@ -16,9 +16,11 @@ namespace {
 
 void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
   char b[256];
-  const bool blinn = j.value("lobe", std::string("fmod")) == "blinn";
+  const std::string lobe = j.value("lobe", std::string("fmod"));
+  const bool blinn = lobe == "blinn" || lobe == "lut";  // both are cos^n
   o << "Plan for " << j["scene"].get<std::string>() << "  (lobe "
-    << (blinn ? "blinn: exact cos^n" : "fmod: the paper's F(a)") << ")\n";
+    << (lobe == "lut" ? "lut: cos^n from a table per material" : blinn ? "blinn: exact cos^n" : "fmod: the paper's F(a)")
+    << ")\n";
   if (!j["scene_defaults"].empty()) {
     o << "  defaults taken for what the scene leaves out:";
     const char* sep = " ";
@@ -40,7 +42,7 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
     o << b;
   }
   if (blinn)
-    o << "\n(lobe = blinn: the unit computes cos^n itself; its datapath error is against cos^n, its F(a) delta 0)\n";
+    o << "\n(lobe = " << lobe << ": the unit computes cos^n itself; its datapath error is against cos^n, its F(a) delta 0)\n";
   else
     o << "\nLobe against Blinn (max |F(a) - cos^n| over the whole lobe, lobe units)\n";
   if (!blinn) o << "  name          scale a  chosen by   at a        at a = 0.95\n";

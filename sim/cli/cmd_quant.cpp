@@ -1,5 +1,6 @@
 // lobefx quant: quantization-error analysis of the fixed-point unit model
 // (core/fixed/quant_error.hpp) for one material or over the (n, k) grid.
+#include <algorithm>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -9,6 +10,7 @@
 #include "domain.hpp"
 #include "flag_checks.hpp"
 #include "quant_error.hpp"
+#include "tables.hpp"
 #include "unit_config.hpp"
 #include "unit_model.hpp"
 
@@ -71,7 +73,8 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   cfg.materials.clear();
   cfg.mode = parse_angle_mode(a.mode);
   cfg.lobe = parse_lobe(a.lobe);
-  if (cfg.blinn()) cfg.k_max = 1;  // no power stage
+  if (cfg.cos_power()) cfg.k_max = 1;  // no power stage
+  if (cfg.lut()) cfg.r_addr_bits = 12;  // 2^12 intervals, the range cut at each n's zero (below)
   if (a.input_bits) cfg.input_bits = a.input_bits;
   cfg.validate();
   if (a.samples < 1) throw DomainError("--samples", static_cast<double>(a.samples), ">= 1");
@@ -80,7 +83,7 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   std::size_t first = 0, grid_points = 0;  // the grid's index of points[0]; its size
   if (a.grid) {
     std::vector<MaterialSpec> all = quant_grid();
-    if (cfg.blinn())  // cos^n: one point per n (k = 1)
+    if (cfg.cos_power())  // cos^n: one point per n (k = 1)
       std::erase_if(all, [](const MaterialSpec& m) { return m.k != 1; });
     grid_points = all.size();
     if (a.shard.count > grid_points)
@@ -97,7 +100,16 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   }
   const UnitModel model(cfg);
   std::vector<QuantStats> stats;
-  for (const auto& p : points) stats.push_back(analyse(model, p.n, p.k, a.samples, a.seed));
+  for (const auto& p : points) {
+    if (!cfg.lut()) {
+      stats.push_back(analyse(model, p.n, p.k, a.samples, a.seed));
+      continue;
+    }
+    // lut: a table per n, over the range where its cos^n is not yet 0.
+    UnitConfig c = cfg;
+    c.r_range_bits = std::min(lut_range_bits(p.n, c.y_frac), c.q_frac - c.r_addr_bits);
+    stats.push_back(analyse(UnitModel(c), p.n, p.k, a.samples, a.seed));
+  }
 
   if (a.json) {
     if (a.grid) {
@@ -120,7 +132,7 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   if (a.grid && a.shard.count > 1)
     ctx.out << "shard " << a.shard.index << "/" << a.shard.count << ": grid points " << first << ".."
             << first + points.size() - 1 << " of " << grid_points << "\n";
-  if (cfg.blinn())
+  if (cfg.cos_power())
     ctx.out << "arith: vs cos^n(angle of the quantized vectors); datapath: vs (1 - q/2)^n of the "
                "unit's exact q; e2e: vs cos^n(exact vectors)\n";
   else
@@ -169,8 +181,9 @@ void register_quant(CLI::App& app, Context& ctx) {
   og->excludes(ok);
   add_choice(cmd, "--mode", args->mode, "angle stage: chord (default) or dot", {"chord", "dot"});
   add_choice(cmd, "--lobe", args->lobe,
-             "fmod (default): the paper's F_mod unit; blinn: exact cos^n (k = 1; --grid: one point per n)",
-             {"fmod", "blinn"});
+             "fmod (default): the paper's F_mod unit; blinn: exact cos^n (k = 1; --grid: one point per n); "
+             "lut: cos^n from a table per n (2^12 intervals up to where cos^n is 0)",
+             {"fmod", "blinn", "lut"});
   add_whole(cmd, "--input-bits", args->input_bits,
             "width B of each N, H component (sB.(B-1)); default 24", 4, 30);
   add_whole(cmd, "--samples", args->samples, "samples per (n, k); default 100000", std::size_t{1},
