@@ -364,8 +364,9 @@ TEST(LutScene, PlanMeetsTheAccuracyAgainstCosN) {
   const UnitModel u(p.cfg);
   EXPECT_EQ(u.shape().latency, 3);
   for (const auto& st : p.stages)
-    if (st.stage.find("power") != std::string::npos || st.stage.find("scale") != std::string::npos)
+    if (st.stage.find("power") != std::string::npos || st.stage.find("scale") != std::string::npos) {
       EXPECT_FALSE(st.kept) << st.stage;
+    }
 }
 
 }  // namespace
