@@ -276,7 +276,7 @@ TEST(BlinnScene, LobeKeyAndItsErrors) {
     EXPECT_EQ(e.line(), 2) << m;
     EXPECT_NE(m.find("s.toml"), std::string::npos) << m;
     EXPECT_NE(m.find("phong"), std::string::npos) << m;
-    EXPECT_NE(m.find("\"fmod\" or \"blinn\""), std::string::npos) << m;
+    EXPECT_NE(m.find("\"fmod\", \"blinn\" or \"lut\""), std::string::npos) << m;
   }
   for (const char* extra : {"k = 2", "max_delta = 0.1", "scale = 0.9"}) {
     try {

@@ -76,10 +76,9 @@ std::vector<StageArea> stage_areas(const UnitConfig& cfg, std::size_t materials,
     const double d = entries ? static_cast<double>(stored) / static_cast<double>(entries) : 0;
     return d <= 0 ? 0.0 : 2 * t.rom_a0 * std::pow(std::ldexp(1.0, a), t.rom_ae) * std::pow(d, t.rom_ad);
   };
-  // lut: one ROM of every material's table, addressed by base + i_r.
-  int ra = cfg.r_addr_bits;
-  if (cfg.lut())
-    while ((std::size_t{1} << ra) < r.entries.size()) ++ra;
+  // lut: the block fits of a table of 2^r_addr_bits intervals (its entries
+  // over all materials count through the stored bits per entry).
+  const int ra = cfg.r_addr_bits;
   const double rom_r = rom(ra, c.r_table_stored_bits, r.entries.size());
   const double rom_c = rom(cfg.c_addr_bits, c.c_table_stored_bits, ct.entries.size());
   auto romi = [&](int a, int d, int s) {

@@ -230,15 +230,14 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
   }
   if (S.lut) {
     // The lut unit's stage 2: the angle stage's table read and interpolation
-    // (one ROM of every material's table: its address bits), then y's
-    // rounding and the zero flag's mux; no stages 3 to 5.
-    int la = cfg.r_addr_bits;
-    while ((std::size_t{1} << la) < cfg.materials.size() * ((std::size_t{1} << cfg.r_addr_bits) + 1)) ++la;
+    // (the calibrated block of a table of 2^r_addr_bits intervals: the
+    // materials' tables side by side add a mux level, which the fit's
+    // address term over-counts), then y's rounding and the zero flag's mux
+    // (a constant compare's depth); no stages 3 to 5.
     for (auto& c : out)
       if (c.stage == PipeStage::angle) {
         c.segs.resize(5);
-        c.segs[0].ns = b.rom(la, S.r_w);
-        c.segs.push_back(end(b.add(S.r_w) + t.power_mux));
+        c.segs.push_back(end(b.cmpc(S.y_w)));
       }
     std::erase_if(out, [](const StageChain& c) {
       return c.stage == PipeStage::scale || c.stage == PipeStage::cos || c.stage == PipeStage::power;
