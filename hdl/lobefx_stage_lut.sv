@@ -24,7 +24,6 @@ module lobefx_stage_lut (
     output logic [lobefx_cfg_pkg::Y_W-1:0]    y,
     output logic [lobefx_cfg_pkg::COEF_W-1:0] coef
 );
-  localparam int Q_W = lobefx_cfg_pkg::Q_W;
   localparam int QB = lobefx_cfg_pkg::Q_BITS;  // q < 2^QB past stage 1's range clamp
   localparam int RA = lobefx_cfg_pkg::RA;
   localparam int RS = lobefx_cfg_pkg::RS;
