@@ -397,8 +397,8 @@ TEST(UnitModel, BatchEqualsScalarForTheScenePlans) {
     if (name == "glossmap" || name == "glossmap-mixed") {
       EXPECT_TRUE(m.config().per_pixel_n) << name;
     }
-    if (__builtin_cpu_supports("avx2")) {  // (a Blinn unit runs the scalar spec for now)
-      EXPECT_EQ(m.batch_uses_avx2(), !m.config().blinn()) << name;
+    if (__builtin_cpu_supports("avx2")) {  // (a Blinn or lut unit runs the scalar spec for now)
+      EXPECT_EQ(m.batch_uses_avx2(), !m.config().cos_power()) << name;
     }
     expect_batch_equals_scalar(m, batch_inputs(m, 6000, 41), name);
   }
