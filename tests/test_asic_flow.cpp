@@ -55,9 +55,11 @@ void expect_consistent(const synth::AsicReport& r, const cli::ChosenUnit& u) {
     worst = std::max(worst, s.worst.delay_ns);
   }
   // In pipeline order, the instances lobefx_top holds (generate scope dropped).
-  // A Blinn unit's stage 4 is the exp stage, and it has no power stage.
+  // A Blinn unit's stage 4 is the exp stage, and it has no power stage; a
+  // lut unit's stage 2 is the lut stage, and it has no stages 3 to 5.
   std::vector<std::string> expected =
       u.cfg.lobe == Lobe::blinn ? std::vector<std::string>{"u_q", "u_angle", "u_scale", "u_exp", "u_norm"} : kStages;
+  if (u.cfg.lut()) expected = {"u_q", "u_lut", "u_norm"};
   if (!u.cfg.normalise) expected.pop_back();
   EXPECT_EQ(names, expected);
   if (u.cfg.normalise) {
