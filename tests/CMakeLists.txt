@@ -55,6 +55,7 @@ lobefx_test(test_tables LINK lobefx_fixed)
 lobefx_test(test_unit_model LINK lobefx_plan)  # the example scenes' plans
 lobefx_test(test_blinn LINK lobefx_plan)
 lobefx_test(test_unit_batch_blinn LINK lobefx_plan)  # the Blinn scene's plan
+lobefx_test(test_lut_unit LINK lobefx_plan)
 lobefx_test(test_quant LINK lobefx_fixed SLOW "QuantSlow.*")
 lobefx_test(test_peer_lut LINK lobefx_fixed)
 
@@ -125,6 +126,8 @@ lobefx_test(test_cosim_campaign LINK lobefx_cosim LABEL rtl REQUIRES vl_named)
 # The Blinn unit (lobe = blinn), verilated at run time.
 # The Blinn scene planned for two clocks verilates two deep units (2.5 min): slow.
 lobefx_test(test_blinn_cosim LINK lobefx_cosim LABEL rtl SLOW "*ScenePlannedFor150And250*" TIMEOUT 1200)
+# The lut unit (lobe = lut), verilated at run time.
+lobefx_test(test_lut_cosim LINK lobefx_cli LABEL rtl TIMEOUT 1200)
 
 # sim/synth: the cost model against Yosys (nextpnr-ice40 on narrow, about
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.

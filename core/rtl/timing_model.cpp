@@ -232,6 +232,21 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     c.segs.push_back(end(gsum(Mul::norm, S.coef_w + S.y_w) + b.cmpc(S.out_w)));
     out.push_back(c);
   }
+  if (S.lut) {
+    // The lut unit's stage 2: the angle stage's table read and interpolation
+    // (the calibrated block of a table of 2^r_addr_bits intervals: the
+    // materials' tables side by side add a mux level, which the fit's
+    // address term over-counts), then y's rounding and the zero flag's mux
+    // (a constant compare's depth); no stages 3 to 5.
+    for (auto& c : out)
+      if (c.stage == PipeStage::angle) {
+        c.segs.resize(5);
+        c.segs.push_back(end(b.cmpc(S.y_w)));
+      }
+    std::erase_if(out, [](const StageChain& c) {
+      return c.stage == PipeStage::scale || c.stage == PipeStage::cos || c.stage == PipeStage::power;
+    });
+  }
   // A table read with its interpolation is one calibrated block: at the
   // natural depth its segments add up to the block's fit. The read and the
   // difference keep their own fits (the default unit's C read and c1 - c0
@@ -305,6 +320,8 @@ std::vector<ChainReg> chain_regs(const UnitConfig& cfg) {
     cuts_of(PipeStage::norm);
     r.push_back({-1, PipeStage::norm, true, p.at(PipeStage::norm)});
   }
+  if (cfg.lut())  // no scale or cos stage: their registers are not there
+    std::erase_if(r, [](const ChainReg& x) { return x.stage == PipeStage::scale || x.stage == PipeStage::cos; });
   return r;
 }
 
@@ -409,6 +426,7 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
   std::vector<int> block;  // cuts block_regs takes: plain registers (a skid buffer's mux would not pack)
   if (t.block_regs) {
     block = {static_cast<int>(Cut::angle_tables), static_cast<int>(Cut::cos_tables)};
+    if (base.lut()) block.pop_back();  // lut: no cos stage
     for (const auto& c : chains(cfg, t))
       for (const auto& g : c.segs)
         if (g.mul >= 0 && g.cut >= 0) block.push_back(g.cut);
