@@ -36,15 +36,30 @@ module lobefx_stage_exp (
   localparam int DW = CE_W + 1 + CS;  // (c1 - c0) * f_c, signed, exact
   localparam int SW = 8;  // the shift YS + e <= CF + 1 <= 31
   localparam int AW = C_W + 1;  // c + half < 2^(CF+2)
-  localparam int SB_W = 1 + EW + COEF_W;
   localparam int NBI = lobefx_cfg_pkg::NB_CI;
   localparam int IPP_W = NBI * (CE_W + 1 + (CS + NBI - 1) / NBI);
 
   logic [CE_W-1:0] e_rom[lobefx_cfg_pkg::C_ENTRIES];
   initial $readmemh(lobefx_cfg_pkg::C_FILE, e_rom);
 
-  logic [SB_W-1:0] sb0;  // {zero, e, coef}
-  assign sb0 = {zero_in, w[W_W-1:WF], coef_in};
+  // The fields that travel with the sample through the stage (its side
+  // band; one struct signal per level, fields read by name): e, w's integer
+  // part, goes to the shift at the end.
+  typedef struct packed {
+    logic              zero;
+    logic [EW-1:0]     e;
+    logic [COEF_W-1:0] coef;
+  } sb_zero_e_coef_t;
+
+  sb_zero_e_coef_t sb0;
+`ifdef YOSYS  // Yosys 0.23 reads $bits of a signal only, Icarus 11 of a type only
+  localparam int SB_W = $bits(sb0);
+`else
+  localparam int SB_W = $bits(sb_zero_e_coef_t);
+`endif
+  assign sb0.zero = zero_in;
+  assign sb0.e = w[W_W-1:WF];
+  assign sb0.coef = coef_in;
 
   logic [CA-1:0] i_c;
   logic [CA:0] i_c1;
@@ -58,7 +73,7 @@ module lobefx_stage_exp (
   assign c1_0 = e_rom[i_c1];
 
   logic v1, rd1;
-  logic [SB_W-1:0] sb1;
+  sb_zero_e_coef_t sb1;
   logic [CS-1:0] f_c1;
   logic [CE_W-1:0] c0_1, c1_1;
   lobefx_pipe #(.W(SB_W + CS + 2 * CE_W), .MODE(lobefx_cfg_pkg::CUT_C_ROM)) u_cut_rom (
@@ -68,7 +83,7 @@ module lobefx_stage_exp (
   assign dc1 = $signed({c1_1[CE_W-1], c1_1}) - $signed({c0_1[CE_W-1], c0_1});
 
   logic v2, rd2;
-  logic [SB_W-1:0] sb2;
+  sb_zero_e_coef_t sb2;
   logic [CS-1:0] f_c2;
   logic [CE_W-1:0] c0_2;
   logic [CE_W:0] dc2;
@@ -80,14 +95,14 @@ module lobefx_stage_exp (
       .a(dc2), .b(f_c2), .pp(ipp2));
 
   logic v3, rd3;
-  logic [SB_W-1:0] sb3;
+  sb_zero_e_coef_t sb3;
   logic [CE_W-1:0] c0_3;
   logic [IPP_W-1:0] ipp3;
   lobefx_pipe #(.W(SB_W + CE_W + IPP_W), .MODE(lobefx_cfg_pkg::CUT_C_IPP)) u_cut_ipp (
       clk, rst, v2, rd2, {sb2, c0_2, ipp2}, v3, rd3, {sb3, c0_3, ipp3});
 
   logic v3s, rd3s;
-  logic [SB_W-1:0] sb3s;
+  sb_zero_e_coef_t sb3s;
   logic [CE_W-1:0] c0_3s;
   logic [DW-1:0] dprod;
   lobefx_mul_tail #(.WA(CE_W + 1), .WB(CS), .SA(1'b1), .SB(1'b0), .NB(NBI), .NG(lobefx_cfg_pkg::NG_CI),
@@ -110,15 +125,15 @@ module lobefx_stage_exp (
 
   // The interpolated c in [1/2, 1] needs its low C_W bits only.
   logic v4, rd4;
-  logic [SB_W-1:0] sb4;
+  sb_zero_e_coef_t sb4;
   logic [C_W-1:0] c_next;
   lobefx_pipe #(.W(SB_W + C_W), .MODE(lobefx_cfg_pkg::CUT_C_CI)) u_cut_ci (
       clk, rst, v3s, rd3s, {sb3s, c_i3[C_W-1:0]}, v4, rd4, {sb4, c_next});
 
-  logic zero4;
   logic [EW-1:0] e;
   logic [COEF_W-1:0] coef4;
-  assign {zero4, e, coef4} = sb4;
+  assign e = sb4.e;
+  assign coef4 = sb4.coef;
 
   // y_pre = (c + 2^(s-1)) >> s, s = YS + e (no half when s = 0 or truncating).
   logic [SW-1:0] s;
@@ -131,7 +146,7 @@ module lobefx_stage_exp (
   /* verilator lint_on UNUSEDSIGNAL */
   assign shifted = sum >> s;
   logic [Y_W-1:0] y_next;
-  assign y_next = zero4 ? '0 : shifted[Y_W-1:0];
+  assign y_next = sb4.zero ? '0 : shifted[Y_W-1:0];
 
   lobefx_pipe #(.W(C_W + Y_W + COEF_W), .MODE(lobefx_cfg_pkg::OUT_C)) u_out (
       clk, rst, v4, rd4, {c_next, y_next, coef4}, out_valid, out_ready, {c, y, coef});

@@ -34,7 +34,6 @@ module lobefx_stage_lut (
   localparam int ENTRIES = lobefx_cfg_pkg::R_ENTRIES;
   localparam int LA = $clog2(ENTRIES);  // a table address: base + i_r <= ENTRIES - 2
   localparam int DW = R_W + 1 + RS;  // (t1 - t0) * f_r, signed, exact
-  localparam int SB_W = 1 + lobefx_cfg_pkg::COEF_W;
   localparam int NBI = lobefx_cfg_pkg::NB_AI;
   localparam int IPP_W = NBI * (R_W + 1 + (RS + NBI - 1) / NBI);
 
@@ -45,8 +44,21 @@ module lobefx_stage_lut (
   wire unused_in = ^{k_in, s2_in, q};  // k = 1; s2's bits above the address; q's above QB are 0
   /* verilator lint_on UNUSEDSIGNAL */
 
-  logic [SB_W-1:0] sb0;  // {t_le0, coef}: they travel with the value
-  assign sb0 = {zero_in, coef_in};
+  // The fields that travel with the sample through the stage (its side
+  // band; one struct signal per level, fields read by name).
+  typedef struct packed {
+    logic                              zero;
+    logic [lobefx_cfg_pkg::COEF_W-1:0] coef;
+  } sb_zero_coef_t;
+
+  sb_zero_coef_t sb0;  // zero = t_le0
+`ifdef YOSYS  // Yosys 0.23 reads $bits of a signal only, Icarus 11 of a type only
+  localparam int SB_W = $bits(sb0);
+`else
+  localparam int SB_W = $bits(sb_zero_coef_t);
+`endif
+  assign sb0.zero = zero_in;
+  assign sb0.coef = coef_in;
   logic [RS-1:0] f0;
   assign f0 = q[RS-1:0];
   logic [LA-1:0] a0, a1;
@@ -63,7 +75,7 @@ module lobefx_stage_lut (
   assign t1_0 = t_rom[a1];
 
   logic v1, rd1;
-  logic [SB_W-1:0] sb1;
+  sb_zero_coef_t sb1;
   logic [RS-1:0] f1;
   logic [R_W-1:0] t0_1, t1_1;
   lobefx_pipe #(.W(SB_W + RS + 2 * R_W), .MODE(lobefx_cfg_pkg::CUT_A_ROM)) u_cut_rom (
@@ -73,7 +85,7 @@ module lobefx_stage_lut (
   assign dt1 = $signed({1'b0, t1_1}) - $signed({1'b0, t0_1});
 
   logic v2, rd2;
-  logic [SB_W-1:0] sb2;
+  sb_zero_coef_t sb2;
   logic [RS-1:0] f2;
   logic [R_W-1:0] t0_2;
   logic [R_W:0] dt2;
@@ -85,14 +97,14 @@ module lobefx_stage_lut (
       .a(dt2), .b(f2), .pp(ipp2));
 
   logic v3, rd3;
-  logic [SB_W-1:0] sb3;
+  sb_zero_coef_t sb3;
   logic [R_W-1:0] t0_3;
   logic [IPP_W-1:0] ipp3;
   lobefx_pipe #(.W(SB_W + R_W + IPP_W), .MODE(lobefx_cfg_pkg::CUT_A_IPP)) u_cut_ipp (
       clk, rst, v2, rd2, {sb2, t0_2, ipp2}, v3, rd3, {sb3, t0_3, ipp3});
 
   logic v3s, rd3s;
-  logic [SB_W-1:0] sb3s;
+  sb_zero_coef_t sb3s;
   logic [R_W-1:0] t0_3s;
   logic [DW-1:0] dprod;
   lobefx_mul_tail #(.WA(R_W + 1), .WB(RS), .SA(1'b1), .SB(1'b0), .NB(NBI), .NG(lobefx_cfg_pkg::NG_AI),
@@ -116,7 +128,7 @@ module lobefx_stage_lut (
   assign yf3 = y_sum[R_W-1:0];
 
   logic v4, rd4;
-  logic [SB_W-1:0] sb4;
+  sb_zero_coef_t sb4;
   logic [R_W-1:0] yf4;
   lobefx_pipe #(.W(SB_W + R_W), .MODE(lobefx_cfg_pkg::CUT_A_R)) u_cut_r (
       clk, rst, v3s, rd3s, {sb3s, yf3}, v4, rd4, {sb4, yf4});
@@ -134,8 +146,10 @@ module lobefx_stage_lut (
       .r(y_r)
   );
   logic [Y_W-1:0] y_next;
-  assign y_next = sb4[SB_W-1] ? '0 : y_r[Y_W-1:0];
+  logic [lobefx_cfg_pkg::COEF_W-1:0] coef4;
+  assign y_next = sb4.zero ? '0 : y_r[Y_W-1:0];
+  assign coef4 = sb4.coef;
 
   lobefx_pipe #(.W(lobefx_cfg_pkg::COEF_W + Y_W), .MODE(lobefx_cfg_pkg::OUT_A)) u_out (
-      clk, rst, v4, rd4, {sb4[SB_W-2:0], y_next}, out_valid, out_ready, {coef, y});
+      clk, rst, v4, rd4, {coef4, y_next}, out_valid, out_ready, {coef, y});
 endmodule
