@@ -109,9 +109,9 @@ const PlanData& plan_data(const std::string& scene) {
 }
 // Every example scene's plan (each with the R range cut; the gloss maps with
 // per-pixel n) and the built-in scene's; the Blinn units (lobe = blinn: the
-// exp stage) with fixed and with per-pixel n.
+// exp stage) with fixed and with per-pixel n; the lut unit (one table read).
 const char* const kPlanScenes[] = {"built-in", "glossy",         "extreme", "mixed",
-                                   "glossmap", "glossmap-mixed", "blinn",   "blinn-glossmap"};
+                                   "glossmap", "glossmap-mixed", "blinn",   "blinn-glossmap", "lut"};
 
 void BM_FmodDouble_Angle(benchmark::State& state) {
   const Data& d = data();

@@ -1,5 +1,5 @@
 // UnitModel::eval_batch: the spec's stages (unit_stages.hpp) a block of
-// samples at a time (a Blinn unit's exp stage too), and the AVX2 path
+// samples at a time (a Blinn unit's exp stage and a lut unit's table too), and the AVX2 path
 // (unit_avx2.hpp) where it serves the unit. Bit-identical to eval()
 // (test_unit_model, test_unit_batch_blinn).
 #include <algorithm>
@@ -96,6 +96,36 @@ template <bool kPerPixel, bool kBlinn = false>
   }
 }
 
+// A lut unit's block: stage 1 and q as F_mod's, then the material's table
+// read (stage_lut) and the rounding to y, the flags, the normalise stage.
+inline void batch_run_lut(const DatapathShape& K, const std::int64_t* R,
+                          const std::vector<MaterialConsts>& mats, const InputBatch& b, std::size_t base,
+                          std::size_t n, std::int64_t* y, std::int64_t* out) {
+  constexpr std::size_t kBlock = 128;
+  std::int64_t q[kBlock], s2[kBlock], coef[kBlock];
+  bool zero[kBlock];
+  const std::int32_t *nx = b.nx + base, *ny = b.ny + base, *nz = b.nz + base;
+  const std::int32_t *hx = b.hx + base, *hy = b.hy + base, *hz = b.hz + base;
+  const std::uint16_t* mi = b.material + base;
+  for (std::size_t i = 0; i < n; ++i) {
+    const MaterialConsts& m = mats[mi[i]];
+    s2[i] = m.s2;
+    coef[i] = m.coef;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t qf = stage1(K, nx[i], ny[i], nz[i], hx[i], hy[i], hz[i]);
+    q[i] = stage_q(K, qf);
+    zero[i] = (qf >= K.two) | clamp_q_range(K, q[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t y_pre = stage_lut_y(K, stage_lut(K, R, s2[i], q[i]));
+    y[base + i] = zero[i] ? 0 : y_pre;
+  }
+  if (out) {
+    for (std::size_t i = 0; i < n; ++i) out[base + i] = K.normalise ? stage_out(K, coef[i], y[base + i]) : 0;
+  }
+}
+
 }  // namespace
 
 void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* out) const {
@@ -139,15 +169,6 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
       if (n_codes) (void)pixel_consts(mats_[bb.material[i]], n_codes[i]);  // throws for a bad n code
     }
   };
-  if (shape_.lut) {
-    // The lut unit runs the spec, sample by sample (no batch kernel of it).
-    for (std::size_t i = 0; i < b.size; ++i) {
-      const UnitOutput o = eval({b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]}, b.material[i]);
-      y[i] = o.y;
-      if (out) out[i] = o.out;
-    }
-    return;
-  }
   for (std::size_t base = 0; base < b.size; base += kBlock) {
     const std::size_t n = std::min(kBlock, b.size - base);
     std::size_t done = 0;
@@ -162,7 +183,9 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
     }
     if (done < n) {
       check_block(b, base + done, n - done);
-      if (shape_.blinn && per_pixel)
+      if (shape_.lut)
+        batch_run_lut(shape_, R, mats_, b, base + done, n - done, y, out);
+      else if (shape_.blinn && per_pixel)
         batch_run<true, true>(shape_, R, C, mats_, P, b, base + done, n - done, y, out);
       else if (shape_.blinn)
         batch_run<false, true>(shape_, R, C, mats_, P, b, base + done, n - done, y, out);

@@ -131,9 +131,9 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
   std::int64_t q = stage_q(K, q_full);
   const bool q_hi = clamp_q_range(K, q);  // output 0
   if (K.lut) {
-    const std::int64_t i = q >> K.rs, a = m.s2 + i;
-    const std::int64_t y_full = interp(R[a], R[a + 1], q & K.r_mask, K.rs, K.r_half);
-    const std::int64_t y_pre = K.ys > 0 ? (y_full + K.y_half) >> K.ys : y_full;
+    const std::int64_t i = q >> K.rs;
+    const std::int64_t y_full = stage_lut(K, R, m.s2, q);
+    const std::int64_t y_pre = stage_lut_y(K, y_full);
     const std::int64_t y = (t_le0 || q_hi) ? 0 : y_pre;
     const std::int64_t out = K.normalise ? stage_out(K, m.coef, y) : 0;
     if constexpr (kTrace) {
@@ -141,7 +141,7 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
       t->k_max = cfg_.k_max;
       for (int j = 0; j < 3; ++j) t->d[j] = K.chord ? in[j] - in[j + 3] : in[j] * in[j + 3];
       t->q_full = q_full, t->t_le0 = t_le0, t->q_hi = q_hi, t->q = q;
-      t->i_r = i, t->f_r = q & K.r_mask, t->r0 = R[a], t->r1 = R[a + 1], t->r = y_full;
+      t->i_r = i, t->f_r = q & K.r_mask, t->r0 = R[m.s2 + i], t->r1 = R[m.s2 + i + 1], t->r = y_full;
       t->s2 = m.s2, t->lut = true;
       t->y_pre = y_pre, t->y = y, t->coef = m.coef, t->out = out;
     }

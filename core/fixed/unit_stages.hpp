@@ -77,6 +77,16 @@ inline std::int64_t stage_exp_y(const DatapathShape& K, std::int64_t c, std::int
   const std::int64_t half = K.half_up && s > 0 ? std::int64_t{1} << (s - 1) : 0;
   return (c + half) >> s;
 }
+// lut stage 2: y_full interpolated from the material's table (its base in
+// the s2 field) at i_r and i_r + 1, then rounded to y (ys = r_frac - y_frac >= 0).
+inline std::int64_t stage_lut(const DatapathShape& K, const std::int64_t* R, std::int64_t base,
+                              std::int64_t q) {
+  const std::int64_t a = base + (q >> K.rs);
+  return interp(R[a], R[a + 1], q & K.r_mask, K.rs, K.r_half);
+}
+inline std::int64_t stage_lut_y(const DatapathShape& K, std::int64_t y_full) {
+  return K.ys > 0 ? (y_full + K.y_half) >> K.ys : y_full;
+}
 inline std::int64_t stage_out(const DatapathShape& K, std::int64_t coef, std::int64_t y) {
   assume_small(K.os);
   const auto o = static_cast<std::int64_t>((static_cast<u128>(coef) * static_cast<u128>(y) + K.o_half) >> K.os);
