@@ -4,8 +4,9 @@
 // both modes and roundings, random and directed inputs (q at the table's
 // interval ends and beside them, q past the table's range, N.H <= 0); and bad
 // inputs named as eval names them, wherever they sit in the batch. Every
-// kernel the machine has (the blocked one; the AVX2 one where it serves the
-// unit).
+// kernel the machine has: the AVX2 one (where the CPU and the unit's widths
+// allow it; the planned unit's always) and the blocked one (the units it
+// does not fit, and every batch's last n % 8 samples).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -193,7 +194,7 @@ bool cpu_avx2() { return __builtin_cpu_supports("avx2"); }
 
 TEST(LutBatch, EqualsScalarForTheLutScenesPlan) {
   const UnitModel u(derive_plan(scene_file("lut.toml")).cfg);
-  EXPECT_FALSE(u.batch_uses_avx2() && !cpu_avx2());
+  EXPECT_EQ(u.batch_uses_avx2(), cpu_avx2());
   expect_batch_equals_scalar(u, lut_inputs(u, 6000, 7), "lut.toml");
 }
 
@@ -209,6 +210,7 @@ TEST(LutBatch, EqualsScalarForBothModesAndRoundings) {
         c.r_range_bits = range;
         c.normalise = range == 0;
         const UnitModel u(c);
+        EXPECT_EQ(u.batch_uses_avx2(), cpu_avx2());
         const std::string label = std::string(mode == AngleMode::chord ? "chord" : "dot") +
                                    (r == fx::Rounding::half_up ? " half_up" : " truncate") + " range " +
                                    std::to_string(range);
@@ -288,6 +290,9 @@ TEST(LutBatch, EqualsScalarForRandomConfigurations) {
     }
   }
   EXPECT_GE(built, 30);
+  if (cpu_avx2()) {  // the AVX2 kernel over whole blocks, the blocked one for the tails
+    EXPECT_GE(avx2, 10);
+  }
   RecordProperty("built", built);
   RecordProperty("avx2", avx2);
 }

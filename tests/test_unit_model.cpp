@@ -397,8 +397,8 @@ TEST(UnitModel, BatchEqualsScalarForTheScenePlans) {
     if (name == "glossmap" || name == "glossmap-mixed") {
       EXPECT_TRUE(m.config().per_pixel_n) << name;
     }
-    if (__builtin_cpu_supports("avx2")) {  // (a lut unit: the blocked path, no AVX2 instance yet)
-      EXPECT_EQ(m.batch_uses_avx2(), !m.config().lut()) << name;
+    if (__builtin_cpu_supports("avx2")) {  // every planned unit, the lut one too
+      EXPECT_TRUE(m.batch_uses_avx2()) << name;
     }
     expect_batch_equals_scalar(m, batch_inputs(m, 6000, 41), name);
   }

@@ -58,8 +58,35 @@ constexpr SimdShape simd_shape(const DatapathShape& K) {
   return {a, K.ws <= 32 ? 32 - K.ws : 0, K.rs + a > 32 ? K.rs + a - 32 : 0};
 }
 
+// A lut unit's kernel: codes in 32-bit lanes, q_full below 2^63, the table's
+// entries non-increasing within each material's table (checked across all
+// of them: the next table starts at 1.0) and its steps, f_r, coef and y in
+// one dword, coef y + o_half below 2^64.
+bool lut_fits(const DatapathShape& K, const UnitConfig& c, const Table& r) {
+  using U = unsigned __int128;
+  if (c.input_bits > 30 || K.rs > 31 || K.rs < 1 || K.os > 63 || K.coef_w > 32 || c.y_frac > 30) return false;
+  const fx::Format inf = c.input_fmt();
+  if (inf.min_raw() != -(std::int64_t{1} << (c.input_bits - 1)) ||
+      inf.max_raw() != (std::int64_t{1} << (c.input_bits - 1)) - 1)
+    return false;
+  const U d1 = (U{1} << c.input_bits) - 1, f1 = U{1} << (c.input_bits - 1);
+  const U qfull_max = K.chord ? 3 * d1 * d1 : static_cast<U>(K.two) + 6 * f1 * f1;
+  if (qfull_max + static_cast<U>(K.q_half) >= U{1} << 62 || K.qs < -30) return false;
+  if (K.qs < 0 && (qfull_max << -K.qs) >= U{1} << 62) return false;
+  const std::size_t tn = (std::size_t{1} << c.r_addr_bits) + 1;
+  if (r.entries.size() % tn != 0) return false;
+  for (std::size_t i = 0; i < r.entries.size(); ++i) {
+    if (r.entries[i] < 0 || r.entries[i] >= (std::int64_t{1} << 40)) return false;
+    if (i % tn && (r.entries[i] > r.entries[i - 1] || r.entries[i - 1] - r.entries[i] >= (std::int64_t{1} << 32)))
+      return false;
+  }
+  if (((((U{1} << K.coef_w) - 1) * ((U{1} << (c.y_frac + 1)) - 1)) + K.o_half) >= U{1} << 63) return false;
+  return true;
+}
+
 bool simd_fits(const DatapathShape& K, const UnitConfig& c, const Table& r, const Table& ct) {
   if (!__builtin_cpu_supports("avx2")) return false;
+  if (K.lut) return lut_fits(K, c, r);
   using U = unsigned __int128;
   const U two32 = U{1} << 32, two62 = U{1} << 62;
   const SimdShape S = simd_shape(K);
@@ -406,6 +433,76 @@ LFX_AVX2 bool batch_avx2(const Avx2Batch::View& A, const InputBatch& b, std::siz
   return true;
 }
 
+// A lut unit: stage 1 and q in 64-bit lanes, then the material's table
+// (base + i_r, a scalar read per lane) and y_full = T0 - ceil((D f - r_half) /
+// 2^rs) with D = T0 - T1 >= 0 (the table never rises), all logical shifts.
+// The codes and materials are checked before any look-up.
+LFX_AVX2 bool batch_avx2_lut(const Avx2Batch::View& A, const InputBatch& b, std::size_t base, std::size_t n,
+                             std::int64_t* y, std::int64_t* out) {
+  const DatapathShape& K = *A.K;
+  const __m256i bias = _mm256_set1_epi32(static_cast<std::int32_t>(A.code_bias));
+  __m256i acc = _mm256_setzero_si256();
+  std::uint16_t mmax = 0;
+  const std::int32_t* c6[6] = {b.nx, b.ny, b.nz, b.hx, b.hy, b.hz};
+  for (std::size_t g = 0; g < n; g += 8)
+    for (const std::int32_t* p : c6)
+      acc = _mm256_or_si256(acc, _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + base + g)), bias));
+  for (std::size_t i = 0; i < n; ++i) mmax = std::max(mmax, b.material[base + i]);
+  if (!_mm256_testz_si256(acc, _mm256_set1_epi32(static_cast<std::int32_t>(A.code_bad_bits))) || mmax >= A.n_mat)
+    return false;
+  const __m256i zero = _mm256_setzero_si256(), two = set1(K.two), q_half = set1(K.q_half);
+  const __m256i q_max = set1(K.q_max), q_lim = set1(K.q_lim), r_mask = set1(K.r_mask);
+  const __m256i r_up = set1((std::int64_t{1} << K.rs) - 1 - K.r_half), y_half = set1(K.ys > 0 ? K.y_half : 0);
+  const __m256i o_half = set1(static_cast<std::int64_t>(K.o_half)), o_max = set1(K.o_max);
+  const __m256i two_m1 = set1(K.two - 1);
+  const long long *T = A.R, *matp = A.mat, *coefp = A.coef;
+  for (std::size_t g = 0; g < n; g += 4) {
+    const std::size_t at = base + g;
+    auto ld4 = [&](const std::int32_t* p) LFX_AVX2 __attribute__((always_inline)) {
+      return _mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + at)));
+    };
+    const __m256i n0 = ld4(b.nx), n1 = ld4(b.ny), n2 = ld4(b.nz), h0 = ld4(b.hx), h1 = ld4(b.hy), h2 = ld4(b.hz);
+    __m256i qf;
+    if (K.chord) {
+      const __m256i d0 = _mm256_sub_epi64(n0, h0), d1 = _mm256_sub_epi64(n1, h1), d2 = _mm256_sub_epi64(n2, h2);
+      qf = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(d0, d0), _mm256_mul_epi32(d1, d1)), _mm256_mul_epi32(d2, d2));
+    } else {
+      const __m256i p = _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(n0, h0), _mm256_mul_epi32(n1, h1)),
+                                         _mm256_mul_epi32(n2, h2));
+      qf = _mm256_sub_epi64(two, _mm256_add_epi64(p, p));
+      qf = sel_neg(qf, zero, qf);
+    }
+    const __m256i le0 = _mm256_cmpgt_epi64(qf, two_m1);  // qf >= two
+    const __m256i qr = _mm256_add_epi64(qf, q_half);
+    __m256i q = K.qs >= 0 ? srl(qr, K.qs) : sll(qf, -K.qs);
+    q = sel_neg(q, q_max, _mm256_cmpgt_epi64(q, q_max));
+    const __m256i hi = _mm256_cmpgt_epi64(q, q_lim);
+    q = sel_neg(q, q_lim, hi);
+    const __m256i dead = _mm256_or_si256(le0, hi);
+    alignas(32) long long qi[4];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(qi), srl(q, K.rs));
+    const std::uint16_t* mi = b.material + at;
+    const __m256i t0 = _mm256_set_epi64x(T[matp[mi[3]] + qi[3]], T[matp[mi[2]] + qi[2]], T[matp[mi[1]] + qi[1]],
+                                         T[matp[mi[0]] + qi[0]]);
+    const __m256i t1 = _mm256_set_epi64x(T[matp[mi[3]] + qi[3] + 1], T[matp[mi[2]] + qi[2] + 1],
+                                         T[matp[mi[1]] + qi[1] + 1], T[matp[mi[0]] + qi[0] + 1]);
+    const __m256i dn = _mm256_mul_epu32(_mm256_sub_epi64(t0, t1), _mm256_and_si256(q, r_mask));
+    const __m256i yf = _mm256_sub_epi64(t0, srl(_mm256_add_epi64(dn, r_up), K.rs));
+    const __m256i yv = _mm256_andnot_si256(dead, srl(_mm256_add_epi64(yf, y_half), K.ys));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(y + at), yv);
+    if (out) {
+      __m256i o = zero;
+      if (K.normalise) {
+        const __m256i cf = _mm256_set_epi64x(coefp[mi[3]], coefp[mi[2]], coefp[mi[1]], coefp[mi[0]]);
+        o = srl(_mm256_add_epi64(_mm256_mul_epu32(cf, yv), o_half), K.os);
+        o = sel_neg(o, o_max, _mm256_cmpgt_epi64(o, o_max));
+      }
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + at), o);
+    }
+  }
+  return true;
+}
+
 // batch_avx2 for a k_max of 1..16 (simd_fits() checks the range).
 template <int... I>
 Avx2Batch::Fn batch_avx2_pick(int k_max, bool per_pixel, std::integer_sequence<int, I...>) {
@@ -429,7 +526,9 @@ std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitC
   A.t_ = S.t;
   A.code_bias_ = std::uint32_t{1} << (cfg.input_bits - 1);
   A.code_bad_bits_ = ~((std::uint32_t{1} << cfg.input_bits) - 1);
-  if (shape.blinn)
+  if (shape.lut)
+    A.fn_ = &batch_avx2_lut;
+  else if (shape.blinn)
     A.fn_ = shape.per_pixel_n ? &batch_avx2<1, false, true, true> : &batch_avx2<1, false, false, true>;
   else
     A.fn_ = same_datapath(shape, kDefaultShape)
@@ -440,7 +539,8 @@ std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitC
   A.s2_slope_wide_ = cfg.s2_slope_fmt().width > 32;
   A.coef_slope_wide_ = cfg.coef_slope_fmt().width > 32;
   const int rsh = 32 - shape.rs - S.a + S.t, csh = 32 - shape.cs;
-  for (std::size_t i = 0; i + 1 < r.entries.size(); ++i)
+  if (shape.lut) A.r_pair_ = r.entries;  // the tables as they are (the kernel reads T[a], T[a + 1])
+  for (std::size_t i = 0; !shape.lut && i + 1 < r.entries.size(); ++i)
     A.r_pair_.push_back((r.entries[i] << 32) | ((r.entries[i + 1] - r.entries[i]) << rsh));
   for (std::size_t i = 0; i + 1 < c.entries.size(); ++i)
     A.c_pair_.push_back(static_cast<std::int64_t>(
@@ -452,7 +552,8 @@ std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitC
 void Avx2Batch::add_material(const MaterialConsts& m) {
   // {k flags, s2 2^b}: bit j of the flags, from the top, is set when j + 2 <= k.
   // A per-pixel material's s2 field is 0: pass 2 adds rnd(n s2_slope) to it.
-  std::uint64_t e = static_cast<std::uint64_t>(m.per_pixel ? 0 : m.s2) << b_;
+  std::uint64_t e = K_.lut ? static_cast<std::uint64_t>(m.s2)  // lut: the table's base
+                           : static_cast<std::uint64_t>(m.per_pixel ? 0 : m.s2) << b_;
   for (int j = 2; j <= K_.k_max; ++j)
     if (j <= m.k) e |= std::uint64_t{1} << (63 - (j - 2));
   mat_s2k_.push_back(static_cast<std::int64_t>(e));

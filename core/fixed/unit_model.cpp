@@ -38,6 +38,10 @@ void UnitModel::push_material(MaterialConsts m) {
       throw DomainError("r_addr_bits", cfg_.r_addr_bits, "a lut table whose steps times 2^rs fit 62 bits");
     m.s2 = base;
     r_.entries.insert(r_.entries.end(), e.begin(), e.end());
+    // The AVX2 path owns a copy of the tables: made anew with this one.
+    avx2_ = detail::Avx2Batch::make(shape_, cfg_, r_, c_);
+    if (avx2_)
+      for (const MaterialConsts& old : mats_) avx2_->add_material(old);
   }
   mats_.push_back(std::move(m));
   if (avx2_) avx2_->add_material(mats_.back());
