@@ -2,7 +2,7 @@
 // The AVX2 batch path of the unit model: the same integers as the spec
 // (unit_model.hpp), four samples per step, for the configurations whose
 // every operand fits its 32 x 32 -> 64 lanes (the R range cut, per-pixel
-// n and Blinn units' exp stage included). It owns its tables: R, C and the material constants
+// n, Blinn units' exp stage and lut units' tables included). It owns its tables: R, C and the material constants
 // rearranged for its look-ups (unit_avx2.cpp).
 // Internal to the model: UnitModel::eval_batch (unit_batch.cpp) runs it.
 #include <cstddef>
