@@ -150,7 +150,7 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
       paper.reset();
     }
   }
-  // The scene planned as a Blinn unit and at the minimax scale (the
+  // The scene planned as a Blinn unit, at the minimax scale and as a lut unit (the
   // recommendation's candidates, hardware_front.hpp), where they are other
   // units than the plan's: their rows beside the plan's, with their own
   // widths, input quantization and the model's area and fmax.
@@ -161,7 +161,7 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
     long long table_bits;
   };
   std::vector<Replan> replans;
-  for (const Replanned& r : {replan_blinn(plan), replan_minimax(plan)}) {
+  for (const Replanned& r : {replan_blinn(plan), replan_minimax(plan), replan_lut(plan)}) {
     if (!r.plan) continue;
     const UnitConfig& c = r.plan->cfg;
     replans.push_back({"plan " + std::string(name(c.mode)) + " B=" + std::to_string(c.input_bits) + " " + r.variant,

@@ -133,6 +133,22 @@ Replanned replan_minimax(const Plan& plan) {
   return r;
 }
 
+Replanned replan_lut(const Plan& plan) {
+  Replanned r{"lut unit", "lut", std::nullopt, ""};
+  if (plan.cfg.lut()) {
+    r.why = "the plan's unit is a lut unit";
+    return r;
+  }
+  Scene s = plan.scene;
+  s.lobe = "lut";
+  try {
+    r.plan = derive_plan(s);
+  } catch (const std::exception& e) {  // e.g. a per-pixel n, which a table per fixed n cannot hold
+    r.why = e.what();
+  }
+  return r;
+}
+
 namespace {
 
 // A unit the bit-accurate model stands for: its configuration from the
@@ -181,6 +197,11 @@ const std::vector<ModelCandidateSpec>& model_candidates() {
        [](const Plan& p, std::string& why) -> std::optional<UnitConfig> {
          if (p.cfg.blinn() || all_minimax(p.scene)) return std::nullopt;  // none, or F(a) tuned is it
          return replanned_config(replan_minimax(p), why);
+       }},
+      {"lut unit", "the scene planned as a lut unit (lobe = \"lut\": cos^n read from a table per material, interpolated)",
+       [](const Plan& p, std::string& why) -> std::optional<UnitConfig> {
+         if (p.cfg.lut()) return p.cfg;
+         return replanned_config(replan_lut(p), why);
        }},
   };
   return c;
@@ -266,9 +287,19 @@ std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOpti
   }
   const auto per_pixel = std::find_if(plan.materials.begin(), plan.materials.end(),
                                       [](const PlannedMaterial& m) { return m.per_pixel; });
+  // The estimated peer is the same table architecture as the lut unit, with a
+  // hand-written area and fmax: where the lut unit is a candidate, its
+  // planned, model-measured figures stand for the table and the estimate is
+  // no candidate (so a budget never picks a guess over the measured unit).
+  const bool lut_unit = std::any_of(out.begin(), out.end(), [](const UnitCandidate& c) { return c.unit == "lut unit"; });
   for (auto [entries, bits] : peer_candidates(plan)) {
     UnitCandidate c;
     c.unit = "lut " + std::to_string(entries) + "x" + std::to_string(bits);
+    if (lut_unit) {
+      if (refused)
+        refused->push_back(c.unit + ": an estimate of the table peer only (no RTL); the lut unit is it, planned and measured");
+      continue;
+    }
     if (per_pixel != plan.materials.end()) {  // its rows are at one n: no whole unit for the scene
       if (refused)
         refused->push_back(c.unit + ": material '" + per_pixel->name +
@@ -276,7 +307,7 @@ std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOpti
       continue;
     }
     c.description = "a cos^n table by N.H per material, " + std::to_string(entries) + " entries of " +
-                    std::to_string(bits) + " bits, interpolated (no RTL: area from its table bits and multipliers)";
+                    std::to_string(bits) + " bits, interpolated (no RTL: area estimated from its table bits and multipliers)";
     std::vector<CosPowerLut> luts;
     for (const auto& m : plan.materials) luts.emplace_back(m.n, entries, bits, plan.cfg.input_bits);
     worst(c, [&](std::size_t mi, const VectorPair& p) {

@@ -60,8 +60,9 @@ struct UnitCandidate {
 // candidates and error_runtime's rows: "Blinn" (lobe = "blinn": cos^n
 // itself, no model error against Blinn) and "F(a) minimax" (every
 // material's scale = "minimax", the scale fitted against Blinn over the
-// lobe). plan is empty, with why, where the scene is that unit already or
-// the planner refuses it.
+// lobe), "lut unit" (lobe = "lut": the table peer as a real unit, with its
+// RTL and the calibrated delay and area model). plan is empty, with why,
+// where the scene is that unit already or the planner refuses it.
 struct Replanned {
   std::string unit;     // the candidate's name
   std::string variant;  // error_runtime's row: "blinn", "minimax"
@@ -70,6 +71,7 @@ struct Replanned {
 };
 Replanned replan_blinn(const Plan& plan);
 Replanned replan_minimax(const Plan& plan);
+Replanned replan_lut(const Plan& plan);
 
 struct CandidateOptions {
   std::size_t samples = 4000;  // vector pairs per material, error_runtime's
@@ -80,7 +82,8 @@ struct CandidateOptions {
 
 // The candidates: the plan's unit at the paper's scale, at the tuned scale
 // (when some material is tuned), the scene as a Blinn unit and at the
-// minimax scale (replan_blinn, replan_minimax), the table peer; their errors on
+// minimax scale and as a lut unit (replan_blinn, replan_minimax, replan_lut),
+// the estimated table peer only where the lut unit is none; their errors on
 // error_runtime's samples, so that they equal its rows'.
 // A unit the model refuses for this plan's widths is no candidate: refused
 // (when given) gets "unit: why".
