@@ -170,13 +170,18 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
   co.samples = eo.samples;
   const auto cands = unit_candidates(p, co);
   // paper, tuned (lacquer is tuned), the scene as a Blinn unit and at the
-  // minimax scale (satin is not minimax), two luts
-  ASSERT_EQ(cands.size(), 6u);
+  // minimax scale (satin is not minimax), as a lut unit (the estimated table
+  // peers are no candidates beside it)
+  ASSERT_EQ(cands.size(), 5u);
   const std::string equal = std::to_string((p.cost.r_table_bits + p.cost.c_table_bits) / 12) + "x12";
   const std::string plan_variant = "plan chord B=" + std::to_string(p.cfg.input_bits);
-  const Replanned bl = replan_blinn(p), mm = replan_minimax(p);
+  const Replanned bl = replan_blinn(p), mm = replan_minimax(p), lu = replan_lut(p);
   ASSERT_TRUE(bl.plan) << bl.why;
   ASSERT_TRUE(mm.plan) << mm.why;
+  ASSERT_TRUE(lu.plan) << lu.why;
+  EXPECT_TRUE(lu.plan->cfg.lut());
+  const std::string lut_variant = "plan " + std::string(name(lu.plan->cfg.mode)) +
+                                  " B=" + std::to_string(lu.plan->cfg.input_bits) + " lut";
   EXPECT_TRUE(bl.plan->cfg.blinn());
   for (const auto& m : mm.plan->materials) EXPECT_EQ(m.scale_fit, "minimax") << m.name;
   const std::string blinn_variant = "plan chord B=" + std::to_string(bl.plan->cfg.input_bits) + " blinn";
@@ -198,8 +203,7 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
                           : c.unit == "F_mod a=0.95" ? row_err(m, "fixed", plan_variant + " a=0.95")
                           : c.unit == "Blinn"        ? row_err(m, "fixed", blinn_variant)
                           : c.unit == "F(a) minimax" ? row_err(m, "fixed", minimax_variant)
-                          : c.unit == "lut 256x12"   ? row_err(m, "lut", "256x12 by N.H")
-                                                     : row_err(m, "lut", equal + " by N.H");
+                                                     : row_err(m, "fixed", lut_variant);
       EXPECT_EQ(c.max_err_blinn_by_material[mi], want) << c.unit << " " << m;
     }
   }
@@ -208,18 +212,22 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
   // The re-planned units: the model's area and fmax of their own plans.
   EXPECT_EQ(cands[2].unit, "Blinn");
   EXPECT_EQ(cands[3].unit, "F(a) minimax");
-  for (std::size_t i : {2u, 3u}) {
-    const Plan& rp = *(i == 2 ? bl : mm).plan;
+  EXPECT_EQ(cands[4].unit, "lut unit");
+  for (std::size_t i : {2u, 3u, 4u}) {
+    const Plan& rp = *(i == 2 ? bl : i == 3 ? mm : lu).plan;
     EXPECT_FALSE(cands[i].plan_unit) << cands[i].unit;
     EXPECT_EQ(cands[i].area_from, "model") << cands[i].unit;
     EXPECT_EQ(cands[i].area_um2, rp.timing.area_um2) << cands[i].unit;
     EXPECT_EQ(cands[i].fmax_mhz, rp.timing.fmax_mhz) << cands[i].unit;
   }
+  // The lut unit's frame: the scene's evaluations plus its own pipeline's fill.
+  const double lut_clock = std::min(p.pipeline ? p.pipeline->clock_mhz : p.timing.fmax_mhz, lu.plan->timing.fmax_mhz);
+  EXPECT_DOUBLE_EQ(cands[4].clock_mhz, lut_clock);
+  EXPECT_DOUBLE_EQ(cands[4].frame_ms,
+                   (static_cast<double>(p.scene.width) * p.scene.height * p.scene.lights + lu.plan->timing.latency_cycles) /
+                       (lut_clock * 1e3));
   // A Blinn unit has no model error against Blinn: its datapath's only.
   EXPECT_LT(cands[2].max_err_blinn, 1e-3);
-  EXPECT_EQ(cands[4].area_from, "table-bits");
-  EXPECT_EQ(cands[5].unit, "lut " + equal);
-  EXPECT_GT(cands[5].area_um2, cands[4].area_um2);
   // Every hardware row has an area and fmax; the plan's rows the plan's figures.
   for (const auto& r : rows) {
     if (r.cycles_per_eval == 0) {
@@ -232,13 +240,15 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
     if (r.variant == plan_variant) {
       EXPECT_EQ(r.area_um2, p.timing.area_um2);
     }
-    if (r.variant == blinn_variant || r.variant == minimax_variant) {
-      const Plan& rp = *(r.variant == blinn_variant ? bl : mm).plan;
+    if (r.variant == blinn_variant || r.variant == minimax_variant || r.variant == lut_variant) {
+      const Plan& rp = *(r.variant == blinn_variant ? bl : r.variant == minimax_variant ? mm : lu).plan;
       EXPECT_EQ(r.area_um2, rp.timing.area_um2) << r.variant;
       EXPECT_EQ(r.fmax_mhz, rp.timing.fmax_mhz) << r.variant;
     }
   }
-  for (const std::string& v : {blinn_variant, minimax_variant})
+  // The estimated table peers keep their rows.
+  EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [&](const auto& r) { return r.variant == equal + " by N.H"; }), 2);
+  for (const std::string& v : {blinn_variant, minimax_variant, lut_variant})
     EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [&](const auto& r) { return r.variant == v; }), 2) << v;
   // Each material has at least one row on its area front.
   for (const auto& m : p.materials)
@@ -292,8 +302,24 @@ TEST(UnitCandidates, NoTablePeerForAPerPixelN) {
   EXPECT_EQ(cands[0].unit, "F_mod a=0.95");
   EXPECT_EQ(cands[1].unit, "Blinn");  // the per-pixel n through the Blinn unit's n input
   EXPECT_EQ(cands[2].unit, "F(a) minimax");
-  ASSERT_EQ(refused.size(), 2u);
-  EXPECT_NE(refused[0].find("per-pixel"), std::string::npos) << refused[0];
+  // the lut unit (the planner refuses a per-pixel n) and the two estimated peers
+  ASSERT_EQ(refused.size(), 3u);
+  EXPECT_EQ(refused[0].rfind("lut unit: material 'gloss'", 0), 0u) << refused[0];
+  for (const auto& x : refused) EXPECT_NE(x.find("per-pixel"), std::string::npos) << x;
+}
+
+// The shipped gloss-mapped scene: no lut unit, with the planner's reason.
+TEST(UnitCandidates, NoLutUnitForTheGlossMap) {
+  const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/glossmap.toml"), {300, 1});
+  const Replanned lu = replan_lut(p);
+  EXPECT_FALSE(lu.plan);
+  EXPECT_NE(lu.why.find("worn-paint"), std::string::npos) << lu.why;
+  EXPECT_NE(lu.why.find("per-pixel"), std::string::npos) << lu.why;
+  std::vector<std::string> refused;
+  CandidateOptions co;
+  co.samples = 200;
+  for (const auto& c : unit_candidates(p, co, &refused)) EXPECT_EQ(c.unit.rfind("lut", 0), std::string::npos) << c.unit;
+  EXPECT_TRUE(std::any_of(refused.begin(), refused.end(), [&](const std::string& x) { return x == "lut unit: " + lu.why; }));
 }
 
 // Two hand-made whole units: a budget only the Blinn unit meets picks it, a

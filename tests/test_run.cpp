@@ -48,9 +48,9 @@ TEST(ErrorRuntime, EveryEvaluatorAndAParetoFront) {
   opt.clock_mhz = 50;
   const auto rows = error_runtime(p, opt);
   // Per material: 4 double models, 2 widths x 2 modes of the unit, 2 table
-  // peers, the plan's own unit and its RTL, the scene planned as a Blinn unit
-  // and at the minimax scale.
-  EXPECT_EQ(rows.size(), p.materials.size() * (4 + 4 + 2 + 2 + 2));
+  // peers, the plan's own unit and its RTL, the scene planned as a Blinn unit,
+  // at the minimax scale and as a lut unit.
+  EXPECT_EQ(rows.size(), p.materials.size() * (4 + 4 + 2 + 2 + 3));
   for (const auto& r : rows) {
     EXPECT_GT(r.cpu_ns, 0) << r.evaluator;
     if (r.evaluator == "blinn") {
@@ -179,7 +179,11 @@ TEST(ErrorRuntime, AUnitBelowTheClockRunsAtItsOwnFmax) {
     return it != cands.end() ? *it : cands.front();
   };
   ASSERT_LT(cand("Blinn").fmax_mhz, opt.clock_mhz);  // so that the check means something
-  int hw = 0, own = 0, blinn = 0;
+  const Replanned lr = replan_lut(p);
+  ASSERT_TRUE(lr.plan) << lr.why;
+  const std::string lut_row =
+      "plan " + std::string(name(lr.plan->cfg.mode)) + " B=" + std::to_string(lr.plan->cfg.input_bits) + " lut";
+  int hw = 0, own = 0, blinn = 0, lut = 0;
   for (const auto& r : rows) {
     if (r.cycles_per_eval <= 0) continue;
     ++hw;
@@ -196,18 +200,17 @@ TEST(ErrorRuntime, AUnitBelowTheClockRunsAtItsOwnFmax) {
     // The rows of whole units are the candidates' figures.
     const std::string plan_row = "plan " + std::string(name(p.cfg.mode)) + " B=" + std::to_string(p.cfg.input_bits);
     for (auto [variant, unit] : {std::pair{plan_row, "F_mod a=0.95"}, std::pair{plan_row + " blinn", "Blinn"},
-                                 std::pair{plan_row + " minimax", "F(a) minimax"}})
+                                 std::pair{plan_row + " minimax", "F(a) minimax"}, std::pair{lut_row, "lut unit"}})
       if (r.evaluator == "fixed" && r.variant == variant) {
         const UnitCandidate& c = cand(unit);
         EXPECT_DOUBLE_EQ(r.fmax_mhz, c.fmax_mhz) << unit;
         EXPECT_DOUBLE_EQ(r.hw_ns, 1e3 / c.clock_mhz) << unit;
         EXPECT_DOUBLE_EQ(r.hw_frame_ms, c.frame_ms) << unit;
         blinn += std::string(unit) == "Blinn";
+        lut += std::string(unit) == "lut unit";
       }
-    if (r.evaluator == "lut" && r.variant.rfind("256x12 ", 0) == 0) {
-      EXPECT_DOUBLE_EQ(r.hw_frame_ms, cand("lut 256x12").frame_ms);
-    }
   }
+  EXPECT_EQ(lut, static_cast<int>(p.materials.size()));
   EXPECT_GT(hw, 0);
   EXPECT_GE(own, static_cast<int>(p.materials.size()));  // the Blinn rows at least
   EXPECT_EQ(blinn, static_cast<int>(p.materials.size()));

@@ -139,6 +139,13 @@ Replanned replan_lut(const Plan& plan) {
     r.why = "the plan's unit is a lut unit";
     return r;
   }
+  // The scene's own check (parse_scene refuses a per-pixel n with lobe =
+  // "lut"), as a Scene built here does not pass through it.
+  for (const auto& m : plan.scene.materials)
+    if (m.per_pixel) {
+      r.why = "material '" + m.name + "': n: a number with lobe = \"lut\" (one table per fixed n: no per-pixel n)";
+      return r;
+    }
   Scene s = plan.scene;
   s.lobe = "lut";
   try {
