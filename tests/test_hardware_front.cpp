@@ -343,7 +343,9 @@ TEST(Recommend, TheScenesBlinnUnitUnderATightBudget) {
     co.samples = 1000;
     std::vector<std::string> refused;
     const auto cands = unit_candidates(p, co, &refused);
-    EXPECT_TRUE(refused.empty()) << name << ": " << (refused.empty() ? "" : refused[0]);
+    // Only the estimated table peers, the lut unit standing for them.
+    for (const auto& x : refused)
+      EXPECT_NE(x.find("an estimate of the table peer only"), std::string::npos) << name << ": " << x;
     const auto bl = std::find_if(cands.begin(), cands.end(), [](const auto& c) { return c.unit == "Blinn"; });
     ASSERT_NE(bl, cands.end()) << name;
     EXPECT_TRUE(std::any_of(cands.begin(), cands.end(), [](const auto& c) { return c.unit == "F(a) minimax"; }))
@@ -363,15 +365,16 @@ TEST(Recommend, TheScenesBlinnUnitUnderATightBudget) {
     bool fmod_cheaper = false;
     for (const auto& c : cands) {
       cheapest = std::min(cheapest, c.area_um2);
-      fmod_cheaper |= c.unit.rfind("F", 0) == 0 && c.area_um2 < bl->area_um2;
+      fmod_cheaper |= (c.unit.rfind("F", 0) == 0 || c.unit == "lut unit") && c.area_um2 < bl->area_um2;
     }
     const Recommendation loose = recommend(cands, 1.0);
     EXPECT_EQ(loose.area_um2, cheapest) << name << ": " << loose.reason;
     if (cheapest < bl->area_um2) {
       EXPECT_NE(loose.unit, "Blinn") << name;
     }
-    // Among the model's units alone (no table peer): an F_mod unit within
-    // the budget where it is cheaper than the Blinn unit, else the Blinn unit.
+    // Among the model's units alone (no estimated table peer): an F_mod or
+    // the lut unit within the budget where it is cheaper than the Blinn
+    // unit, else the Blinn unit.
     std::vector<UnitCandidate> units;
     for (const auto& c : cands)
       if (c.area_from != "table-bits") units.push_back(c);
