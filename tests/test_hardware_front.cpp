@@ -332,9 +332,12 @@ TEST(Recommend, BlinnOnlyWhereTheBudgetNeedsIt) {
   EXPECT_EQ(recommend({fm, bl}, 0.1).unit, "F_mod a=0.95");
 }
 
-// The built-in scene and mixed.toml: with a max_err_blinn only the Blinn
-// unit meets the recommendation is it; with a loose one the cheapest unit
-// within it, an F_mod unit where one is cheaper than the Blinn unit.
+// The built-in scene and mixed.toml: with a max_err_blinn only the most
+// accurate unit meets the recommendation is it (the lut unit on the
+// built-in scene, whose table is closer to cos^n than the Blinn unit's
+// exp2/log2 datapath; the Blinn unit on mixed.toml, where the lut planner
+// finds no width); with a loose one the cheapest unit within it, an F_mod
+// unit where one is cheaper than the Blinn unit.
 TEST(Recommend, TheScenesBlinnUnitUnderATightBudget) {
   for (const std::string name : {"built-in", "mixed.toml"}) {
     const Scene s = name == "built-in" ? default_scene() : load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + name);
@@ -343,20 +346,29 @@ TEST(Recommend, TheScenesBlinnUnitUnderATightBudget) {
     co.samples = 1000;
     std::vector<std::string> refused;
     const auto cands = unit_candidates(p, co, &refused);
-    // Only the estimated table peers, the lut unit standing for them.
+    const bool lut_unit = std::any_of(cands.begin(), cands.end(), [](const auto& c) { return c.unit == "lut unit"; });
+    EXPECT_EQ(lut_unit, name == "built-in");
+    // Only the estimated table peers, the lut unit standing for them; or the
+    // lut unit, with the planner's reason.
     for (const auto& x : refused)
-      EXPECT_NE(x.find("an estimate of the table peer only"), std::string::npos) << name << ": " << x;
+      if (lut_unit)
+        EXPECT_NE(x.find("an estimate of the table peer only"), std::string::npos) << name << ": " << x;
+      else
+        EXPECT_TRUE(x.rfind("lut unit: ", 0) == 0 && x.find(name) != std::string::npos) << name << ": " << x;
+    EXPECT_EQ(refused.size(), lut_unit ? 2u : 1u) << name;
     const auto bl = std::find_if(cands.begin(), cands.end(), [](const auto& c) { return c.unit == "Blinn"; });
     ASSERT_NE(bl, cands.end()) << name;
     EXPECT_TRUE(std::any_of(cands.begin(), cands.end(), [](const auto& c) { return c.unit == "F(a) minimax"; }))
         << name;
+    const std::string most = lut_unit ? "lut unit" : "Blinn";
+    const auto best = std::find_if(cands.begin(), cands.end(), [&](const auto& c) { return c.unit == most; });
     double others = 1;  // the least error of every other candidate
     for (const auto& c : cands)
-      if (c.unit != "Blinn") others = std::min(others, c.max_err_blinn);
-    ASSERT_LT(bl->max_err_blinn, others) << name;
-    const double tight = std::sqrt(bl->max_err_blinn * others);  // between the Blinn unit's and the rest's
+      if (c.unit != most) others = std::min(others, c.max_err_blinn);
+    ASSERT_LT(best->max_err_blinn, others) << name;
+    const double tight = std::sqrt(best->max_err_blinn * others);  // between its error and the rest's
     const Recommendation r = recommend(cands, tight);
-    EXPECT_EQ(r.unit, "Blinn") << name << ": " << r.reason;
+    EXPECT_EQ(r.unit, most) << name << ": " << r.reason;
     EXPECT_TRUE(r.meets) << name;
     EXPECT_NE(r.reason.find("the cheapest of the 1 of"), std::string::npos) << r.reason;
     // Loose: every candidate meets it; the cheapest wins, not the Blinn unit
