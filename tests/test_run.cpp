@@ -371,7 +371,8 @@ TEST(CliRun, NoSynthTimesTheHardwareWithTheModelsEstimate) {
       const double row_mhz = std::min(mhz, row["fmax_mhz"].get<double>());
       const std::string v = row["variant"];
       const bool plans_own = row["evaluator"] == "rtl" || (v.starts_with("plan ") && !v.ends_with(" blinn") &&
-                                                            !v.ends_with(" minimax") && !v.ends_with(" a=0.95"));
+                                                            !v.ends_with(" minimax") && !v.ends_with(" a=0.95") &&
+                                                            !v.ends_with(" lut"));
       EXPECT_DOUBLE_EQ(row["hw_ns"].get<double>(), 1e3 / row_mhz) << v;
       const double frame = 64.0 * 32 * 2 / (row_mhz * 1e3);
       if (plans_own) {
