@@ -322,6 +322,25 @@ TEST(UnitCandidates, NoLutUnitForTheGlossMap) {
   EXPECT_TRUE(std::any_of(refused.begin(), refused.end(), [&](const std::string& x) { return x == "lut unit: " + lu.why; }));
 }
 
+// A lut scene's own unit is the lut candidate; no F_mod variant rescales its
+// config (it has no scale), and the Blinn re-plan is still offered.
+TEST(UnitCandidates, ALutScenesUnitIsTheLutCandidate) {
+  const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/lut.toml"), {300, 1});
+  ASSERT_TRUE(p.cfg.lut());
+  CandidateOptions co;
+  co.samples = 200;
+  std::vector<std::string> names;
+  for (const auto& c : unit_candidates(p, co)) {
+    names.push_back(c.unit);
+    EXPECT_EQ(c.unit.rfind("F", 0), std::string::npos) << c.unit;
+    if (c.unit == "lut unit") {
+      EXPECT_TRUE(c.plan_unit);
+    }
+  }
+  EXPECT_NE(std::find(names.begin(), names.end(), "lut unit"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "Blinn"), names.end());
+}
+
 // Two hand-made whole units: a budget only the Blinn unit meets picks it, a
 // loose one the cheaper F_mod unit.
 TEST(Recommend, BlinnOnlyWhereTheBudgetNeedsIt) {

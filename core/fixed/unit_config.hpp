@@ -129,6 +129,7 @@ struct UnitConfig {
   constexpr fx::Format q_fmt() const { return fx::ufmt(q_frac + 1, q_frac); }
   constexpr bool blinn() const { return lobe == Lobe::blinn; }
   constexpr bool lut() const { return lobe == Lobe::lut; }
+  constexpr bool fmod() const { return lobe == Lobe::fmod; }
   // The unit evaluates Blinn's cos^n (exactly or from its tables): its
   // references are cos^n and its coef (n + 2) / (2 pi).
   constexpr bool cos_power() const { return blinn() || lut(); }

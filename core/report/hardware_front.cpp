@@ -185,14 +185,14 @@ const std::vector<ModelCandidateSpec>& model_candidates() {
   static const std::vector<ModelCandidateSpec> c = {
       {"F_mod a=0.95", "the plan's unit at the paper's scale a = 0.95 for every material",
        [](const Plan& p, std::string&) -> std::optional<UnitConfig> {
-         if (p.cfg.blinn()) return std::nullopt;  // the plan's unit is the Blinn candidate
+         if (!p.cfg.fmod()) return std::nullopt;  // the plan's unit is the Blinn or lut candidate
          UnitConfig c = p.cfg;
          for (auto& m : c.materials) m.scale = kModA;
          return c;
        }},
       {"F(a) tuned", "the plan's unit at its tuned scales",
        [](const Plan& p, std::string&) -> std::optional<UnitConfig> {
-         if (p.cfg.blinn() || !any_tuned(p)) return std::nullopt;  // the same unit as the paper's
+         if (!p.cfg.fmod() || !any_tuned(p)) return std::nullopt;  // the same unit as the paper's
          return p.cfg;
        }},
       {"Blinn", "the scene planned as a Blinn unit (lobe = \"blinn\": exact cos^n, no power stage)",
@@ -202,7 +202,7 @@ const std::vector<ModelCandidateSpec>& model_candidates() {
        }},
       {"F(a) minimax", "the scene planned with scale = \"minimax\" for every material (fitted against Blinn)",
        [](const Plan& p, std::string& why) -> std::optional<UnitConfig> {
-         if (p.cfg.blinn() || all_minimax(p.scene)) return std::nullopt;  // none, or F(a) tuned is it
+         if (!p.cfg.fmod() || all_minimax(p.scene)) return std::nullopt;  // none, or F(a) tuned is it
          return replanned_config(replan_minimax(p), why);
        }},
       {"lut unit", "the scene planned as a lut unit (lobe = \"lut\": cos^n read from a table per material, interpolated)",
