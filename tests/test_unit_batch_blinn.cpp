@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "batch_inputs.hpp"
 #include "domain.hpp"
 #include "plan.hpp"
 #include "scene.hpp"
@@ -51,22 +52,7 @@ UnitConfig per_pixel_config() {
 
 Scene scene_file(const std::string& name) { return load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + name); }
 
-struct Inputs {
-  std::vector<InputCodes> codes;
-  std::vector<std::uint16_t> mats;
-  std::vector<std::uint32_t> n;
-  std::vector<std::int32_t> a[6];
-  void push(const InputCodes& c, std::uint16_t m, std::uint32_t nc) {
-    codes.push_back(c);
-    mats.push_back(m);
-    n.push_back(nc);
-    for (int j = 0; j < 6; ++j) a[j].push_back(static_cast<std::int32_t>(c[j]));
-  }
-  InputBatch at(std::size_t from, std::size_t len, bool with_n = true) const {
-    return {a[0].data() + from, a[1].data() + from, a[2].data() + from, a[3].data() + from,
-            a[4].data() + from, a[5].data() + from, mats.data() + from, len, with_n ? n.data() + from : nullptr};
-  }
-};
+using Inputs = testing_batch::BatchInputs;
 
 // The n code a sample of material m carries: per pixel, the n range's ends
 // and their neighbours, the n input's ends, or random in the input's range; a

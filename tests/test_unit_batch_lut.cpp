@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "batch_inputs.hpp"
 #include "domain.hpp"
 #include "plan.hpp"
 #include "scene.hpp"
@@ -41,20 +42,7 @@ UnitConfig lut_config() {
 
 Scene scene_file(const std::string& name) { return load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + name); }
 
-struct Inputs {
-  std::vector<InputCodes> codes;
-  std::vector<std::uint16_t> mats;
-  std::vector<std::int32_t> a[6];
-  void push(const InputCodes& c, std::uint16_t m) {
-    codes.push_back(c);
-    mats.push_back(m);
-    for (int j = 0; j < 6; ++j) a[j].push_back(static_cast<std::int32_t>(c[j]));
-  }
-  InputBatch at(std::size_t from, std::size_t len) const {
-    return {a[0].data() + from, a[1].data() + from, a[2].data() + from, a[3].data() + from,
-            a[4].data() + from, a[5].data() + from, mats.data() + from, len, nullptr};
-  }
-};
+using Inputs = testing_batch::BatchInputs;
 
 // Random pairs (angles from 0 to past 90 degrees, lengths off 1, arbitrary
 // codes), the corner grid, and directed pairs: q at the table's interval
@@ -174,8 +162,8 @@ void expect_batch_equals_scalar(const UnitModel& u, const Inputs& in, const std:
     for (const std::size_t len : lens) {
       const std::size_t n = std::min(len, total - at);
       std::vector<std::int64_t> y(n + 4, -7), out(n + 4, -7), y_only(n + 4, -7);
-      u.eval_batch(in.at(at, n), y.data(), out.data());
-      u.eval_batch(in.at(at, n), y_only.data());
+      u.eval_batch(in.at(at, n, false), y.data(), out.data());
+      u.eval_batch(in.at(at, n, false), y_only.data());
       for (std::size_t i = 0; i < n; ++i) {
         ASSERT_EQ(y[i], want[at + i].y) << label << " length " << n << " sample " << at + i << "\n"
                                         << to_string(u.trace(in.codes[at + i], in.mats[at + i]));
@@ -282,7 +270,7 @@ TEST(LutBatch, EqualsScalarForRandomConfigurations) {
     const std::string label = "random lut configuration " + std::to_string(r) + "\n" + c.describe();
     const Inputs in = lut_inputs(*u, 700, 200 + static_cast<std::uint64_t>(r));
     std::vector<std::int64_t> y(in.codes.size()), out(in.codes.size());
-    u->eval_batch(in.at(0, in.codes.size()), y.data(), out.data());
+    u->eval_batch(in.at(0, in.codes.size(), false), y.data(), out.data());
     for (std::size_t i = 0; i < in.codes.size(); ++i) {
       const UnitOutput o = u->eval(in.codes[i], in.mats[i]);
       ASSERT_EQ(y[i], o.y) << label << "sample " << i << "\n" << to_string(u->trace(in.codes[i], in.mats[i]));

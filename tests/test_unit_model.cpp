@@ -14,6 +14,7 @@
 #include <optional>
 #include <random>
 
+#include "batch_inputs.hpp"
 #include "domain.hpp"
 #include "models.hpp"
 #include "normalisation.hpp"
@@ -279,24 +280,7 @@ TEST(UnitModel, BatchEqualsScalarForNamedConfigurationsAndLengths) {
   }
 }
 
-// A batch's inputs: codes, material indices and per-pixel n codes, also as
-// the structure of arrays eval_batch reads.
-struct BatchInputs {
-  std::vector<InputCodes> codes;
-  std::vector<std::uint16_t> mats;
-  std::vector<std::uint32_t> n;
-  std::vector<std::int32_t> a[6];
-  void push(const InputCodes& c, std::uint16_t m, std::uint32_t nc) {
-    codes.push_back(c);
-    mats.push_back(m);
-    n.push_back(nc);
-    for (int j = 0; j < 6; ++j) a[j].push_back(static_cast<std::int32_t>(c[j]));
-  }
-  InputBatch at(std::size_t from, std::size_t len, bool with_n = true) const {
-    return {a[0].data() + from, a[1].data() + from, a[2].data() + from, a[3].data() + from,
-            a[4].data() + from, a[5].data() + from, mats.data() + from, len, with_n ? n.data() + from : nullptr};
-  }
-};
+using testing_batch::BatchInputs;
 
 // Random and corner codes (random_codes, then extreme, zero and unit codes in
 // every component; with few_corners the extreme and zero codes only) over
