@@ -104,34 +104,38 @@ TEST(SynthPnr, NarrowFitsUp5kWithPositiveFmax) {
   EXPECT_EQ(r.pnr.io_used, 4);  // the pin wrapper
 }
 
-// narrow pipelined by the ice40-up5k model to 50 MHz: nextpnr places it
-// within the delay model's 15 % of the plan's estimate (50.51 MHz before
-// the lut unit's top-level generate blocks, 47.58 after: the same logic,
-// another netlist order; the 50 MHz goal is not met on every netlist), with
-// every SB_MAC16 clocked (a DSP without a register would be timed apart from
-// clk) and within the device.
-TEST(SynthPnr, NarrowPlannedTo50MHzNearItsPlanOnUp5k) {
+// narrow pipelined by the ice40-up5k model to 50 MHz: nextpnr places it at
+// 50 MHz or more on seeds 1-3 (1-8 measured: 50.2 to 54.6 MHz; 45.8 to 48.7
+// on seeds 1-4 when the planner put the iCE40's skid buffers at stage
+// outputs), within the delay model's 15 % of the plan's estimate, with every
+// SB_MAC16 clocked (a DSP without a register would be timed apart from clk)
+// and within the device.
+TEST(SynthPnr, NarrowPlannedTo50MHzMeetsItOnUp5k) {
   const cli::ChosenUnit u = cli::choose_unit("", "narrow", {50, "ice40-up5k"});
   ASSERT_TRUE(u.pipeline.has_value());
   EXPECT_TRUE(u.pipeline->met) << u.pipeline->miss;
   const std::string dir = fresh_dir("pnr50");
   cli::write_rtl_dir(u, dir);
-  synth::SynthOptions opt;
-  opt.freq_mhz = 50;
-  const synth::SynthReport r = synth::synthesise(dir, dir + "/synth", opt);
-  ASSERT_EQ(r.pnr.status, "placed") << r.pnr.reason;
-  std::printf("narrow planned to 50 MHz: nextpnr %.2f MHz, the plan's model %.2f MHz\n", r.pnr.fmax_mhz,
-              u.timing.fmax_mhz);
-  EXPECT_GE(r.pnr.fmax_mhz, 0.85 * u.timing.fmax_mhz) << "see " << r.pnr.log;
-  EXPECT_GE(r.pnr.fmax_mhz, 0.85 * 50.0) << "see " << r.pnr.log;
-  EXPECT_GT(r.ice40.mac16, 0);
-  EXPECT_EQ(r.ice40.mac16_unclocked, 0);
-  EXPECT_LE(r.pnr.dsp_used, r.pnr.dsp_available);
-  EXPECT_LE(r.pnr.lc_used, r.pnr.lc_available);
-  EXPECT_LE(r.pnr.ram_used, r.pnr.ram_available);
-  std::ifstream log(r.pnr.log);
-  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(text.find("PACKER_GND_NET_$glb_clk"), std::string::npos) << "a path timed in the tied-off clock";
+  for (int seed : {1, 2, 3}) {
+    synth::SynthOptions opt;
+    opt.freq_mhz = 50;
+    opt.seed = seed;
+    const synth::SynthReport r = synth::synthesise(dir, dir + "/synth" + std::to_string(seed), opt);
+    ASSERT_EQ(r.pnr.status, "placed") << r.pnr.reason;
+    std::printf("narrow planned to 50 MHz, seed %d: nextpnr %.2f MHz, the plan's model %.2f MHz\n", seed,
+                r.pnr.fmax_mhz, u.timing.fmax_mhz);
+    EXPECT_GE(r.pnr.fmax_mhz, 50.0) << "seed " << seed << ", see " << r.pnr.log;
+    EXPECT_GE(r.pnr.fmax_mhz, 0.85 * u.timing.fmax_mhz) << "seed " << seed << ", see " << r.pnr.log;
+    EXPECT_LE(r.pnr.fmax_mhz, 1.15 * u.timing.fmax_mhz) << "seed " << seed << ", see " << r.pnr.log;
+    EXPECT_GT(r.ice40.mac16, 0);
+    EXPECT_EQ(r.ice40.mac16_unclocked, 0);
+    EXPECT_LE(r.pnr.dsp_used, r.pnr.dsp_available);
+    EXPECT_LE(r.pnr.lc_used, r.pnr.lc_available);
+    EXPECT_LE(r.pnr.ram_used, r.pnr.ram_available);
+    std::ifstream log(r.pnr.log);
+    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text.find("PACKER_GND_NET_$glb_clk"), std::string::npos) << "a path timed in the tied-off clock";
+  }
 }
 
 TEST(SynthPnr, MinimalDoesNotFitUp5kAndSaysWhy) {

@@ -74,7 +74,14 @@ TargetModel scaled(const std::string& target, const std::string& what, double d,
 // squares in LUTs measure 1.5 times osu018's shape (16.7 ns), a compare with
 // a constant is a carry chain as long as an adder's (scale's rounding and
 // saturation after its SB_MAC16, 27.3 ns uncut), the ready chain 27.2 ns
-// through 12 registers (5 ns, then 1.85 a register). An SB_MAC16 product
+// through 12 registers (5 ns, then 1.85 a register). On the merged RTL a
+// chain of 5 to 8 registers costs 18.3 to 21.4 ns over nextpnr seeds 1-3,
+// one of 20 up to 32.1 ns (ice40_chain_cal.csv): flatter than the line.
+// Planned on that refit (15.5 ns + 0.8 a register, the slowest seed),
+// narrow at 50 MHz takes skid buffers down to chains of 4 and reaches 46.8
+// to 52.2 MHz (seeds 1-4), against 50.2 to 54.6 (seeds 1-8) on the line: a
+// skid buffer costs the UP5K about what the chain it shortens saves, so the
+// planner keeps the line. An SB_MAC16 product
 // costs the route into it: nextpnr times the DSP's ports as registers
 // (0.1 ns setup), not its multiplier. Fitted on one unit's points, not
 // block by block; no area model (LUTs, not um^2).
@@ -89,6 +96,7 @@ TargetModel ice40() {
   m.slices = false;  // a slice is one more SB_MAC16: narrow's 7 whole ones leave 1 of the 8
   m.dsp_ns = 4.0;
   m.block_regs = true;
+  m.plan_margin = 0.05;
   return m;
 }
 
@@ -550,18 +558,24 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
     // a stage's output first: it holds the value and its side band, where a
     // cut inside a stage may hold partial products (a skid buffer doubles
     // the register and puts a mux in front of it).
+    // On the iCE40 a cut inside a stage first: a skid buffer at a stage's
+    // output (before a table read or a product) keeps synth_ice40 from
+    // packing the register, its mux one more LUT on the next stage's first
+    // path (narrow at 50 MHz with skid buffers at stages 3 and 4's outputs:
+    // 47.6 MHz in nextpnr; on cuts inside stages 2, 3 and 4: 54.6;
+    // ice40_chain_cal.csv).
     int pick = -1;
-    for (bool out_only : {true, false}) {
-      // Not on the iCE40: a skid buffer at a stage's output (before a table
-      // read or a product) keeps synth_ice40 from packing the register.
-      if (out_only && t.block_regs) continue;
-      for (int j = std::min<int>(at + max_chain, static_cast<int>(regs.size()) - 1); j > at; --j)
-        if (regs[j].skid_ok && regs[j].kind != Reg::skid && (!out_only || regs[j].cut < 0) &&
+    for (int pass = 0; pass < 2 && pick < 0; ++pass) {
+      const bool preferred_only = pass == 0;
+      for (int j = std::min<int>(at + max_chain, static_cast<int>(regs.size()) - 1); j > at; --j) {
+        const bool output = regs[j].cut < 0;
+        if (preferred_only && output == t.block_regs) continue;
+        if (regs[j].skid_ok && regs[j].kind != Reg::skid &&
             std::find(block.begin(), block.end(), regs[j].cut) == block.end()) {
           pick = j;
           break;
         }
-      if (pick >= 0) break;
+      }
     }
     if (pick < 0) break;  // every register that can be one is a skid buffer: the check below names it
     const ChainReg& r = regs[pick];
