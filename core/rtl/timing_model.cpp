@@ -96,7 +96,6 @@ TargetModel ice40() {
   m.slices = false;  // a slice is one more SB_MAC16: narrow's 7 whole ones leave 1 of the 8
   m.dsp_ns = 4.0;
   m.block_regs = true;
-  m.plan_margin = 0.05;
   return m;
 }
 
