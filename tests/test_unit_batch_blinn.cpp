@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "batch_inputs.hpp"
+#include "batch_check.hpp"
 #include "domain.hpp"
 #include "plan.hpp"
 #include "scene.hpp"
@@ -144,12 +144,11 @@ Inputs blinn_inputs(const UnitModel& u, std::size_t count, std::uint64_t seed) {
 void expect_batch_equals_scalar(const UnitModel& u, const Inputs& in, const std::string& label) {
   ASSERT_TRUE(u.config().blinn()) << label;
   const std::size_t total = in.codes.size();
-  std::vector<UnitOutput> want(total), want_n0(total);
+  std::vector<UnitOutput> want(total);
   std::set<std::int64_t> es;
   int cut = 0, kept = 0, le0 = 0, hi = 0;
   for (std::size_t i = 0; i < total; ++i) {
     want[i] = u.eval(in.codes[i], in.mats[i], in.n[i]);
-    want_n0[i] = u.eval(in.codes[i], in.mats[i], 0);
     const StageTrace t = u.trace(in.codes[i], in.mats[i], in.n[i]);
     ASSERT_EQ(t.y, want[i].y);
     cut += t.cut;
@@ -167,35 +166,10 @@ void expect_batch_equals_scalar(const UnitModel& u, const Inputs& in, const std:
     EXPECT_GT(hi, 0) << label;
   }
   for (std::int64_t e = 0; e <= u.config().y_frac + 1; ++e) EXPECT_TRUE(es.count(e)) << label << ": e = " << e;
-  std::vector<std::size_t> lens;
-  for (std::size_t l = 1; l <= 20; ++l) lens.push_back(l);
-  for (std::size_t l : {63, 127, 128, 129, 255, 256, 257, 1001}) lens.push_back(l);
-  lens.push_back(total - 3);
-  for (const std::size_t at : {std::size_t{1}, std::size_t{3}})
-    for (const std::size_t len : lens) {
-      const std::size_t n = std::min(len, total - at);
-      std::vector<std::int64_t> y(n + 4, -7), out(n + 4, -7), y_only(n + 4, -7);
-      u.eval_batch(in.at(at, n), y.data(), out.data());
-      u.eval_batch(in.at(at, n), y_only.data());
-      for (std::size_t i = 0; i < n; ++i) {
-        ASSERT_EQ(y[i], want[at + i].y) << label << " length " << n << " sample " << at + i << "\n"
-                                        << to_string(u.trace(in.codes[at + i], in.mats[at + i], in.n[at + i]));
-        ASSERT_EQ(out[i], want[at + i].out) << label << " length " << n << " sample " << at + i;
-        ASSERT_EQ(y_only[i], want[at + i].y) << label << " length " << n << " sample " << at + i;
-      }
-      for (std::size_t i = n; i < n + 4; ++i) {
-        ASSERT_EQ(y[i], -7) << label << " length " << n;
-        ASSERT_EQ(out[i], -7) << label << " length " << n;
-        ASSERT_EQ(y_only[i], -7) << label << " length " << n;
-      }
-    }
-  const std::size_t n = total - 1;
-  std::vector<std::int64_t> y(n), out(n);
-  u.eval_batch(in.at(1, n, false), y.data(), out.data());
-  for (std::size_t i = 0; i < n; ++i) {
-    ASSERT_EQ(y[i], want_n0[1 + i].y) << label << " without n codes, sample " << 1 + i;
-    ASSERT_EQ(out[i], want_n0[1 + i].out) << label << " without n codes, sample " << 1 + i;
-  }
+  using testing_batch::batch_lengths;
+  testing_batch::expect_batch_slices_equal(u, in, want, batch_lengths(20, {63, 127, 128, 129, 255, 256, 257, 1001}, total),
+                                           true, label);
+  testing_batch::expect_batch_without_n_equals(u, in, label);
 }
 
 bool cpu_avx2() { return __builtin_cpu_supports("avx2"); }

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "batch_inputs.hpp"
+#include "batch_check.hpp"
 #include "domain.hpp"
 #include "plan.hpp"
 #include "scene.hpp"
@@ -154,28 +154,9 @@ void expect_batch_equals_scalar(const UnitModel& u, const Inputs& in, const std:
   if (u.config().r_range_bits > 0) {
     EXPECT_GT(hi, 0) << label;
   }
-  std::vector<std::size_t> lens;
-  for (std::size_t l = 1; l <= 20; ++l) lens.push_back(l);
-  for (std::size_t l : {63, 127, 128, 129, 255, 256, 257, 1001}) lens.push_back(l);
-  lens.push_back(total - 3);
-  for (const std::size_t at : {std::size_t{1}, std::size_t{3}})
-    for (const std::size_t len : lens) {
-      const std::size_t n = std::min(len, total - at);
-      std::vector<std::int64_t> y(n + 4, -7), out(n + 4, -7), y_only(n + 4, -7);
-      u.eval_batch(in.at(at, n, false), y.data(), out.data());
-      u.eval_batch(in.at(at, n, false), y_only.data());
-      for (std::size_t i = 0; i < n; ++i) {
-        ASSERT_EQ(y[i], want[at + i].y) << label << " length " << n << " sample " << at + i << "\n"
-                                        << to_string(u.trace(in.codes[at + i], in.mats[at + i]));
-        ASSERT_EQ(out[i], want[at + i].out) << label << " length " << n << " sample " << at + i;
-        ASSERT_EQ(y_only[i], want[at + i].y) << label << " length " << n << " sample " << at + i;
-      }
-      for (std::size_t i = n; i < n + 4; ++i) {
-        ASSERT_EQ(y[i], -7) << label << " length " << n;
-        ASSERT_EQ(out[i], -7) << label << " length " << n;
-        ASSERT_EQ(y_only[i], -7) << label << " length " << n;
-      }
-    }
+  using testing_batch::batch_lengths;
+  testing_batch::expect_batch_slices_equal(u, in, want, batch_lengths(20, {63, 127, 128, 129, 255, 256, 257, 1001}, total),
+                                           false, label);
 }
 
 bool cpu_avx2() { return __builtin_cpu_supports("avx2"); }

@@ -14,7 +14,7 @@
 #include <optional>
 #include <random>
 
-#include "batch_inputs.hpp"
+#include "batch_check.hpp"
 #include "domain.hpp"
 #include "models.hpp"
 #include "normalisation.hpp"
@@ -322,40 +322,12 @@ BatchInputs batch_inputs(const UnitModel& m, std::size_t count, std::uint64_t se
 // batch without n codes as n = 0 everywhere.
 void expect_batch_equals_scalar(const UnitModel& m, const BatchInputs& in, const std::string& label) {
   const std::size_t total = in.codes.size();
-  std::vector<UnitOutput> want(total), want_n0(total);
-  for (std::size_t i = 0; i < total; ++i) {
-    want[i] = m.eval(in.codes[i], in.mats[i], in.n[i]);
-    want_n0[i] = m.eval(in.codes[i], in.mats[i], 0);
-  }
-  std::vector<std::size_t> lens;
-  for (std::size_t l = 1; l <= 40; ++l) lens.push_back(l);
-  for (std::size_t l : {63, 64, 65, 127, 128, 129, 135, 255, 256, 257, 1001}) lens.push_back(l);
-  lens.push_back(total - 3);
-  for (const std::size_t at : {std::size_t{1}, std::size_t{3}})
-    for (const std::size_t len : lens) {
-      const std::size_t n = std::min(len, total - at);
-      std::vector<std::int64_t> y(n + 4, -7), out(n + 4, -7), y_only(n + 4, -7);
-      m.eval_batch(in.at(at, n), y.data(), out.data());
-      m.eval_batch(in.at(at, n), y_only.data());
-      for (std::size_t i = 0; i < n; ++i) {
-        ASSERT_EQ(y[i], want[at + i].y) << label << " length " << n << " sample " << at + i << "\n"
-                                        << to_string(m.trace(in.codes[at + i], in.mats[at + i], in.n[at + i]));
-        ASSERT_EQ(out[i], want[at + i].out) << label << " length " << n << " sample " << at + i;
-        ASSERT_EQ(y_only[i], want[at + i].y) << label << " length " << n << " sample " << at + i;
-      }
-      for (std::size_t i = n; i < n + 4; ++i) {  // nothing written past the end
-        ASSERT_EQ(y[i], -7) << label << " length " << n;
-        ASSERT_EQ(out[i], -7) << label << " length " << n;
-        ASSERT_EQ(y_only[i], -7) << label << " length " << n;
-      }
-    }
-  const std::size_t n = total - 1;
-  std::vector<std::int64_t> y(n), out(n);
-  m.eval_batch(in.at(1, n, false), y.data(), out.data());
-  for (std::size_t i = 0; i < n; ++i) {
-    ASSERT_EQ(y[i], want_n0[1 + i].y) << label << " without n codes, sample " << 1 + i;
-    ASSERT_EQ(out[i], want_n0[1 + i].out) << label << " without n codes, sample " << 1 + i;
-  }
+  std::vector<UnitOutput> want(total);
+  for (std::size_t i = 0; i < total; ++i) want[i] = m.eval(in.codes[i], in.mats[i], in.n[i]);
+  testing_batch::expect_batch_slices_equal(
+      m, in, want, testing_batch::batch_lengths(40, {63, 64, 65, 127, 128, 129, 135, 255, 256, 257, 1001}, total),
+      true, label);
+  testing_batch::expect_batch_without_n_equals(m, in, label);
 }
 
 // Every example scene's plan and the built-in scene's: each has the R table's
