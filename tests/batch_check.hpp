@@ -52,6 +52,19 @@ inline void expect_batch_slices_equal(const UnitModel& u, const BatchInputs& in,
     }
 }
 
+// The whole batch in one call against eval, y and out (with_n as above).
+inline void expect_whole_batch_equal(const UnitModel& u, const BatchInputs& in, bool with_n, const std::string& label) {
+  const std::size_t total = in.codes.size();
+  std::vector<std::int64_t> y(total), out(total);
+  u.eval_batch(in.at(0, total, with_n), y.data(), out.data());
+  for (std::size_t i = 0; i < total; ++i) {
+    const std::int64_t nc = with_n ? in.n[i] : 0;
+    const UnitOutput o = u.eval(in.codes[i], in.mats[i], nc);
+    ASSERT_EQ(y[i], o.y) << label << "sample " << i << "\n" << to_string(u.trace(in.codes[i], in.mats[i], nc));
+    ASSERT_EQ(out[i], o.out) << label << "sample " << i;
+  }
+}
+
 // One batch of all samples but the first without n codes against eval at n = 0.
 inline void expect_batch_without_n_equals(const UnitModel& u, const BatchInputs& in, const std::string& label) {
   const std::size_t n = in.codes.size() - 1;

@@ -289,14 +289,7 @@ TEST(BlinnBatch, EqualsScalarForRandomConfigurations) {
     ++built;
     avx2 += u->batch_uses_avx2();
     const std::string label = "random Blinn configuration " + std::to_string(r) + "\n" + c.describe();
-    const Inputs in = blinn_inputs(*u, 700, 200 + static_cast<std::uint64_t>(r));
-    std::vector<std::int64_t> y(in.codes.size()), out(in.codes.size());
-    u->eval_batch(in.at(0, in.codes.size()), y.data(), out.data());
-    for (std::size_t i = 0; i < in.codes.size(); ++i) {
-      const UnitOutput o = u->eval(in.codes[i], in.mats[i], in.n[i]);
-      ASSERT_EQ(y[i], o.y) << label << "sample " << i << "\n" << to_string(u->trace(in.codes[i], in.mats[i], in.n[i]));
-      ASSERT_EQ(out[i], o.out) << label << "sample " << i;
-    }
+    testing_batch::expect_whole_batch_equal(*u, blinn_inputs(*u, 700, 200 + static_cast<std::uint64_t>(r)), true, label);
   }
   EXPECT_GE(built, 30);
   if (cpu_avx2()) {  // both kernels over whole blocks

@@ -249,14 +249,7 @@ TEST(LutBatch, EqualsScalarForRandomConfigurations) {
     ++built;
     avx2 += u->batch_uses_avx2();
     const std::string label = "random lut configuration " + std::to_string(r) + "\n" + c.describe();
-    const Inputs in = lut_inputs(*u, 700, 200 + static_cast<std::uint64_t>(r));
-    std::vector<std::int64_t> y(in.codes.size()), out(in.codes.size());
-    u->eval_batch(in.at(0, in.codes.size(), false), y.data(), out.data());
-    for (std::size_t i = 0; i < in.codes.size(); ++i) {
-      const UnitOutput o = u->eval(in.codes[i], in.mats[i]);
-      ASSERT_EQ(y[i], o.y) << label << "sample " << i << "\n" << to_string(u->trace(in.codes[i], in.mats[i]));
-      ASSERT_EQ(out[i], o.out) << label << "sample " << i;
-    }
+    testing_batch::expect_whole_batch_equal(*u, lut_inputs(*u, 700, 200 + static_cast<std::uint64_t>(r)), false, label);
   }
   EXPECT_GE(built, 30);
   if (cpu_avx2()) {  // the AVX2 kernel over whole blocks, the blocked one for the tails

@@ -506,14 +506,8 @@ TEST(UnitModel, BatchEqualsScalarForRandomConfigurations) {
     avx2_cut += m->batch_uses_avx2() && c.r_range_bits > 0;
     avx2_pp += m->batch_uses_avx2() && c.per_pixel_n;
     const std::string label = "random configuration " + std::to_string(r) + "\n" + c.describe();
-    const BatchInputs in = batch_inputs(*m, 1000, 100 + static_cast<std::uint64_t>(r), true);
-    std::vector<std::int64_t> y(in.codes.size()), out(in.codes.size());
-    m->eval_batch(in.at(0, in.codes.size()), y.data(), out.data());
-    for (std::size_t i = 0; i < in.codes.size(); ++i) {
-      const UnitOutput o = m->eval(in.codes[i], in.mats[i], in.n[i]);
-      ASSERT_EQ(y[i], o.y) << label << "sample " << i << "\n" << to_string(m->trace(in.codes[i], in.mats[i], in.n[i]));
-      ASSERT_EQ(out[i], o.out) << label << "sample " << i;
-    }
+    testing_batch::expect_whole_batch_equal(*m, batch_inputs(*m, 1000, 100 + static_cast<std::uint64_t>(r), true), true,
+                                            label);
   }
   EXPECT_GE(built, 100);
   if (__builtin_cpu_supports("avx2")) {
