@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "cosim.hpp"
+#include "cosim_run_check.hpp"
 #include "cost_model.hpp"
 #include "plan.hpp"
 #include "runtime_verilate.hpp"
@@ -26,9 +27,6 @@ UnitConfig blinn_unit() {
 void expect_bit_exact(const UnitConfig& cfg, const std::string& what) {
   const auto model = std::make_shared<const UnitModel>(cfg);
   const auto unit = verilate_unit(model);
-  auto h = unit->make_harness();
-  EXPECT_EQ(h->latency(), model->shape().latency) << what;
-  EXPECT_EQ(unit_cost(cfg, model->materials().size()).latency_cycles, model->shape().latency) << what;
   const auto vs = directed_vectors(*model);
   bool cut = false, one = false, steps = false;
   for (const auto& v : vs) {
@@ -38,23 +36,7 @@ void expect_bit_exact(const UnitConfig& cfg, const std::string& what) {
     steps |= t.e == cfg.y_frac + 1 && !t.cut;  // the last step of the shift
   }
   EXPECT_TRUE(cut && one && steps) << what << ": the corners reach the cut, y = 1 and e = y_frac + 1";
-  for (double stall : {0.0, 0.5}) {
-    RunOptions o;
-    o.stall = stall;
-    o.gap = stall / 2;
-    const RunResult r = h->run(list_source(vs), o);
-    EXPECT_TRUE(r.ok()) << what << " directed, stall " << stall << "\n" << (r.first ? r.first->report() : "");
-    EXPECT_EQ(r.outputs, vs.size()) << what;
-  }
-  RunOptions o;
-  o.seed = 3;
-  o.stall = 0.3;
-  o.gap = 0.2;
-  const std::uint64_t n = 30000;
-  const RunResult r = h->run(random_source(*model, 9, n), o);
-  EXPECT_TRUE(r.ok()) << what << " random\n" << (r.first ? r.first->report() : "");
-  EXPECT_EQ(r.outputs, n) << what;
-  EXPECT_GT(r.latency_max, r.latency_min) << what << ": back-pressure stalled it";
+  testing_cosim::expect_runs_bit_exact(*unit->make_harness(), *model, vs, what);
 }
 
 TEST(BlinnCosim, DefaultWidthsChord) { expect_bit_exact(blinn_unit(), "blinn chord"); }
