@@ -16,6 +16,7 @@
 #include "quant_error.hpp"
 #include "scene.hpp"
 #include "tables.hpp"
+#include "spec_stage_q.hpp"
 #include "unit_model.hpp"
 
 namespace lobefx {
@@ -157,27 +158,11 @@ TEST(LutTables, EntriesAreCosPowerRoundedOnce) {
 // (the table is the one thing taken from the model, checked above).
 std::int64_t spec_y(const UnitModel& u, const InputCodes& in, std::uint32_t m) {
   const UnitConfig& c = u.config();
-  const int F = c.input_bits - 1;
-  i128 qf = 0;
-  if (c.mode == AngleMode::chord) {
-    for (int i = 0; i < 3; ++i) qf += i128(in[i] - in[i + 3]) * (in[i] - in[i + 3]);
-  } else {
-    i128 p = 0;
-    for (int i = 0; i < 3; ++i) p += i128(in[i]) * in[i + 3];
-    qf = (i128(1) << (2 * F + 1)) - 2 * p;
-    if (qf < 0) qf = 0;
-  }
-  const bool t_le0 = qf >= (i128(1) << (2 * F + 1));
-  auto rnd = [&](i128 v, int s) -> i128 {
-    if (s <= 0) return v << -s;
-    return (v + (c.rounding == fx::Rounding::half_up ? i128(1) << (s - 1) : 0)) >> s;
-  };
-  i128 q = rnd(qf, 2 * F - c.q_frac);
-  const i128 qmax = (i128(1) << (c.q_frac + 1)) - 1;
-  if (q > qmax) q = qmax;
-  const int qb = c.q_frac + 1 - c.r_range_bits;
-  const bool q_hi = q > (i128(1) << qb) - 1;
-  if (q_hi) q = (i128(1) << qb) - 1;
+  const testing_spec::SpecQ s1 = testing_spec::spec_stage_q(c, in);
+  const i128 q = s1.q;
+  const bool t_le0 = s1.t_le0, q_hi = s1.q_hi;
+  const int qb = s1.qb;
+  auto rnd = [&](i128 v, int s) { return testing_spec::rnd(v, s, c.rounding); };
   const int rs = qb - c.r_addr_bits;
   const std::size_t tn = (std::size_t{1} << c.r_addr_bits) + 1;
   const std::size_t a = m * tn + static_cast<std::size_t>(q >> rs);
