@@ -134,9 +134,10 @@ lobefx_test(test_lut_cosim LINK lobefx_cli LABEL rtl TIMEOUT 1200)
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.
 lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*:SynthPnr.NarrowPlannedTo50MHz*" TIMEOUT 600)
 # The standard-cell flow (Yosys onto osu018/osu035, OpenSTA) on narrow (about
-# 5 s a mapping) and the glossy plan (about 20 s); every named configuration
-# and example plan on osu018 is slow (about 3 CPU minutes; the default unit
-# alone 45 s to 2 min wall, with the machine's load).
+# 5 s a mapping), the glossy plan (about 20 s), the lut and Blinn scenes (10
+# and 25 s); every named configuration and example plan on osu018 is slow
+# (about 3 CPU minutes; the default unit alone 45 s to 2 min wall, with the
+# machine's load).
 lobefx_test(test_asic_flow LINK lobefx_cli LABEL rtl SLOW "*AsicEveryUnit*" TIMEOUT 900)
 # Units pipelined to a clock, through the standard-cell flow (narrow about
 # 10 s a mapping, the glossy plan about 25 s; minimal, about 45 s, and the

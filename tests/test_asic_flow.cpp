@@ -171,6 +171,41 @@ TEST(AsicFlow, TextNamesTheLimitingStage) {
   EXPECT_GE(marked, 1) << r.out;
 }
 
+// The model-beside-measured table pairs every stage the flow times: the
+// lut unit's stage 2 (u_lut) is the model's angle stage, a Blinn unit's
+// stage 4 (u_exp) its cos stage. Each row: the instance, the model's delay,
+// STA's, the error.
+void expect_every_stage_paired(const std::string& scene, const std::vector<std::string>& stages,
+                               const std::string& tag) {
+  const std::string dir = fresh_dir(tag);
+  const auto r = testing_cli::run({"synth", scene, "--target", "asic-osu018", "--out", dir});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::size_t table = r.out.find("model    measured   error");
+  ASSERT_NE(table, std::string::npos) << r.out;
+  std::istringstream lines(r.out.substr(table));
+  std::vector<std::string> rows;
+  for (std::string l; std::getline(lines, l);) {
+    std::istringstream f(l);
+    std::string name, unit;
+    double model = 0, measured = 0;
+    if (f >> name >> model >> measured && name.rfind("u_", 0) == 0) {
+      rows.push_back(name);
+      EXPECT_GT(model, 0) << l;
+      EXPECT_GT(measured, 0) << l;
+    }
+  }
+  EXPECT_EQ(rows, stages) << r.out;
+}
+
+TEST(AsicCli, ModelBesideMeasuredPairsTheLutStage) {
+  expect_every_stage_paired(LOBEFX_SCENE_DIR "/lut.toml", {"u_q", "u_lut", "u_norm"}, "pair_lut");
+}
+
+TEST(AsicCli, ModelBesideMeasuredPairsTheExpStage) {
+  expect_every_stage_paired(LOBEFX_SCENE_DIR "/blinn.toml", {"u_q", "u_angle", "u_scale", "u_exp", "u_norm"},
+                            "pair_blinn");
+}
+
 // Every named configuration and every example scene's plan has an fmax and
 // an area on osu018 (the default unit maps in about a minute).
 struct Unit {

@@ -178,6 +178,15 @@ ordered_json asic_json(const ChosenUnit& u, const UnitCost& cost, const synth::A
   return j;
 }
 
+// Whether the model's stage (named by its place in the pipeline, as
+// core/rtl/timing_model.cpp names it) is the flow's stage instance: a Blinn
+// unit's stage 4 is the exp stage (u_exp), a lut unit's stage 2 the lut
+// stage (u_lut).
+bool model_stage_is(const std::string& model_name, const std::string& instance) {
+  return instance == "u_" + model_name || (model_name == "angle" && instance == "u_lut") ||
+         (model_name == "cos" && instance == "u_exp");
+}
+
 // The delay and area model's estimate (plan's, no synthesis) beside what the
 // flow measured: the stages' delays, fmax and area, each with its error.
 void print_model_beside(const ordered_json& j, std::ostream& o) {
@@ -200,7 +209,7 @@ void print_model_beside(const ordered_json& j, std::ostream& o) {
     if (s["delay_ns"].is_null()) continue;
     const std::string n = s["name"].get<std::string>();
     for (const auto& e : m["stages"])
-      if ("u_" + e["name"].get<std::string>() == n) row(n.c_str(), e["delay_ns"].get<double>(), s["delay_ns"].get<double>(), "ns");
+      if (model_stage_is(e["name"].get<std::string>(), n)) row(n.c_str(), e["delay_ns"].get<double>(), s["delay_ns"].get<double>(), "ns");
   }
   row("fmax", m["fmax_mhz"].get<double>(), j["fmax_mhz"].get<double>(), "MHz");
   row("area", m["area_um2"].get<double>() * 1e-6, j["area_um2"].get<double>() * 1e-6, "mm2");
