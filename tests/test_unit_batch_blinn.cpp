@@ -166,9 +166,8 @@ void expect_batch_equals_scalar(const UnitModel& u, const Inputs& in, const std:
     EXPECT_GT(hi, 0) << label;
   }
   for (std::int64_t e = 0; e <= u.config().y_frac + 1; ++e) EXPECT_TRUE(es.count(e)) << label << ": e = " << e;
-  using testing_batch::batch_lengths;
-  testing_batch::expect_batch_slices_equal(u, in, want, batch_lengths(20, {63, 127, 128, 129, 255, 256, 257, 1001}, total),
-                                           true, label);
+  const auto lens = testing_batch::batch_lengths(20, {63, 127, 128, 129, 255, 256, 257, 1001}, total);
+  testing_batch::expect_batch_slices_equal(u, in, want, lens, true, label);
   testing_batch::expect_batch_without_n_equals(u, in, label);
 }
 

@@ -154,9 +154,8 @@ void expect_batch_equals_scalar(const UnitModel& u, const Inputs& in, const std:
   if (u.config().r_range_bits > 0) {
     EXPECT_GT(hi, 0) << label;
   }
-  using testing_batch::batch_lengths;
-  testing_batch::expect_batch_slices_equal(u, in, want, batch_lengths(20, {63, 127, 128, 129, 255, 256, 257, 1001}, total),
-                                           false, label);
+  const auto lens = testing_batch::batch_lengths(20, {63, 127, 128, 129, 255, 256, 257, 1001}, total);
+  testing_batch::expect_batch_slices_equal(u, in, want, lens, false, label);
 }
 
 bool cpu_avx2() { return __builtin_cpu_supports("avx2"); }
