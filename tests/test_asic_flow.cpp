@@ -186,7 +186,7 @@ void expect_every_stage_paired(const std::string& scene, const std::vector<std::
   std::vector<std::string> rows;
   for (std::string l; std::getline(lines, l);) {
     std::istringstream f(l);
-    std::string name, unit;
+    std::string name;
     double model = 0, measured = 0;
     if (f >> name >> model >> measured && name.rfind("u_", 0) == 0) {
       rows.push_back(name);

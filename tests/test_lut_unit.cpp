@@ -15,8 +15,8 @@
 #include "plan.hpp"
 #include "quant_error.hpp"
 #include "scene.hpp"
-#include "tables.hpp"
 #include "spec_stage_q.hpp"
+#include "tables.hpp"
 #include "unit_model.hpp"
 
 namespace lobefx {
