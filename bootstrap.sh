@@ -17,6 +17,8 @@ packages=(
   verilator make yosys nextpnr-ice40 zlib1g-dev libpng-dev
   opensta qflow-tech-osu018 qflow-tech-osu035 qflow-tech-osu050 iverilog
   parallel
+  libassimp-dev assimp-testmodels libembree-dev libstb-dev
+  lcov slurm-wlm munge
 )
 
 install_missing() {
