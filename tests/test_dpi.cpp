@@ -2,6 +2,7 @@
 // as UnitModel, the unit's facts, and bad input as -1 / NULL with a message.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 #include "lobefx_dpi.h"
@@ -56,6 +57,69 @@ TEST(Dpi, BadInputIsNamed) {
   EXPECT_EQ(y, 7);  // nothing written
   lobefx_dpi_close(h);
   lobefx_dpi_close(nullptr);  // (like free)
+}
+
+// A handle is checked before use: one that lobefx_dpi_open did not return,
+// one closed, one closed twice is -1 (or "", or nothing done) and a message,
+// never a crash.
+void expect_refused(void* h, const std::string& what) {
+  long long y = 7, out = 7;
+  EXPECT_EQ(lobefx_dpi_eval(h, 0, 0, 0, 0, 0, 0, 0, 0, &y, &out), -1) << what;
+  EXPECT_NE(std::string(lobefx_dpi_error()).find("lobefx_dpi_eval: " + what), std::string::npos) << lobefx_dpi_error();
+  EXPECT_EQ(y, 7);
+  EXPECT_EQ(out, 7);
+  EXPECT_EQ(lobefx_dpi_latency(h), -1);
+  EXPECT_NE(std::string(lobefx_dpi_error()).find("lobefx_dpi_latency: " + what), std::string::npos) << lobefx_dpi_error();
+  EXPECT_EQ(lobefx_dpi_input_bits(h), -1);
+  EXPECT_EQ(lobefx_dpi_materials(h), -1);
+  EXPECT_STREQ(lobefx_dpi_unit_hash(h), "");
+  EXPECT_NE(std::string(lobefx_dpi_error()).find("lobefx_dpi_unit_hash: " + what), std::string::npos)
+      << lobefx_dpi_error();
+}
+
+TEST(Dpi, GarbageHandleIsRefused) {
+  int not_a_unit[64] = {};
+  for (void* g : {reinterpret_cast<void*>(0xdeadbeefULL), static_cast<void*>(not_a_unit)}) {
+    char hex[32];
+    std::snprintf(hex, sizeof hex, "%p", g);
+    expect_refused(g, std::string(hex) + " is not an open handle");
+    lobefx_dpi_close(g);  // nothing to close: said, not done
+    EXPECT_NE(std::string(lobefx_dpi_error()).find("lobefx_dpi_close: " + std::string(hex) + " is not an open handle"),
+              std::string::npos)
+        << lobefx_dpi_error();
+  }
+}
+
+TEST(Dpi, UseAfterCloseIsRefused) {
+  void* h = lobefx_dpi_open("narrow");
+  ASSERT_NE(h, nullptr) << lobefx_dpi_error();
+  EXPECT_EQ(lobefx_dpi_input_bits(h), 4);
+  lobefx_dpi_close(h);
+  char hex[32];
+  std::snprintf(hex, sizeof hex, "%p", h);
+  expect_refused(h, std::string(hex) + " is not an open handle (closed already");
+  // A handle is never handed out again: a unit opened later is not the closed one.
+  void* later = lobefx_dpi_open("minimal");
+  ASSERT_NE(later, nullptr);
+  EXPECT_NE(later, h);
+  EXPECT_EQ(lobefx_dpi_input_bits(h), -1);
+  EXPECT_GT(lobefx_dpi_input_bits(later), 0);
+  lobefx_dpi_close(later);
+}
+
+TEST(Dpi, DoubleCloseIsRefused) {
+  void* h = lobefx_dpi_open("minimal");
+  ASSERT_NE(h, nullptr) << lobefx_dpi_error();
+  void* other = lobefx_dpi_open("narrow");  // untouched by h's closes
+  ASSERT_NE(other, nullptr);
+  lobefx_dpi_close(h);
+  EXPECT_STREQ(lobefx_dpi_error(), "");
+  lobefx_dpi_close(h);
+  EXPECT_NE(std::string(lobefx_dpi_error()).find("lobefx_dpi_close: "), std::string::npos) << lobefx_dpi_error();
+  EXPECT_NE(std::string(lobefx_dpi_error()).find("is not an open handle (closed already"), std::string::npos);
+  long long y = -1, out = -1;
+  EXPECT_EQ(lobefx_dpi_eval(other, 0, 0, 0, 0, 0, 0, 0, 0, &y, &out), 0) << lobefx_dpi_error();
+  lobefx_dpi_close(other);
 }
 
 }  // namespace

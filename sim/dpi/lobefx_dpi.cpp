@@ -1,13 +1,18 @@
 // The C ABI of lobefx_dpi.h over UnitModel: no exception crosses it (each
-// becomes -1 or NULL and a message for lobefx_dpi_error()).
+// becomes -1 or NULL and a message for lobefx_dpi_error()). A handle is an
+// id, never a pointer: the table of open units is looked up before each use,
+// so a handle that was never opened, or is closed, is refused, not followed.
 #include "lobefx_dpi.h"
 
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "named_configs.hpp"
 #include "plan.hpp"
@@ -45,9 +50,35 @@ std::string unit_hash(const lobefx::UnitModel& m) {
   return b;
 }
 
-Unit* unit(void* h) {
-  if (!h) last_error = "lobefx_dpi: a null handle (did lobefx_dpi_open fail?)";
-  return static_cast<Unit*>(h);
+// The open units by handle. Ids are never handed out twice, so a closed
+// handle stays refused after later opens. A caller holds its unit by a
+// shared_ptr, so a close on another thread cannot free it mid-call.
+std::mutex units_mu;
+std::unordered_map<std::uintptr_t, std::shared_ptr<const Unit>> units;
+std::uintptr_t last_id = 0;
+
+std::string show(void* h) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%p", h);
+  return b;
+}
+
+// The unit of h, or null with last_error naming the call and the handle.
+std::shared_ptr<const Unit> unit(void* h, const char* call) {
+  if (!h) {
+    last_error = std::string(call) + ": a null handle (did lobefx_dpi_open fail?)";
+    return nullptr;
+  }
+  bool was_issued;
+  {
+    std::lock_guard<std::mutex> lock(units_mu);
+    if (const auto it = units.find(reinterpret_cast<std::uintptr_t>(h)); it != units.end()) return it->second;
+    was_issued = reinterpret_cast<std::uintptr_t>(h) <= last_id;
+  }
+  last_error = std::string(call) + ": " + show(h) + " is not an open handle" +
+               (was_issued ? " (closed already, or not one lobefx_dpi_open returned)"
+                           : " (not one lobefx_dpi_open returned)");
+  return nullptr;
 }
 
 }  // namespace
@@ -62,11 +93,14 @@ void* lobefx_dpi_open(const char* what) {
     bool named = false;
     for (const auto& n : lobefx::rtl_config_names()) named = named || n == s;
     cfg = named ? lobefx::rtl_config(s) : lobefx::derive_plan(lobefx::load_scene(s)).cfg;
-    auto u = std::make_unique<Unit>();
+    auto u = std::make_shared<Unit>();
     u->model = std::make_unique<lobefx::UnitModel>(cfg);
     u->hash = unit_hash(*u->model);
+    std::lock_guard<std::mutex> lock(units_mu);
+    const std::uintptr_t id = ++last_id;
+    units.emplace(id, std::move(u));
     last_error.clear();
-    return u.release();
+    return reinterpret_cast<void*>(id);
   } catch (const std::exception& e) {
     last_error = std::string("lobefx_dpi_open(") + (what ? what : "NULL") + "): " + e.what();
     return nullptr;
@@ -75,7 +109,7 @@ void* lobefx_dpi_open(const char* what) {
 
 int lobefx_dpi_eval(void* h, long long nx, long long ny, long long nz, long long hx, long long hy, long long hz,
                     int mat, int n, long long* y, long long* out) {
-  Unit* u = unit(h);
+  const auto u = unit(h, "lobefx_dpi_eval");
   if (!u) return -1;
   try {
     const lobefx::UnitModel& m = *u->model;
@@ -103,11 +137,37 @@ int lobefx_dpi_eval(void* h, long long nx, long long ny, long long nz, long long
   }
 }
 
-int lobefx_dpi_latency(void* h) { return unit(h) ? unit(h)->model->shape().latency : -1; }
-int lobefx_dpi_input_bits(void* h) { return unit(h) ? unit(h)->model->config().input_bits : -1; }
-int lobefx_dpi_materials(void* h) { return unit(h) ? static_cast<int>(unit(h)->model->materials().size()) : -1; }
-const char* lobefx_dpi_unit_hash(void* h) { return unit(h) ? unit(h)->hash.c_str() : ""; }
-void lobefx_dpi_close(void* h) { delete static_cast<Unit*>(h); }
+int lobefx_dpi_latency(void* h) {
+  const auto u = unit(h, "lobefx_dpi_latency");
+  return u ? u->model->shape().latency : -1;
+}
+int lobefx_dpi_input_bits(void* h) {
+  const auto u = unit(h, "lobefx_dpi_input_bits");
+  return u ? u->model->config().input_bits : -1;
+}
+int lobefx_dpi_materials(void* h) {
+  const auto u = unit(h, "lobefx_dpi_materials");
+  return u ? static_cast<int>(u->model->materials().size()) : -1;
+}
+const char* lobefx_dpi_unit_hash(void* h) {
+  const auto u = unit(h, "lobefx_dpi_unit_hash");
+  return u ? u->hash.c_str() : "";  // the unit's string: valid until it is closed
+}
+
+void lobefx_dpi_close(void* h) {
+  if (!h) return;  // (like free)
+  std::shared_ptr<const Unit> closing;  // freed outside the lock
+  {
+    std::lock_guard<std::mutex> lock(units_mu);
+    if (const auto it = units.find(reinterpret_cast<std::uintptr_t>(h)); it != units.end()) {
+      closing = std::move(it->second);
+      units.erase(it);
+    }
+  }
+  if (closing) last_error.clear();
+  else unit(h, "lobefx_dpi_close");  // says why there is nothing to close
+}
+
 const char* lobefx_dpi_error(void) { return last_error.c_str(); }
 
 }  // extern "C"

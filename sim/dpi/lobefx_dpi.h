@@ -10,7 +10,11 @@
 extern "C" {
 #endif
 
-/* A handle to the unit's model, or NULL (lobefx_dpi_error() says why). */
+/* A handle to the unit's model, or NULL (lobefx_dpi_error() says why). A
+ * handle is an id the library looks up before each use: one it never
+ * returned, or one closed (also closed twice), is refused like a bad code
+ * (-1, "" from lobefx_dpi_unit_hash, nothing done by lobefx_dpi_close) with
+ * a message naming it; a closed handle's id is never handed out again. */
 void* lobefx_dpi_open(const char* config_or_plan_path);
 /* y and out of one vector: the input codes (two's complement values of
  * B-bit ports), the material index and the per-pixel n code (0 for a fixed
@@ -23,8 +27,8 @@ int lobefx_dpi_eval(void* h, long long nx, long long ny, long long nz, long long
 int lobefx_dpi_latency(void* h);
 int lobefx_dpi_input_bits(void* h);
 int lobefx_dpi_materials(void* h);
-const char* lobefx_dpi_unit_hash(void* h);
-void lobefx_dpi_close(void* h);
+const char* lobefx_dpi_unit_hash(void* h); /* valid until h is closed */
+void lobefx_dpi_close(void* h);            /* NULL: nothing (like free) */
 /* The last error of this thread ("" none). */
 const char* lobefx_dpi_error(void);
 
