@@ -23,6 +23,9 @@ add_library(lobefx_cli
   cli/cmd_synth.cpp
   cli/cmd_merge.cpp
   cli/merge.cpp
+  cli/merge_checks.cpp
+  cli/merge_fields.cpp
+  cli/json_strict.cpp
   cli/cmd_vectors.cpp
   cli/unit_rtl.cpp
   cli/plan_report.cpp

@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -165,6 +167,226 @@ TEST(CliMerge, FourQuantGridShardsEqualTheWholeGrid) {
   const Result missing = run({"merge", files[0], files[1]});
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.err.find("are in no file: a shard is missing"), std::string::npos) << missing.err;
+}
+
+// Shards as a hostile user edits them: each case below changes one thing in
+// a campaign's true shards, and merge must refuse it (exit 1) with a message
+// naming the file and the field. The campaign: minimal, 2 blocks (block 0
+// with the directed corners, block 1 of 1000 vectors), in 2 shards; the
+// quant grid in 2 shards.
+using OJ = nlohmann::ordered_json;
+
+struct Hostile {
+  std::string name;
+  bool quant;                                          // the quant grid's shards, else cosim's
+  std::function<void(std::vector<OJ>&)> edit;          // on the shards' JSON
+  std::function<void(std::vector<std::string>&)> text;  // or on their text
+  int code;
+  std::string message;  // on stderr; {0}, {1}: the shards' file names
+};
+
+std::vector<std::string> true_shards(bool quant) {
+  std::vector<std::string> texts;
+  for (int i = 0; i < 2; ++i) {
+    const std::string shard = std::to_string(i) + "/2";
+    const Result r = quant ? run({"quant", "--grid", "--samples", "200", "--seed", "5", "--json", "--shard", shard})
+                           : run({"cosim", "--config", "minimal", "--vectors", "263144", "--seed", "9", "--directed",
+                                  "--gap", "0.05", "--json", "--shard", shard});
+    EXPECT_EQ(r.code, 0) << r.err;
+    texts.push_back(r.out);
+  }
+  return texts;
+}
+
+std::string replace_once(const std::string& s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at == std::string::npos) return s;
+  std::ostringstream o;
+  o << s.substr(0, at) << to << s.substr(at + from.size());
+  return o.str();
+}
+
+constexpr std::uint64_t kMax64 = ~std::uint64_t{0};
+
+const std::vector<Hostile>& hostile_cases() {
+  auto set = [](std::size_t file, const std::string& key, OJ v) {
+    return [=](std::vector<OJ>& j) { j[file][OJ::json_pointer(key)] = v; };
+  };
+  static const std::vector<Hostile> cases = {
+      {"TrueShards", false, [](std::vector<OJ>&) {}, {}, 0, ""},
+      {"VectorsOne", false, set(0, "/vectors", 1), {}, 1,
+       "{0}: \"vectors\" = 1 does not add up: blocks 0..0 of the campaign hold 263454 (262144 random, 1310 directed)"},
+      {"VectorsOneTooMany", false, set(1, "/vectors", 1001), {}, 1,
+       "{1}: \"vectors\" = 1001 does not add up: blocks 1..1 of the campaign hold 1000 (1000 random, 0 directed)"},
+      {"VectorsMax", false, set(0, "/vectors", kMax64), {}, 1,
+       "{0}: \"vectors\" = 18446744073709551615 does not add up"},
+      {"CyclesOne", false, set(1, "/cycles", 1), {}, 1,
+       "{1}: \"cycles\" = 1 is out of range; allowed: >= "},
+      {"LatencyZero", false, set(1, "/latency_cycles", 0), {}, 1,
+       "{1}: \"latency_cycles\" = 0 is out of range; allowed: >= 5 (\"unit_latency\": no result comes out sooner "
+       "than the pipeline's depth)"},
+      {"ShardIndexChanged", false, set(1, "/shard/index", 0), {}, 1,
+       "{1}: \"shard.index\" = 0 and \"shard.count\" = 2 give blocks [0, 1) of the campaign's 2, but "
+       "\"shard.first_block\", \"shard.end_block\" are [1, 2): does not add up"},
+      {"ShardCountZero", false, set(1, "/shard/count", 0), {}, 1,
+       "{1}: \"shard.count\" = 0 is out of range; allowed: 1..1000000"},
+      {"DuplicateKey", false, {},
+       [](std::vector<std::string>& t) { t[0] = replace_once(t[0], "\"seed\": 9,", "\"seed\": 9, \"seed\": 10,"); }, 1,
+       "{0}: the key \"seed\" appears twice in one object"},
+      {"DuplicateNestedKey", false, {},
+       [](std::vector<std::string>& t) { t[1] = replace_once(t[1], "\"index\": 1,", "\"index\": 1, \"index\": 0,"); },
+       1, "{1}: the key \"shard.index\" appears twice in one object"},
+      {"OtherUnit", false, set(1, "/unit_hash", "0000000000000000"), {}, 1,
+       "{1}: \"unit_hash\" = \"0000000000000000\", but {0} has "},
+      {"OtherRtl", false, set(1, "/rtl_hash", "0000000000000000"), {}, 1,
+       "{1}: \"rtl_hash\" = \"0000000000000000\", but {0} has "},
+      {"NoUnitHash", false, [](std::vector<OJ>& j) { j[1].erase("unit_hash"); }, {}, 1,
+       "{1}: no key \"unit_hash\" (lobefx cosim --json of this version writes it)"},
+      {"BlocksWrong", false,
+       [](std::vector<OJ>& j) {
+         for (auto& s : j) s["blocks"] = 3;
+       },
+       {}, 1, "{0}: \"blocks\" = 3 does not add up: \"random_vectors\" = 263144 make 2 blocks of 262144"},
+      {"BlockVectorsWrong", false,
+       [](std::vector<OJ>& j) {
+         for (auto& s : j) s["block_vectors"] = 1000;
+       },
+       {}, 1, "{0}: \"block_vectors\" = 1000 is out of range; allowed: 262144 (the blocks of this version of lobefx)"},
+      {"DirectedVectorsWrong", false, set(0, "/directed_vectors", 5), {}, 1,
+       "{0}: \"directed_vectors\" = 5 does not add up: blocks 0..0 hold 1310 of the campaign's 1310 directed corners"},
+      {"VectorsPerBlockWrong", false, set(1, "/shard/vectors_per_block/0/vectors", 999), {}, 1,
+       "{1}: \"shard.vectors_per_block\" = [{\"blocks\":1,\"vectors\":999}] does not add up: blocks 1..1 hold "
+       "[{\"blocks\":1,\"vectors\":1000}]"},
+      {"MismatchesAboveVectors", false, set(1, "/mismatches", 1001), {}, 1,
+       "{1}: \"mismatches\" = 1001 is out of range; allowed: 0..1000"},
+      {"ThroughputWrong", false, set(1, "/throughput", 1.47), {}, 1,
+       "{1}: \"throughput\" = 1.47 does not add up: \"vectors\" / \"cycles\" = "},
+      {"SecondsNegative", false, set(1, "/seconds", -1.0), {}, 1,
+       "{1}: \"seconds\" = -1.0 is out of range; allowed: >= 0"},
+      {"JobsZero", false, set(1, "/jobs", 0), {}, 1, "{1}: \"jobs\" = 0 is out of range; allowed: 1..256"},
+      {"CyclesSumWraps", false,
+       [](std::vector<OJ>& j) {
+         for (auto& s : j) {
+           s["cycles"] = std::uint64_t{1} << 63;
+           s["throughput"] = s["vectors"].get<double>() / static_cast<double>(std::uint64_t{1} << 63);
+         }
+       },
+       {}, 1, "{1}: \"cycles\" = 9223372036854775808 takes the files' sum past 2^64 - 1 = 18446744073709551615"},
+      {"FirstMismatchElsewhere", false,
+       [](std::vector<OJ>& j) {
+         j[1]["mismatches"] = 1;
+         j[1]["first_mismatch"] = {{"vector", 5}, {"block", 0}};
+       },
+       {}, 1, "{1}: \"first_mismatch.block\" = 0 is out of range; allowed: 1 (the file's blocks 1..1)"},
+      {"QuantTrueShards", true, [](std::vector<OJ>&) {}, {}, 0, ""},
+      {"QuantE2eNegative", true, set(1, "/0/e2e_max_ulp", -1.0), {}, 1,
+       "{1}: \"[0].e2e_max_ulp\" = -1.0 is out of range; allowed: >= 0 (an error in ulps)"},
+      {"QuantRmsAboveMax", true, set(0, "/2/arith_rms_ulp", 99.0), {}, 1,
+       "{0}: \"[2].arith_rms_ulp\" = 99.0 is out of range; allowed: 0.."},
+      {"QuantPointMoved", true, set(1, "/0/n", 7.0), {}, 1, "{1}: \"[0].n\" = 7.0 and \"[0].k\" = "},
+      {"QuantGridPointsWrong", true,
+       [](std::vector<OJ>& j) {
+         for (auto& s : j)
+           for (auto& p : s) p["grid_points"] = 70;
+       },
+       {}, 1, "{0}: \"[0].grid_points\" = 70 is out of range; allowed: "},
+      {"QuantSamplesZero", true, set(0, "/1/samples", 0), {}, 1,
+       "{0}: \"[1].samples\" = 0 is out of range; allowed: 1..10000000 (quant --samples)"},
+      {"QuantWorstNotTheMax", true, set(1, "/0/worst/ulp", 1e6), {}, 1,
+       "{1}: \"[0].worst.ulp\" = 1000000.0 does not add up: the worst input's error is the maximum, "
+       "\"[0].e2e_max_ulp\" = "},
+      {"QuantOtherUnit", true, set(1, "/0/unit_hash", "0000000000000000"), {}, 1,
+       "{1}: \"unit_hash\" = \"0000000000000000\", but {0} has "},
+      {"QuantDuplicateKey", true, {},
+       [](std::vector<std::string>& t) { t[1] = replace_once(t[1], "\"seed\": 5,", "\"seed\": 5, \"seed\": 6,"); }, 1,
+       "{1}: the key \"[0].seed\" appears twice in one object"},
+  };
+  return cases;
+}
+
+void PrintTo(const Hostile& h, std::ostream* os) { *os << h.name; }
+
+class CliMergeHostile : public ::testing::TestWithParam<Hostile> {};
+
+TEST_P(CliMergeHostile, ExitCodeAndMessage) {
+  const Hostile& h = GetParam();
+  const fs::path d = temp_dir("hostile_" + h.name);
+  std::vector<std::string> texts = true_shards(h.quant);
+  if (h.edit) {
+    std::vector<OJ> j;
+    for (const auto& t : texts) j.push_back(OJ::parse(t));
+    h.edit(j);
+    for (std::size_t i = 0; i < j.size(); ++i) texts[i] = j[i].dump(2);
+  }
+  if (h.text) h.text(texts);
+  std::vector<std::string> files;
+  for (std::size_t i = 0; i < texts.size(); ++i)
+    files.push_back(write(d / ("s" + std::to_string(i) + ".json"), texts[i]));
+  std::string want = h.message;
+  const std::string marks[2] = {"{0}", "{1}"};
+  for (std::size_t i = 0; i < 2; ++i)
+    while (want.find(marks[i]) != std::string::npos) want = replace_once(want, marks[i], files[i]);
+  const Result m = run(with({"merge"}, files));
+  EXPECT_EQ(m.code, h.code) << m.err;
+  if (h.code != 0) {
+    EXPECT_NE(m.err.find(want), std::string::npos) << "expected: " << want << "\ngot: " << m.err;
+    EXPECT_TRUE(m.out.empty()) << m.out;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shard, CliMergeHostile, ::testing::ValuesIn(hostile_cases()),
+                         [](const ::testing::TestParamInfo<Hostile>& i) { return i.param.name; });
+
+// A unit is its hashes, not the path of its scene: a scene edited between
+// two shards (k = 3, then 2: latency 7, then 6) is two units, and one scene
+// at two paths is one. (Slow: each unit is verilated on first use.)
+std::string scene_copy(const fs::path& dir, int k) {
+  std::ifstream in(std::string(LOBEFX_SCENE_DIR) + "/glossy.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  fs::create_directories(dir);
+  return write(dir / "glossy.toml", replace_once(text.str(), "k = 3", "k = " + std::to_string(k)));
+}
+
+const std::vector<std::string> kSceneCampaign = {"cosim", "--vectors", "262145", "--json"};
+
+TEST(CliMerge, SceneEditedBetweenShardsIsRefusedSlow) {
+  const fs::path d = temp_dir("scene_edited");
+  const std::string scene = scene_copy(d / "scene", 3);
+  const Result s0 = run(with(kSceneCampaign, {"--scene", scene, "--shard", "0/2"}));
+  ASSERT_EQ(s0.code, 0) << s0.err;
+  scene_copy(d / "scene", 2);
+  const Result s1 = run(with(kSceneCampaign, {"--scene", scene, "--shard", "1/2"}));
+  ASSERT_EQ(s1.code, 0) << s1.err;
+  EXPECT_EQ(J::parse(s0.out)["latency_cycles"], 7);
+  EXPECT_EQ(J::parse(s1.out)["latency_cycles"], 6);
+  const std::string f0 = write(d / "s0.json", s0.out), f1 = write(d / "s1.json", s1.out);
+  const Result m = run({"merge", f0, f1});
+  EXPECT_EQ(m.code, 1);
+  EXPECT_NE(m.err.find(f1 + ": \"unit_hash\" = \"" + J::parse(s1.out)["unit_hash"].get<std::string>() + "\", but " +
+                       f0 + " has \"" + J::parse(s0.out)["unit_hash"].get<std::string>() +
+                       "\": not shards of one campaign"),
+            std::string::npos)
+      << m.err;
+}
+
+TEST(CliMerge, SameSceneAtAnotherPathMergesSlow) {
+  const fs::path d = temp_dir("scene_moved");
+  const std::string a = scene_copy(d / "a", 3), b = scene_copy(d / "b", 3);
+  const Result whole = run(with(kSceneCampaign, {"--scene", a}));
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  const Result s0 = run(with(kSceneCampaign, {"--scene", a, "--shard", "0/2"}));
+  const Result s1 = run(with(kSceneCampaign, {"--scene", b, "--shard", "1/2"}));
+  ASSERT_EQ(s0.code, 0) << s0.err;
+  ASSERT_EQ(s1.code, 0) << s1.err;
+  const Result m = run({"merge", write(d / "s0.json", s0.out), write(d / "s1.json", s1.out)});
+  ASSERT_EQ(m.code, 0) << m.err;
+  const J merged = J::parse(m.out), w = J::parse(whole.out);
+  for (const auto& [k, v] : w.items()) {
+    if (timing_key(k)) continue;
+    EXPECT_EQ(merged[k], v) << "key " << k;
+  }
 }
 
 }  // namespace

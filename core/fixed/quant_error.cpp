@@ -201,4 +201,10 @@ std::vector<MaterialSpec> quant_grid() {
   return g;
 }
 
+std::vector<MaterialSpec> quant_grid(Lobe lobe) {
+  std::vector<MaterialSpec> g = quant_grid();
+  if (lobe != Lobe::fmod) std::erase_if(g, [](const MaterialSpec& m) { return m.k != 1; });
+  return g;
+}
+
 }  // namespace lobefx

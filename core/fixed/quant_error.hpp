@@ -90,5 +90,7 @@ QuantStats analyse(const UnitModel& model, const MaterialSpec& m, std::size_t sa
 // The (n, k) grid of `lobefx quant --grid`: n in {2, 3, 5, 10, 20, 50, 100,
 // 200, 500, 1000, 2000, 5000, 10000}, k in 1..5 with k < n and 0.95 n >= k.
 std::vector<MaterialSpec> quant_grid();
+// The grid of a lobe: the cos^n lobes (blinn, lut) have no k, one point per n (k = 1).
+std::vector<MaterialSpec> quant_grid(Lobe lobe);
 
 }  // namespace lobefx

@@ -83,6 +83,7 @@ void register_cosim(CLI::App& app, Context& ctx) {
   cmd->add_flag("--json", *json, "one JSON object with the same keys");
   cmd->callback([&ctx, o, json, scene, cache_dir, rtl, top, shard] {
     cosim::CosimResult r;
+    UnitIdentity id;  // which unit a shard ran (lobefx merge compares it)
     std::string unit_flags = scene->empty() ? "--config " + o->config : "--scene " + shell_word(*scene);
     if (!rtl->empty()) unit_flags += " --rtl " + shell_word(*rtl) + " --top " + shell_word(*top);
     try {
@@ -115,6 +116,7 @@ void register_cosim(CLI::App& app, Context& ctx) {
       vo.name = scene->empty() ? o->config : "scene";
       const auto unit = scene->empty() && rtl->empty() ? cosim::named_unit(o->config, vo)
                                                        : cosim::verilate_unit(model, vo);
+      id = {cosim::unit_hash(*unit->model()), unit->rtl_hash()};
       ctx.err << "lobefx cosim: unit " << unit->dir() << (unit->from_cache() ? " (cached)" : " (built)") << "\n";
       if (!rtl->empty() && !unit->stage_probe())
         ctx.err << "lobefx cosim: " << *top << " has not lobefx_top's stage signals (v1..v5, q1, t2, w3, c4, y5): a "
@@ -132,7 +134,7 @@ void register_cosim(CLI::App& app, Context& ctx) {
       return;
     }
     if (*json) {
-      nlohmann::ordered_json j = cosim_json(r, unit_flags);
+      nlohmann::ordered_json j = cosim_json(r, unit_flags, id);
       if (!scene->empty()) j["scene"] = *scene;
       if (!rtl->empty()) {
         j["rtl"] = *rtl;

@@ -1,7 +1,9 @@
 // lobefx merge FILE...: the JSON of a campaign's shards (cosim --shard I/N
 // --json, quant --grid --shard I/N --json) combined into the whole run's
 // (merge.hpp), printed as one JSON document. Exit code 1 when a file cannot
-// be read or parsed, when the files are not the shards of one campaign or do
+// be read or parsed (a key twice in an object included), when the files are
+// not the shards of one campaign (one unit by its hashes, one set of
+// parameters), when a shard's counts do not add up (merge_checks.hpp), or do
 // not cover it exactly once, and when the merged co-simulation has a
 // mismatch, a lost or an extra result (its first mismatch's replay command
 // goes to stderr, as cosim's does).
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "context.hpp"
+#include "json_strict.hpp"
 #include "merge.hpp"
 
 namespace lobefx::cli {
@@ -31,9 +34,11 @@ void register_merge(CLI::App& app, Context& ctx) {
         text << s.rdbuf();
         MergeInput m{f, {}};
         try {
-          m.json = nlohmann::ordered_json::parse(text.str());
+          m.json = parse_json_strict(text.str());
         } catch (const nlohmann::json::parse_error& e) {
           throw MergeError(f + ": not JSON (" + e.what() + ")");
+        } catch (const DuplicateKeyError& e) {
+          throw MergeError(f + ": " + e.what() + " (which one is the shard's?)");
         }
         in.push_back(std::move(m));
       }

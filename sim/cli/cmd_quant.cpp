@@ -10,6 +10,7 @@
 #include "domain.hpp"
 #include "flag_checks.hpp"
 #include "quant_error.hpp"
+#include "runtime_verilate.hpp"
 #include "tables.hpp"
 #include "unit_config.hpp"
 #include "unit_model.hpp"
@@ -82,9 +83,7 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   std::vector<MaterialSpec> points;
   std::size_t first = 0, grid_points = 0;  // the grid's index of points[0]; its size
   if (a.grid) {
-    std::vector<MaterialSpec> all = quant_grid();
-    if (cfg.cos_power())  // cos^n: one point per n (k = 1)
-      std::erase_if(all, [](const MaterialSpec& m) { return m.k != 1; });
+    const std::vector<MaterialSpec> all = quant_grid(cfg.lobe);
     grid_points = all.size();
     if (a.shard.count > grid_points)
       throw FlagError("lobefx quant: --shard = " + std::to_string(a.shard.index) + "/" +
@@ -114,10 +113,12 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   if (a.json) {
     if (a.grid) {
       nlohmann::json arr = nlohmann::json::array();
+      const std::string hash = cosim::unit_hash(model);  // the configuration analysed (lobefx merge compares it)
       for (std::size_t i = 0; i < stats.size(); ++i) {
         nlohmann::json j = stats_json(stats[i], cfg, a.seed);
         j["grid_index"] = first + i;  // lobefx merge puts the shards' points back in order
         j["grid_points"] = grid_points;
+        j["unit_hash"] = hash;
         arr.push_back(std::move(j));
       }
       ctx.out << arr.dump(2) << "\n";
@@ -192,7 +193,8 @@ void register_quant(CLI::App& app, Context& ctx) {
   auto* osh = add_shard(cmd, "--shard", args->shard,
                         "with --grid: only part I of N of the grid's points (lobefx merge puts the parts' JSON together)");
   osh->needs(og);
-  cmd->add_flag("--json", args->json, "JSON: one object, or an array with --grid (each point with grid_index, grid_points)");
+  cmd->add_flag("--json", args->json,
+                "JSON: one object, or an array with --grid (each point with grid_index, grid_points, unit_hash)");
   cmd->footer(
       "Errors in ulps of y = c^k (2^-y_frac). arith: against double F_mod of the angle between "
       "the quantized vectors; datapath: of the angle the unit's exact q implies; e2e: of the "

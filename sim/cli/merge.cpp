@@ -5,31 +5,14 @@
 #include <map>
 #include <optional>
 
+#include "cosim_json.hpp"
+#include "merge_checks.hpp"
+#include "merge_fields.hpp"
+
 namespace lobefx::cli {
 namespace {
 
 using J = nlohmann::ordered_json;
-
-std::string show(const J& v) { return v.is_null() ? std::string("(absent)") : v.dump(); }
-
-const J& need(const MergeInput& m, const J& obj, const std::string& key, const char* what) {
-  if (!obj.is_object() || !obj.contains(key))
-    throw MergeError(m.file + ": no key \"" + key + "\" (" + what + ")");
-  return obj[key];
-}
-
-std::uint64_t whole(const MergeInput& m, const J& obj, const std::string& key) {
-  const J& v = need(m, obj, key, "a whole number");
-  if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0))
-    throw MergeError(m.file + ": \"" + key + "\" = " + v.dump() + " is not a whole number");
-  return v.get<std::uint64_t>();
-}
-
-double real(const MergeInput& m, const J& obj, const std::string& key) {
-  const J& v = need(m, obj, key, "a number");
-  if (!v.is_number()) throw MergeError(m.file + ": \"" + key + "\" = " + v.dump() + " is not a number");
-  return v.get<double>();
-}
 
 // Keys that name the campaign: equal in every shard.
 void same_campaign(const std::vector<MergeInput>& in, const std::vector<std::string>& keys,
@@ -49,15 +32,19 @@ void same_campaign(const std::vector<MergeInput>& in, const std::vector<std::str
 
 J merge_cosim(const std::vector<MergeInput>& in) {
   for (const auto& m : in) {
-    const J& kind = need(m, m.json, "kind", "lobefx cosim --json writes \"cosim\"");
+    const ShardFields f(m, m.json);
+    const J& kind = f.need("kind", "lobefx cosim --json writes \"cosim\"");
     if (kind != "cosim") throw MergeError(m.file + ": \"kind\" = " + kind.dump() + ", but " + in[0].file + " is a cosim");
-    need(m, m.json, "shard", "lobefx cosim --json of this version writes it");
+    for (const char* k : {"shard", "unit_hash", "rtl_hash"}) f.need(k, "lobefx cosim --json of this version writes it");
   }
+  // One unit (by its hashes, wherever its scene or RTL is), one campaign.
   same_campaign(in,
-                {"config", "scene", "rtl", "top", "seed", "random_vectors", "directed", "stall", "gap",
-                 "block_vectors", "blocks"},
+                {"unit_hash", "rtl_hash", "top", "seed", "random_vectors", "directed", "directed_corners", "stall",
+                 "gap", "block_vectors", "blocks", "unit_latency"},
                 [](const MergeInput& m) -> const J& { return m.json; });
-  const std::uint64_t blocks = whole(in[0], in[0].json, "blocks");
+  const CosimCampaign campaign = check_cosim_campaign(in[0]);
+  for (const auto& m : in) check_cosim_shard(m, campaign);
+  const std::uint64_t blocks = campaign.blocks;
   // Each block in exactly one file.
   struct Range {
     std::uint64_t b0, b1;
@@ -66,11 +53,7 @@ J merge_cosim(const std::vector<MergeInput>& in) {
   std::vector<Range> rs;
   for (const auto& m : in) {
     const J& s = m.json["shard"];
-    const std::uint64_t b0 = whole(m, s, "first_block"), b1 = whole(m, s, "end_block");
-    if (b0 > b1 || b1 > blocks)
-      throw MergeError(m.file + ": shard blocks [" + std::to_string(b0) + ", " + std::to_string(b1) +
-                       ") are not within the campaign's " + std::to_string(blocks) + " blocks");
-    rs.push_back({b0, b1, &m});
+    rs.push_back({s["first_block"].get<std::uint64_t>(), s["end_block"].get<std::uint64_t>(), &m});
   }
   std::stable_sort(rs.begin(), rs.end(), [](const Range& a, const Range& b) { return a.b0 < b.b0; });
   std::uint64_t at = 0;
@@ -99,16 +82,17 @@ J merge_cosim(const std::vector<MergeInput>& in) {
   std::uint64_t jobs = 0;
   const J* first = nullptr;
   std::uint64_t first_vector = 0;
+  auto count = [](const MergeInput& m, const char* key) { return m.json[key].get<std::uint64_t>(); };
   for (const auto& m : in) {
-    for (int k = 0; k < 8; ++k) sums[k] += whole(m, m.json, summed[k]);
-    jobs = std::max(jobs, whole(m, m.json, "jobs"));
-    seconds += real(m, m.json, "seconds");
-    if (whole(m, m.json, "vectors") > 0) {
-      const std::uint64_t l = whole(m, m.json, "latency_cycles");
+    for (int k = 0; k < 8; ++k) sums[k] = add_count(sums[k], m, summed[k]);
+    jobs = std::max(jobs, count(m, "jobs"));
+    seconds += m.json["seconds"].get<double>();
+    if (count(m, "vectors") > 0) {
+      const std::uint64_t l = count(m, "latency_cycles");
       latency = latency ? std::min(*latency, l) : l;
     }
     if (m.json.contains("first_mismatch")) {
-      const std::uint64_t v = whole(m, m.json["first_mismatch"], "vector");
+      const std::uint64_t v = m.json["first_mismatch"]["vector"].get<std::uint64_t>();
       if (!first || v < first_vector) {
         first = &m.json["first_mismatch"];
         first_vector = v;
@@ -121,7 +105,11 @@ J merge_cosim(const std::vector<MergeInput>& in) {
   out["throughput"] = sums[4] ? static_cast<double>(sums[0]) / static_cast<double>(sums[4]) : 0.0;
   out["seconds"] = seconds;
   out["vectors_per_second"] = seconds > 0 ? static_cast<double>(sums[0]) / seconds : 0.0;
-  out["shard"] = {{"index", 0}, {"count", 1}, {"first_block", 0}, {"end_block", blocks}};
+  out["shard"] = {{"index", 0},
+                  {"count", 1},
+                  {"first_block", 0},
+                  {"end_block", blocks},
+                  {"vectors_per_block", vectors_per_block(campaign.random_vectors, campaign.directed_corners, 0, blocks)}};
   out.erase("first_mismatch");
   if (first) out["first_mismatch"] = *first;
   out["merged_files"] = in.size();
@@ -137,8 +125,10 @@ J merge_quant(const std::vector<MergeInput>& in) {
       throw MergeError(m.file + ": not a quant --grid --json array, but " + in[0].file + " is one");
     if (m.json.empty())
       throw MergeError(m.file + ": an empty grid (no points)");
-    for (const J& p : m.json) {
-      const std::uint64_t i = whole(m, p, "grid_index"), n = whole(m, p, "grid_points");
+    for (std::size_t at = 0; at < m.json.size(); ++at) {
+      check_quant_point(m, at);
+      const J& p = m.json[at];
+      const std::uint64_t i = p["grid_index"].get<std::uint64_t>(), n = p["grid_points"].get<std::uint64_t>();
       if (total && n != *total)
         throw MergeError(m.file + ": \"grid_points\" = " + std::to_string(n) + ", but the other files have " +
                          std::to_string(*total) + ": not shards of one grid");
@@ -154,7 +144,7 @@ J merge_quant(const std::vector<MergeInput>& in) {
       flat.push_back({m.file, p});
     }
   }
-  same_campaign(flat, {"mode", "input_bits", "y_frac", "samples", "seed"},
+  same_campaign(flat, {"lobe", "mode", "input_bits", "y_frac", "samples", "seed", "unit_hash"},
                 [](const MergeInput& m) -> const J& { return m.json; });
   std::string missing;
   for (std::uint64_t i = 0; i < *total; ++i)

@@ -25,7 +25,9 @@ struct MergeInput {
 // process second, the shard the whole campaign, first_mismatch the one
 // first in the campaign (its replay command kept), merged_files added.
 // quant grids: the points in grid order. MergeError for shards of different
-// campaigns, shards that overlap and a campaign not covered.
+// campaigns (a cosim unit is its unit_hash and rtl_hash, not the path of its
+// scene or RTL), shards that overlap, a campaign not covered, a shard whose
+// counts do not add up (merge_checks.hpp) and sums past 2^64 - 1.
 nlohmann::ordered_json merge_shards(const std::vector<MergeInput>& in);
 
 }  // namespace lobefx::cli

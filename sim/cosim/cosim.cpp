@@ -521,6 +521,8 @@ CosimResult run_cosim(const CosimOptions& o, const Reference* ref) {
   c.jobs = o.jobs;
   c.random_vectors = o.vectors;
   c.directed_vectors = d;
+  c.directed_corners = d_all;
+  c.unit_latency = static_cast<std::uint64_t>(model->shape().latency);
   c.directed = o.directed;
   c.stall = o.stall;
   c.gap = o.gap;

@@ -226,6 +226,7 @@ struct CosimResult {
   // The campaign and this run's part of it.
   std::uint64_t random_vectors = 0;    // CosimOptions::vectors
   std::uint64_t directed_vectors = 0;  // the corners, if this run holds block 0
+  std::uint64_t directed_corners = 0;  // the campaign's corners (0 without `directed`)
   bool directed = false;
   double stall = 0, gap = 0;
   std::uint64_t shard_index = 0, shard_count = 1;
@@ -233,6 +234,7 @@ struct CosimResult {
   std::uint64_t first_block = 0, end_block = 0;  // this run's: [first, end)
   std::uint64_t vectors = 0, mismatches = 0, lost = 0, extra = 0;
   std::uint64_t latency_cycles = 0;  // measured minimum (no stall: the pipeline depth)
+  std::uint64_t unit_latency = 0;    // the golden model's pipeline depth (lobefx_cfg_pkg::LATENCY)
   std::uint64_t cycles = 0;          // summed over jobs
   std::uint64_t busy_cycles = 0;     // first input to last output, summed over jobs
   std::uint64_t blocked_cycles = 0;  // results refused by the sink, summed over jobs

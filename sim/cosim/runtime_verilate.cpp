@@ -265,6 +265,18 @@ std::string cache_key(const UnitModel& model, const std::string& name, const fs:
   return f.hex();
 }
 
+// The RTL the unit was verilated from: its top and its sources' names and
+// text (the package and tables are unit_hash's).
+std::string rtl_sources_hash(const std::vector<fs::path>& sources, const std::string& top) {
+  Fnv f;
+  f.add(top);
+  for (const auto& p : sources) {
+    f.add(p.filename().string());
+    f.add(read_file(p));
+  }
+  return f.hex();
+}
+
 std::atomic<unsigned> build_counter{0};
 
 constexpr const char* kManifest = "MANIFEST";
@@ -520,6 +532,7 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
   unit->dir_ = entry.string();
   unit->name_ = o.name;
   unit->top_ = o.top;
+  unit->rtl_hash_ = rtl_sources_hash(sources, o.top);
   const bool present = fs::exists(entry, ec);
   std::string damage = present ? check_cache_entry(entry.string()) : "no such entry";
   if (present && !damage.empty()) {

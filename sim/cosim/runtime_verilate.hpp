@@ -67,6 +67,9 @@ class VerilatedUnit {
   const std::string& damaged() const { return damaged_; }
   double build_seconds() const { return build_seconds_; }
   const std::string& top() const { return top_; }
+  // A hash of the RTL it was verilated from (the top module, the sources'
+  // names and text): with unit_hash(), what makes two runs of one unit.
+  const std::string& rtl_hash() const { return rtl_hash_; }
   // Whether the RTL has lobefx_top's stage signals, so that a mismatch
   // report shows the RTL's stage values (a user's RTL may not).
   bool stage_probe() const { return stage_probe_; }
@@ -83,7 +86,7 @@ class VerilatedUnit {
                                                       const VerilateOptions&);
   using Factory = Harness* (*)(const std::shared_ptr<const UnitModel>*, const char*);
   std::shared_ptr<const UnitModel> model_;
-  std::string dir_, name_, damaged_, top_;
+  std::string dir_, name_, damaged_, top_, rtl_hash_;
   bool from_cache_ = false, stage_probe_ = true;
   double build_seconds_ = 0;
   Factory factory_ = nullptr;  // in the loaded shared object (never unloaded)
