@@ -92,6 +92,13 @@ add_test(NAME campaign_slurm_array
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.sh $<TARGET_FILE:lobefx>
                  ${PROJECT_SOURCE_DIR}/sim/campaign/cosim_array.sbatch ${CMAKE_CURRENT_BINARY_DIR}/slurm_array)
 set_tests_properties(campaign_slurm_array PROPERTIES LABELS rtl FIXTURES_REQUIRED vl_named)
+# The same script on a real Slurm (22.05): a one-node cluster on this machine
+# with its own munged, made and torn down by the test, README's two sbatch
+# lines as written (slow: daemons and sbatch --wait's polling, 10-20 s).
+add_test(NAME campaign_slurm_cluster
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh $<TARGET_FILE:lobefx>
+                 ${PROJECT_SOURCE_DIR}/sim/campaign/cosim_array.sbatch ${CMAKE_CURRENT_BINARY_DIR}/slurm_cluster)
+set_tests_properties(campaign_slurm_cluster PROPERTIES LABELS slow FIXTURES_REQUIRED vl_named TIMEOUT 300)
 # README's GNU parallel campaign line, run as written (9 blocks in 8 shards), merged equal the whole run.
 add_test(NAME campaign_gnu_parallel
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gnu_parallel_test.sh $<TARGET_FILE:lobefx>

@@ -17,10 +17,13 @@
 #   SEED     the campaign's seed (default 1)
 #   EXTRA    more cosim flags, the same in every task (e.g. "--directed --stall 0.1")
 #   OUT      the directory of the shards' JSON (default campaign)
+#
+# Each task's log is Slurm's default, slurm-JOBID_TASK.out in the directory
+# sbatch ran in: Slurm opens it before the script runs, so it cannot be in
+# a directory the script makes (OUT).
 #SBATCH --job-name=lobefx-cosim
 #SBATCH --cpus-per-task=1
 #SBATCH --time=04:00:00
-#SBATCH --output=campaign/slurm_%A_%a.log
 set -u
 LOBEFX=${LOBEFX:-lobefx}
 UNIT=${UNIT:---config default}
