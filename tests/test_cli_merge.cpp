@@ -213,6 +213,11 @@ const std::vector<Hostile>& hostile_cases() {
   auto set = [](std::size_t file, const std::string& key, OJ v) {
     return [=](std::vector<OJ>& j) { j[file][OJ::json_pointer(key)] = v; };
   };
+  auto set_all = [](const std::string& key, OJ v) {
+    return [=](std::vector<OJ>& j) {
+      for (auto& shard : j) shard[key] = v;
+    };
+  };
   static const std::vector<Hostile> cases = {
       {"TrueShards", false, [](std::vector<OJ>&) {}, {}, 0, ""},
       {"VectorsOne", false, set(0, "/vectors", 1), {}, 1,
@@ -243,16 +248,8 @@ const std::vector<Hostile>& hostile_cases() {
        "{1}: \"rtl_hash\" = \"0000000000000000\", but {0} has "},
       {"NoUnitHash", false, [](std::vector<OJ>& j) { j[1].erase("unit_hash"); }, {}, 1,
        "{1}: no key \"unit_hash\" (lobefx cosim --json of this version writes it)"},
-      {"BlocksWrong", false,
-       [](std::vector<OJ>& j) {
-         for (auto& s : j) s["blocks"] = 3;
-       },
-       {}, 1, "{0}: \"blocks\" = 3 does not add up: \"random_vectors\" = 263144 make 2 blocks of 262144"},
-      {"BlockVectorsWrong", false,
-       [](std::vector<OJ>& j) {
-         for (auto& s : j) s["block_vectors"] = 1000;
-       },
-       {}, 1, "{0}: \"block_vectors\" = 1000 is out of range; allowed: 262144 (the blocks of this version of lobefx)"},
+      {"BlocksWrong", false, set_all("blocks", 3), {}, 1, "{0}: \"blocks\" = 3 does not add up: \"random_vectors\" = 263144 make 2 blocks of 262144"},
+      {"BlockVectorsWrong", false, set_all("block_vectors", 1000), {}, 1, "{0}: \"block_vectors\" = 1000 is out of range; allowed: 262144 (the blocks of this version of lobefx)"},
       {"DirectedVectorsWrong", false, set(0, "/directed_vectors", 5), {}, 1,
        "{0}: \"directed_vectors\" = 5 does not add up: blocks 0..0 hold 1310 of the campaign's 1310 directed corners"},
       {"VectorsPerBlockWrong", false, set(1, "/shard/vectors_per_block/0/vectors", 999), {}, 1,

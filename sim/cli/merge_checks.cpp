@@ -74,7 +74,8 @@ void check_cosim_shard(const MergeInput& m, const CosimCampaign& c) {
     f.refuse("vectors", "does not add up: " + blocks + " of the campaign hold " + std::to_string(random + dv) + " (" +
                             std::to_string(random) + " random, " + std::to_string(dv) + " directed)");
   const J runs = vectors_per_block(c.random_vectors, c.directed_corners, b0, b1);
-  if (s.need("vectors_per_block", "the vectors of each of its blocks") != runs)
+  // (compared as unordered objects: the order of a run's keys is no count)
+  if (nlohmann::json(s.need("vectors_per_block", "the vectors of each of its blocks")) != nlohmann::json(runs))
     s.refuse("vectors_per_block", "does not add up: " + blocks + " hold " + runs.dump());
 
   // The bounds of what was measured.
