@@ -18,9 +18,11 @@ function(lobefx_layer name)
   endforeach()
 endfunction()
 
-# The double reference: models, normalisation, the paper's procedures.
+# The double reference: models, normalisation, the paper's procedures; and
+# the checked file output every layer writes its files through.
 lobefx_layer(reference SOURCES
   reference/domain.cpp
+  reference/output_file.cpp
   reference/models.cpp
   reference/normalisation.cpp
   reference/paper.cpp

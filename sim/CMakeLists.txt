@@ -19,6 +19,7 @@ add_library(lobefx_cli
   cli/run_report.cpp
   cli/report_dir.cpp
   cli/sigint.cpp
+  cli/std_streams.cpp
   cli/cosim_json.cpp
   cli/cmd_synth.cpp
   cli/cmd_merge.cpp

@@ -30,7 +30,9 @@ void register_vectors(CLI::App& app, Context& ctx); // cmd_vectors.cpp
 // nx,ny,nz,hx,hy,hz,n,k from ctx.in; sets ctx.exit_code on the first bad row.
 void eval_fixed(Context& ctx);
 
-// Parse argv and run the chosen subcommand; returns the process exit code.
+// Parse argv and run the chosen subcommand; returns the process exit code:
+// 3 when a write to `out` failed (output lost) and the command did not fail
+// otherwise (the reason on `err`).
 int run(int argc, const char* const* argv, std::istream& in, std::ostream& out,
         std::ostream& err);
 

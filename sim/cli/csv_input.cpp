@@ -67,7 +67,12 @@ bool CsvInput::read_line(std::string& line) {
   if (!sb) return false;
   bool any = false;
   for (;;) {
-    const auto c = sb->sbumpc();
+    std::char_traits<char>::int_type c;
+    try {
+      c = sb->sbumpc();
+    } catch (const std::exception& e) {  // a read that failed (std_streams.hpp), not the end of the input
+      throw RowError("stdin line " + std::to_string(line_ + 1) + ": " + e.what());
+    }
     if (c == std::char_traits<char>::eof()) return any;
     any = true;
     if (++bytes_ > limits_.input_bytes)

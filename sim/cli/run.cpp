@@ -5,11 +5,28 @@
 
 #include "context.hpp"
 #include "domain.hpp"
+#include "output_file.hpp"
 
 namespace lobefx::cli {
+namespace {
 
-int run(int argc, const char* const* argv, std::istream& in, std::ostream& out,
-        std::ostream& err) {
+// Output lost is a failure: a write to standard output that failed (a full
+// disk, a closed descriptor) is exit 3 with the reason, unless the command
+// already failed for a reason of its own.
+int checked_exit(int code, std::ostream& out, std::ostream& err, const std::string& who) {
+  std::string why;
+  if (auto* f = dynamic_cast<OutputFile*>(&out)) {
+    why = f->flush_error();
+  } else {
+    out.flush();
+    if (!out) why = "the stream failed";
+  }
+  if (why.empty()) return code;
+  err << who << ": cannot write standard output: " << why << "\n";
+  return code == 0 ? 3 : code;
+}
+
+int run_parsed(int argc, const char* const* argv, std::istream& in, std::ostream& out, std::ostream& err) {
   Context ctx{in, out, err};
   CLI::App app{"lobefx: reference, fixed-point model and RTL of an angle-based specular unit"};
   app.require_subcommand(1);
@@ -49,6 +66,15 @@ int run(int argc, const char* const* argv, std::istream& in, std::ostream& out,
     return 1;
   }
   return ctx.exit_code;
+}
+
+}  // namespace
+
+int run(int argc, const char* const* argv, std::istream& in, std::ostream& out, std::ostream& err) {
+  const int code = run_parsed(argc, argv, in, out, err);
+  const std::string first = argc > 1 ? argv[1] : "";
+  const bool word = !first.empty() && first[0] != '-' && first.find_first_not_of("abcdefghijklmnopqrstuvwxyz-") == std::string::npos;
+  return checked_exit(code, out, err, word ? "lobefx " + first : "lobefx");
 }
 
 }  // namespace lobefx::cli
