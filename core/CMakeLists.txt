@@ -19,10 +19,12 @@ function(lobefx_layer name)
 endfunction()
 
 # The double reference: models, normalisation, the paper's procedures; and
-# the checked file output every layer writes its files through.
+# the checked file output every layer writes its files through, and the
+# removal of directories a killed process left.
 lobefx_layer(reference SOURCES
   reference/domain.cpp
   reference/output_file.cpp
+  reference/stale_dirs.cpp
   reference/models.cpp
   reference/normalisation.cpp
   reference/paper.cpp

@@ -19,19 +19,25 @@ class OutputFile::Buf : public std::streambuf {
       : fd_(fd), owned_(owned), lines_(::isatty(fd) == 1), name_(std::move(name)), buf_(1 << 16) {
     setp(buf_.data(), buf_.data() + buf_.size());
   }
+  // Not finished: the file is not whole, and is removed.
   ~Buf() override {
-    if (owned_ && fd_ >= 0) ::close(fd_);
+    if (owned_ && fd_ >= 0) {
+      ::close(fd_);
+      ::unlink(name_.c_str());
+    }
   }
 
   const std::string& name() const { return name_; }
   int error() const { return error_; }
 
-  // Flushes and, if owned, closes; the errno of the first failure, 0 none.
-  int finish() {
+  // Flushes and, if owned, closes (removing the file if it is not whole);
+  // the errno of the first failure, 0 none.
+  int finish(bool stream_ok) {
     drain();
     if (owned_ && fd_ >= 0) {
       if (::close(fd_) != 0 && error_ == 0) error_ = errno;  // NFS and quotas may report here
       fd_ = -1;
+      if (error_ != 0 || !stream_ok) ::unlink(name_.c_str());
     }
     return error_;
   }
@@ -127,7 +133,7 @@ std::string OutputFile::flush_error() {
 
 void OutputFile::close() {
   flush();
-  const int e = buf_->finish();
+  const int e = buf_->finish(!fail());
   if (e != 0) throw OutputError("cannot write " + name() + ": " + std::strerror(e));
   if (!*this) throw OutputError("cannot write " + name());
 }

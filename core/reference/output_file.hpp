@@ -30,14 +30,15 @@ class OutputFile : public std::ostream {
   explicit OutputFile(const std::filesystem::path& path);
   // An open descriptor (standard output, say), shown as `name`; not closed.
   OutputFile(int fd, std::string name);
-  // Closes an owned descriptor without checking: reached only when close()
-  // was not, on the way out of an error that is already being reported.
+  // Closes an owned descriptor and removes the file: reached without close()
+  // only on the way out of an error, when the file is not whole.
   ~OutputFile() override;
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
 
   // Flushes and closes; OutputError "cannot write NAME: reason" when any
-  // write since the open failed, or the flush or the close.
+  // write since the open failed, or the flush or the close (the file is
+  // then removed: it is whole or not there).
   void close();
   // Flushes; "" when every write so far reached the descriptor, else the reason.
   std::string flush_error();

@@ -5,6 +5,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <stdexcept>
+#include <string_view>
+#include <vector>
+
+#include "output_file.hpp"
 
 namespace lobefx {
 
@@ -59,11 +63,19 @@ void write_png(const std::string& path, const RgbImage& image) {
   img.width = static_cast<png_uint_32>(image.width());
   img.height = static_cast<png_uint_32>(image.height());
   img.format = PNG_FORMAT_RGB;
-  const int ok = png_image_write_to_file(&img, path.c_str(), /*convert_to_8bit=*/0, image.data(),
-                                         /*row_stride=*/0, /*colormap=*/nullptr);
+  // Encoded in memory (first its size), then written as every file is (output_file.hpp).
+  png_alloc_size_t size = 0;
+  std::vector<unsigned char> bytes;
+  int ok = png_image_write_to_memory(&img, nullptr, &size, /*convert_to_8bit=*/0, image.data(),
+                                     /*row_stride=*/0, /*colormap=*/nullptr);
+  if (ok) {
+    bytes.resize(size);
+    ok = png_image_write_to_memory(&img, bytes.data(), &size, 0, image.data(), 0, nullptr);
+  }
   const std::string why = img.message[0] ? img.message : "unknown libpng error";
   png_image_free(&img);
-  if (!ok) throw std::runtime_error("write_png: cannot write \"" + path + "\": " + why);
+  if (!ok) throw std::runtime_error("write_png: cannot encode \"" + path + "\": " + why);
+  write_file(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), size));
 }
 
 }  // namespace lobefx

@@ -35,8 +35,8 @@ class RgbImage {
 };
 
 // Writes an 8-bit RGB PNG (no alpha, no gamma chunk). Throws std::runtime_error
-// whose message names the path and libpng's reason when the file cannot be
-// opened or written (a partly written file is removed), and
+// whose message names the path and the reason when the file cannot be
+// created or written (OutputError: a partly written file is removed), and
 // std::invalid_argument for an empty image.
 void write_png(const std::string& path, const RgbImage& image);
 

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "output_file.hpp"
+
 #ifndef LOBEFX_HDL_DIR_DEFAULT
 #error "LOBEFX_HDL_DIR_DEFAULT must name this tree's hdl/"
 #endif
@@ -34,9 +36,9 @@ std::vector<std::string> hdl_sources(const std::string& dir) {
 
 void write_hdl_list(const std::string& dir, const std::vector<std::string>& files) {
   const fs::path list = fs::path(dir) / kHdlListName;
-  std::ofstream f(list);
-  for (const auto& n : files) f << n << "\n";
-  if (!f) throw std::runtime_error("cannot write " + list.string());
+  std::string text;
+  for (const auto& n : files) text += n + "\n";
+  write_file(list, text);
 }
 
 std::string hdl_dir() {

@@ -8,6 +8,7 @@
 //
 // The named configurations are in named_configs.hpp.
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hdl_files.hpp"
@@ -27,8 +28,14 @@ struct RtlFiles {
   std::string mat_memh;  // lobefx_mat.memh
 };
 
-// Text of the package; the .memh paths are written into it verbatim (give
-// absolute paths: Verilator reads them at run time, Yosys at elaboration).
+// v as a SystemVerilog string literal, quotes included: '"' and '\\'
+// escaped, every byte outside printable ASCII (a newline, UTF-8) as \ooo, so
+// that any path reads back as itself in every tool.
+std::string sv_string_literal(std::string_view v);
+
+// Text of the package; the .memh paths are written into it as string
+// literals (give absolute paths: Verilator reads them at run time, Yosys at
+// elaboration).
 std::string rtl_package_text(const UnitModel& model, const std::string& config_name,
                              const RtlFiles& paths);
 

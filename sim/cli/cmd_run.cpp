@@ -7,7 +7,7 @@
 // The reports are written into a fresh directory beside DIR and published
 // with a rename only when every step succeeded, so DIR always holds one
 // whole run (report_dir.hpp). A failed run (an error, the RTL disagreeing
-// with the model, or SIGINT) leaves DIR as it was and keeps what it wrote in
+// with the model, or SIGINT or SIGTERM) leaves DIR as it was and keeps what it wrote in
 // DIR.failed/, the error in DIR.failed/error.txt.
 #include <memory>
 #include <ostream>
@@ -61,10 +61,10 @@ void run_job(Context& ctx, const RunArgs& a) {
     Steps::poll();  // SIGINT after the last step still stops the run
     if (const std::string f = report.failure(); !f.empty()) error = f, code = 1;
   } catch (const Cancelled&) {
-    error = steps.label() + ": interrupted (SIGINT)";
-    code = 130;
+    error = steps.label() + ": interrupted (" + interrupt_name() + ")";
+    code = interrupt_exit_code();
   } catch (const std::exception& e) {
-    error = steps.label() + ": " + without_prefix(e.what(), scene.file);
+    error = steps.label() + ": " + rd->with_tmp_as(without_prefix(e.what(), scene.file), rd->failed_shown());
     code = 1;
   }
 

@@ -9,8 +9,12 @@
 // stage value of the spec (core/fixed/unit_model.hpp names), as 64-bit two's
 // complement in stage_<name>.memh and as CSV columns. sim/tb/lobefx_tb.sv is
 // a self-checking testbench that reads them.
+//
+// The folder is written beside DIR and published by a rename, as lobefx run
+// publishes its reports (report_dir.hpp): DIR holds one whole set, never a
+// part of one or the files of an earlier run beside it; a failed write (a
+// full disk) or SIGINT / SIGTERM leaves DIR as it was.
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -20,9 +24,12 @@
 #include "context.hpp"
 #include "cosim.hpp"
 #include "flag_checks.hpp"
+#include "output_file.hpp"
 #include "random_vectors.hpp"
+#include "report_dir.hpp"
 #include "rtl_emit.hpp"
 #include "runtime_verilate.hpp"
+#include "sigint.hpp"
 #include "unit_model.hpp"
 #include "unit_rtl.hpp"
 
@@ -60,8 +67,23 @@ std::vector<std::pair<std::string, std::int64_t>> stage_values(const StageTrace&
   return v;
 }
 
-void run_vectors(Context& ctx, const VectorsArgs& a) {
-  const ChosenUnit u = choose_unit(a.scene, a.config);
+// What a vectors folder holds: an existing --out DIR with anything else is refused.
+const DirKind& vectors_kind() {
+  static const DirKind k{"a lobefx vectors file", "a vectors directory",
+                         [](const std::string& n) {
+                           return n == "vectors.csv" || n == "vectors.json" ||
+                                  (n.size() > 5 && n.compare(n.size() - 5, 5, ".memh") == 0);
+                         },
+                         false};
+  return k;
+}
+
+struct Interrupted : std::runtime_error {
+  Interrupted() : std::runtime_error("interrupted (" + interrupt_name() + ")") {}
+};
+
+// The files into rd's temporary directory; returns the manifest.
+nlohmann::ordered_json write_vectors(const ReportDir& rd, const VectorsArgs& a, const ChosenUnit& u) {
   const auto model = std::make_shared<const UnitModel>(u.cfg);
   const UnitConfig& c = model->config();
   const DatapathShape& s = model->shape();
@@ -75,8 +97,7 @@ void run_vectors(Context& ctx, const VectorsArgs& a) {
     vs.resize(at + a.count);
     for (std::uint64_t i = 0; i < a.count; ++i) vs[at + i] = gen.at(i);
   }
-  fs::create_directories(a.out);
-  const fs::path dir(a.out);
+  const fs::path& dir = rd.tmp();
   struct Port {
     const char* file;  // <file>.memh
     const char* port;  // lobefx_top's
@@ -88,17 +109,13 @@ void run_vectors(Context& ctx, const VectorsArgs& a) {
                                    {"hy", "in_hy", true, b},         {"hz", "in_hz", true, b},
                                    {"mat", "in_mat", true, mw},      {"n", "in_n", true, nw},
                                    {"y", "out_y", false, s.y_w},     {"out", "out_val", false, s.out_w}};
-  std::vector<std::ofstream> memh;
-  auto open = [&](const std::string& name) {
-    std::ofstream f(dir / name);
-    if (!f) throw std::runtime_error("cannot write " + (dir / name).string());
-    return f;
-  };
+  std::vector<std::unique_ptr<OutputFile>> memh;
+  auto open = [&](const std::string& name) { return std::make_unique<OutputFile>(dir / name); };
   for (const Port& p : ports) memh.push_back(open(std::string(p.file) + ".memh"));
-  std::ofstream csv = open("vectors.csv");
+  OutputFile csv(dir / "vectors.csv");
   csv << "index,nx,ny,nz,hx,hy,hz,mat,n,y,out";
   std::vector<std::string> stage_names;
-  std::vector<std::ofstream> stage_memh;
+  std::vector<std::unique_ptr<OutputFile>> stage_memh;
   if (a.stages && !vs.empty()) {
     for (const auto& [name, v] : stage_values(model->trace(vs[0].in, vs[0].material, vs[0].n))) {
       (void)v;
@@ -109,26 +126,27 @@ void run_vectors(Context& ctx, const VectorsArgs& a) {
   }
   csv << "\n";
   for (std::size_t i = 0; i < vs.size(); ++i) {
+    if (i % 4096 == 0 && interrupted()) throw Interrupted();
     const cosim::Vector& v = vs[i];
     const UnitOutput o = model->eval(v.in, v.material, v.n);
     const std::int64_t vals[10] = {v.in[0], v.in[1], v.in[2], v.in[3], v.in[4], v.in[5],
                                    v.material, v.n, o.y, o.out};
     csv << i;
     for (int k = 0; k < 10; ++k) {
-      memh[static_cast<std::size_t>(k)] << hex(vals[k], ports[static_cast<std::size_t>(k)].width) << "\n";
+      *memh[static_cast<std::size_t>(k)] << hex(vals[k], ports[static_cast<std::size_t>(k)].width) << "\n";
       csv << ',' << vals[k];
     }
     if (!stage_names.empty()) {
       const auto sv = stage_values(model->trace(v.in, v.material, v.n));
       for (std::size_t k = 0; k < sv.size(); ++k) {
-        stage_memh[k] << hex(sv[k].second, 64) << "\n";
+        *stage_memh[k] << hex(sv[k].second, 64) << "\n";
         csv << ',' << sv[k].second;
       }
     }
     csv << "\n";
   }
-  for (auto& f : memh) f.close();
-  for (auto& f : stage_memh) f.close();
+  for (auto& f : memh) f->close();
+  for (auto& f : stage_memh) f->close();
   csv.close();
 
   nlohmann::ordered_json j;
@@ -153,14 +171,30 @@ void run_vectors(Context& ctx, const VectorsArgs& a) {
   j["stages"] = st;
   j["replay"] = "lobefx cosim " + (a.scene.empty() ? "--config " + u.name : "--scene " + a.scene) + " --seed " +
                 std::to_string(a.seed) + " --vectors " + std::to_string(a.count) + (a.directed ? " --directed" : "");
-  {
-    std::ofstream m = open("vectors.json");
-    m << j.dump(2) << "\n";
+  write_file(dir / "vectors.json", j.dump(2) + "\n");
+  return j;
+}
+
+void run_vectors(Context& ctx, const VectorsArgs& a) {
+  const ChosenUnit u = choose_unit(a.scene, a.config);
+  ReportDir rd(a.out, vectors_kind());
+  const SigintGuard signals;
+  nlohmann::ordered_json j;
+  try {
+    j = write_vectors(rd, a, u);
+    if (interrupted()) throw Interrupted();
+    rd.publish();
+  } catch (const std::exception& e) {
+    // The files were written beside DIR: name them where they would have been.
+    ctx.err << "lobefx vectors: " << rd.with_tmp_as(e.what(), rd.shown()) << "; " << rd.shown()
+            << (rd.existed() ? "/ is unchanged\n" : "/ was not created\n");
+    ctx.exit_code = interrupted() ? interrupt_exit_code() : 1;
+    return;
   }
-  ctx.out << (dir / "vectors.json").string() << "\n"
-          << vs.size() << " vectors (" << directed << " directed, " << a.count << " random, seed " << a.seed
-          << ") of unit " << u.name << " (hash " << j["unit_hash"].get<std::string>() << ", latency " << s.latency
-          << ")\n";
+  ctx.out << (fs::path(a.out) / "vectors.json").string() << "\n"
+          << j["count"].get<std::size_t>() << " vectors (" << j["directed_vectors"].get<std::size_t>()
+          << " directed, " << a.count << " random, seed " << a.seed << ") of unit " << u.name << " (hash "
+          << j["unit_hash"].get<std::string>() << ", latency " << j["latency"].get<int>() << ")\n";
 }
 
 }  // namespace

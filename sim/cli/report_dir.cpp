@@ -11,17 +11,14 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "output_file.hpp"
+#include "stale_dirs.hpp"
+
 extern char** environ;
 
 namespace lobefx::cli {
 
 namespace fs = std::filesystem;
-
-std::ofstream open_report(const fs::path& p) {
-  std::ofstream f(p);
-  if (!f) throw std::runtime_error("cannot write " + p.string());
-  return f;
-}
 
 namespace {
 std::string errno_text(const std::string& what, const fs::path& p) {
@@ -39,6 +36,12 @@ const std::set<std::string>& report_entries() {
   return s;
 }
 
+const DirKind& run_report_kind() {
+  static const DirKind k{"a lobefx run report", "a report directory",
+                         [](const std::string& n) { return report_entries().count(n) > 0; }, true};
+  return k;
+}
+
 void replace_dir(const fs::path& from, const fs::path& to) {
   if (!fs::exists(fs::symlink_status(to))) {
     if (::rename(from.c_str(), to.c_str()) != 0) throw std::runtime_error(errno_text("cannot rename to", to));
@@ -50,7 +53,7 @@ void replace_dir(const fs::path& from, const fs::path& to) {
   }
   if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
     throw std::runtime_error(errno_text("cannot exchange with", to));
-  std::string aside = to.string() + ".old-XXXXXX";
+  std::string aside = own_dir_prefix(to.string() + ".old-") + "XXXXXX";
   if (!::mkdtemp(aside.data())) throw std::runtime_error(errno_text("cannot create", aside));
   if (::rename(to.c_str(), aside.c_str()) != 0) {  // onto the empty directory just made
     const std::string e = errno_text("cannot move aside", to);
@@ -65,7 +68,7 @@ void replace_dir(const fs::path& from, const fs::path& to) {
   fs::remove_all(aside);
 }
 
-ReportDir::ReportDir(const std::string& out) {
+ReportDir::ReportDir(const std::string& out, const DirKind& kind) : kind_(kind) {
   std::string shown = out;
   while (shown.size() > 1 && shown.back() == '/') shown.pop_back();
   shown_ = shown;
@@ -75,9 +78,10 @@ ReportDir::ReportDir(const std::string& out) {
   failed_ = final_.string() + ".failed";
   existed_ = fs::exists(fs::symlink_status(final_));
   check_replaceable(final_, shown_);
-  check_replaceable(failed_, failed_shown());
+  if (kind_.keeps_failed) check_replaceable(failed_, failed_shown());
   fs::create_directories(final_.parent_path());
-  std::string tmp = final_.string() + ".tmp-XXXXXX";
+  remove_stale_dirs(final_.parent_path(), {final_.filename().string() + ".tmp-"});
+  std::string tmp = own_dir_prefix(final_.string() + ".tmp-") + "XXXXXX";
   if (!::mkdtemp(tmp.data())) throw std::runtime_error(errno_text("cannot create", tmp));
   tmp_ = tmp;
 }
@@ -87,27 +91,35 @@ ReportDir::~ReportDir() {
   if (!done_) fs::remove_all(tmp_, ec);  // neither published nor kept: nothing to keep
 }
 
+std::string ReportDir::with_tmp_as(std::string msg, const std::string& where) const {
+  const std::string t = tmp_.string();
+  for (std::size_t at = msg.find(t); at != std::string::npos; at = msg.find(t, at + where.size()))
+    msg.replace(at, t.size(), where);
+  return msg;
+}
+
 void ReportDir::publish() {
   replace_dir(tmp_, final_);
   done_ = true;
 }
 
 void ReportDir::keep_failed(const std::string& error) {
-  open_report(tmp_ / "error.txt") << error << "\n";
+  if (!kind_.keeps_failed) throw std::logic_error("keep_failed: " + kind_.what + " keeps no DIR.failed");
+  write_file(tmp_ / "error.txt", error + "\n");
   replace_dir(tmp_, failed_);
   done_ = true;
 }
 
-void ReportDir::check_replaceable(const fs::path& p, const std::string& shown) {
+void ReportDir::check_replaceable(const fs::path& p, const std::string& shown) const {
   const auto st = fs::status(p);
   if (!fs::exists(st)) return;
   if (!fs::is_directory(st))
     throw std::runtime_error("--out: " + shown + " exists and is not a directory");
   for (const auto& e : fs::directory_iterator(p))
-    if (!report_entries().count(e.path().filename().string()))
-      throw std::runtime_error("--out: " + shown + " holds " + e.path().filename().string() +
-                               ", which is not a lobefx run report: it would be replaced "
-                               "with the directory; give a new or a report directory");
+    if (!kind_.holds(e.path().filename().string()))
+      throw std::runtime_error("--out: " + shown + " holds " + e.path().filename().string() + ", which is not " +
+                               kind_.what + ": it would be replaced with the directory; give a new or " +
+                               kind_.folder);
 }
 
 bool shell_ok(const std::string& cmd) {

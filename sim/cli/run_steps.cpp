@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "output_file.hpp"
 #include "plan_report.hpp"
 #include "report_dir.hpp"
 #include "sigint.hpp"
@@ -32,13 +33,13 @@ Plan plan_step(const StepContext& sc, const Scene& scene) {
   po.cancelled = interrupted;
   Plan plan = derive_plan(scene, po);
   for (const auto& w : plan.warnings) sc.log << "lobefx run: warning: " << scene.file << ": " << w.text() << "\n";
-  open_report(sc.dir / "plan.json") << plan_json(plan).dump(2) << "\n";
-  open_report(sc.dir / "config.txt") << plan.cfg.describe();
+  write_file(sc.dir / "plan.json", plan_json(plan).dump(2) + "\n");
+  write_file(sc.dir / "config.txt", plan.cfg.describe());
   return plan;
 }
 
 void quant_step(const StepContext& sc, const Plan& plan) {
-  auto f = open_report(sc.dir / "quant.csv");
+  OutputFile f(sc.dir / "quant.csv");
   f << "material,n,k,datapath_max_ulp,arith_max_ulp,arith_rms_ulp,e2e_max_ulp,e2e_rms_ulp,"
        "model_max_rel,norm_max_rel\n";
   for (std::size_t i = 0; i < plan.materials.size(); ++i) {
@@ -48,6 +49,7 @@ void quant_step(const StepContext& sc, const Plan& plan) {
       << s.arith_rms_ulp << ',' << s.e2e_max_ulp << ',' << s.e2e_rms_ulp << ',' << s.model_max_rel << ','
       << s.norm_max_rel << '\n';
   }
+  f.close();
 }
 
 std::shared_ptr<cosim::VerilatedUnit> verilate_step(const StepContext& sc, const Plan& plan) {
@@ -78,7 +80,7 @@ CosimStep cosim_step(const StepContext& sc, const std::shared_ptr<cosim::Verilat
     std::string rep = s.result.first->report();
     const std::string from = sc.dir.string();
     for (std::size_t at; (at = rep.find(from)) != std::string::npos;) rep.replace(at, from.size(), sc.failed_dir);
-    open_report(sc.dir / "cosim_mismatch.txt") << rep;
+    write_file(sc.dir / "cosim_mismatch.txt", rep);
   }
   return s;
 }
@@ -186,23 +188,28 @@ ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, con
   }
   s.rows = error_runtime(plan, eo);
   {
-    auto f = open_report(sc.dir / "error_runtime.csv");
+    OutputFile f(sc.dir / "error_runtime.csv");
     write_error_runtime_csv(f, s.rows);
-    auto j = open_report(sc.dir / "error_runtime.json");
+    f.close();
+    OutputFile j(sc.dir / "error_runtime.json");
     write_error_runtime_json(j, s.rows);
+    j.close();
   }
   {
     // File names relative to the report directory, so that the script works
     // wherever the directory ends up (run it from there).
-    auto g = open_report(sc.dir / "error_runtime.gp");
+    OutputFile g(sc.dir / "error_runtime.gp");
     g << "# cd to the report directory, then: gnuplot error_runtime.gp\n";
     write_error_runtime_gnuplot(g, "error_runtime.csv", "error_runtime.png", s.rows);
-    auto ga = open_report(sc.dir / "error_area.gp");
+    g.close();
+    OutputFile ga(sc.dir / "error_area.gp");
     ga << "# cd to the report directory, then: gnuplot error_area.gp\n";
     write_hardware_front_gnuplot(ga, "error_runtime.csv", "error_area.png", s.rows, FrontAxis::area);
-    auto gf = open_report(sc.dir / "error_frame.gp");
+    ga.close();
+    OutputFile gf(sc.dir / "error_frame.gp");
     gf << "# cd to the report directory, then: gnuplot error_frame.gp\n";
     write_hardware_front_gnuplot(gf, "error_runtime.csv", "error_frame.png", s.rows, FrontAxis::frame);
+    gf.close();
   }
   // (every file above closed: gnuplot reads the CSV)
   s.plotted = shell_ok("cd '" + sc.dir.string() + "' && gnuplot error_runtime.gp >/dev/null 2>&1");
@@ -220,8 +227,9 @@ ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, con
 
 StabilityStep stability_step(const StepContext& sc, const Plan& plan) {
   const auto st = stability_table(std::max(5, plan.cfg.k_max), plan.cfg.y_frac);
-  auto f = open_report(sc.dir / "stability.csv");
+  OutputFile f(sc.dir / "stability.csv");
   write_stability_csv(f, st);
+  f.close();
   StabilityStep s;
   s.rows = st.size();
   for (const auto& r : st) s.failed += !r.passed(), s.unexplained += !r.passed() && r.note.empty();
@@ -263,7 +271,7 @@ RunReport run_steps(const StepContext& sc, const Scene& scene, Steps& steps) {
   // A disagreement of RTL and model (or of the cycle count and its estimate)
   // is the run's failure: every report is written, into DIR.failed/.
   r.dest = r.failure().empty() ? sc.shown_dir : sc.failed_dir;
-  open_report(sc.dir / "summary.json") << to_json(r).dump(2) << "\n";
+  write_file(sc.dir / "summary.json", to_json(r).dump(2) + "\n");
   return r;
 }
 

@@ -1,14 +1,23 @@
 #pragma once
-// SIGINT during lobefx run: the handler only sets a flag (async-signal-safe);
-// the job polls it between steps and inside its long loops and fails the run
-// like any error. SA_RESETHAND: a second SIGINT kills as usual. A SIGINT
-// ignored on entry (a background job) stays ignored.
+// SIGINT and SIGTERM during lobefx run (and vectors): the handler only sets a
+// flag (async-signal-safe); the job polls it between steps and inside its
+// long loops and fails like any error, so that its temporary directory is
+// removed and DIR.failed/error.txt says what stopped it. SA_RESETHAND: a
+// second signal of the kind kills as usual. A signal ignored on entry (a
+// background job's SIGINT) stays ignored.
 #include <csignal>
+#include <string>
 
 namespace lobefx::cli {
 
-// True once SIGINT arrived while a SigintGuard was installed.
+// True once SIGINT or SIGTERM arrived while a SigintGuard was installed.
 bool interrupted();
+// The signal that arrived (SIGINT or SIGTERM), 0 none.
+int interrupt_signal();
+// "SIGINT" or "SIGTERM", for the messages.
+std::string interrupt_name();
+// The exit code of a job stopped by it: 128 + the signal, as a shell shows it.
+inline int interrupt_exit_code() { return 128 + interrupt_signal(); }
 
 class SigintGuard {
  public:
@@ -18,8 +27,8 @@ class SigintGuard {
   SigintGuard& operator=(const SigintGuard&) = delete;
 
  private:
-  struct sigaction old_ {};
-  bool installed_ = false;
+  struct sigaction old_int_ {}, old_term_ {};
+  bool int_installed_ = false, term_installed_ = false;
 };
 
 }  // namespace lobefx::cli

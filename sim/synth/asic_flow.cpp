@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "synth_report.hpp"
+#include "output_file.hpp"
 #include "tool.hpp"
 
 namespace lobefx::synth {
@@ -62,12 +63,6 @@ std::string read_text(const fs::path& p) {
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream f(p, std::ios::binary);
-  f << text;
-  if (!f) throw std::runtime_error("cannot write " + p.string());
 }
 
 std::string fill(std::string t, const std::map<std::string, std::string>& fields) {
@@ -211,7 +206,7 @@ void run_sta(AsicReport& r, std::optional<double> clock_mhz, const AsicOptions& 
   const double period = clock_mhz ? 1e3 / *clock_mhz : kNominalPeriodNs;
   char per[64];
   std::snprintf(per, sizeof per, "%.6f", period);
-  write_text(script, fill(kAsicStaTcl, {{"LIBERTY", r.liberty},
+  write_file(script, fill(kAsicStaTcl, {{"LIBERTY", r.liberty},
                                         {"NETLIST", r.netlist},
                                         {"PERIOD_NS", per},
                                         {"DRIVE_CELL", kDriveCell},
@@ -344,10 +339,10 @@ AsicReport synthesise_asic(const std::string& rtl_dir, const std::string& work_d
 
   char load[32];
   std::snprintf(load, sizeof load, "%g", kConstrLoadPf);
-  write_text(constr, std::string("set_driving_cell ") + kConstrDrive + "\nset_load " + load + "\n");
+  write_file(constr, std::string("set_driving_cell ") + kConstrDrive + "\nset_load " + load + "\n");
   std::string sources;
   for (const auto& s : srcs) sources += (sources.empty() ? "" : " ") + s;
-  write_text(r.yosys_script, fill(kAsicMapYs, {{"LIBERTY", r.liberty},
+  write_file(r.yosys_script, fill(kAsicMapYs, {{"LIBERTY", r.liberty},
                                                {"SOURCES", sources},
                                                {"CONSTR", constr.string()},
                                                {"DELAY_PS", std::to_string(opt.delay_target_ps)},

@@ -1,6 +1,7 @@
 #include "synth_report.hpp"
 
 #include "hdl_files.hpp"
+#include "output_file.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -65,12 +66,6 @@ module lobefx_synth_wrap (
 endmodule
 )";
 
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream f(p, std::ios::binary);
-  f << text;
-  if (!f) throw std::runtime_error("cannot write " + p.string());
-}
-
 json read_json(const std::string& tool, const std::string& command, const std::string& log,
                const fs::path& p) {
   std::ifstream f(p);
@@ -123,7 +118,7 @@ CoarseCount coarse(const SynthOptions& opt, const std::vector<std::string>& srcs
   // and unused top bits gone); memory -nomap keeps the ROMs as $mem_v2 cells,
   // -nordff keeps the registers after a ROM as flip-flops (memory_dff would
   // fold the material registers into the read port).
-  write_text(script, read_line(srcs) +
+  write_file(script, read_line(srcs) +
                          "hierarchy -check -top lobefx_top\nproc\nflatten\nopt -full\nwreduce\n"
                          "opt_clean\nmemory -nomap -nordff\nopt -full\nwreduce\nopt_clean\n"
                          "tee -q -o " + (wd / "coarse_stat.json").string() + " stat -json\n"
@@ -199,10 +194,10 @@ SynthReport synthesise(const std::string& rtl_dir, const std::string& work_dir, 
   // the place-and-route (the wrapper around it).
   const fs::path wrap = wd / (std::string(kWrapName) + ".sv"), script = wd / "ice40.ys",
                  log = wd / "ice40.log", net = wd / "ice40.json", stat = wd / "ice40_stat.json";
-  write_text(wrap, kWrapText);
+  write_file(wrap, kWrapText);
   auto all = srcs;
   all.push_back(wrap.string());
-  write_text(script, read_line(all) + "hierarchy -check -top " + kWrapName +
+  write_file(script, read_line(all) + "hierarchy -check -top " + kWrapName +
                          "\nsetattr -mod -set keep_hierarchy 1 lobefx_top\n"
                          "synth_ice40 -dsp -abc9 -device u -top " + kWrapName + " -json " + net.string() + "\n"
                          "tee -q -o " + stat.string() + " stat -json\n");
