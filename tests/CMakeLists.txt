@@ -45,6 +45,7 @@ lobefx_test(test_normalisation LINK lobefx_reference)
 lobefx_test(test_paper LINK lobefx_reference)
 lobefx_test(test_scale_fit LINK lobefx_reference)
 lobefx_test(test_reference_mpfr LINK lobefx_reference PkgConfig::MPFR gmp)
+lobefx_test(test_output_file LINK lobefx_reference)  # the checked writer of every file
 
 # core/fixed
 lobefx_test(test_fixed_point LINK lobefx_fixed systemc)
@@ -160,6 +161,14 @@ set_tests_properties(layering_wrong_way_include_fails PROPERTIES
 # Verilator build of the bench takes 20-60 s: all but narrow's are slow.
 find_program(LOBEFX_IVERILOG iverilog)
 find_program(LOBEFX_VERILATOR_BIN verilator REQUIRED)
+
+# The command line as a hostile user meets it (full disks, closed streams,
+# signals, empty and odd paths): one CTest a case, each a shell script run
+# against the binary (the narrow unit's cosim needs the named units).
+lobefx_test(test_cli_hostile LINK lobefx_cli REQUIRES vl_named TIMEOUT 300)
+target_compile_definitions(test_cli_hostile PRIVATE LOBEFX_BIN="$<TARGET_FILE:lobefx>"
+                           LOBEFX_VERILATOR="${LOBEFX_VERILATOR_BIN}")
+add_dependencies(test_cli_hostile lobefx)
 if(LOBEFX_IVERILOG)
   # name=the unit's flags (spaces between them)
   set(_tb_units "default=--config default" "narrow=--config narrow" "minimal=--config minimal"

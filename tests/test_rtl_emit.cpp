@@ -119,6 +119,21 @@ TEST(RtlEmit, WritesThePackageAndTablesItNames) {
   fs::remove_all(d);
 }
 
+// A path is a string literal whatever it holds: a quote or a backslash
+// escaped, a newline or a byte outside ASCII as an octal escape (raw, a
+// newline or a quote ended the string: Verilator's "Unterminated string").
+TEST(RtlEmit, PathsAreStringLiteralsWhateverTheyHold) {
+  EXPECT_EQ(sv_string_literal("/tmp/r.memh"), "\"/tmp/r.memh\"");
+  EXPECT_EQ(sv_string_literal("a\"b\\c\nd\te\x7f\xc3\xa9"), "\"a\\\"b\\\\c\\012d\\011e\\177\\303\\251\"");
+  const fs::path d = fs::temp_directory_path() / "lobefx_test_rtl_emit_q\"uote\nline";
+  fs::remove_all(d);
+  const RtlFiles f = emit_rtl(UnitModel(rtl_config("narrow")), "narrow", d.string());
+  const std::string pkg = file_text(f.package);
+  EXPECT_NE(pkg.find("localparam R_FILE = " + sv_string_literal(f.r_memh) + ";"), std::string::npos) << pkg;
+  EXPECT_NE(pkg.find("lobefx_test_rtl_emit_q\\\"uote\\012line/lobefx_r.memh\";"), std::string::npos) << pkg;
+  fs::remove_all(d);
+}
+
 TEST(RtlEmit, MaterialIndexBits) {
   EXPECT_EQ(rtl_material_index_bits(1), 1);
   EXPECT_EQ(rtl_material_index_bits(2), 1);

@@ -61,7 +61,7 @@ class Reader {
       const std::string hint = "unknown key; " +
                                (best.empty() ? "" : "did you mean '" + best + "'? ") +
                                "allowed: " + list;
-      throw SceneError(file_, line_of(node), full(k), text(node), hint);
+      throw SceneError(file_, line_of(node), full(echo(k)), text(node), hint);
     }
   }
 
@@ -128,8 +128,8 @@ class Reader {
   static std::string text(const toml::node& n) {
     std::ostringstream ss;
     if (n.is_string())
-      ss << '"' << *n.value<std::string>() << '"';
-    else if (n.is_table())
+      return echo_quoted(*n.value<std::string>());
+    if (n.is_table())
       ss << "{...}";
     else if (n.is_array())
       ss << *n.as_array();

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace lobefx {
 
@@ -14,7 +15,10 @@ std::string format_double(double v) {
   return std::string(buf, res.ptr);
 }
 
-std::string echo(std::string_view value, std::size_t max) {
+namespace {
+
+// The shown part of echo(), and the marker that says it was cut ("" if not).
+std::pair<std::string, std::string> echo_parts(std::string_view value, std::size_t max) {
   static const char* hex = "0123456789abcdef";
   std::string out;
   std::size_t shown = 0;
@@ -30,10 +34,22 @@ std::string echo(std::string_view value, std::size_t max) {
     }
     ++shown;
   }
+  std::string marker;
   if (value.size() > shown)
-    out += "... (" + std::to_string(value.size()) + " characters, first " + std::to_string(shown) +
-           " shown)";
-  return out;
+    marker = "... (" + std::to_string(value.size()) + " characters, first " + std::to_string(shown) + " shown)";
+  return {out, marker};
+}
+
+}  // namespace
+
+std::string echo(std::string_view value, std::size_t max) {
+  auto [out, marker] = echo_parts(value, max);
+  return out + marker;
+}
+
+std::string echo_quoted(std::string_view value, std::size_t max) {
+  auto [out, marker] = echo_parts(value, max);
+  return '"' + out + '"' + marker;
 }
 
 DomainError::DomainError(std::string field, double value, std::string allowed)

@@ -47,5 +47,8 @@ std::string format_double(double v);
 // millions of characters or a stray NUL does not flood or garble the terminal.
 inline constexpr std::size_t kEchoMax = 64;
 std::string echo(std::string_view value, std::size_t max = kEchoMax);
+// A string value as typed in quotes: "value", the marker after the closing
+// quote, the length counted without the quotes.
+std::string echo_quoted(std::string_view value, std::size_t max = kEchoMax);
 
 }  // namespace lobefx

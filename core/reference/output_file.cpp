@@ -1,6 +1,7 @@
 #include "output_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -17,13 +18,15 @@ class OutputFile::Buf : public std::streambuf {
  public:
   Buf(int fd, bool owned, std::string name)
       : fd_(fd), owned_(owned), lines_(::isatty(fd) == 1), name_(std::move(name)), buf_(1 << 16) {
+    struct stat st {};
+    removable_ = owned_ && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);  // never /dev/full itself
     setp(buf_.data(), buf_.data() + buf_.size());
   }
   // Not finished: the file is not whole, and is removed.
   ~Buf() override {
     if (owned_ && fd_ >= 0) {
       ::close(fd_);
-      ::unlink(name_.c_str());
+      if (removable_) ::unlink(name_.c_str());
     }
   }
 
@@ -37,7 +40,7 @@ class OutputFile::Buf : public std::streambuf {
     if (owned_ && fd_ >= 0) {
       if (::close(fd_) != 0 && error_ == 0) error_ = errno;  // NFS and quotas may report here
       fd_ = -1;
-      if (error_ != 0 || !stream_ok) ::unlink(name_.c_str());
+      if ((error_ != 0 || !stream_ok) && removable_) ::unlink(name_.c_str());
     }
     return error_;
   }
@@ -94,7 +97,7 @@ class OutputFile::Buf : public std::streambuf {
   }
 
   int fd_;
-  bool owned_, lines_;
+  bool owned_, lines_, removable_ = false;
   std::string name_;
   std::vector<char> buf_;
   int error_ = 0;

@@ -37,8 +37,8 @@ class OutputFile : public std::ostream {
   OutputFile& operator=(const OutputFile&) = delete;
 
   // Flushes and closes; OutputError "cannot write NAME: reason" when any
-  // write since the open failed, or the flush or the close (the file is
-  // then removed: it is whole or not there).
+  // write since the open failed, or the flush or the close (a regular file
+  // is then removed: it is whole or not there).
   void close();
   // Flushes; "" when every write so far reached the descriptor, else the reason.
   std::string flush_error();

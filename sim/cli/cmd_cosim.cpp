@@ -50,17 +50,19 @@ void register_cosim(CLI::App& app, Context& ctx) {
   auto* config_opt = add_choice(cmd, "--config", o->config, "configuration: default | narrow | minimal",
                                 rtl_config_names())
       ->capture_default_str();
-  cmd->add_option("--scene", *scene,
-                  "co-simulate the unit planned for this scene file (verilated at run time)")
+  add_path(cmd, "--scene", *scene, "co-simulate the unit planned for this scene file (verilated at run time)",
+           "a scene file (TOML)")
       ->excludes(config_opt);
-  auto* rtl_opt = cmd->add_option("--rtl", *rtl,
-                                  "your RTL: a directory of .sv/.v files (its lobefx.f, if there is one, lists "
-                                  "them in order) with a top module that has lobefx_top's ports (hdl/README.md)");
-  auto* top_opt = cmd->add_option("--top", *top, "the top module of --rtl");
+  auto* rtl_opt = add_path(cmd, "--rtl", *rtl,
+                           "your RTL: a directory of .sv/.v files (its lobefx.f, if there is one, lists "
+                           "them in order) with a top module that has lobefx_top's ports (hdl/README.md)",
+                           "a directory of .sv/.v files");
+  auto* top_opt = add_path(cmd, "--top", *top, "the top module of --rtl", "a module name");
   rtl_opt->needs(top_opt);
   top_opt->needs(rtl_opt);
-  cmd->add_option("--cache-dir", *cache_dir,
-                  "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
+  add_path(cmd, "--cache-dir", *cache_dir,
+           "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)",
+           "a directory (leave the flag out for the default)");
   cmd->add_flag("--directed", o->directed, "run the directed corners ahead of the random vectors");
   add_whole(cmd, "--vectors", o->vectors,
             "random vectors of the whole campaign (at most 1e9 in one process: split larger ones with --shard)",
@@ -77,9 +79,10 @@ void register_cosim(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   add_shard(cmd, "--shard", *shard,
             "run part I of N of the campaign (blocks of 262144 vectors; lobefx merge adds the parts' JSON up)");
-  cmd->add_option("--trace", o->trace_file, "FST waveform of the run's first block");
-  cmd->add_option("--mismatch-trace", o->mismatch_trace,
-                  "FST written around the first mismatch (default lobefx_cosim_<config>_mismatch.fst)");
+  add_path(cmd, "--trace", o->trace_file, "FST waveform of the run's first block", "an FST file to write");
+  add_path(cmd, "--mismatch-trace", o->mismatch_trace,
+           "FST written around the first mismatch (default lobefx_cosim_<config>_mismatch.fst)",
+           "an FST file to write (leave the flag out for the default)");
   cmd->add_flag("--json", *json, "one JSON object with the same keys");
   cmd->callback([&ctx, o, json, scene, cache_dir, rtl, top, shard] {
     cosim::CosimResult r;

@@ -19,7 +19,8 @@ void register_emit_rtl(CLI::App& app, Context& ctx) {
   auto scene = std::make_shared<std::string>();
   auto config = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  cmd->add_option("scene", *scene, "scene file (TOML); the built-in scene if omitted");
+  add_path(cmd, "scene", *scene, "scene file (TOML); the built-in scene if omitted",
+           "a scene file (TOML); leave the argument out for the built-in scene");
   add_choice(cmd, "--config", *config, "a named configuration instead: default | narrow | minimal",
              rtl_config_names());
   add_out_dir(cmd, "--out", *out, "output directory (created if missing)")->required();

@@ -117,7 +117,8 @@ void register_plan(CLI::App& app, Context& ctx) {
     PipelineRequest pipe;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("scene", args->scene, "scene file (TOML); the built-in scene if omitted");
+  add_path(cmd, "scene", args->scene, "scene file (TOML); the built-in scene if omitted",
+           "a scene file (TOML); leave the argument out for the built-in scene");
   add_whole(cmd, "--samples", args->samples, "samples per material in the width search",
             FlagLimits::kPlanSamplesMin, FlagLimits::kPlanSamplesMax);
   cmd->add_flag("--json", args->json, "JSON output");

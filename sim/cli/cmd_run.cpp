@@ -101,14 +101,16 @@ void run_job(Context& ctx, const RunArgs& a) {
 void register_run(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand("run", "The main job: plan, measure, cost, report");
   auto args = std::make_shared<RunArgs>();
-  cmd->add_option("scene", args->scene, "scene file (TOML); the built-in scene if omitted");
-  cmd->add_option("--out", args->out, "report directory (created)");
+  add_path(cmd, "scene", args->scene, "scene file (TOML); the built-in scene if omitted",
+           "a scene file (TOML); leave the argument out for the built-in scene");
+  add_out_dir(cmd, "--out", args->out, "report directory (created)");
   add_whole(cmd, "--samples", args->samples, "samples per material in the width search",
             FlagLimits::kPlanSamplesMin, FlagLimits::kPlanSamplesMax);
   add_whole(cmd, "--cosim-vectors", args->cosim_vectors, "random vectors for the co-simulation",
             std::uint64_t{1}, FlagLimits::kRunCosimVectorsMax);
-  cmd->add_option("--cache-dir", args->cache_dir,
-                  "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
+  add_path(cmd, "--cache-dir", args->cache_dir,
+           "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)",
+           "a directory (leave the flag out for the default)");
   cmd->add_flag("!--no-synth", args->synth, "skip synthesis (Yosys, nextpnr-ice40)");
   add_real(cmd, "--clock-mhz", args->clock_mhz,
            "pipeline the unit to this clock; the hardware times at it or at the measured fmax, whichever is lower "

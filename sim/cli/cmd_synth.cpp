@@ -304,7 +304,8 @@ void register_synth(CLI::App& app, Context& ctx) {
   auto a = std::make_shared<Args>();
   std::vector<std::string> targets = {"ice40-up5k"};
   for (const auto& l : synth::asic_libraries()) targets.push_back(l.target);
-  cmd->add_option("scene", a->scene, "scene file (TOML); the built-in scene if omitted");
+  add_path(cmd, "scene", a->scene, "scene file (TOML); the built-in scene if omitted",
+           "a scene file (TOML); leave the argument out for the built-in scene");
   add_choice(cmd, "--config", a->config, "a named configuration instead: default | narrow | minimal",
              rtl_config_names());
   add_out_dir(cmd, "--out", a->out, "RTL directory (created if missing; tool files in DIR/synth)")->capture_default_str();
@@ -322,10 +323,11 @@ void register_synth(CLI::App& app, Context& ctx) {
   add_whole(cmd, "--seed", a->opt.seed, "ice40-up5k: nextpnr seed", 0, FlagLimits::kNextpnrSeedMax);
   add_whole(cmd, "--pnr-timeout", a->opt.pnr_timeout_s, "ice40-up5k: seconds before nextpnr is stopped", 1,
             FlagLimits::kPnrTimeoutMax);
-  cmd->add_option("--yosys", a->opt.yosys, "the Yosys program");
-  cmd->add_option("--nextpnr", a->opt.nextpnr, "ice40-up5k: the nextpnr-ice40 program");
-  cmd->add_option("--sta", a->asic.sta, "asic targets: the OpenSTA program")->capture_default_str();
-  cmd->add_option("--liberty", a->asic.liberty, "asic targets: a liberty file instead of the target's");
+  add_path(cmd, "--yosys", a->opt.yosys, "the Yosys program", "a program");
+  add_path(cmd, "--nextpnr", a->opt.nextpnr, "ice40-up5k: the nextpnr-ice40 program", "a program");
+  add_path(cmd, "--sta", a->asic.sta, "asic targets: the OpenSTA program", "a program")->capture_default_str();
+  add_path(cmd, "--liberty", a->asic.liberty, "asic targets: a liberty file instead of the target's",
+           "a liberty file (leave the flag out for the target's)");
   cmd->callback([&ctx, a, cmd] {
     try {
       const bool asic = synth::is_asic_target(a->target);

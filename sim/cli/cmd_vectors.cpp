@@ -202,7 +202,8 @@ void run_vectors(Context& ctx, const VectorsArgs& a) {
 void register_vectors(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand("vectors", "golden vectors for any simulator: $readmemh files, CSV, JSON manifest");
   auto a = std::make_shared<VectorsArgs>();
-  cmd->add_option("scene", a->scene, "scene file (TOML); the built-in scene if omitted");
+  add_path(cmd, "scene", a->scene, "scene file (TOML); the built-in scene if omitted",
+           "a scene file (TOML); leave the argument out for the built-in scene");
   add_choice(cmd, "--config", a->config, "a named configuration instead: default | narrow | minimal",
              rtl_config_names());
   add_whole(cmd, "--count", a->count, "random vectors", std::uint64_t{1}, FlagLimits::kVectorsCountMax)

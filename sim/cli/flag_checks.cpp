@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 
@@ -72,9 +73,15 @@ CLI::Option* add_real(CLI::App* cmd, const std::string& flag, double& var, const
             const auto r = std::from_chars(b, e, v);
             if (s.empty() || r.ec == std::errc::invalid_argument || r.ptr != e)
               throw FlagError(where + " = " + echo(s) + " is not a number; allowed: " + range);
-            if (r.ec == std::errc::result_out_of_range || !std::isfinite(v) || v < lo || v > hi ||
-                (lo_open && v == lo))
-              throw FlagError(where + " = " + echo(s) + " is out of range; allowed: " + range);
+            // A number too small for a double (1e-400) is the 0 it reads as; one too large is out of range.
+            std::string as_read;
+            if (r.ec == std::errc::result_out_of_range) {
+              v = std::strtod(std::string(b, e).c_str(), nullptr);
+              if (std::isinf(v)) throw FlagError(where + " = " + echo(s) + " is out of range; allowed: " + range);
+              as_read = " (too small for a double: it reads as " + format_double(v) + ")";
+            }
+            if (!std::isfinite(v) || v < lo || v > hi || (lo_open && v == lo))
+              throw FlagError(where + " = " + echo(s) + " is out of range" + as_read + "; allowed: " + range);
             s = format_double(v);  // reads back as the same double
             return "";
           },
@@ -127,6 +134,18 @@ CLI::Option* add_shard(CLI::App* cmd, const std::string& flag, Shard& var, const
             return "";
           },
           "I/N"));
+}
+
+CLI::Option* add_path(CLI::App* cmd, const std::string& flag, std::string& var, const std::string& help,
+                      const std::string& allowed) {
+  const std::string where = "lobefx " + cmd->get_name() + ": " + flag;
+  return cmd->add_option(flag, var, help)
+      ->check(CLI::Validator(
+          [where, allowed](std::string& s) -> std::string {
+            if (s.empty()) throw FlagError(where + " is empty; allowed: " + allowed);
+            return "";
+          },
+          "PATH"));
 }
 
 CLI::Option* add_out_dir(CLI::App* cmd, const std::string& flag, std::string& var,

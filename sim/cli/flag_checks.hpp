@@ -27,7 +27,6 @@ struct FlagLimits {
   static constexpr std::size_t kPlanSamplesMin = 16, kPlanSamplesMax = 1'000'000;
   static constexpr int kNextpnrSeedMax = 1 << 30;
   static constexpr int kPnrTimeoutMax = 86400;
-  static constexpr double kClockMhzMax = 100000;
 };
 
 // A bad flag value; what() is the whole message (CLI11's validation exit code).
@@ -73,6 +72,12 @@ struct Shard {
   std::uint64_t index = 0, count = 1;
 };
 CLI::Option* add_shard(CLI::App* cmd, const std::string& flag, Shard& var, const std::string& help);
+
+// A path (or a name) the command takes: not empty, for "" would silently
+// mean the default (the built-in scene, the build tree's cache, no trace).
+// `allowed` says what it names: "a scene file (TOML)".
+CLI::Option* add_path(CLI::App* cmd, const std::string& flag, std::string& var, const std::string& help,
+                      const std::string& allowed);
 
 // A directory the command writes into (created if missing): not empty, and
 // not the name of something that exists and is not a directory.

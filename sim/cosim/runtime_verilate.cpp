@@ -361,7 +361,10 @@ void discard_entry(const fs::path& cache, const fs::path& entry) {
 
 std::vector<std::string> rtl_sources(const std::string& dir) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw std::runtime_error("the RTL directory " + dir + " does not exist");
+  if (!fs::is_directory(dir, ec))
+    throw std::runtime_error("the RTL directory " + dir +
+                             (fs::exists(dir, ec) ? " is not a directory (give the folder of the .sv files)"
+                                                  : " does not exist"));
   std::vector<std::string> v;
   auto keep = [](const fs::path& p) { return p.filename() != "lobefx_cfg_pkg.sv"; };
   if (fs::exists(fs::path(dir) / kHdlListName, ec)) {
