@@ -126,6 +126,9 @@ const std::vector<Case>& cases() {
   return v;
 }
 
+// The case's name where CTest lists the parameter.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 std::string text_of(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
   std::ostringstream s;

@@ -226,7 +226,8 @@ TEST(Scene, NamesWithTheAllowedCharacters) {
   EXPECT_EQ(s.materials[0].name, "Worn paint_2 (v1.5-b+)");
 }
 
-// A value of a million characters is cut in the message, with its length.
+// A value of a million characters is cut in the message, with its length
+// (the string's, not counting the quotes the message puts around it).
 TEST(Scene, LongValuesAreCut) {
   for (const std::string& text :
        {"[unit]\nangle = \"" + std::string(1000000, 'x') + "\"\n" + kMat,
@@ -236,9 +237,19 @@ TEST(Scene, LongValuesAreCut) {
       FAIL();
     } catch (const SceneError& e) {
       EXPECT_LT(std::string(e.what()).size(), 300u);
-      EXPECT_NE(std::string(e.what()).find("(1000002 characters, first 64 shown)"), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("\"... (1000000 characters, first 64 shown)"), std::string::npos)
           << e.what();
     }
+  }
+  // An unknown key of a million characters too.
+  try {
+    parse_scene("[unit]\n" + std::string(1000000, 'k') + " = 1\n", "long.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 400u);
+    EXPECT_NE(std::string(e.what()).find("... (1000000 characters, first 64 shown) = 1: unknown key"),
+              std::string::npos)
+        << e.what();
   }
 }
 

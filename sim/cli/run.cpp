@@ -73,7 +73,8 @@ int run_parsed(int argc, const char* const* argv, std::istream& in, std::ostream
 int run(int argc, const char* const* argv, std::istream& in, std::ostream& out, std::ostream& err) {
   const int code = run_parsed(argc, argv, in, out, err);
   const std::string first = argc > 1 ? argv[1] : "";
-  const bool word = !first.empty() && first[0] != '-' && first.find_first_not_of("abcdefghijklmnopqrstuvwxyz-") == std::string::npos;
+  const bool word =
+      !first.empty() && first[0] != '-' && first.find_first_not_of("abcdefghijklmnopqrstuvwxyz-") == std::string::npos;
   return checked_exit(code, out, err, word ? "lobefx " + first : "lobefx");
 }
 
