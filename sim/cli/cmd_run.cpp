@@ -103,7 +103,7 @@ void register_run(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<RunArgs>();
   add_path(cmd, "scene", args->scene, "scene file (TOML); the built-in scene if omitted",
            "a scene file (TOML); leave the argument out for the built-in scene");
-  add_out_dir(cmd, "--out", args->out, "report directory (created)");
+  add_path(cmd, "--out", args->out, "report directory (created)", "a directory path");
   add_whole(cmd, "--samples", args->samples, "samples per material in the width search",
             FlagLimits::kPlanSamplesMin, FlagLimits::kPlanSamplesMax);
   add_whole(cmd, "--cosim-vectors", args->cosim_vectors, "random vectors for the co-simulation",
