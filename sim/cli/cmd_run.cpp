@@ -7,7 +7,7 @@
 // The reports are written into a fresh directory beside DIR and published
 // with a rename only when every step succeeded, so DIR always holds one
 // whole run (report_dir.hpp). A failed run (an error, the RTL disagreeing
-// with the model, or SIGINT) leaves DIR as it was and keeps what it wrote in
+// with the model, or SIGINT or SIGTERM) leaves DIR as it was and keeps what it wrote in
 // DIR.failed/, the error in DIR.failed/error.txt.
 #include <memory>
 #include <ostream>
@@ -61,10 +61,10 @@ void run_job(Context& ctx, const RunArgs& a) {
     Steps::poll();  // SIGINT after the last step still stops the run
     if (const std::string f = report.failure(); !f.empty()) error = f, code = 1;
   } catch (const Cancelled&) {
-    error = steps.label() + ": interrupted (SIGINT)";
-    code = 130;
+    error = steps.label() + ": interrupted (" + interrupt_name() + ")";
+    code = interrupt_exit_code();
   } catch (const std::exception& e) {
-    error = steps.label() + ": " + without_prefix(e.what(), scene.file);
+    error = steps.label() + ": " + rd->with_tmp_as(without_prefix(e.what(), scene.file), rd->failed_shown());
     code = 1;
   }
 
@@ -101,14 +101,16 @@ void run_job(Context& ctx, const RunArgs& a) {
 void register_run(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand("run", "The main job: plan, measure, cost, report");
   auto args = std::make_shared<RunArgs>();
-  cmd->add_option("scene", args->scene, "scene file (TOML); the built-in scene if omitted");
-  cmd->add_option("--out", args->out, "report directory (created)");
+  add_path(cmd, "scene", args->scene, "scene file (TOML); the built-in scene if omitted",
+           "a scene file (TOML); leave the argument out for the built-in scene");
+  add_path(cmd, "--out", args->out, "report directory (created)", "a directory path");
   add_whole(cmd, "--samples", args->samples, "samples per material in the width search",
             FlagLimits::kPlanSamplesMin, FlagLimits::kPlanSamplesMax);
   add_whole(cmd, "--cosim-vectors", args->cosim_vectors, "random vectors for the co-simulation",
             std::uint64_t{1}, FlagLimits::kRunCosimVectorsMax);
-  cmd->add_option("--cache-dir", args->cache_dir,
-                  "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
+  add_path(cmd, "--cache-dir", args->cache_dir,
+           "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)",
+           "a directory (leave the flag out for the default)");
   cmd->add_flag("!--no-synth", args->synth, "skip synthesis (Yosys, nextpnr-ice40)");
   add_real(cmd, "--clock-mhz", args->clock_mhz,
            "pipeline the unit to this clock; the hardware times at it or at the measured fmax, whichever is lower "
