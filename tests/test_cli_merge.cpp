@@ -115,6 +115,9 @@ TEST(CliMerge, ShardsThatAreNotOneCampaignAreRefused) {
   const Result absent = run({"merge", (d / "absent.json").string()});
   EXPECT_EQ(absent.code, 1);
   EXPECT_NE(absent.err.find("absent.json: cannot be read"), std::string::npos) << absent.err;
+  const Result dir = run({"merge", d.string()});
+  EXPECT_EQ(dir.code, 1);
+  EXPECT_NE(dir.err.find(d.string() + ": is a directory, not a shard's JSON file"), std::string::npos) << dir.err;
   // A cosim and a quant grid.
   const Result q = run({"quant", "--grid", "--samples", "100", "--json", "--shard", "0/2"});
   ASSERT_EQ(q.code, 0) << q.err;

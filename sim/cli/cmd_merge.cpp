@@ -7,6 +7,7 @@
 // not cover it exactly once, and when the merged co-simulation has a
 // mismatch, a lost or an extra result (its first mismatch's replay command
 // goes to stderr, as cosim's does).
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <ostream>
@@ -28,10 +29,14 @@ void register_merge(CLI::App& app, Context& ctx) {
     try {
       std::vector<MergeInput> in;
       for (const auto& f : *files) {
+        std::error_code ec;
+        // A directory opens as a stream on Linux and reads as empty text.
+        if (std::filesystem::is_directory(f, ec)) throw MergeError(f + ": is a directory, not a shard's JSON file");
         std::ifstream s(f);
         if (!s) throw MergeError(f + ": cannot be read");
         std::stringstream text;
         text << s.rdbuf();
+        if (s.bad()) throw MergeError(f + ": cannot be read");
         MergeInput m{f, {}};
         try {
           m.json = parse_json_strict(text.str());
