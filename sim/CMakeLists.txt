@@ -30,7 +30,18 @@ add_library(lobefx_cli
   cli/cmd_vectors.cpp
   cli/unit_rtl.cpp
   cli/plan_report.cpp
+  cli/version.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp
 )
+# The git revision, re-read at every build (cmake/git_revision.cmake writes
+# the file only when it changes).
+add_custom_target(lobefx_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp
+  COMMENT "git revision for lobefx --version")
+add_dependencies(lobefx_cli lobefx_git_revision)
+target_compile_definitions(lobefx_cli PRIVATE LOBEFX_VERSION="${PROJECT_VERSION}")
 target_include_directories(lobefx_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lobefx_cli PUBLIC lobefx_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(lobefx_cli PUBLIC lobefx_cosim lobefx_synth)

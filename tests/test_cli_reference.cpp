@@ -7,6 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <regex>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -304,6 +306,25 @@ TEST(CliPaper, JsonHasEveryPublicKey) {
     EXPECT_LE(b["max_delta_pct"].get<double>(), mod["max_delta_pct"].get<double>() + 1e-12) << b;
   }
   EXPECT_LT(j["best_a_per_k"][2]["max_delta_pct"].get<double>(), 0.85);  // the paper's 0.8 % variant at k = 3
+}
+
+TEST(Cli, VersionNamesTheBuildAndTheTools) {
+  const Result r = run({"--version"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(^lobefx \d+\.\d+\.\d+ \(git ([0-9a-f]+(-dirty)?|unknown)\)\n)")))
+      << r.out;
+  for (const char* tool : {"verilator: Verilator ", "yosys: Yosys ", "sta: ", "nextpnr-ice40: ", "iverilog: "})
+    EXPECT_NE(r.out.find(tool), std::string::npos) << tool << " in " << r.out;
+}
+
+TEST(Cli, VersionSaysWhichToolsAreMissing) {
+  const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", "/nonexistent", 1);
+  const Result r = run({"--version"});
+  ::setenv("PATH", path.c_str(), 1);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("verilator: not found on PATH"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("yosys: not found on PATH"), std::string::npos) << r.out;
 }
 
 TEST(Cli, UnknownSubcommandFails) { EXPECT_NE(run({"frobnicate"}).code, 0); }

@@ -6,6 +6,7 @@
 #include "context.hpp"
 #include "domain.hpp"
 #include "output_file.hpp"
+#include "version.hpp"
 
 namespace lobefx::cli {
 namespace {
@@ -30,6 +31,8 @@ int run_parsed(int argc, const char* const* argv, std::istream& in, std::ostream
   Context ctx{in, out, err};
   CLI::App app{"lobefx: reference, fixed-point model and RTL of an angle-based specular unit"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", [] { return version_text(); },
+                       "this build's version and git revision, and the versions of the tools found");
   register_paper(app, ctx);
   register_coef(app, ctx);
   register_eval(app, ctx);
