@@ -64,7 +64,8 @@ lobefx_layer(report DEPENDS plan SOURCES
   report/error_runtime.cpp
   report/hardware_front.cpp
   report/png_image.cpp
-  report/sphere_render.cpp)
+  report/sphere_render.cpp
+  report/sphere_frame.cpp)
 target_link_libraries(lobefx_report PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
 
 set(LOBEFX_CORE_LAYERS reference fixed rtl plan report PARENT_SCOPE)

@@ -25,6 +25,8 @@ add_library(lobefx_cli
   cli/merge.cpp
   cli/cmd_vectors.cpp
   cli/unit_rtl.cpp
+  cli/gate_power.cpp
+  cli/vectors_dir.cpp
   cli/plan_report.cpp
 )
 target_include_directories(lobefx_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

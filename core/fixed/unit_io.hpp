@@ -23,6 +23,14 @@ struct InputBatch {
   const std::uint32_t* n = nullptr;  // per-pixel n codes (per_pixel_n units; null: 0)
 };
 
+// One evaluation: its input codes, material index and per-pixel n code
+// (n_fmt(); 0 for a unit without per-pixel n).
+struct UnitInput {
+  InputCodes in{};
+  std::uint32_t material = 0;
+  std::uint32_t n = 0;
+};
+
 struct UnitOutput {
   std::int64_t y = 0;    // y_fmt()
   std::int64_t out = 0;  // out_fmt(); equals 0 when normalise is off

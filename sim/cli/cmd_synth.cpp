@@ -5,7 +5,10 @@
 //     the iCE40 counts, fmax and the time per evaluation and per frame.
 //   --target asic-osu018 | asic-osu035 | asic-osu050: Yosys onto the
 //     standard cells, OpenSTA: area per stage and in all, the critical path,
-//     fmax, the slack at --clock-mhz, each stage's worst register delay.
+//     fmax, the slack at --clock-mhz, each stage's worst register delay;
+//     --gate-level: the mapped netlist simulated against the model (the
+//     scene's frame, --vectors N or --vectors-dir DIR); --power: its
+//     activity through OpenSTA's power model (gate_power.hpp).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -22,6 +25,7 @@
 #include "context.hpp"
 #include "cost_model.hpp"
 #include "flag_checks.hpp"
+#include "gate_power.hpp"
 #include "plan_report.hpp"
 #include "rtl_emit.hpp"
 #include "synth_report.hpp"
@@ -300,6 +304,7 @@ void register_synth(CLI::App& app, Context& ctx) {
     double clock_mhz = 0;
     synth::SynthOptions opt;
     synth::AsicOptions asic;
+    GatePowerArgs gate;
   };
   auto a = std::make_shared<Args>();
   std::vector<std::string> targets = {"ice40-up5k"};
@@ -326,30 +331,62 @@ void register_synth(CLI::App& app, Context& ctx) {
   cmd->add_option("--nextpnr", a->opt.nextpnr, "ice40-up5k: the nextpnr-ice40 program");
   cmd->add_option("--sta", a->asic.sta, "asic targets: the OpenSTA program")->capture_default_str();
   cmd->add_option("--liberty", a->asic.liberty, "asic targets: a liberty file instead of the target's");
+  add_gate_power_flags(cmd, a->gate);
   cmd->callback([&ctx, a, cmd] {
     try {
       const bool asic = synth::is_asic_target(a->target);
       // A flag of the other flow would be silently ignored: refuse it.
       for (const char* f : asic ? std::vector<const char*>{"--no-pnr", "--seed", "--pnr-timeout", "--nextpnr"}
-                                : std::vector<const char*>{"--sta", "--liberty"})
+                                : std::vector<const char*>{"--sta", "--liberty", "--gate-level", "--power", "--vectors",
+                                                           "--vectors-seed", "--vectors-dir", "--frame-sample",
+                                                           "--gate-sim", "--iverilog", "--verilator"})
         if (cmd->count(f) > 0)
           throw std::invalid_argument(std::string(f) + " does not apply to --target " + a->target +
                                       (asic ? " (it is for ice40-up5k)" : " (it is for the asic-* targets)"));
       const ChosenUnit u = choose_unit(a->scene, a->config, {a->clock_mhz, a->target});
+      if (asic) check_gate_power_flags(cmd, a->gate, u.scene.has_value());
+      const Scene* scene = u.scene ? &*u.scene : nullptr;
       // The slack at the clock the unit was pipelined to (the flag's or the scene's).
       const double clock = a->clock_mhz > 0 ? a->clock_mhz : (u.pipeline ? u.pipeline->clock_mhz : 0);
       if (asic) {
         a->asic.yosys = a->opt.yosys;
         synth::check_asic_tools(a->target, a->asic);  // before any file is written
+        // The gate-level run's programs and stimulus, before the long synthesis.
+        std::optional<UnitModel> model;
+        std::optional<Stimulus> stimulus;
+        if (a->gate.enabled()) {
+          check_gate_power_tools(a->gate, a->asic,
+                                 a->asic.liberty.empty() ? synth::asic_library(a->target).liberty : a->asic.liberty);
+          model.emplace(u.cfg);
+          stimulus = choose_stimulus(*model, scene, a->gate);
+        }
         write_rtl_dir(u, a->out);
         const auto r = synth::synthesise_asic(
             a->out, (std::filesystem::path(a->out) / "synth" / a->target).string(), a->target,
             clock > 0 ? std::optional<double>(clock) : std::nullopt, a->asic);
-        const auto j = asic_json(u, unit_cost(u.cfg, u.materials), r);
+        const UnitCost cost = unit_cost(u.cfg, u.materials);
+        auto j = asic_json(u, cost, r);
+        std::optional<GatePower> g;
+        if (a->gate.enabled()) {
+          // The hardware runs at the requested clock or at fmax, whichever is lower.
+          const double at = clock > 0 ? std::min(clock, r.fmax_mhz) : r.fmax_mhz;
+          g = run_gate_power(*model, scene, *stimulus, cost.initiation_interval, r, a->gate, at, a->asic);
+          j["gate_level"] = g->gate_json();
+          j["power"] = g->power_json();
+        }
         if (a->json)
           ctx.out << j.dump(2) << "\n";
         else
           print_asic(j, ctx.out);
+        if (g) {
+          if (!a->json) print_gate_power(*g, ctx.out);
+          if (!g->gate.ok()) {
+            ctx.err << "lobefx synth: the gate-level netlist differs from the model: " << g->gate.mismatches
+                    << " mismatches, " << g->gate.missing << " results missing (log " << g->gate.log << ")\n";
+            if (g->gate.first) ctx.err << g->gate.first->report();
+            ctx.exit_code = 1;
+          }
+        }
         return;
       }
       write_rtl_dir(u, a->out);

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "synth_report.hpp"
+#include "text_files.hpp"
 #include "tool.hpp"
 
 namespace lobefx::synth {
@@ -55,32 +56,6 @@ constexpr const char* kDriveCell = "DFFPOSX1";  // in all three OSU libraries
 constexpr const char* kConstrDrive = "INVX1";   // ABC's view of a net's driver and load
 constexpr double kConstrLoadPf = 0.01;
 constexpr double kNominalPeriodNs = 10;  // STA's clock when none is asked for (the delays do not depend on it)
-
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot read " + p.string());
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream f(p, std::ios::binary);
-  f << text;
-  if (!f) throw std::runtime_error("cannot write " + p.string());
-}
-
-std::string fill(std::string t, const std::map<std::string, std::string>& fields) {
-  for (const auto& [k, v] : fields) {
-    const std::string key = "{{" + k + "}}";
-    for (std::size_t at = t.find(key); at != std::string::npos; at = t.find(key, at + v.size()))
-      t.replace(at, key.size(), v);
-  }
-  static const std::regex unfilled(R"(\{\{[A-Z_]+\}\})");
-  std::smatch m;
-  if (std::regex_search(t, m, unfilled)) throw std::logic_error("asic flow template: unfilled field " + m.str());
-  return t;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -211,7 +186,7 @@ void run_sta(AsicReport& r, std::optional<double> clock_mhz, const AsicOptions& 
   const double period = clock_mhz ? 1e3 / *clock_mhz : kNominalPeriodNs;
   char per[64];
   std::snprintf(per, sizeof per, "%.6f", period);
-  write_text(script, fill(kAsicStaTcl, {{"LIBERTY", r.liberty},
+  write_text(script, fill_template(kAsicStaTcl, {{"LIBERTY", r.liberty},
                                         {"NETLIST", r.netlist},
                                         {"PERIOD_NS", per},
                                         {"DRIVE_CELL", kDriveCell},
@@ -347,7 +322,7 @@ AsicReport synthesise_asic(const std::string& rtl_dir, const std::string& work_d
   write_text(constr, std::string("set_driving_cell ") + kConstrDrive + "\nset_load " + load + "\n");
   std::string sources;
   for (const auto& s : srcs) sources += (sources.empty() ? "" : " ") + s;
-  write_text(r.yosys_script, fill(kAsicMapYs, {{"LIBERTY", r.liberty},
+  write_text(r.yosys_script, fill_template(kAsicMapYs, {{"LIBERTY", r.liberty},
                                                {"SOURCES", sources},
                                                {"CONSTR", constr.string()},
                                                {"DELAY_PS", std::to_string(opt.delay_target_ps)},

@@ -1,0 +1,36 @@
+#include "text_files.hpp"
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+namespace lobefx::synth {
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot read " + p.string());
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + p.string());
+}
+
+std::string fill_template(std::string t, const std::map<std::string, std::string>& fields) {
+  for (const auto& [k, v] : fields) {
+    const std::string key = "{{" + k + "}}";
+    for (std::size_t at = t.find(key); at != std::string::npos; at = t.find(key, at + v.size()))
+      t.replace(at, key.size(), v);
+  }
+  static const std::regex unfilled(R"(\{\{[A-Z_]+\}\})");
+  std::smatch m;
+  if (std::regex_search(t, m, unfilled)) throw std::logic_error("template: unfilled field " + m.str());
+  return t;
+}
+
+}  // namespace lobefx::synth

@@ -1,0 +1,16 @@
+#pragma once
+// The flows' file helpers: whole files in and out (std::runtime_error naming
+// the file), and the script templates' {{FIELD}} substitution.
+#include <filesystem>
+#include <map>
+#include <string>
+
+namespace lobefx::synth {
+
+std::string read_text(const std::filesystem::path& p);
+void write_text(const std::filesystem::path& p, const std::string& text);
+// Every {{KEY}} of t replaced by fields[KEY]; std::logic_error naming a
+// {{FIELD}} left unfilled (a template and its caller out of step).
+std::string fill_template(std::string t, const std::map<std::string, std::string>& fields);
+
+}  // namespace lobefx::synth

@@ -1,0 +1,63 @@
+#pragma once
+// A unit mapped onto the OSU 0.18 um cells for the gate-level and power
+// tests: its RTL emitted, Yosys and OpenSTA run (sim/synth/asic_flow.hpp),
+// and the vectors those tests drive it with.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asic_flow.hpp"
+#include "cli/unit_rtl.hpp"
+#include "cosim.hpp"
+#include "random_vectors.hpp"
+#include "unit_io.hpp"
+#include "unit_model.hpp"
+
+namespace lobefx::testing_asic {
+
+inline std::string fresh_dir(const std::string& name) {
+  const std::filesystem::path d = std::filesystem::temp_directory_path() / ("lobefx_test_gate_" + name);
+  std::filesystem::remove_all(d);
+  return d.string();
+}
+
+struct MappedUnit {
+  cli::ChosenUnit unit;
+  UnitModel model;
+  synth::AsicReport asic;
+};
+
+// scene or config as choose_unit takes them, pipelined to clock_mhz (0: the natural depth).
+inline MappedUnit map_unit(const std::string& scene, const std::string& config, const std::string& tag,
+                           double clock_mhz = 0) {
+  cli::PipelineRequest req;
+  req.clock_mhz = clock_mhz;
+  cli::ChosenUnit u = cli::choose_unit(scene, config, req);
+  const std::string dir = fresh_dir(tag);
+  cli::write_rtl_dir(u, dir);
+  synth::AsicReport r = synth::synthesise_asic(dir, dir + "/synth", "asic-osu018",
+                                               clock_mhz > 0 ? std::optional<double>(clock_mhz) : std::nullopt);
+  UnitModel m(u.cfg);
+  return {std::move(u), std::move(m), std::move(r)};
+}
+
+inline UnitInput to_input(const cosim::Vector& v) { return {v.in, v.material, v.n}; }
+
+inline std::vector<UnitInput> random_inputs(const UnitModel& m, std::uint64_t seed, std::uint64_t n) {
+  const cosim::RandomVectors gen(m, seed);
+  std::vector<UnitInput> v;
+  for (std::uint64_t i = 0; i < n; ++i) v.push_back(to_input(gen.at(i)));
+  return v;
+}
+
+// The directed corners (every saturation and clamp the unit reaches), then n random vectors.
+inline std::vector<UnitInput> corners_and_random(const UnitModel& m, std::uint64_t seed, std::uint64_t n) {
+  std::vector<UnitInput> v;
+  for (const auto& d : cosim::directed_vectors(m)) v.push_back(to_input(d));
+  for (const auto& r : random_inputs(m, seed, n)) v.push_back(r);
+  return v;
+}
+
+}  // namespace lobefx::testing_asic
