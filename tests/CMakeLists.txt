@@ -139,13 +139,22 @@ lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*:SynthPn
 # (about 3 CPU minutes; the default unit alone 45 s to 2 min wall, with the
 # machine's load).
 lobefx_test(test_asic_flow LINK lobefx_cli LABEL rtl SLOW "*AsicEveryUnit*" TIMEOUT 900)
-# The mapped netlist simulated against the model (Icarus on narrow: about 10
-# s a test with its mapping); Verilator's build (minutes), the larger units
-# and the pipelined ones are slow.
-lobefx_test(test_gate_level LINK lobefx_cli LABEL rtl SLOW "GateLevelSlow.*" TIMEOUT 3600)
+# The gate-level and power tests share one mapping of narrow (a fixture,
+# about 3 s; a test maps the unit itself when the fixture's RTL is not the
+# one it emits).
+add_test(NAME gate_narrow_mapping
+         COMMAND lobefx synth --config narrow --target asic-osu018 --out ${CMAKE_CURRENT_BINARY_DIR}/gate_narrow)
+set_tests_properties(gate_narrow_mapping PROPERTIES LABELS rtl TIMEOUT 600 FIXTURES_SETUP gate_narrow)
+# The mapped netlist simulated against the model (Icarus on narrow: a few
+# seconds a test); Verilator's build (minutes), the larger units and the
+# pipelined ones are slow.
+lobefx_test(test_gate_level LINK lobefx_cli LABEL rtl SLOW "GateLevelSlow.*" TIMEOUT 3600 REQUIRES gate_narrow)
 # The power figures held to physics: the clock, a quiet stream against random
 # vectors, a register bank's switched capacitance from the liberty by hand.
-lobefx_test(test_power LINK lobefx_cli LABEL rtl SLOW "PowerSlow.*" TIMEOUT 3600)
+lobefx_test(test_power LINK lobefx_cli LABEL rtl SLOW "PowerSlow.*" TIMEOUT 3600 REQUIRES gate_narrow)
+foreach(t test_gate_level test_power)
+  target_compile_definitions(${t} PRIVATE LOBEFX_GATE_NARROW_DIR="${CMAKE_CURRENT_BINARY_DIR}/gate_narrow")
+endforeach()
 # Units pipelined to a clock, through the standard-cell flow (narrow about
 # 10 s a mapping, the glossy plan about 25 s; minimal, about 45 s, and the
 # default unit at 250 MHz, minutes, and the Blinn scene's plan, 90 s, are slow).

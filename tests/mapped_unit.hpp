@@ -4,6 +4,8 @@
 // and the vectors those tests drive it with.
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,7 +31,29 @@ struct MappedUnit {
   synth::AsicReport asic;
 };
 
-// scene or config as choose_unit takes them, pipelined to clock_mhz (0: the natural depth).
+#ifdef LOBEFX_GATE_NARROW_DIR
+// The fixture's mapping of narrow (tests/CMakeLists.txt gate_narrow_mapping)
+// copied into dir, when the fixture's RTL is the one just emitted into dir.
+inline std::optional<synth::AsicReport> fixture_mapping(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path fix = LOBEFX_GATE_NARROW_DIR;
+  if (!fs::is_regular_file(fix / "synth/asic-osu018/asic_net.v")) return std::nullopt;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream a(e.path(), std::ios::binary), b(fix / e.path().filename(), std::ios::binary);
+    std::ostringstream sa, sb;
+    sa << a.rdbuf();
+    sb << b.rdbuf();
+    if (!b || sa.str() != sb.str()) return std::nullopt;
+  }
+  fs::create_directories(fs::path(dir) / "synth");
+  fs::copy(fix / "synth/asic-osu018", fs::path(dir) / "synth", fs::copy_options::recursive);
+  return synth::load_asic(dir, (fs::path(dir) / "synth").string(), "asic-osu018");
+}
+#endif
+
+// scene or config as choose_unit takes them, pipelined to clock_mhz (0: the
+// natural depth); narrow at its natural depth from the fixture when it can.
 inline MappedUnit map_unit(const std::string& scene, const std::string& config, const std::string& tag,
                            double clock_mhz = 0) {
   cli::PipelineRequest req;
@@ -37,10 +61,15 @@ inline MappedUnit map_unit(const std::string& scene, const std::string& config, 
   cli::ChosenUnit u = cli::choose_unit(scene, config, req);
   const std::string dir = fresh_dir(tag);
   cli::write_rtl_dir(u, dir);
-  synth::AsicReport r = synth::synthesise_asic(dir, dir + "/synth", "asic-osu018",
-                                               clock_mhz > 0 ? std::optional<double>(clock_mhz) : std::nullopt);
+  std::optional<synth::AsicReport> r;
+#ifdef LOBEFX_GATE_NARROW_DIR
+  if (scene.empty() && config == "narrow" && clock_mhz == 0) r = fixture_mapping(dir);
+#endif
+  if (!r)
+    r = synth::synthesise_asic(dir, dir + "/synth", "asic-osu018",
+                               clock_mhz > 0 ? std::optional<double>(clock_mhz) : std::nullopt);
   UnitModel m(u.cfg);
-  return {std::move(u), std::move(m), std::move(r)};
+  return {std::move(u), std::move(m), std::move(*r)};
 }
 
 inline UnitInput to_input(const cosim::Vector& v) { return {v.in, v.material, v.n}; }

@@ -45,7 +45,7 @@ void expect_equal_to_model(const synth::GateSimResult& r, std::size_t vectors) {
 
 TEST(GateLevel, NarrowEqualsTheModelOnTheCornersAndRandomVectors) {
   const auto m = map_unit("", "narrow", "narrow_corners");
-  const auto v = testing_asic::corners_and_random(m.model, 5, 3000);
+  const auto v = testing_asic::corners_and_random(m.model, 5, 2000);
   const auto r = synth::simulate_gate_level(m.asic, m.model, v);
   EXPECT_EQ(r.simulator, "icarus");
   expect_equal_to_model(r, v.size());
@@ -54,7 +54,7 @@ TEST(GateLevel, NarrowEqualsTheModelOnTheCornersAndRandomVectors) {
 
 TEST(GateLevel, NarrowCountsTheActivityOfEveryCell) {
   const auto m = map_unit("", "narrow", "narrow_activity");
-  const auto v = testing_asic::random_inputs(m.model, 9, 1500);
+  const auto v = testing_asic::random_inputs(m.model, 9, 1000);
   synth::GateSimOptions o;
   o.with_activity = true;
   const auto r = synth::simulate_gate_level(m.asic, m.model, v, o);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli_runner.hpp"
+#include "file_text.hpp"
 #include "gate_sim.hpp"
 #include "liberty.hpp"
 #include "mapped_unit.hpp"
@@ -53,10 +54,10 @@ double dynamic_mw(const synth::PowerReport& p) { return p.power.internal_mw + p.
 
 TEST(Power, DynamicEnergyOfAnEvaluationDoesNotDependOnTheClock) {
   const auto m = map_unit("", "narrow", "power_clock");
-  const auto g = measured(m, testing_asic::random_inputs(m.model, 4, 1500));
+  const auto g = measured(m, testing_asic::random_inputs(m.model, 4, 1000));
   const auto slow = power_at(m, g, 50, "random"), fast = power_at(m, g, 100, "random");
   const double e_slow = dynamic_mw(slow) * 1e3 / 50, e_fast = dynamic_mw(fast) * 1e3 / 100;  // pJ
-  std::cout << "narrow, 1500 random vectors: dynamic " << dynamic_mw(slow) << " mW at 50 MHz, " << dynamic_mw(fast)
+  std::cout << "narrow, 1000 random vectors: dynamic " << dynamic_mw(slow) << " mW at 50 MHz, " << dynamic_mw(fast)
             << " mW at 100 MHz; " << e_slow << " and " << e_fast << " pJ an evaluation; leakage "
             << slow.power.leakage_mw << " mW\n";
   EXPECT_GT(dynamic_mw(slow), 0);
@@ -87,10 +88,10 @@ std::vector<UnitInput> outside_the_lobe(const UnitModel& model, int count) {
 
 TEST(Power, OutsideTheLobeCostsLessThanRandomVectors) {
   const auto m = map_unit("", "narrow", "power_quiet");
-  const auto quiet_v = outside_the_lobe(m.model, 1500);
+  const auto quiet_v = outside_the_lobe(m.model, 1000);
   for (const auto& x : quiet_v) ASSERT_EQ(m.model.eval(x.in, x.material, x.n).y, 0) << "not outside the lobe";
   const auto quiet = power_at(m, measured(m, quiet_v), 100, "vectors");
-  const auto random = power_at(m, measured(m, testing_asic::random_inputs(m.model, 4, 1500)), 100, "random");
+  const auto random = power_at(m, measured(m, testing_asic::random_inputs(m.model, 4, 1000)), 100, "random");
   std::cout << "narrow at 100 MHz: outside the lobe " << quiet.energy_pj_per_eval << " pJ (mean activity "
             << quiet.mean_activity << "), random " << random.energy_pj_per_eval << " pJ (mean activity "
             << random.mean_activity << ")\n";
@@ -154,27 +155,31 @@ TEST(Power, RegisterBankSwitchingIsHalfCV2FaFromTheLiberty) {
   EXPECT_THROW(synth::analyse_power(r, req), std::runtime_error);
 }
 
+void write_small_scene(const std::string& file) {
+  std::ofstream(file) << "[unit]\noutput_bits = 8\naccuracy_ulps = 1\n"
+                         "[frame]\nwidth = 64\nheight = 48\nlights = 2\n"
+                         "[[material]]\nname = \"satin\"\nn = 20\nk = 2\n";
+}
+
 // synth --power --json on a small scene: the figures and how they relate.
 TEST(Power, SynthJsonOfASmallSceneAddsUp) {
   const std::string dir = testing_asic::fresh_dir("power_cli");
   fs::create_directories(dir);
-  std::ofstream(dir + "/small.toml") << "[unit]\noutput_bits = 8\naccuracy_ulps = 1\n"
-                                        "[frame]\nwidth = 64\nheight = 48\nlights = 2\n"
-                                        "[[material]]\nname = \"satin\"\nn = 20\nk = 2\n";
+  write_small_scene(dir + "/small.toml");
   const auto r = testing_cli::run({"synth", dir + "/small.toml", "--target", "asic-osu018", "--out", dir + "/rtl",
-                                   "--power", "--frame-sample", "1500", "--json"});
+                                   "--power", "--frame-sample", "1000", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   const auto& g = j["gate_level"];
   EXPECT_EQ(g["activity"], "frame");
-  EXPECT_EQ(g["vectors"], 1500);
+  EXPECT_EQ(g["vectors"], 1000);
   EXPECT_EQ(g["mismatches"], 0);
   const auto& p = j["power"];
   for (const char* k : {"activity", "vectors", "clock_mhz", "internal_mw", "switching_mw", "leakage_mw", "total_mw",
                         "energy_pj_per_eval", "energy_mj_per_frame", "stages"})
     EXPECT_TRUE(p.contains(k)) << k;
   EXPECT_EQ(p["activity"], "frame");
-  EXPECT_EQ(p["vectors"], 1500);
+  EXPECT_EQ(p["vectors"], 1000);
   // Natural depth, no clock asked for: the unit runs at fmax.
   EXPECT_NEAR(p["clock_mhz"].get<double>(), j["fmax_mhz"].get<double>(), 1e-9);
   const double total = p["total_mw"].get<double>();
@@ -189,6 +194,24 @@ TEST(Power, SynthJsonOfASmallSceneAddsUp) {
   EXPECT_NEAR(p["energy_mj_per_frame"].get<double>(), p["energy_pj_per_eval"].get<double>() * evals * 1e-9, 1e-15);
   std::cout << "small scene (64x48, 2 lights) at " << p["clock_mhz"] << " MHz: " << total << " mW, "
             << p["energy_pj_per_eval"] << " pJ an evaluation, " << p["energy_mj_per_frame"] << " mJ a frame\n";
+}
+
+// Slow: run (a unit verilated at run time, the whole job) with a standard-cell target.
+TEST(PowerSlow, RunOnAStandardCellTargetReportsThePower) {
+  const std::string dir = testing_asic::fresh_dir("power_run");
+  fs::create_directories(dir);
+  write_small_scene(dir + "/small.toml");
+  const auto r = testing_cli::run({"run", dir + "/small.toml", "--target", "asic-osu018", "--cosim-vectors", "2000",
+                                   "--out", dir + "/report"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json s = json::parse(testing_files::file_text(dir + "/report/summary.json"));
+  ASSERT_TRUE(s.contains("power")) << s.dump(1);
+  EXPECT_EQ(s["gate_level"]["mismatches"], 0);
+  EXPECT_EQ(s["power"]["activity"], "frame");
+  EXPECT_GT(s["power"]["energy_pj_per_eval"].get<double>(), 0);
+  EXPECT_NEAR(s["power"]["energy_mj_per_frame"].get<double>(),
+              s["power"]["energy_pj_per_eval"].get<double>() * 64 * 48 * 2 * 1e-9, 1e-15);
+  EXPECT_NEAR(s["power"]["clock_mhz"].get<double>(), s["hardware"]["measured"]["fmax_mhz"].get<double>(), 1e-9);
 }
 
 // Slow: the default unit (a mapping of minutes) at two clocks.

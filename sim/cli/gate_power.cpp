@@ -1,6 +1,7 @@
 #include "gate_power.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -151,6 +152,19 @@ GatePower run_gate_power(const UnitModel& model, const Scene* scene, const Stimu
     g.power = synth::analyse_power(mapped, req, asic);
   }
   return g;
+}
+
+}  // namespace lobefx::cli
+
+namespace lobefx::cli {
+
+GatePower scene_power(const Plan& plan, const synth::AsicReport& mapped) {
+  GatePowerArgs a;
+  a.power = true;
+  const UnitModel model(plan.cfg);
+  const Stimulus st = choose_stimulus(model, &plan.scene, a);
+  const double clock = mapped.clock_mhz ? std::min(*mapped.clock_mhz, mapped.fmax_mhz) : mapped.fmax_mhz;
+  return run_gate_power(model, &plan.scene, st, plan.cost.initiation_interval, mapped, a, clock, {});
 }
 
 }  // namespace lobefx::cli

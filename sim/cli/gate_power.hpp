@@ -14,6 +14,7 @@
 
 #include "asic_flow.hpp"
 #include "gate_sim.hpp"
+#include "plan.hpp"
 #include "power.hpp"
 #include "scene.hpp"
 #include "unit_model.hpp"
@@ -74,6 +75,10 @@ void print_gate_power(const GatePower& g, std::ostream& o);
 GatePower run_gate_power(const UnitModel& model, const Scene* scene, const Stimulus& stimulus, int cycles_per_result,
                          const synth::AsicReport& mapped, const GatePowerArgs& a, double clock_mhz,
                          const synth::AsicOptions& asic);
+// run's synth step on a standard-cell target: the plan's unit on its scene's
+// frame (kFrameSampleDefault evaluations, the default simulator), the power
+// at the requested clock or fmax, whichever is lower.
+GatePower scene_power(const Plan& plan, const synth::AsicReport& mapped);
 // The programs the gate-level run and the power need (before a long synthesis).
 void check_gate_power_tools(const GatePowerArgs& a, const synth::AsicOptions& asic, const std::string& liberty);
 

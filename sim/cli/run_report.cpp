@@ -24,6 +24,8 @@ std::string RunReport::failure() const {
   if (!frame.ok())
     return "step 4 (the frame on the RTL): Verilator's cycles differ from the cost model's "
            "estimate, or the RTL from the model (summary.json, cost.frame_on_rtl)";
+  if (synth && !synth->gate_level_ok)
+    return "step 5 (synthesis): the gate-level netlist differs from the model (summary.json, gate_level)";
   return "";
 }
 
@@ -67,7 +69,11 @@ nlohmann::ordered_json to_json(const RunReport& r) {
   s["hardware"] = {{"target", r.plan.timing.target},
                    {"model", timing_json(r.plan.timing)},
                    {"pipeline", r.plan.pipeline ? pipeline_json(*r.plan.pipeline, r.plan.cfg) : nlohmann::ordered_json(nullptr)}};
-  if (r.synth && r.synth->asic) s["hardware"]["measured"] = synth::to_json(*r.synth->asic);
+  if (r.synth && r.synth->asic) {
+    s["hardware"]["measured"] = synth::to_json(*r.synth->asic);
+    s["gate_level"] = r.synth->gate_level;
+    s["power"] = r.synth->power;
+  }
   if (r.clock.mhz > 0) {
     s["clock"]["ns_per_evaluation"] = 1e3 / r.clock.mhz;
     s["clock"]["frame_seconds_no_stall"] =

@@ -47,6 +47,10 @@ struct SynthStep {
   // A standard-cell target named by the scene or --target: its flow's
   // area, fmax and slack (the hardware times use its fmax).
   std::optional<synth::AsicReport> asic;
+  // With asic: the gate-level run on the scene's frame and the power at the
+  // hardware's clock (gate_power.hpp), as synth --power --json gives them.
+  nlohmann::ordered_json gate_level, power;
+  bool gate_level_ok = true;
   bool multiplier_widths_match = false, table_bits_match = false, register_bits_match = false;
   bool agrees() const { return multiplier_widths_match && table_bits_match && register_bits_match; }
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "gate_power.hpp"
 #include "plan_report.hpp"
 #include "report_dir.hpp"
 #include "sigint.hpp"
@@ -130,6 +131,10 @@ SynthStep synth_step(const StepContext& sc, const Plan& plan, const cosim::Veril
     const double clock = plan.pipeline ? plan.pipeline->clock_mhz : 0;
     s.asic = synth::synthesise_asic(unit.dir() + "/rtl", (sc.dir / "synth" / plan.scene.target).string(),
                                     plan.scene.target, clock > 0 ? std::optional<double>(clock) : std::nullopt);
+    const GatePower g = scene_power(plan, *s.asic);
+    s.gate_level = g.gate_json();
+    s.power = g.power_json();
+    s.gate_level_ok = g.gate.ok();
   }
   return s;
 }

@@ -350,6 +350,29 @@ AsicReport synthesise_asic(const std::string& rtl_dir, const std::string& work_d
   return r;
 }
 
+AsicReport load_asic(const std::string& rtl_dir, const std::string& work_dir, const std::string& target,
+                     std::optional<double> clock_mhz, const AsicOptions& opt) {
+  const AsicLibrary& lib = asic_library(target);
+  const fs::path wd = fs::absolute(work_dir);
+  AsicReport r;
+  r.target = target;
+  r.liberty = fs::absolute(opt.liberty.empty() ? lib.liberty : opt.liberty).string();
+  r.rtl_dir = rtl_dir;
+  r.work_dir = wd.string();
+  r.delay_target_ps = opt.delay_target_ps;
+  const auto srcs = rtl_sources(rtl_dir);
+  r.latency_cycles = package_latency(srcs.front());
+  r.netlist = (wd / "asic_net.v").string();
+  r.yosys_script = (wd / "asic_map.ys").string();
+  r.yosys_log = (wd / "asic_map.log").string();
+  if (!fs::is_regular_file(r.netlist)) throw std::runtime_error(work_dir + ": no mapping (asic_net.v) in it");
+  const YosysStat st = parse_stat(wd / "asic_stat.txt");
+  r.area_um2 = st.total_area;
+  r.cells = st.cells;
+  run_sta(r, clock_mhz, opt, st.module_area, srcs);
+  return r;
+}
+
 AsicReport retime_asic(const AsicReport& mapped, std::optional<double> clock_mhz, const AsicOptions& opt) {
   AsicReport r = mapped;
   const YosysStat st = parse_stat(fs::path(r.work_dir) / "asic_stat.txt");

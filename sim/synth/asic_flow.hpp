@@ -87,6 +87,11 @@ void check_asic_tools(const std::string& target, const AsicOptions& opt = {});
 AsicReport synthesise_asic(const std::string& rtl_dir, const std::string& work_dir, const std::string& target,
                            std::optional<double> clock_mhz = std::nullopt, const AsicOptions& opt = {});
 
+// The mapping synthesise_asic left in work_dir (for rtl_dir's sources, a
+// copy of it), read back and timed at clock_mhz (OpenSTA only).
+AsicReport load_asic(const std::string& rtl_dir, const std::string& work_dir, const std::string& target,
+                     std::optional<double> clock_mhz = std::nullopt, const AsicOptions& opt = {});
+
 // Times the netlist of `mapped` again at another clock (STA only).
 AsicReport retime_asic(const AsicReport& mapped, std::optional<double> clock_mhz, const AsicOptions& opt = {});
 

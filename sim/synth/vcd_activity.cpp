@@ -57,7 +57,39 @@ class Words {
 
 std::string unescape(std::string s) { return !s.empty() && s[0] == '\\' ? s.substr(1) : s; }
 
+constexpr std::size_t kShortCodes = 95 * 95 * 95;
+// Codes of 1 to 3 characters '!'..'~' as distinct numbers below kShortCodes.
+std::size_t short_code(const char* c, std::size_t n) {
+  std::size_t v = 0;
+  for (std::size_t i = 0; i < n; ++i) v = v * 95 + static_cast<std::size_t>(static_cast<unsigned char>(c[i]) - 32);
+  return v;
+}
+bool is_short(const char* c, std::size_t n) {
+  if (n == 0 || n > 3) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (c[i] < '!' || c[i] > '~') return false;
+  return true;
+}
+
 }  // namespace
+
+long long VcdActivity::signal_of(const char* code, std::size_t n) const {
+  if (is_short(code, n)) {
+    const std::size_t k = short_code(code, n);
+    return k < short_codes_.size() ? short_codes_[k] : -1;
+  }
+  const auto it = long_codes_.find(std::string(code, n));
+  return it == long_codes_.end() ? -1 : static_cast<long long>(it->second);
+}
+
+void VcdActivity::add_code(const std::string& code, std::size_t signal) {
+  if (is_short(code.data(), code.size())) {
+    if (short_codes_.empty()) short_codes_.assign(kShortCodes, -1);
+    short_codes_[short_code(code.data(), code.size())] = static_cast<int>(signal);
+  } else {
+    long_codes_[code] = signal;
+  }
+}
 
 void VcdActivity::change(Signal& s, const char* v, std::size_t n, double t) {
   const std::size_t w = s.value.size();
@@ -152,15 +184,16 @@ void VcdActivity::read(std::istream& in, const std::string& name, const std::str
       std::string path;
       for (std::size_t i = static_cast<std::size_t>(in_root); i < scope.size(); ++i) path += scope[i] + "/";
       path += var;
-      auto it = codes_.find(code);
-      if (it == codes_.end()) {
+      long long at = signal_of(code.data(), code.size());
+      if (at < 0) {
         s.value.assign(static_cast<std::size_t>(width), 'x');
         s.since.assign(static_cast<std::size_t>(width), 0.0);
         s.bits.assign(static_cast<std::size_t>(width), {});
-        it = codes_.emplace(code, sigs_.size()).first;
+        at = static_cast<long long>(sigs_.size());
+        add_code(code, sigs_.size());
         sigs_.push_back(std::move(s));
       }
-      names_.emplace(path, it->second);
+      names_.emplace(path, static_cast<std::size_t>(at));
     } else if (!k.empty() && k[0] == '$') {
       to_end();  // $date, $version, $timescale, $comment
     } else {
@@ -172,6 +205,7 @@ void VcdActivity::read(std::istream& in, const std::string& name, const std::str
   // Value changes.
   bool started = false;
   double t = 0;
+  std::string vec;  // a vector's value (its word is gone once the code is read)
   for (;;) {
     if (!words.next(w, n)) break;
     const char c = w[0];
@@ -185,13 +219,13 @@ void VcdActivity::read(std::istream& in, const std::string& name, const std::str
       started = true;
       end_ = t;
     } else if (c == '0' || c == '1' || c == 'x' || c == 'X' || c == 'z' || c == 'Z') {
-      const auto it = codes_.find(std::string(w + 1, n - 1));
-      if (it != codes_.end()) change(sigs_[it->second], w, 1, t);
+      const long long at = signal_of(w + 1, n - 1);
+      if (at >= 0) change(sigs_[static_cast<std::size_t>(at)], w, 1, t);
     } else if (c == 'b' || c == 'B') {
-      const std::string v(w + 1, n - 1);
-      const std::string code = word("an identifier code");
-      const auto it = codes_.find(code);
-      if (it != codes_.end()) change(sigs_[it->second], v.data(), v.size(), t);
+      vec.assign(w + 1, n - 1);
+      if (!words.next(w, n)) fail("unexpected end, expected an identifier code");
+      const long long at = signal_of(w, n);
+      if (at >= 0) change(sigs_[static_cast<std::size_t>(at)], vec.data(), vec.size(), t);
     } else if (c == 'r' || c == 'R' || c == 's' || c == 'S') {
       word("an identifier code");  // real and string values carry no bits
     } else if (c == '$') {

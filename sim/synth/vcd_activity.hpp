@@ -44,9 +44,14 @@ class VcdActivity {
   };
   void change(Signal& s, const char* v, std::size_t n, double t);
   void finish();
+  // The signal of an identifier code (a base-94 number of printable
+  // characters): short codes index a table, longer ones a map. -1: none.
+  long long signal_of(const char* code, std::size_t n) const;
+  void add_code(const std::string& code, std::size_t signal);
 
   std::unordered_map<std::string, std::size_t> names_;  // path -> signal
-  std::unordered_map<std::string, std::size_t> codes_;  // identifier code -> signal
+  std::vector<int> short_codes_;                        // codes of up to 3 characters
+  std::unordered_map<std::string, std::size_t> long_codes_;
   std::vector<Signal> sigs_;
   double start_ = 0, end_ = 0;
   std::uint64_t changes_ = 0;
