@@ -139,6 +139,8 @@ lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*:SynthPn
 # (about 3 CPU minutes; the default unit alone 45 s to 2 min wall, with the
 # machine's load).
 lobefx_test(test_asic_flow LINK lobefx_cli LABEL rtl SLOW "*AsicEveryUnit*" TIMEOUT 900)
+# What the gate-level and power flows read of a liberty file and a mapped netlist.
+lobefx_test(test_synth_readers LINK lobefx_synth)
 # The gate-level and power tests share one mapping of narrow (a fixture,
 # about 3 s; a test maps the unit itself when the fixture's RTL is not the
 # one it emits).
@@ -149,8 +151,9 @@ set_tests_properties(gate_narrow_mapping PROPERTIES LABELS rtl TIMEOUT 600 FIXTU
 # seconds a test); Verilator's build (minutes), the larger units and the
 # pipelined ones are slow.
 lobefx_test(test_gate_level LINK lobefx_cli LABEL rtl SLOW "GateLevelSlow.*" TIMEOUT 3600 REQUIRES gate_narrow)
-# The power figures held to physics: the clock, a quiet stream against random
-# vectors, a register bank's switched capacitance from the liberty by hand.
+# The power figures held to physics: the clock, quiet streams (one vector
+# held, one outside the lobe) against random vectors, no toggles at all, a
+# register bank's switched capacitance from the liberty by hand.
 lobefx_test(test_power LINK lobefx_cli LABEL rtl SLOW "PowerSlow.*" TIMEOUT 3600 REQUIRES gate_narrow)
 foreach(t test_gate_level test_power)
   target_compile_definitions(${t} PRIVATE LOBEFX_GATE_NARROW_DIR="${CMAKE_CURRENT_BINARY_DIR}/gate_narrow")

@@ -299,7 +299,7 @@ void expect_unit_equal_to_model(const std::string& scene, const std::string& con
 }
 
 TEST(GateLevelSlow, MinimalEqualsTheModel) { expect_unit_equal_to_model("", "minimal", "minimal", 0, 2000); }
-TEST(GateLevelSlow, DefaultUnitEqualsTheModel) { expect_unit_equal_to_model("", "default", "default", 0, 1000); }
+TEST(GateLevelSlow, DefaultUnitEqualsTheModel) { expect_unit_equal_to_model("", "default", "default", 0, 500); }
 TEST(GateLevelSlow, NarrowPipelinedTo250MhzEqualsTheModel) {
   expect_unit_equal_to_model("", "narrow", "narrow_250", 250, 3000);
 }

@@ -160,16 +160,6 @@ std::vector<std::string> split_tabs(const std::string& line) {
   return v;
 }
 
-double parse_ns(const std::string& s, const std::string& where) {
-  try {
-    std::size_t n = 0;
-    const double d = std::stod(s, &n);
-    if (n == s.size() && std::isfinite(d)) return d;
-  } catch (const std::exception&) {
-  }
-  throw std::runtime_error(where + ": not a time: '" + s + "'");
-}
-
 std::string leaf_name(const std::string& instance) {
   const auto dot = instance.rfind('.');
   return dot == std::string::npos ? instance : instance.substr(dot + 1);
@@ -223,7 +213,7 @@ void run_sta(AsicReport& r, std::optional<double> clock_mhz, const AsicOptions& 
     auto path_at = [&](std::size_t i) {
       if (v.size() < i + 3) throw ToolError(opt.sta, run.command, log.string(), where + ": short line: " + line);
       AsicPath p;
-      p.delay_ns = v[i].empty() ? 0 : parse_ns(v[i], where);
+      p.delay_ns = v[i].empty() ? 0 : parse_finite(v[i], where, "a time");
       p.from = v[i + 1];
       p.to = v[i + 2];
       return p;
@@ -232,7 +222,7 @@ void run_sta(AsicReport& r, std::optional<double> clock_mhz, const AsicOptions& 
       r.critical = path_at(1);
       have_worst = !r.critical.to.empty();
     } else if (v[0] == "slack" && v.size() >= 2) {
-      slack = parse_ns(v[1], where);
+      slack = parse_finite(v[1], where, "a time");
     } else if (v[0] == "stage") {
       if (v.size() < 7) throw ToolError(opt.sta, run.command, log.string(), where + ": short line: " + line);
       AsicStage s;

@@ -1,10 +1,13 @@
 #include "cell_netlist.hpp"
 
 #include <cctype>
+#include <charconv>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+
+#include "text_cursor.hpp"
 
 namespace lobefx::synth {
 namespace {
@@ -15,9 +18,9 @@ struct Token {
   int line = 0;
 };
 
-class Lexer {
+class Lexer : TextCursor {
  public:
-  Lexer(std::string text, std::string file) : t_(std::move(text)), file_(std::move(file)) {}
+  Lexer(std::string text, std::string file) : TextCursor(std::move(text), std::move(file), {"", true, false}) {}
 
   std::vector<Token> all() {
     std::vector<Token> v;
@@ -26,32 +29,6 @@ class Lexer {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error(file_ + ":" + std::to_string(line_) + ": " + what);
-  }
-
-  void skip() {
-    while (at_ < t_.size()) {
-      const char c = t_[at_];
-      if (c == '\n') {
-        ++line_;
-        ++at_;
-      } else if (std::isspace(static_cast<unsigned char>(c))) {
-        ++at_;
-      } else if (t_.compare(at_, 2, "//") == 0) {
-        while (at_ < t_.size() && t_[at_] != '\n') ++at_;
-      } else if (t_.compare(at_, 2, "/*") == 0 || t_.compare(at_, 2, "(*") == 0) {
-        const bool attr = t_[at_] == '(';
-        const auto end = t_.find(attr ? "*)" : "*/", at_ + 2);
-        if (end == std::string::npos) fail(attr ? "unterminated (* attribute *)" : "unterminated comment");
-        for (std::size_t i = at_; i < end; ++i) line_ += t_[i] == '\n';
-        at_ = end + 2;
-      } else {
-        return;
-      }
-    }
-  }
-
   bool next(Token& k) {
     skip();
     if (at_ >= t_.size()) return false;
@@ -83,10 +60,6 @@ class Lexer {
     }
     return true;
   }
-
-  std::string t_, file_;
-  std::size_t at_ = 0;
-  int line_ = 1;
 };
 
 struct Instance {
@@ -214,8 +187,12 @@ NetBit net_bit(const std::vector<Token>& e, const std::string& file, const Insta
     if (v != '0' && v != '1') return bad();
     return {"", v - '0'};
   }
-  if (e.size() == 4 && e[0].kind == Token::ident && e[1].text == "[" && e[2].kind == Token::number && e[3].text == "]")
-    return {e[0].text, std::stoi(e[2].text)};
+  if (e.size() == 4 && e[0].kind == Token::ident && e[1].text == "[" && e[2].kind == Token::number && e[3].text == "]") {
+    const std::string& s = e[2].text;
+    int bit = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), bit);
+    if (ec == std::errc() && end == s.data() + s.size()) return {e[0].text, bit};
+  }
   return bad();
 }
 

@@ -6,6 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "text_cursor.hpp"
+#include "text_files.hpp"
+
 namespace lobefx::synth {
 namespace {
 
@@ -23,9 +26,9 @@ struct Group {
   }
 };
 
-class Parser {
+class Parser : TextCursor {
  public:
-  Parser(std::string text, std::string file) : t_(std::move(text)), file_(std::move(file)) {}
+  Parser(std::string text, std::string file) : TextCursor(std::move(text), std::move(file), {"liberty syntax: ", false, true}) {}
 
   std::unique_ptr<Group> library() {
     auto g = std::make_unique<Group>();
@@ -38,33 +41,6 @@ class Parser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error(file_ + ":" + std::to_string(line_) + ": liberty syntax: " + what);
-  }
-
-  void skip() {
-    while (at_ < t_.size()) {
-      const char c = t_[at_];
-      if (c == '\n') {
-        ++line_;
-        ++at_;
-      } else if (std::isspace(static_cast<unsigned char>(c))) {
-        ++at_;
-      } else if (c == '\\' && at_ + 1 < t_.size() && (t_[at_ + 1] == '\n' || t_[at_ + 1] == '\r')) {
-        ++at_;  // a continuation: the newline is counted on the next pass
-      } else if (c == '/' && at_ + 1 < t_.size() && t_[at_ + 1] == '*') {
-        const auto end = t_.find("*/", at_ + 2);
-        if (end == std::string::npos) fail("unterminated comment");
-        for (std::size_t i = at_; i < end; ++i) line_ += t_[i] == '\n';
-        at_ = end + 2;
-      } else if (c == '/' && at_ + 1 < t_.size() && t_[at_ + 1] == '/') {
-        while (at_ < t_.size() && t_[at_] != '\n') ++at_;
-      } else {
-        return;
-      }
-    }
-  }
-
   bool punct(char p) {
     skip();
     if (at_ < t_.size() && t_[at_] == p) {
@@ -125,20 +101,10 @@ class Parser {
       }
     }
   }
-
-  std::string t_, file_;
-  std::size_t at_ = 0;
-  int line_ = 1;
 };
 
 double number(const std::string& s, const std::string& what, const std::string& file, int line) {
-  try {
-    std::size_t n = 0;
-    const double d = std::stod(s, &n);
-    if (n == s.size()) return d;
-  } catch (const std::exception&) {
-  }
-  throw std::runtime_error(file + ":" + std::to_string(line) + ": " + what + ": not a number: '" + s + "'");
+  return parse_finite(s, file + ":" + std::to_string(line) + ": " + what, "a number");
 }
 
 // capacitive_load_unit (1, pf) in pF.

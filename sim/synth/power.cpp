@@ -27,16 +27,6 @@ struct CellLine {
   bool seen[2] = {false, false};
 };
 
-double watts(const std::string& s, const std::string& where) {
-  try {
-    std::size_t n = 0;
-    const double d = std::stod(s, &n);
-    if (n == s.size() && std::isfinite(d)) return d;
-  } catch (const std::exception&) {
-  }
-  throw std::runtime_error(where + ": not a power: '" + s + "'");
-}
-
 std::vector<std::string> split_tabs(const std::string& line) {
   std::vector<std::string> v;
   std::istringstream s(line);
@@ -46,7 +36,8 @@ std::vector<std::string> split_tabs(const std::string& line) {
 
 PowerFigures figures(const std::vector<std::string>& v, std::size_t at, const std::string& where) {
   if (v.size() < at + 3) throw std::runtime_error(where + ": short line");
-  return {1e3 * watts(v[at], where), 1e3 * watts(v[at + 1], where), 1e3 * watts(v[at + 2], where)};
+  auto mw = [&](std::size_t i) { return 1e3 * parse_finite(v[i], where, "a power"); };
+  return {mw(at), mw(at + 1), mw(at + 2)};
 }
 
 void add(PowerFigures& a, const PowerFigures& b) {

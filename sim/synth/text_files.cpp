@@ -1,5 +1,6 @@
 #include "text_files.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -19,6 +20,16 @@ void write_text(const std::filesystem::path& p, const std::string& text) {
   std::ofstream f(p, std::ios::binary);
   f << text;
   if (!f) throw std::runtime_error("cannot write " + p.string());
+}
+
+double parse_finite(const std::string& s, const std::string& where, const char* what) {
+  try {
+    std::size_t n = 0;
+    const double d = std::stod(s, &n);
+    if (n == s.size() && std::isfinite(d)) return d;
+  } catch (const std::exception&) {
+  }
+  throw std::runtime_error(where + ": not " + what + ": '" + s + "'");
 }
 
 std::string fill_template(std::string t, const std::map<std::string, std::string>& fields) {

@@ -1,6 +1,7 @@
 #pragma once
 // The flows' file helpers: whole files in and out (std::runtime_error naming
-// the file), and the script templates' {{FIELD}} substitution.
+// the file), a tool's number read back, and the script templates' {{FIELD}}
+// substitution.
 #include <filesystem>
 #include <map>
 #include <string>
@@ -9,6 +10,8 @@ namespace lobefx::synth {
 
 std::string read_text(const std::filesystem::path& p);
 void write_text(const std::filesystem::path& p, const std::string& text);
+// s as a finite number, all of it; else std::runtime_error "where: not WHAT: 's'".
+double parse_finite(const std::string& s, const std::string& where, const char* what);
 // Every {{KEY}} of t replaced by fields[KEY]; std::logic_error naming a
 // {{FIELD}} left unfilled (a template and its caller out of step).
 std::string fill_template(std::string t, const std::map<std::string, std::string>& fields);
