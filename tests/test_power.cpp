@@ -1,9 +1,10 @@
 // The power of a mapped netlist (sim/synth/power.*) held to physics: its
 // dynamic part scales with the clock (the energy of an evaluation does not
-// depend on it); a stream that stays outside the lobe (zero output, inputs
-// that barely move) costs less than random vectors; a register bank's
-// switching power is 1/2 C V^2 f a with C the liberty's pin capacitances, by
-// hand; the JSON of synth --power adds up (stages, frame).
+// depend on it); one vector held, and a stream that stays outside the lobe
+// (zero output, inputs that barely move), cost less than random vectors; no
+// toggles leave only leakage and the clock; a register bank's switching power
+// is 1/2 C V^2 f a with C the liberty's pin capacitances, by hand; the JSON of
+// synth --power adds up (stages, frame).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -86,49 +87,77 @@ std::vector<UnitInput> outside_the_lobe(const UnitModel& model, int count) {
   return v;
 }
 
-TEST(Power, OutsideTheLobeCostsLessThanRandomVectors) {
+// More toggles, more switching: one vector held (nothing toggles once it is
+// in), a stream outside the lobe, random vectors.
+TEST(Power, QuieterStreamsCostLessThanRandomVectors) {
   const auto m = map_unit("", "narrow", "power_quiet");
   const auto quiet_v = outside_the_lobe(m.model, 1000);
   for (const auto& x : quiet_v) ASSERT_EQ(m.model.eval(x.in, x.material, x.n).y, 0) << "not outside the lobe";
+  const auto random_v = testing_asic::random_inputs(m.model, 4, 1000);
+  const std::vector<UnitInput> held_v(200, random_v[7]);
+  const auto held = power_at(m, measured(m, held_v), 100, "vectors");
   const auto quiet = power_at(m, measured(m, quiet_v), 100, "vectors");
-  const auto random = power_at(m, measured(m, testing_asic::random_inputs(m.model, 4, 1000)), 100, "random");
-  std::cout << "narrow at 100 MHz: outside the lobe " << quiet.energy_pj_per_eval << " pJ (mean activity "
-            << quiet.mean_activity << "), random " << random.energy_pj_per_eval << " pJ (mean activity "
-            << random.mean_activity << ")\n";
+  const auto random = power_at(m, measured(m, random_v), 100, "random");
+  std::cout << "narrow at 100 MHz: one vector held " << held.energy_pj_per_eval << " pJ (mean activity "
+            << held.mean_activity << ", switching " << held.power.switching_mw << " mW), outside the lobe "
+            << quiet.energy_pj_per_eval << " pJ (mean activity " << quiet.mean_activity << "), random "
+            << random.energy_pj_per_eval << " pJ (mean activity " << random.mean_activity << ", switching "
+            << random.power.switching_mw << " mW)\n";
   EXPECT_LT(quiet.mean_activity, random.mean_activity / 4);
   EXPECT_LT(quiet.power.switching_mw, random.power.switching_mw / 4);
   EXPECT_LT(quiet.energy_pj_per_eval, random.energy_pj_per_eval);
-  // Both pay the clock and leakage: the quiet stream costs more than nothing.
-  EXPECT_GT(quiet.energy_pj_per_eval, 0);
+  // Held: only the first vector's way in toggles, once in 200.
+  EXPECT_LT(held.mean_activity, quiet.mean_activity);
+  EXPECT_LT(held.mean_activity, 0.01);
+  EXPECT_LT(held.power.switching_mw, random.power.switching_mw / 50);
+  // What is left is the clock (the flip-flops' clock pins) and leakage.
+  EXPECT_GT(held.power.internal_mw, 0);
+  EXPECT_LT(held.power.internal_mw, random.power.internal_mw);
+  EXPECT_LT(held.energy_pj_per_eval, quiet.energy_pj_per_eval);
+  EXPECT_GT(held.energy_pj_per_eval, 0);
+  EXPECT_NEAR(held.power.leakage_mw, random.power.leakage_mw, 0.5 * random.power.leakage_mw);
 }
 
-// Four flip-flops, each Q driving an inverter and two NAND inputs; nothing
-// else switches a load. The switching power is 1/2 C V^2 f a per Q net, C
-// the load's pin capacitances from the .lib (no wire load pre-layout).
-TEST(Power, RegisterBankSwitchingIsHalfCV2FaFromTheLiberty) {
-  const std::string dir = testing_asic::fresh_dir("power_bank");
+// Four flip-flops, each Q driving an inverter and two NAND inputs (or, with
+// no flip-flops, the inputs driving them); nothing else switches a load.
+struct Bank {
+  synth::AsicReport netlist;
+  synth::PowerRequest req;
+};
+
+Bank register_bank(const std::string& tag, bool flip_flops, const double (&act)[4]) {
+  const std::string dir = testing_asic::fresh_dir(tag);
   fs::create_directories(dir);
   std::ofstream net(dir + "/bank.v");
   net << "module lobefx_top(clk, d, y);\n  input clk;\n  input [3:0] d;\n  output [3:0] y;\n"
          "  wire [3:0] q;\n  wire [3:0] nq;\n";
-  for (int i = 0; i < 4; ++i)
-    net << "  DFFPOSX1 r" << i << " (.CLK(clk), .D(d[" << i << "]), .Q(q[" << i << "]));\n"
-        << "  INVX1 i" << i << " (.A(q[" << i << "]), .Y(nq[" << i << "]));\n"
-        << "  NAND2X1 n" << i << " (.A(q[" << i << "]), .B(q[" << (i + 1) % 4 << "]), .Y(y[" << i << "]));\n";
-  net << "endmodule\n";
-  net.close();
-  synth::AsicReport r;
-  r.netlist = dir + "/bank.v";
-  r.liberty = kOsu018;
-  r.work_dir = dir;
-  synth::PowerRequest req;
-  req.clock_mhz = 200;
-  const double act[4] = {0.1, 0.25, 0.4, 0.7};
   for (int i = 0; i < 4; ++i) {
-    req.cells["r" + std::to_string(i)] = {act[i], 0.5};
-    req.cells["i" + std::to_string(i)] = {act[i], 0.5};
-    req.cells["n" + std::to_string(i)] = {0.3, 0.5};
+    if (flip_flops)
+      net << "  DFFPOSX1 r" << i << " (.CLK(clk), .D(d[" << i << "]), .Q(q[" << i << "]));\n";
+    else
+      net << "  BUFX2 r" << i << " (.A(d[" << i << "]), .Y(q[" << i << "]));\n";
+    net << "  INVX1 i" << i << " (.A(q[" << i << "]), .Y(nq[" << i << "]));\n"
+        << "  NAND2X1 n" << i << " (.A(q[" << i << "]), .B(q[" << (i + 1) % 4 << "]), .Y(y[" << i << "]));\n";
   }
+  net << "endmodule\n";
+  Bank b;
+  b.netlist.netlist = dir + "/bank.v";
+  b.netlist.liberty = kOsu018;
+  b.netlist.work_dir = dir;
+  b.req.clock_mhz = 200;
+  for (int i = 0; i < 4; ++i) {
+    b.req.cells["r" + std::to_string(i)] = {act[i], 0.5};
+    b.req.cells["i" + std::to_string(i)] = {act[i], 0.5};
+    b.req.cells["n" + std::to_string(i)] = {act[i] > 0 ? 0.3 : 0.0, 0.5};
+  }
+  return b;
+}
+
+// The switching power is 1/2 C V^2 f a per Q net, C the load's pin
+// capacitances from the .lib (no wire load pre-layout).
+TEST(Power, RegisterBankSwitchingIsHalfCV2FaFromTheLiberty) {
+  const double act[4] = {0.1, 0.25, 0.4, 0.7};
+  auto [r, req] = register_bank("power_bank", true, act);
   const auto p = synth::analyse_power(r, req);
 
   const synth::Liberty lib = synth::read_liberty(kOsu018);
@@ -153,6 +182,35 @@ TEST(Power, RegisterBankSwitchingIsHalfCV2FaFromTheLiberty) {
   req.cells["n3"] = {0.3, 0.5};
   req.cells["ghost"] = {0.3, 0.5};
   EXPECT_THROW(synth::analyse_power(r, req), std::runtime_error);
+}
+
+// No toggles: no switching power; what is left is leakage and, where there
+// are flip-flops, the clock's internal power at their clock pins.
+TEST(Power, NoTogglesLeaveOnlyLeakageAndTheClock) {
+  const double none[4] = {0, 0, 0, 0}, some[4] = {0.1, 0.25, 0.4, 0.7};
+  auto [regs, regs_req] = register_bank("power_still_regs", true, none);
+  const auto still = synth::analyse_power(regs, regs_req);
+  auto [regs2, busy_req] = register_bank("power_busy_regs", true, some);
+  const auto busy = synth::analyse_power(regs2, busy_req);
+  auto [logic, logic_req] = register_bank("power_still_logic", false, none);
+  const auto still_logic = synth::analyse_power(logic, logic_req);
+  std::cout << "register bank at 200 MHz, no toggles: internal " << still.power.internal_mw << " mW (the clock), "
+            << "switching " << still.power.switching_mw << ", leakage " << still.power.leakage_mw
+            << "; with toggles: internal " << busy.power.internal_mw << ", switching " << busy.power.switching_mw
+            << "; the bank without flip-flops, no toggles: internal " << still_logic.power.internal_mw << ", leakage "
+            << still_logic.power.leakage_mw << " mW\n";
+  EXPECT_EQ(still.power.switching_mw, 0);
+  EXPECT_GT(still.power.internal_mw, 0);  // four clock pins, two edges a period
+  EXPECT_GT(still.power.leakage_mw, 0);
+  EXPECT_NEAR(still.power.total_mw(), still.power.internal_mw + still.power.leakage_mw, 1e-15);
+  EXPECT_GT(busy.power.internal_mw, still.power.internal_mw);
+  EXPECT_GT(busy.power.switching_mw, 0);
+  EXPECT_NEAR(busy.power.leakage_mw, still.power.leakage_mw, 1e-12);
+  // No clock pin: nothing but leakage.
+  EXPECT_EQ(still_logic.power.switching_mw, 0);
+  EXPECT_EQ(still_logic.power.internal_mw, 0);
+  EXPECT_GT(still_logic.power.leakage_mw, 0);
+  EXPECT_NEAR(still_logic.energy_pj_per_eval, still_logic.power.leakage_mw * 1e3 / 200, 1e-15);
 }
 
 void write_small_scene(const std::string& file) {
