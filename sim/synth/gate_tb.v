@@ -29,24 +29,8 @@ module lobefx_gate_tb;
   logic [YW-1:0] out_y;
   logic [OW-1:0] out_val;
 
-  lobefx_top dut (
-      .clk(clk),
-      .rst(rst),
-      .in_valid(in_valid),
-      .in_ready(in_ready),
-      .in_nx(in_nx),
-      .in_ny(in_ny),
-      .in_nz(in_nz),
-      .in_hx(in_hx),
-      .in_hy(in_hy),
-      .in_hz(in_hz),
-      .in_mat(in_mat),
-      .in_n(in_n),
-      .out_valid(out_valid),
-      .out_ready(out_ready),
-      .out_y(out_y),
-      .out_val(out_val)
-  );
+  // Every port by its name: the netlist keeps the RTL's ports (hdl/lobefx_top.sv).
+  lobefx_top dut (.*);
 
   always #5 clk = ~clk;
 
