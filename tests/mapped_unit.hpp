@@ -53,9 +53,10 @@ inline std::optional<synth::AsicReport> fixture_mapping(const std::string& dir) 
 #endif
 
 // scene or config as choose_unit takes them, pipelined to clock_mhz (0: the
-// natural depth); narrow at its natural depth from the fixture when it can.
+// natural depth), mapped onto target; narrow at its natural depth on osu018
+// from the fixture when it can.
 inline MappedUnit map_unit(const std::string& scene, const std::string& config, const std::string& tag,
-                           double clock_mhz = 0) {
+                           double clock_mhz = 0, const std::string& target = "asic-osu018") {
   cli::PipelineRequest req;
   req.clock_mhz = clock_mhz;
   cli::ChosenUnit u = cli::choose_unit(scene, config, req);
@@ -63,10 +64,10 @@ inline MappedUnit map_unit(const std::string& scene, const std::string& config, 
   cli::write_rtl_dir(u, dir);
   std::optional<synth::AsicReport> r;
 #ifdef LOBEFX_GATE_NARROW_DIR
-  if (scene.empty() && config == "narrow" && clock_mhz == 0) r = fixture_mapping(dir);
+  if (scene.empty() && config == "narrow" && clock_mhz == 0 && target == "asic-osu018") r = fixture_mapping(dir);
 #endif
   if (!r)
-    r = synth::synthesise_asic(dir, dir + "/synth", "asic-osu018",
+    r = synth::synthesise_asic(dir, dir + "/synth", target,
                                clock_mhz > 0 ? std::optional<double>(clock_mhz) : std::nullopt);
   UnitModel m(u.cfg);
   return {std::move(u), std::move(m), std::move(*r)};

@@ -272,6 +272,27 @@ TEST(PowerSlow, RunOnAStandardCellTargetReportsThePower) {
   EXPECT_NEAR(s["power"]["clock_mhz"].get<double>(), s["hardware"]["measured"]["fmax_mhz"].get<double>(), 1e-9);
 }
 
+// Slow (two more mappings): narrow on the three libraries, the same vectors.
+// Energy goes as C V^2, and the larger cells have the larger C: from one
+// library to the next the energy of an evaluation grows by more than V^2.
+TEST(PowerSlow, LargerCellsAtHigherVoltagesCostMoreThanTheirVoltage) {
+  double last_pj = 0, last_v = 0;
+  for (const char* target : {"asic-osu018", "asic-osu035", "asic-osu050"}) {
+    const auto m = map_unit("", "narrow", std::string("power_lib_") + target, 0, target);
+    const auto g = measured(m, testing_asic::random_inputs(m.model, 4, 300));
+    const auto p = power_at(m, g, 50, "random");
+    const double v = synth::read_liberty(m.asic.liberty).nom_voltage;
+    std::cout << "narrow on " << target << " (" << v << " V) at 50 MHz, 300 random vectors: " << p.energy_pj_per_eval
+              << " pJ an evaluation\n";
+    if (last_pj > 0) {
+      EXPECT_GT(v, last_v) << target;
+      EXPECT_GT(p.energy_pj_per_eval / last_pj, (v / last_v) * (v / last_v)) << target;
+    }
+    last_pj = p.energy_pj_per_eval;
+    last_v = v;
+  }
+}
+
 // Slow: the default unit (a mapping of minutes) at two clocks.
 TEST(PowerSlow, DefaultUnitDynamicEnergyDoesNotDependOnTheClock) {
   const auto m = map_unit("", "default", "power_default");
