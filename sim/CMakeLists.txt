@@ -29,6 +29,8 @@ add_library(lobefx_cli
   cli/json_strict.cpp
   cli/cmd_vectors.cpp
   cli/unit_rtl.cpp
+  cli/gate_power.cpp
+  cli/vectors_dir.cpp
   cli/plan_report.cpp
   cli/version.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp

@@ -12,6 +12,7 @@
 
 #include "synth_report.hpp"
 #include "output_file.hpp"
+#include "text_files.hpp"
 #include "tool.hpp"
 
 namespace lobefx::synth {
@@ -56,26 +57,6 @@ constexpr const char* kDriveCell = "DFFPOSX1";  // in all three OSU libraries
 constexpr const char* kConstrDrive = "INVX1";   // ABC's view of a net's driver and load
 constexpr double kConstrLoadPf = 0.01;
 constexpr double kNominalPeriodNs = 10;  // STA's clock when none is asked for (the delays do not depend on it)
-
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot read " + p.string());
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::string fill(std::string t, const std::map<std::string, std::string>& fields) {
-  for (const auto& [k, v] : fields) {
-    const std::string key = "{{" + k + "}}";
-    for (std::size_t at = t.find(key); at != std::string::npos; at = t.find(key, at + v.size()))
-      t.replace(at, key.size(), v);
-  }
-  static const std::regex unfilled(R"(\{\{[A-Z_]+\}\})");
-  std::smatch m;
-  if (std::regex_search(t, m, unfilled)) throw std::logic_error("asic flow template: unfilled field " + m.str());
-  return t;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -180,16 +161,6 @@ std::vector<std::string> split_tabs(const std::string& line) {
   return v;
 }
 
-double parse_ns(const std::string& s, const std::string& where) {
-  try {
-    std::size_t n = 0;
-    const double d = std::stod(s, &n);
-    if (n == s.size() && std::isfinite(d)) return d;
-  } catch (const std::exception&) {
-  }
-  throw std::runtime_error(where + ": not a time: '" + s + "'");
-}
-
 std::string leaf_name(const std::string& instance) {
   const auto dot = instance.rfind('.');
   return dot == std::string::npos ? instance : instance.substr(dot + 1);
@@ -206,7 +177,7 @@ void run_sta(AsicReport& r, std::optional<double> clock_mhz, const AsicOptions& 
   const double period = clock_mhz ? 1e3 / *clock_mhz : kNominalPeriodNs;
   char per[64];
   std::snprintf(per, sizeof per, "%.6f", period);
-  write_file(script, fill(kAsicStaTcl, {{"LIBERTY", r.liberty},
+  write_file(script, fill_template(kAsicStaTcl, {{"LIBERTY", r.liberty},
                                         {"NETLIST", r.netlist},
                                         {"PERIOD_NS", per},
                                         {"DRIVE_CELL", kDriveCell},
@@ -243,7 +214,7 @@ void run_sta(AsicReport& r, std::optional<double> clock_mhz, const AsicOptions& 
     auto path_at = [&](std::size_t i) {
       if (v.size() < i + 3) throw ToolError(opt.sta, run.command, log.string(), where + ": short line: " + line);
       AsicPath p;
-      p.delay_ns = v[i].empty() ? 0 : parse_ns(v[i], where);
+      p.delay_ns = v[i].empty() ? 0 : parse_finite(v[i], where, "a time");
       p.from = v[i + 1];
       p.to = v[i + 2];
       return p;
@@ -252,7 +223,7 @@ void run_sta(AsicReport& r, std::optional<double> clock_mhz, const AsicOptions& 
       r.critical = path_at(1);
       have_worst = !r.critical.to.empty();
     } else if (v[0] == "slack" && v.size() >= 2) {
-      slack = parse_ns(v[1], where);
+      slack = parse_finite(v[1], where, "a time");
     } else if (v[0] == "stage") {
       if (v.size() < 7) throw ToolError(opt.sta, run.command, log.string(), where + ": short line: " + line);
       AsicStage s;
@@ -342,7 +313,7 @@ AsicReport synthesise_asic(const std::string& rtl_dir, const std::string& work_d
   write_file(constr, std::string("set_driving_cell ") + kConstrDrive + "\nset_load " + load + "\n");
   std::string sources;
   for (const auto& s : srcs) sources += (sources.empty() ? "" : " ") + s;
-  write_file(r.yosys_script, fill(kAsicMapYs, {{"LIBERTY", r.liberty},
+  write_file(r.yosys_script, fill_template(kAsicMapYs, {{"LIBERTY", r.liberty},
                                                {"SOURCES", sources},
                                                {"CONSTR", constr.string()},
                                                {"DELAY_PS", std::to_string(opt.delay_target_ps)},
@@ -364,6 +335,29 @@ AsicReport synthesise_asic(const std::string& rtl_dir, const std::string& work_d
                         log_excerpt(r.yosys_log + ".out", 3));
   if (!fs::is_regular_file(r.netlist)) throw ToolError(opt.yosys, run.command, r.yosys_log, "wrote no " + r.netlist);
   const YosysStat st = parse_stat(stat);
+  r.area_um2 = st.total_area;
+  r.cells = st.cells;
+  run_sta(r, clock_mhz, opt, st.module_area, srcs);
+  return r;
+}
+
+AsicReport load_asic(const std::string& rtl_dir, const std::string& work_dir, const std::string& target,
+                     std::optional<double> clock_mhz, const AsicOptions& opt) {
+  const AsicLibrary& lib = asic_library(target);
+  const fs::path wd = fs::absolute(work_dir);
+  AsicReport r;
+  r.target = target;
+  r.liberty = fs::absolute(opt.liberty.empty() ? lib.liberty : opt.liberty).string();
+  r.rtl_dir = rtl_dir;
+  r.work_dir = wd.string();
+  r.delay_target_ps = opt.delay_target_ps;
+  const auto srcs = rtl_sources(rtl_dir);
+  r.latency_cycles = package_latency(srcs.front());
+  r.netlist = (wd / "asic_net.v").string();
+  r.yosys_script = (wd / "asic_map.ys").string();
+  r.yosys_log = (wd / "asic_map.log").string();
+  if (!fs::is_regular_file(r.netlist)) throw std::runtime_error(work_dir + ": no mapping (asic_net.v) in it");
+  const YosysStat st = parse_stat(wd / "asic_stat.txt");
   r.area_um2 = st.total_area;
   r.cells = st.cells;
   run_sta(r, clock_mhz, opt, st.module_area, srcs);
