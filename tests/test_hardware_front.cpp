@@ -255,6 +255,36 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
     EXPECT_TRUE(std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return r.material == m.name && r.hw_pareto; }));
 }
 
+// A clock the unit cannot reach: error_runtime's rows at other input widths
+// are other units, each pipelined to the clock on its own (the plan's
+// pipeline slices operands of the plan's width), so every row is built and
+// has the model's figures; the candidates at that clock too.
+TEST(ErrorRuntime, AClockOutOfReachPipelinesEveryVariantOnItsOwn) {
+  Scene s = load_scene(std::string(LOBEFX_SCENE_DIR) + "/glossy.toml");
+  s.clock_mhz = 2000;
+  const Plan p = derive_plan(s, {300, 1});
+  ASSERT_TRUE(p.pipeline);
+  EXPECT_FALSE(p.pipeline->met);
+  ErrorRuntimeOptions eo;
+  eo.samples = 200;
+  eo.timing_evals = 1000;
+  eo.input_bits = {12, 24};
+  std::vector<ErrorRuntimeRow> rows;
+  ASSERT_NO_THROW(rows = error_runtime(p, eo));
+  int variants = 0;
+  for (const auto& r : rows)
+    if (r.evaluator == "fixed" && r.variant.rfind("plan", 0) != 0) {
+      ++variants;
+      EXPECT_GT(r.area_um2, 0) << r.variant;
+      EXPECT_GT(r.fmax_mhz, 0) << r.variant;
+    }
+  EXPECT_EQ(variants, 4);  // chord and dot at 12 and 24 bits
+  CandidateOptions co;
+  co.samples = 200;
+  co.clock_mhz = 2000;
+  for (const auto& c : unit_candidates(p, co)) EXPECT_EQ(c.clock_mhz, std::min(2000.0, c.fmax_mhz)) << c.unit;
+}
+
 // Where the run's flow measured the plan's unit, its rows and its candidate
 // carry the flow's figures; every other unit stays the model's.
 TEST(UnitCandidates, TheFlowsFiguresForThePlansUnitOnly) {

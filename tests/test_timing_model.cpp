@@ -85,6 +85,33 @@ TEST(TimingModel, AClockBeyondTheCutsIsAMissThatNamesTheStage) {
   EXPECT_NE(p.miss.find(p.estimate.critical), std::string::npos) << p.miss;
 }
 
+// A clock out of reach pipelines the unit to the fastest clock it meets,
+// not to the deepest cut (whose skid buffers cost more than they save): any
+// clock past the reach gives a unit as fast (within the search's 0.1 %
+// steps), no slower than a unit planned to a clock it meets, and the miss
+// names the clock reached.
+TEST(TimingModel, AClockOutOfReachPipelinesToTheHighestClockMet) {
+  for (const char* n : {"default", "narrow"}) {
+    const UnitConfig c = rtl_config(n);
+    const PipelinePlan far = plan_pipeline(c, c.materials.size(), osu018(), 2000);
+    EXPECT_FALSE(far.met) << n;
+    EXPECT_EQ(far.clock_mhz, 2000);
+    EXPECT_EQ(far.reachable_mhz, far.estimate.fmax_mhz) << n;
+    char reach[64];
+    std::snprintf(reach, sizeof reach, "the highest clock the model reaches is %.1f MHz", far.reachable_mhz);
+    EXPECT_NE(far.miss.find(reach), std::string::npos) << far.miss;
+    const PipelinePlan near = plan_pipeline(c, c.materials.size(), osu018(), far.reachable_mhz * 1.05);
+    EXPECT_FALSE(near.met) << n;
+    EXPECT_NEAR(near.estimate.fmax_mhz, far.estimate.fmax_mhz, 2e-3 * far.estimate.fmax_mhz) << n;
+    for (double f : {0.5, 0.8, 0.95}) {
+      const PipelinePlan met = plan_pipeline(c, c.materials.size(), osu018(), f * far.reachable_mhz);
+      EXPECT_TRUE(met.met) << n << " " << f << ": " << met.miss;
+      EXPECT_EQ(met.reachable_mhz, met.clock_mhz);
+      EXPECT_GE(far.estimate.fmax_mhz, met.estimate.fmax_mhz) << n << " " << f;
+    }
+  }
+}
+
 TEST(TimingModel, LongReadyChainsGetSkidBuffers) {
   const UnitConfig c = rtl_config("narrow");
   const PipelinePlan p = plan_pipeline(c, c.materials.size(), osu018(), 350);

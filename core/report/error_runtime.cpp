@@ -116,24 +116,30 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
     r.area_um2 = area, r.fmax_mhz = fmax, r.area_from = area > 0 ? from : "";
     latency_of[rows.size() - 1] = latency;
   };
-  // The model's figures of the plan's unit at other widths (all its
-  // materials, its pipeline), once per (mode, input bits); none (0) where
-  // the model refuses that configuration.
-  std::map<std::pair<int, int>, TimingEstimate> variant_timing;
-  auto variant_estimate = [&](AngleMode mode, int b) -> const TimingEstimate& {
+  // The plan's unit at other widths (all its materials), once per (mode,
+  // input bits): a pipeline is cut for one unit's widths (its slices split
+  // the operands of that width), so each variant is pipelined to the plan's
+  // clock on its own; the model's figures none (0) where it refuses it.
+  struct Variant {
+    UnitConfig cfg;
+    TimingEstimate timing;
+  };
+  std::map<std::pair<int, int>, Variant> variants;
+  auto variant = [&](AngleMode mode, int b) -> const Variant& {
     const auto key = std::pair{static_cast<int>(mode), b};
-    auto it = variant_timing.find(key);
-    if (it != variant_timing.end()) return it->second;
-    UnitConfig c = plan.cfg;
-    c.mode = mode;
-    c.input_bits = b;
-    TimingEstimate e;
+    auto it = variants.find(key);
+    if (it != variants.end()) return it->second;
+    Variant v{plan.cfg, {}};
+    v.cfg.mode = mode;
+    v.cfg.input_bits = b;
+    v.cfg.pipeline = PipelineConfig{};
     try {
-      e = estimate_timing(c, plan.materials.size(), tm);
+      if (plan.pipeline) v.cfg.pipeline = plan_pipeline(v.cfg, plan.materials.size(), tm, plan.pipeline->clock_mhz).pipeline;
+      v.timing = estimate_timing(v.cfg, plan.materials.size(), tm);
     } catch (const std::exception&) {
-      e = TimingEstimate{};
+      v.timing = TimingEstimate{};
     }
-    return variant_timing.emplace(key, e).first->second;
+    return variants.emplace(key, v).first->second;
   };
   // The plan's unit at the paper's scale, beside the tuned one (F_mod at
   // both): only when some material is tuned.
@@ -214,9 +220,8 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
     // range), so that a variant never quantizes a coef the plan's unit has not.
     for (AngleMode mode : {AngleMode::chord, AngleMode::dot})
       for (int b : opt.input_bits) {
-        UnitConfig c = plan.cfg;
-        c.mode = mode;
-        c.input_bits = b;
+        const Variant& v = variant(mode, b);
+        UnitConfig c = v.cfg;
         c.materials = {m.spec()};
         const UnitModel unit(c);
         const std::int64_t vnc = n_code_of(unit, m);
@@ -226,7 +231,7 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
             [&](std::size_t i) { return unit.y_value(unit.eval(codes[i], 0, vnc).y); }, 1,
             cost.r_table_bits + cost.c_table_bits,
             [&] { return batch_ns_per_eval(unit, codes, 0, vnc, opt.timing_evals); });
-        const TimingEstimate& e = variant_estimate(mode, b);
+        const TimingEstimate& e = v.timing;
         hw(e.area_um2, e.fmax_mhz, "model", e.latency_cycles);
       }
 

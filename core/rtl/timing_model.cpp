@@ -421,9 +421,10 @@ TimingEstimate estimate_timing(const UnitConfig& cfg, std::size_t materials, con
   return e;
 }
 
-PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const TargetModel& t, double clock_mhz) {
-  if (!(clock_mhz > 0) || !std::isfinite(clock_mhz))
-    throw std::invalid_argument("clock_mhz must be a positive number of MHz");
+namespace {
+
+// The cuts for one clock, cut as far as they go where it is out of reach.
+PipelinePlan cut_to(const UnitConfig& base, std::size_t materials, const TargetModel& t, double clock_mhz) {
   PipelinePlan plan;
   plan.clock_mhz = clock_mhz;
   const double period = 1e3 / clock_mhz * (1 - t.plan_margin);
@@ -586,14 +587,49 @@ PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const 
   cfg.validate_pipeline();
   plan.pipeline = cfg.pipeline;
   plan.estimate = estimate_timing(cfg, materials, t);
-  if (plan.met && plan.estimate.critical_ns > 1e3 / clock_mhz + 1e-9) {
-    char b[200];
-    std::snprintf(b, sizeof b, "%s needs %.2f ns (cut as far as the pipeline goes), over the %.2f ns period by %.2f ns",
-                  plan.estimate.critical.c_str(),
-                  plan.estimate.critical_ns, 1e3 / clock_mhz, plan.estimate.critical_ns - 1e3 / clock_mhz);
-    plan.met = false;
-    plan.miss = b;
+  plan.met = plan.estimate.critical_ns <= 1e3 / clock_mhz + 1e-9;
+  return plan;
+}
+
+}  // namespace
+
+PipelinePlan plan_pipeline(const UnitConfig& base, std::size_t materials, const TargetModel& t, double clock_mhz) {
+  if (!(clock_mhz > 0) || !std::isfinite(clock_mhz))
+    throw std::invalid_argument("clock_mhz must be a positive number of MHz");
+  PipelinePlan plan = cut_to(base, materials, t, clock_mhz);
+  if (plan.met) {
+    plan.reachable_mhz = clock_mhz;
+    return plan;
   }
+  // Out of reach: cut as far as they go, the registers (skid buffers above
+  // all) cost more than they save, so the deepest pipeline is not the
+  // fastest. The unit is pipelined to the highest clock the cuts meet
+  // instead, and the miss names it: a bisection between a clock met and the
+  // one asked for, over clocks 0.1 % apart (1.001^i MHz), so that every
+  // clock past the reach finds the same one.
+  const double step = std::log(1.001);
+  auto clock_at = [&](int i) { return std::exp(i * step); };
+  int lo = static_cast<int>(std::floor(std::log(plan.estimate.fmax_mhz) / step));
+  int hi = static_cast<int>(std::ceil(std::log(clock_mhz) / step));
+  PipelinePlan best = cut_to(base, materials, t, clock_at(lo));
+  while (!best.met && lo > 0) best = cut_to(base, materials, t, clock_at(lo = std::max(0, lo - 700)));  // halving
+  while (hi - lo > 1) {
+    const int mid = (lo + hi) / 2;
+    PipelinePlan p = cut_to(base, materials, t, clock_at(mid));
+    if (p.met)
+      lo = mid, best = std::move(p);
+    else
+      hi = mid;
+  }
+  if (best.met && best.estimate.fmax_mhz > plan.estimate.fmax_mhz) plan.pipeline = best.pipeline, plan.estimate = best.estimate;
+  plan.reachable_mhz = plan.estimate.fmax_mhz;
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "%s needs %.2f ns (cut as far as the pipeline goes), over the %.2f ns period by %.2f ns; "
+                "the highest clock the model reaches is %.1f MHz (the unit is pipelined to it)",
+                plan.estimate.critical.c_str(), plan.estimate.critical_ns, 1e3 / clock_mhz,
+                plan.estimate.critical_ns - 1e3 / clock_mhz, plan.reachable_mhz);
+  plan.miss = b;
   return plan;
 }
 

@@ -106,13 +106,16 @@ TimingEstimate estimate_timing(const UnitConfig& cfg, std::size_t materials, con
 
 // The cuts, slices and skid buffers that make every piece and the ready chain
 // fit the clock, fewest registers first (the arithmetic is unchanged: only
-// cfg.pipeline changes). met false: some piece cannot be cut further; miss
-// names it and by how much.
+// cfg.pipeline changes). met false: the clock is out of the unit's reach
+// (some piece cannot be cut further); the unit is then pipelined to the
+// highest clock the model reaches, and miss names the piece, by how much it
+// misses and that clock.
 struct PipelinePlan {
   PipelineConfig pipeline;
-  double clock_mhz = 0;
+  double clock_mhz = 0;     // the clock asked for
   bool met = true;
   std::string miss;  // "" when met
+  double reachable_mhz = 0;  // met: clock_mhz; else the fmax of the fastest pipeline found
   TimingEstimate estimate;  // of the unit with this pipeline
 };
 PipelinePlan plan_pipeline(const UnitConfig& cfg, std::size_t materials, const TargetModel& t, double clock_mhz);
