@@ -162,7 +162,15 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\nscale = true\n", 5, "material[1].scale",
             "a number in"},
         Bad{"[[material]]\nname = \"m\"\nn = 100\nk = 2\nsclae = 1\n", 5, "material[1].sclae",
-            "did you mean 'scale'?"}),
+            "did you mean 'scale'?"},
+        // A blank name, or one with a space at an end, reads like another.
+        Bad{"[[material]]\nname = \" \"\nn = 100\nk = 2\n", 2, "material[1].name",
+            "\" \": a name that is not blank"},
+        Bad{"[[material]]\nname = \"   \"\nn = 100\nk = 2\n", 2, "material[1].name", "not blank"},
+        Bad{"[[material]]\nname = \"a\"\nn = 100\nk = 2\n[[material]]\nname = \"a \"\nn = 9\nk = 1\n", 6,
+            "material[2].name", "\"a \": a name without a leading or trailing space (it reads as \"a\")"},
+        Bad{"[[material]]\nname = \" lacquer\"\nn = 100\nk = 2\n", 2, "material[1].name",
+            "without a leading or trailing space (it reads as \"lacquer\")"}),
     [](const testing::TestParamInfo<Bad>& info) { return "case" + std::to_string(info.index); });
 
 TEST(Scene, ScaleIsANumberOrAFit) {

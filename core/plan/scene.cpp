@@ -175,6 +175,15 @@ SceneMaterial read_material(const std::string& file, const toml::table& t, std::
                     SceneLimits::kNamePunctuation.find(c) != std::string_view::npos;
     if (!ok) r.fail("name", *r.find("name"), allowed_name);
   }
+  // Names are read, compared and printed as written: spaces alone, or a
+  // space at either end, would name a material that reads like another.
+  if (name->find_first_not_of(' ') == std::string::npos)
+    r.fail("name", *r.find("name"), "a name that is not blank (spaces alone name nothing)");
+  if (name->front() == ' ' || name->back() == ' ')
+    r.fail("name", *r.find("name"),
+           "a name without a leading or trailing space (it reads as \"" +
+               name->substr(name->find_first_not_of(' '), name->find_last_not_of(' ') - name->find_first_not_of(' ') + 1) +
+               "\")");
   m.name = *name;
 
   const toml::node* n = r.find("n");

@@ -94,7 +94,8 @@ struct SceneLimits {
   static constexpr std::size_t kMaterialsMax = 256;
   static constexpr double kClockMhzMin = 1, kClockMhzMax = 2000;
   static constexpr const char* kTargets[] = {"asic-osu018", "asic-osu035", "asic-osu050", "ice40-up5k"};
-  // Material names: these characters, at most this many of them.
+  // Material names: these characters, at most this many of them; not blank,
+  // no space at either end.
   static constexpr std::size_t kNameMax = 64;
   static constexpr std::string_view kNamePunctuation = " _-.+()";
   // A scene file is read up to this size, not further (/dev/zero, a log).
