@@ -55,7 +55,8 @@ target_compile_definitions(lobefx_rtl PRIVATE LOBEFX_HDL_DIR_DEFAULT="${PROJECT_
 # Plans: scene files and the planner.
 lobefx_layer(plan DEPENDS rtl SOURCES
   plan/scene.cpp
-  plan/plan.cpp)
+  plan/plan.cpp
+  plan/width_search.cpp)
 target_link_libraries(lobefx_plan PRIVATE tomlplusplus::tomlplusplus)
 
 # Reports: stability, error against run time, pictures.

@@ -4,6 +4,7 @@
 // interval of the default one, and the $readmemh files.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -189,6 +190,24 @@ void expect_readmemh_roundtrip(const Table& t, bool is_signed) {
     ++n;
   }
   EXPECT_EQ(n, t.entries.size());
+}
+
+// A lut table's entries come from double pow where its error bound settles
+// the rounding: every entry equals MPFR's alone, over narrow and wide
+// ranges, low and high n (large n: entries that underflow to 0) and ties
+// (n = 2: (1 - q/2)^2 is exact in few bits).
+TEST(Tables, LutEntriesEqualMpfrs) {
+  for (double n : {2.0, 2.5, 7.0, 300.0, 1234.567, 4e4, 1e6})
+    for (auto [addr, range, frac] : {std::array{10, 0, 16}, std::array{12, 3, 24}, std::array{8, 14, 40},
+                                     std::array{14, 20, 30}, std::array{6, 1, 13}}) {
+      UnitConfig c;
+      c.r_addr_bits = addr, c.r_range_bits = range, c.r_frac = frac;
+      const std::vector<std::int64_t> e = make_lut_entries(c, n);
+      const int sh = addr + range - 1;
+      ASSERT_EQ(e.size(), (std::size_t{1} << addr) + 1);
+      for (std::size_t i = 0; i < e.size(); ++i)
+        ASSERT_EQ(e[i], lut_entry_mpfr(static_cast<long>(i), sh, n, frac)) << n << " " << addr << " " << range << " " << i;
+    }
 }
 
 TEST(Tables, ReadmemhRoundTrips) {

@@ -100,48 +100,6 @@ struct Sums {
   std::size_t count = 0;
 };
 
-// One n: material mi of model (n_code its per-pixel n, ignored otherwise,
-// a its scale) against the double references F(a) at n; accumulates into s.
-void analyse_at(const UnitModel& model, std::uint32_t mi, double n, int k, double a, std::int64_t n_code,
-                double c_exact, std::size_t samples, std::uint64_t seed, QuantStats& s, Sums& sum) {
-  const UnitConfig& cfg = model.config();
-  const double ulp = std::ldexp(1.0, -cfg.y_frac);
-  const bool bl = cfg.cos_power();
-  // A Blinn or lut unit's references are cos^n itself (its model error is 0).
-  if (!bl) s.model_max_rel = std::max(s.model_max_rel, max_epicenter_delta(n, k, a).delta);
-  auto lobe = [&](double x) { return bl ? blinn(x, n) : angle_based(x, n, k, a); };
-  // Blinn's datapath reference: (1 - q/2)^n of the exact q, the cos of the
-  // implied angle without the detour through it.
-  auto datapath_ref = [&](const InputCodes& codes) {
-    if (!bl) return lobe(model.implied_angle(codes));
-    const double q = model.q_exact(codes);
-    return q >= 2 ? 0.0 : std::exp(n * std::log1p(-std::max(q, 0.0) / 2));
-  };
-  for (const VectorPair& v : bl ? blinn_samples(n, cfg.y_frac, samples, seed) : lobe_samples(n, k, samples, seed, a)) {
-    const InputCodes codes = model.quantize(v.N, v.H);
-    const UnitOutput o = model.eval(codes, mi, n_code);
-    const double y = model.y_value(o.y);
-    const Vec3 Nq = model.component_values(codes, false), Hq = model.component_values(codes, true);
-    const double ref_e2e = lobe(angle_between(v.N, v.H));
-    const double ea = std::fabs(y - lobe(angle_between(Nq, Hq))) / ulp;
-    const double ed = std::fabs(y - datapath_ref(codes)) / ulp;
-    const double ee = std::fabs(y - ref_e2e) / ulp;
-    sum.a += ea * ea, sum.d += ed * ed, sum.e += ee * ee;
-    ++sum.count;
-    s.arith_max_ulp = std::max(s.arith_max_ulp, ea);
-    s.datapath_max_ulp = std::max(s.datapath_max_ulp, ed);
-    s.e2e_max_ulp = std::max(s.e2e_max_ulp, ee);
-    note(s.worst_arith, ea, v);
-    note(s.worst_datapath, ed, v);
-    note(s.worst_e2e, ee, v);
-    if (cfg.normalise) {
-      const double exact = c_exact * y, got = model.out_value(o.out);
-      s.norm_max_rel = std::max(s.norm_max_rel, std::fabs(got - exact) / c_exact);
-      if (y >= 1.0 / 256) s.norm_max_rel_y = std::max(s.norm_max_rel_y, std::fabs(got - exact) / exact);
-    }
-  }
-}
-
 void finish(QuantStats& s, const Sums& sum) {
   const double m = sum.count ? static_cast<double>(sum.count) : 1.0;
   s.arith_rms_ulp = std::sqrt(sum.a / m);
@@ -151,45 +109,133 @@ void finish(QuantStats& s, const Sums& sum) {
 
 }  // namespace
 
-QuantStats analyse(const UnitModel& base, double n, int k, std::size_t samples,
-                   std::uint64_t seed, bool normalise, double a) {
-  UnitModel model = base;
-  const std::uint32_t mi = model.add_material(MaterialSpec{n, k, normalise, false, n, a});
-  const double c_exact =
-      model.config().normalise ? (normalise ? (model.config().cos_power() ? blinn_coef(n) : coef(n, k, a)) : 1.0) : 0;
-  QuantStats s;
-  s.n = n;
-  s.k = k;
-  s.samples = samples;
-  Sums sum;
-  analyse_at(model, mi, n, k, a, 0, c_exact, samples, seed, s, sum);
-  finish(s, sum);
-  return s;
+// One n of the material: its samples and the references against F(a) at it
+// (a Blinn or lut unit's: cos^n itself, the datapath one as (1 - q/2)^n of
+// the exact q, the cos of the implied angle without the detour through it).
+struct SampleSet::Point {
+  std::int64_t n_code = 0;  // the per-pixel n input (0: a fixed n)
+  double n = 0;             // the n the references are at (per pixel: n_code's value)
+  double c_exact = 0;       // its exact coef (0: the unit has no normalise stage)
+  double model_max_rel = 0;
+  std::vector<VectorPair> pairs;
+  std::vector<double> ref_e2e;            // at the exact vectors
+  std::vector<InputCodes> codes;          // quantized as the unit receives them
+  std::vector<double> ref_arith, ref_dp;  // at the quantized vectors, at the exact q
+};
+
+SampleSet::SampleSet(const MaterialSpec& m, std::size_t samples, std::uint64_t seed)
+    : m_(m), samples_(samples), seed_(seed) {}
+SampleSet::~SampleSet() = default;
+SampleSet::SampleSet(SampleSet&&) noexcept = default;
+SampleSet& SampleSet::operator=(SampleSet&&) noexcept = default;
+
+void SampleSet::prepare(const UnitModel& model) {
+  const UnitConfig& cfg = model.config();
+  const bool bl = cfg.cos_power();
+  const Key a{bl, cfg.y_frac, cfg.normalise, m_.per_pixel ? cfg.n_int_bits : 0, m_.per_pixel ? cfg.n_frac_bits : 0};
+  Key b = a;
+  b.input_bits = cfg.input_bits;
+  b.mode = static_cast<int>(cfg.mode);
+  if (points_.empty() || !(exact_key_ == a)) {
+    points_.clear();
+    // A per-pixel material: the ends of its range and points between
+    // (geometric), at the n the unit's n codes carry.
+    const int count = m_.per_pixel ? kPerPixelPoints : 1;
+    for (int j = 0; j < count; ++j) {
+      Point p;
+      if (m_.per_pixel) {
+        const double nj = m_.n_lo * std::pow(m_.n / m_.n_lo, static_cast<double>(j) / (kPerPixelPoints - 1));
+        p.n_code = model.quantize_n(nj);
+        p.n = model.n_value(p.n_code);
+      } else {
+        p.n = m_.n;
+      }
+      p.c_exact = cfg.normalise ? (m_.normalise ? (bl ? blinn_coef(p.n) : coef(p.n, m_.k, m_.scale)) : 1.0) : 0;
+      if (!bl) p.model_max_rel = max_epicenter_delta(p.n, m_.k, m_.scale).delta;
+      const std::uint64_t sd = seed_ + static_cast<std::uint64_t>(j);
+      p.pairs = bl ? blinn_samples(p.n, cfg.y_frac, samples_, sd) : lobe_samples(p.n, m_.k, samples_, sd, m_.scale);
+      for (const VectorPair& v : p.pairs) p.ref_e2e.push_back(lobe(bl, p.n, angle_between(v.N, v.H)));
+      points_.push_back(std::move(p));
+    }
+    exact_key_ = a;
+    quant_key_ = Key{};
+  }
+  if (quant_key_ == b) return;
+  for (Point& p : points_) {
+    p.codes.clear(), p.ref_arith.clear(), p.ref_dp.clear();
+    for (const VectorPair& v : p.pairs) {
+      const InputCodes codes = model.quantize(v.N, v.H);
+      const Vec3 Nq = model.component_values(codes, false), Hq = model.component_values(codes, true);
+      p.codes.push_back(codes);
+      p.ref_arith.push_back(lobe(bl, p.n, angle_between(Nq, Hq)));
+      if (bl) {
+        const double q = model.q_exact(codes);
+        p.ref_dp.push_back(q >= 2 ? 0.0 : std::exp(p.n * std::log1p(-std::max(q, 0.0) / 2)));
+      } else {
+        p.ref_dp.push_back(lobe(false, p.n, model.implied_angle(codes)));
+      }
+    }
+  }
+  quant_key_ = b;
 }
 
-QuantStats analyse(const UnitModel& base, const MaterialSpec& m, std::size_t samples,
-                   std::uint64_t seed) {
-  if (!m.per_pixel) return analyse(base, m.n, m.k, samples, seed, m.normalise, m.scale);
-  UnitModel model = base;
-  const std::uint32_t mi = model.add_material(m);
+double SampleSet::lobe(bool cos_power, double n, double x) const {
+  return cos_power ? blinn(x, n) : angle_based(x, n, m_.k, m_.scale);
+}
+
+QuantStats analyse(const UnitModel& model, std::uint32_t mi, SampleSet& set) {
+  set.prepare(model);
+  const UnitConfig& cfg = model.config();
+  const double ulp = std::ldexp(1.0, -cfg.y_frac);
+  const MaterialSpec& m = set.spec();
   QuantStats s;
   s.n = m.n;
   s.k = m.k;
   Sums sum;
-  // The ends of the range and points between (geometric): the n codes the
-  // unit receives, the references at the n those codes carry.
-  for (int j = 0; j < kPerPixelPoints; ++j) {
-    const double nj = m.n_lo * std::pow(m.n / m.n_lo, static_cast<double>(j) / (kPerPixelPoints - 1));
-    const std::int64_t code = model.quantize_n(nj);
-    const double nv = model.n_value(code);
-    const double c_exact = model.config().normalise
-                               ? (m.normalise ? (model.config().cos_power() ? blinn_coef(nv) : coef(nv, m.k, m.scale)) : 1.0)
-                               : 0;
-    analyse_at(model, mi, nv, m.k, m.scale, code, c_exact, samples, seed + static_cast<std::uint64_t>(j), s, sum);
+  for (const SampleSet::Point& p : set.points_) {
+    s.model_max_rel = std::max(s.model_max_rel, p.model_max_rel);
+    for (std::size_t i = 0; i < p.pairs.size(); ++i) {
+      const UnitOutput o = model.eval(p.codes[i], mi, p.n_code);
+      const double y = model.y_value(o.y);
+      const double ea = std::fabs(y - p.ref_arith[i]) / ulp;
+      const double ed = std::fabs(y - p.ref_dp[i]) / ulp;
+      const double ee = std::fabs(y - p.ref_e2e[i]) / ulp;
+      sum.a += ea * ea, sum.d += ed * ed, sum.e += ee * ee;
+      ++sum.count;
+      s.arith_max_ulp = std::max(s.arith_max_ulp, ea);
+      s.datapath_max_ulp = std::max(s.datapath_max_ulp, ed);
+      s.e2e_max_ulp = std::max(s.e2e_max_ulp, ee);
+      note(s.worst_arith, ea, p.pairs[i]);
+      note(s.worst_datapath, ed, p.pairs[i]);
+      note(s.worst_e2e, ee, p.pairs[i]);
+      if (cfg.normalise) {
+        const double exact = p.c_exact * y, got = model.out_value(o.out);
+        s.norm_max_rel = std::max(s.norm_max_rel, std::fabs(got - exact) / p.c_exact);
+        if (y >= 1.0 / 256) s.norm_max_rel_y = std::max(s.norm_max_rel_y, std::fabs(got - exact) / exact);
+      }
+    }
   }
-  s.samples = sum.count;
+  s.samples = m.per_pixel ? sum.count : set.samples();
   finish(s, sum);
   return s;
+}
+
+QuantStats analyse(const UnitModel& base, SampleSet& set) {
+  UnitModel model = base;
+  const std::uint32_t mi = model.add_material(set.spec());
+  return analyse(model, mi, set);
+}
+
+QuantStats analyse(const UnitModel& base, double n, int k, std::size_t samples,
+                   std::uint64_t seed, bool normalise, double a) {
+  SampleSet set(MaterialSpec{n, k, normalise, false, n, a}, samples, seed);
+  return analyse(base, set);
+}
+
+QuantStats analyse(const UnitModel& base, const MaterialSpec& m, std::size_t samples,
+                   std::uint64_t seed) {
+  SampleSet set(m, samples, seed);
+  return analyse(base, set);
 }
 
 std::vector<MaterialSpec> quant_grid() {

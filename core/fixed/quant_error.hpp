@@ -91,4 +91,45 @@ QuantStats analyse(const UnitModel& model, const MaterialSpec& m, std::size_t sa
 // 200, 500, 1000, 2000, 5000, 10000}, k in 1..5 with k < n and 0.95 n >= k.
 std::vector<MaterialSpec> quant_grid();
 
+// A material's samples for analysing many units of it (the planner's width
+// search): what analyse(model, m, samples, seed) computes that does not
+// depend on the unit's internal widths, done once: the vector pairs and
+// their exact references per n (for the unit's lobe kind, output and n
+// format), and, for the last input format asked for, the input codes and
+// the references of the quantized vectors. One thread at a time.
+class SampleSet {
+ public:
+  SampleSet(const MaterialSpec& m, std::size_t samples, std::uint64_t seed);
+  ~SampleSet();
+  SampleSet(SampleSet&&) noexcept;
+  SampleSet& operator=(SampleSet&&) noexcept;
+  const MaterialSpec& spec() const { return m_; }
+  std::size_t samples() const { return samples_; }
+
+ private:
+  friend QuantStats analyse(const UnitModel& model, std::uint32_t material, SampleSet& set);
+  struct Point;
+  struct Key {
+    bool cos_power = false;
+    int y_frac = 0;
+    bool normalise = false;
+    int n_width = 0, n_frac = 0;
+    int input_bits = 0, mode = -1;
+    bool operator==(const Key&) const = default;
+  };
+  void prepare(const UnitModel& model);  // the points for model's formats
+  double lobe(bool cos_power, double n, double x) const;
+  MaterialSpec m_;
+  std::size_t samples_;
+  std::uint64_t seed_;
+  std::vector<Point> points_;
+  Key exact_key_, quant_key_;
+};
+
+// The figures analyse(model without it, set.spec(), samples, seed) gives:
+// material `material` of model, which is set.spec(); the first on a copy of
+// base with set.spec() added.
+QuantStats analyse(const UnitModel& model, std::uint32_t material, SampleSet& set);
+QuantStats analyse(const UnitModel& base, SampleSet& set);
+
 }  // namespace lobefx

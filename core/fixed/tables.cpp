@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <ostream>
 #include <vector>
 
@@ -100,17 +101,46 @@ std::int64_t w_cut_code(const UnitConfig& cfg) {
   return round_scaled(v, cfg.w_frac);
 }
 
+namespace {
+
+// round_half_up((1 - q/2)^n * 2^frac), q = num * 2^-sh, from double pow where
+// that decides it: the base is exact, pow's result within 2^-50 of itself
+// (glibc: 0.52 ulp), so the rounding is certain unless v * 2^frac + 1/2
+// lies that close to a whole number; nullopt then (MPFR decides).
+std::optional<std::int64_t> lut_entry_fast(long num, int sh, double n, int frac) {
+  const double x = std::ldexp(static_cast<double>(num), -sh - 1), b = 1 - x;
+  if (x > 1 || 1 - b != x) return std::nullopt;  // base not exact in double
+  const double v = std::pow(b, n);
+  if (v < 0x1p-900) return 0;  // v 2^frac < 2^-800 rounds to 0 (and v is no subnormal past it)
+  const double y = std::ldexp(v, frac) + 0.5;  // exact: y < 2^41 has 12 bits to spare
+  const double f = std::floor(y), margin = std::ldexp(v, frac) * 0x1p-49 + 0x1p-30;
+  if (y - f < margin || f + 1 - y < margin) return std::nullopt;
+  return static_cast<std::int64_t>(f);
+}
+
+}  // namespace
+
 std::vector<std::int64_t> make_lut_entries(const UnitConfig& cfg, double n) {
   const int sh = cfg.r_addr_bits + cfg.r_range_bits - 1;
   const long count = (1L << cfg.r_addr_bits) + 1;
   std::vector<std::int64_t> e;
   e.reserve(count);
   for (long i = 0; i < count; ++i) {
+    if (const auto fast = lut_entry_fast(i, sh, n, cfg.r_frac)) {
+      e.push_back(*fast);
+      continue;
+    }
     Mp r;
     lut_value(r, i, sh, n);
     e.push_back(round_scaled(r, cfg.r_frac));
   }
   return e;
+}
+
+std::int64_t lut_entry_mpfr(long num, int sh, double n, int frac) {
+  Mp r;
+  lut_value(r, num, sh, n);
+  return round_scaled(r, frac);
 }
 
 Table make_r_table(const UnitConfig& cfg) {

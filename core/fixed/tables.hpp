@@ -42,7 +42,10 @@ struct Table {
 
 Table make_r_table(const UnitConfig& cfg);
 // One material's lut table (2^r_addr_bits + 1 entries, r_fmt()) for cos^n.
+// Entries come from double pow where its error bound decides the rounding,
+// from MPFR where it does not (lut_entry_mpfr: MPFR alone, for the tests).
 std::vector<std::int64_t> make_lut_entries(const UnitConfig& cfg, double n);
+std::int64_t lut_entry_mpfr(long num, int sh, double n, int frac);  // q = num * 2^-sh
 Table make_c_table(const UnitConfig& cfg);
 
 // w_cut = round_half_up((pi/2)^2 * 2^w_frac): w >= w_cut means the lobe is 0

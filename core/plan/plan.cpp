@@ -10,11 +10,11 @@
 #include "normalisation.hpp"
 #include "scale_fit.hpp"
 #include "unit_model.hpp"
+#include "width_search.hpp"
 
 namespace lobefx {
 namespace {
 
-constexpr int kGuardMax = 12;
 
 int bits_for(double v) {  // integer bits so that v < 2^bits
   int b = 1;
@@ -135,7 +135,7 @@ std::string for_material(const std::string& name, const char* what) {
 
 std::string PlanWarning::text() const {
   std::string s = "material '" + material + "': end-to-end error " + fmt_g(e2e_max_ulp) +
-                  " ulp" + (e2e_max_ulp >= range_ulp ? " (the whole output range)" : "") + ", more than " + fmt_g(kWarnFactor) + " x accuracy_ulps = " + fmt_g(limit_ulp) +
+                  " ulp" + (e2e_max_ulp >= range_ulp ? " (the whole output range)" : "") + ", more than " + fmt_g(2 * limit_ulp / goal_ulp) + " x accuracy_ulps = " + fmt_g(limit_ulp) +
                   " ulp; cause: " + cause + "; fix: ";
   if (fix_input_bits > 0)
     s += fix + " (end-to-end " + fmt_g(fix_e2e_max_ulp) + " ulp, within 2 x accuracy_ulps = " +
@@ -219,16 +219,10 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     p.materials.push_back(m);
   }
 
-  // Width search: the smallest guard that meets the target for every
-  // material. The target is the datapath's own error (against F_mod of the
-  // angle the unit's exact q implies): the length error of quantized inputs is
-  // the upstream's, and no internal width can remove it. With the input width
-  // free, also the smallest input width whose end-to-end error stays within
-  // twice the target (half of the budget for the inputs).
+  // Width search (width_search.hpp): the widths whose datapath error meets
+  // accuracy_ulps for every material, with the input width free also the
+  // narrowest input within twice it end to end.
   const double target = scene.accuracy_ulps;
-  struct Widths {
-    int in_bits, guard, r_addr, c_addr;
-  };
   // The R table's range cut to the largest q any material reaches (with 5 %
   // to spare: past it every lobe is well beyond its cutoff): q < 2^(1-e).
   int r_range = 0;
@@ -250,6 +244,10 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
       c.c_addr_bits = 3;
       c.r_frac = std::max(c.r_frac, c.y_frac);
     }
+    if (w.wide && !lut) {  // the most address bits the model takes
+      c.r_addr_bits = std::min(16, c.q_frac - c.r_range_bits);
+      c.c_addr_bits = std::min(16, bl ? c.w_frac : c.w_frac + 1);
+    }
     if (w.r_addr > 0) c.r_addr_bits = w.r_addr;
     if (w.c_addr > 0) c.c_addr_bits = w.c_addr;
     if (lut) {
@@ -261,112 +259,41 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     }
     return c;
   };
-  std::size_t samples = opt.samples;
-  std::uint64_t seed = opt.seed;
   auto poll = [&] {
     if (opt.cancelled && opt.cancelled()) throw Cancelled();
   };
-  // Material m alone on model; a failure names the material.
-  auto analyse_at = [&](const PlannedMaterial& m, const UnitModel& model, std::size_t n_samples,
-                        std::uint64_t s) {
+  // Material m alone on model, on its samples; a failure names the material.
+  auto analyse_at = [&](const PlannedMaterial& m, const UnitModel& model, SampleSet& set) {
     try {
-      return analyse(model, m.spec(), n_samples, s);
+      return analyse(model, set);
     } catch (const std::exception& e) {
       throw PlanError(scene.file + ": " + for_material(m.name, e.what()));
     }
   };
-  auto trial = [&](const Widths& w) {
-    poll();
-    const UnitConfig c = config_for(w);
-    c.validate();
-    const UnitModel model(c);
-    WidthTrial t{w.in_bits, w.guard, c.r_addr_bits, c.c_addr_bits, 0, 0, 0, true};
-    std::vector<QuantStats> stats;
-    for (const auto& m : p.materials) {
-      stats.push_back(analyse_at(m, model, samples, seed));
-      t.datapath_max_ulp = std::max(t.datapath_max_ulp, stats.back().datapath_max_ulp);
-      t.arith_max_ulp = std::max(t.arith_max_ulp, stats.back().arith_max_ulp);
-      t.e2e_max_ulp = std::max(t.e2e_max_ulp, stats.back().e2e_max_ulp);
-    }
-    t.meets = t.datapath_max_ulp <= target;
-    if (!scene.input_bits) t.meets = t.meets && t.e2e_max_ulp <= 2 * target;
-    p.trials.push_back(t);
-    if (t.meets) p.stats = std::move(stats);
-    return t.meets;
-  };
-
-  // In order: the guard bits at the widest input allowed, then the narrowest
-  // input that keeps the target, then the smallest R and C tables that do.
-  const int in_lo = scene.input_bits.value_or(SceneLimits::kInputBitsMin);
-  const int in_hi = scene.input_bits.value_or(SceneLimits::kInputBitsMax);
-  Widths w{in_hi, 0, 0, 0};
-  while (!trial(w))
-    if (++w.guard > kGuardMax)
-      throw PlanError(scene.file + ": no internal width meets accuracy_ulps = " +
-                      format_double(target) + " with output_bits = " +
-                      std::to_string(scene.output_bits) + " (tried guard bits 0.." +
-                      std::to_string(kGuardMax) + " at input_bits = " + std::to_string(in_hi) +
-                      ")");
-  for (int b = in_lo; b < in_hi; ++b)
-    if (Widths t{b, w.guard, 0, 0}; trial(t)) {
-      w = t;
-      break;
-    }
-  const UnitConfig base = config_for(w);
-  w.r_addr = base.r_addr_bits;
-  w.c_addr = base.c_addr_bits;
-  // A table too coarse for the model to build (its steps overflow the
-  // kernel's words) ends the shrinking like one that misses the target.
-  auto smaller = [&](const Widths& t) {
-    try {
-      return trial(t);
-    } catch (const DomainError&) {
-      return false;
-    }
-  };
-  for (Widths t = w; --t.r_addr >= 2 && smaller(t);) w.r_addr = t.r_addr;
-  for (Widths t = w; --t.c_addr >= 3 && smaller(t);) w.c_addr = t.c_addr;
-  // Confirm on eight times the samples, fresh ones. A datapath miss costs a
-  // guard bit, an end-to-end miss an input bit.
-  samples = kConfirmFactor * opt.samples;
-  seed = opt.seed + 1;
-  // A guard bit more can make the shrunk tables too coarse for the model (the
-  // steps of finer entries overflow its kernel's words): then the sized ones.
-  auto confirmed = [&] {
-    try {
-      return trial(w);
-    } catch (const DomainError&) {
-      if (w.r_addr == 0 && w.c_addr == 0) throw;
-      w.r_addr = w.c_addr = 0;
-      return trial(w);
-    }
-  };
-  // A datapath miss on fresh samples after the tables were shrunk on the
-  // search's samples is the tables' interpolation error, which no guard bit
-  // mends: grow them back a step first (towards the sized ones).
-  auto grow_tables = [&] {
-    const UnitConfig sized = config_for(Widths{w.in_bits, w.guard, 0, 0});
-    bool grown = false;
-    if (w.r_addr > 0 && w.r_addr < sized.r_addr_bits) ++w.r_addr, grown = true;
-    if (w.c_addr > 0 && w.c_addr < sized.c_addr_bits) ++w.c_addr, grown = true;
-    return grown;
-  };
-  while (!confirmed()) {
-    if (p.trials.back().datapath_max_ulp > target) {
-      if (!grow_tables()) ++w.guard;
-    } else {
-      ++w.in_bits;
-    }
-    if (w.guard > kGuardMax || w.in_bits > in_hi) {
-      const WidthTrial& t = p.trials.back();
-      throw PlanError(scene.file + ": the widths found do not hold on fresh samples (guard " +
-                      std::to_string(w.guard) + ", input_bits " + std::to_string(w.in_bits) +
-                      "; last trial: datapath " + format_double(t.datapath_max_ulp) + " ulp, end to end " +
-                      format_double(t.e2e_max_ulp) + " ulp against accuracy_ulps = " + format_double(target) +
-                      (scene.input_bits ? "" : " (end to end: 2x)") + ")");
-    }
+  WidthSearch found;
+  try {
+    found = search_widths(scene, p.materials, config_for, opt);
+  } catch (const PlanError& e) {
+    if (!lut) throw;
+    // A lut unit's tables share one range, the widest lobe's, in at most
+    // 2^16 intervals: linear interpolation of (1 - q/2)^n errs by up to
+    // h^2 n (n - 1) / 32, which the narrowest lobe may not allow.
+    double n_hi = 0, n_lo = INFINITY;
+    for (const auto& m : p.materials) n_hi = std::max(n_hi, m.n), n_lo = std::min(n_lo, m.n);
+    const double h = std::ldexp(1.0, 1 - r_range - 16);
+    const double err = h * h * n_hi * (n_hi - 1) / 32 * std::ldexp(1.0, scene.output_bits);
+    if (!(err > target - 0.5)) throw;  // 0.5: the output's rounding
+    throw PlanError(std::string(e.what()) + "; lobe = \"lut\": every material's table spans the widest lobe's range (n = " +
+                    format_double(n_lo) + ": q < 2^" + std::to_string(1 - r_range) + ") in at most 2^16 intervals, "
+                    "where linear interpolation of cos^n at n = " + format_double(n_hi) + " errs by up to " + fmt_g(err) +
+                    " ulp; allowed: " +
+                    (n_hi > n_lo ? std::string("materials whose n lie closer together (one range for all their tables)")
+                                 : "accuracy_ulps of at least 0.5 + that") +
+                    ", or lobe = \"fmod\" or \"blinn\"");
   }
-
+  const Widths w = found.widths;
+  p.trials = std::move(found.trials);
+  p.stats = std::move(found.stats);
   const int guard = w.guard;
   p.guard_bits = guard;
   p.cfg = config_for(w);
@@ -398,9 +325,15 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   // datapath target there (the search's samples, a seed of their own); the
   // fix found is confirmed by planning the scene with it.
   if (opt.warnings) {
-    const double limit = kWarnFactor * target, goal = 2 * target;
+    // Where no input width met the search's end-to-end goal, a material
+    // past the goal itself is one the plan does not serve as asked.
+    const double goal = 2 * target, limit = found.e2e_unmet ? goal : kWarnFactor * target;
     constexpr int kInputBitsTop = 30;  // UnitConfig's limit
+    // Each material's samples for these trials, drawn when first asked for.
+    std::vector<std::optional<SampleSet>> warn_sets(p.materials.size());
     auto e2e_at = [&](const PlannedMaterial& m, AngleMode md, int bits) {
+      const std::size_t mi = static_cast<std::size_t>(&m - p.materials.data());
+      if (!warn_sets[mi]) warn_sets[mi].emplace(m.spec(), opt.samples, opt.seed + 2);
       for (int g = 0; g <= kGuardMax; ++g) {
         poll();
         UnitConfig c = config_for({bits, g, 0, 0});
@@ -411,7 +344,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
         } catch (const DomainError&) {  // widths the model cannot build: a miss
           continue;
         }
-        const QuantStats s = analyse_at(m, *model, opt.samples, opt.seed + 2);
+        const QuantStats s = analyse_at(m, *model, *warn_sets[mi]);
         if (s.datapath_max_ulp <= target) return s.e2e_max_ulp;
       }
       return double(INFINITY);

@@ -70,14 +70,15 @@ struct WidthTrial {
 
 // A material whose end-to-end error (against F_mod of the exact vectors) is
 // more than kWarnFactor x accuracy_ulps: the plan cannot serve its purpose
-// for it. The error's cause and the cheapest change of the scene that brings
+// for it (with the input width free and no input up to 30 bits within the
+// search's goal of 2 x accuracy_ulps end to end: more than the goal). The error's cause and the cheapest change of the scene that brings
 // it within 2 x accuracy_ulps (what the width search asks of a free input
 // width), both measured with the model, not guessed.
 inline constexpr double kWarnFactor = 4;
 struct PlanWarning {
   std::string material;
   double e2e_max_ulp = 0;   // at the plan's widths (its confirmation samples)
-  double limit_ulp = 0;     // kWarnFactor x accuracy_ulps
+  double limit_ulp = 0;     // kWarnFactor x accuracy_ulps (or the goal, as above)
   std::string cause;        // the input width, dot mode's length error, or both
   std::string fix;          // the change as scene keys with its figure ("" none found)
   // The fix's figures: angle and input_bits of the scene that meets it, and
