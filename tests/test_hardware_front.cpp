@@ -468,5 +468,53 @@ TEST(CliPlan, RecommendationOnScreenAndInJson) {
   for (const auto& f : {none, easy, bad}) fs::remove(f);
 }
 
+// On an FPGA target area is LUTs and DSPs, not um^2 (every unit's 0 there):
+// candidates are compared by their share of an iCE40UP5K.
+TEST(Recommend, OnTheIce40TheSmallerShareOfAUp5k) {
+  auto on_ice40 = [](const std::string& unit, double lut4, long long mac16, double err) {
+    UnitCandidate c = cand(unit, 0, err);
+    c.ice40 = Ice40Resources{mac16, lut4, 0};
+    return c;
+  };
+  // dsp: 6 of 8 SB_MAC16 (0.75); luts: 2640 of 5280 LUT4 (0.5), the same error.
+  const Recommendation r = recommend({on_ice40("dsp", 500, 6, 0.01), on_ice40("luts", 2640, 1, 0.01)}, 0.02);
+  EXPECT_EQ(r.unit, "luts") << r.reason;
+  EXPECT_NE(r.reason.find("2640 LUT4, 1 SB_MAC16: 0.50 of a UP5K"), std::string::npos) << r.reason;
+  EXPECT_EQ(recommendation_json(r)["compared_by"], "up5k_share");
+  EXPECT_EQ(recommendation_json(recommend(three(), 0.02))["compared_by"], "area_um2");
+}
+
+TEST(CliPlan, OnTheIce40AreaIsLutsAndDsps) {
+  const fs::path f = scene_file("ice40", "[unit]\ntarget = \"ice40-up5k\"\n[[material]]\nname = \"a\"\nn = 60\nk = 2\n");
+  const auto t = testing_cli::run({"plan", f.string(), "--samples", "300"});
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_EQ(t.out.find("um2"), std::string::npos) << t.out;
+  EXPECT_EQ(t.out.find("mm2"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find(" SB_MAC16, "), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("of an iCE40UP5K"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("LUT4  MAC16  of UP5K"), std::string::npos) << t.out;
+  const auto j = testing_cli::run({"plan", f.string(), "--json", "--samples", "300"});
+  ASSERT_EQ(j.code, 0) << j.err;
+  const auto plan = nlohmann::json::parse(j.out);
+  const auto& ice = plan["timing"]["ice40"];
+  ASSERT_TRUE(ice.is_object()) << plan["timing"];
+  EXPECT_GT(ice["lut4"].get<double>(), 0);
+  EXPECT_GT(ice["mac16"].get<int>(), 0);
+  const auto& rec = plan["recommendation"];
+  EXPECT_EQ(rec["compared_by"], "up5k_share");
+  // The choice is the cheapest on the front by that share, every candidate
+  // with LUTs and DSPs of its own.
+  double least = 1e9;
+  std::vector<double> shares;
+  for (const auto& c : rec["candidates"]) {
+    ASSERT_TRUE(c["ice40"].is_object()) << c["unit"];
+    shares.push_back(c["ice40"]["up5k_share"].get<double>());
+    if (c["on_front"].get<bool>()) least = std::min(least, shares.back());
+  }
+  EXPECT_GT(*std::max_element(shares.begin(), shares.end()), *std::min_element(shares.begin(), shares.end()));
+  EXPECT_EQ(rec["ice40"]["up5k_share"].get<double>(), least) << rec["reason"];
+  fs::remove(f);
+}
+
 }  // namespace
 }  // namespace lobefx

@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -234,6 +236,55 @@ TEST(AreaModel, TheStagesSumToTheUnitAndTheKinds) {
     // The per-stage mapping keeps at least the bits the cost model counts (a flat one's).
     EXPECT_GE(bits, unit_cost(c, c.materials.size()).register_bits) << n;
   }
+}
+
+// The iCE40's SB_MAC16 as Yosys's mul2dsp cuts a product: 16 x 16 bits one,
+// wider in 16-bit pieces, a piece under 11 product bits (or with an operand
+// under 2 bits) in logic.
+TEST(AreaModel, Ice40DspsAsMul2dspCutsTheProduct) {
+  struct Case {
+    int a, b;
+    long long mac16;
+    double soft;
+  };
+  for (const Case& c : {Case{16, 16, 1, 0}, Case{18, 18, 3, 4}, Case{30, 28, 4, 0}, Case{5, 5, 0, 25},
+                        Case{25, 9, 2, 0}, Case{1, 20, 0, 20}, Case{21, 21, 3, 25}, Case{6, 5, 1, 0}}) {
+    Ice40Logic l;
+    EXPECT_EQ(ice40_mac16(c.a, c.b, l), c.mac16) << c.a << "x" << c.b;
+    EXPECT_EQ(l.soft_bits, c.soft) << c.a << "x" << c.b;
+  }
+}
+
+// On the iCE40 area is LUTs and DSPs: the model's against synth_ice40 -dsp
+// of the units in sim/synth/calibration/ice40_units.csv, SB_MAC16 within 2
+// (Yosys packs an adder or two more into some), SB_LUT4 within 20 %.
+TEST(AreaModel, Ice40ResourcesNearSynthIce40) {
+  std::ifstream in(std::string(LOBEFX_SCENE_DIR) + "/../synth/calibration/ice40_units.csv");
+  ASSERT_TRUE(in);
+  std::string line;
+  int units = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("unit,", 0) == 0) continue;
+    std::istringstream ss(line);
+    std::string unit, f;
+    std::getline(ss, unit, ',');
+    std::vector<double> v;
+    while (std::getline(ss, f, ',')) v.push_back(std::stod(f));
+    ASSERT_EQ(v.size(), 4u) << line;
+    const bool config = unit.rfind("config:", 0) == 0;
+    const std::string name = unit.substr(unit.find(':') + 1);
+    const std::string scene = config || name == "builtin" ? "" : std::string(LOBEFX_SCENE_DIR) + "/" + name;
+    const cli::ChosenUnit u = cli::choose_unit(scene, config ? name : "", {0, "ice40-up5k"});
+    ASSERT_TRUE(u.timing.ice40) << unit;
+    const Ice40Resources& r = *u.timing.ice40;
+    EXPECT_NEAR(static_cast<double>(r.mac16), v[3], 2) << unit;
+    EXPECT_NEAR(r.lut4, v[0], 0.2 * v[0]) << unit;
+    EXPECT_EQ(u.timing.area_um2, 0) << unit;
+    std::printf("%-20s LUT4 %6.0f (synth %6.0f, %+5.1f %%)  SB_MAC16 %3lld (synth %3.0f)\n", unit.c_str(), r.lut4, v[0],
+                100 * (r.lut4 - v[0]) / v[0], r.mac16, v[3]);
+    ++units;
+  }
+  EXPECT_GE(units, 5);
 }
 
 // One unit through the flow: the model's area within 10 % of Yosys's, its

@@ -84,6 +84,19 @@ PeerEstimate estimate_peer_lut(int entries, int entry_bits, int input_bits, std:
                            smul_ns(W + 1, T),
                            add_ns(W + T)};
   e.latency_cycles = static_cast<int>(std::size(stages));
+  if (t.fpga_resources) {
+    // The same blocks as LUTs and DSPs: the products by mul2dsp's cuts, the
+    // adders and comparisons a LUT a bit, the two reads of the table.
+    Ice40Logic l;
+    Ice40Resources r;
+    const int b = static_cast<int>(B), w = static_cast<int>(W), tt = static_cast<int>(T);
+    r.mac16 = 3 * ice40_mac16(b, b, l) + ice40_mac16(tt + 1, static_cast<int>(ibits), l) + ice40_mac16(w + 1, tt, l);
+    l.adder_bits = adds + cmps;
+    l.table_luts = 2 * std::ldexp(1.0, static_cast<int>(A)) * W / 16;
+    r.lut4 = l.lut4();
+    r.dff = static_cast<long long>(regs);
+    e.ice40 = r;
+  }
   e.fmax_mhz = 1e3 / (*std::max_element(std::begin(stages), std::end(stages)) * t.delay_scale);
   return e;
 }
@@ -283,9 +296,11 @@ std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOpti
       c.area_um2 = opt.flow_area_um2, c.fmax_mhz = opt.flow_fmax_mhz, c.area_from = "flow";
     } else if (c.plan_unit) {
       c.area_um2 = plan.timing.area_um2, c.fmax_mhz = plan.timing.fmax_mhz, c.area_from = "model";
+      c.ice40 = plan.timing.ice40;
     } else {
       const TimingEstimate e = estimate_timing(*cfg, plan.materials.size(), tm);
       c.area_um2 = e.area_um2, c.fmax_mhz = e.fmax_mhz, c.area_from = "model";
+      c.ice40 = e.ice40;
       latency = e.latency_cycles;
     }
     c.clock_mhz = clock_of(c.fmax_mhz);
@@ -322,6 +337,7 @@ std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOpti
     });
     const PeerEstimate e = estimate_peer_lut(entries, bits, plan.cfg.input_bits, plan.materials.size(), tm);
     c.area_um2 = e.area_um2, c.fmax_mhz = e.fmax_mhz, c.area_from = "table-bits";
+    c.ice40 = e.ice40;
     c.clock_mhz = clock_of(c.fmax_mhz);
     c.frame_ms = frame_ms(plan, c.clock_mhz, e.latency_cycles);
     out.push_back(std::move(c));
@@ -332,19 +348,26 @@ std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOpti
 namespace {
 
 std::string figures(const UnitCandidate& c) {
-  char b[160];
-  std::snprintf(b, sizeof b, "%s (%.4f mm2, worst |value - Blinn| %.3g on %s)", c.unit.c_str(), c.area_um2 * 1e-6,
-                c.max_err_blinn, c.worst_material.c_str());
+  char b[200];
+  if (c.ice40)
+    std::snprintf(b, sizeof b, "%s (%.0f LUT4, %lld SB_MAC16: %.2f of a UP5K, worst |value - Blinn| %.3g on %s)",
+                  c.unit.c_str(), c.ice40->lut4, c.ice40->mac16, up5k_share(*c.ice40), c.max_err_blinn,
+                  c.worst_material.c_str());
+  else
+    std::snprintf(b, sizeof b, "%s (%.4f mm2, worst |value - Blinn| %.3g on %s)", c.unit.c_str(), c.area_um2 * 1e-6,
+                  c.max_err_blinn, c.worst_material.c_str());
   return b;
 }
 
 }  // namespace
 
+double cost_of(const UnitCandidate& c) { return c.ice40 ? up5k_share(*c.ice40) : c.area_um2; }
+
 Recommendation recommend(std::vector<UnitCandidate> cands, std::optional<double> budget) {
   Recommendation r;
   r.budget = budget;
   std::vector<std::pair<double, double>> pts;
-  for (const auto& c : cands) pts.emplace_back(c.area_um2, c.max_err_blinn);
+  for (const auto& c : cands) pts.emplace_back(cost_of(c), c.max_err_blinn);
   const auto on = pareto_front(pts);
   for (std::size_t i = 0; i < cands.size(); ++i) {
     cands[i].on_front = on[i];
@@ -354,19 +377,20 @@ Recommendation recommend(std::vector<UnitCandidate> cands, std::optional<double>
   for (const auto& c : cands)
     if (c.on_front) front.push_back(&c);
   std::sort(front.begin(), front.end(), [](const UnitCandidate* a, const UnitCandidate* b) {
-    return a->area_um2 < b->area_um2 || (a->area_um2 == b->area_um2 && a->max_err_blinn < b->max_err_blinn);
+    return cost_of(*a) < cost_of(*b) || (cost_of(*a) == cost_of(*b) && a->max_err_blinn < b->max_err_blinn);
   });
   for (const auto* c : front) r.front.push_back(c->unit);
   auto choose = [&r](const UnitCandidate& c) {
     r.unit = c.unit, r.area_um2 = c.area_um2, r.max_err_blinn = c.max_err_blinn, r.meets = c.meets;
+    r.ice40 = c.ice40;
   };
   if (cands.empty()) {
     r.reason = "no candidate unit";
   } else if (budget) {
     const UnitCandidate* best = nullptr;
     for (const auto& c : cands)
-      if (c.meets && (!best || c.area_um2 < best->area_um2 ||
-                      (c.area_um2 == best->area_um2 && c.max_err_blinn < best->max_err_blinn)))
+      if (c.meets && (!best || cost_of(c) < cost_of(*best) ||
+                      (cost_of(c) == cost_of(*best) && c.max_err_blinn < best->max_err_blinn)))
         best = &c;
     const std::string want = "[unit] max_err_blinn = " + format_double(*budget);
     if (best) {
@@ -379,7 +403,7 @@ Recommendation recommend(std::vector<UnitCandidate> cands, std::optional<double>
       const UnitCandidate* closest = &cands.front();
       for (const auto& c : cands)
         if (c.max_err_blinn < closest->max_err_blinn ||
-            (c.max_err_blinn == closest->max_err_blinn && c.area_um2 < closest->area_um2))
+            (c.max_err_blinn == closest->max_err_blinn && cost_of(c) < cost_of(*closest)))
           closest = &c;
       choose(*closest);
       r.reason = "none of the " + std::to_string(cands.size()) + " candidates meets " + want +
@@ -421,8 +445,16 @@ nlohmann::ordered_json recommendation_json(const Recommendation& r) {
                  {"area_um2", c.area_um2}, {"area_from", c.area_from}, {"fmax_mhz", c.fmax_mhz},
                  {"clock_mhz", c.clock_mhz}, {"frame_ms", c.frame_ms}, {"on_front", c.on_front},
                  {"meets", c.meets}, {"plan_unit", c.plan_unit}});
+  // On an FPGA target: LUTs and DSPs, and the share of a UP5K they are compared by.
+  auto resources = [](const std::optional<Ice40Resources>& x) {
+    if (!x) return nlohmann::ordered_json(nullptr);
+    return nlohmann::ordered_json{{"lut4", x->lut4}, {"mac16", x->mac16}, {"dff", x->dff}, {"up5k_share", up5k_share(*x)}};
+  };
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) a[i]["ice40"] = resources(r.candidates[i].ice40);
   j["candidates"] = a;
   j["refused"] = r.refused;
+  j["compared_by"] = r.ice40 ? "up5k_share" : "area_um2";
+  j["ice40"] = resources(r.ice40);
   return j;
 }
 
@@ -432,12 +464,20 @@ std::string recommendation_text(const Recommendation& r) {
   o << "Recommendation (whole units for the scene's materials; worst max |value - Blinn| over them"
     << (r.budget ? ", [unit] max_err_blinn = " + format_double(*r.budget) : std::string(", no [unit] max_err_blinn"))
     << ")\n";
-  o << "  unit           worst err  on               area mm2  from        fmax MHz  frame ms  front"
+  // On an FPGA target the area is LUTs and DSPs, compared by the share of a UP5K.
+  const bool fpga = r.ice40.has_value();
+  o << (fpga ? "  unit           worst err  on                  LUT4  MAC16  of UP5K  from        fmax MHz  frame ms  front"
+             : "  unit           worst err  on               area mm2  from        fmax MHz  frame ms  front")
     << (r.budget ? "  meets" : "") << "\n";
   for (const auto& c : r.candidates) {
-    std::snprintf(b, sizeof b, "  %-13s %10.4g  %-14s %10.4f  %-10s %9.1f %9.3f  %-5s", c.unit.c_str(), c.max_err_blinn,
-                  c.worst_material.c_str(), c.area_um2 * 1e-6, c.area_from.c_str(), c.fmax_mhz, c.frame_ms,
-                  c.on_front ? "yes" : "no");
+    if (c.ice40)
+      std::snprintf(b, sizeof b, "  %-13s %10.4g  %-14s %9.0f %6lld %8.2f  %-10s %9.1f %9.3f  %-5s", c.unit.c_str(),
+                    c.max_err_blinn, c.worst_material.c_str(), c.ice40->lut4, c.ice40->mac16, up5k_share(*c.ice40),
+                    c.area_from.c_str(), c.fmax_mhz, c.frame_ms, c.on_front ? "yes" : "no");
+    else
+      std::snprintf(b, sizeof b, "  %-13s %10.4g  %-14s %10.4f  %-10s %9.1f %9.3f  %-5s", c.unit.c_str(), c.max_err_blinn,
+                    c.worst_material.c_str(), c.area_um2 * 1e-6, c.area_from.c_str(), c.fmax_mhz, c.frame_ms,
+                    c.on_front ? "yes" : "no");
     o << b << (r.budget ? (c.meets ? "  yes" : "  no") : "") << "\n";
   }
   for (const auto& x : r.refused) o << "  not a candidate: " << x << "\n";

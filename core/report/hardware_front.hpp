@@ -32,9 +32,12 @@ void mark_hardware_front(std::vector<ErrorRuntimeRow>& rows);
 // (three signed B x B products, their sum), the index (t times E - 1), two
 // reads of one table holding every material's E entries, the interpolation
 // ((W + 1) x 24 signed) and a register after every block.
+// On an FPGA target: its LUT4 and SB_MAC16 by the rules of ice40_resources
+// (area_um2 0).
 struct PeerEstimate {
   double area_um2 = 0, fmax_mhz = 0;
   int latency_cycles = 0;
+  std::optional<Ice40Resources> ice40;
 };
 PeerEstimate estimate_peer_lut(int entries, int entry_bits, int input_bits, std::size_t tables,
                                const TargetModel& t);
@@ -48,6 +51,10 @@ struct UnitCandidate {
   std::string worst_material;
   double area_um2 = 0;
   std::string area_from;       // flow, model, table-bits
+  // On an FPGA target (ice40-up5k) area is LUTs and DSPs (area_um2 0): the
+  // candidates are compared by their share of an iCE40UP5K, the larger of
+  // their LUT4 and SB_MAC16 shares (up5k_share in area_model.hpp).
+  std::optional<Ice40Resources> ice40;
   double fmax_mhz = 0;
   double clock_mhz = 0;        // the plan's clock, or its fmax where that is lower
   double frame_ms = 0;         // the scene's frame at that clock, no stall
@@ -90,11 +97,16 @@ struct CandidateOptions {
 std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOptions& opt = {},
                                            std::vector<std::string>* refused = nullptr);
 
+// What candidates are compared by: area_um2, or on an FPGA target their
+// share of an iCE40UP5K.
+double cost_of(const UnitCandidate& c);
+
 struct Recommendation {
   std::optional<double> budget;  // the scene's [unit] max_err_blinn
   std::string unit;              // the chosen candidate ("" no candidate)
   std::string reason;
   double area_um2 = 0, max_err_blinn = 0;
+  std::optional<Ice40Resources> ice40;  // the chosen one's, on an FPGA target
   bool meets = false;            // false also without a budget (then front lists the choice)
   std::vector<std::string> front;  // the candidates on the front, cheapest first
   std::vector<UnitCandidate> candidates;

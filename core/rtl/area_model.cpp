@@ -159,4 +159,67 @@ std::vector<StageArea> stage_areas(const UnitConfig& cfg, std::size_t materials,
   return out;
 }
 
+namespace {
+
+// SB_MAC16 of an a x b product with y bits, as mul2dsp.v cuts it: the wider
+// operand first, cut in 16-bit pieces from the bottom (the top piece the
+// rest); a piece with an operand under 2 bits or under 11 product bits
+// stays in logic.
+long long mac16_of(int a, int b, int y, Ice40Logic& l) {
+  if (a < 2 || b < 2 || y < 11) {
+    l.soft_bits += static_cast<double>(a) * b;
+    return 0;
+  }
+  if (a < b) std::swap(a, b);
+  if (a <= 16) return 1;
+  const int n = (a - 1) / 16, last = a - 16 * n;
+  l.sum_bits += static_cast<double>(n) * y;
+  return n * mac16_of(16, b, std::min(y, b + 16), l) + mac16_of(last, b, b + last, l);
+}
+
+// A target whose fits count bits: adders and comparisons a bit each, no
+// multipliers (they are counted apart), no registers, and tables as LUT4
+// reads of their stored bits.
+TargetModel bit_counts() {
+  TargetModel t{};
+  t.add_a1 = 1, t.cmpc_a1 = 1;
+  t.rom_a0 = 1.0 / 16, t.rom_ae = 1, t.rom_ad = 1;  // 2^A entries x D bits a read, 16 bits a LUT4
+  t.romi_a0 = 0;
+  t.flop_area = 0;
+  t.area_scale = 1;
+  return t;
+}
+
+// LUT4 per counted unit: an adder's or comparison's bit and a partial
+// product bit in logic one each; the pieces' sums and the tables' reads
+// fitted (least squares) to synth_ice40 -dsp of the units in
+// sim/synth/calibration/ice40_units.csv (within 16 % of each).
+constexpr double kLutPerAdderBit = 1.0, kLutPerSoftBit = 1.0, kLutPerSumBit = 0.33, kLutPerTableLut = 1.0;
+
+}  // namespace
+
+double Ice40Logic::lut4() const {
+  return kLutPerAdderBit * adder_bits + kLutPerSoftBit * soft_bits + kLutPerSumBit * sum_bits +
+         kLutPerTableLut * table_luts;
+}
+
+long long ice40_mac16(int a, int b, Ice40Logic& logic) { return mac16_of(a, b, a + b, logic); }
+
+Ice40Resources ice40_resources(const UnitConfig& cfg, std::size_t materials) {
+  Ice40Resources r;
+  Ice40Logic l;
+  for (const auto& m : unit_cost(cfg, materials).multipliers) r.mac16 += ice40_mac16(m.synth_a_bits, m.synth_b_bits, l);
+  for (const StageArea& s : stage_areas(cfg, materials, bit_counts())) {
+    l.adder_bits += s.block[static_cast<int>(AreaKind::adder)] + s.block[static_cast<int>(AreaKind::compare)];
+    l.table_luts += s.block[static_cast<int>(AreaKind::table)];
+    r.dff += s.register_bits;
+  }
+  r.lut4 = l.lut4();
+  return r;
+}
+
+double up5k_share(const Ice40Resources& r) {
+  return std::max(r.lut4 / kUp5kLuts, static_cast<double>(r.mac16) / kUp5kDsps);
+}
+
 }  // namespace lobefx

@@ -84,18 +84,19 @@ TargetModel scaled(const std::string& target, const std::string& what, double d,
 // planner keeps the line. An SB_MAC16 product
 // costs the route into it: nextpnr times the DSP's ports as registers
 // (0.1 ns setup), not its multiplier. Fitted on one unit's points, not
-// block by block; no area model (LUTs, not um^2).
+// block by block; its area is LUTs and DSPs (ice40_resources), not um^2.
 TargetModel ice40() {
   TargetModel m = scaled("ice40-up5k", "iCE40UP5K", 5.66, 0.0);
   m.description =
       "iCE40UP5K: osu018's shapes scaled to nextpnr-ice40 on narrow at 7 depths (sim/synth/calibration/ice40_cal.csv; "
-      "area not modelled)";
+      "area in LUT4 and SB_MAC16: area_model.hpp's ice40_resources)";
   m.mul_c0 *= 1.5, m.mul_c1 *= 1.5, m.smul_c0 *= 1.5, m.smul_c1 *= 1.5;
   m.cmpc_c0 = m.add_c0, m.cmpc_c1 = m.add_c1;
   m.ctrl_c0 = 5.0 / 5.66, m.ctrl_c1 = 1.85 / 5.66;
   m.slices = false;  // a slice is one more SB_MAC16: narrow's 7 whole ones leave 1 of the 8
   m.dsp_ns = 4.0;
   m.block_regs = true;
+  m.fpga_resources = true;
   return m;
 }
 
@@ -418,6 +419,7 @@ TimingEstimate estimate_timing(const UnitConfig& cfg, std::size_t materials, con
     if (s.delay_ns > e.critical_ns) e.critical_ns = s.delay_ns, e.critical = s.name;
   e.fmax_mhz = 1e3 / e.critical_ns;
   e.area_um2 = area_of(cfg, materials, t, e);
+  if (t.fpga_resources) e.ice40 = ice40_resources(cfg, materials);
   return e;
 }
 

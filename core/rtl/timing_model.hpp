@@ -58,6 +58,9 @@ struct TargetModel {
   // register at a product into its SB_MAC16 (without one, the DSP's clock is
   // tied off and nextpnr leaves its paths out of the clock's fmax).
   bool block_regs = false;
+  // Area is LUTs and DSPs (an FPGA: area_model.hpp's ice40_resources), the
+  // um^2 fits unused (area_scale 0).
+  bool fpga_resources = false;
   // Area fits (combinational, um^2).
   double mul_a2, mul_a1;    // a2 W1 W2 + a1 (W1 + W2)
   double smul_a2, smul_a1;
@@ -100,6 +103,8 @@ struct TimingEstimate {
   // tables' interpolations included; adders: the comparisons included).
   double multiplier_area_um2 = 0, table_area_um2 = 0, register_area_um2 = 0, adder_area_um2 = 0;
   int latency_cycles = 0;
+  // On an FPGA target (fpga_resources): its LUTs and DSPs, area_um2 0.
+  std::optional<Ice40Resources> ice40;
 };
 
 TimingEstimate estimate_timing(const UnitConfig& cfg, std::size_t materials, const TargetModel& t);

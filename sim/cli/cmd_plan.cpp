@@ -92,16 +92,22 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
                   s["pieces"].size());
     o << b;
   }
-  std::snprintf(b, sizeof b,
-                "  ready chain %d registers: %.3f ns\n  critical %s %.3f ns: fmax %.1f MHz\n"
-                "  area %.0f um2 (%.3f mm2): multipliers %.0f, tables %.0f, registers %.0f, adders %.0f\n"
-                "  latency %d cycles\n",
+  std::snprintf(b, sizeof b, "  ready chain %d registers: %.3f ns\n  critical %s %.3f ns: fmax %.1f MHz\n",
                 t["ready_chain"]["registers"].get<int>(), t["ready_chain"]["delay_ns"].get<double>(),
                 t["critical"].get<std::string>().c_str(), t["critical_path_ns"].get<double>(),
-                t["fmax_mhz"].get<double>(), t["area_um2"].get<double>(), t["area_um2"].get<double>() * 1e-6,
-                t["area_by_kind_um2"]["multipliers"].get<double>(), t["area_by_kind_um2"]["tables"].get<double>(),
-                t["area_by_kind_um2"]["registers"].get<double>(), t["area_by_kind_um2"]["adders"].get<double>(),
-                t["latency_cycles"].get<int>());
+                t["fmax_mhz"].get<double>());
+  o << b;
+  if (const auto& f = t["ice40"]; !f.is_null())
+    std::snprintf(b, sizeof b, "  area %.0f LUT4 (estimated), %lld SB_MAC16, %lld flip-flops: %.2f of an iCE40UP5K\n",
+                  f["lut4"].get<double>(), f["mac16"].get<long long>(), f["dff"].get<long long>(),
+                  f["up5k_share"].get<double>());
+  else
+    std::snprintf(b, sizeof b, "  area %.0f um2 (%.3f mm2): multipliers %.0f, tables %.0f, registers %.0f, adders %.0f\n",
+                  t["area_um2"].get<double>(), t["area_um2"].get<double>() * 1e-6,
+                  t["area_by_kind_um2"]["multipliers"].get<double>(), t["area_by_kind_um2"]["tables"].get<double>(),
+                  t["area_by_kind_um2"]["registers"].get<double>(), t["area_by_kind_um2"]["adders"].get<double>());
+  o << b;
+  std::snprintf(b, sizeof b, "  latency %d cycles\n", t["latency_cycles"].get<int>());
   o << b;
   o << "\nConfiguration\n" << j["config"].get<std::string>();
 }

@@ -118,6 +118,10 @@ nlohmann::ordered_json timing_json(const TimingEstimate& e) {
   j["area_um2"] = e.area_um2;
   j["area_by_kind_um2"] = {{"multipliers", e.multiplier_area_um2}, {"tables", e.table_area_um2},
                            {"registers", e.register_area_um2}, {"adders", e.adder_area_um2}};
+  // An FPGA target's area: LUTs and DSPs (area_um2 0).
+  j["ice40"] = e.ice40 ? nlohmann::ordered_json{{"lut4", e.ice40->lut4}, {"mac16", e.ice40->mac16},
+                                                {"dff", e.ice40->dff}, {"up5k_share", up5k_share(*e.ice40)}}
+                       : nlohmann::ordered_json(nullptr);
   j["latency_cycles"] = e.latency_cycles;
   j["ready_chain"] = {{"registers", e.longest_ready_chain}, {"delay_ns", e.control_ns}};
   j["stages"] = nlohmann::ordered_json::array();

@@ -188,9 +188,15 @@ std::string to_screen(const RunReport& r) {
     const auto& t = r.plan.timing;
     const bool meas = r.synth && r.synth->asic;
     const double area = meas ? r.synth->asic->area_um2 : t.area_um2, fmax = meas ? r.synth->asic->fmax_mhz : t.fmax_mhz;
-    std::snprintf(b, sizeof b, "\nhardware on %s (%s): area %.3f mm2, fmax %.1f MHz, latency %d cycles",
+    char area_text[120];
+    if (t.ice40 && !meas)
+      std::snprintf(area_text, sizeof area_text, "%.0f LUT4, %lld SB_MAC16 (%.2f of a UP5K)", t.ice40->lut4,
+                    t.ice40->mac16, up5k_share(*t.ice40));
+    else
+      std::snprintf(area_text, sizeof area_text, "%.3f mm2", area * 1e-6);
+    std::snprintf(b, sizeof b, "\nhardware on %s (%s): area %s, fmax %.1f MHz, latency %d cycles",
                   t.target.c_str(), meas ? "Yosys and OpenSTA" : "the delay and area model's estimate, no synthesis",
-                  area * 1e-6, fmax, c.latency_cycles);
+                  area_text, fmax, c.latency_cycles);
     o << b;
     if (r.plan.pipeline) {
       std::snprintf(b, sizeof b, ", pipelined to %.1f MHz (%s)", r.plan.pipeline->clock_mhz,
