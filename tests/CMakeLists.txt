@@ -70,7 +70,7 @@ lobefx_test(test_timing_model LINK lobefx_cli LABEL rtl SLOW "EveryUnit/*" TIMEO
 
 # core/plan
 lobefx_test(test_scene LINK lobefx_plan)
-lobefx_test(test_plan LINK lobefx_plan)
+lobefx_test(test_plan LINK lobefx_plan SLOW "WithinTheLimitsSlow/*")
 
 # core/report
 lobefx_test(test_stability LINK lobefx_report)

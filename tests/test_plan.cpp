@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "cost_model.hpp"
 #include "example_scenes.hpp"
@@ -403,6 +404,127 @@ TEST(Plan, TablesShrinkOnlyAsFarAsTheModelBuilds) {
     EXPECT_NO_THROW(UnitModel{p.cfg}) << bits;
     EXPECT_GE(p.cfg.r_addr_bits, 2);
   }
+}
+
+// Every scene within the limits plans (the README's promise): the corners of
+// output_bits and accuracy_ulps, both angle modes, the three lobes, n at its
+// ends and spread in one unit. Where no input up to 30 bits brings a
+// material within twice the target end to end (dot mode's length error at a
+// large n), the plan is at the widest input and warns for it.
+struct Corner {
+  const char* name;
+  int output_bits;
+  double accuracy;  // 0: the least the output allows
+  const char* angle;
+  const char* lobe;
+  const char* materials;
+};
+
+class PlanCorner : public testing::TestWithParam<Corner> {};
+
+TEST_P(PlanCorner, Plans) {
+  const Corner& c = GetParam();
+  const double acc = c.accuracy > 0 ? c.accuracy : SceneLimits::accuracy_min(c.output_bits);
+  char head[200];
+  std::snprintf(head, sizeof head, "[unit]\noutput_bits = %d\naccuracy_ulps = %.17g\nangle = \"%s\"\nlobe = \"%s\"\n",
+                c.output_bits, acc, c.angle, c.lobe);
+  const Scene scene = parse_scene(std::string(head) + c.materials, std::string(c.name) + ".toml");
+  const PlanOptions opt{500, 1};
+  const Plan p = derive_plan(scene, opt);
+  const UnitModel model(p.cfg);
+  for (std::size_t i = 0; i < p.materials.size(); ++i) {
+    const PlannedMaterial& m = p.materials[i];
+    EXPECT_LE(p.stats[i].datapath_max_ulp, acc) << m.name;
+    // Fresh samples, as many as the confirmation's, another seed: a sampled
+    // maximum only bounds the true one from below, so they may find more,
+    // within twice the target's excess over the output's rounding.
+    SampleSet fresh(m.spec(), kConfirmFactor * opt.samples, 777);
+    EXPECT_LE(analyse(model, static_cast<std::uint32_t>(i), fresh).datapath_max_ulp - 0.5, 2 * (acc - 0.5)) << m.name;
+    const bool warned = std::any_of(p.warnings.begin(), p.warnings.end(),
+                                    [&](const PlanWarning& w) { return w.material == m.name; });
+    if (p.stats[i].e2e_max_ulp > 2 * acc) {
+      EXPECT_TRUE(warned) << m.name << ": end to end " << p.stats[i].e2e_max_ulp;
+      EXPECT_EQ(p.cfg.input_bits, SceneLimits::kInputBitsMax) << m.name;
+    }
+  }
+}
+
+constexpr const char* kN1_5 = "[[material]]\nname = \"a\"\nn = 1.5\nk = 1\n";
+constexpr const char* kN1e6K15 = "[[material]]\nname = \"a\"\nn = 1e6\nk = 15\n";
+constexpr const char* kN300 = "[[material]]\nname = \"a\"\nn = 300\nk = 3\n";
+constexpr const char* kSpread =
+    "[[material]]\nname = \"a\"\nn = 2\nk = 1\n[[material]]\nname = \"b\"\nn = 300\nk = 3\n"
+    "[[material]]\nname = \"c\"\nn = 1e6\nk = 15\n";
+constexpr const char* kGloss = "[[material]]\nname = \"a\"\nn = { per_pixel = [8, 512] }\nk = 2\n";
+constexpr const char* kN2 = "[[material]]\nname = \"a\"\nn = 2\n";
+constexpr const char* kN300c = "[[material]]\nname = \"a\"\nn = 300\n";
+constexpr const char* kN1e6c = "[[material]]\nname = \"a\"\nn = 1e6\n";
+constexpr const char* kSpreadC =
+    "[[material]]\nname = \"a\"\nn = 2\n[[material]]\nname = \"b\"\nn = 300\n[[material]]\nname = \"c\"\nn = 1e6\n";
+constexpr const char* kGlossC = "[[material]]\nname = \"a\"\nn = { per_pixel = [8, 512] }\n";
+
+// The corners that plan in a few seconds; the others (24-bit outputs at
+// their least accuracy, n = 1e6 in dot mode, a gloss map at 20 bits: the
+// search's widest widths) are labelled slow.
+const auto kCornerName = [](const testing::TestParamInfo<Corner>& info) { return std::string(info.param.name); };
+INSTANTIATE_TEST_SUITE_P(
+    WithinTheLimits, PlanCorner,
+    testing::Values(Corner{"fmod_8_least_dot_n1_5", 8, 0, "dot", "fmod", kN1_5},
+                    Corner{"fmod_8_1e6_chord_n1e6", 8, 1e6, "chord", "fmod", kN1e6K15},
+                    Corner{"fmod_24_1e6_dot_spread", 24, 1e6, "dot", "fmod", kSpread},
+                    Corner{"blinn_8_least_chord_n2", 8, 0, "chord", "blinn", kN2},
+                    Corner{"blinn_24_1e6_chord_spread", 24, 1e6, "chord", "blinn", kSpreadC},
+                    Corner{"blinn_16_least_dot_gloss", 16, 0, "dot", "blinn", kGlossC},
+                    Corner{"lut_8_least_chord_n2", 8, 0, "chord", "lut", kN2},
+                    Corner{"lut_24_least_chord_n300", 24, 0, "chord", "lut", kN300c},
+                    Corner{"lut_24_1e6_dot_n2", 24, 1e6, "dot", "lut", kN2}),
+    kCornerName);
+INSTANTIATE_TEST_SUITE_P(
+    WithinTheLimitsSlow, PlanCorner,
+    testing::Values(Corner{"fmod_24_least_chord_n300", 24, 0, "chord", "fmod", kN300},
+                    Corner{"fmod_24_least_dot_n1e6", 24, 0, "dot", "fmod", kN1e6K15},
+                    Corner{"fmod_16_1_dot_n1e6", 16, 1, "dot", "fmod", kN1e6K15},
+                    Corner{"fmod_20_least_chord_gloss", 20, 0, "chord", "fmod", kGloss},
+                    Corner{"blinn_24_least_dot_n1e6", 24, 0, "dot", "blinn", kN1e6c}),
+    kCornerName);
+
+// A lut unit's tables share one q range, the widest lobe's, in at most 2^16
+// intervals: materials too far apart in n for it are refused with the cause.
+TEST(Plan, ALutUnitOfSpreadMaterialsSaysWhy) {
+  try {
+    derive_plan(parse_scene(std::string("[unit]\nlobe = \"lut\"\n") + kSpreadC, "spread.toml"), {300, 1});
+    FAIL();
+  } catch (const PlanError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("spread.toml: "), std::string::npos) << m;
+    EXPECT_NE(m.find("lobe = \"lut\": every material's table spans the widest lobe's range (n = 2"), std::string::npos) << m;
+    EXPECT_NE(m.find("interpolation of cos^n at n = 1e+06 errs by up to"), std::string::npos) << m;
+    EXPECT_NE(m.find("allowed: materials whose n lie closer together"), std::string::npos) << m;
+  }
+}
+
+// The most materials a scene may have plan together: every one meets the
+// target on the confirmation's samples and has its constants in the unit.
+TEST(Plan, TheMostMaterialsPlanTogether) {
+  std::string text = "[frame]\nwidth = 16\nheight = 16\n";
+  const std::size_t count = SceneLimits::kMaterialsMax;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double n = 4 * std::pow(5000.0 / 4, static_cast<double>(i) / (count - 1));
+    text += "[[material]]\nname = \"m" + std::to_string(i) + "\"\nn = " + std::to_string(n) + "\nk = " +
+            std::to_string(1 + i % 4) + "\nnormalise = " + (i % 3 ? "true" : "false") + "\n";
+  }
+  const Plan p = derive_plan(parse_scene(text, "many.toml"), {200, 1});
+  ASSERT_EQ(p.materials.size(), count);
+  ASSERT_EQ(p.stats.size(), count);
+  ASSERT_EQ(p.cfg.materials.size(), count);
+  for (std::size_t i = 0; i < count; ++i) {
+    EXPECT_LE(p.stats[i].datapath_max_ulp, p.scene.accuracy_ulps) << i;
+    EXPECT_LE(p.stats[i].e2e_max_ulp, 2 * p.scene.accuracy_ulps) << i;
+    EXPECT_EQ(p.stats[i].samples, kConfirmFactor * 200) << i;
+  }
+  EXPECT_TRUE(p.warnings.empty());
+  const UnitModel model(p.cfg);
+  EXPECT_EQ(model.materials().size(), count);
 }
 
 TEST(Plan, Errors) {

@@ -170,7 +170,13 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"[[material]]\nname = \"a\"\nn = 100\nk = 2\n[[material]]\nname = \"a \"\nn = 9\nk = 1\n", 6,
             "material[2].name", "\"a \": a name without a leading or trailing space (it reads as \"a\")"},
         Bad{"[[material]]\nname = \" lacquer\"\nn = 100\nk = 2\n", 2, "material[1].name",
-            "without a leading or trailing space (it reads as \"lacquer\")"}),
+            "without a leading or trailing space (it reads as \"lacquer\")"},
+        // 0.5 ulp is the rounding alone: the least accuracy the widths reach
+        // grows with the output (either key first).
+        Bad{"[unit]\noutput_bits = 24\naccuracy_ulps = 0.5\n", 3, "unit.accuracy_ulps",
+            "0.5: a number in [1, 1e+06] with output_bits = 24 (0.5 ulp is the output's rounding alone"},
+        Bad{"[unit]\naccuracy_ulps = 0.9\noutput_bits = 24\n", 2, "unit.accuracy_ulps", "[1, 1e+06] with output_bits = 24"},
+        Bad{"[unit]\naccuracy_ulps = 0.5\n", 2, "unit.accuracy_ulps", "[0.5078125, 1e+06] with output_bits = 16"}),
     [](const testing::TestParamInfo<Bad>& info) { return "case" + std::to_string(info.index); });
 
 TEST(Scene, ScaleIsANumberOrAFit) {

@@ -289,6 +289,12 @@ Scene parse_scene(std::string_view text, const std::string& file) {
     s.accuracy_ulps =
         u.number("accuracy_ulps", SceneLimits::kAccuracyMin, SceneLimits::kAccuracyMax)
             .value_or(s.accuracy_ulps);
+    if (const double lo = SceneLimits::accuracy_min(s.output_bits); s.accuracy_ulps < lo)
+      u.fail("accuracy_ulps", *u.find("accuracy_ulps"),
+             "a number in [" + format_double(lo) + ", " + format_double(SceneLimits::kAccuracyMax) +
+                 "] with output_bits = " + std::to_string(s.output_bits) +
+                 " (0.5 ulp is the output's rounding alone; the datapath's widths, its cos and power chain at most "
+                 "30 fraction bits, leave 0.5 + 2^(max(output_bits, 18) - 25) ulp)");
     s.input_bits =
         u.integer<int>("input_bits", SceneLimits::kInputBitsMin, SceneLimits::kInputBitsMax);
     s.angle = u.string("angle").value_or(s.angle);

@@ -17,6 +17,8 @@
 // Every key of [unit] and [frame] may be left out, the tables too: the
 // default (Scene's initialisers below) is then taken and recorded in
 // Scene::defaults, which `lobefx plan` prints.
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -87,6 +89,14 @@ struct SceneLimits {
   static constexpr int kOutputBitsMin = 8, kOutputBitsMax = 24;
   static constexpr int kInputBitsMin = 8, kInputBitsMax = 30;
   static constexpr double kAccuracyMin = 0.5, kAccuracyMax = 1e6;
+  // The least accuracy_ulps a unit of output_bits is planned for: the
+  // output's rounding alone is 0.5 ulp (every output correctly rounded, which
+  // no finite datapath guarantees), and the datapath (its cos and power chain
+  // at most 30 fraction bits, at most 12 guard bits) carries
+  // min(12, 30 - output_bits) bits below the output's ulp, whose roundings
+  // through up to 15 products reach 2^5 of their last: 0.5 + 2^-7 up to 18
+  // output bits, 1 at 24.
+  static double accuracy_min(int output_bits) { return 0.5 + std::ldexp(1.0, std::max(output_bits, 18) - 25); }
   static constexpr double kMaxErrBlinnMin = 0, kMaxErrBlinnMax = 1;  // (0, 1], lobe units
   static constexpr int kFrameMax = 16384, kLightsMax = 64;
   static constexpr double kNMin = 1.5, kNMax = 1e6;  // n strictly above 1, as k < n needs
