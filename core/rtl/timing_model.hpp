@@ -58,6 +58,9 @@ struct TargetModel {
   // register at a product into its SB_MAC16 (without one, the DSP's clock is
   // tied off and nextpnr leaves its paths out of the clock's fmax).
   bool block_regs = false;
+  // Area is LUTs and DSPs (an FPGA: area_model.hpp's ice40_resources), the
+  // um^2 fits unused (area_scale 0).
+  bool fpga_resources = false;
   // Area fits (combinational, um^2).
   double mul_a2, mul_a1;    // a2 W1 W2 + a1 (W1 + W2)
   double smul_a2, smul_a1;
@@ -100,19 +103,24 @@ struct TimingEstimate {
   // tables' interpolations included; adders: the comparisons included).
   double multiplier_area_um2 = 0, table_area_um2 = 0, register_area_um2 = 0, adder_area_um2 = 0;
   int latency_cycles = 0;
+  // On an FPGA target (fpga_resources): its LUTs and DSPs, area_um2 0.
+  std::optional<Ice40Resources> ice40;
 };
 
 TimingEstimate estimate_timing(const UnitConfig& cfg, std::size_t materials, const TargetModel& t);
 
 // The cuts, slices and skid buffers that make every piece and the ready chain
 // fit the clock, fewest registers first (the arithmetic is unchanged: only
-// cfg.pipeline changes). met false: some piece cannot be cut further; miss
-// names it and by how much.
+// cfg.pipeline changes). met false: the clock is out of the unit's reach
+// (some piece cannot be cut further); the unit is then pipelined to the
+// highest clock the model reaches, and miss names the piece, by how much it
+// misses and that clock.
 struct PipelinePlan {
   PipelineConfig pipeline;
-  double clock_mhz = 0;
+  double clock_mhz = 0;     // the clock asked for
   bool met = true;
   std::string miss;  // "" when met
+  double reachable_mhz = 0;  // met: clock_mhz; else the fmax of the fastest pipeline found
   TimingEstimate estimate;  // of the unit with this pipeline
 };
 PipelinePlan plan_pipeline(const UnitConfig& cfg, std::size_t materials, const TargetModel& t, double clock_mhz);
