@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ratio_reporter.hpp"
+#include "error_bound.hpp"
 #include "models.hpp"
 #include "plan.hpp"
 #include "quant_error.hpp"
@@ -180,10 +181,37 @@ void BM_PlanBatch(benchmark::State& state, const char* scene) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kCount));
 }
 
+// The unit from q on (eval_q_batch, stage 1 left out), as error_bound.cpp
+// runs it: the samples' q codes, a material per quarter of them.
+void BM_UnitBatchFromQ(benchmark::State& state) {
+  const Data& d = data();
+  std::vector<std::int64_t> q(kCount), y(kCount);
+  for (std::size_t i = 0; i < kCount; ++i) q[i] = d.model.trace(d.codes[i], 0).q;
+  const std::size_t quarter = kCount / 4;
+  for (auto _ : state) {
+    for (std::uint32_t m = 0; m < 4; ++m) d.model.eval_q_batch(q.data() + m * quarter, quarter, m, 0, y.data() + m * quarter);
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kCount));
+}
+
+// The bounds of one default material over every one of its 2^35 q codes
+// (items: q codes covered).
+void BM_BoundOverEveryQCode(benchmark::State& state) {
+  UnitConfig c = default_config();
+  c.materials.clear();
+  const UnitModel model(c);
+  for (auto _ : state) benchmark::DoNotOptimize(bound_error(model, {300, 4}).q_codes_max_ulp);
+  state.SetItemsProcessed(state.iterations() * (std::int64_t{1} << 35));
+}
+
 BENCHMARK(BM_FmodDouble_Angle);
 BENCHMARK(BM_FmodDouble_Vectors);
 BENCHMARK(BM_UnitScalar);
 BENCHMARK(BM_UnitBatch);
+BENCHMARK(BM_UnitBatchFromQ);
+BENCHMARK(BM_BoundOverEveryQCode)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
@@ -226,5 +254,9 @@ int main(int argc, char** argv) {
     }
   }
   if (!line.empty()) std::printf("ratios (items/s): batch / scalar: %s\n", line.c_str());
+  if (const double bq = get("BM_UnitBatchFromQ"), bb = get("BM_BoundOverEveryQCode"); bq > 0 && ub > 0 && bb > 0)
+    std::printf("ratios (items/s): batch from q / batch = %.2f; the bound covers q codes %.0f times as fast as "
+                "the batch from q evaluates them\n",
+                bq / ub, bb / bq);
   return 0;
 }

@@ -38,6 +38,7 @@ lobefx_layer(fixed DEPENDS reference SOURCES
   fixed/unit_batch.cpp
   fixed/unit_avx2.cpp
   fixed/quant_error.cpp
+  fixed/error_bound.cpp
   fixed/peer_lut.cpp)
 target_link_libraries(lobefx_fixed PRIVATE PkgConfig::MPFR)
 

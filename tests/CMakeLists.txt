@@ -58,6 +58,7 @@ lobefx_test(test_unit_batch_blinn LINK lobefx_plan)  # the Blinn scene's plan
 lobefx_test(test_unit_batch_lut LINK lobefx_plan)  # the lut scene's plan
 lobefx_test(test_lut_unit LINK lobefx_plan)
 lobefx_test(test_quant LINK lobefx_fixed SLOW "QuantSlow.*")
+lobefx_test(test_error_bound LINK lobefx_plan)  # the example scenes' plans
 lobefx_test(test_peer_lut LINK lobefx_fixed)
 
 # core/rtl

@@ -3,15 +3,20 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 #include <vector>
 
+#include "cli/run_steps.hpp"
 #include "cli_runner.hpp"
 #include "domain.hpp"
 #include "models.hpp"
+#include "plan.hpp"
 #include "quant_error.hpp"
+#include "scene.hpp"
 
 namespace {
 
@@ -61,6 +66,91 @@ TEST(CliQuant, GridJsonIsAnArrayOverTheGrid) {
   }
   EXPECT_EQ(nmin, 2);
   EXPECT_EQ(nmax, 10000);
+}
+
+// --exhaustive: the bounds over every q code beside the sampled maxima (and
+// nothing new without it).
+TEST(CliQuant, ExhaustiveAddsTheBoundsBesideTheSampledMaxima) {
+  const Result r = run({"quant", "--n", "300", "--k", "4", "--samples", "20000", "--exhaustive", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  expect_stats_object(j);
+  ASSERT_TRUE(j.contains("datapath_max_ulp_bound"));
+  ASSERT_TRUE(j.contains("e2e_max_ulp_bound"));
+  EXPECT_GE(j["datapath_max_ulp_bound"].get<double>(), j["datapath_max_ulp"].get<double>());
+  EXPECT_GE(j["e2e_max_ulp_bound"].get<double>(), j["e2e_max_ulp"].get<double>());
+  const auto& b = j["bound"];
+  for (const char* key : {"scan", "q_codes_max_ulp", "worst_q", "worst_n_code", "slope_ulp_per_q_ulp", "stage1_q_ulps",
+                          "input_q_ulps", "datapath_max_ulp_bound", "e2e_max_ulp_bound", "q_codes", "n_codes", "evaluated"})
+    EXPECT_TRUE(b.contains(key)) << key;
+  EXPECT_EQ(b["scan"], "runs");
+  EXPECT_EQ(b["q_codes"].get<std::uint64_t>(), std::uint64_t{1} << 35);  // q u35.34
+  EXPECT_EQ(b["stage1_q_ulps"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(b["slope_ulp_per_q_ulp"].get<double>(), 0.95 * 300 / 2 * std::ldexp(1.0, 16 - 34));
+
+  const Result plain = run({"quant", "--n", "300", "--k", "4", "--samples", "300", "--json"});
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_FALSE(nlohmann::json::parse(plain.out).contains("datapath_max_ulp_bound"));
+  const Result text = run({"quant", "--n", "300", "--k", "4", "--samples", "300", "--exhaustive"});
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("bounds over every q code"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("dpath_bnd"), std::string::npos) << text.out;
+}
+
+// The cos^n lobes' grids (13 points each); F_mod's grid in part (a shard).
+TEST(CliQuant, ExhaustiveGridOfEveryLobe) {
+  for (const char* lobe : {"fmod", "blinn", "lut"}) {
+    std::vector<std::string> args = {"quant", "--grid", "--lobe", lobe, "--input-bits", "16", "--samples", "2000", "--exhaustive", "--json"};
+    if (std::string(lobe) == "fmod") args.insert(args.end(), {"--shard", "3/8"});
+    const Result r = run(args);
+    ASSERT_EQ(r.code, 0) << lobe << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_TRUE(j.is_array());
+    for (const auto& o : j) {
+      const std::string at = std::string(lobe) + " n " + std::to_string(o["n"].get<double>());
+      EXPECT_GE(o["datapath_max_ulp_bound"].get<double>(), o["datapath_max_ulp"].get<double>()) << at;
+      EXPECT_GE(o["e2e_max_ulp_bound"].get<double>(), o["e2e_max_ulp"].get<double>()) << at;
+    }
+  }
+}
+
+// The plan's JSON and the run's quant.csv carry the bounds too (the CSV's
+// new columns after the existing ones).
+TEST(CliQuant, PlanJsonAndQuantCsvCarryTheBounds) {
+  const Result r = run({"plan", std::string(LOBEFX_SCENE_DIR) + "/lut.toml", "--samples", "300", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_FALSE(j["materials"].empty());
+  for (const auto& m : j["materials"]) {
+    EXPECT_GE(m["datapath_max_ulp_bound"].get<double>(), m["datapath_max_ulp"].get<double>()) << m["name"];
+    EXPECT_GE(m["e2e_max_ulp_bound"].get<double>(), m["e2e_max_ulp"].get<double>()) << m["name"];
+    EXPECT_EQ(m["bound"]["n_codes"], 1);
+  }
+  const Result text = run({"plan", std::string(LOBEFX_SCENE_DIR) + "/lut.toml", "--samples", "300"});
+  EXPECT_NE(text.out.find("bound: datapath  e2e"), std::string::npos) << text.out;
+
+  const lobefx::Plan p = lobefx::derive_plan(lobefx::load_scene(std::string(LOBEFX_SCENE_DIR) + "/lut.toml"), {300, 1});
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "lobefx_quant_csv_bounds";
+  std::filesystem::create_directories(dir);
+  const lobefx::cli::RunArgs args;
+  std::ostringstream log;
+  lobefx::cli::quant_step({args, dir, "", "", log, nullptr}, p);
+  std::ifstream f(dir / "quant.csv");
+  std::string header, row;
+  std::getline(f, header);
+  EXPECT_EQ(header,
+            "material,n,k,datapath_max_ulp,arith_max_ulp,arith_rms_ulp,e2e_max_ulp,e2e_rms_ulp,model_max_rel,"
+            "norm_max_rel,datapath_max_ulp_bound,e2e_max_ulp_bound");
+  for (std::size_t i = 0; i < p.materials.size(); ++i) {
+    ASSERT_TRUE(std::getline(f, row));
+    std::vector<std::string> cells;
+    std::istringstream cs(row);
+    for (std::string cell; std::getline(cs, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 12u) << row;
+    EXPECT_GE(std::stod(cells[10]), p.stats[i].datapath_max_ulp) << row;
+    EXPECT_GE(std::stod(cells[11]), p.stats[i].e2e_max_ulp) << row;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CliQuant, TextReportsAndPrintsAReplayableWorstInput) {

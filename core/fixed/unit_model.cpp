@@ -128,11 +128,24 @@ using namespace detail;
 template <bool kTrace>
 UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, StageTrace* t) const {
   const DatapathShape& K = shape_;
-  const std::int64_t* R = r_.entries.data();
-  const std::int64_t* C = c_.entries.data();
   const std::int64_t q_full = stage1(K, in[0], in[1], in[2], in[3], in[4], in[5]);
   const bool t_le0 = q_full >= K.two;
-  std::int64_t q = stage_q(K, q_full);
+  if constexpr (kTrace) {
+    if (K.chord) {
+      for (int i = 0; i < 3; ++i) t->d[i] = in[i] - in[i + 3];
+    } else {
+      for (int i = 0; i < 3; ++i) t->d[i] = in[i] * in[i + 3];
+    }
+    t->q_full = q_full;
+  }
+  return run_from_q<kTrace>(stage_q(K, q_full), t_le0, m, t);
+}
+
+template <bool kTrace>
+UnitOutput UnitModel::run_from_q(std::int64_t q, bool t_le0, const MaterialConsts& m, StageTrace* t) const {
+  const DatapathShape& K = shape_;
+  const std::int64_t* R = r_.entries.data();
+  const std::int64_t* C = c_.entries.data();
   const bool q_hi = clamp_q_range(K, q);  // output 0
   if (K.lut) {
     const std::int64_t i = q >> K.rs;
@@ -143,8 +156,7 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
     if constexpr (kTrace) {
       t->k = m.k;
       t->k_max = cfg_.k_max;
-      for (int j = 0; j < 3; ++j) t->d[j] = K.chord ? in[j] - in[j + 3] : in[j] * in[j + 3];
-      t->q_full = q_full, t->t_le0 = t_le0, t->q_hi = q_hi, t->q = q;
+      t->t_le0 = t_le0, t->q_hi = q_hi, t->q = q;
       t->i_r = i, t->f_r = q & K.r_mask, t->r0 = R[m.s2 + i], t->r1 = R[m.s2 + i + 1], t->r = y_full;
       t->s2 = m.s2, t->lut = true;
       t->y_pre = y_pre, t->y = y, t->coef = m.coef, t->out = out;
@@ -177,12 +189,6 @@ UnitOutput UnitModel::run(const std::int64_t* in, const MaterialConsts& m, Stage
   if constexpr (kTrace) {
     t->k = m.k;
     t->k_max = cfg_.k_max;
-    if (K.chord) {
-      for (int i = 0; i < 3; ++i) t->d[i] = in[i] - in[i + 3];
-    } else {
-      for (int i = 0; i < 3; ++i) t->d[i] = in[i] * in[i + 3];
-    }
-    t->q_full = q_full;
     t->t_le0 = t_le0;
     t->q_hi = q_hi;
     t->q = q;
@@ -248,6 +254,22 @@ UnitOutput UnitModel::eval(const InputCodes& in, std::uint32_t material, std::in
   const MaterialConsts& m = mats_[material];
   if (m.per_pixel) return run<false>(in.data(), pixel_consts(m, n_code), nullptr);
   return run<false>(in.data(), m, nullptr);
+}
+
+void UnitModel::check_q(std::int64_t q) const {
+  if (q < 0 || q > shape_.q_max)
+    throw DomainError("q code", static_cast<double>(q), "0.." + std::to_string(shape_.q_max) + " (" + cfg_.q_fmt().str() + ")");
+}
+
+const MaterialConsts& UnitModel::material_at(std::uint32_t material) const {
+  if (material >= mats_.size())
+    throw DomainError("material", material, "an index below " + std::to_string(mats_.size()));
+  return mats_[material];
+}
+
+UnitOutput UnitModel::eval_q(std::int64_t q, std::uint32_t material, std::int64_t n_code) const {
+  check_q(q);
+  return run_from_q<false>(q, false, pixel_consts(material_at(material), n_code), nullptr);
 }
 
 StageTrace UnitModel::trace(const InputCodes& in, std::uint32_t material, std::int64_t n_code) const {

@@ -204,6 +204,17 @@ class UnitModel {
   // Whether eval_batch runs its AVX2 path (same integers, 4 samples a step).
   bool batch_uses_avx2() const { return avx2_.has_value(); }
 
+  // The unit from stage 2 on: after stage 1 it is a function of q (a q_fmt()
+  // code, t_le0 clear: q_full < 2), the material and, per pixel, the n code.
+  // The same stages as eval and eval_batch run after their stage 1 (one
+  // definition each), for exhaustive sweeps over q (error_bound.hpp).
+  // DomainError for a q outside q_fmt(), a bad material or n code.
+  UnitOutput eval_q(std::int64_t q, std::uint32_t material, std::int64_t n_code = 0) const;
+  // y[i] (and out[i] if out != nullptr) of q[i], count codes of one
+  // material and n code: eval_batch's scalar stages after its stage 1.
+  void eval_q_batch(const std::int64_t* q, std::size_t count, std::uint32_t material, std::int64_t n_code,
+                    std::int64_t* y, std::int64_t* out = nullptr) const;
+
   // Stages 2 and 4 alone (table lookup with interpolation), for exhaustive
   // tests: r from q (q_fmt() code) and c (clamped to [0, 1]) from w (< w_cut()).
   // lut: r_interp is y_full of material 0's table; c_interp refuses.
@@ -220,7 +231,11 @@ class UnitModel {
  private:
   template <bool kTrace>
   UnitOutput run(const std::int64_t* in, const MaterialConsts& m, StageTrace* t) const;
+  template <bool kTrace>
+  UnitOutput run_from_q(std::int64_t q, bool t_le0, const MaterialConsts& m, StageTrace* t) const;
   void check_codes(const InputCodes& in) const;
+  void check_q(std::int64_t q) const;
+  const MaterialConsts& material_at(std::uint32_t material) const;
   void push_material(MaterialConsts m);
 
   UnitConfig cfg_;

@@ -381,6 +381,16 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     p.cfg.materials.push_back(m.spec());
   }
   p.cfg.validate();
+  if (opt.bounds) {
+    // The bounds over every q code, each material alone as in its stats.
+    UnitConfig bare = p.cfg;
+    bare.materials.clear();
+    const UnitModel model(bare);
+    for (const auto& m : p.materials) {
+      poll();
+      p.bounds.push_back(bound_error(model, m.spec()));
+    }
+  }
   {
     // The pipeline changes the RTL's depth, not its arithmetic.
     const TargetModel& tm = target_model(scene.target);
@@ -441,6 +451,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
       s.input_bits = bits;
       PlanOptions o = opt;
       o.warnings = false;
+      o.bounds = false;
       try {
         return derive_plan(s, o).stats.at(i).e2e_max_ulp;
       } catch (const Cancelled&) {

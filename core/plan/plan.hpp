@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cost_model.hpp"
+#include "error_bound.hpp"
 #include "models.hpp"
 #include "quant_error.hpp"
 #include "scene.hpp"
@@ -100,6 +101,9 @@ struct Plan {
   int guard_bits = 0;             // internal fraction bits beyond output_bits
   std::vector<WidthTrial> trials; // the width search, in order tried
   std::vector<QuantStats> stats;  // per material, at the chosen widths
+  // Per material, at the chosen widths: the bounds over every q code
+  // (error_bound.hpp); empty when PlanOptions::bounds is off.
+  std::vector<ErrorBound> bounds;
   UnitCost cost;
   // The pipeline cut to the scene's clock_mhz (none: the natural depth) and
   // the delay and area model's estimate of the unit on the scene's target.
@@ -114,6 +118,7 @@ struct PlanOptions {
   // Polled between width trials; true stops the plan with Cancelled.
   std::function<bool()> cancelled = nullptr;
   bool warnings = true;  // false: no warnings measured (a plan made to check a fix)
+  bool bounds = true;    // false: no error bounds (Plan::bounds empty)
 };
 // The chosen widths are confirmed on this many times opt.samples, fresh samples.
 inline constexpr std::size_t kConfirmFactor = 8;

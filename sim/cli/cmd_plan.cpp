@@ -28,18 +28,24 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
     o << "\n";
   }
   o << "\nMaterials\n";
-  o << "  name              n    k      F(a) delta   datapath ulp  arith ulp  e2e ulp\n";
+  o << "  name              n    k      F(a) delta   datapath ulp  arith ulp  e2e ulp   bound: datapath  e2e\n";
   for (const auto& m : j["materials"]) {
     char n[32];  // a per-pixel n as its range
     if (m["per_pixel"].get<bool>())
       std::snprintf(n, sizeof n, "%g-%g", m["n_lo"].get<double>(), m["n"].get<double>());
     else
       std::snprintf(n, sizeof n, "%g", m["n"].get<double>());
-    std::snprintf(b, sizeof b, "  %-12s %8s %4d%-5s %11.4f %13.3f %10.3f %8.3f\n",
+    std::snprintf(b, sizeof b, "  %-12s %8s %4d%-5s %11.4f %13.3f %10.3f %8.3f",
                   m["name"].get<std::string>().c_str(), n, m["k"].get<int>(),
                   m["k_auto"].get<bool>() ? " auto" : "", m["model_max_delta"].get<double>(),
                   m["datapath_max_ulp"].get<double>(), m["arith_max_ulp"].get<double>(), m["e2e_max_ulp"].get<double>());
     o << b;
+    if (m.contains("datapath_max_ulp_bound")) {
+      std::snprintf(b, sizeof b, " %17.3f %8.3f", m["datapath_max_ulp_bound"].get<double>(),
+                    m["e2e_max_ulp_bound"].get<double>());
+      o << b;
+    }
+    o << "\n";
   }
   if (blinn)
     o << "\n(lobe = " << lobe << ": the unit computes cos^n itself; its datapath error is against cos^n, its F(a) delta 0)\n";

@@ -1,13 +1,16 @@
 // lobefx quant: quantization-error analysis of the fixed-point unit model
 // (core/fixed/quant_error.hpp) for one material or over the (n, k) grid.
 #include <algorithm>
+#include <optional>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 
+#include "bound_json.hpp"
 #include "context.hpp"
 #include "domain.hpp"
+#include "error_bound.hpp"
 #include "flag_checks.hpp"
 #include "quant_error.hpp"
 #include "tables.hpp"
@@ -27,6 +30,7 @@ struct QuantArgs {
   std::size_t samples = 100000;
   std::uint64_t seed = 1;
   bool json = false;
+  bool exhaustive = false;  // the bounds over every q code beside the samples
   Shard shard;  // --grid: this process's part of the grid points
 };
 
@@ -100,29 +104,41 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   }
   const UnitModel model(cfg);
   std::vector<QuantStats> stats;
+  std::vector<ErrorBound> bounds;  // --exhaustive
   for (const auto& p : points) {
-    if (!cfg.lut()) {
-      stats.push_back(analyse(model, p.n, p.k, a.samples, a.seed));
-      continue;
+    std::optional<UnitModel> lut_model;
+    if (cfg.lut()) {
+      // lut: a table per n, over the range where its cos^n is not yet 0.
+      UnitConfig c = cfg;
+      c.r_range_bits = std::min(lut_range_bits(p.n, c.y_frac), c.q_frac - c.r_addr_bits);
+      lut_model.emplace(c);
     }
-    // lut: a table per n, over the range where its cos^n is not yet 0.
-    UnitConfig c = cfg;
-    c.r_range_bits = std::min(lut_range_bits(p.n, c.y_frac), c.q_frac - c.r_addr_bits);
-    stats.push_back(analyse(UnitModel(c), p.n, p.k, a.samples, a.seed));
+    const UnitModel& m = lut_model ? *lut_model : model;
+    stats.push_back(analyse(m, p.n, p.k, a.samples, a.seed));
+    if (a.exhaustive) bounds.push_back(bound_error(m, {p.n, p.k}));
   }
+  // The bounds beside the sampled maxima (--exhaustive).
+  auto with_bound = [&](nlohmann::json j, std::size_t i) {
+    if (i < bounds.size()) {
+      j["datapath_max_ulp_bound"] = bounds[i].datapath_max_ulp_bound;
+      j["e2e_max_ulp_bound"] = bounds[i].e2e_max_ulp_bound;
+      j["bound"] = error_bound_json<nlohmann::json>(bounds[i]);
+    }
+    return j;
+  };
 
   if (a.json) {
     if (a.grid) {
       nlohmann::json arr = nlohmann::json::array();
       for (std::size_t i = 0; i < stats.size(); ++i) {
-        nlohmann::json j = stats_json(stats[i], cfg, a.seed);
+        nlohmann::json j = with_bound(stats_json(stats[i], cfg, a.seed), i);
         j["grid_index"] = first + i;  // lobefx merge puts the shards' points back in order
         j["grid_points"] = grid_points;
         arr.push_back(std::move(j));
       }
       ctx.out << arr.dump(2) << "\n";
     } else {
-      ctx.out << stats_json(stats[0], cfg, a.seed).dump(2) << "\n";
+      ctx.out << with_bound(stats_json(stats[0], cfg, a.seed), 0).dump(2) << "\n";
     }
     return;
   }
@@ -150,6 +166,20 @@ void run_quant(Context& ctx, const QuantArgs& a) {
             << s.e2e_max_ulp << std::setw(11) << s.e2e_rms_ulp << std::scientific
             << std::setprecision(3) << std::setw(12) << s.model_max_rel << std::setw(12)
             << s.norm_max_rel << std::fixed << "\n";
+  }
+  if (!bounds.empty()) {
+    ctx.out << "bounds over every q code (exhaustive through the batch path; datapath: + stage 1's rounding "
+               "through the lobe's slope, e2e: + the inputs' rounding)\n"
+            << std::setw(7) << "n" << std::setw(3) << "k" << std::setw(11) << "codes_max" << std::setw(11)
+            << "dpath_bnd" << std::setw(11) << "e2e_bnd" << std::setw(13) << "slope" << std::setw(14)
+            << "evaluated" << "  scan\n";
+    for (std::size_t i = 0; i < bounds.size(); ++i) {
+      const ErrorBound& b = bounds[i];
+      ctx.out << std::setw(7) << std::setprecision(0) << b.n << std::setw(3) << b.k << std::setprecision(4)
+              << std::setw(11) << b.q_codes_max_ulp << std::setw(11) << b.datapath_max_ulp_bound << std::setw(11)
+              << b.e2e_max_ulp_bound << std::scientific << std::setprecision(3) << std::setw(13) << b.slope_ulp
+              << std::fixed << std::setw(14) << b.evaluated << "  " << name(b.scan) << "\n";
+    }
   }
   ctx.out.unsetf(std::ios::floatfield);
   // The worst e2e and arith inputs, replayable through eval --fixed.
@@ -192,6 +222,9 @@ void register_quant(CLI::App& app, Context& ctx) {
   auto* osh = add_shard(cmd, "--shard", args->shard,
                         "with --grid: only part I of N of the grid's points (lobefx merge puts the parts' JSON together)");
   osh->needs(og);
+  cmd->add_flag("--exhaustive", args->exhaustive,
+                "also the bounds over every q code (datapath_max_ulp_bound, e2e_max_ulp_bound): the unit after "
+                "stage 1 evaluated on each code (core/fixed/error_bound.hpp)");
   cmd->add_flag("--json", args->json, "JSON: one object, or an array with --grid (each point with grid_index, grid_points)");
   cmd->footer(
       "Errors in ulps of y = c^k (2^-y_frac). arith: against double F_mod of the angle between "

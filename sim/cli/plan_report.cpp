@@ -1,5 +1,6 @@
 #include "plan_report.hpp"
 
+#include "bound_json.hpp"
 #include "datapath_shape.hpp"
 
 #include <map>
@@ -81,6 +82,12 @@ nlohmann::ordered_json plan_json(const Plan& p) {
                               {"scale_fit", m.scale_fit.empty() ? "given" : m.scale_fit},
                               {"max_err_blinn", m.max_err_blinn},
                               {"max_err_blinn_paper", m.max_err_blinn_paper}});
+    if (i < p.bounds.size()) {  // beside the sampled maxima: the bounds over every q code
+      auto& jm = j["materials"].back();
+      jm["datapath_max_ulp_bound"] = p.bounds[i].datapath_max_ulp_bound;
+      jm["e2e_max_ulp_bound"] = p.bounds[i].e2e_max_ulp_bound;
+      jm["bound"] = error_bound_json<nlohmann::ordered_json>(p.bounds[i]);
+    }
   }
   j["warnings"] = warnings_json(p);
   for (const auto& s : p.stages)

@@ -40,13 +40,14 @@ Plan plan_step(const StepContext& sc, const Scene& scene) {
 void quant_step(const StepContext& sc, const Plan& plan) {
   auto f = open_report(sc.dir / "quant.csv");
   f << "material,n,k,datapath_max_ulp,arith_max_ulp,arith_rms_ulp,e2e_max_ulp,e2e_rms_ulp,"
-       "model_max_rel,norm_max_rel\n";
+       "model_max_rel,norm_max_rel,datapath_max_ulp_bound,e2e_max_ulp_bound\n";
   for (std::size_t i = 0; i < plan.materials.size(); ++i) {
     const auto& m = plan.materials[i];
     const auto& s = plan.stats[i];
     f << m.name << ',' << m.n << ',' << m.k << ',' << s.datapath_max_ulp << ',' << s.arith_max_ulp << ','
       << s.arith_rms_ulp << ',' << s.e2e_max_ulp << ',' << s.e2e_rms_ulp << ',' << s.model_max_rel << ','
-      << s.norm_max_rel << '\n';
+      << s.norm_max_rel << ',' << plan.bounds.at(i).datapath_max_ulp_bound << ','
+      << plan.bounds.at(i).e2e_max_ulp_bound << '\n';
   }
 }
 
