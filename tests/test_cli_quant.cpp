@@ -129,7 +129,9 @@ TEST(CliQuant, PlanJsonAndQuantCsvCarryTheBounds) {
   const Result text = run({"plan", std::string(LOBEFX_SCENE_DIR) + "/lut.toml", "--samples", "300"});
   EXPECT_NE(text.out.find("bound: datapath  e2e"), std::string::npos) << text.out;
 
-  const lobefx::Plan p = lobefx::derive_plan(lobefx::load_scene(std::string(LOBEFX_SCENE_DIR) + "/lut.toml"), {300, 1});
+  lobefx::PlanOptions po{300, 1};
+  po.bounds = true;
+  const lobefx::Plan p = lobefx::derive_plan(lobefx::load_scene(std::string(LOBEFX_SCENE_DIR) + "/lut.toml"), po);
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "lobefx_quant_csv_bounds";
   std::filesystem::create_directories(dir);
   const lobefx::cli::RunArgs args;

@@ -215,7 +215,9 @@ TEST(ErrorBound, NeverBelowTheSampledMaximaOfTheNamedConfigurations) {
 class SceneBounds : public ::testing::TestWithParam<std::filesystem::path> {};
 
 TEST_P(SceneBounds, NeverBelowThePlansSampledMaxima) {
-  const Plan p = derive_plan(load_scene(GetParam().string()), {300, 1});
+  PlanOptions o{300, 1};
+  o.bounds = true;
+  const Plan p = derive_plan(load_scene(GetParam().string()), o);
   ASSERT_EQ(p.bounds.size(), p.materials.size());
   for (std::size_t i = 0; i < p.materials.size(); ++i) {
     expect_bounds_hold(p.stats[i], p.bounds[i], p.materials[i].name);
@@ -226,10 +228,12 @@ TEST_P(SceneBounds, NeverBelowThePlansSampledMaxima) {
 INSTANTIATE_TEST_SUITE_P(ExampleScenes, SceneBounds, ::testing::ValuesIn(testing_files::example_scene_files()),
                          [](const auto& info) { return testing_files::scene_test_name(info.param); });
 
-TEST(ErrorBound, NoBoundsWhenThePlanIsAskedForNone) {
+// Only a plan that reports them (`plan`, `run`) pays for the bounds.
+TEST(ErrorBound, NoBoundsUnlessThePlanAsksForThem) {
   PlanOptions o{300, 1};
-  o.bounds = false;
   EXPECT_TRUE(derive_plan(default_scene(), o).bounds.empty());
+  o.bounds = true;
+  EXPECT_EQ(derive_plan(default_scene(), o).bounds.size(), default_scene().materials.size());
 }
 
 // The argument's slope a n / 2 against the lobe's own dF/dq, by central

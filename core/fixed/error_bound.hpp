@@ -38,8 +38,10 @@
 //     within 2^-F, so |N' - N| <= e = sqrt(1.5) 2^-F; chord
 //     |q' - q| = | |d'|^2 - |d|^2 | <= 2e (2|d| + 2e) <= 8e + 4e^2, dot
 //     |q' - q| = 2 |N'.H' - N.H| <= 4e + 2e^2.
-//   datapath_max_ulp_bound = D + S E1        (>= the sampled datapath maximum)
-//   e2e_max_ulp_bound      = D + S (E1 + E_in)  (>= the sampled e2e maximum)
+//   datapath_max_ulp_bound = D + S E1   (>= the sampled datapath maximum)
+//   e2e_max_ulp_bound <= D + S (E1 + E_in) (>= the sampled e2e maximum): each
+//     run's y against F at the run's q codes widened by E1 and E_in (F
+//     monotone, so at the widened ends), tighter than the slope's product.
 #include <cstdint>
 
 #include "unit_config.hpp"

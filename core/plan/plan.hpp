@@ -102,7 +102,7 @@ struct Plan {
   std::vector<WidthTrial> trials; // the width search, in order tried
   std::vector<QuantStats> stats;  // per material, at the chosen widths
   // Per material, at the chosen widths: the bounds over every q code
-  // (error_bound.hpp); empty when PlanOptions::bounds is off.
+  // (error_bound.hpp); empty unless PlanOptions::bounds.
   std::vector<ErrorBound> bounds;
   UnitCost cost;
   // The pipeline cut to the scene's clock_mhz (none: the natural depth) and
@@ -118,7 +118,9 @@ struct PlanOptions {
   // Polled between width trials; true stops the plan with Cancelled.
   std::function<bool()> cancelled = nullptr;
   bool warnings = true;  // false: no warnings measured (a plan made to check a fix)
-  bool bounds = true;    // false: no error bounds (Plan::bounds empty)
+  // The error bounds over every q code (Plan::bounds; empty when off): what
+  // `plan` and `run` report, left out where only the unit is wanted.
+  bool bounds = false;
 };
 // The chosen widths are confirmed on this many times opt.samples, fresh samples.
 inline constexpr std::size_t kConfirmFactor = 8;

@@ -132,7 +132,9 @@ void register_plan(CLI::App& app, Context& ctx) {
     try {
       Scene s = args->scene.empty() ? default_scene() : load_scene(args->scene);
       apply_pipeline_flags(s, args->pipe);
-      const Plan p = derive_plan(s, {args->samples, 1});
+      PlanOptions po{args->samples, 1};
+      po.bounds = true;
+      const Plan p = derive_plan(s, po);
       for (const auto& w : p.warnings) ctx.err << "lobefx plan: warning: " << s.file << ": " << w.text() << "\n";
       auto j = plan_json(p);
       j["scene_defaults"] = s.defaults;

@@ -30,6 +30,7 @@ void Steps::poll() {
 Plan plan_step(const StepContext& sc, const Scene& scene) {
   PlanOptions po{sc.args.samples, 1};
   po.cancelled = interrupted;
+  po.bounds = true;  // quant.csv and plan.json report them
   Plan plan = derive_plan(scene, po);
   for (const auto& w : plan.warnings) sc.log << "lobefx run: warning: " << scene.file << ": " << w.text() << "\n";
   open_report(sc.dir / "plan.json") << plan_json(plan).dump(2) << "\n";
