@@ -21,6 +21,7 @@ add_library(lobefx_cli
   cli/sigint.cpp
   cli/cosim_json.cpp
   cli/cmd_synth.cpp
+  cli/cmd_equiv.cpp
   cli/cmd_merge.cpp
   cli/merge.cpp
   cli/cmd_vectors.cpp

@@ -23,6 +23,7 @@ void register_cosim(CLI::App& app, Context& ctx);     // cmd_cosim.cpp
 void register_plan(CLI::App& app, Context& ctx);
 void register_run(CLI::App& app, Context& ctx);
 void register_synth(CLI::App& app, Context& ctx);   // cmd_synth.cpp
+void register_equiv(CLI::App& app, Context& ctx);   // cmd_equiv.cpp
 void register_merge(CLI::App& app, Context& ctx);   // cmd_merge.cpp
 void register_vectors(CLI::App& app, Context& ctx); // cmd_vectors.cpp
 

@@ -22,6 +22,7 @@ int run(int argc, const char* const* argv, std::istream& in, std::ostream& out,
   register_plan(app, ctx);
   register_run(app, ctx);
   register_synth(app, ctx);
+  register_equiv(app, ctx);
   register_merge(app, ctx);
   register_vectors(app, ctx);
   std::string names;

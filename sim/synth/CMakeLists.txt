@@ -22,7 +22,7 @@ const char* const kAsicStaTcl = R"lobefx_template(@LOBEFX_ASIC_STA_TCL@)lobefx_t
 }  // namespace lobefx::synth
 ]=] @ONLY)
 
-add_library(lobefx_synth synth_report.cpp tool.cpp asic_flow.cpp ${CMAKE_CURRENT_BINARY_DIR}/asic_templates.cpp)
+add_library(lobefx_synth synth_report.cpp tool.cpp asic_flow.cpp equiv.cpp ${CMAKE_CURRENT_BINARY_DIR}/asic_templates.cpp)
 target_include_directories(lobefx_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # lobefx_rtl: hdl_sources, the emitted folder's file list.
 target_link_libraries(lobefx_synth PUBLIC lobefx_rtl nlohmann_json::nlohmann_json)
