@@ -135,7 +135,7 @@ lobefx_test(test_lut_cosim LINK lobefx_cli LABEL rtl TIMEOUT 1200)
 # 20 s); the synth_ice40 of minimal (about 40 s on the shared machine) is slow.
 lobefx_test(test_synth LINK lobefx_cli LABEL rtl SLOW "SynthPnr.Minimal*:SynthPnr.NarrowPlannedTo50MHz*" TIMEOUT 600)
 # Yosys proofs of pipelined units (sim/synth/equiv.hpp)
-lobefx_test(test_equiv LINK lobefx_cli LABEL rtl SLOW "Equiv.NarrowPipelinedTo400MHz:Equiv.MinimalPipelinedTo200MHz" TIMEOUT 1800)
+lobefx_test(test_equiv LINK lobefx_cli LABEL rtl SLOW "Equiv.Narrow*:Equiv.Minimal*:Equiv.FailsOnAOneOperatorChange" TIMEOUT 1800)
 # The standard-cell flow (Yosys onto osu018/osu035, OpenSTA) on narrow (about
 # 5 s a mapping), the glossy plan (about 20 s), the lut and Blinn scenes (10
 # and 25 s); every named configuration and example plan on osu018 is slow
