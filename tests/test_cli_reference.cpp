@@ -308,7 +308,7 @@ TEST(CliPaper, JsonHasEveryPublicKey) {
 
 TEST(Cli, UnknownSubcommandFails) { EXPECT_NE(run({"frobnicate"}).code, 0); }
 
-const char* kSubcommands[] = {"paper", "coef", "eval", "quant", "emit-rtl", "cosim", "plan", "run", "synth", "merge", "vectors"};
+const char* kSubcommands[] = {"paper", "coef", "eval", "quant", "emit-rtl", "cosim", "plan", "run", "synth", "equiv", "merge", "vectors"};
 
 TEST(Cli, UnknownOrMissingSubcommandListsThem) {
   const Result r = run({"frobnicate"});
