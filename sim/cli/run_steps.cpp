@@ -32,6 +32,7 @@ void Steps::poll() {
 Plan plan_step(const StepContext& sc, const Scene& scene) {
   PlanOptions po{sc.args.samples, 1};
   po.cancelled = interrupted;
+  po.bounds = true;  // quant.csv and plan.json report them
   Plan plan = derive_plan(scene, po);
   for (const auto& w : plan.warnings) sc.log << "lobefx run: warning: " << scene.file << ": " << w.text() << "\n";
   write_file(sc.dir / "plan.json", plan_json(plan).dump(2) + "\n");
@@ -42,13 +43,14 @@ Plan plan_step(const StepContext& sc, const Scene& scene) {
 void quant_step(const StepContext& sc, const Plan& plan) {
   OutputFile f(sc.dir / "quant.csv");
   f << "material,n,k,datapath_max_ulp,arith_max_ulp,arith_rms_ulp,e2e_max_ulp,e2e_rms_ulp,"
-       "model_max_rel,norm_max_rel\n";
+       "model_max_rel,norm_max_rel,datapath_max_ulp_bound,e2e_max_ulp_bound\n";
   for (std::size_t i = 0; i < plan.materials.size(); ++i) {
     const auto& m = plan.materials[i];
     const auto& s = plan.stats[i];
     f << m.name << ',' << m.n << ',' << m.k << ',' << s.datapath_max_ulp << ',' << s.arith_max_ulp << ','
       << s.arith_rms_ulp << ',' << s.e2e_max_ulp << ',' << s.e2e_rms_ulp << ',' << s.model_max_rel << ','
-      << s.norm_max_rel << '\n';
+      << s.norm_max_rel << ',' << plan.bounds.at(i).datapath_max_ulp_bound << ','
+      << plan.bounds.at(i).e2e_max_ulp_bound << '\n';
   }
   f.close();
 }

@@ -34,7 +34,7 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/asic_templates.cpp CONTENT
   @ONLY)
 
 add_library(lobefx_synth synth_report.cpp tool.cpp text_files.cpp asic_flow.cpp liberty.cpp cell_netlist.cpp
-  vcd_activity.cpp gate_sim.cpp power.cpp ${CMAKE_CURRENT_BINARY_DIR}/asic_templates.cpp)
+  vcd_activity.cpp gate_sim.cpp power.cpp equiv.cpp ${CMAKE_CURRENT_BINARY_DIR}/asic_templates.cpp)
 target_include_directories(lobefx_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # lobefx_rtl: hdl_sources, the emitted folder's file list.
 target_link_libraries(lobefx_synth PUBLIC lobefx_rtl nlohmann_json::nlohmann_json)
