@@ -28,7 +28,8 @@ lobefx_layer(reference SOURCES
 target_link_libraries(lobefx_reference PRIVATE Boost::headers PUBLIC Threads::Threads)
 
 # The fixed-point unit: arithmetic, configuration, tables, the bit-accurate
-# model (spec, batch and AVX2 paths), its error analysis, the table peer.
+# model (spec, batch and AVX2 paths, the stage outputs of a batch), the
+# directed vectors at its edges, its error analysis, the table peer.
 lobefx_layer(fixed DEPENDS reference SOURCES
   fixed/unit_config.cpp
   fixed/pipeline_config.cpp
@@ -37,6 +38,11 @@ lobefx_layer(fixed DEPENDS reference SOURCES
   fixed/unit_model.cpp
   fixed/unit_batch.cpp
   fixed/unit_avx2.cpp
+  fixed/stage_outputs.cpp
+  fixed/q_codes.cpp
+  fixed/edge_points.cpp
+  fixed/edge_vectors.cpp
+  fixed/corner_vectors.cpp
   fixed/quant_error.cpp
   fixed/peer_lut.cpp)
 target_link_libraries(lobefx_fixed PRIVATE PkgConfig::MPFR)

@@ -59,6 +59,8 @@ lobefx_test(test_unit_batch_lut LINK lobefx_plan)  # the lut scene's plan
 lobefx_test(test_lut_unit LINK lobefx_plan)
 lobefx_test(test_quant LINK lobefx_fixed SLOW "QuantSlow.*")
 lobefx_test(test_peer_lut LINK lobefx_fixed)
+lobefx_test(test_stage_outputs LINK lobefx_plan)  # the example scenes' plans
+lobefx_test(test_edge_vectors LINK lobefx_plan)
 
 # core/rtl
 lobefx_test(test_rtl_emit LINK lobefx_rtl)

@@ -6,10 +6,15 @@
 // lobefx_top's ports, hdl/README.md), with that unit's package and tables.
 // Prints vectors, mismatches, lost, extra, latency_cycles, cycles,
 // throughput (results per cycle) and vectors_per_second; --json gives the
-// same keys. --shard I/N runs the campaign's part I of N (lobefx merge adds
+// same keys. Where the RTL has lobefx_top's stage signals, every stage's
+// output is compared too (stage_mismatches; output_mismatches: y or out);
+// --directed adds the corners and the datapath's edges (directed_kinds: how
+// many of each kind). The default length takes about a second. --shard I/N runs the campaign's part I of N (lobefx merge adds
 // the parts up). Exit code 1 when the RTL and the model disagree (the first
-// mismatch's report and its replay command go to stderr), or when a --trace /
-// --mismatch-trace file cannot be created (before the run). A run longer
+// mismatch's report and its replay command go to stderr), when the handshake
+// hangs (the watchdog's report: the cycle, the valid bits, the ready chain,
+// and a waveform up to it in --hang-trace), or when a --trace /
+// --mismatch-trace / --hang-trace file cannot be created (before the run). A run longer
 // than a few seconds prints its progress on stderr.
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -41,6 +46,7 @@ std::string shell_word(const std::string& s) {
 void register_cosim(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand("cosim", "co-simulate the verilated RTL against the C++ fixed-point model");
   auto o = std::make_shared<cosim::CosimOptions>();
+  o->vectors = cosim::kDefaultCampaignVectors;
   auto json = std::make_shared<bool>(false);
   auto scene = std::make_shared<std::string>();
   auto cache_dir = std::make_shared<std::string>();
@@ -61,9 +67,12 @@ void register_cosim(CLI::App& app, Context& ctx) {
   top_opt->needs(rtl_opt);
   cmd->add_option("--cache-dir", *cache_dir,
                   "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
-  cmd->add_flag("--directed", o->directed, "run the directed corners ahead of the random vectors");
+  cmd->add_flag("--directed", o->directed,
+                "run the directed vectors ahead of the random ones: the corners and every rounding's, table "
+                "interval's and clamp's edges, for every material");
   add_whole(cmd, "--vectors", o->vectors,
-            "random vectors of the whole campaign (at most 1e9 in one process: split larger ones with --shard)",
+            "random vectors of the whole campaign; the default takes about a second on one core (the harness "
+            "runs ~5 M vectors/s); at most 1e9 in one process: split larger ones with --shard",
             std::uint64_t{1}, FlagLimits::kCosimCampaignMax)
       ->capture_default_str();
   add_seed(cmd, "--seed", o->seed, "seed of the vectors (vector i from seed and i) and of the driver")
@@ -80,6 +89,8 @@ void register_cosim(CLI::App& app, Context& ctx) {
   cmd->add_option("--trace", o->trace_file, "FST waveform of the run's first block");
   cmd->add_option("--mismatch-trace", o->mismatch_trace,
                   "FST written around the first mismatch (default lobefx_cosim_<config>_mismatch.fst)");
+  cmd->add_option("--hang-trace", o->hang_trace,
+                  "FST of the cycles up to a hang, if the handshake stops moving (default lobefx_cosim_<config>_hang.fst)");
   cmd->add_flag("--json", *json, "one JSON object with the same keys");
   cmd->callback([&ctx, o, json, scene, cache_dir, rtl, top, shard] {
     cosim::CosimResult r;
@@ -151,6 +162,9 @@ void register_cosim(CLI::App& app, Context& ctx) {
       }
       ctx.out << "vectors = " << r.vectors << "\n"
               << "mismatches = " << r.mismatches << "\n"
+              << "stage_mismatches = " << r.stage_mismatches << "\n"
+              << "output_mismatches = " << r.output_mismatches << "\n"
+              << "stages_checked = " << (r.stages_checked ? "true" : "false") << "\n"
               << "lost = " << r.lost << "\n"
               << "extra = " << r.extra << "\n"
               << "latency_cycles = " << r.latency_cycles << "\n"
@@ -163,6 +177,10 @@ void register_cosim(CLI::App& app, Context& ctx) {
     if (r.first) {
       ctx.err << r.first->report();
       ctx.err << "replay (that block alone): " << cosim_replay(r, unit_flags, r.first->block) << "\n";
+    }
+    if (r.hang) {
+      ctx.err << r.hang->report();
+      ctx.err << "replay (that block alone): " << cosim_replay(r, unit_flags, r.hang->block) << "\n";
     }
     if (!r.ok()) ctx.exit_code = 1;
   });

@@ -105,8 +105,11 @@ void register_run(CLI::App& app, Context& ctx) {
   cmd->add_option("--out", args->out, "report directory (created)");
   add_whole(cmd, "--samples", args->samples, "samples per material in the width search",
             FlagLimits::kPlanSamplesMin, FlagLimits::kPlanSamplesMax);
-  add_whole(cmd, "--cosim-vectors", args->cosim_vectors, "random vectors for the co-simulation",
-            std::uint64_t{1}, FlagLimits::kRunCosimVectorsMax);
+  add_whole(cmd, "--cosim-vectors", args->cosim_vectors,
+            "random vectors for the co-simulation (after the directed ones); the default takes about a second "
+            "on one core",
+            std::uint64_t{1}, FlagLimits::kRunCosimVectorsMax)
+      ->capture_default_str();
   cmd->add_option("--cache-dir", args->cache_dir,
                   "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)");
   cmd->add_flag("!--no-synth", args->synth, "skip synthesis (Yosys, nextpnr-ice40)");

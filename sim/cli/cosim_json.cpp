@@ -42,6 +42,19 @@ nlohmann::ordered_json cosim_json(const cosim::CosimResult& r, const std::string
                                 {"count", r.shard_count},
                                 {"first_block", r.first_block},
                                 {"end_block", r.end_block}}}};
+  // The stage scoreboard, the directed vectors by kind and the watchdog.
+  j["stage_mismatches"] = r.stage_mismatches;
+  j["output_mismatches"] = r.output_mismatches;
+  j["stages_checked"] = r.stages_checked;
+  nlohmann::ordered_json kinds = nlohmann::ordered_json::object();
+  for (int k = 0; k < kEdgeKinds; ++k) kinds[name(static_cast<EdgeKind>(k))] = r.directed_kinds[static_cast<std::size_t>(k)];
+  j["directed_kinds"] = kinds;
+  if (r.hang)
+    j["hang"] = {{"cycle", r.hang->cycle},     {"block", r.hang->block},
+                 {"vector", r.hang->vector},   {"input_waiting", r.hang->input_waiting},
+                 {"waited", r.hang->waited},   {"valid", r.hang->valid},
+                 {"ready", r.hang->ready},     {"trace", r.hang->trace_file},
+                 {"report", r.hang->report()}};
   if (r.first) {
     j["first_mismatch"] = {{"vector", r.first->index},
                            {"block", r.first->block},

@@ -16,7 +16,10 @@ namespace lobefx::cli {
 // end_block}} and, when one was found, first_mismatch {vector, block, cycle,
 // trace, report, stage_at_fault, and with `unit_flags` (how `lobefx cosim`
 // names the unit: --config NAME, --scene FILE, --rtl DIR --top M) a replay
-// command: that block alone}.
+// command: that block alone}; stage_mismatches, output_mismatches,
+// stages_checked, directed_kinds {corner, rounding_half, ...: counts} and,
+// when the watchdog fired, hang {cycle, block, vector, input_waiting, waited,
+// valid, ready, trace, report}.
 nlohmann::ordered_json cosim_json(const cosim::CosimResult& r, const std::string& unit_flags = "");
 
 // The command that runs block `block` of r's campaign alone.

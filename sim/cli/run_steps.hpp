@@ -15,7 +15,7 @@ namespace lobefx::cli {
 struct RunArgs {
   std::string scene, out = "reports";
   std::size_t samples = 2000;
-  std::uint64_t cosim_vectors = 20000;
+  std::uint64_t cosim_vectors = cosim::kDefaultCampaignVectors;  // about a second
   std::string cache_dir;  // units verilated at run time ("" default)
   bool synth = true;      // Yosys and nextpnr on the unit's RTL
   double clock_mhz = 0;   // > 0: pipeline the unit to this clock; the hardware times at it (or fmax, lower)

@@ -12,12 +12,17 @@
 // reference (by default UnitModel::eval) and fails on a mismatch, on an
 // output with nothing expected (extra) and on expected outputs still missing
 // when the run ends (lost). A reset in mid-stream drops what is in flight:
-// the scoreboard forgets it too (counted in `flushed`).
+// the scoreboard forgets it too (counted in `flushed`). Where the RTL has
+// lobefx_top's stage signals and the reference is the golden model, every
+// stage's output is compared too, at each handshake between two stages,
+// with the model's stage outputs of that vector (stage_outputs.hpp); a
+// watchdog stops a run whose handshake stopped moving (Hang).
 //
 // Waveforms: RunOptions::trace_file records the whole run as FST; on the
 // first mismatch, the run is replayed (it is deterministic in its seeds) with
 // an FST written around that mismatch (mismatch_trace), and the RTL's stage
 // outputs for the failing vector are captured for the report.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -26,6 +31,8 @@
 #include <utility>
 #include <vector>
 
+#include "edge_vectors.hpp"
+#include "q_codes.hpp"
 #include "unit_model.hpp"
 
 namespace lobefx::cosim {
@@ -74,7 +81,13 @@ struct RunOptions {
   // the report says so.
   std::string mismatch_trace;
   int trace_window = 40;        // cycles before and after it
+  // FST of the cycles up to a hang ("" none; not written where it cannot be created).
+  std::string hang_trace;
   std::uint64_t max_idle_cycles = 10000;  // drain limit after the last input
+  // The watchdog: an input offered and not taken, or results expected and
+  // none given, for latency + watchdog_cycles cycles in which out_ready was
+  // high is a hang (RunResult::hang): the run stops there.
+  std::uint64_t watchdog_cycles = 1000;
   // Called every progress_interval seconds of wall clock while the run goes
   // on (never for a shorter run); progress_total is Progress::total.
   ProgressFn progress;
@@ -86,23 +99,46 @@ struct RunOptions {
 struct Mismatch {
   std::uint64_t index = 0;  // vector number (in run_cosim: in the whole campaign)
   std::uint64_t block = 0;  // run_cosim: the block it is in (replay: --shard block/blocks)
-  std::uint64_t cycle = 0;  // cycle of its output handshake
+  std::uint64_t cycle = 0;  // cycle of the handshake where it was seen
+  // Where it was seen: -1 at the outputs (y, out); 0..4 at the output of a
+  // stage (lobefx_top's q1/z1, t2, w3/z3, c4, y5), compared with the
+  // model's on every vector when the RTL has those signals.
+  int boundary = -1;
   Vector v;
   UnitOutput rtl, model;
+  bool rtl_output_seen = true;  // false: its output handshake did not come (rtl is 0)
   std::string model_stages;  // UnitModel::trace of the vector
   std::string rtl_stages;    // the RTL's stage outputs for the vector (replay)
-  // The first stage whose RTL value differs from the model's, as the probe
-  // saw it ("stage 3 (scale): w rtl = ... model = ..."), or, where the RTL's
-  // stages are not visible, what the outputs alone say.
+  // The first stage whose RTL value differs from the model's ("stage 3
+  // (scale, lobefx_stage_scale): w rtl = ... model = ..."), or, where the
+  // RTL's stages are not visible, what the outputs alone say.
   std::string stage_at_fault;
   std::string trace_file;    // FST written around it ("" none)
+  std::string report() const;
+};
+
+// The watchdog fired: the handshake stopped moving.
+struct Hang {
+  std::uint64_t cycle = 0;   // the cycle it fired in
+  std::uint64_t waited = 0;  // cycles with out_ready high and no progress
+  bool input_waiting = false;  // a vector offered and not taken (else: results expected, none given)
+  std::uint64_t vector = 0;  // the vector offered, or the oldest expected (in run_cosim: the campaign's number)
+  std::uint64_t block = 0;   // run_cosim: its block
+  // The stages holding valid data (lobefx_top's v1..v5 and out_valid) and
+  // the ready chain (in_ready, r1..r5, out_ready) in that cycle ("v1=1 ...").
+  std::string valid, ready;
+  std::string trace_file;  // FST of the cycles up to it ("" none)
   std::string report() const;
 };
 
 struct RunResult {
   std::uint64_t vectors = 0;     // accepted by the RTL
   std::uint64_t outputs = 0;     // output handshakes
+  // Vectors with any compared value that differs: a stage output or y, out.
   std::uint64_t mismatches = 0;
+  std::uint64_t stage_mismatches = 0;   // of those, with a stage output that differs
+  std::uint64_t output_mismatches = 0;  // of those, with y or out that differ
+  bool stages_checked = false;  // every stage's output compared (the RTL's probe, the golden model)
   std::uint64_t lost = 0;
   std::uint64_t extra = 0;
   std::uint64_t flushed = 0;     // dropped by a mid-stream reset
@@ -118,7 +154,8 @@ struct RunResult {
   std::uint64_t blocked_cycles = 0;
   double seconds = 0;
   std::optional<Mismatch> first;
-  bool ok() const { return mismatches == 0 && lost == 0 && extra == 0; }
+  std::optional<Hang> hang;
+  bool ok() const { return mismatches == 0 && lost == 0 && extra == 0 && !hang; }
 };
 
 class Harness {
@@ -160,25 +197,16 @@ std::shared_ptr<const UnitModel> golden_model(const std::string& config);
 // (random_vectors.hpp: how, and made in blocks).
 VectorSource random_source(const UnitModel& m, std::uint64_t seed, std::uint64_t count);
 Vector random_vector(const UnitModel& m, std::uint64_t seed, std::uint64_t i);
-// The directed corners: x = 0, around the cutoff, t <= 0 (N.H = 0 and
-// opposite), the largest |N-H|, extreme codes; each for every material (so
-// every k), and saturation of the normalise stage where a material reaches it.
-// Every saturation and clamp a unit can reach: q within half a q ulp below 2
-// (rounds up, saturates), q_max, q = 2 exactly, the R table's range cut (q_lim
-// and one past), the first q past the cut and the one below, C's
-// interpolation below 0 (clamped); per-pixel materials at n = 0 and the top n
-// code (coef and s2 clamps), out saturation at x = 0.
+// The directed vectors of the unit (core/fixed/edge_vectors.hpp): the corners
+// (x = 0, around the cutoff, t <= 0, the largest |N-H|, extreme codes) and
+// the datapath's edges (every rounding's dropped bits at one half and one
+// below, every table interval's ends, every saturation and clamp from both
+// sides), each for every material (per-pixel: at the ends of its n range).
 std::vector<Vector> directed_vectors(const UnitModel& m);
-// Aiming at stage values (the tools of directed_vectors, tested apart):
-// the q_full range that rounds to the q code q (before saturation; empty, lo >
-// hi, when none does), input codes whose q_full lies in [lo, hi] (checked with
-// UnitModel::trace; none when not found), and codes for the q code q itself.
-std::pair<std::int64_t, std::int64_t> q_full_window(const UnitModel& m, std::int64_t q);
-std::optional<InputCodes> codes_for_q_full(const UnitModel& m, std::int64_t lo, std::int64_t hi);
-std::optional<InputCodes> codes_for_q(const UnitModel& m, std::int64_t q);
-// Stages 2-3 for a q code (0..q_lim): w_r for s2; stage 4's c_i before its clamp.
-std::int64_t w_r_of_q(const UnitModel& m, std::int64_t s2, std::int64_t q);
-std::int64_t c_unclamped(const UnitModel& m, std::int64_t w);
+// Aiming at stage 1's values (core/fixed/q_codes.hpp).
+using lobefx::codes_for_q;
+using lobefx::codes_for_q_full;
+using lobefx::q_full_window;
 VectorSource list_source(std::vector<Vector> vs);
 
 // lobefx cosim: a campaign of `vectors` random vectors, vector i from (seed,
@@ -192,6 +220,10 @@ VectorSource list_source(std::vector<Vector> vs);
 // the counts of the shards add up to those of the whole run (lobefx merge).
 // A mismatch's replay: the shard block/nb (that block alone).
 inline constexpr std::uint64_t kBlockVectors = std::uint64_t{1} << 18;
+// The default length of a command-line campaign (cosim --vectors, run's
+// co-simulation): sized in time, about a second of the harness on one core
+// (bench_cosim: ~5 M vectors/s), 16 blocks.
+inline constexpr std::uint64_t kDefaultCampaignVectors = 16 * kBlockVectors;
 std::uint64_t campaign_blocks(std::uint64_t vectors);  // nb: ceil(vectors / kBlockVectors)
 
 struct CosimOptions {
@@ -207,6 +239,7 @@ struct CosimOptions {
   // is an error (std::runtime_error naming it).
   std::string trace_file;      // the shard's first block only
   std::string mismatch_trace;  // default: lobefx_cosim_<config>_mismatch.fst
+  std::string hang_trace;      // default: lobefx_cosim_<config>_hang.fst
   int rand_reset = 0;
   std::uint32_t rand_seed = 0;
   bool directed = false;  // job 0 runs directed_vectors() ahead of its random ones
@@ -232,6 +265,10 @@ struct CosimResult {
   std::uint64_t blocks = 0;                 // of the whole campaign
   std::uint64_t first_block = 0, end_block = 0;  // this run's: [first, end)
   std::uint64_t vectors = 0, mismatches = 0, lost = 0, extra = 0;
+  std::uint64_t stage_mismatches = 0, output_mismatches = 0;  // RunResult's, summed
+  bool stages_checked = false;
+  // The directed vectors of this run by kind (EdgeKind's order; name(EdgeKind)).
+  std::array<std::uint64_t, kEdgeKinds> directed_kinds{};
   std::uint64_t latency_cycles = 0;  // measured minimum (no stall: the pipeline depth)
   std::uint64_t cycles = 0;          // summed over jobs
   std::uint64_t busy_cycles = 0;     // first input to last output, summed over jobs
@@ -240,7 +277,8 @@ struct CosimResult {
   double vectors_per_second = 0;     // wall clock, all jobs
   double seconds = 0;
   std::optional<Mismatch> first;
-  bool ok() const { return mismatches == 0 && lost == 0 && extra == 0; }
+  std::optional<Hang> hang;  // the first block that hung (its waveform in hang_trace)
+  bool ok() const { return mismatches == 0 && lost == 0 && extra == 0 && !hang; }
 };
 CosimResult run_cosim(const CosimOptions& o, const Reference* ref = nullptr);
 

@@ -5,26 +5,21 @@
 //   tick()      one clock cycle: the low phase evaluated and dumped, the
 //               caller's look at the signals before the edge, the high phase
 //               evaluated and dumped; the bare run ticks too
-//   Driver      offers vectors on the valid/ready input with gaps, holds an
-//               offered vector until it is taken, random garbage on the
-//               payload while valid is low; the expected outputs computed
-//               ahead in chunks (the golden model in batch)
-//   Sink        drops out_ready at a probability (back-pressure)
-//   Scoreboard  in-order compare of every output with the vector accepted
-//               longest ago; lost, extra, latency
-//   StageProbe  the RTL's stage outputs of one vector (for a mismatch report):
-//               the k-th handshake between two stages since the last reset
-//               carries the k-th vector accepted since then
-//
-// Driver and Sink draw from one RNG, in a fixed order per cycle (gap,
-// garbage, stall), so that a run is a function of its seed.
+//   Driver, Sink        the stimulus (cosim_driver.hpp)
+//   Scoreboard          outputs and, where the RTL has lobefx_top's stage
+//                       signals, every stage boundary (cosim_scoreboard.hpp)
+//   Probed, StageProbe  the stage boundaries' handshakes and values of a
+//                       cycle; the stage outputs of one vector (a replay's
+//                       mismatch report)
+//   Watchdog    a handshake that stopped moving: an input offered and not
+//               taken, or results expected and none given, through latency
+//               + a bound of cycles in which out_ready was high
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <verilated.h>
 #include <verilated_fst_c.h>
 
-#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
@@ -36,8 +31,8 @@
 #include <string>
 
 #include "cosim.hpp"
-#include "random_vectors.hpp"
-#include "rtl_emit.hpp"
+#include "cosim_driver.hpp"
+#include "cosim_scoreboard.hpp"
 
 // The top module's name (its internal signals are <top>__DOT__<name> in
 // the verilated root) and whether it has lobefx_top's stage signals; the
@@ -54,25 +49,6 @@
 
 namespace lobefx::cosim::detail {
 
-// splitmix64: the driver's fast, seedable RNG.
-struct Rng {
-  std::uint64_t s;
-  explicit Rng(std::uint64_t seed) : s(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  // true with probability p (on = p > 0; off: never, without drawing).
-  bool chance(bool on, std::uint64_t threshold) { return on && next() < threshold; }
-};
-inline std::uint64_t threshold_of(double p) {
-  if (p <= 0) return 0;
-  if (p >= 1) return ~std::uint64_t{0};
-  return static_cast<std::uint64_t>(p * 18446744073709551616.0);
-}
-
 // "" when a file can be written at path (created if absent, then removed
 // again; an existing file is left as it is), else why not.
 inline std::string cannot_create(const std::string& path) {
@@ -88,19 +64,6 @@ inline std::string cannot_create(const std::string& path) {
 inline void check_creatable(const std::string& path, const char* what) {
   if (const std::string why = cannot_create(path); !why.empty())
     throw std::runtime_error(std::string("cannot create the ") + what + " " + path + ": " + why);
-}
-
-// The input pins of lobefx_top.
-template <class V>
-void set_payload(V& top, const Vector& v, std::int64_t mask) {
-  top.in_nx = static_cast<std::uint32_t>(v.in[0] & mask);
-  top.in_ny = static_cast<std::uint32_t>(v.in[1] & mask);
-  top.in_nz = static_cast<std::uint32_t>(v.in[2] & mask);
-  top.in_hx = static_cast<std::uint32_t>(v.in[3] & mask);
-  top.in_hy = static_cast<std::uint32_t>(v.in[4] & mask);
-  top.in_hz = static_cast<std::uint32_t>(v.in[5] & mask);
-  top.in_mat = v.material;
-  top.in_n = v.n;
 }
 
 // One clock cycle: clk low, evaluated and dumped at 2 cycle; between(), the
@@ -134,350 +97,85 @@ void tick(V& top, Between&& between) {
   top.eval();
 }
 
-// Offers the source's vectors, one held until it is taken, with a gap
-// (nothing offered) at probability gap per cycle, and garbage on the payload
-// while valid is low. Vectors are fetched and their expected outputs
-// computed in chunks ahead (ref, or the golden model in batch when ref is
-// empty), held as UnitModel::eval_batch takes them (structure of arrays);
-// the seeded random source fills a chunk in one call. Per vector the
-// scoreboard's cost is a push and a compare.
-class Driver {
- public:
-  Driver(const VectorSource& src, const Reference& ref, const UnitModel& model, Rng& rng, double gap,
-         bool garbage)
-      : src_(src), random_(src.target<RandomSource>()), ref_(ref), model_(model), rng_(rng), gap_on_(gap > 0),
-        t_gap_(threshold_of(gap)), garbage_(garbage), mask_((std::int64_t{1} << model.config().input_bits) - 1),
-        mat_mask_((1u << rtl_material_index_bits(model.materials().size())) - 1) {}
-
-  // The inputs of this cycle (nothing new while in reset).
-  template <class V>
-  [[gnu::always_inline]] void drive(V& top, bool in_reset) {
-    if (!have_ && !src_done_ && !in_reset && !rng_.chance(gap_on_, t_gap_)) {
-      if (pos_ == len_ && !exhausted_) refill();
-      if (pos_ < len_) {
-        have_ = true;
-      } else {
-        src_done_ = true;
-      }
-    }
-    if (have_) {
-      // All read before any pin is written: a narrow unit's pins are bytes,
-      // and a byte store may alias anything, so each would read pos_ and the
-      // arrays again.
-      const std::size_t p = pos_;
-      const auto m = static_cast<std::uint32_t>(mask_);
-      const std::uint32_t nx = static_cast<std::uint32_t>(c_[0][p]) & m, ny = static_cast<std::uint32_t>(c_[1][p]) & m,
-                          nz = static_cast<std::uint32_t>(c_[2][p]) & m, hx = static_cast<std::uint32_t>(c_[3][p]) & m,
-                          hy = static_cast<std::uint32_t>(c_[4][p]) & m, hz = static_cast<std::uint32_t>(c_[5][p]) & m;
-      const std::uint32_t mat = mat_[p], n = n_[p];
-      top.in_valid = 1;
-      top.in_nx = nx;
-      top.in_ny = ny;
-      top.in_nz = nz;
-      top.in_hx = hx;
-      top.in_hy = hy;
-      top.in_hz = hz;
-      top.in_mat = mat;
-      top.in_n = n;
-      return;
-    }
-    top.in_valid = 0;
-    if (garbage_) {
-      const std::uint64_t g = rng_.next(), g2 = rng_.next();
-      top.in_nx = static_cast<std::uint32_t>(g & mask_);
-      top.in_ny = static_cast<std::uint32_t>((g >> 20) & mask_);
-      top.in_nz = static_cast<std::uint32_t>((g >> 40) & mask_);
-      top.in_hx = static_cast<std::uint32_t>(g2 & mask_);
-      top.in_hy = static_cast<std::uint32_t>((g2 >> 20) & mask_);
-      top.in_hz = static_cast<std::uint32_t>((g2 >> 40) & mask_);
-      top.in_mat = static_cast<std::uint32_t>(g2 >> 60) & mat_mask_;
-    }
-  }
-  // The offered vector was taken: its index and expected output.
-  std::uint64_t take(UnitOutput& expected) {
-    expected = UnitOutput{y_[pos_], out_[pos_]};
-    ++pos_;
-    have_ = false;
-    return next_index_++;
-  }
-  std::uint64_t next_index() const { return next_index_; }
-  // Nothing offered and nothing more to offer.
-  bool done() const { return src_done_ && !have_; }
-
- private:
-  static constexpr std::size_t kChunk = 256;
-  VectorsSoA soa() { return {{c_[0], c_[1], c_[2], c_[3], c_[4], c_[5]}, mat_, n_}; }
-  Vector vector_at(std::size_t i) const {
-    Vector v;
-    for (int j = 0; j < 6; ++j) v.in[j] = c_[j][i];
-    v.material = mat_[i];
-    v.n = n_[i];
-    return v;
-  }
-  [[gnu::noinline]] void refill() {
-    // Vectors next_index_ + i go to element i (the chunk starts where the
-    // last one ended: pos_ == len_).
-    pos_ = 0;
-    len_ = 0;
-    if (random_) {  // the seeded random vectors: a chunk in one call
-      len_ = random_->fill(next_index_, kChunk, soa());
-    } else {
-      Vector v;
-      while (len_ < kChunk && src_(next_index_ + len_, v)) {
-        for (int j = 0; j < 6; ++j) c_[j][len_] = static_cast<std::int32_t>(v.in[j]);
-        mat_[len_] = static_cast<std::uint16_t>(v.material);
-        n_[len_] = v.n;
-        ++len_;
-      }
-    }
-    exhausted_ = len_ < kChunk;
-    if (ref_) {
-      for (std::size_t i = 0; i < len_; ++i) {
-        const UnitOutput u = ref_(vector_at(i));
-        y_[i] = u.y;
-        out_[i] = u.out;
-      }
-    } else if (len_ > 0) {
-      const InputBatch b{c_[0], c_[1], c_[2], c_[3], c_[4], c_[5], mat_, len_, n_};
-      model_.eval_batch(b, y_, out_);
-    }
-  }
-
-  const VectorSource& src_;
-  const RandomSource* random_;  // src_'s target when it is one
-  const Reference& ref_;
-  const UnitModel& model_;
-  Rng& rng_;
-  bool gap_on_;
-  std::uint64_t t_gap_;
-  bool garbage_;
-  std::int64_t mask_;
-  std::uint32_t mat_mask_;
-  std::int32_t c_[6][kChunk];
-  std::uint16_t mat_[kChunk];
-  std::uint32_t n_[kChunk];
-  std::int64_t y_[kChunk], out_[kChunk];
-  std::size_t pos_ = 0, len_ = 0;
-  bool exhausted_ = false, have_ = false, src_done_ = false;
-  std::uint64_t next_index_ = 0;
+// The five stage boundaries of a cycle: handshake, value and flag of each.
+struct Probed {
+  bool fire[5] = {};
+  std::uint64_t v[5] = {}, z[5] = {};
 };
-
-// Drops out_ready at probability stall per cycle.
-class Sink {
- public:
-  Sink(Rng& rng, double stall) : rng_(rng), on_(stall > 0), t_(threshold_of(stall)) {}
-  bool ready() { return !rng_.chance(on_, t_); }
-
- private:
-  Rng& rng_;
-  bool on_;
-  std::uint64_t t_;
-};
-
-// The in-order queue of expected outputs: a ring that grows when full (it
-// never holds more than the pipeline's register stages).
-struct Expected {
-  std::uint64_t index;
-  std::uint64_t cycle;
-  UnitOutput out;
-};
-class Ring {
- public:
-  Ring() : buf_(64) {}
-  bool empty() const { return head_ == tail_; }
-  std::size_t size() const { return static_cast<std::size_t>(tail_ - head_); }
-  const Expected& front() const { return buf_[head_ & (buf_.size() - 1)]; }
-  void pop_front() { ++head_; }
-  void clear() { head_ = tail_; }
-  void push_back(const Expected& e) {
-    if (size() == buf_.size()) [[unlikely]]
-      grow();
-    buf_[tail_++ & (buf_.size() - 1)] = e;
+template <class V>
+[[gnu::always_inline]] inline void read_stages(V& top, Probed& p) {
+  if constexpr (LOBEFX_STAGE_PROBE) {
+    auto* r = top.rootp;
+    p.fire[0] = r->LOBEFX_SIG(v1) && r->LOBEFX_SIG(r1);
+    p.fire[1] = r->LOBEFX_SIG(v2) && r->LOBEFX_SIG(r2);
+    p.fire[2] = r->LOBEFX_SIG(v3) && r->LOBEFX_SIG(r3);
+    p.fire[3] = r->LOBEFX_SIG(v4) && r->LOBEFX_SIG(r4);
+    p.fire[4] = r->LOBEFX_SIG(v5) && r->LOBEFX_SIG(r5);
+    p.v[0] = r->LOBEFX_SIG(q1);
+    p.z[0] = r->LOBEFX_SIG(z1);
+    p.v[1] = r->LOBEFX_SIG(t2);
+    p.v[2] = r->LOBEFX_SIG(w3);
+    p.z[2] = r->LOBEFX_SIG(z3);
+    p.v[3] = r->LOBEFX_SIG(c4);
+    p.v[4] = r->LOBEFX_SIG(y5);
+  } else {
+    (void)top, (void)p;
   }
-
- private:
-  [[gnu::noinline]] void grow() {
-    std::vector<Expected> b(2 * buf_.size());
-    for (std::uint64_t i = head_; i != tail_; ++i) b[i & (b.size() - 1)] = buf_[i & (buf_.size() - 1)];
-    buf_.swap(b);
+}
+// The valid bits and the ready chain, for a hang's report.
+template <class V>
+void handshake_state(V& top, std::string& valid, std::string& ready) {
+  std::ostringstream v, r;
+  r << "in_ready=" << int(top.in_ready);
+  if constexpr (LOBEFX_STAGE_PROBE) {
+    auto* x = top.rootp;
+    v << "v1=" << int(x->LOBEFX_SIG(v1)) << " v2=" << int(x->LOBEFX_SIG(v2)) << " v3=" << int(x->LOBEFX_SIG(v3))
+      << " v4=" << int(x->LOBEFX_SIG(v4)) << " v5=" << int(x->LOBEFX_SIG(v5)) << " ";
+    r << " r1=" << int(x->LOBEFX_SIG(r1)) << " r2=" << int(x->LOBEFX_SIG(r2)) << " r3=" << int(x->LOBEFX_SIG(r3))
+      << " r4=" << int(x->LOBEFX_SIG(r4)) << " r5=" << int(x->LOBEFX_SIG(r5));
   }
-  std::vector<Expected> buf_;
-  std::uint64_t head_ = 0, tail_ = 0;
-};
-
-// Every output against the vector accepted longest ago; the counts and the
-// first mismatch go into the run's result.
-class Scoreboard {
- public:
-  Scoreboard(RunResult& r, const VectorSource& src, const UnitModel& model) : r_(r), src_(src), model_(model) {}
-  void accepted(std::uint64_t index, std::uint64_t cycle, const UnitOutput& expected) {
-    if (r_.vectors == 0) r_.first_input_cycle = cycle;
-    q_.push_back(Expected{index, cycle, expected});
-    ++r_.vectors;
-  }
-  void output(std::uint64_t cycle, const UnitOutput& got) {
-    ++r_.outputs;
-    r_.last_output_cycle = cycle;
-    if (q_.empty()) [[unlikely]] {
-      ++r_.extra;
-      return;
-    }
-    const Expected& e = q_.front();
-    const std::uint64_t lat = cycle - e.cycle;
-    if (r_.outputs == 1 || lat < r_.latency_min) r_.latency_min = lat;
-    if (lat > r_.latency_max) r_.latency_max = lat;
-    if (got.y != e.out.y || got.out != e.out.out) [[unlikely]]
-      mismatch(e, cycle, got);
-    q_.pop_front();
-  }
-  // A reset drops what is in flight: forgotten here too.
-  void flush() {
-    r_.flushed += q_.size();
-    q_.clear();
-  }
-  bool waiting() const { return !q_.empty(); }
-  void finish() { r_.lost = q_.size(); }
-
- private:
-  // Out of line: the compare above stays small enough to be inlined in the
-  // cycle loop.
-  [[gnu::noinline, gnu::cold]] void mismatch(const Expected& e, std::uint64_t cycle, const UnitOutput& got) {
-    if (!r_.first) {
-      Mismatch m;
-      m.index = e.index;
-      m.cycle = cycle;
-      src_(e.index, m.v);  // sources are functions of the index
-      m.rtl = got;
-      m.model = e.out;
-      m.model_stages = to_string(model_.trace(m.v.in, m.v.material, m.v.n));
-      r_.first = m;
-    }
-    ++r_.mismatches;
-  }
-
-  RunResult& r_;
-  const VectorSource& src_;
-  const UnitModel& model_;
-  Ring q_;
-};
-
-// The RTL's stage outputs of vector `watch`, read at each handshake between
-// two stages of lobefx_top (the signals it marks public_flat_rd).
-struct RtlStages {
-  bool visible = LOBEFX_STAGE_PROBE;  // the RTL has the signals
-  bool q_seen = false, t_seen = false, w_seen = false, c_seen = false, y_seen = false;
-  std::uint64_t q = 0, t_le0 = 0, theta2 = 0, w = 0, zero3 = 0, c = 0, y5 = 0;
-  std::string str() const {
-    if (!visible)
-      return "(not visible: the top module has not lobefx_top's stage signals v1..v5, q1, t2, w3, c4, y5)\n";
-    std::ostringstream o;
-    auto line = [&](const char* n, bool seen, std::uint64_t v) {
-      o << n << " = ";
-      if (seen) o << v << " (0x" << std::hex << v << std::dec << ")\n";
-      else o << "(not captured)\n";
-    };
-    line("q", q_seen, q);
-    line("t_le0", q_seen, t_le0);
-    line("theta2", t_seen, theta2);
-    line("w", w_seen, w);
-    line("t_le0|cut", w_seen, zero3);
-    line("c", c_seen, c);
-    line("y (power stage)", y_seen, y5);
-    return o.str();
-  }
-};
-
-// The first stage at fault: the first RTL stage value (top-down) that
-// differs from the model's; with no stage values, what the outputs say.
-inline std::string stage_at_fault(const RtlStages* st, const StageTrace& t, const UnitOutput& rtl) {
-  auto differs = [](const char* stage, const char* name, std::uint64_t r, std::int64_t m) {
-    return std::string(stage) + ": " + name + " rtl = " + std::to_string(r) + ", model = " + std::to_string(m);
-  };
-  if (st && st->visible) {
-    const bool z1 = t.t_le0 || t.q_hi, z3 = z1 || t.cut;
-    if (!st->q_seen) return "(the RTL's stage 1 output was not captured)";
-    if (st->q != static_cast<std::uint64_t>(t.q)) return differs("stage 1 (q, lobefx_stage_q)", "q", st->q, t.q);
-    if (st->t_le0 != static_cast<std::uint64_t>(z1))
-      return differs("stage 1 (q, lobefx_stage_q)", "t_le0|q_hi", st->t_le0, z1);
-    // A lut unit's stage 2 (lobefx_stage_lut) gives y itself (y5).
-    if (t.lut) {
-      if (!st->y_seen) return "(the RTL's stage 2 output was not captured)";
-      if (st->y5 != static_cast<std::uint64_t>(t.y)) return differs("stage 2 (lut, lobefx_stage_lut)", "y", st->y5, t.y);
-    } else {
-    if (!st->t_seen) return "(the RTL's stage 2 output was not captured)";
-    if (st->theta2 != static_cast<std::uint64_t>(t.theta2))
-      return differs("stage 2 (angle, lobefx_stage_angle)", "theta2", st->theta2, t.theta2);
-    if (!st->w_seen) return "(the RTL's stage 3 output was not captured)";
-    if (st->w != static_cast<std::uint64_t>(t.w)) return differs("stage 3 (scale, lobefx_stage_scale)", "w", st->w, t.w);
-    if (st->zero3 != static_cast<std::uint64_t>(z3))
-      return differs("stage 3 (scale, lobefx_stage_scale)", "t_le0|q_hi|cut", st->zero3, z3);
-    if (!st->c_seen) return "(the RTL's stage 4 output was not captured)";
-    // A Blinn unit's stage 4 is lobefx_stage_exp: c4 and y5 are both its output.
-    const char* s4 = t.blinn ? "stage 4 (exp, lobefx_stage_exp)" : "stage 4 (cos, lobefx_stage_cos)";
-    if (st->c != static_cast<std::uint64_t>(t.c)) return differs(s4, "c", st->c, t.c);
-    if (!st->y_seen) return "(the RTL's stage 5 output was not captured)";
-    if (st->y5 != static_cast<std::uint64_t>(t.y))
-      return differs(t.blinn ? s4 : "stage 5 (power, lobefx_stage_power)", "y", st->y5, t.y);
-    }
-    if (rtl.y != t.y) return differs("stage 6 (normalise, lobefx_stage_norm)", "y (passed through)", rtl.y, t.y);
-    return differs("stage 6 (normalise, lobefx_stage_norm)", "out", rtl.out, t.out);
-  }
-  const std::string why = st ? " (the RTL's stages are not visible)" : " (the RTL's stages were not captured)";
-  if (rtl.y != t.y) return "stages 1-5 (the lobe y)" + why + ": y rtl = " + std::to_string(rtl.y) +
-                           ", model = " + std::to_string(t.y);
-  return "stage 6 (normalise): y agrees, out rtl = " + std::to_string(rtl.out) + ", model = " + std::to_string(t.out);
+  v << "in_valid=" << int(top.in_valid) << " out_valid=" << int(top.out_valid);
+  r << " out_ready=" << int(top.out_ready);
+  valid = v.str();
+  ready = r.str();
 }
 
-template <class V>
+// Captures the stage outputs of vector `watch`: the k-th handshake at a
+// boundary since the last reset carries the k-th vector accepted since then.
 class StageProbe {
  public:
-  StageProbe(RtlStages& st, std::uint64_t watch) : st_(st), watch_(watch) {}
-  // Before the rising edge (after the low phase): the handshakes of this cycle.
-  void sample(V& top) {
-    if constexpr (LOBEFX_STAGE_PROBE) {
-      auto* r = top.rootp;
-      if (at(0, r->LOBEFX_SIG(v1) && r->LOBEFX_SIG(r1))) {
-        st_.q_seen = true;
-        st_.q = r->LOBEFX_SIG(q1);
-        st_.t_le0 = r->LOBEFX_SIG(z1);
+  StageProbe(RtlStages& st, std::uint64_t watch) : st_(st), watch_(watch) { st_.visible = LOBEFX_STAGE_PROBE; }
+  void sample(const Probed& p) {
+    for (int b = 0; b < 5; ++b)
+      if (p.fire[b] && base_ + count_[b]++ == watch_) {
+        st_.seen[b] = true;
+        st_.value[b] = p.v[b];
+        st_.flag[b] = p.z[b];
       }
-      if (at(1, r->LOBEFX_SIG(v2) && r->LOBEFX_SIG(r2))) {
-        st_.t_seen = true;
-        st_.theta2 = r->LOBEFX_SIG(t2);
-      }
-      if (at(2, r->LOBEFX_SIG(v3) && r->LOBEFX_SIG(r3))) {
-        st_.w_seen = true;
-        st_.w = r->LOBEFX_SIG(w3);
-        st_.zero3 = r->LOBEFX_SIG(z3);
-      }
-      if (at(3, r->LOBEFX_SIG(v4) && r->LOBEFX_SIG(r4))) {
-        st_.c_seen = true;
-        st_.c = r->LOBEFX_SIG(c4);
-      }
-      if (at(4, r->LOBEFX_SIG(v5) && r->LOBEFX_SIG(r5))) {
-        st_.y_seen = true;
-        st_.y5 = r->LOBEFX_SIG(y5);
-      }
-    } else {
-      (void)top;
-    }
   }
   // A reset: the next vector accepted is the first to pass every stage.
   void reset(std::uint64_t next_index) {
     base_ = next_index;
-    count_.fill(0);
+    for (auto& c : count_) c = 0;
   }
 
  private:
-  // A handshake at boundary b: true when it carries the watched vector.
-  bool at(int b, bool fire) {
-    if (!fire) return false;
-    return base_ + count_[b]++ == watch_;
-  }
   RtlStages& st_;
   std::uint64_t watch_;
   std::uint64_t base_ = 0;
-  std::array<std::uint64_t, 5> count_{};
+  std::uint64_t count_[5] = {};
+};
+
+// Counts the cycles in which the sink was ready and nothing moved that
+// should have: an offered input not taken, or an expected result not given.
+struct Watchdog {
+  std::uint64_t limit;
+  std::uint64_t in_wait = 0, out_wait = 0;
+  bool step(bool sink_ready, bool offered, bool in_fire, bool expecting, bool result) {
+    in_wait = in_fire ? 0 : in_wait + (sink_ready && offered);
+    out_wait = result ? 0 : out_wait + (sink_ready && expecting);
+    return in_wait > limit || out_wait > limit;
+  }
 };
 
 template <class V>
@@ -491,7 +189,7 @@ class HarnessT final : public Harness {
   RunResult run(const VectorSource& src, const Reference& ref, const RunOptions& o) override {
     if (!o.trace_file.empty()) check_creatable(o.trace_file, "trace file");
     RunResult r = run_once(src, ref, o, nullptr, 0, 0, nullptr);
-    if (r.first) {  // what the outputs alone say (the replay below may say more)
+    if (r.first && r.first->boundary < 0) {  // what the outputs alone say (the replay below may say more)
       const StageTrace t = model_->trace(r.first->v.in, r.first->v.material, r.first->v.n);
       r.first->stage_at_fault = stage_at_fault(nullptr, t, r.first->rtl);
     }
@@ -507,11 +205,21 @@ class HarnessT final : public Harness {
       RunOptions ro = o;
       ro.trace_file.clear();
       ro.progress = nullptr;
-      run_once(src, ref, ro, &o.mismatch_trace, from, c + w, &st, r.first->index);
+      run_once(src, ref, ro, &o.mismatch_trace, from, c + w + 2u * latency_, &st, r.first->index);
       r.first->trace_file = o.mismatch_trace;
       r.first->rtl_stages = st.str();
-      r.first->stage_at_fault =
-          stage_at_fault(&st, model_->trace(r.first->v.in, r.first->v.material, r.first->v.n), r.first->rtl);
+      if (r.first->boundary < 0)  // (a stage's mismatch names its stage already)
+        r.first->stage_at_fault =
+            stage_at_fault(&st, model_->trace(r.first->v.in, r.first->v.material, r.first->v.n), r.first->rtl);
+    }
+    if (r.hang && !o.hang_trace.empty() && cannot_create(o.hang_trace).empty()) {
+      // The cycles up to the hang, replayed with a waveform.
+      const std::uint64_t c = r.hang->cycle, w = static_cast<std::uint64_t>(o.trace_window) + r.hang->waited;
+      RunOptions ro = o;
+      ro.trace_file.clear();
+      ro.progress = nullptr;
+      run_once(src, ref, ro, &o.hang_trace, c > w ? c - w : 0, c, nullptr);
+      r.hang->trace_file = o.hang_trace;
     }
     return r;
   }
@@ -549,15 +257,20 @@ class HarnessT final : public Harness {
   // `watch` are captured. The first mismatch is recorded in the result.
   RunResult run_once(const VectorSource& src, const Reference& ref, const RunOptions& o, const std::string* tr,
                      std::uint64_t from, std::uint64_t to, RtlStages* st, std::uint64_t watch = 0) {
-    // A run with no waveform, no stage capture and no reset in mid-stream
-    // (a campaign's) has a cycle loop without their checks.
-    if (tr || st || !o.trace_file.empty() || !o.reset_after.empty())
-      return run_once<true>(src, ref, o, tr, from, to, st, watch);
-    return run_once<false>(src, ref, o, tr, from, to, st, watch);
+    // Every stage is compared where the RTL shows its stages and the
+    // reference is the golden model. A run with no waveform, no stage
+    // capture and no reset in mid-stream (a campaign's) has a cycle loop
+    // without their checks.
+    const bool stages = LOBEFX_STAGE_PROBE && !ref;
+    const bool full = tr || st || !o.trace_file.empty() || !o.reset_after.empty();
+    if (full) return stages ? loop<true, true>(src, ref, o, tr, from, to, st, watch)
+                            : loop<true, false>(src, ref, o, tr, from, to, st, watch);
+    return stages ? loop<false, true>(src, ref, o, tr, from, to, st, watch)
+                  : loop<false, false>(src, ref, o, tr, from, to, st, watch);
   }
-  template <bool kFull>
-  RunResult run_once(const VectorSource& src, const Reference& ref, const RunOptions& o, const std::string* tr,
-                     std::uint64_t from, std::uint64_t to, RtlStages* st, std::uint64_t watch) {
+  template <bool kFull, bool kStages>
+  RunResult loop(const VectorSource& src, const Reference& ref, const RunOptions& o, const std::string* tr,
+                 std::uint64_t from, std::uint64_t to, RtlStages* st, std::uint64_t watch) {
     const auto t0 = std::chrono::steady_clock::now();
     VerilatedContext ctx;
     ctx.randReset(o.rand_reset);
@@ -577,12 +290,14 @@ class HarnessT final : public Harness {
     const bool window = tr != nullptr;
 
     RunResult r;
+    r.stages_checked = kStages;
     Rng rng(o.seed ^ 0x6c6f626566780001ULL);
-    Driver driver(src, ref, *model_, rng, o.zero_delay ? 0 : o.gap, o.garbage);
+    Driver driver(src, ref, *model_, rng, o.zero_delay ? 0 : o.gap, o.garbage, kStages);
     Sink sink(rng, o.zero_delay ? 0 : o.stall);
     Scoreboard board(r, src, *model_);
-    std::optional<StageProbe<V>> probe;
+    std::optional<StageProbe> probe;
     if (st) probe.emplace(*st, watch);
+    Watchdog dog{static_cast<std::uint64_t>(latency_) + o.watchdog_cycles};
 
     std::uint64_t cycle = 0, idle = 0, empty = 0;
     int reset_left = o.reset_cycles;
@@ -595,14 +310,18 @@ class HarnessT final : public Harness {
       const bool in_reset = reset_left > 0;
       top.rst = in_reset ? 1 : 0;
       driver.drive(top, in_reset);
-      top.out_ready = sink.ready() ? 1 : 0;
+      const bool sink_ready = sink.ready();
+      top.out_ready = sink_ready ? 1 : 0;
       bool in_fire = false, out_fire = false;
       UnitOutput got{};
+      Probed p;
       auto between = [&] {
         in_fire = top.in_valid && top.in_ready && !in_reset;
         out_fire = top.out_valid && top.out_ready && !in_reset;
+        if constexpr (kStages || kFull)
+          if (!in_reset) read_stages(top, p);
         if constexpr (kFull)
-          if (probe && !in_reset) probe->sample(top);
+          if (probe && !in_reset) probe->sample(p);
         if (top.out_valid && !top.out_ready && !in_reset) ++r.blocked_cycles;
         if (out_fire) {
           got.y = static_cast<std::int64_t>(top.out_y);
@@ -618,25 +337,41 @@ class HarnessT final : public Harness {
       }
       if (in_fire) {
         UnitOutput expected;
-        const std::uint64_t index = driver.take(expected);
-        board.accepted(index, cycle, expected);
+        StageExpect se;
+        const std::uint64_t index = driver.take(expected, se);
+        board.accepted(index, cycle, expected, se);
         if constexpr (kFull)
           if (next_reset < o.reset_after.size() && o.reset_after[next_reset] == index) {
             reset_left = o.reset_cycles;
             ++next_reset;
           }
       }
+      // The boundaries in order, before the output: a vector leaves the
+      // last stage and the unit in one cycle where there is no stage 6.
+      if constexpr (kStages) {
+        if (p.fire[0]) board.stage<0>(cycle, p.v[0], p.z[0]);
+        if (p.fire[1]) board.stage<1>(cycle, p.v[1], 0);
+        if (p.fire[2]) board.stage<2>(cycle, p.v[2], p.z[2]);
+        if (p.fire[3]) board.stage<3>(cycle, p.v[3], 0);
+        if (p.fire[4]) board.stage<4>(cycle, p.v[4], 0);
+      }
+      const bool expecting = board.waiting();
       if (out_fire) board.output(cycle, got);
+      if (!in_reset && dog.step(sink_ready, top.in_valid && !in_fire, in_fire, expecting && !out_fire,
+                                out_fire && expecting)) [[unlikely]] {
+        hang(r, top, cycle, dog, driver, board);
+        stop = true;
+      }
       ++cycle;
       if (report && (cycle & 4095) == 0) {
         const auto now = std::chrono::steady_clock::now();
         if (std::chrono::duration<double>(now - last_report).count() >= o.progress_interval) {
           last_report = now;
-          Progress p;
-          p.done = r.vectors;
-          p.total = o.progress_total;
-          p.seconds = std::chrono::duration<double>(now - t0).count();
-          o.progress(p);
+          Progress pr;
+          pr.done = r.vectors;
+          pr.total = o.progress_total;
+          pr.seconds = std::chrono::duration<double>(now - t0).count();
+          o.progress(pr);
         }
       }
       if constexpr (kFull)
@@ -659,6 +394,18 @@ class HarnessT final : public Harness {
     top.final();
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
+  }
+
+  // The watchdog fired in this cycle: what the handshake shows.
+  [[gnu::noinline, gnu::cold]] void hang(RunResult& r, V& top, std::uint64_t cycle, const Watchdog& dog,
+                                         const Driver& driver, const Scoreboard& board) {
+    Hang h;
+    h.cycle = cycle;
+    h.input_waiting = dog.in_wait > dog.limit;
+    h.waited = h.input_waiting ? dog.in_wait : dog.out_wait;
+    h.vector = h.input_waiting ? driver.next_index() : board.oldest_index();
+    handshake_state(top, h.valid, h.ready);
+    r.hang = h;
   }
 
   int latency_;

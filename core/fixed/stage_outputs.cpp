@@ -1,0 +1,109 @@
+#include "stage_outputs.hpp"
+
+#include <algorithm>
+
+#include "unit_model.hpp"
+#include "unit_stages.hpp"
+
+namespace lobefx {
+
+using namespace detail;
+
+namespace {
+
+// One block of samples, stage by stage (each loop's iterations independent,
+// as in unit_batch.cpp); inlined once with kDefaultShape's constants folded.
+// s2 and coef per sample come in (per-pixel materials resolved).
+[[gnu::always_inline]] inline void block(const DatapathShape& K, const std::int64_t* R, const std::int64_t* C,
+                                         const InputBatch& b, std::size_t base, std::size_t n,
+                                         const std::int64_t* s2, const std::int64_t* coef, const int* kk,
+                                         const StageOutputs& s) {
+  const std::int32_t *nx = b.nx + base, *ny = b.ny + base, *nz = b.nz + base;
+  const std::int32_t *hx = b.hx + base, *hy = b.hy + base, *hz = b.hz + base;
+  std::int64_t* q = s.q + base;
+  std::uint8_t* z1 = s.zero1 + base;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t qf = stage1(K, nx[i], ny[i], nz[i], hx[i], hy[i], hz[i]);
+    std::int64_t qi = stage_q(K, qf);
+    z1[i] = static_cast<std::uint8_t>((qf >= K.two) | clamp_q_range(K, qi));
+    q[i] = qi;
+  }
+  std::int64_t *t2 = s.theta2 + base, *w = s.w + base, *c = s.c + base, *y = s.y + base;
+  std::uint8_t* z3 = s.zero3 + base;
+  if (K.lut) {
+    for (std::size_t i = 0; i < n; ++i) {
+      t2[i] = w[i] = c[i] = 0;
+      z3[i] = 0;
+      y[i] = z1[i] ? 0 : stage_lut_y(K, stage_lut(K, R, s2[i], q[i]));
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) t2[i] = stage_theta2(K, q[i], stage_r(K, R, q[i]));
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int64_t w_r = stage_w(K, s2[i], t2[i]);
+      const bool cut = w_r >= K.w_cut;
+      z3[i] = static_cast<std::uint8_t>(z1[i] | cut);
+      w[i] = cut ? 0 : w_r;
+    }
+    if (K.blinn) {
+      for (std::size_t i = 0; i < n; ++i) {
+        c[i] = stage_exp_c(K, C, w[i]);
+        y[i] = z3[i] ? 0 : stage_exp_y(K, c[i], w[i]);
+      }
+    } else {
+      for (std::size_t i = 0; i < n; ++i) c[i] = clamp_c(K, stage_c_interp(K, C, w[i]));
+      for (std::size_t i = 0; i < n; ++i) {
+        std::int64_t p = c[i];
+        for (int j = 2; j <= K.k_max; ++j) {
+          const std::int64_t next = power_step(K, p, c[i]);
+          p = j <= kk[i] ? next : p;
+        }
+        y[i] = z3[i] ? 0 : stage_y(K, p);
+      }
+    }
+  }
+  std::int64_t* out = s.out + base;
+  for (std::size_t i = 0; i < n; ++i) out[i] = K.normalise ? stage_out(K, coef[i], y[i]) : 0;
+}
+
+}  // namespace
+
+void stage_outputs_batch(const UnitModel& m, const InputBatch& b, const StageOutputs& s) {
+  constexpr std::size_t kBlock = 128;
+  const DatapathShape& K = m.shape();
+  const std::int64_t* R = m.r_table().entries.data();
+  const std::int64_t* C = m.c_table().entries.data();
+  const auto& mats = m.materials();
+  const fx::Format f = m.config().input_fmt();
+  const auto lo = static_cast<std::uint32_t>(static_cast<std::int32_t>(f.min_raw()));
+  const auto span = static_cast<std::uint32_t>(f.max_raw() - f.min_raw());
+  const bool is_default = same_datapath(K, kDefaultShape);
+  std::int64_t s2[kBlock], coef[kBlock];
+  int kk[kBlock];
+  for (std::size_t base = 0; base < b.size; base += kBlock) {
+    const std::size_t n = std::min(kBlock, b.size - base);
+    for (std::size_t i = base; i < base + n; ++i) {
+      const std::uint16_t mi = b.material[i];
+      const bool bad = mi >= mats.size() || static_cast<std::uint32_t>(b.nx[i]) - lo > span ||
+                       static_cast<std::uint32_t>(b.ny[i]) - lo > span ||
+                       static_cast<std::uint32_t>(b.nz[i]) - lo > span ||
+                       static_cast<std::uint32_t>(b.hx[i]) - lo > span ||
+                       static_cast<std::uint32_t>(b.hy[i]) - lo > span ||
+                       static_cast<std::uint32_t>(b.hz[i]) - lo > span;
+      const std::uint32_t nc = b.n ? b.n[i] : 0;
+      if (bad) (void)m.eval({b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]}, mi, nc);  // throws
+      const MaterialConsts& mc = mats[mi];
+      // A per-pixel material's constants as stage 1 computes them (a bad n code throws).
+      const MaterialConsts px = mc.per_pixel ? m.pixel_consts(mc, nc) : MaterialConsts{};
+      const MaterialConsts& use = mc.per_pixel ? px : mc;
+      s2[i - base] = use.s2;
+      coef[i - base] = use.coef;
+      kk[i - base] = use.k;
+    }
+    if (is_default)
+      block(kDefaultShape, R, C, b, base, n, s2, coef, kk, s);
+    else
+      block(K, R, C, b, base, n, s2, coef, kk, s);
+  }
+}
+
+}  // namespace lobefx
