@@ -1,7 +1,10 @@
 // Co-simulation speed (vectors/s), per configuration, in the same run:
 //   BM_Cosim/<cfg>        the full harness (driver, garbage payload, scoreboard
-//                         with the C++ model as reference), zero-delay mode,
-//                         over a precomputed list of random vectors;
+//                         with the C++ model as reference, every stage's
+//                         output compared), zero-delay mode, over a
+//                         precomputed list of random vectors;
+//   BM_CosimOutputs/<cfg> the same comparing y and out alone (the baseline of
+//                         the stage scoreboard's cost);
 //   BM_CosimRandom/<cfg>  the same, generating the seeded random vectors on the fly
 //                         (what `lobefx cosim` does: random_vectors.hpp, a chunk at a time);
 //   BM_Generate/<cfg>     the random vectors alone (RandomVectors::fill);
@@ -9,7 +12,8 @@
 //                         outputs read, no checking;
 //   BM_Model/<cfg>        the C++ golden model alone (UnitModel::eval) on them.
 // At the end the ratios are printed; the goals are cosim / bare >= 0.7 and,
-// with the random vectors made on the fly, cosim+random / bare >= 0.8.
+// with the random vectors made on the fly, cosim+random / bare >= 0.8, and
+// the stage scoreboard's cost small: cosim / cosim-outputs >= 0.9.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -47,6 +51,20 @@ void BM_Cosim(benchmark::State& state, std::string cfg) {
   Data& d = bench_data(cfg);
   RunOptions o;
   o.zero_delay = true;
+  const VectorSource src = list_source(d.vs);
+  for (auto _ : state) {
+    const RunResult r = d.h->run(src, o);
+    if (!r.ok()) state.SkipWithError("co-simulation mismatch");
+    benchmark::DoNotOptimize(r.cycles);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kVectors));
+}
+
+void BM_CosimOutputs(benchmark::State& state, std::string cfg) {
+  Data& d = bench_data(cfg);
+  RunOptions o;
+  o.zero_delay = true;
+  o.check_stages = false;
   const VectorSource src = list_source(d.vs);
   for (auto _ : state) {
     const RunResult r = d.h->run(src, o);
@@ -110,6 +128,7 @@ void BM_Model(benchmark::State& state, std::string cfg) {
 int main(int argc, char** argv) {
   for (const std::string& c : configs()) {
     benchmark::RegisterBenchmark(("BM_Cosim/" + c).c_str(), BM_Cosim, c)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_CosimOutputs/" + c).c_str(), BM_CosimOutputs, c)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("BM_CosimRandom/" + c).c_str(), BM_CosimRandom, c)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("BM_Generate/" + c).c_str(), BM_Generate, c)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("BM_Bare/" + c).c_str(), BM_Bare, c)->Unit(benchmark::kMillisecond);
@@ -127,13 +146,17 @@ int main(int argc, char** argv) {
     return it == rep.rate.end() ? 0.0 : it->second;
   };
   for (const std::string& c : configs()) {
-    const double cs = get("BM_Cosim/" + c), cr = get("BM_CosimRandom/" + c);
+    const double cs = get("BM_Cosim/" + c), cr = get("BM_CosimRandom/" + c), co = get("BM_CosimOutputs/" + c);
     const double b = get("BM_Bare/" + c), m = get("BM_Model/" + c), g = get("BM_Generate/" + c);
     if (cs > 0 && b > 0 && m > 0)
       std::printf(
           "%-8s vectors/s: cosim %.3g, cosim+random %.3g, bare %.3g, model %.3g, random vectors %.3g; "
           "cosim/bare = %.2f (goal >= 0.70), cosim+random/bare = %.2f (goal >= 0.80), model/bare = %.1f\n",
           c.c_str(), cs, cr, b, m, g, cs / b, cr / b, m / b);
+    if (cs > 0 && co > 0)
+      std::printf("%-8s stage scoreboard: cosim %.3g, outputs alone %.3g vectors/s; cosim/cosim-outputs = %.3f "
+                  "(goal >= 0.90)\n",
+                  c.c_str(), cs, co, cs / co);
   }
   return 0;
 }

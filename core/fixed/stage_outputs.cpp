@@ -12,8 +12,10 @@ using namespace detail;
 namespace {
 
 // One block of samples, stage by stage (each loop's iterations independent,
-// as in unit_batch.cpp); inlined once with kDefaultShape's constants folded.
-// s2 and coef per sample come in (per-pixel materials resolved).
+// as in unit_batch.cpp); inlined once with kDefaultShape's constants folded,
+// and per k_max (kKMax > 0: the power chain unrolled). s2 and coef per
+// sample come in (per-pixel materials resolved).
+template <int kKMax>
 [[gnu::always_inline]] inline void block(const DatapathShape& K, const std::int64_t* R, const std::int64_t* C,
                                          const InputBatch& b, std::size_t base, std::size_t n,
                                          const std::int64_t* s2, const std::int64_t* coef, const int* kk,
@@ -34,7 +36,7 @@ namespace {
     for (std::size_t i = 0; i < n; ++i) {
       t2[i] = w[i] = c[i] = 0;
       z3[i] = 0;
-      y[i] = z1[i] ? 0 : stage_lut_y(K, stage_lut(K, R, s2[i], q[i]));
+      y[i] = stage_lut_y(K, stage_lut(K, R, s2[i], q[i])) & (static_cast<std::int64_t>(z1[i]) - 1);
     }
   } else {
     for (std::size_t i = 0; i < n; ++i) t2[i] = stage_theta2(K, q[i], stage_r(K, R, q[i]));
@@ -47,17 +49,21 @@ namespace {
     if (K.blinn) {
       for (std::size_t i = 0; i < n; ++i) {
         c[i] = stage_exp_c(K, C, w[i]);
-        y[i] = z3[i] ? 0 : stage_exp_y(K, c[i], w[i]);
+        y[i] = stage_exp_y(K, c[i], w[i]) & (static_cast<std::int64_t>(z3[i]) - 1);
       }
     } else {
       for (std::size_t i = 0; i < n; ++i) c[i] = clamp_c(K, stage_c_interp(K, C, w[i]));
+      // Without branches: k and the flags vary from sample to sample, and a
+      // mispredicted branch costs more than the multiply it would skip.
       for (std::size_t i = 0; i < n; ++i) {
         std::int64_t p = c[i];
-        for (int j = 2; j <= K.k_max; ++j) {
+        const int k_max = kKMax > 0 ? kKMax : K.k_max;
+        for (int j = 2; j <= k_max; ++j) {
           const std::int64_t next = power_step(K, p, c[i]);
-          p = j <= kk[i] ? next : p;
+          const std::int64_t keep = -static_cast<std::int64_t>(j > kk[i]);  // all ones past k
+          p = (next & ~keep) | (p & keep);
         }
-        y[i] = z3[i] ? 0 : stage_y(K, p);
+        y[i] = stage_y(K, p) & (static_cast<std::int64_t>(z3[i]) - 1);
       }
     }
   }
@@ -69,10 +75,13 @@ namespace {
 
 void stage_outputs_batch(const UnitModel& m, const InputBatch& b, const StageOutputs& s) {
   constexpr std::size_t kBlock = 128;
-  const DatapathShape& K = m.shape();
+  // A copy: the stores into the output arrays cannot alias it, so its fields
+  // stay in registers.
+  const DatapathShape K = m.shape();
   const std::int64_t* R = m.r_table().entries.data();
   const std::int64_t* C = m.c_table().entries.data();
-  const auto& mats = m.materials();
+  const MaterialConsts* mats = m.materials().data();
+  const std::size_t n_mat = m.materials().size();
   const fx::Format f = m.config().input_fmt();
   const auto lo = static_cast<std::uint32_t>(static_cast<std::int32_t>(f.min_raw()));
   const auto span = static_cast<std::uint32_t>(f.max_raw() - f.min_raw());
@@ -83,26 +92,28 @@ void stage_outputs_batch(const UnitModel& m, const InputBatch& b, const StageOut
     const std::size_t n = std::min(kBlock, b.size - base);
     for (std::size_t i = base; i < base + n; ++i) {
       const std::uint16_t mi = b.material[i];
-      const bool bad = mi >= mats.size() || static_cast<std::uint32_t>(b.nx[i]) - lo > span ||
+      const bool bad = mi >= n_mat || static_cast<std::uint32_t>(b.nx[i]) - lo > span ||
                        static_cast<std::uint32_t>(b.ny[i]) - lo > span ||
                        static_cast<std::uint32_t>(b.nz[i]) - lo > span ||
                        static_cast<std::uint32_t>(b.hx[i]) - lo > span ||
                        static_cast<std::uint32_t>(b.hy[i]) - lo > span ||
                        static_cast<std::uint32_t>(b.hz[i]) - lo > span;
       const std::uint32_t nc = b.n ? b.n[i] : 0;
-      if (bad) (void)m.eval({b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]}, mi, nc);  // throws
+      if (bad) [[unlikely]]
+        (void)m.eval({b.nx[i], b.ny[i], b.nz[i], b.hx[i], b.hy[i], b.hz[i]}, mi, nc);  // throws
       const MaterialConsts& mc = mats[mi];
-      // A per-pixel material's constants as stage 1 computes them (a bad n code throws).
-      const MaterialConsts px = mc.per_pixel ? m.pixel_consts(mc, nc) : MaterialConsts{};
-      const MaterialConsts& use = mc.per_pixel ? px : mc;
-      s2[i - base] = use.s2;
-      coef[i - base] = use.coef;
-      kk[i - base] = use.k;
+      if (mc.per_pixel) [[unlikely]] {
+        // Its constants as stage 1 computes them (a bad n code throws).
+        const MaterialConsts px = m.pixel_consts(mc, nc);
+        s2[i - base] = px.s2, coef[i - base] = px.coef, kk[i - base] = px.k;
+      } else {
+        s2[i - base] = mc.s2, coef[i - base] = mc.coef, kk[i - base] = mc.k;
+      }
     }
-    if (is_default)
-      block(kDefaultShape, R, C, b, base, n, s2, coef, kk, s);
-    else
-      block(K, R, C, b, base, n, s2, coef, kk, s);
+    if (is_default) block<kDefaultShape.k_max>(kDefaultShape, R, C, b, base, n, s2, coef, kk, s);
+    else if (K.k_max == 2) block<2>(K, R, C, b, base, n, s2, coef, kk, s);
+    else if (K.k_max == 3) block<3>(K, R, C, b, base, n, s2, coef, kk, s);
+    else block<0>(K, R, C, b, base, n, s2, coef, kk, s);
   }
 }
 

@@ -88,6 +88,10 @@ struct RunOptions {
   // none given, for latency + watchdog_cycles cycles in which out_ready was
   // high is a hang (RunResult::hang): the run stops there.
   std::uint64_t watchdog_cycles = 1000;
+  // Compare every stage's output where the RTL has lobefx_top's stage
+  // signals and the reference is the golden model (false: the outputs alone,
+  // the baseline of bench_cosim's cost of the stage scoreboard).
+  bool check_stages = true;
   // Called every progress_interval seconds of wall clock while the run goes
   // on (never for a shorter run); progress_total is Progress::total.
   ProgressFn progress;

@@ -62,10 +62,10 @@ struct StageExpect {
 // (nothing offered) at probability gap per cycle, and garbage on the payload
 // while valid is low. Vectors are fetched and their expected outputs
 // computed in chunks ahead (ref, or the golden model in batch when ref is
-// empty), held as UnitModel::eval_batch takes them (structure of arrays);
-// the seeded random source fills a chunk in one call. With stages, each
-// vector's stage outputs too (stage_outputs_batch). Per vector the
-// scoreboard's cost is a push and a few compares.
+// empty: UnitModel::eval_batch, or with stages stage_outputs_batch, which
+// gives every stage's output, y and out among them), held as eval_batch
+// takes them (structure of arrays); the seeded random source fills a chunk
+// in one call. Per vector the scoreboard's cost is a push and a few compares.
 class Driver {
  public:
   Driver(const VectorSource& src, const Reference& ref, const UnitModel& model, Rng& rng, double gap,
@@ -124,7 +124,7 @@ class Driver {
   std::uint64_t take(UnitOutput& expected, StageExpect& st) {
     const std::size_t p = pos_;
     expected = UnitOutput{y_[p], out_[p]};
-    if (stages_) st = StageExpect{q_[p], t2_[p], w_[p], cc_[p], y5_[p], z1_[p], z3_[p]};
+    if (stages_) st = StageExpect{q_[p], t2_[p], w_[p], cc_[p], y_[p], z1_[p], z3_[p]};
     ++pos_;
     have_ = false;
     return next_index_++;
@@ -169,10 +169,11 @@ class Driver {
         y_[i] = u.y;
         out_[i] = u.out;
       }
+    } else if (stages_) {  // every stage's output, y and out among them
+      stage_outputs_batch(model_, b, StageOutputs{q_, z1_, t2_, w_, z3_, cc_, y_, out_});
     } else {
       model_.eval_batch(b, y_, out_);
     }
-    if (stages_) stage_outputs_batch(model_, b, StageOutputs{q_, z1_, t2_, w_, z3_, cc_, y5_, o5_});
   }
 
   const VectorSource& src_;
@@ -190,7 +191,7 @@ class Driver {
   std::uint16_t mat_[kChunk];
   std::uint32_t n_[kChunk];
   std::int64_t y_[kChunk], out_[kChunk];
-  std::int64_t q_[kChunk], t2_[kChunk], w_[kChunk], cc_[kChunk], y5_[kChunk], o5_[kChunk];
+  std::int64_t q_[kChunk], t2_[kChunk], w_[kChunk], cc_[kChunk];  // (y5 is y)
   std::uint8_t z1_[kChunk], z3_[kChunk];
   std::size_t pos_ = 0, len_ = 0;
   bool exhausted_ = false, have_ = false, src_done_ = false;

@@ -261,7 +261,7 @@ class HarnessT final : public Harness {
     // reference is the golden model. A run with no waveform, no stage
     // capture and no reset in mid-stream (a campaign's) has a cycle loop
     // without their checks.
-    const bool stages = LOBEFX_STAGE_PROBE && !ref;
+    const bool stages = LOBEFX_STAGE_PROBE && !ref && o.check_stages;
     const bool full = tr || st || !o.trace_file.empty() || !o.reset_after.empty();
     if (full) return stages ? loop<true, true>(src, ref, o, tr, from, to, st, watch)
                             : loop<true, false>(src, ref, o, tr, from, to, st, watch);
