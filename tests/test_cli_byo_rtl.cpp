@@ -1,10 +1,13 @@
 // Bring your own RTL: `lobefx cosim --rtl DIR --top MODULE` verilates a
 // user's copy of the unit and checks it against the model, with the same
 // scoreboard and mismatch report: a copy of hdl/ passes, the copy with one
-// rounding changed is caught (exit code 1, the stage named), a top without
-// lobefx_top's ports is refused naming the port.
+// rounding changed is caught (exit code 1, the stage named), the angle
+// stage's rounding floored is caught by the stage scoreboard and by the
+// directed edges, a broken handshake is a hang (not an endless run), a top
+// without lobefx_top's ports is refused naming the port.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -129,6 +132,75 @@ TEST(ByoRtl, OneRoundingChangedIsCaughtAndItsStageNamed) {
   EXPECT_EQ(a["first_mismatch"]["cycle"], f["cycle"]);
 }
 
+// The angle stage's interpolation rounded by floor instead of half-up (its
+// first lobefx_round): an internal value that later roundings hide from y and
+// out on all but about 2e-5 of the vectors. The stage scoreboard sees it on
+// the random vectors, and the directed vectors alone (each rounding's dropped
+// bits at the half) catch it too.
+fs::path angle_floor_mutant(const std::string& name) {
+  const fs::path d = copy_of_hdl(name);
+  std::string s = file_text(d / "lobefx_stage_angle.sv");
+  const std::string from = ".HALF_UP(lobefx_cfg_pkg::HALF_UP)";
+  const auto at = s.find(from);
+  if (at != std::string::npos) s.replace(at, from.size(), ".HALF_UP(1'b0)");
+  std::ofstream(d / "lobefx_stage_angle.sv", std::ios::binary) << s;
+  return d;
+}
+
+TEST(ByoRtl, AngleRoundingToFloorIsCaughtByTheStageScoreboardAndTheEdges) {
+  const fs::path d = angle_floor_mutant("angle_floor");
+  ASSERT_NE(file_text(d / "lobefx_stage_angle.sv").find(".HALF_UP(1'b0)"), std::string::npos);
+  const Result r = run({"cosim", "--rtl", d.string(), "--top", "lobefx_top", "--config", "narrow", "--vectors",
+                        "20000", "--json", "--mismatch-trace", (d / "m.fst").string()});
+  ASSERT_EQ(r.code, 1) << r.err;
+  const J j = J::parse(r.out);
+  EXPECT_EQ(j["stages_checked"], true);
+  EXPECT_GT(j["stage_mismatches"].get<std::uint64_t>(), 0u);
+  EXPECT_EQ(j["first_mismatch"]["stage_at_fault"].get<std::string>().rfind("stage 2 (angle, lobefx_stage_angle): theta2", 0),
+            0u)
+      << j["first_mismatch"]["stage_at_fault"];
+  EXPECT_NE(j["first_mismatch"]["report"].get<std::string>().find("lobefx_top's t2, handshake in cycle"),
+            std::string::npos);
+  // The directed vectors alone (one random vector after them).
+  const Result e = run({"cosim", "--rtl", d.string(), "--top", "lobefx_top", "--config", "narrow", "--vectors", "1",
+                        "--directed", "--json", "--mismatch-trace", (d / "e.fst").string()});
+  ASSERT_EQ(e.code, 1) << e.err;
+  const J je = J::parse(e.out);
+  EXPECT_LT(je["first_mismatch"]["vector"].get<std::uint64_t>(), je["directed_vectors"].get<std::uint64_t>());
+  EXPECT_GT(je["directed_kinds"]["rounding_half"].get<std::uint64_t>() +
+                je["directed_kinds"]["rounding_nearest_above"].get<std::uint64_t>(),
+            0u);
+}
+
+// lobefx_pipe's registered ready made `!v_q && out_ready`: a register once
+// full never takes again, so the input waits for ever (and the last register
+// offers its value on every cycle). The watchdog ends the run: exit 1, the
+// cycle, the stages holding valid data, the ready chain, and the waveform
+// up to it.
+TEST(ByoRtl, ABrokenHandshakeIsAHangNotAnEndlessRun) {
+  const fs::path d = copy_of_hdl("hang");
+  replace_once(d / "lobefx_pipe.sv", "assign in_ready  = !v_q || out_ready;", "assign in_ready  = !v_q && out_ready;");
+  ASSERT_EQ(setenv("LOBEFX_HDL_DIR", d.c_str(), 1), 0);
+  const fs::path wave = d / "hang.fst";
+  const Result r = run({"cosim", "--config", "narrow", "--vectors", "2000", "--stall", "0.2", "--gap", "0.1",
+                        "--hang-trace", wave.string(), "--json"});
+  unsetenv("LOBEFX_HDL_DIR");
+  ASSERT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("HANG in cycle "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("offered and not taken for 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("  valid: v1=1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("  ready: in_ready=0 r1=0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--- waveform up to it: " + wave.string()), std::string::npos) << r.err;
+  const J j = J::parse(r.out);
+  ASSERT_TRUE(j.contains("hang")) << r.out;
+  EXPECT_TRUE(j["hang"]["input_waiting"].get<bool>());
+  EXPECT_GT(j["hang"]["cycle"].get<std::uint64_t>(), 1000u);  // latency + the watchdog's bound
+  EXPECT_LT(j["hang"]["cycle"].get<std::uint64_t>(), 10000u);
+  EXPECT_EQ(j["hang"]["trace"], wave.string());
+  ASSERT_TRUE(fs::exists(wave));
+  EXPECT_GT(fs::file_size(wave), 100u);
+}
+
 TEST(ByoRtl, BadRtlIsNamed) {
   const Result none = run({"cosim", "--rtl", "/nonexistent_rtl", "--top", "x", "--config", "narrow"});
   EXPECT_EQ(none.code, 1);
@@ -142,6 +214,18 @@ TEST(ByoRtl, BadRtlIsNamed) {
   // --rtl and --top go together.
   EXPECT_NE(run({"cosim", "--rtl", empty.string(), "--config", "narrow"}).code, 0);
   EXPECT_NE(run({"cosim", "--top", "lobefx_top", "--config", "narrow"}).code, 0);
+}
+
+// The check as written: the default unit with the angle stage's
+// interpolation floored, at the default length (verilating the default unit
+// takes half a minute: slow).
+TEST(ByoRtlSlow, AngleRoundingToFloorFailsTheDefaultUnitsDefaultRun) {
+  const fs::path d = angle_floor_mutant("angle_floor_default");
+  const Result r = run({"cosim", "--rtl", d.string(), "--top", "lobefx_top", "--config", "default", "--mismatch-trace",
+                        (d / "m.fst").string()});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("--- first stage that differs: stage 2 (angle, lobefx_stage_angle): theta2"), std::string::npos)
+      << r.err;
 }
 
 // A top of another name, and one that wraps lobefx_top (so its stage signals

@@ -44,6 +44,35 @@ TEST(CliCosim, TextKeysAndJobs) {
   EXPECT_NE(r.out.find("seed = 1"), std::string::npos) << r.out;
 }
 
+// The default lengths are sized in time and say so (cosim and run's co-simulation).
+TEST(CliCosim, DefaultLengthsAreStatedInTheHelp) {
+  for (const char* cmd : {"cosim", "run"}) {
+    const Result h = run({cmd, "--help"});
+    EXPECT_EQ(h.code, 0) << h.err;
+    const std::string all = h.out + h.err;
+    EXPECT_NE(all.find("=4194304"), std::string::npos) << all;
+    EXPECT_NE(all.find("the default takes about a second"), std::string::npos) << all;
+  }
+}
+
+// The text output names the stage scoreboard's counts too.
+TEST(CliCosim, TextNamesTheStageScoreboard) {
+  const Result r = run({"cosim", "--config", "narrow", "--vectors", "2000", "--directed"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("stage_mismatches = 0\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("output_mismatches = 0\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("stages_checked = true\n"), std::string::npos) << r.out;
+  const Result j = run({"cosim", "--config", "narrow", "--vectors", "2000", "--directed", "--json"});
+  ASSERT_EQ(j.code, 0) << j.err;
+  const auto js = nlohmann::json::parse(j.out);
+  std::uint64_t kinds = 0;
+  for (const auto& [k, v] : js["directed_kinds"].items()) kinds += v.get<std::uint64_t>();
+  EXPECT_EQ(kinds, js["directed_vectors"].get<std::uint64_t>());
+  for (const char* k : {"corner", "rounding_half", "rounding_below_half", "interval_start", "interval_end",
+                        "clamp_inside", "clamp_outside"})
+    EXPECT_GT(js["directed_kinds"][k].get<std::uint64_t>(), 0u) << k;
+}
+
 TEST(CliCosim, TraceFile) {
   const auto f = (std::filesystem::temp_directory_path() / "lobefx_cli_cosim.fst").string();
   std::filesystem::remove(f);

@@ -334,6 +334,41 @@ TEST(CosimChecker, AlteredRoundingIsCaught) {
   std::filesystem::remove(o.mismatch_trace);
 }
 
+// The stage scoreboard runs where it can: the named units show lobefx_top's
+// stages, so every stage of every vector is compared against the golden
+// model; with another reference (or check_stages off) only the outputs are.
+TEST_P(PerConfig, EveryStageIsScoreboardedAgainstTheGoldenModel) {
+  auto h = make_harness(GetParam());
+  EXPECT_TRUE(h->has_stage_probe());
+  RunOptions o;
+  o.stall = 0.2;
+  o.gap = 0.1;
+  const RunResult r = h->run(random_source(h->model(), 3, 5000), o);
+  expect_clean(r, 5000, GetParam());
+  EXPECT_TRUE(r.stages_checked);
+  EXPECT_EQ(r.stage_mismatches, 0u);
+  const UnitModel& m = h->model();
+  const RunResult with_ref =
+      h->run(random_source(m, 3, 500), [&m](const Vector& v) { return m.eval(v.in, v.material, v.n); }, o);
+  EXPECT_TRUE(with_ref.ok());
+  EXPECT_FALSE(with_ref.stages_checked);
+  o.check_stages = false;
+  EXPECT_FALSE(h->run(random_source(m, 3, 500), o).stages_checked);
+}
+
+// The watchdog counts only cycles in which out_ready is high: back-pressure
+// on 99 % of the cycles is slow, not a hang.
+TEST(CosimWatchdog, HeavyBackPressureIsNotAHang) {
+  auto h = make_harness("narrow");
+  RunOptions o;
+  o.stall = 0.99;
+  o.gap = 0.5;
+  o.watchdog_cycles = 0;  // fires after latency cycles without progress
+  const RunResult r = h->run(random_source(h->model(), 2, 300), o);
+  EXPECT_FALSE(r.hang.has_value()) << r.hang->report();
+  expect_clean(r, 300, "narrow, stall 0.99");
+}
+
 // Leftovers are failures: outputs still expected when the run gives up.
 TEST(CosimChecker, LeftoversAreLost) {
   auto h = make_harness("narrow");

@@ -271,6 +271,18 @@ TEST(CosimCampaign, TheBatchedModelFindsAMismatchWhereItIs) {
   batched.model = wrong;
   batched.make_harness = [unit, wrong] { return unit->make_harness(wrong); };
   batched.mismatch_trace = (std::filesystem::temp_directory_path() / "lobefx_test_batched_mismatch.fst").string();
+  // With every stage compared, the wrong s2 shows in w on (nearly) every
+  // vector of that material, well before the outputs differ; y and out
+  // differ exactly where the two models' outputs do.
+  const CosimResult all = run_cosim(batched);
+  EXPECT_EQ(all.output_mismatches, differ);
+  EXPECT_GT(all.stage_mismatches, 10 * differ);
+  ASSERT_TRUE(all.first.has_value());
+  EXPECT_LT(all.first->index, first);
+  EXPECT_EQ(all.first->boundary, 2) << all.first->report();  // w3: stage 3's output
+  EXPECT_EQ(all.first->v.material, right->materials().size() - 1);
+  // The outputs alone: the first vector where they differ.
+  batched.check_stages = false;
   const CosimResult r = run_cosim(batched);
   ASSERT_TRUE(r.first.has_value());
   EXPECT_EQ(r.mismatches, differ);

@@ -47,6 +47,38 @@ void same_campaign(const std::vector<MergeInput>& in, const std::vector<std::str
   }
 }
 
+// The stage scoreboard's counts and the directed vectors by kind, summed
+// (where the shards have them), stages_checked where any shard checked
+// them, and the first hang (of the lowest block).
+void merge_scoreboard(const std::vector<MergeInput>& in, J& out) {
+  for (const char* k : {"stage_mismatches", "output_mismatches"}) {
+    if (!in[0].json.contains(k)) continue;
+    std::uint64_t sum = 0;
+    for (const auto& m : in) sum += whole(m, m.json, k);
+    out[k] = sum;
+  }
+  if (in[0].json.contains("stages_checked")) {
+    bool any = false;
+    for (const auto& m : in) any = any || (m.json.contains("stages_checked") && m.json["stages_checked"] == true);
+    out["stages_checked"] = any;
+  }
+  if (in[0].json.contains("directed_kinds") && in[0].json["directed_kinds"].is_object()) {
+    J kinds = J::object();
+    for (const auto& [k, v] : in[0].json["directed_kinds"].items()) {
+      std::uint64_t sum = 0;
+      for (const auto& m : in) sum += whole(m, need(m, m.json, "directed_kinds", "an object of counts"), k);
+      kinds[k] = sum;
+    }
+    out["directed_kinds"] = kinds;
+  }
+  out.erase("hang");
+  const J* hang = nullptr;
+  for (const auto& m : in)
+    if (m.json.contains("hang") && (!hang || whole(m, m.json["hang"], "block") < (*hang)["block"].get<std::uint64_t>()))
+      hang = &m.json["hang"];
+  if (hang) out["hang"] = *hang;
+}
+
 J merge_cosim(const std::vector<MergeInput>& in) {
   for (const auto& m : in) {
     const J& kind = need(m, m.json, "kind", "lobefx cosim --json writes \"cosim\"");
@@ -124,6 +156,7 @@ J merge_cosim(const std::vector<MergeInput>& in) {
   out["shard"] = {{"index", 0}, {"count", 1}, {"first_block", 0}, {"end_block", blocks}};
   out.erase("first_mismatch");
   if (first) out["first_mismatch"] = *first;
+  merge_scoreboard(in, out);
   out["merged_files"] = in.size();
   return out;
 }

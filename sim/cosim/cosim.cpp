@@ -203,6 +203,7 @@ CosimResult run_cosim(const CosimOptions& o, const Reference* ref) {
     ro.gap = o.gap;
     ro.rand_reset = o.rand_reset;
     ro.rand_seed = o.rand_seed + static_cast<std::uint32_t>(b);
+    ro.check_stages = o.check_stages;
     return ro;
   };
   auto job = [&](int j) {

@@ -247,6 +247,7 @@ struct CosimOptions {
   int rand_reset = 0;
   std::uint32_t rand_seed = 0;
   bool directed = false;  // job 0 runs directed_vectors() ahead of its random ones
+  bool check_stages = true;  // RunOptions::check_stages
   // A unit that is not a named configuration (runtime_verilate.hpp): its
   // golden model and a factory of harnesses; unset: `config` names it.
   std::shared_ptr<const UnitModel> model;
