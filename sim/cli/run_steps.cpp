@@ -69,13 +69,14 @@ CosimStep cosim_step(const StepContext& sc, const std::shared_ptr<cosim::Verilat
   co.gap = 0.05;
   co.seed = 1;
   co.mismatch_trace = (sc.dir / "cosim_mismatch.fst").string();
+  co.hang_trace = (sc.dir / "cosim_hang.fst").string();
   CosimStep s;
   s.result = cosim::run_cosim(co);
   s.unit_dir = unit->dir();
   s.from_cache = unit->from_cache();
-  if (s.result.first) {
+  if (s.result.first || s.result.hang) {
     // The trace is written where the run writes; name it where it will be kept.
-    std::string rep = s.result.first->report();
+    std::string rep = (s.result.first ? s.result.first->report() : "") + (s.result.hang ? s.result.hang->report() : "");
     const std::string from = sc.dir.string();
     for (std::size_t at; (at = rep.find(from)) != std::string::npos;) rep.replace(at, from.size(), sc.failed_dir);
     open_report(sc.dir / "cosim_mismatch.txt") << rep;
