@@ -47,10 +47,12 @@ Data& bench_data(const std::string& cfg) {
   return d.emplace(cfg, std::move(x)).first->second;
 }
 
-void BM_Cosim(benchmark::State& state, std::string cfg) {
+// The harness over the precomputed list, every stage compared or the outputs alone.
+void cosim_list(benchmark::State& state, const std::string& cfg, bool check_stages) {
   Data& d = bench_data(cfg);
   RunOptions o;
   o.zero_delay = true;
+  o.check_stages = check_stages;
   const VectorSource src = list_source(d.vs);
   for (auto _ : state) {
     const RunResult r = d.h->run(src, o);
@@ -59,20 +61,8 @@ void BM_Cosim(benchmark::State& state, std::string cfg) {
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kVectors));
 }
-
-void BM_CosimOutputs(benchmark::State& state, std::string cfg) {
-  Data& d = bench_data(cfg);
-  RunOptions o;
-  o.zero_delay = true;
-  o.check_stages = false;
-  const VectorSource src = list_source(d.vs);
-  for (auto _ : state) {
-    const RunResult r = d.h->run(src, o);
-    if (!r.ok()) state.SkipWithError("co-simulation mismatch");
-    benchmark::DoNotOptimize(r.cycles);
-  }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kVectors));
-}
+void BM_Cosim(benchmark::State& state, std::string cfg) { cosim_list(state, cfg, true); }
+void BM_CosimOutputs(benchmark::State& state, std::string cfg) { cosim_list(state, cfg, false); }
 
 void BM_CosimRandom(benchmark::State& state, std::string cfg) {
   Data& d = bench_data(cfg);

@@ -11,27 +11,12 @@ namespace lobefx {
 
 namespace {
 
-// splitmix64: a seeded, platform-independent sequence for the corners' axes.
-struct Rng {
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-};
-
-Vec3 unit_vector(Rng& r) {
-  for (;;) {
-    const double x = 2 * r.uniform() - 1, y = 2 * r.uniform() - 1, z = 2 * r.uniform() - 1;
-    const double l2 = x * x + y * y + z * z;
-    if (l2 > 1e-4 && l2 <= 1) {
-      const double l = std::sqrt(l2);
-      return {x / l, y / l, z / l};
-    }
-  }
+// The s-th of n axes spread over the sphere (a golden-angle spiral): the
+// directions the corners turn H about, the same on every platform.
+Vec3 spiral_axis(int s, int n) {
+  const double z = 1 - 2 * (s + 0.5) / n, r = std::sqrt(std::max(0.0, 1 - z * z));
+  const double phi = 2.399963229728653 * s;
+  return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
 // H at angle x from N (unit), about an axis from a.
@@ -77,7 +62,8 @@ std::vector<EdgeVector> corner_vectors(const UnitModel& m) {
   std::vector<EdgeVector> out;
   const fx::Format f = m.config().input_fmt();
   const std::int64_t lo = f.min_raw(), hi = f.max_raw();
-  Rng r{12345};
+  int axis = 0;  // the next spiral axis
+  auto next_axis = [&] { return spiral_axis(axis++ % 97, 97); };
   const Vec3 dirs[] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}, {-1, 0, 0},
                        {0.6, 0.0, 0.8}, {0.48, 0.6, 0.64}, {-0.36, 0.48, -0.8}};
   // A Blinn (or lut) unit's lobe reaches to where cos^n falls to 2^-(y_frac + 2).
@@ -101,16 +87,16 @@ std::vector<EdgeVector> corner_vectors(const UnitModel& m) {
     add({lo, lo, lo, lo, lo, lo});
     // Around the cutoff, finer and finer.
     for (const Vec3& d : dirs) {
-      for (int s = -20; s <= 20; ++s) add_angle(d, unit_vector(r), g * (1 + s * 1e-3));
+      for (int s = -20; s <= 20; ++s) add_angle(d, next_axis(), g * (1 + s * 1e-3));
       for (double e : {1e-6, 1e-5, 1e-4}) {
         add_angle(d, dirs[2], g * (1 - e));
         add_angle(d, dirs[2], g * (1 + e));
       }
       // The lobe itself.
-      for (int s = 1; s < 16; ++s) add_angle(d, unit_vector(r), g * s / 16.0);
+      for (int s = 1; s < 16; ++s) add_angle(d, next_axis(), g * s / 16.0);
       // t <= 0: N.H = 0 (and either side), opposite vectors.
       for (double x : {M_PI / 2 - 1e-3, M_PI / 2, M_PI / 2 + 1e-3, 2.0, M_PI - 1e-3, M_PI})
-        add_angle(d, unit_vector(r), x);
+        add_angle(d, next_axis(), x);
     }
     // The largest |N-H|: extreme codes against each other.
     add({hi, hi, hi, lo, lo, lo});
