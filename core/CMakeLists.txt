@@ -42,6 +42,7 @@ lobefx_layer(fixed DEPENDS reference SOURCES
   fixed/q_codes.cpp
   fixed/edge_points.cpp
   fixed/edge_vectors.cpp
+  fixed/edge_limits.cpp
   fixed/corner_vectors.cpp
   fixed/quant_error.cpp
   fixed/peer_lut.cpp)

@@ -4,8 +4,7 @@
 #include <string>
 
 #include "domain.hpp"
-#include "edge_vectors.hpp"
-#include "unit_stages.hpp"
+#include "edge_builder.hpp"
 
 namespace lobefx {
 
@@ -37,35 +36,27 @@ const char* name(EdgePoint p) {
   return i < std::size(names) ? names[i] : "?";
 }
 
-namespace {
-
-Dropped low_bits(i128 v, int s) {
-  if (s <= 0 || s > 62) return {};
-  return {static_cast<std::int64_t>(v & ((i128{1} << s) - 1)), s};
-}
-
-}  // namespace
 
 Dropped dropped_bits(const UnitModel& m, const StageTrace& t, EdgePoint point, int j) {
   const DatapathShape& K = m.shape();
   const MaterialConsts& mc = m.materials().at(t.material);
   switch (point) {
-    case EdgePoint::q_round: return low_bits(t.q_full, K.qs);
-    case EdgePoint::r_interp: return low_bits(i128{t.r1 - t.r0} * t.f_r, K.rs);
-    case EdgePoint::theta2_round: return K.lut ? Dropped{} : low_bits(i128{t.q} * t.r, K.ts);
-    case EdgePoint::w_round: return K.lut ? Dropped{} : low_bits(i128{t.s2} * t.theta2, K.ws);
-    case EdgePoint::c_interp: return K.lut ? Dropped{} : low_bits(i128{t.c1 - t.c0} * t.f_c, K.cs);
+    case EdgePoint::q_round: return detail::low(t.q_full, K.qs);
+    case EdgePoint::r_interp: return detail::low(i128{t.r1 - t.r0} * t.f_r, K.rs);
+    case EdgePoint::theta2_round: return K.lut ? Dropped{} : detail::low(i128{t.q} * t.r, K.ts);
+    case EdgePoint::w_round: return K.lut ? Dropped{} : detail::low(i128{t.s2} * t.theta2, K.ws);
+    case EdgePoint::c_interp: return K.lut ? Dropped{} : detail::low(i128{t.c1 - t.c0} * t.f_c, K.cs);
     case EdgePoint::power_round:
       if (K.lut || K.blinn || j < 2 || j > t.k || j > K.k_max) return {};
-      return low_bits(i128{t.p[static_cast<std::size_t>(j - 2)]} * t.c, K.pf);
+      return detail::low(i128{t.p[static_cast<std::size_t>(j - 2)]} * t.c, K.pf);
     case EdgePoint::y_round:
-      if (K.lut) return low_bits(t.r, K.ys);
-      if (K.blinn) return low_bits(t.c, K.ys + static_cast<int>(t.e));
-      return low_bits(t.p[static_cast<std::size_t>(K.k_max - 1)], K.ys);
-    case EdgePoint::out_round: return K.normalise ? low_bits(i128{t.coef} * t.y, K.os) : Dropped{};
-    case EdgePoint::s2_round: return mc.per_pixel ? low_bits(i128{t.n_code} * mc.s2_slope, K.ps) : Dropped{};
+      if (K.lut) return detail::low(t.r, K.ys);
+      if (K.blinn) return detail::low(t.c, K.ys + static_cast<int>(t.e));
+      return detail::low(t.p[static_cast<std::size_t>(K.k_max - 1)], K.ys);
+    case EdgePoint::out_round: return K.normalise ? detail::low(i128{t.coef} * t.y, K.os) : Dropped{};
+    case EdgePoint::s2_round: return mc.per_pixel ? detail::low(i128{t.n_code} * mc.s2_slope, K.ps) : Dropped{};
     case EdgePoint::coef_round:
-      return mc.per_pixel && K.normalise ? low_bits(i128{t.n_code} * mc.coef_slope, K.ps) : Dropped{};
+      return mc.per_pixel && K.normalise ? detail::low(i128{t.n_code} * mc.coef_slope, K.ps) : Dropped{};
     default: return {};
   }
 }
