@@ -1,8 +1,8 @@
 // The stage outputs of a batch (core/fixed/stage_outputs.hpp) are the
 // model's trace, sample by sample (what the co-simulation's stage scoreboard
 // compares the RTL's pipeline registers with), on every named configuration
-// and example plan, random codes and the directed vectors; a bad code is
-// named as eval names it.
+// and example plan, random codes and the directed vectors, with y and out
+// and without; a bad code is named as eval names it.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -39,6 +39,16 @@ void expect_traced(const UnitModel& m, const std::vector<EdgeVector>& vs, const 
   const InputBatch b{c[0].data(), c[1].data(), c[2].data(), c[3].data(), c[4].data(), c[5].data(), mat.data(), n,
                      nn.data()};
   stage_outputs_batch(m, b, {q.data(), z1.data(), t2.data(), w.data(), z3.data(), cc.data(), y.data(), out.data()});
+  // Without y and out (the co-simulation takes them from eval_batch): the same stages.
+  std::vector<std::int64_t> q2(n), t22(n), w2(n), cc2(n);
+  std::vector<std::uint8_t> z12(n), z32(n);
+  stage_outputs_batch(m, b, {q2.data(), z12.data(), t22.data(), w2.data(), z32.data(), cc2.data(), nullptr, nullptr});
+  EXPECT_EQ(q2, q) << what;
+  EXPECT_EQ(z12, z1) << what;
+  EXPECT_EQ(t22, t2) << what;
+  EXPECT_EQ(w2, w) << what;
+  EXPECT_EQ(z32, z3) << what;
+  EXPECT_EQ(cc2, cc) << what;
   for (std::size_t i = 0; i < n; ++i) {
     const StageTrace t = m.trace(vs[i].in, vs[i].material, vs[i].n);
     const bool zero1 = t.t_le0 || t.q_hi;

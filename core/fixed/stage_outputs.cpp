@@ -15,7 +15,7 @@ namespace {
 // as in unit_batch.cpp); inlined once with kDefaultShape's constants folded,
 // and per k_max (kKMax > 0: the power chain unrolled). s2 and coef per
 // sample come in (per-pixel materials resolved).
-template <int kKMax>
+template <int kKMax, bool kOutputs>
 [[gnu::always_inline]] inline void block(const DatapathShape& K, const std::int64_t* R, const std::int64_t* C,
                                          const InputBatch& b, std::size_t base, std::size_t n,
                                          const std::int64_t* s2, const std::int64_t* coef, const int* kk,
@@ -30,13 +30,14 @@ template <int kKMax>
     z1[i] = static_cast<std::uint8_t>((qf >= K.two) | clamp_q_range(K, qi));
     q[i] = qi;
   }
-  std::int64_t *t2 = s.theta2 + base, *w = s.w + base, *c = s.c + base, *y = s.y + base;
+  std::int64_t *t2 = s.theta2 + base, *w = s.w + base, *c = s.c + base, *y = kOutputs ? s.y + base : nullptr;
   std::uint8_t* z3 = s.zero3 + base;
   if (K.lut) {
     for (std::size_t i = 0; i < n; ++i) {
       t2[i] = w[i] = c[i] = 0;
       z3[i] = 0;
-      y[i] = stage_lut_y(K, stage_lut(K, R, s2[i], q[i])) & (static_cast<std::int64_t>(z1[i]) - 1);
+      if constexpr (kOutputs)
+        y[i] = stage_lut_y(K, stage_lut(K, R, s2[i], q[i])) & (static_cast<std::int64_t>(z1[i]) - 1);
     }
   } else {
     for (std::size_t i = 0; i < n; ++i) t2[i] = stage_theta2(K, q[i], stage_r(K, R, q[i]));
@@ -49,26 +50,30 @@ template <int kKMax>
     if (K.blinn) {
       for (std::size_t i = 0; i < n; ++i) {
         c[i] = stage_exp_c(K, C, w[i]);
-        y[i] = stage_exp_y(K, c[i], w[i]) & (static_cast<std::int64_t>(z3[i]) - 1);
+        if constexpr (kOutputs) y[i] = stage_exp_y(K, c[i], w[i]) & (static_cast<std::int64_t>(z3[i]) - 1);
       }
     } else {
       for (std::size_t i = 0; i < n; ++i) c[i] = clamp_c(K, stage_c_interp(K, C, w[i]));
       // Without branches: k and the flags vary from sample to sample, and a
       // mispredicted branch costs more than the multiply it would skip.
-      for (std::size_t i = 0; i < n; ++i) {
-        std::int64_t p = c[i];
-        const int k_max = kKMax > 0 ? kKMax : K.k_max;
-        for (int j = 2; j <= k_max; ++j) {
-          const std::int64_t next = power_step(K, p, c[i]);
-          const std::int64_t keep = -static_cast<std::int64_t>(j > kk[i]);  // all ones past k
-          p = (next & ~keep) | (p & keep);
+      if constexpr (kOutputs) {
+        for (std::size_t i = 0; i < n; ++i) {
+          std::int64_t p = c[i];
+          const int k_max = kKMax > 0 ? kKMax : K.k_max;
+          for (int j = 2; j <= k_max; ++j) {
+            const std::int64_t next = power_step(K, p, c[i]);
+            const std::int64_t keep = -static_cast<std::int64_t>(j > kk[i]);  // all ones past k
+            p = (next & ~keep) | (p & keep);
+          }
+          y[i] = stage_y(K, p) & (static_cast<std::int64_t>(z3[i]) - 1);
         }
-        y[i] = stage_y(K, p) & (static_cast<std::int64_t>(z3[i]) - 1);
       }
     }
   }
-  std::int64_t* out = s.out + base;
-  for (std::size_t i = 0; i < n; ++i) out[i] = K.normalise ? stage_out(K, coef[i], y[i]) : 0;
+  if constexpr (kOutputs) {
+    std::int64_t* out = s.out + base;
+    for (std::size_t i = 0; i < n; ++i) out[i] = K.normalise ? stage_out(K, coef[i], y[i]) : 0;
+  }
 }
 
 }  // namespace
@@ -86,6 +91,7 @@ void stage_outputs_batch(const UnitModel& m, const InputBatch& b, const StageOut
   const auto lo = static_cast<std::uint32_t>(static_cast<std::int32_t>(f.min_raw()));
   const auto span = static_cast<std::uint32_t>(f.max_raw() - f.min_raw());
   const bool is_default = same_datapath(K, kDefaultShape);
+  const bool outputs = s.y && s.out;
   std::int64_t s2[kBlock], coef[kBlock];
   int kk[kBlock];
   for (std::size_t base = 0; base < b.size; base += kBlock) {
@@ -110,10 +116,18 @@ void stage_outputs_batch(const UnitModel& m, const InputBatch& b, const StageOut
         s2[i - base] = mc.s2, coef[i - base] = mc.coef, kk[i - base] = mc.k;
       }
     }
-    if (is_default) block<kDefaultShape.k_max>(kDefaultShape, R, C, b, base, n, s2, coef, kk, s);
-    else if (K.k_max == 2) block<2>(K, R, C, b, base, n, s2, coef, kk, s);
-    else if (K.k_max == 3) block<3>(K, R, C, b, base, n, s2, coef, kk, s);
-    else block<0>(K, R, C, b, base, n, s2, coef, kk, s);
+    if (!outputs) {
+      if (is_default) block<0, false>(kDefaultShape, R, C, b, base, n, s2, coef, kk, s);
+      else block<0, false>(K, R, C, b, base, n, s2, coef, kk, s);
+    } else if (is_default) {
+      block<kDefaultShape.k_max, true>(kDefaultShape, R, C, b, base, n, s2, coef, kk, s);
+    } else if (K.k_max == 2) {
+      block<2, true>(K, R, C, b, base, n, s2, coef, kk, s);
+    } else if (K.k_max == 3) {
+      block<3, true>(K, R, C, b, base, n, s2, coef, kk, s);
+    } else {
+      block<0, true>(K, R, C, b, base, n, s2, coef, kk, s);
+    }
   }
 }
 

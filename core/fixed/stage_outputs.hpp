@@ -21,8 +21,10 @@ struct StageOutputs {
   std::int64_t* w = nullptr;       // stage 3: w (0 past the cut; lut: 0)
   std::uint8_t* zero3 = nullptr;   // stage 3: t_le0 | q_hi | cut (lut: 0)
   std::int64_t* c = nullptr;       // stage 4: c (Blinn: the exp stage's 2^-f; lut: 0)
-  std::int64_t* y = nullptr;       // stages 5 (lut: 2): y
-  std::int64_t* out = nullptr;     // stage 6: out (0 without the normalise stage)
+  // y and out (stages 5, lut: 2, and 6; out 0 without the normalise stage);
+  // both null: not computed (eval_batch gives them, faster).
+  std::int64_t* y = nullptr;
+  std::int64_t* out = nullptr;
 };
 
 // Every sample's stage outputs. Codes, materials and per-pixel n codes as

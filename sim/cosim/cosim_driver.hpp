@@ -62,10 +62,10 @@ struct StageExpect {
 // (nothing offered) at probability gap per cycle, and garbage on the payload
 // while valid is low. Vectors are fetched and their expected outputs
 // computed in chunks ahead (ref, or the golden model in batch when ref is
-// empty: UnitModel::eval_batch, or with stages stage_outputs_batch, which
-// gives every stage's output, y and out among them), held as eval_batch
-// takes them (structure of arrays); the seeded random source fills a chunk
-// in one call. Per vector the scoreboard's cost is a push and a few compares.
+// empty: UnitModel::eval_batch), with stages every stage's output before y
+// (stage_outputs_batch; y5 is y), held as eval_batch takes them (structure of
+// arrays); the seeded random source fills a chunk in one call. Per vector the
+// scoreboard's cost is a push and a few compares.
 class Driver {
  public:
   Driver(const VectorSource& src, const Reference& ref, const UnitModel& model, Rng& rng, double gap,
@@ -169,11 +169,10 @@ class Driver {
         y_[i] = u.y;
         out_[i] = u.out;
       }
-    } else if (stages_) {  // every stage's output, y and out among them
-      stage_outputs_batch(model_, b, StageOutputs{q_, z1_, t2_, w_, z3_, cc_, y_, out_});
     } else {
       model_.eval_batch(b, y_, out_);
     }
+    if (stages_) stage_outputs_batch(model_, b, StageOutputs{q_, z1_, t2_, w_, z3_, cc_, nullptr, nullptr});
   }
 
   const VectorSource& src_;
