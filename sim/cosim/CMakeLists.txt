@@ -67,17 +67,20 @@ target_link_libraries(lobefx_cosim PUBLIC lobefx_core "$<LINK_LIBRARY:WHOLE_ARCH
   Threads::Threads ${CMAKE_DL_LIBS})
 
 # The mutation run over hdl/ (sim/mutation/mutate.py): single-point mutants of
-# the RTL, each verilated at run time (LOBEFX_HDL_DIR) and co-simulated with
-# the directed corners on four scene plans; fails when a mutant that can
-# change behaviour survives. The whole run (about 22 minutes with two jobs)
-# is a sweep, run by hand: `cmake --build build --target mutation`. CTest
-# runs the tool on the one mutant the directed corners were added for (q's
-# saturation dropped), which must be killed.
+# the RTL, each verilated at run time (LOBEFX_HDL_DIR) and co-simulated (the
+# directed vectors, then cosim's default length, every stage scoreboarded) on
+# four scene plans; fails when a mutant that can change behaviour survives.
+# The whole run is a sweep, run by hand: `cmake --build build --target
+# mutation`. CTest (slow: it verilates the four plans twice) runs the tool,
+# with few vectors, on the mutant the directed corners were added for (q's
+# saturation dropped) and on a broken handshake (the watchdog's hang), both
+# of which must be killed.
 find_program(LOBEFX_PYTHON3 python3)
 if(LOBEFX_PYTHON3)
   set(_mutate ${LOBEFX_PYTHON3} ${PROJECT_SOURCE_DIR}/sim/mutation/mutate.py --lobefx $<TARGET_FILE:lobefx>)
   add_custom_target(mutation COMMAND ${_mutate} -j 2 DEPENDS lobefx USES_TERMINAL
-    COMMENT "Mutation run over hdl/ (about 22 minutes)")
-  add_test(NAME mutation_hdl_q_saturation COMMAND ${_mutate} --only q-no-saturation)
-  set_tests_properties(mutation_hdl_q_saturation PROPERTIES LABELS rtl TIMEOUT 900)
+    COMMENT "Mutation run over hdl/")
+  add_test(NAME mutation_hdl_q_saturation
+           COMMAND ${_mutate} --vectors 3000 -j 2 --only q-no-saturation --only pipe-ready-and)
+  set_tests_properties(mutation_hdl_q_saturation PROPERTIES LABELS "rtl;slow" PROCESSORS 2 TIMEOUT 900)
 endif()

@@ -4,14 +4,17 @@ run time and co-simulated against the C++ golden model on four scene plans.
 
 Each mutant is a copy of hdl/ with one edit (an operator swapped, a
 saturation or clamp dropped, a shift or index off by one, a constant
-changed). For each mutant and plan it runs
+changed, a handshake broken). For each mutant and plan it runs
 
-    lobefx cosim --scene PLAN --directed --vectors N --stall 0.2 --gap 0.1
+    lobefx cosim --scene PLAN --directed --stall 0.2 --gap 0.1
 
-with LOBEFX_HDL_DIR pointing at the mutant (runtime_verilate.hpp) and a
-private cache directory. A mutant is killed by the first plan whose run
-fails (a mismatch, a lost or an extra output: exit code 1 with a result);
-it survives when every plan passes. It prints each mutant's fate, the
+(cosim's default length and its stage scoreboard: every stage's output is
+compared, not only y and out; --vectors N shortens it) with LOBEFX_HDL_DIR
+pointing at the mutant (runtime_verilate.hpp) and a private cache
+directory. A mutant is killed by the first plan whose run fails (a
+mismatch at a stage or at the outputs, a lost or an extra output, or a hang
+the watchdog stops: exit code 1 with a result); it survives when every plan
+passes. It prints each mutant's fate, the
 score (killed / mutants that can change behaviour) and the survivors, and
 lists the known-equivalent mutants with the reason each cannot change an
 output (they are run too: one that is killed is reported as misjudged).
@@ -136,6 +139,9 @@ MUTANTS = [
      "y's lowest bit flipped by coef's"),
     ("norm-round-trunc", "lobefx_stage_norm.sv", ".HALF_UP(lobefx_cfg_pkg::HALF_UP)", ".HALF_UP(1'b0)",
      "out truncated instead of rounded"),
+    # lobefx_pipe.sv: the registered stages' handshake
+    ("pipe-ready-and", "lobefx_pipe.sv", "assign in_ready  = !v_q || out_ready;",
+     "assign in_ready  = !v_q && out_ready;", "a full register never takes again: the handshake hangs"),
     # lobefx_top.sv: wiring
     ("top-norm-coef", "lobefx_top.sv", "          .coef(co5),\n", "          .coef(co5 | {{($bits(co5)-1){1'b0}}, 1'b1}),\n",
      "the normalise stage's coef with its lowest bit set"),
@@ -203,14 +209,19 @@ def apply(hdl, dst, mutant):
 
 def cosim(args, hdl, scene, cache, trace):
     env = dict(os.environ, LOBEFX_HDL_DIR=hdl)
-    cmd = [args.lobefx, "cosim", "--scene", scene, "--directed", "--vectors", str(args.vectors),
-           "--stall", "0.2", "--gap", "0.1", "--seed", "7", "--cache-dir", cache, "--mismatch-trace", trace]
+    cmd = [args.lobefx, "cosim", "--scene", scene, "--directed", "--stall", "0.2", "--gap", "0.1", "--seed", "7",
+           "--cache-dir", cache, "--mismatch-trace", trace, "--hang-trace", trace + ".hang.fst"]
+    if args.vectors is not None:
+        cmd += ["--vectors", str(args.vectors)]
     try:
         p = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=args.timeout)
     except subprocess.TimeoutExpired:
         return "killed", "timed out (a hang)"
-    counts = dict(re.findall(r"^(mismatches|lost|extra) = (\d+)$", p.stdout, re.M))
-    if len(counts) == 3:
+    counts = dict(re.findall(r"^(mismatches|stage_mismatches|lost|extra) = (\d+)$", p.stdout, re.M))
+    hang = re.search(r"^HANG in cycle (\d+)", p.stderr, re.M)
+    if p.returncode == 1 and hang:
+        return "killed", f"a hang in cycle {hang.group(1)} (the watchdog)"
+    if len(counts) == 4:
         bad = {k: int(v) for k, v in counts.items() if int(v) > 0}
         if p.returncode == 1 and bad:
             return "killed", ", ".join(f"{k} {v}" for k, v in bad.items())
@@ -239,7 +250,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--lobefx", required=True, help="the lobefx executable")
     ap.add_argument("--hdl", default=os.path.join(ROOT, "hdl"), help="the RTL to mutate (default: hdl/)")
-    ap.add_argument("--vectors", type=int, default=3000, help="random vectors per plan after the directed corners")
+    ap.add_argument("--vectors", type=int, default=None,
+                    help="random vectors per plan after the directed ones (default: cosim's, about a second)")
     ap.add_argument("--timeout", type=float, default=900, help="seconds per co-simulation (past it: a hang, killed)")
     ap.add_argument("-j", "--jobs", type=int, default=1, help="mutants at once")
     ap.add_argument("--only", action="append", help="run only this mutant id (repeatable)")
