@@ -147,7 +147,7 @@ fs::path angle_floor_mutant(const std::string& name) {
   return d;
 }
 
-TEST(ByoRtl, AngleRoundingToFloorIsCaughtByTheStageScoreboardAndTheEdges) {
+TEST(ByoRtlSlow, AngleRoundingToFloorIsCaughtByTheStageScoreboardAndTheEdges) {
   const fs::path d = angle_floor_mutant("angle_floor");
   ASSERT_NE(file_text(d / "lobefx_stage_angle.sv").find(".HALF_UP(1'b0)"), std::string::npos);
   const Result r = run({"cosim", "--rtl", d.string(), "--top", "lobefx_top", "--config", "narrow", "--vectors",
@@ -177,7 +177,7 @@ TEST(ByoRtl, AngleRoundingToFloorIsCaughtByTheStageScoreboardAndTheEdges) {
 // offers its value on every cycle). The watchdog ends the run: exit 1, the
 // cycle, the stages holding valid data, the ready chain, and the waveform
 // up to it.
-TEST(ByoRtl, ABrokenHandshakeIsAHangNotAnEndlessRun) {
+TEST(ByoRtlSlow, ABrokenHandshakeIsAHangNotAnEndlessRun) {
   const fs::path d = copy_of_hdl("hang");
   replace_once(d / "lobefx_pipe.sv", "assign in_ready  = !v_q || out_ready;", "assign in_ready  = !v_q && out_ready;");
   ASSERT_EQ(setenv("LOBEFX_HDL_DIR", d.c_str(), 1), 0);
