@@ -106,8 +106,11 @@ void register_run(CLI::App& app, Context& ctx) {
   add_path(cmd, "--out", args->out, "report directory (created)", "a directory path");
   add_whole(cmd, "--samples", args->samples, "samples per material in the width search",
             FlagLimits::kPlanSamplesMin, FlagLimits::kPlanSamplesMax);
-  add_whole(cmd, "--cosim-vectors", args->cosim_vectors, "random vectors for the co-simulation",
-            std::uint64_t{1}, FlagLimits::kRunCosimVectorsMax);
+  add_whole(cmd, "--cosim-vectors", args->cosim_vectors,
+            "random vectors for the co-simulation (after the directed ones); the default takes about a second "
+            "on one core",
+            std::uint64_t{1}, FlagLimits::kRunCosimVectorsMax)
+      ->capture_default_str();
   add_path(cmd, "--cache-dir", args->cache_dir,
            "where units verilated at run time are kept (default $LOBEFX_CACHE_DIR or the build tree's vl_cache)",
            "a directory (leave the flag out for the default)");
