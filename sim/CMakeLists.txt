@@ -16,6 +16,7 @@ add_library(lobefx_cli
   cli/cmd_plan.cpp
   cli/cmd_run.cpp
   cli/run_steps.cpp
+  cli/run_coverage.cpp
   cli/run_report.cpp
   cli/report_dir.cpp
   cli/sigint.cpp

@@ -86,7 +86,9 @@ lobefx_test(test_cli_vectors LINK lobefx_cli)
 lobefx_test(test_dpi LINK lobefx_dpi lobefx_rtl)
 # cosim --rtl: a user's copy of hdl/ verilated at run time (the first run builds it)
 lobefx_test(test_cli_byo_rtl LINK lobefx_cli LABEL rtl SLOW "*Slow*" TIMEOUT 900 REQUIRES vl_named)
-target_compile_definitions(test_cli_byo_rtl PRIVATE LOBEFX_HDL_SOURCE_DIR="${PROJECT_SOURCE_DIR}/hdl")
+target_compile_definitions(test_cli_byo_rtl PRIVATE LOBEFX_HDL_SOURCE_DIR="${PROJECT_SOURCE_DIR}/hdl"
+  LOBEFX_BIN="$<TARGET_FILE:lobefx>")  # run as a process too: its stdout apart from its stderr
+add_dependencies(test_cli_byo_rtl lobefx)
 # The Slurm array script run as Slurm runs it: four tasks merged equal the whole run.
 add_test(NAME campaign_slurm_array
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.sh $<TARGET_FILE:lobefx>
@@ -119,6 +121,9 @@ add_test(NAME vl_cache_named_configs COMMAND test_cosim --gtest_filter=NamedUnit
 set_tests_properties(vl_cache_named_configs PROPERTIES LABELS rtl TIMEOUT 1800 FIXTURES_SETUP vl_named)
 lobefx_test(test_cosim LINK lobefx_cosim LABEL rtl SLOW "*Slow*" REQUIRES vl_named)
 lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900 REQUIRES vl_named)
+# Coverage (sim/cosim/coverage.hpp): its records, waivers and summary; a
+# bit held constant by the vectors on narrow's coverage unit is a hole.
+lobefx_test(test_coverage LINK lobefx_cosim LABEL rtl TIMEOUT 900)
 # Units cut deeper than their natural depth, verilated at run time (the
 # default unit planned for 250 MHz, a minute or more to verilate, is slow).
 lobefx_test(test_pipeline LINK lobefx_cosim LABEL rtl SLOW "*Default*" TIMEOUT 900)

@@ -2,8 +2,13 @@
 // user's copy of the unit and checks it against the model, with the same
 // scoreboard and mismatch report: a copy of hdl/ passes, the copy with one
 // rounding changed is caught (exit code 1, the stage named), a top without
-// lobefx_top's ports is refused naming the port.
+// lobefx_top's ports is refused naming the port; what the RTL prints goes to
+// stderr (stdout holds the JSON alone); Verilator's lint warnings are named,
+// and --lint-warn goes on past them.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
 
 #include <filesystem>
 #include <fstream>
@@ -47,6 +52,35 @@ fs::path rounding_mutant(const std::string& name) {
   replace_once(d / "lobefx_stage_scale.sv", ".HALF_UP(lobefx_cfg_pkg::HALF_UP)\n  ) u_rnd_w",
                ".HALF_UP(!lobefx_cfg_pkg::HALF_UP)\n  ) u_rnd_w");
   return d;
+}
+
+// The built lobefx as a process, stdout and stderr kept apart.
+struct Process {
+  int code = -1;
+  std::string out, err;
+};
+Process run_lobefx(const std::vector<std::string>& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> all{LOBEFX_BIN};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  Process p;
+  if (posix_spawn(&pid, LOBEFX_BIN, &fa, nullptr, argv.data(), environ) == 0) {
+    int st = 0;
+    waitpid(pid, &st, 0);
+    p.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  }
+  posix_spawn_file_actions_destroy(&fa);
+  p.out = file_text(out);
+  p.err = file_text(err);
+  return p;
 }
 
 std::vector<std::string> words(const std::string& cmd) {
@@ -184,6 +218,92 @@ endmodule
   EXPECT_EQ(b.code, 1);
   EXPECT_NE(b.err.find("lobefx_top has a port in_extra that lobefx_top has not"), std::string::npos) << b.err;
   EXPECT_NE(b.err.find("hdl/README.md"), std::string::npos) << b.err;
+}
+
+}  // namespace
+
+namespace {
+
+// A top that talks: a wrapper of lobefx_top that $displays at its start and
+// on every result, and calls $finish after its first result (each run's
+// model once). The JSON on stdout must parse; the RTL's lines are on stderr.
+TEST(ByoRtl, WhatTheRtlPrintsGoesToStderrNotIntoTheJson) {
+  const fs::path d = copy_of_hdl("display");
+  std::ofstream(d / "my_loud.sv") << R"(module my_loud (
+    input logic clk, input logic rst,
+    input logic in_valid, output logic in_ready,
+    input logic [lobefx_cfg_pkg::B-1:0] in_nx, in_ny, in_nz, in_hx, in_hy, in_hz,
+    input logic [lobefx_cfg_pkg::MAT_IDX_W-1:0] in_mat,
+    input logic [lobefx_cfg_pkg::N_W-1:0] in_n,
+    output logic out_valid, input logic out_ready,
+    output logic [lobefx_cfg_pkg::Y_W-1:0] out_y,
+    output logic [lobefx_cfg_pkg::OUT_W-1:0] out_val
+);
+  lobefx_top u (.*);
+  logic said = 1'b0;
+  initial $display("my_loud: hello from the RTL");
+  always_ff @(posedge clk) begin
+    if (out_valid && out_ready) $display("my_loud: result y = %0d", out_y);
+    if (out_valid && out_ready && !said) begin
+      said <= 1'b1;
+      $finish;
+    end
+  end
+endmodule
+)";
+  std::ofstream(d / "lobefx.f", std::ios::app) << "my_loud.sv\n";
+  const Process p = run_lobefx({"cosim", "--rtl", d.string(), "--top", "my_loud", "--config", "narrow", "--vectors",
+                                "300", "--json"},
+                               d);
+  ASSERT_EQ(p.code, 0) << p.err;
+  J j;
+  ASSERT_NO_THROW(j = J::parse(p.out)) << "stdout is not JSON alone:\n" << p.out.substr(0, 2000);
+  EXPECT_EQ(j["mismatches"], 0);
+  EXPECT_EQ(j["vectors"], 300);
+  EXPECT_EQ(p.out.find("my_loud:"), std::string::npos);
+  EXPECT_NE(p.err.find("my_loud: hello from the RTL"), std::string::npos) << p.err;
+  EXPECT_NE(p.err.find("my_loud: result y = "), std::string::npos) << p.err;
+  EXPECT_NE(p.err.find("Verilog $finish"), std::string::npos) << p.err;
+}
+
+// A top with a lint warning (a sum cut to fewer bits): the error names the
+// warning with the user's file and line, and offers --lint-warn; with it
+// the run goes on and prints the warning.
+TEST(ByoRtl, ALintWarningIsNamedAndLintWarnGoesOn) {
+  const fs::path d = copy_of_hdl("lint");
+  std::ofstream(d / "my_lint.sv") << R"(module my_lint (
+    input logic clk, input logic rst,
+    input logic in_valid, output logic in_ready,
+    input logic [lobefx_cfg_pkg::B-1:0] in_nx, in_ny, in_nz, in_hx, in_hy, in_hz,
+    input logic [lobefx_cfg_pkg::MAT_IDX_W-1:0] in_mat,
+    input logic [lobefx_cfg_pkg::N_W-1:0] in_n,
+    output logic out_valid, input logic out_ready,
+    output logic [lobefx_cfg_pkg::Y_W-1:0] out_y,
+    output logic [lobefx_cfg_pkg::OUT_W-1:0] out_val
+);
+  lobefx_top u (.*);
+  logic [1:0] cut /*verilator public_flat_rd*/;
+  assign cut = in_nx + in_ny;
+endmodule
+)";
+  std::ofstream(d / "lobefx.f", std::ios::app) << "my_lint.sv\n";
+  const std::vector<std::string> cmd = {"cosim", "--rtl", d.string(), "--top", "my_lint", "--config", "narrow",
+                                        "--vectors", "2000"};
+  const Result fatal = run(cmd);
+  EXPECT_EQ(fatal.code, 1);
+  EXPECT_NE(fatal.err.find("Verilator's lint warns about the RTL (1 warning, fatal)"), std::string::npos) << fatal.err;
+  EXPECT_NE(fatal.err.find("%Warning-WIDTH"), std::string::npos) << fatal.err;
+  EXPECT_NE(fatal.err.find((d / "my_lint.sv").string() + ":13:"), std::string::npos) << fatal.err;
+  EXPECT_NE(fatal.err.find("give --lint-warn to go on"), std::string::npos) << fatal.err;
+  std::vector<std::string> warn = cmd;
+  warn.push_back("--lint-warn");
+  for (int pass = 0; pass < 2; ++pass) {  // built, then from the cache: the warning again
+    const Result ok = run(warn);
+    ASSERT_EQ(ok.code, 0) << ok.err;
+    EXPECT_NE(ok.err.find("lint warning (not fatal: --lint-warn): %Warning-WIDTH"), std::string::npos) << ok.err;
+    EXPECT_NE(ok.err.find((d / "my_lint.sv").string() + ":13:"), std::string::npos) << ok.err;
+    EXPECT_NE(ok.out.find("mismatches = 0"), std::string::npos) << ok.out;
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <map>
 
 #include "cosim.hpp"
@@ -196,6 +197,89 @@ TEST(RuntimeVerilateCache, BuildsOfGoneProcessesAreRemoved) {
   fs::create_directories(stale / "rtl");
   EXPECT_TRUE(verilate_unit(u->model())->from_cache());
   EXPECT_FALSE(fs::exists(stale));
+}
+
+// Runs f in a child process that cannot write `dir` (as nobody when this
+// process is root, whom permissions do not stop); its exit code, and what it
+// wrote into the pipe (an error's message).
+std::pair<int, std::string> in_child_without_write(const fs::path& dir, const std::function<void(int fd)>& f) {
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    fs::permissions(e.path(), fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write,
+                    fs::perm_options::remove);
+  fs::permissions(dir, fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write,
+                  fs::perm_options::remove);
+  int fds[2];
+  if (pipe(fds) != 0) return {-1, "pipe"};
+  const pid_t child = fork();
+  if (child == 0) {
+    ::close(fds[0]);
+    if (geteuid() == 0 && (setgid(65534) != 0 || setuid(65534) != 0)) _exit(3);
+    f(fds[1]);
+    _exit(0);
+  }
+  ::close(fds[1]);
+  std::string msg;
+  char b[4096];
+  for (ssize_t n; (n = ::read(fds[0], b, sizeof b)) > 0;) msg.append(b, static_cast<std::size_t>(n));
+  ::close(fds[0]);
+  int st = 0;
+  waitpid(child, &st, 0);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, msg};
+}
+
+void restore_write(const fs::path& dir) {
+  fs::permissions(dir, fs::perms::owner_write, fs::perm_options::add);
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    fs::permissions(e.path(), fs::perms::owner_write, fs::perm_options::add);
+}
+
+// A read-only cache that holds the unit's valid entry loads it and writes
+// nothing; a unit it does not hold is an error that says the cache is
+// read-only and names it.
+TEST(RuntimeVerilateCache, AReadOnlyCacheServesItsEntries) {
+  const auto u = unit_of("glossy");
+  const fs::path ro = fs::temp_directory_path() / ("lobefx_test_ro_cache_" + std::to_string(getpid()));
+  fs::remove_all(ro);
+  fs::create_directories(ro);
+  fs::copy(u->dir(), ro / fs::path(u->dir()).filename(), fs::copy_options::recursive);
+  const auto other = model_of("mixed");  // not in it
+  const auto [code, msg] = in_child_without_write(ro, [&](int fd) {
+    auto say = [fd](const std::string& m) { (void)!::write(fd, m.data(), m.size()); };
+    VerilateOptions o;
+    o.cache_dir = ro.string();
+    try {
+      const auto hit = verilate_unit(u->model(), o);
+      if (!hit->from_cache()) {
+        say("the entry was rebuilt");
+        _exit(1);
+      }
+      CosimOptions co = cosim_options_for(hit);
+      co.vectors = 2000;
+      if (!run_cosim(co).ok()) {
+        say("the loaded unit disagrees with the model");
+        _exit(1);
+      }
+    } catch (const std::exception& e) {
+      say(std::string("loading: ") + e.what());
+      _exit(1);
+    }
+    try {
+      verilate_unit(other, o);
+      say("a build in a read-only cache did not fail");
+      _exit(1);
+    } catch (const std::exception& e) {
+      say(e.what());
+    }
+  });
+  restore_write(ro);
+  EXPECT_EQ(code, 0) << msg;
+  EXPECT_NE(msg.find("the cache directory " + ro.string() + " is read-only"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--cache-dir"), std::string::npos) << msg;
+  // Nothing was written into it.
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(ro)) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{fs::path(u->dir()).filename().string()});
+  fs::remove_all(ro);
 }
 
 // Cycles from the first input to the last result, as Verilator counts them,

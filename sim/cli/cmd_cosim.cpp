@@ -10,7 +10,12 @@
 // the parts up). Exit code 1 when the RTL and the model disagree (the first
 // mismatch's report and its replay command go to stderr), or when a --trace /
 // --mismatch-trace file cannot be created (before the run). A run longer
-// than a few seconds prints its progress on stderr.
+// than a few seconds prints its progress on stderr. --coverage DIR measures
+// Verilator's line, branch and toggle coverage of the RTL over the run
+// (sim/cosim/coverage.hpp: the report in DIR, its summary in the JSON's
+// "coverage"). What the simulation prints ($display) goes to stderr: stdout
+// carries only the results.
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -18,6 +23,7 @@
 #include "context.hpp"
 #include "cosim_json.hpp"
 #include "cosim.hpp"
+#include "coverage.hpp"
 #include "flag_checks.hpp"
 #include "plan.hpp"
 #include "rtl_emit.hpp"
@@ -47,6 +53,9 @@ void register_cosim(CLI::App& app, Context& ctx) {
   auto rtl = std::make_shared<std::string>();
   auto top = std::make_shared<std::string>();
   auto shard = std::make_shared<Shard>();
+  auto coverage = std::make_shared<std::string>();
+  auto waivers = std::make_shared<std::string>(cosim::default_waiver_file());
+  auto lint_warn = std::make_shared<bool>(false);
   auto* config_opt = add_choice(cmd, "--config", o->config, "configuration: default | narrow | minimal",
                                 rtl_config_names())
       ->capture_default_str();
@@ -80,9 +89,20 @@ void register_cosim(CLI::App& app, Context& ctx) {
   cmd->add_option("--trace", o->trace_file, "FST waveform of the run's first block");
   cmd->add_option("--mismatch-trace", o->mismatch_trace,
                   "FST written around the first mismatch (default lobefx_cosim_<config>_mismatch.fst)");
+  auto* cov_opt = cmd->add_option("--coverage", *coverage,
+                                  "measure Verilator's line, branch and toggle coverage of the RTL (a build of its "
+                                  "own, slower) and write the report into this directory (coverage.info, html/)");
+  cmd->add_option("--coverage-waivers", *waivers,
+                  "the list of toggle bits excused as constants of a unit (default sim/cosim/coverage_waivers.txt)")
+      ->needs(cov_opt);
+  cmd->add_flag("--lint-warn", *lint_warn,
+                "go on past Verilator's lint warnings on the RTL (printed, not fatal)");
   cmd->add_flag("--json", *json, "one JSON object with the same keys");
-  cmd->callback([&ctx, o, json, scene, cache_dir, rtl, top, shard] {
+  cmd->callback([&ctx, cmd, o, json, scene, cache_dir, rtl, top, shard, coverage, waivers, lint_warn] {
+    if (cmd->count("--coverage") > 0 && coverage->empty())
+      throw FlagError("lobefx cosim: --coverage needs a directory (it is \"\")");
     cosim::CosimResult r;
+    std::optional<cosim::CoverageSummary> cov;
     std::string unit_flags = scene->empty() ? "--config " + o->config : "--scene " + shell_word(*scene);
     if (!rtl->empty()) unit_flags += " --rtl " + shell_word(*rtl) + " --top " + shell_word(*top);
     try {
@@ -105,6 +125,8 @@ void register_cosim(CLI::App& app, Context& ctx) {
       cosim::VerilateOptions vo;
       vo.cache_dir = *cache_dir;
       vo.progress = [&ctx](const std::string& line) { ctx.err << "lobefx cosim: " << line << "\n"; };
+      vo.coverage = !coverage->empty();
+      vo.lint_warn = *lint_warn;
       if (!rtl->empty()) {
         vo.rtl_dir = *rtl;
         vo.top = *top;
@@ -123,7 +145,25 @@ void register_cosim(CLI::App& app, Context& ctx) {
       run.config = u.config;
       run.model = u.model;
       run.make_harness = u.make_harness;
-      r = cosim::run_cosim(run);
+      std::unique_ptr<cosim::CoverageCounts> counts;
+      if (vo.coverage) {
+        const std::filesystem::path runs = std::filesystem::path(*coverage) / "runs";
+        std::filesystem::remove_all(runs);
+        counts = std::make_unique<cosim::CoverageCounts>(runs.string());
+        unit->collect_coverage(counts.get());
+      }
+      {
+        const cosim::SimulatorOutputToStderr quiet;
+        r = cosim::run_cosim(run);
+      }
+      if (counts) {
+        unit->collect_coverage(nullptr);
+        std::filesystem::remove_all(std::filesystem::path(*coverage) / "runs");
+        const std::string label = !rtl->empty() ? "rtl:" + *top
+                                  : scene->empty() ? o->config
+                                                   : "scene:" + std::filesystem::path(*scene).stem().string();
+        cov = cosim::write_coverage_report(*counts, *coverage, unit->dir() + "/rtl", unit->top(), label, *waivers);
+      }
     } catch (const FlagError&) {
       throw;  // answered like every bad flag value
     } catch (const std::exception& e) {  // bad scene, unplannable scene, a tool that failed, a trace path
@@ -138,6 +178,7 @@ void register_cosim(CLI::App& app, Context& ctx) {
         j["rtl"] = *rtl;
         j["top"] = *top;
       }
+      if (cov) j["coverage"] = cosim::coverage_json(*cov);
       ctx.out << j.dump(2) << "\n";
     } else {
       ctx.out << "config = " << r.config << "\n"
@@ -159,6 +200,17 @@ void register_cosim(CLI::App& app, Context& ctx) {
               << "blocked_cycles = " << r.blocked_cycles << "\n"
               << "throughput = " << r.throughput << "\n"
               << "vectors_per_second = " << r.vectors_per_second << "\n";
+      if (cov)
+        ctx.out << "coverage_line_pct = " << cov->line.pct() << "\n"
+                << "coverage_branch_pct = " << cov->branch.pct() << "\n"
+                << "coverage_toggle_pct = " << cov->toggle.pct() << "  (" << cov->toggle.constant
+                << " bits proven constant, " << cov->toggle.waived << " waived)\n"
+                << "coverage_holes = " << cov->holes.size() << "\n"
+                << "coverage_report = " << (cov->html.empty() ? cov->info : cov->html) << "\n";
+    }
+    if (cov) {
+      for (const auto& h : cov->holes) ctx.err << "lobefx cosim: coverage hole: " << h << "\n";
+      for (const auto& w : cov->stale_waivers) ctx.err << "lobefx cosim: coverage waiver does not hold: " << w << "\n";
     }
     if (r.first) {
       ctx.err << r.first->report();

@@ -118,6 +118,9 @@ void register_run(CLI::App& app, Context& ctx) {
              "the target to pipeline for and time on: asic-osu018 | asic-osu035 | asic-osu050 (OpenSTA in the "
              "synthesis step) | ice40-up5k (default: the scene's, else the asic-osu018 model without its flow)",
              std::vector<std::string>(std::begin(SceneLimits::kTargets), std::end(SceneLimits::kTargets)));
+  cmd->add_flag("--coverage", args->coverage,
+                "co-simulate on the unit verilated with Verilator's coverage (slower) and write the coverage "
+                "report into DIR/coverage/");
   cmd->add_flag("--json", args->json, "print the summary as JSON");
   cmd->callback([&ctx, args] {
     try {

@@ -243,7 +243,7 @@ RunReport run_steps(const StepContext& sc, const Scene& scene, Steps& steps) {
   quant_step(sc, r.plan);
   steps.begin(3, "co-simulation", "co-simulating the scene's unit (RTL verilated at run time)");
   const auto unit = verilate_step(sc, r.plan);
-  r.cosim = cosim_step(sc, unit);
+  r.cosim = sc.args.coverage ? coverage_cosim_step(sc, r.plan) : cosim_step(sc, unit);
   steps.begin(4, "the frame on the RTL",
               "the frame on the RTL: " + std::to_string(static_cast<long long>(scene.width) * scene.height * scene.lights) +
                   " evaluations, cycles counted");

@@ -21,6 +21,7 @@ struct RunArgs {
   double clock_mhz = 0;   // > 0: pipeline the unit to this clock; the hardware times at it (or fmax, lower)
   std::string target;     // the target of the pipeline and the estimates ("": the scene's)
   bool json = false;
+  bool coverage = false;  // step 3 on the unit verilated with coverage, its report in coverage/
 };
 
 // What every step gets: the arguments, the directory it writes into, where
@@ -58,6 +59,9 @@ void quant_step(const StepContext& sc, const Plan& plan);
 // (cosim_mismatch.txt on a mismatch).
 std::shared_ptr<cosim::VerilatedUnit> verilate_step(const StepContext& sc, const Plan& plan);
 CosimStep cosim_step(const StepContext& sc, const std::shared_ptr<cosim::VerilatedUnit>& unit);
+// With RunArgs::coverage: step 3's co-simulation on the unit verilated with
+// coverage (its own cache entry), the report in coverage/ (cosim/coverage.hpp).
+CosimStep coverage_cosim_step(const StepContext& sc, const Plan& plan);
 // 4: every evaluation of the frame on the RTL, with and without
 // back-pressure, Verilator's cycles against the cost model's.
 FrameStep frame_step(const StepContext& sc, const Scene& scene, const Plan& plan, const cosim::VerilatedUnit& unit);

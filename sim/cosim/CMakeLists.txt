@@ -30,6 +30,16 @@ set(_rt_cxx_flags "-std=c++20;-O2")
 if(LOBEFX_SANITIZE)
   list(APPEND _rt_cxx_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 endif()
+# genhtml (Debian lcov) writes the HTML coverage report; Yosys proves the
+# constant toggle bits (coverage_constants.hpp).
+find_program(LOBEFX_GENHTML genhtml)
+if(NOT LOBEFX_GENHTML)
+  set(LOBEFX_GENHTML genhtml)  # named in the error of a coverage run
+endif()
+find_program(LOBEFX_RT_YOSYS_BIN yosys)
+if(NOT LOBEFX_RT_YOSYS_BIN)
+  set(LOBEFX_RT_YOSYS_BIN yosys)
+endif()
 # The core layers' include directories (their headers are the golden model's ABI).
 list(TRANSFORM LOBEFX_CORE_LAYERS PREPEND ${PROJECT_SOURCE_DIR}/core/ OUTPUT_VARIABLE _rt_core_dirs)
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/runtime_build_config.hpp CONTENT [=[
@@ -43,6 +53,8 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/runtime_build_config.hpp CONTE
 #define LOBEFX_RT_CORE_DIRS "@_rt_core_dirs@"
 #define LOBEFX_RT_COSIM_DIR "@CMAKE_CURRENT_SOURCE_DIR@"
 #define LOBEFX_RT_DEFAULT_CACHE "@PROJECT_BINARY_DIR@/vl_cache"
+#define LOBEFX_RT_GENHTML "@LOBEFX_GENHTML@"
+#define LOBEFX_RT_YOSYS "@LOBEFX_RT_YOSYS_BIN@"
 ]=] @ONLY)
 
 # The runtime is linked whole into every executable: the units loaded at run
@@ -56,15 +68,21 @@ target_link_libraries(lobefx_vl_runtime PUBLIC ZLIB::ZLIB Threads::Threads)
 
 add_library(lobefx_cosim
   cosim.cpp
+  coverage.cpp
+  coverage_constants.cpp
+  coverage_counts.cpp
   random_vectors.cpp
   runtime_verilate.cpp
+  tool_run.cpp
+  verilated_top.cpp
+  vl_cache.cpp
 )
 target_include_directories(lobefx_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # runtime_build_config.hpp: public, for the tests that run the same tools.
 target_include_directories(lobefx_cosim PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(lobefx_cosim SYSTEM PUBLIC ${VL_INC} ${VL_INC}/vltstd)
 target_link_libraries(lobefx_cosim PUBLIC lobefx_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,lobefx_vl_runtime>"
-  Threads::Threads ${CMAKE_DL_LIBS})
+  Threads::Threads ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json)
 
 # The mutation run over hdl/ (sim/mutation/mutate.py): single-point mutants of
 # the RTL, each verilated at run time (LOBEFX_HDL_DIR) and co-simulated with

@@ -3,17 +3,18 @@
 // emitted, verilated and built with its co-simulation harness into a cached
 // build directory, then loaded into this process. The cache key is a hash of
 // everything the build depends on (the package and tables, the hdl/ sources,
-// the harness, the compiler and its flags, Verilator's version), so a second
-// run with the same plan loads the built unit without building it again.
-// Concurrent builds of one key are safe: each builds in its own temporary
-// directory and the first rename wins.
+// the harness, the compiler and its flags, Verilator's version, coverage and
+// --lint-warn), so a second run with the same plan loads the built unit
+// without building it again. Concurrent builds of one key are safe: each
+// builds in its own temporary directory and the first rename wins.
 //
-// An entry is published with a MANIFEST (written last: the size and FNV-1a
-// hash of harness.so and of every rtl/ file). An entry that does not match
-// it (a truncated, emptied or deleted file) is never loaded: it is moved
-// aside under a lock on the cache directory and rebuilt, and the progress
-// callback says so. Opening the cache removes the private build directories
-// of processes that are gone (interrupted builds).
+// An entry is published with a MANIFEST (vl_cache.hpp). An entry that does
+// not match it (a truncated, emptied or deleted file) is never loaded: it is
+// moved aside under a lock on the cache directory and rebuilt, and the
+// progress callback says so. Opening the cache removes the private build
+// directories of processes that are gone (interrupted builds). Loading a
+// valid entry writes nothing: a read-only cache serves what it holds, and
+// only a build needs to write (the error then says the cache is read-only).
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -21,6 +22,8 @@
 #include <vector>
 
 #include "cosim.hpp"
+#include "coverage_counts.hpp"
+#include "vl_cache.hpp"
 
 namespace lobefx::cosim {
 
@@ -35,6 +38,12 @@ struct VerilateOptions {
   // lobefx_top's ports (hdl/README.md, the unit's contract).
   std::string rtl_dir;
   std::string top = "lobefx_top";
+  // Verilator's line, branch and toggle coverage in the model (a cache entry
+  // of its own: it simulates slower); VerilatedUnit::collect_coverage.
+  bool coverage = false;
+  // Verilator's lint warnings are errors (naming each warning) unless this
+  // is set: then they are passed to progress and the build goes on.
+  bool lint_warn = false;
 };
 
 // The sources of an RTL directory, in order: those its lobefx.f lists, or
@@ -47,15 +56,6 @@ std::vector<std::string> rtl_sources(const std::string& dir);
 // and its tables (16 hex digits, FNV-1a). Two units with the same hash are
 // the same unit bit for bit; vector manifests and the DPI model carry it.
 std::string unit_hash(const UnitModel& model);
-
-// $LOBEFX_CACHE_DIR if set, else the build tree's vl_cache directory.
-std::string default_cache_dir();
-// "" when the cache entry matches its manifest, else what does not (the first
-// file missing, of another size or another hash; no or a cut manifest).
-std::string check_cache_entry(const std::string& entry_dir);
-// Removes cache_dir/.build-<pid>-<n> and .stale-<pid>-<n> directories whose
-// process is gone (not this one's); returns how many.
-std::size_t remove_stale_builds(const std::string& cache_dir);
 
 class VerilatedUnit {
  public:
@@ -70,6 +70,14 @@ class VerilatedUnit {
   // Whether the RTL has lobefx_top's stage signals, so that a mismatch
   // report shows the RTL's stage values (a user's RTL may not).
   bool stage_probe() const { return stage_probe_; }
+  bool coverage() const { return coverage_; }
+  // Verilator's lint warnings on the RTL (VerilateOptions::lint_warn), each
+  // its first line with the user's file name; kept in the entry.
+  const std::vector<std::string>& lint_warnings() const { return lint_warnings_; }
+  // A coverage unit: every run of its harnesses from now on adds its counts
+  // to `counts` (nullptr: to none); std::logic_error for a unit built without
+  // coverage. The counts must outlive the runs.
+  void collect_coverage(CoverageCounts* counts) const;
   // A fresh harness (a fresh verilated model instance on each run).
   std::unique_ptr<Harness> make_harness() const;
   // The same RTL checked against another golden model (tests: a model that
@@ -82,16 +90,21 @@ class VerilatedUnit {
   friend std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel>,
                                                       const VerilateOptions&);
   using Factory = Harness* (*)(const std::shared_ptr<const UnitModel>*, const char*);
+  using CoverageHook = int (*)(CoverageCounts*);
   std::shared_ptr<const UnitModel> model_;
   std::string dir_, name_, damaged_, top_;
-  bool from_cache_ = false, stage_probe_ = true;
+  bool from_cache_ = false, stage_probe_ = true, coverage_ = false;
+  std::vector<std::string> lint_warnings_;
   double build_seconds_ = 0;
   Factory factory_ = nullptr;  // in the loaded shared object (never unloaded)
+  CoverageHook coverage_hook_ = nullptr;
 };
 
 // Emits, verilates and builds the unit of model (or finds it in the cache)
 // and loads it. Throws std::runtime_error naming the failing tool, its
-// command and its log file.
+// command and its log file; for lint warnings (without lint_warn) each
+// warning's line and the way on (--lint-warn); for a build in a cache that
+// cannot be written, the cache and that it is read-only.
 std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> model,
                                              const VerilateOptions& o = {});
 
@@ -99,7 +112,23 @@ std::shared_ptr<VerilatedUnit> verilate_unit(std::shared_ptr<const UnitModel> mo
 CosimOptions cosim_options_for(const std::shared_ptr<VerilatedUnit>& unit);
 
 // The unit of a named configuration (DomainError for an unknown name),
-// verilated once per process with o (its name is the configuration's).
+// verilated once per process with o (its name is the configuration's; one
+// unit with coverage, one without).
 std::shared_ptr<VerilatedUnit> named_unit(const std::string& config, const VerilateOptions& o = {});
+
+// While it lives, what the simulation writes to standard output (the RTL's
+// $display, Verilator's $finish line: C stdio on file descriptor 1) goes to
+// standard error instead, so that standard output carries only what the
+// command prints (its JSON). Process-wide: hold one around a whole run.
+class SimulatorOutputToStderr {
+ public:
+  SimulatorOutputToStderr();
+  ~SimulatorOutputToStderr();
+  SimulatorOutputToStderr(const SimulatorOutputToStderr&) = delete;
+  SimulatorOutputToStderr& operator=(const SimulatorOutputToStderr&) = delete;
+
+ private:
+  int saved_ = -1;  // the real standard output
+};
 
 }  // namespace lobefx::cosim

@@ -1,0 +1,221 @@
+// Coverage of the RTL (sim/cosim/coverage.hpp): Verilator's records read,
+// runs added up, the waiver list read with its errors named, and the
+// summary: holes by name, bits proven constant and waived excluded, a
+// waiver that names a covered point or excuses nothing reported; on the
+// narrow unit verilated with coverage, a bit that the vectors hold constant
+// is a hole by name (Yosys does not excuse it: it is an input).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "coverage.hpp"
+#include "coverage_constants.hpp"
+#include "random_vectors.hpp"
+#include "runtime_verilate.hpp"
+
+namespace lobefx::cosim {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("lobefx_test_coverage_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// A record as Verilator writes it: \001key\002value fields.
+std::string record(const std::string& page, const std::string& file, int line, const std::string& comment,
+                   const std::string& hier) {
+  auto f = [](const std::string& k, const std::string& v) { return "\001" + k + "\002" + v; };
+  return f("f", file) + f("l", std::to_string(line)) + f("page", page) + f("o", comment) + f("h", hier);
+}
+
+CoveragePoint toggle(const std::string& hier, const std::string& sig, std::uint64_t count) {
+  CoveragePoint p;
+  p.kind = "toggle";
+  p.hier = hier;
+  p.module = "lobefx_stage_q";
+  p.file = "lobefx_stage_q.sv";
+  p.line = 10;
+  p.comment = sig;
+  p.count = count;
+  return p;
+}
+
+TEST(CoveragePoints, VerilatorsRecordsAreRead) {
+  const std::map<std::string, std::uint64_t> recs = {
+      {record("v_toggle/lobefx_pipe", "/x/rtl/lobefx_pipe.sv", 24, "d_q[3]", "lobefx.lobefx_top.u_q.u_out"), 7},
+      {record("v_line/lobefx_stage_q", "/x/rtl/lobefx_stage_q.sv", 40, "block", "lobefx.lobefx_top.u_q"), 0},
+      {record("v_branch/lobefx_stage_q", "/x/rtl/lobefx_stage_q.sv", 41, "else", "lobefx.lobefx_top.u_q"), 1},
+      {record("v_user/lobefx_top", "/x/rtl/lobefx_top.sv", 3, "cover", "lobefx.lobefx_top"), 1},  // not a kind counted
+  };
+  auto pts = parse_points(recs);
+  ASSERT_EQ(pts.size(), 3u);
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.kind < b.kind; });
+  EXPECT_EQ(pts[0].id(), "branch lobefx.lobefx_top.u_q lobefx_stage_q.sv:41 else");
+  EXPECT_TRUE(pts[0].covered());
+  EXPECT_EQ(pts[1].id(), "line lobefx.lobefx_top.u_q lobefx_stage_q.sv:40 block");
+  EXPECT_FALSE(pts[1].covered());
+  EXPECT_EQ(pts[2].hole(), "toggle lobefx.lobefx_top.u_q.u_out.d_q[3] (lobefx_pipe.sv:24)");
+  EXPECT_EQ(pts[2].module, "lobefx_pipe");
+  EXPECT_TRUE(pts[2].covered());
+  EXPECT_FALSE(toggle("lobefx.lobefx_top", "x", 1).covered());  // rose, never fell
+  EXPECT_THROW(parse_points({{"\001f\002a.sv", 1}}), std::runtime_error);
+}
+
+// Lines add up over runs; a toggle is the most of one run: a bit that rose
+// once in each of two runs never fell.
+TEST(CoverageCounts, RunsAddUpAndABadFileIsKept) {
+  const fs::path d = temp_dir("counts");
+  CoverageCounts c((d / "runs").string());
+  const std::string line = record("v_line/m", "m.sv", 1, "block", "lobefx.t");
+  const std::string bit = record("v_toggle/m", "m.sv", 2, "x[0]", "lobefx.t");
+  for (int run = 0; run < 2; ++run) {
+    const std::string f = c.scratch_file();
+    std::ofstream(f) << "# SystemC::Coverage-3\nC '" << line << "' " << run + 2 << "\nC '" << bit << "' 1\n";
+    c.add_file(f);
+    EXPECT_FALSE(fs::exists(f));
+  }
+  EXPECT_EQ(c.runs(), 2u);
+  const auto pts = c.points();
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_EQ(pts.at(line), 5u);
+  EXPECT_EQ(pts.at(bit), 1u);
+  EXPECT_FALSE(parse_points({{bit, pts.at(bit)}})[0].covered());
+  EXPECT_EQ(c.error(), "");
+  c.add_file((d / "missing.dat").string());
+  EXPECT_NE(c.error().find("missing.dat"), std::string::npos) << c.error();
+  fs::remove_all(d);
+}
+
+TEST(CoverageWaivers, BadLinesAreNamedWithFileAndLine) {
+  const fs::path d = temp_dir("waivers");
+  struct Case {
+    std::string text, expect;
+  };
+  const Case cases[] = {
+      {"narrow toggle lobefx.lobefx_top.in_n[0]\n", ":1: a waiver needs its reason"},
+      {"# a comment\n\nnarrow toggle x -- \n", ":3: a waiver needs its reason"},
+      {"narrow wiggle x -- why\n", ":1: the point's kind is \"wiggle\"; allowed: toggle, line, branch"},
+      {"narrow toggle x -- a\nnarrow toggle x -- b\n", ":2: the waiver narrow toggle x is given twice"},
+      {"narrow -- why\n", ":1: expected UNIT POINT -- REASON"},
+  };
+  for (const Case& c : cases) {
+    const fs::path f = d / "w.txt";
+    std::ofstream(f) << c.text;
+    try {
+      read_waivers(f.string());
+      ADD_FAILURE() << "accepted: " << c.text;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(f.string() + c.expect), std::string::npos) << e.what();
+    }
+  }
+  std::ofstream(d / "ok.txt") << "# c\n* toggle *.r_rom[*] -- the table  # trailing\nnarrow toggle a.b[1] -- why\n";
+  const auto w = read_waivers((d / "ok.txt").string());
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0].unit, "*");
+  EXPECT_EQ(w[0].point, "toggle *.r_rom[*]");
+  EXPECT_EQ(w[0].reason, "the table");
+  EXPECT_EQ(w[1].line, 3);
+  EXPECT_THROW(read_waivers((d / "none.txt").string()), std::runtime_error);
+  // The project's list reads.
+  EXPECT_FALSE(read_waivers(default_waiver_file()).empty());
+  fs::remove_all(d);
+}
+
+TEST(CoverageSummary, HolesByNameConstantsAndWaiversApart) {
+  const std::string q = "lobefx.lobefx_top.u_q";
+  const std::vector<CoveragePoint> pts = {
+      toggle(q, "a[0]", 5),                          // covered
+      toggle(q, "b[0]", 0),                          // proven constant
+      toggle(q, "c[0]", 1),                          // waived
+      toggle(q + ".u_out", "in_data[4]", 0),         // the net of c[0]: waived with it
+      toggle(q, "d[2]", 0),                          // a hole
+      toggle("lobefx.lobefx_top.g_angle.u_angle", "r_rom[3][1]", 1),  // waived by a glob
+      toggle("lobefx.lobefx_top", "in_nx[0]", 9),    // covered, the top's own
+  };
+  ToggleNets nets;
+  nets.constant["toggle " + q + ".b[0]"] = "tied to 0 (Yosys)";
+  nets.net["toggle " + q + ".c[0]"] = "17";
+  nets.net["toggle " + q + ".u_out.in_data[4]"] = "17";
+  nets.net["toggle " + q + ".d[2]"] = "18";
+  const std::vector<Waiver> w = {{"narrow", "toggle " + q + ".c[0]", "c is constant", 1},
+                                 {"*", "toggle *.r_rom[*]", "the table", 2},
+                                 {"minimal", "toggle " + q + ".d[2]", "another unit's", 3}};
+  const CoverageSummary s = summarize_coverage(pts, "narrow", w, nets);
+  ASSERT_EQ(s.holes.size(), 1u);
+  EXPECT_EQ(s.holes[0], "toggle " + q + ".d[2] (lobefx_stage_q.sv:10)");
+  EXPECT_EQ(s.toggle.points, 7u);
+  EXPECT_EQ(s.toggle.covered, 2u);
+  EXPECT_EQ(s.toggle.constant, 1u);
+  EXPECT_EQ(s.toggle.waived, 3u);
+  EXPECT_DOUBLE_EQ(s.toggle.pct(), 100.0 * 2 / 3);
+  EXPECT_TRUE(s.stale_waivers.empty());
+  EXPECT_FALSE(s.closed());
+  ASSERT_EQ(s.waived.size(), 3u);
+  EXPECT_NE(std::find(s.waived.begin(), s.waived.end(),
+                      "toggle " + q + ".u_out.in_data[4] -- c is constant [the net of toggle " + q + ".c[0]]"),
+            s.waived.end());
+  ASSERT_EQ(s.stages.size(), 3u);  // u_q, g_angle.u_angle (as u_angle), top
+  EXPECT_EQ(s.stages[0].name, "u_q");
+  EXPECT_EQ(s.stages[0].holes, 1u);
+  EXPECT_EQ(s.stages[1].name, "u_angle");
+  EXPECT_EQ(s.stages[2].name, "top");
+  const auto j = coverage_json(s);
+  for (const char* k : {"line_pct", "toggle_pct", "branch_pct", "stages", "holes"}) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["stages"][0]["name"], "u_q");
+
+  // A waiver that names a covered point is wrong; one of this unit's that
+  // excuses nothing is stale.
+  const std::vector<Waiver> bad = {{"narrow", "toggle " + q + ".a[0]", "wrong", 4},
+                                   {"narrow", "toggle " + q + ".b[0]", "proven anyway", 5}};
+  const CoverageSummary t = summarize_coverage(pts, "narrow", bad, nets);
+  ASSERT_EQ(t.stale_waivers.size(), 2u);
+  EXPECT_NE(t.stale_waivers[0].find("a[0] is covered (count 5)"), std::string::npos) << t.stale_waivers[0];
+  EXPECT_NE(t.stale_waivers[1].find("(line 5): excuses no point"), std::string::npos) << t.stale_waivers[1];
+  EXPECT_FALSE(t.closed());
+}
+
+// narrow's unit with coverage, its vectors with hz's sign bit held 0 and no
+// garbage between them: that input bit never toggles, and neither Yosys
+// (it is an input) nor a waiver excuses it: a hole by name, and the report
+// is not closed. The bits it feeds may toggle through the other inputs.
+TEST(CoverageNarrow, AnInputBitTheVectorsHoldIsAHoleByName) {
+  VerilateOptions o;
+  o.coverage = true;
+  const auto u = named_unit("narrow", o);
+  ASSERT_TRUE(u->coverage());
+  const fs::path d = temp_dir("held");
+  CoverageCounts counts((d / "runs").string());
+  u->collect_coverage(&counts);
+  auto h = u->make_harness();
+  const UnitModel& m = h->model();
+  const int top = m.config().input_bits - 1;
+  std::vector<Vector> vs = directed_vectors(m);
+  for (std::uint64_t i = 0; i < 20000; ++i) vs.push_back(random_vector(m, 3, i));
+  for (auto& v : vs) v.in[5] &= (std::int64_t{1} << top) - 1;  // hz >= 0: its sign bit 0
+  RunOptions ro;
+  ro.garbage = false;
+  ro.stall = 0.2;
+  ro.gap = 0.1;
+  const RunResult r = h->run(list_source(vs), ro);
+  u->collect_coverage(nullptr);
+  ASSERT_TRUE(r.ok());
+  const CoverageSummary s =
+      write_coverage_report(counts, d.string(), u->dir() + "/rtl", u->top(), "narrow", default_waiver_file(), false);
+  const std::string hole = "toggle lobefx.lobefx_top.in_hz[" + std::to_string(top) + "] (";
+  EXPECT_NE(std::find_if(s.holes.begin(), s.holes.end(), [&](const std::string& x) { return x.rfind(hole, 0) == 0; }),
+            s.holes.end())
+      << hole;
+  EXPECT_FALSE(s.closed());
+  EXPECT_LT(s.toggle.pct(), 100.0);
+  EXPECT_EQ(s.runs, 1u);
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace lobefx::cosim
