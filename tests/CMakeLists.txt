@@ -83,6 +83,10 @@ lobefx_test(test_cli_plan LINK lobefx_cli)
 lobefx_test(test_cli_cosim LINK lobefx_cli REQUIRES vl_named)
 lobefx_test(test_cli_merge LINK lobefx_cli REQUIRES vl_named)
 lobefx_test(test_cli_vectors LINK lobefx_cli)
+# cosim --coverage on every named configuration and example scene, closed
+# (narrow and minimal in the fast suite; each unit's coverage build is its
+# own cache entry, verilated on first use).
+lobefx_test(test_cli_coverage LINK lobefx_cli LABEL rtl SLOW "*EveryUnitSlow*:*CoverageRunSlow*" TIMEOUT 1800)
 lobefx_test(test_dpi LINK lobefx_dpi lobefx_rtl)
 # cosim --rtl: a user's copy of hdl/ verilated at run time (the first run builds it)
 lobefx_test(test_cli_byo_rtl LINK lobefx_cli LABEL rtl SLOW "*Slow*" TIMEOUT 900 REQUIRES vl_named)

@@ -45,6 +45,23 @@ void replace_once(const fs::path& p, const std::string& from, const std::string&
   std::ofstream(p, std::ios::binary) << s;
 }
 
+// A module `name` with lobefx_top's ports and `body` (which may instantiate
+// lobefx_top with .*), added to dir's lobefx.f.
+void add_top(const fs::path& dir, const std::string& name, const std::string& body) {
+  std::ofstream(dir / (name + ".sv")) << "module " << name << R"( (
+    input logic clk, input logic rst,
+    input logic in_valid, output logic in_ready,
+    input logic [lobefx_cfg_pkg::B-1:0] in_nx, in_ny, in_nz, in_hx, in_hy, in_hz,
+    input logic [lobefx_cfg_pkg::MAT_IDX_W-1:0] in_mat,
+    input logic [lobefx_cfg_pkg::N_W-1:0] in_n,
+    output logic out_valid, input logic out_ready,
+    output logic [lobefx_cfg_pkg::Y_W-1:0] out_y,
+    output logic [lobefx_cfg_pkg::OUT_W-1:0] out_val
+);
+)" << body << "endmodule\n";
+  std::ofstream(dir / "lobefx.f", std::ios::app) << name << ".sv\n";
+}
+
 // Stage 3's rounding of w = s2 * theta2 changed (half-up to truncation, or
 // the other way).
 fs::path rounding_mutant(const std::string& name) {
@@ -189,20 +206,7 @@ TEST(ByoRtlSlow, AnotherTopAWrapperAndABadPort) {
   EXPECT_EQ(J::parse(r.out)["mismatches"], 0);
 
   const fs::path wm = rounding_mutant("wrapper");
-  std::ofstream(wm / "my_wrap.sv") << R"(module my_wrap (
-    input logic clk, input logic rst,
-    input logic in_valid, output logic in_ready,
-    input logic signed [lobefx_cfg_pkg::B-1:0] in_nx, in_ny, in_nz, in_hx, in_hy, in_hz,
-    input logic [lobefx_cfg_pkg::MAT_IDX_W-1:0] in_mat,
-    input logic [lobefx_cfg_pkg::N_W-1:0] in_n,
-    output logic out_valid, input logic out_ready,
-    output logic [lobefx_cfg_pkg::Y_W-1:0] out_y,
-    output logic [lobefx_cfg_pkg::OUT_W-1:0] out_val
-);
-  lobefx_top u (.*);
-endmodule
-)";
-  std::ofstream(wm / "lobefx.f", std::ios::app) << "my_wrap.sv\n";
+  add_top(wm, "my_wrap", "  lobefx_top u (.*);\n");
   const Result wr = run({"cosim", "--rtl", wm.string(), "--top", "my_wrap", "--config", "narrow", "--vectors",
                          "20000", "--json"});
   EXPECT_EQ(wr.code, 1) << wr.err;
@@ -229,17 +233,7 @@ namespace {
 // model once). The JSON on stdout must parse; the RTL's lines are on stderr.
 TEST(ByoRtl, WhatTheRtlPrintsGoesToStderrNotIntoTheJson) {
   const fs::path d = copy_of_hdl("display");
-  std::ofstream(d / "my_loud.sv") << R"(module my_loud (
-    input logic clk, input logic rst,
-    input logic in_valid, output logic in_ready,
-    input logic [lobefx_cfg_pkg::B-1:0] in_nx, in_ny, in_nz, in_hx, in_hy, in_hz,
-    input logic [lobefx_cfg_pkg::MAT_IDX_W-1:0] in_mat,
-    input logic [lobefx_cfg_pkg::N_W-1:0] in_n,
-    output logic out_valid, input logic out_ready,
-    output logic [lobefx_cfg_pkg::Y_W-1:0] out_y,
-    output logic [lobefx_cfg_pkg::OUT_W-1:0] out_val
-);
-  lobefx_top u (.*);
+  add_top(d, "my_loud", R"(  lobefx_top u (.*);
   logic said = 1'b0;
   initial $display("my_loud: hello from the RTL");
   always_ff @(posedge clk) begin
@@ -249,9 +243,7 @@ TEST(ByoRtl, WhatTheRtlPrintsGoesToStderrNotIntoTheJson) {
       $finish;
     end
   end
-endmodule
-)";
-  std::ofstream(d / "lobefx.f", std::ios::app) << "my_loud.sv\n";
+)");
   const Process p = run_lobefx({"cosim", "--rtl", d.string(), "--top", "my_loud", "--config", "narrow", "--vectors",
                                 "300", "--json"},
                                d);
@@ -271,22 +263,10 @@ endmodule
 // the run goes on and prints the warning.
 TEST(ByoRtl, ALintWarningIsNamedAndLintWarnGoesOn) {
   const fs::path d = copy_of_hdl("lint");
-  std::ofstream(d / "my_lint.sv") << R"(module my_lint (
-    input logic clk, input logic rst,
-    input logic in_valid, output logic in_ready,
-    input logic [lobefx_cfg_pkg::B-1:0] in_nx, in_ny, in_nz, in_hx, in_hy, in_hz,
-    input logic [lobefx_cfg_pkg::MAT_IDX_W-1:0] in_mat,
-    input logic [lobefx_cfg_pkg::N_W-1:0] in_n,
-    output logic out_valid, input logic out_ready,
-    output logic [lobefx_cfg_pkg::Y_W-1:0] out_y,
-    output logic [lobefx_cfg_pkg::OUT_W-1:0] out_val
-);
-  lobefx_top u (.*);
+  add_top(d, "my_lint", R"(  lobefx_top u (.*);
   logic [1:0] cut /*verilator public_flat_rd*/;
   assign cut = in_nx + in_ny;
-endmodule
-)";
-  std::ofstream(d / "lobefx.f", std::ios::app) << "my_lint.sv\n";
+)");
   const std::vector<std::string> cmd = {"cosim", "--rtl", d.string(), "--top", "my_lint", "--config", "narrow",
                                         "--vectors", "2000"};
   const Result fatal = run(cmd);

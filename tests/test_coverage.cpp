@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "coverage.hpp"
 #include "coverage_constants.hpp"
@@ -183,8 +184,9 @@ TEST(CoverageSummary, HolesByNameConstantsAndWaiversApart) {
 // narrow's unit with coverage, its vectors with hz's sign bit held 0 and no
 // garbage between them: that input bit never toggles, and neither Yosys
 // (it is an input) nor a waiver excuses it: a hole by name, and the report
-// is not closed. The bits it feeds may toggle through the other inputs.
-TEST(CoverageNarrow, AnInputBitTheVectorsHoldIsAHoleByName) {
+// is not closed. And a waiver taken out of the list: the points it excused
+// are holes by name.
+TEST(CoverageNarrow, AHeldInputBitAndARemovedWaiverAreHolesByName) {
   VerilateOptions o;
   o.coverage = true;
   const auto u = named_unit("narrow", o);
@@ -205,15 +207,33 @@ TEST(CoverageNarrow, AnInputBitTheVectorsHoldIsAHoleByName) {
   const RunResult r = h->run(list_source(vs), ro);
   u->collect_coverage(nullptr);
   ASSERT_TRUE(r.ok());
-  const CoverageSummary s =
-      write_coverage_report(counts, d.string(), u->dir() + "/rtl", u->top(), "narrow", default_waiver_file(), false);
-  const std::string hole = "toggle lobefx.lobefx_top.in_hz[" + std::to_string(top) + "] (";
-  EXPECT_NE(std::find_if(s.holes.begin(), s.holes.end(), [&](const std::string& x) { return x.rfind(hole, 0) == 0; }),
-            s.holes.end())
-      << hole;
+  ASSERT_EQ(counts.runs(), 1u);
+
+  const std::vector<CoveragePoint> pts = parse_points(counts.points());
+  std::vector<CoveragePoint> toggles;
+  std::copy_if(pts.begin(), pts.end(), std::back_inserter(toggles), [](const auto& p) { return p.kind == "toggle"; });
+  const ToggleNets nets = analyse_toggles(u->dir() + "/rtl", u->top(), toggles, (d / "yosys").string());
+  EXPECT_FALSE(nets.constant.empty());
+  const std::vector<Waiver> all = read_waivers(default_waiver_file());
+  const CoverageSummary s = summarize_coverage(pts, "narrow", all, nets);
+  auto has = [](const std::vector<std::string>& v, const std::string& prefix) {
+    return std::any_of(v.begin(), v.end(), [&](const std::string& x) { return x.rfind(prefix, 0) == 0; });
+  };
+  const std::string held = "toggle lobefx.lobefx_top.in_hz[" + std::to_string(top) + "] (";
+  EXPECT_TRUE(has(s.holes, held)) << held;
+  EXPECT_TRUE(has(s.holes, "toggle lobefx.lobefx_top.u_q.hz[" + std::to_string(top) + "] ("));  // its net
   EXPECT_FALSE(s.closed());
   EXPECT_LT(s.toggle.pct(), 100.0);
-  EXPECT_EQ(s.runs, 1u);
+
+  std::vector<Waiver> fewer;
+  std::copy_if(all.begin(), all.end(), std::back_inserter(fewer),
+               [](const Waiver& w) { return w.point != "toggle *.mat_rom[*]"; });
+  ASSERT_EQ(fewer.size() + 1, all.size());
+  const CoverageSummary t = summarize_coverage(pts, "narrow", fewer, nets);
+  const std::string word = "toggle lobefx.lobefx_top.u_q.mat_rom[";
+  EXPECT_FALSE(has(s.holes, word));
+  EXPECT_TRUE(has(t.holes, word)) << "the material table's words are not holes without their waiver";
+  EXPECT_EQ(t.holes.size(), s.holes.size() + (s.toggle.waived - t.toggle.waived));
   fs::remove_all(d);
 }
 

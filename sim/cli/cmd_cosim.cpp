@@ -127,6 +127,7 @@ void register_cosim(CLI::App& app, Context& ctx) {
       vo.progress = [&ctx](const std::string& line) { ctx.err << "lobefx cosim: " << line << "\n"; };
       vo.coverage = !coverage->empty();
       vo.lint_warn = *lint_warn;
+      if (vo.coverage) (void)cosim::read_waivers(*waivers);  // a bad list is named before the run
       if (!rtl->empty()) {
         vo.rtl_dir = *rtl;
         vo.top = *top;

@@ -2,14 +2,16 @@
 // Toggle bits that cannot toggle, proven by Yosys on the unit's RTL (the
 // cache entry's rtl/): the design is flattened with its tables mapped to
 // logic (memory_map) and optimised (opt, no use of undefined values). A bit
-// is constant when its net is tied to a constant there; or when a SAT proof
-// (sat -seq 1 over the bit's input cone, stopping at registers, whose
-// outputs are then free: every state, not only the reachable ones) shows it
-// equal to 0, or to 1, for every input. A register bit is proven through
-// its data input (a data register holds an earlier value of it). These are
-// constants of the unit: a padding bit, a sign that a square cannot have, a
-// field equal in every material, a difference that the table's slope bounds.
-// Only toggle points that simulation left uncovered are tried.
+// is constant when its net is tied to a constant there (a register's
+// output when its input is); or when a SAT proof shows it equal to 0, or to
+// 1, for every input vector: sat -seq 1 over the bit's input cone with
+// lobefx_pipe's data registers (d_q, s_d) mapped onto wires (each holds a
+// value its input had, and a stage reads the registers of one vector) and
+// the handshake's state (v_q, s_q) free. These are constants of the unit: a
+// padding bit, a sign that a square cannot have, a field equal in every
+// material, a difference that the table's slope bounds, a top bit that a
+// saturation upstream keeps 0. Only toggle points that simulation left
+// uncovered are tried.
 #include <string>
 #include <vector>
 

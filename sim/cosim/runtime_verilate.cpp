@@ -90,6 +90,12 @@ std::vector<std::string> table_texts(const UnitModel& model) {
   return {r.str(), c.str(), m.str()};
 }
 
+// The optimisation of the verilated model's C++: a coverage build is
+// compiled for a short build (it runs few vectors), the others for speed.
+std::string model_opt_flags(const VerilateOptions& o) {
+  return o.coverage ? "OPT_FAST=-O1 OPT_SLOW=-O0 OPT_GLOBAL=-O1" : "OPT_FAST=-O2 OPT_SLOW=-O1 OPT_GLOBAL=-O2";
+}
+
 // Everything the built unit depends on, hashed (in memory: finding an entry
 // writes nothing).
 std::string cache_key(const UnitModel& model, const VerilateOptions& o, const std::vector<fs::path>& sources) {
@@ -114,6 +120,7 @@ std::string cache_key(const UnitModel& model, const VerilateOptions& o, const st
   f.add(LOBEFX_RT_VL_CFLAGS);
   // Builds that differ: coverage instruments the model, --lint-warn lets
   // warnings through (an entry built with it must not serve a run without).
+  f.add(model_opt_flags(o));
   if (o.coverage) f.add("coverage");
   if (o.lint_warn) f.add("lint-warn");
   return f.hex();
@@ -269,8 +276,7 @@ void build_entry(const UnitModel& model, const VerilateOptions& o, const fs::pat
                                  "--top-module", o.top, "--trace-fst",
                                  "--x-assign", "unique", "--x-initial", "unique", "-O3",
                                  "-CFLAGS", LOBEFX_RT_VL_CFLAGS,
-                                 "-MAKEFLAGS", std::string("CXX=") + LOBEFX_RT_CXX +
-                                     " OPT_FAST=-O2 OPT_SLOW=-O1 OPT_GLOBAL=-O2"};
+                                 "-MAKEFLAGS", std::string("CXX=") + LOBEFX_RT_CXX + " " + model_opt_flags(o)};
   if (o.coverage) vl.insert(vl.end(), {"--coverage-line", "--coverage-toggle", "--coverage-max-width", "4096"});
   if (o.lint_warn) vl.push_back("-Wno-fatal");
   vl.push_back(emitted.package);
@@ -306,8 +312,19 @@ void build_entry(const UnitModel& model, const VerilateOptions& o, const fs::pat
                        std::string("-isystem") + LOBEFX_RT_VL_INC,
                        std::string("-isystem") + LOBEFX_RT_VL_INC + "/vltstd",
                        std::string(LOBEFX_RT_COSIM_DIR) + "/cosim_plugin.cpp"});
-  // The coverage counters' runtime (only coverage units use it).
-  if (o.coverage) cc.push_back(std::string(LOBEFX_RT_VL_INC) + "/verilated_cov.cpp");
+  // The coverage counters' runtime (only coverage units have it), compiled
+  // as this build compiles Verilator's runtime: without UBSan under the
+  // sanitizers (sim/cosim/CMakeLists.txt).
+  if (o.coverage) {
+    std::vector<std::string> cov = {LOBEFX_RT_CXX};
+    for (const auto& f : split_list(LOBEFX_RT_CXX_FLAGS)) cov.push_back(f);
+    cov.insert(cov.end(), {"-fPIC", "-w", "-fno-sanitize=undefined", "-DVM_COVERAGE=1",
+                           std::string("-isystem") + LOBEFX_RT_VL_INC,
+                           std::string("-isystem") + LOBEFX_RT_VL_INC + "/vltstd", "-c",
+                           std::string(LOBEFX_RT_VL_INC) + "/verilated_cov.cpp", "-o", (tmp / "verilated_cov.o").string()});
+    run_tool("the coverage runtime build (" + std::string(LOBEFX_RT_CXX) + ")", cov, tmp / "verilated_cov.log");
+    cc.push_back((tmp / "verilated_cov.o").string());
+  }
   cc.insert(cc.end(), {(tmp / "vl" / (prefix + "__ALL.a")).string(), "-o", (tmp / "harness.so").string()});
   run_tool("the harness build (" + std::string(LOBEFX_RT_CXX) + ")", cc, tmp / "harness.log");
   vlcache::write_manifest(tmp);
