@@ -83,10 +83,11 @@ lobefx_test(test_cli_plan LINK lobefx_cli)
 lobefx_test(test_cli_cosim LINK lobefx_cli REQUIRES vl_named)
 lobefx_test(test_cli_merge LINK lobefx_cli REQUIRES vl_named)
 lobefx_test(test_cli_vectors LINK lobefx_cli)
-# cosim --coverage on every named configuration and example scene, closed
-# (narrow and minimal in the fast suite; each unit's coverage build is its
-# own cache entry, verilated on first use).
-lobefx_test(test_cli_coverage LINK lobefx_cli LABEL rtl SLOW "*EveryUnitSlow*:*CoverageRunSlow*" TIMEOUT 1800)
+# cosim --coverage on every named configuration and example scene, closed,
+# and run --coverage: all slow (each unit's coverage build is its own cache
+# entry, verilated on first use, and Yosys's proofs of its constant bits
+# take minutes).
+lobefx_test(test_cli_coverage LINK lobefx_cli LABEL rtl SLOW "*CoverageClosed*:*CoverageRunSlow*" TIMEOUT 3600)
 lobefx_test(test_dpi LINK lobefx_dpi lobefx_rtl)
 # cosim --rtl: a user's copy of hdl/ verilated at run time (the first run builds it)
 lobefx_test(test_cli_byo_rtl LINK lobefx_cli LABEL rtl SLOW "*Slow*" TIMEOUT 900 REQUIRES vl_named)
@@ -126,8 +127,9 @@ set_tests_properties(vl_cache_named_configs PROPERTIES LABELS rtl TIMEOUT 1800 F
 lobefx_test(test_cosim LINK lobefx_cosim LABEL rtl SLOW "*Slow*" REQUIRES vl_named)
 lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900 REQUIRES vl_named)
 # Coverage (sim/cosim/coverage.hpp): its records, waivers and summary; a
-# bit held constant by the vectors on narrow's coverage unit is a hole.
-lobefx_test(test_coverage LINK lobefx_cosim LABEL rtl TIMEOUT 900)
+# bit held constant by the vectors on narrow's coverage unit is a hole
+# (slow: that unit's coverage build and Yosys's proofs).
+lobefx_test(test_coverage LINK lobefx_cosim LABEL rtl SLOW "CoverageNarrow.*" TIMEOUT 3600)
 # Units cut deeper than their natural depth, verilated at run time (the
 # default unit planned for 250 MHz, a minute or more to verilate, is slow).
 lobefx_test(test_pipeline LINK lobefx_cosim LABEL rtl SLOW "*Default*" TIMEOUT 900)

@@ -68,10 +68,11 @@ void expect_closed(const Unit& u) {
   fs::remove_all(dir);
 }
 
+// The unit's name in the test's name and in CTest's list.
+void PrintTo(const Unit& u, std::ostream* os) { *os << u.name; }
+
 class EveryUnit : public ::testing::TestWithParam<Unit> {};
 TEST_P(EveryUnit, CoverageClosed) { expect_closed(GetParam()); }
-class EveryUnitSlow : public ::testing::TestWithParam<Unit> {};
-TEST_P(EveryUnitSlow, CoverageClosed) { expect_closed(GetParam()); }
 
 std::string name_of(const ::testing::TestParamInfo<Unit>& i) {
   std::string n = i.param.name;
@@ -80,12 +81,11 @@ std::string name_of(const ::testing::TestParamInfo<Unit>& i) {
   return n;
 }
 
+// (All slow: each unit's coverage build and Yosys's proofs take minutes.)
 INSTANTIATE_TEST_SUITE_P(Coverage, EveryUnit,
                          ::testing::Values(Unit{"narrow", {"--config", "narrow"}, "20000"},
-                                           Unit{"minimal", {"--config", "minimal"}, "20000"}),
-                         name_of);
-INSTANTIATE_TEST_SUITE_P(Coverage, EveryUnitSlow,
-                         ::testing::Values(Unit{"default", {"--config", "default"}, "20000"},
+                                           Unit{"minimal", {"--config", "minimal"}, "20000"},
+                                           Unit{"default", {"--config", "default"}, "20000"},
                                            Unit{"blinn", {"--scene", scene("blinn")}, "20000"},
                                            Unit{"extreme", {"--scene", scene("extreme")}, "20000"},
                                            Unit{"glossmap", {"--scene", scene("glossmap")}, "20000"},
@@ -97,19 +97,31 @@ INSTANTIATE_TEST_SUITE_P(Coverage, EveryUnitSlow,
                          name_of);
 
 // run --coverage: step 3 on the scene's coverage unit, the report in
-// DIR/coverage/ (closed like cosim's), the run's summary as without it.
+// DIR/coverage/ (closed like cosim's), its summary in summary.json's
+// "coverage" and on the screen, the files named where the run keeps them.
 TEST(CoverageRunSlow, RunWritesTheReportIntoItsCoverageFolder) {
   const fs::path root = fs::temp_directory_path() / "lobefx_test_cli_coverage_run";
   fs::remove_all(root);
-  const auto r = run({"run", scene("glossy"), "--no-synth", "--coverage", "--out", (root / "rep").string()});
+  const fs::path rep = root / "rep", cov = rep / "coverage";
+  const auto r = run({"run", scene("glossy"), "--no-synth", "--coverage", "--out", rep.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("coverage: line 100 %, branch 100 %, toggle 100 % (0 holes"), std::string::npos) << r.err;
-  const fs::path cov = root / "rep" / "coverage";
+  EXPECT_NE(r.out.find("line 100 %, branch 100 %, toggle 100 % (0 holes; " + (cov / "html" / "index.html").string()),
+            std::string::npos)
+      << r.out;
   for (const char* f : {"coverage.info", "html/index.html"}) EXPECT_TRUE(fs::exists(cov / f)) << f;
   const J c = J::parse(lobefx::testing_files::file_text(cov / "coverage.json"));
   EXPECT_EQ(c["unit"], "scene:glossy");
   EXPECT_EQ(c["closed"], true) << lines_of(c["holes"]) << lines_of(c["stale_waivers"]);
-  EXPECT_EQ(J::parse(lobefx::testing_files::file_text(root / "rep" / "summary.json"))["cosim"]["mismatches"], 0);
+  EXPECT_EQ(c["info"], (cov / "coverage.info").string());
+  EXPECT_EQ(c["html"], (cov / "html" / "index.html").string());
+  const J s = J::parse(lobefx::testing_files::file_text(rep / "summary.json"));
+  EXPECT_EQ(s["cosim"]["mismatches"], 0);
+  ASSERT_TRUE(s.contains("coverage")) << s.dump(2);
+  for (const char* k : {"unit", "line_pct", "branch_pct", "toggle_pct", "closed", "stages", "holes", "info", "html"})
+    EXPECT_EQ(s["coverage"][k], c[k]) << k;
+  EXPECT_FALSE(s["coverage"].contains("waived"));  // the detail is in coverage.json
+  EXPECT_EQ(s["coverage"]["stages"][0]["name"], "u_q");
   fs::remove_all(root);
 }
 

@@ -233,6 +233,8 @@ TEST(CliRun, BuiltInSceneWritesEveryReport) {
   EXPECT_EQ(j["cosim"]["mismatches"], 0);
   EXPECT_GT(j["cosim"]["vectors"], 2000);  // the directed corners, then 2000 random
   EXPECT_EQ(j["cosim"]["config"], "scene");  // the scene's own unit, verilated at run time
+  EXPECT_FALSE(j.contains("coverage"));  // only with --coverage
+  EXPECT_FALSE(fs::exists(dir / "coverage"));
   // The frame (1920 x 1080, one light) on the RTL: Verilator's cycles equal the estimate.
   EXPECT_TRUE(j["cost"]["frame_cycles_match"].get<bool>());
   ASSERT_EQ(j["cost"]["frame_on_rtl"].size(), 2u);

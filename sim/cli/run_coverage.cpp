@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "coverage.hpp"
+#include "report_dir.hpp"
 #include "run_steps.hpp"
 
 namespace lobefx::cli {
@@ -28,11 +29,21 @@ CosimStep coverage_cosim_step(const StepContext& sc, const Plan& plan) {
   unit->collect_coverage(nullptr);
   std::filesystem::remove_all(dir / "runs");
   const std::string scene = sc.args.scene.empty() ? "built-in" : std::filesystem::path(sc.args.scene).stem().string();
-  const cosim::CoverageSummary c = cosim::write_coverage_report(counts, dir.string(), unit->dir() + "/rtl", unit->top(),
+  s.coverage = cosim::write_coverage_report(counts, dir.string(), unit->dir() + "/rtl", unit->top(),
                                                                 "scene:" + scene, cosim::default_waiver_file());
+  const cosim::CoverageSummary& c = *s.coverage;
   log << "lobefx run:       coverage: line " << c.line.pct() << " %, branch " << c.branch.pct() << " %, toggle "
       << c.toggle.pct() << " % (" << c.holes.size() << " holes; coverage/coverage.json, coverage/html/index.html)\n";
+  for (const auto& h : c.holes) log << "lobefx run:       coverage hole: " << h << "\n";
+  for (const auto& w : c.stale_waivers) log << "lobefx run:       coverage waiver does not hold: " << w << "\n";
   return s;
+}
+
+void place_coverage_report(const StepContext& sc, const std::string& dest, cosim::CoverageSummary& c) {
+  const std::string from = (sc.dir / "coverage").string(), to = (std::filesystem::path(dest) / "coverage").string();
+  for (std::string* p : {&c.dir, &c.dat, &c.info, &c.html})
+    if (p->rfind(from, 0) == 0) p->replace(0, from.size(), to);
+  open_report(sc.dir / "coverage" / "coverage.json") << cosim::coverage_json(c, true).dump(2) << "\n";
 }
 
 }  // namespace lobefx::cli

@@ -41,6 +41,7 @@ nlohmann::ordered_json to_json(const RunReport& r) {
   cj["unit_dir"] = r.cosim.unit_dir;
   cj["from_cache"] = r.cosim.from_cache;
   s["cosim"] = cj;
+  if (r.cosim.coverage) s["coverage"] = cosim::coverage_json(*r.cosim.coverage);
 
   if (r.synth) {
     const auto& sr = r.synth->report;
@@ -156,6 +157,14 @@ std::string to_screen(const RunReport& r) {
                 static_cast<unsigned long long>(cs.extra), static_cast<unsigned long long>(cs.latency_cycles),
                 cs.throughput);
   o << b;
+  if (const auto& cv = r.cosim.coverage) {
+    std::snprintf(b, sizeof b,
+                  "coverage of the RTL over it (Verilator): line %.6g %%, branch %.6g %%, toggle %.6g %% "
+                  "(%zu holes%s; %s)\n",
+                  cv->line.pct(), cv->branch.pct(), cv->toggle.pct(), cv->holes.size(),
+                  cv->stale_waivers.empty() ? "" : ", waivers that do not hold", cv->html.c_str());
+    o << b;
+  }
   std::snprintf(b, sizeof b, "\nstability: %zu cases, %zu failed checks, all explained: %s\n", r.stability.rows,
                 r.stability.failed, r.stability.unexplained ? "NO" : "yes");
   o << b;
@@ -213,7 +222,8 @@ std::string to_screen(const RunReport& r) {
   o << b;
   o << "\nreports: plan.json config.txt quant.csv error_runtime.csv error_runtime.json"
     << (r.error_runtime.plotted ? " error_runtime.png" : "")
-    << (r.error_runtime.plotted_front ? " error_area.png error_frame.png" : "") << " stability.csv spheres.png summary.json\n";
+    << (r.error_runtime.plotted_front ? " error_area.png error_frame.png" : "") << " stability.csv spheres.png summary.json"
+    << (r.cosim.coverage ? " coverage/" : "") << "\n";
   o << "\n" << recommendation_text(r.error_runtime.recommendation);
   return o.str();
 }

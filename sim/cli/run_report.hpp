@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cosim.hpp"
+#include "coverage.hpp"
 #include "error_runtime.hpp"
 #include "hardware_front.hpp"
 #include "plan.hpp"
@@ -23,6 +24,9 @@ struct CosimStep {
   cosim::CosimResult result;
   std::string unit_dir;  // its cache entry
   bool from_cache = false;
+  // run --coverage: the coverage of the RTL over this co-simulation (its
+  // report in coverage/).
+  std::optional<cosim::CoverageSummary> coverage;
   bool ok() const { return result.ok(); }
 };
 

@@ -263,6 +263,7 @@ RunReport run_steps(const StepContext& sc, const Scene& scene, Steps& steps) {
   // A disagreement of RTL and model (or of the cycle count and its estimate)
   // is the run's failure: every report is written, into DIR.failed/.
   r.dest = r.failure().empty() ? sc.shown_dir : sc.failed_dir;
+  if (r.cosim.coverage) place_coverage_report(sc, r.dest, *r.cosim.coverage);
   open_report(sc.dir / "summary.json") << to_json(r).dump(2) << "\n";
   return r;
 }

@@ -62,6 +62,9 @@ CosimStep cosim_step(const StepContext& sc, const std::shared_ptr<cosim::Verilat
 // With RunArgs::coverage: step 3's co-simulation on the unit verilated with
 // coverage (its own cache entry), the report in coverage/ (cosim/coverage.hpp).
 CosimStep coverage_cosim_step(const StepContext& sc, const Plan& plan);
+// The coverage report's paths (in the summary and coverage/coverage.json)
+// where the run's reports are kept, dest (DIR or DIR.failed).
+void place_coverage_report(const StepContext& sc, const std::string& dest, cosim::CoverageSummary& c);
 // 4: every evaluation of the frame on the RTL, with and without
 // back-pressure, Verilator's cycles against the cost model's.
 FrameStep frame_step(const StepContext& sc, const Scene& scene, const Plan& plan, const cosim::VerilatedUnit& unit);
