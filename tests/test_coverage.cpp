@@ -181,6 +181,23 @@ TEST(CoverageSummary, HolesByNameConstantsAndWaiversApart) {
   EXPECT_FALSE(t.closed());
 }
 
+// The stages in the order the top instantiates them (a module before the
+// top, with an instance of its own, does not count), the top's own points
+// and an instance the top does not have last, as they came.
+TEST(CoverageStages, InTheOrderOfTheTopsInstances) {
+  const fs::path d = temp_dir("order");
+  std::ofstream(d / "lobefx.f") << "sub.sv\ntop.sv\n";
+  std::ofstream(d / "sub.sv") << "module sub;\n  leaf u_a ();\nendmodule\n";
+  std::ofstream(d / "top.sv") << "module t;\n  sub u_b ();\n  if (1) begin : g_x\n    sub u_a(\n    );\n  end\nendmodule\n";
+  std::vector<StageCoverage> st(4);
+  for (std::size_t i = 0; i < st.size(); ++i) st[i].name = std::vector<std::string>{"top", "u_a", "u_gone", "u_b"}[i];
+  order_stages(st, d.string(), "t");
+  std::vector<std::string> names;
+  for (const auto& x : st) names.push_back(x.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"u_b", "u_a", "top", "u_gone"}));
+  fs::remove_all(d);
+}
+
 // narrow's unit with coverage, its vectors with hz's sign bit held 0 and no
 // garbage between them: that input bit never toggles, and neither Yosys
 // (it is an input) nor a waiver excuses it: a hole by name, and the report

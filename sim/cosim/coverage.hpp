@@ -69,7 +69,7 @@ struct CoverageSummary {
   std::string waiver_file;
   std::uint64_t runs = 0;  // verilated model instances whose counts are in
   CoverageFigures line, branch, toggle;
-  std::vector<StageCoverage> stages;  // in the order of the top's instances
+  std::vector<StageCoverage> stages;  // in the order of the top's instances (order_stages)
   std::vector<std::string> holes;     // CoveragePoint::hole() of each
   std::vector<std::string> waived;    // "<id> -- <the waiver's reason> [<the waived point of its net>]"
   std::vector<std::string> constant;  // "<id> -- <how Yosys proves it>"
@@ -90,6 +90,11 @@ struct ToggleNets {
 // waivers applied (no files).
 CoverageSummary summarize_coverage(const std::vector<CoveragePoint>& points, const std::string& unit,
                                    const std::vector<Waiver>& waivers, const ToggleNets& nets = {});
+// The stages in the order the top instantiates them (the text of its
+// module in rtl_dir's sources, lobefx.f), the top's own points and
+// instances not found there last; summarize_coverage leaves them in the
+// records' order.
+void order_stages(std::vector<StageCoverage>& stages, const std::string& rtl_dir, const std::string& top);
 // Writes dir/coverage.dat (the counts merged; source paths rtl_dir/<file>),
 // dir/coverage.info (verilator_coverage --write-info), dir/html/ (genhtml,
 // when html), dir/yosys/ (the constant bits' proofs) and dir/coverage.json
