@@ -52,12 +52,13 @@ case "${1:-run}" in
   test)
     install_missing
     build build -DCMAKE_BUILD_TYPE=Release
-    ctest --test-dir build --output-on-failure -j "$jobs"
+    # `sweep`: the coverage closure of every unit, tens of minutes each (ctest -L sweep)
+    ctest --test-dir build --output-on-failure -j "$jobs" -LE sweep
     ;;
   sanitize)
     install_missing
     build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLOBEFX_SANITIZE=ON
-    ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE slow
+    ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE "slow|sweep"
     ;;
   fuzz)  # a bounded libFuzzer run of the scene parser, seeded with the example scenes
     install_missing

@@ -4,15 +4,18 @@ if(LOBEFX_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# lobefx_test(NAME LINK lib... [LABEL label] [SLOW filter] [TIMEOUT s] [REQUIRES fixture])
+# lobefx_test(NAME LINK lib... [LABEL label] [SLOW filter] [SWEEP filter] [TIMEOUT s] [REQUIRES fixture])
 # One GoogleTest executable NAME from NAME.cpp, linked to the library it tests
 # (a core layer, lobefx_cli, lobefx_cosim ...): a suite sees only the headers
 # of that library and the layers below it. Each TEST is a CTest test, with
 # LABEL if given; the tests matching the GoogleTest filter SLOW are
-# registered apart with the label `slow` (kept out of the sanitizer run).
+# registered apart with the label `slow` (kept out of the sanitizer run);
+# those matching SWEEP (positive patterns only) with the label `sweep`: runs
+# of tens of minutes each, kept out of `bootstrap.sh test` and run on their
+# own (`ctest -L sweep`).
 # REQUIRES: a CTest fixture every test of the suite runs after.
 function(lobefx_test name)
-  cmake_parse_arguments(T "" "LABEL;SLOW;TIMEOUT;REQUIRES" "LINK" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL;SLOW;SWEEP;TIMEOUT;REQUIRES" "LINK" ${ARGN})
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${T_LINK} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
@@ -27,13 +30,26 @@ function(lobefx_test name)
     list(APPEND props FIXTURES_REQUIRED ${T_REQUIRES})
   endif()
   if(T_SLOW)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${T_SLOW}" PROPERTIES ${props})
+    set(apart ${T_SLOW})
+    set(slow_filter ${T_SLOW})
+    if(T_SWEEP)
+      string(APPEND apart ":${T_SWEEP}")
+      string(APPEND slow_filter "-${T_SWEEP}")
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${apart}" PROPERTIES ${props})
     # (one label only: gtest_discover_tests passes a list on unquoted)
     set(slow_props LABELS slow)
     if(T_TIMEOUT)
       list(APPEND slow_props TIMEOUT ${T_TIMEOUT})
     endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${T_SLOW}" PROPERTIES ${slow_props})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${slow_filter}" PROPERTIES ${slow_props})
+    if(T_SWEEP)
+      set(sweep_props LABELS sweep)
+      if(T_TIMEOUT)
+        list(APPEND sweep_props TIMEOUT ${T_TIMEOUT})
+      endif()
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${T_SWEEP}" PROPERTIES ${sweep_props})
+    endif()
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
   endif()
@@ -87,10 +103,20 @@ lobefx_test(test_cli_plan LINK lobefx_cli)
 lobefx_test(test_cli_cosim LINK lobefx_cli REQUIRES vl_named)
 lobefx_test(test_cli_merge LINK lobefx_cli SLOW "*Slow" REQUIRES vl_named)
 lobefx_test(test_cli_vectors LINK lobefx_cli)
+# cosim --coverage on every named configuration and example scene, closed,
+# and run --coverage: each unit's coverage build is its own cache entry,
+# verilated on first use, and Yosys's proofs of its constant bits take
+# minutes (narrow) to tens of minutes (the others): narrow is slow, the rest
+# a sweep.
+lobefx_test(test_cli_coverage LINK lobefx_cli LABEL rtl SLOW "*CoverageClosed/narrow"
+  SWEEP "*CoverageClosed/minimal:*CoverageClosed/default:*CoverageClosed/blinn:*CoverageClosed/extreme:*CoverageClosed/glossmap*:*CoverageClosed/glossy:*CoverageClosed/lut:*CoverageClosed/mixed:*CoverageClosed/tuned:*CoverageRunSlow*"
+  TIMEOUT 3600)
 lobefx_test(test_dpi LINK lobefx_dpi lobefx_rtl)
 # cosim --rtl: a user's copy of hdl/ verilated at run time (the first run builds it)
 lobefx_test(test_cli_byo_rtl LINK lobefx_cli LABEL rtl SLOW "*Slow*" TIMEOUT 900 REQUIRES vl_named)
-target_compile_definitions(test_cli_byo_rtl PRIVATE LOBEFX_HDL_SOURCE_DIR="${PROJECT_SOURCE_DIR}/hdl")
+target_compile_definitions(test_cli_byo_rtl PRIVATE LOBEFX_HDL_SOURCE_DIR="${PROJECT_SOURCE_DIR}/hdl"
+  LOBEFX_BIN="$<TARGET_FILE:lobefx>")  # run as a process too: its stdout apart from its stderr
+add_dependencies(test_cli_byo_rtl lobefx)
 # The Slurm array script run as Slurm runs it: four tasks merged equal the whole run.
 add_test(NAME campaign_slurm_array
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.sh $<TARGET_FILE:lobefx>
@@ -130,6 +156,10 @@ add_test(NAME vl_cache_named_configs COMMAND test_cosim --gtest_filter=NamedUnit
 set_tests_properties(vl_cache_named_configs PROPERTIES LABELS rtl TIMEOUT 1800 FIXTURES_SETUP vl_named)
 lobefx_test(test_cosim LINK lobefx_cosim LABEL rtl SLOW "*Slow*" REQUIRES vl_named)
 lobefx_test(test_runtime_verilate LINK lobefx_cosim LABEL rtl TIMEOUT 900 REQUIRES vl_named)
+# Coverage (sim/cosim/coverage.hpp): its records, waivers and summary; a
+# bit held constant by the vectors on narrow's coverage unit is a hole
+# (slow: that unit's coverage build and Yosys's proofs).
+lobefx_test(test_coverage LINK lobefx_cosim LABEL rtl SLOW "CoverageNarrow.*" TIMEOUT 3600)
 # Units cut deeper than their natural depth, verilated at run time (the
 # default unit planned for 250 MHz, a minute or more to verilate, is slow).
 lobefx_test(test_pipeline LINK lobefx_cosim LABEL rtl SLOW "*Default*" TIMEOUT 900)
