@@ -1,7 +1,7 @@
-# The library in five layers, one folder and one static library each, each
+# The library in six layers, one folder and one static library each, each
 # linked only to the layers below it:
 #
-#   reference -> fixed -> rtl -> plan -> report
+#   reference -> fixed -> rtl -> plan -> asset, report
 #
 # A layer's include directory is its own folder, and it reaches the headers of
 # another layer only through a target_link_libraries() below: a header of a
@@ -58,6 +58,17 @@ lobefx_layer(plan DEPENDS rtl SOURCES
   plan/plan.cpp)
 target_link_libraries(lobefx_plan PRIVATE tomlplusplus::tomlplusplus)
 
+# 3D assets through Assimp: loading, the materials as a scene's, their
+# textures (stb_image), the scene an import writes.
+lobefx_layer(asset DEPENDS plan SOURCES
+  asset/asset_load.cpp
+  asset/import_guard.cpp
+  asset/gltf_json.cpp
+  asset/texture_image.cpp
+  asset/material_map.cpp
+  asset/import_scene.cpp)
+target_link_libraries(lobefx_asset PRIVATE assimp::assimp PkgConfig::STB PUBLIC nlohmann_json::nlohmann_json)
+
 # Reports: stability, error against run time, pictures.
 lobefx_layer(report DEPENDS plan SOURCES
   report/stability.cpp
@@ -67,8 +78,8 @@ lobefx_layer(report DEPENDS plan SOURCES
   report/sphere_render.cpp)
 target_link_libraries(lobefx_report PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
 
-set(LOBEFX_CORE_LAYERS reference fixed rtl plan report PARENT_SCOPE)
+set(LOBEFX_CORE_LAYERS reference fixed rtl plan asset report PARENT_SCOPE)
 
 # Everything, for the command line and the tests that span the chain.
 add_library(lobefx_core INTERFACE)
-target_link_libraries(lobefx_core INTERFACE lobefx_report)
+target_link_libraries(lobefx_core INTERFACE lobefx_report lobefx_asset)

@@ -24,6 +24,7 @@ add_library(lobefx_cli
   cli/cmd_merge.cpp
   cli/merge.cpp
   cli/cmd_vectors.cpp
+  cli/cmd_import.cpp
   cli/unit_rtl.cpp
   cli/plan_report.cpp
 )

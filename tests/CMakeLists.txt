@@ -70,7 +70,11 @@ lobefx_test(test_timing_model LINK lobefx_cli LABEL rtl SLOW "EveryUnit/*" TIMEO
 
 # core/plan
 lobefx_test(test_scene LINK lobefx_plan)
+lobefx_test(test_scene_asset LINK lobefx_plan)
 lobefx_test(test_plan LINK lobefx_plan)
+
+# core/asset: imports of Debian's assimp-testmodels and of files the tests write
+lobefx_test(test_asset_import LINK lobefx_asset PNG::PNG)
 
 # core/report
 lobefx_test(test_stability LINK lobefx_report)

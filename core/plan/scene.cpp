@@ -153,11 +153,15 @@ const toml::table& table_at(const std::string& file, const toml::table& root,
   return *n->as_table();
 }
 
+// Every key a [[material]] may have.
+const std::vector<std::string> kMaterialKeys{"name",    "n",       "k",     "max_delta",    "normalise", "scale",
+                                             "texture", "channel", "texel", "texel_factor", "wrap"};
+
 SceneMaterial read_material(const std::string& file, const toml::table& t, std::size_t index,
                             const std::string& lobe) {
   const bool blinn = lobe == "blinn" || lobe == "lut";  // both evaluate cos^n
   const std::string prefix = "material[" + std::to_string(index + 1) + "].";
-  Reader r(file, t, prefix, {"name", "n", "k", "max_delta", "normalise", "scale"});
+  Reader r(file, t, prefix, kMaterialKeys);
   SceneMaterial m;
   m.line = r.line();
   const auto name = r.string("name");
@@ -241,6 +245,76 @@ SceneMaterial read_material(const std::string& file, const toml::table& t, std::
   return m;
 }
 
+// A path the scene file names, resolved against its folder (an absolute one
+// as it is; a scene read from a string: against the working directory).
+std::string beside(const std::string& file, const std::string& p) {
+  const std::filesystem::path q(p);
+  if (q.is_absolute() || file.empty() || file.front() == '<') return q.lexically_normal().string();
+  return (std::filesystem::path(file).parent_path() / q).lexically_normal().string();
+}
+
+// The file a key names must exist as a regular file.
+void existing_file(const Reader& r, const std::string& key, const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) return;
+  const bool there = std::filesystem::exists(path, ec);
+  r.fail(key, *r.find(key), what + " (" + path + (there ? " is not a regular file)" : " does not exist)"));
+}
+
+std::string read_wrap(const Reader& r, const toml::node& n) {
+  const std::string allowed = "\"repeat\", \"clamp\" or \"mirror\", or two of them [u, v]";
+  const auto v = n.value<std::string>();
+  if (!v || (*v != "repeat" && *v != "clamp" && *v != "mirror")) r.fail("wrap", n, allowed);
+  return *v;
+}
+
+// A per-pixel material's texture (SceneTexture); the keys that go with it
+// only with it.
+void read_texture(const std::string& file, const toml::table& t, std::size_t index, bool has_asset,
+                  SceneMaterial& m) {
+  Reader r(file, t, "material[" + std::to_string(index + 1) + "].", kMaterialKeys);
+  const auto given = r.string("texture");
+  if (!given) {
+    for (const char* key : {"channel", "texel", "texel_factor", "wrap"})
+      if (const toml::node* x = r.find(key)) r.fail(key, *x, "only with texture = \"...\"");
+    return;
+  }
+  if (!m.per_pixel)
+    r.fail("texture", *r.find("texture"), "a texture with n = { per_pixel = [lo, hi] } only (the range its texels map into)");
+  if (!has_asset)
+    r.fail("texture", *r.find("texture"), "a texture with [frame] asset only (the asset's UVs sample it)");
+  SceneTexture x;
+  x.given = *given;
+  if (given->size() > 1 && given->front() == '*' &&
+      given->find_first_not_of("0123456789", 1) == std::string::npos && given->size() <= 6) {
+    x.path = *given;  // the asset's embedded texture
+  } else {
+    if (given->empty() || given->front() == '*')
+      r.fail("texture", *r.find("texture"), "a file (relative to the scene file), or \"*N\": the asset's embedded texture N");
+    x.path = beside(file, *given);
+    existing_file(r, "texture", x.path, "an existing image file");
+  }
+  if (const auto c = r.string("channel")) {
+    if (c->size() != 1 || std::string_view("rgba").find((*c)[0]) == std::string_view::npos)
+      r.fail("channel", *r.find("channel"), "\"r\", \"g\", \"b\" or \"a\"");
+    x.channel = (*c)[0];
+  }
+  x.texel = r.string("texel").value_or(x.texel);
+  if (x.texel != "roughness" && x.texel != "glossiness" && x.texel != "ns")
+    r.fail("texel", *r.find("texel"), "\"roughness\", \"glossiness\" or \"ns\" (how a texel maps to n)");
+  x.factor = r.number("texel_factor", 0, SceneLimits::kTexelFactorMax, true).value_or(x.factor);
+  if (const toml::node* w = r.find("wrap")) {
+    if (const toml::array* a = w->as_array()) {
+      if (a->size() != 2) r.fail("wrap", *w, "two of \"repeat\", \"clamp\", \"mirror\": [u, v]");
+      x.wrap_u = read_wrap(r, *a->get(0));
+      x.wrap_v = read_wrap(r, *a->get(1));
+    } else {
+      x.wrap_u = x.wrap_v = read_wrap(r, *w);
+    }
+  }
+  m.texture = std::move(x);
+}
+
 }  // namespace
 
 Scene parse_scene(std::string_view text, const std::string& file) {
@@ -297,10 +371,16 @@ Scene parse_scene(std::string_view text, const std::string& file) {
       u.fail("target", *u.find("target"), "\"asic-osu018\", \"asic-osu035\", \"asic-osu050\" or \"ice40-up5k\"");
   }
   if (root.get("frame")) {
-    Reader f(file, table_at(file, root, "frame"), "frame.", {"width", "height", "lights"});
+    Reader f(file, table_at(file, root, "frame"), "frame.", {"width", "height", "lights", "asset"});
     s.width = f.integer<int>("width", 1, SceneLimits::kFrameMax).value_or(s.width);
     s.height = f.integer<int>("height", 1, SceneLimits::kFrameMax).value_or(s.height);
     s.lights = f.integer<int>("lights", 1, SceneLimits::kLightsMax).value_or(s.lights);
+    if (const auto a = f.string("asset")) {
+      if (a->empty()) f.fail("asset", *f.find("asset"), "a 3D asset file (glTF, OBJ or another Assimp reads)");
+      s.asset_given = *a;
+      s.asset = beside(file, *a);
+      existing_file(f, "asset", s.asset, "an existing 3D asset file (glTF, OBJ or another Assimp reads)");
+    }
   }
 
   const toml::node* mats = root.get("material");
@@ -316,6 +396,7 @@ Scene parse_scene(std::string_view text, const std::string& file) {
   std::set<std::string> names;
   for (std::size_t i = 0; i < arr->size(); ++i) {
     SceneMaterial m = read_material(file, *arr->get(i)->as_table(), i, s.lobe);
+    read_texture(file, *arr->get(i)->as_table(), i, !s.asset.empty(), m);
     if (!names.insert(m.name).second)
       throw SceneError(file, m.line, "material[" + std::to_string(i + 1) + "].name",
                        '"' + echo(m.name) + '"', "a name not used by another material");

@@ -9,10 +9,15 @@
 //            max_delta or scale, a lut's no per-pixel n),
 //            clock_mhz (optional: pipeline the unit to it), target,
 //            max_err_blinn (optional: the recommendation's budget)
-//   [frame]  width, height, lights
+//   [frame]  width, height, lights,
+//            asset (optional: a 3D asset, relative to the scene file, whose
+//            pixels are the frame's evaluations; core/frame)
 //   [[material]] name, n (number, or { per_pixel = [lo, hi] }),
 //                k (whole number, or "auto" with max_delta), normalise,
-//                scale (a number, or "minimax" | "epicenter")
+//                scale (a number, or "minimax" | "epicenter"),
+//                texture, channel, texel, texel_factor, wrap (optional, with
+//                a per-pixel n and [frame] asset: the texture the frame
+//                samples n from; SceneTexture)
 //
 // Every key of [unit] and [frame] may be left out, the tables too: the
 // default (Scene's initialisers below) is then taken and recorded in
@@ -40,6 +45,23 @@ class SceneError : public std::runtime_error {
   int line_;
 };
 
+// Where a per-pixel material's n comes from in an asset's frame: channel
+// `channel` of the texture, t in [0, 1], sampled by the asset's UVs
+// (bilinear, `wrap` per axis), mapped by `texel`:
+//   "roughness"   r = factor t,      n = 2 / r^4 - 2  (glTF: alpha = r^2, n = 2 / alpha^2 - 2)
+//   "glossiness"  r = 1 - factor t,  n = 2 / r^4 - 2
+//   "ns"          n = factor t       (OBJ/MTL map_Ns times Ns)
+// and clamped into the material's [n_lo, n]; a texel whose n falls below
+// SceneLimits::kNMin has no lobe (no evaluation).
+struct SceneTexture {
+  std::string given;  // as the file wrote it: a path, or "*N" (the asset's embedded texture N)
+  std::string path;   // resolved against the scene file's folder ("*N" as given)
+  char channel = 'g';  // r, g, b or a
+  std::string texel = "roughness";
+  double factor = 1;
+  std::string wrap_u = "repeat", wrap_v = "repeat";  // repeat | clamp | mirror
+};
+
 struct SceneMaterial {
   std::string name;
   double n = 0;           // fixed n; for per-pixel n, the upper end n_hi
@@ -55,6 +77,7 @@ struct SceneMaterial {
   double scale = 0.95;
   std::string scale_fit;
   int line = 0;           // where the material starts in its file
+  std::optional<SceneTexture> texture;  // per-pixel n from the frame's asset
 };
 
 struct Scene {
@@ -70,6 +93,9 @@ struct Scene {
   std::string target = "asic-osu018";
   bool target_given = false;  // named by the file or a flag (run then synthesises for it)
   int width = 1920, height = 1080, lights = 1;
+  // [frame] asset: as written, and resolved against the scene file's folder
+  // ("" none: the frame is the synthetic sphere's evaluations).
+  std::string asset_given, asset;
   std::vector<SceneMaterial> materials;
   // [unit] max_err_blinn: the worst |unit - Blinn| over the materials a unit
   // may have, lobe units; the recommendation picks the cheapest unit within
@@ -93,6 +119,7 @@ struct SceneLimits {
   static constexpr int kKMax = 15;  // UnitConfig::k_max limit
   static constexpr std::size_t kMaterialsMax = 256;
   static constexpr double kClockMhzMin = 1, kClockMhzMax = 2000;
+  static constexpr double kTexelFactorMax = 1e6;  // (0, 1e6]
   static constexpr const char* kTargets[] = {"asic-osu018", "asic-osu035", "asic-osu050", "ice40-up5k"};
   // Material names: these characters, at most this many of them.
   static constexpr std::size_t kNameMax = 64;

@@ -25,6 +25,7 @@ void register_run(CLI::App& app, Context& ctx);
 void register_synth(CLI::App& app, Context& ctx);   // cmd_synth.cpp
 void register_merge(CLI::App& app, Context& ctx);   // cmd_merge.cpp
 void register_vectors(CLI::App& app, Context& ctx); // cmd_vectors.cpp
+void register_import(CLI::App& app, Context& ctx);  // cmd_import.cpp
 
 // eval --fixed (cmd_eval_fixed.cpp): the bit-accurate unit model on CSV rows
 // nx,ny,nz,hx,hy,hz,n,k from ctx.in; sets ctx.exit_code on the first bad row.

@@ -24,6 +24,7 @@ int run(int argc, const char* const* argv, std::istream& in, std::ostream& out,
   register_synth(app, ctx);
   register_merge(app, ctx);
   register_vectors(app, ctx);
+  register_import(app, ctx);
   std::string names;
   bool known = false;
   const std::string first = argc > 1 ? argv[1] : "";
