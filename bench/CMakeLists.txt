@@ -10,3 +10,6 @@ lobefx_bench(bench_cosim bench_cosim.cpp)
 target_link_libraries(bench_cosim PRIVATE lobefx_cosim)
 # bench_unit times example scenes' plans.
 target_compile_definitions(bench_unit PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
+# bench_frame: the asset frame (Embree's primary rays; import + render + batch evaluation).
+lobefx_bench(bench_frame bench_frame.cpp)
+target_compile_definitions(bench_frame PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")

@@ -1,7 +1,7 @@
-# The library in six layers, one folder and one static library each, each
+# The library in seven layers, one folder and one static library each, each
 # linked only to the layers below it:
 #
-#   reference -> fixed -> rtl -> plan -> asset, report
+#   reference -> fixed -> rtl -> plan -> asset -> frame -> report
 #
 # A layer's include directory is its own folder, and it reaches the headers of
 # another layer only through a target_link_libraries() below: a header of a
@@ -69,17 +69,28 @@ lobefx_layer(asset DEPENDS plan SOURCES
   asset/import_scene.cpp)
 target_link_libraries(lobefx_asset PRIVATE assimp::assimp PkgConfig::STB PUBLIC nlohmann_json::nlohmann_json)
 
+# The frame from an asset: camera and lights, primary rays (Embree), the
+# frame's (N, H, material, n) evaluations.
+lobefx_layer(frame DEPENDS asset SOURCES
+  frame/frame_view.cpp
+  frame/frame_trace.cpp
+  frame/frame_build.cpp)
+target_link_libraries(lobefx_frame PRIVATE embree)
+
 # Reports: stability, error against run time, pictures.
-lobefx_layer(report DEPENDS plan SOURCES
+lobefx_layer(report DEPENDS frame SOURCES
   report/stability.cpp
   report/error_runtime.cpp
   report/hardware_front.cpp
   report/png_image.cpp
-  report/sphere_render.cpp)
+  report/pixel_font.cpp
+  report/sphere_render.cpp
+  report/frame_eval.cpp
+  report/frame_picture.cpp)
 target_link_libraries(lobefx_report PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
 
-set(LOBEFX_CORE_LAYERS reference fixed rtl plan asset report PARENT_SCOPE)
+set(LOBEFX_CORE_LAYERS reference fixed rtl plan asset frame report PARENT_SCOPE)
 
 # Everything, for the command line and the tests that span the chain.
 add_library(lobefx_core INTERFACE)
-target_link_libraries(lobefx_core INTERFACE lobefx_report lobefx_asset)
+target_link_libraries(lobefx_core INTERFACE lobefx_report)

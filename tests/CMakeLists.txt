@@ -76,9 +76,13 @@ lobefx_test(test_plan LINK lobefx_plan)
 # core/asset: imports of Debian's assimp-testmodels and of files the tests write
 lobefx_test(test_asset_import LINK lobefx_asset PNG::PNG)
 
+# core/frame: the frame's pixels, evaluations, lights and textures
+lobefx_test(test_frame LINK lobefx_frame PNG::PNG)
+
 # core/report
 lobefx_test(test_stability LINK lobefx_report)
 lobefx_test(test_sphere_render LINK lobefx_report PNG::PNG)
+lobefx_test(test_frame_eval LINK lobefx_report)
 
 # sim/cli
 lobefx_test(test_cli_reference LINK lobefx_cli)
@@ -102,6 +106,10 @@ add_test(NAME campaign_gnu_parallel
                  ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/gnu_parallel 2107152)
 set_tests_properties(campaign_gnu_parallel PROPERTIES LABELS rtl FIXTURES_REQUIRED vl_named)
 lobefx_test(test_run LINK lobefx_cli)
+lobefx_test(test_cli_import LINK lobefx_cli)
+# run on an asset's frame: the example asset scene's unit is the one its
+# cosim_scene test verilates; run ASSET verilates one of its own (slow).
+lobefx_test(test_run_asset LINK lobefx_cli LABEL rtl SLOW "RunAssetSlow.*" TIMEOUT 900 REQUIRES vl_asset-clearcoat)
 # The hardware front and the recommendation (the plan command in-process).
 lobefx_test(test_hardware_front LINK lobefx_cli)
 # run as a process too, to be sent SIGINT

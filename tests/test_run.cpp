@@ -393,6 +393,12 @@ TEST(CliRun, NoSynthTimesTheHardwareWithTheModelsEstimate) {
     }
   EXPECT_GT(hw, 0);
   EXPECT_FALSE(j["recommendation"]["unit"].get<std::string>().empty());
+  // No asset: the sphere's frame, and the image figures of spheres.png's panels.
+  EXPECT_EQ(j["frame"]["source"], "sphere");
+  EXPECT_EQ(j["frame"]["evaluations"], 64 * 32 * 2);
+  EXPECT_EQ(j["image"]["picture"], "spheres.png");
+  EXPECT_LE(j["image"]["vs_lobe_double"]["max_lsb"].get<int>(), 1);
+  EXPECT_FALSE(fs::exists(root / "out" / "frame.png"));
   fs::remove_all(root);
 }
 

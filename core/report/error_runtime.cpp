@@ -89,6 +89,13 @@ void naming(const PlannedMaterial& m, F f) {
 
 }  // namespace
 
+std::vector<VectorPair> judged_pairs(const Plan& plan, std::size_t mi,
+                                     const std::vector<std::vector<VectorPair>>& given, std::size_t samples) {
+  if (mi < given.size() && !given[mi].empty()) return given[mi];
+  const PlannedMaterial& m = plan.materials.at(mi);
+  return lobe_samples(m.n, m.k, samples, kSampleSeed, m.scale);
+}
+
 std::vector<ErrorRuntimeSample> error_runtime_samples(const Plan& plan, const UnitModel& planned,
                                                       const ErrorRuntimeOptions& opt) {
   std::vector<ErrorRuntimeSample> out;
@@ -96,7 +103,7 @@ std::vector<ErrorRuntimeSample> error_runtime_samples(const Plan& plan, const Un
     const PlannedMaterial& m = plan.materials[mi];
     naming(m, [&] {
       const std::int64_t nc = n_code_of(planned, m);
-      for (const auto& p : lobe_samples(m.n, m.k, opt.samples, kSampleSeed, m.scale))
+      for (const auto& p : judged_pairs(plan, mi, opt.pairs, opt.samples))
         out.push_back({planned.quantize(p.N, p.H), static_cast<std::uint32_t>(mi), nc});
     });
   }
@@ -171,7 +178,7 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
   const bool flow = opt.flow_area_um2 > 0;
   for (std::size_t mi = 0; mi < plan.materials.size(); ++mi) naming(plan.materials[mi], [&] {
     const PlannedMaterial& m = plan.materials[mi];
-    const auto pairs = lobe_samples(m.n, m.k, opt.samples, kSampleSeed, m.scale);
+    const auto pairs = judged_pairs(plan, mi, opt.pairs, opt.samples);
     std::vector<double> xs, fb, fm;
     for (const auto& p : pairs) {
       xs.push_back(angle_between(p.N, p.H));

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "plan.hpp"
+#include "quant_error.hpp"
 #include "unit_model.hpp"
 
 namespace lobefx {
@@ -65,7 +66,17 @@ struct ErrorRuntimeOptions {
   double flow_area_um2 = 0, flow_fmax_mhz = 0;
   // Polled before every row; true stops error_runtime with Cancelled.
   std::function<bool()> cancelled = nullptr;
+  // Per material (plan order), the vector pairs to judge it on instead of
+  // lobe_samples: an asset frame's (frame_eval.hpp frame_samples). A
+  // material with an empty list (or past the end) takes lobe_samples.
+  std::vector<std::vector<VectorPair>> pairs;
 };
+
+// The pairs material mi is judged on: given[mi] where it has some, else
+// `samples` lobe_samples at the shared seed (error_runtime and the
+// whole-unit candidates alike).
+std::vector<VectorPair> judged_pairs(const Plan& plan, std::size_t mi,
+                                     const std::vector<std::vector<VectorPair>>& given, std::size_t samples);
 
 // The samples error_runtime uses, every material's in order, as the plan's
 // unit `planned` receives them (quantized input codes, and a per-pixel

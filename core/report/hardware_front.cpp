@@ -222,9 +222,10 @@ std::vector<std::pair<int, int>> peer_candidates(const Plan& p) {
   return {{256, 12}, {static_cast<int>(std::max<long long>(2, unit_bits / 12)), 12}};
 }
 
-double frame_ms(const Plan& p, double clock_mhz, int latency) {
+double frame_ms(const Plan& p, const CandidateOptions& opt, double clock_mhz, int latency) {
   if (clock_mhz <= 0) return 0;
-  const double evals = static_cast<double>(p.scene.width) * p.scene.height * p.scene.lights;
+  const double evals = opt.frame_evaluations > 0 ? static_cast<double>(opt.frame_evaluations)
+                                                 : static_cast<double>(p.scene.width) * p.scene.height * p.scene.lights;
   return (evals + latency) / (clock_mhz * 1e3);
 }
 
@@ -239,10 +240,10 @@ std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOpti
   // The samples of every material, as error_runtime draws them.
   std::vector<std::vector<VectorPair>> pairs;
   std::vector<std::vector<double>> fb;
-  for (const auto& m : plan.materials) {
-    pairs.push_back(lobe_samples(m.n, m.k, opt.samples, kErrorRuntimeSeed, m.scale));
+  for (std::size_t mi = 0; mi < plan.materials.size(); ++mi) {
+    pairs.push_back(judged_pairs(plan, mi, opt.pairs, opt.samples));
     fb.emplace_back();
-    for (const auto& p : pairs.back()) fb.back().push_back(blinn(angle_between(p.N, p.H), m.n));
+    for (const auto& p : pairs.back()) fb.back().push_back(blinn(angle_between(p.N, p.H), plan.materials[mi].n));
   }
   auto worst = [&](UnitCandidate& c, const std::function<double(std::size_t, const VectorPair&)>& value) {
     for (std::size_t mi = 0; mi < plan.materials.size(); ++mi) {
@@ -289,7 +290,7 @@ std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOpti
       latency = e.latency_cycles;
     }
     c.clock_mhz = clock_of(c.fmax_mhz);
-    c.frame_ms = frame_ms(plan, c.clock_mhz, latency);
+    c.frame_ms = frame_ms(plan, opt, c.clock_mhz, latency);
     out.push_back(std::move(c));
   }
   const auto per_pixel = std::find_if(plan.materials.begin(), plan.materials.end(),
@@ -323,7 +324,7 @@ std::vector<UnitCandidate> unit_candidates(const Plan& plan, const CandidateOpti
     const PeerEstimate e = estimate_peer_lut(entries, bits, plan.cfg.input_bits, plan.materials.size(), tm);
     c.area_um2 = e.area_um2, c.fmax_mhz = e.fmax_mhz, c.area_from = "table-bits";
     c.clock_mhz = clock_of(c.fmax_mhz);
-    c.frame_ms = frame_ms(plan, c.clock_mhz, e.latency_cycles);
+    c.frame_ms = frame_ms(plan, opt, c.clock_mhz, e.latency_cycles);
     out.push_back(std::move(c));
   }
   return out;

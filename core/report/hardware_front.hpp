@@ -78,6 +78,10 @@ struct CandidateOptions {
   double clock_mhz = 0;        // the plan's clock (0: the plan's pipeline clock or model fmax)
   // > 0: the flow measured the plan's unit (area_from "flow").
   double flow_area_um2 = 0, flow_fmax_mhz = 0;
+  // error_runtime's pairs per material (ErrorRuntimeOptions::pairs), and the
+  // frame's evaluations (0: the scene's width x height x lights).
+  std::vector<std::vector<VectorPair>> pairs;
+  long long frame_evaluations = 0;
 };
 
 // The candidates: the plan's unit at the paper's scale, at the tuned scale

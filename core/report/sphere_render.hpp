@@ -126,6 +126,11 @@ struct RenderedSpheres {
   Rgb pixel(int row, int p, int i, int j) const {
     return image.at(panel_x(p) + i, panel_y(row) + j);
   }
+  // Whether pixel (i, j) of a panel is on the sphere (the geometry above).
+  bool on_sphere(int i, int j) const {
+    const double u = (2.0 * i + 1 - size) / size, v = (size - 2.0 * j - 1) / size;
+    return u * u + v * v < 1;
+  }
 
   // Layout, set by render_spheres.
   int x0_ = 0, y0_ = 0, gap_ = 0, row_pitch_ = 0;

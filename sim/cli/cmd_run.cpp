@@ -1,4 +1,4 @@
-// lobefx run [SCENE] [--out DIR]: the main job. Plan the unit for the scene,
+// lobefx run [SCENE | ASSET] [--out DIR]: the main job. Plan the unit for the scene,
 // measure its quantization error, its error against run time next to the
 // double models and the table peer, its stability on stiff cases and its
 // cost, print a one-screen summary and write the report directory. The
@@ -14,6 +14,7 @@
 
 #include "context.hpp"
 #include "flag_checks.hpp"
+#include "import_scene.hpp"
 #include "report_dir.hpp"
 #include "run_steps.hpp"
 #include "sigint.hpp"
@@ -32,7 +33,15 @@ void run_job(Context& ctx, const RunArgs& a) {
   auto& log = ctx.err;
   Scene scene;
   try {
-    scene = a.scene.empty() ? default_scene() : load_scene(a.scene);
+    if (a.scene.empty()) {
+      scene = default_scene();
+    } else if (is_asset_file(a.scene)) {  // lobefx run ASSET: its import, not written
+      std::vector<std::string> warnings;
+      scene = scene_of_asset(a.scene, warnings);
+      for (const auto& w : warnings) log << "lobefx run: warning: " << a.scene << ": " << w << "\n";
+    } else {
+      scene = load_scene(a.scene);
+    }
     apply_pipeline_flags(scene, {a.clock_mhz, a.target});
   } catch (const std::exception& e) {  // the message names the file
     log << "lobefx run: " << e.what() << "\n";
@@ -101,7 +110,9 @@ void run_job(Context& ctx, const RunArgs& a) {
 void register_run(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand("run", "The main job: plan, measure, cost, report");
   auto args = std::make_shared<RunArgs>();
-  cmd->add_option("scene", args->scene, "scene file (TOML); the built-in scene if omitted");
+  cmd->add_option("scene", args->scene,
+                  "scene file (TOML), or a 3D asset (glTF, OBJ ...: its import, run without writing it); the built-in "
+                  "scene if omitted");
   cmd->add_option("--out", args->out, "report directory (created)");
   add_whole(cmd, "--samples", args->samples, "samples per material in the width search",
             FlagLimits::kPlanSamplesMin, FlagLimits::kPlanSamplesMax);

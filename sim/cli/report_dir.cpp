@@ -35,7 +35,8 @@ const std::set<std::string>& report_entries() {
       "cosim_mismatch.fst", "error_runtime.csv", "error_runtime.json", "error_runtime.gp",
       "error_runtime.png", "stability.csv",      "spheres.png",        "summary.json",
       "synth",             "error.txt",
-      "error_area.gp",     "error_area.png",     "error_frame.gp",     "error_frame.png"};
+      "error_area.gp",     "error_area.png",     "error_frame.gp",     "error_frame.png",
+      "frame.png",         "frame_quant.csv"};
   return s;
 }
 

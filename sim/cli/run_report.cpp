@@ -78,6 +78,38 @@ nlohmann::ordered_json to_json(const RunReport& r) {
                   {"ns_per_eval", r.error_runtime.rtl_ns_per_eval}};
   s["stability"] = {{"rows", r.stability.rows}, {"failed", r.stability.failed},
                     {"unexplained", r.stability.unexplained}};
+  {
+    const FrameInfo& fi = r.frame_info;
+    nlohmann::ordered_json fj{{"source", fi.source},          {"width", fi.width},
+                              {"height", fi.height},          {"lights", fi.lights},
+                              {"pixels_hit", fi.pixels_hit},  {"evaluations", fi.evaluations}};
+    if (fi.source == "asset") {
+      fj["asset"] = fi.asset;
+      fj["view"] = fi.view;
+      fj["light_sources"] = fi.light_text;
+      fj["warnings"] = fi.warnings;
+      fj["rays_per_second"] = fi.trace_seconds > 0 ? static_cast<double>(fi.rays) / fi.trace_seconds : 0.0;
+      fj["quant"] = nlohmann::ordered_json::array();
+      for (const FrameQuant& q : fi.quant)
+        fj["quant"].push_back({{"material", q.material},
+                               {"evaluations", q.evaluations},
+                               {"max_ulp", q.max_ulp},
+                               {"p999_ulp", q.p999_ulp},
+                               {"mean_ulp", q.mean_ulp}});
+      fj["judged_on"] = nlohmann::ordered_json::array();
+      for (std::size_t i = 0; i < fi.judged.size() && i < r.plan.materials.size(); ++i)
+        fj["judged_on"].push_back({{"material", r.plan.materials[i].name}, {"on", fi.judged[i]}});
+    }
+    s["frame"] = fj;
+    auto diff = [](const ImageDiff& d) {
+      return nlohmann::ordered_json{{"max_lsb", d.max_lsb},
+                                    {"pixels_differing_pct", d.pixels_differing_pct},
+                                    {"psnr_db", d.psnr_db ? nlohmann::ordered_json(*d.psnr_db) : nlohmann::ordered_json()}};
+    };
+    s["image"] = {{"picture", r.image.picture},
+                  {"vs_blinn", diff(r.image.vs_blinn)},
+                  {"vs_lobe_double", diff(r.image.vs_lobe_double)}};
+  }
   for (const auto& st : r.picture)
     s["picture"].push_back({{"material", st.name},
                             {"fixed_max_ulp", st.fixed_max_ulp},
@@ -159,17 +191,51 @@ std::string to_screen(const RunReport& r) {
   std::snprintf(b, sizeof b, "\nstability: %zu cases, %zu failed checks, all explained: %s\n", r.stability.rows,
                 r.stability.failed, r.stability.unexplained ? "NO" : "yes");
   o << b;
-  std::snprintf(b, sizeof b,
-                "frame: %lld pixels x %d lights = %lld evaluations = %lld cycles at one per clock "
-                "plus %d of latency (no stall)\n",
-                r.frame.pixels, r.frame.lights, r.frame.evaluations, c.cycles_for(r.frame.evaluations),
-                c.latency_cycles);
-  o << b;
+  const FrameInfo& fi = r.frame_info;
+  if (fi.source == "asset") {
+    std::snprintf(b, sizeof b,
+                  "frame: the asset, %d x %d, %d lights: %lld pixels on it, %lld evaluations (N.L > 0) = %lld cycles at "
+                  "one per clock plus %d of latency (no stall)\n",
+                  fi.width, fi.height, fi.lights, fi.pixels_hit, fi.evaluations, c.cycles_for(r.frame.evaluations),
+                  c.latency_cycles);
+    o << b << "  " << fi.asset << ": " << fi.view << "\n";
+    for (const auto& l : fi.light_text) o << "  " << l << "\n";
+    o << "  quantization error on the frame's own pairs, |y - lobe| in output ulps (the sampled e2e max beside):\n";
+    for (std::size_t i = 0; i < fi.quant.size(); ++i) {
+      const FrameQuant& q = fi.quant[i];
+      const double sampled = i < plan.stats.size() ? plan.stats[i].e2e_max_ulp : 0;
+      std::snprintf(b, sizeof b, "    %-28s %10zu evals  max %7.3f  p99.9 %7.3f  mean %7.4f", q.material.c_str(),
+                    q.evaluations, q.max_ulp, q.p999_ulp, q.mean_ulp);
+      o << b;
+      if (i < plan.stats.size()) {
+        std::snprintf(b, sizeof b, "  (sampled %7.3f)", sampled);
+        o << b;
+      }
+      o << "\n";
+    }
+  } else {
+    std::snprintf(b, sizeof b,
+                  "frame: %lld pixels x %d lights = %lld evaluations = %lld cycles at one per clock "
+                  "plus %d of latency (no stall)\n",
+                  r.frame.pixels, r.frame.lights, r.frame.evaluations, c.cycles_for(r.frame.evaluations),
+                  c.latency_cycles);
+    o << b;
+  }
   for (const auto& f : r.frame.runs) {
     std::snprintf(b, sizeof b, "  on the RTL, %s: %lld cycles estimated, %lld counted by Verilator: %s\n",
                   f.stall == 0 ? "downstream always ready" : "downstream refusing 10% of cycles", f.cycles_estimated,
                   f.cycles_verilator, f.match ? "equal" : "DIFFERENT");
     o << b;
+  }
+  {
+    auto diff = [](const ImageDiff& d) {
+      char t[160];
+      std::snprintf(t, sizeof t, "max %d LSB, %.3f %% of pixels differ, PSNR %s", d.max_lsb, d.pixels_differing_pct,
+                    d.psnr_db ? (std::to_string(*d.psnr_db).substr(0, 6) + " dB").c_str() : "infinite (equal)");
+      return std::string(t);
+    };
+    o << "picture (" << r.image.picture << ", 8-bit): the unit against Blinn " << diff(r.image.vs_blinn)
+      << "; against its own lobe in double " << diff(r.image.vs_lobe_double) << "\n";
   }
   if (r.synth) {
     const auto& sr = r.synth->report;
@@ -213,7 +279,7 @@ std::string to_screen(const RunReport& r) {
   o << b;
   o << "\nreports: plan.json config.txt quant.csv error_runtime.csv error_runtime.json"
     << (r.error_runtime.plotted ? " error_runtime.png" : "")
-    << (r.error_runtime.plotted_front ? " error_area.png error_frame.png" : "") << " stability.csv spheres.png summary.json\n";
+    << (r.error_runtime.plotted_front ? " error_area.png error_frame.png" : "") << " stability.csv spheres.png" << (fi.source == "asset" ? " frame.png frame_quant.csv" : "") << " summary.json\n";
   o << "\n" << recommendation_text(r.error_runtime.recommendation);
   return o.str();
 }

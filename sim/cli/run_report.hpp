@@ -10,6 +10,8 @@
 
 #include "cosim.hpp"
 #include "error_runtime.hpp"
+#include "frame_eval.hpp"
+#include "frame_picture.hpp"
 #include "hardware_front.hpp"
 #include "plan.hpp"
 #include "sphere_render.hpp"
@@ -77,6 +79,27 @@ struct StabilityStep {
   std::size_t rows = 0, failed = 0, unexplained = 0;
 };
 
+// The frame the run evaluates: an asset's ([frame] asset: its pixels'
+// evaluations) or the sphere's (width x height x lights random vectors).
+struct FrameInfo {
+  std::string source = "sphere";  // "asset" | "sphere"
+  std::string asset;
+  int width = 0, height = 0, lights = 0;
+  long long pixels_hit = 0, evaluations = 0;
+  std::string view;                 // how the asset is framed
+  std::vector<std::string> light_text, warnings;
+  double trace_seconds = 0;         // the primary rays
+  std::size_t rays = 0;
+  std::vector<FrameQuant> quant;    // asset: per material, then (all)
+  std::vector<std::string> judged;  // per material: what step 6 judges it on ("frame", "sampled")
+};
+
+// The pictures' 8-bit comparison (frame.png for an asset, spheres.png else).
+struct ImageStep {
+  std::string picture;
+  ImageDiff vs_blinn, vs_lobe_double;
+};
+
 struct RunReport {
   std::string scene_file;
   Plan plan;
@@ -87,6 +110,8 @@ struct RunReport {
   ErrorRuntimeStep error_runtime;
   StabilityStep stability;
   std::vector<SphereStats> picture;  // step 8
+  FrameInfo frame_info;
+  ImageStep image;
   std::string dest;  // where the reports are kept: DIR, or DIR.failed for a failed run
   // The run's failure when the RTL disagrees with the model or the cycle
   // estimate ("" none): every report is still written.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "frame_picture.hpp"
 #include "plan_report.hpp"
 #include "report_dir.hpp"
 #include "sigint.hpp"
@@ -50,6 +51,35 @@ void quant_step(const StepContext& sc, const Plan& plan) {
   }
 }
 
+AssetFrame asset_frame_step(const StepContext& sc, const Plan& plan, FrameInfo& info) {
+  AssetFrame af;
+  af.asset = load_asset(plan.scene.asset);
+  for (const auto& w : af.asset.warnings) sc.log << "lobefx run: warning: " << plan.scene.asset << ": " << w << "\n";
+  af.frame = build_frame(plan.scene, af.asset);
+  for (const auto& w : af.frame.warnings) sc.log << "lobefx run: warning: " << plan.scene.file << ": " << w << "\n";
+  const UnitModel unit(plan.cfg);
+  af.values = evaluate_frame(plan, unit, af.frame);
+  info.source = "asset";
+  info.asset = plan.scene.asset;
+  info.width = af.frame.width;
+  info.height = af.frame.height;
+  info.lights = static_cast<int>(af.frame.lights.size());
+  info.pixels_hit = static_cast<long long>(af.frame.pixels_hit);
+  info.evaluations = static_cast<long long>(af.frame.evals.size());
+  info.view = af.frame.view;
+  info.light_text = af.frame.lights;
+  info.warnings = af.asset.warnings;
+  info.warnings.insert(info.warnings.end(), af.frame.warnings.begin(), af.frame.warnings.end());
+  info.trace_seconds = af.frame.trace_seconds;
+  info.rays = af.frame.rays;
+  info.quant = frame_quant(plan, af.frame, af.values);
+  auto f = open_report(sc.dir / "frame_quant.csv");
+  f << "material,evaluations,max_ulp,p999_ulp,mean_ulp\n";
+  for (const FrameQuant& q : info.quant)
+    f << q.material << ',' << q.evaluations << ',' << q.max_ulp << ',' << q.p999_ulp << ',' << q.mean_ulp << '\n';
+  return af;
+}
+
 std::shared_ptr<cosim::VerilatedUnit> verilate_step(const StepContext& sc, const Plan& plan) {
   cosim::VerilateOptions vo;
   vo.cache_dir = sc.args.cache_dir;
@@ -83,11 +113,12 @@ CosimStep cosim_step(const StepContext& sc, const std::shared_ptr<cosim::Verilat
   return s;
 }
 
-FrameStep frame_step(const StepContext& sc, const Scene& scene, const Plan& plan, const cosim::VerilatedUnit& unit) {
+FrameStep frame_step(const StepContext& sc, const Scene& scene, const Plan& plan, const cosim::VerilatedUnit& unit,
+                     const AssetFrame* af) {
   FrameStep f;
-  f.pixels = static_cast<long long>(scene.width) * scene.height;
-  f.lights = scene.lights;
-  f.evaluations = f.pixels * scene.lights;
+  f.pixels = af ? static_cast<long long>(af->frame.pixels_hit) : static_cast<long long>(scene.width) * scene.height;
+  f.lights = af ? static_cast<int>(af->frame.lights.size()) : scene.lights;
+  f.evaluations = af ? static_cast<long long>(af->frame.evals.size()) : f.pixels * scene.lights;
   const auto evals = static_cast<std::uint64_t>(f.evaluations);
   for (double stall : {0.0, 0.1}) {
     auto h = unit.make_harness();
@@ -97,7 +128,17 @@ FrameStep frame_step(const StepContext& sc, const Scene& scene, const Plan& plan
     ro.progress = sc.progress;
     ro.progress_total = evals;
     // The source runs dry on SIGINT, so that a long frame stops within a few cycles.
-    const cosim::VectorSource src = cosim::random_source(h->model(), 11, evals);
+    const UnitModel& model = h->model();
+    const cosim::VectorSource src =
+        af ? cosim::VectorSource([af, &model](std::uint64_t i, cosim::Vector& v) {
+          if (i >= af->frame.evals.size()) return false;
+          const FrameEval& e = af->frame.evals[i];
+          v.in = model.quantize(e.N, e.H);
+          v.material = e.material;
+          v.n = static_cast<std::uint32_t>(frame_n_code(model, af->frame, i));
+          return true;
+        })
+           : cosim::random_source(h->model(), 11, evals);
     const auto rr = h->run([&src](std::uint64_t i, cosim::Vector& v) { return !interrupted() && src(i, v); }, ro);
     Steps::poll();
     FrameRun run;
@@ -152,16 +193,23 @@ ClockChoice choose_clock(const RunArgs& a, const Plan& plan, const std::optional
 }
 
 ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit,
-                                    const ClockChoice& clock, const std::optional<SynthStep>& synth) {
+                                    const ClockChoice& clock, const std::optional<SynthStep>& synth,
+                                    const AssetFrame* af, FrameInfo* info) {
   ErrorRuntimeStep s;
   ErrorRuntimeOptions eo;
+  if (af) {
+    eo.pairs = frame_samples(plan, af->frame, eo.samples);
+    if (info)
+      for (const auto& p : eo.pairs) info->judged.push_back(p.empty() ? "sampled (not in the frame)" : "frame");
+  }
   if (synth && synth->asic && synth->asic->target == plan.timing.target) {  // the flow measured this very unit
     eo.flow_area_um2 = synth->asic->area_um2;
     eo.flow_fmax_mhz = synth->asic->fmax_mhz;
   }
   eo.clock_mhz = clock.mhz;
   eo.clock_from = clock.from;
-  eo.frame_evaluations = static_cast<long long>(plan.scene.width) * plan.scene.height * plan.scene.lights;
+  eo.frame_evaluations = af ? static_cast<long long>(af->frame.evals.size())
+                           : static_cast<long long>(plan.scene.width) * plan.scene.height * plan.scene.lights;
   eo.latency_cycles = plan.cost.latency_cycles;
   eo.cancelled = interrupted;
   {
@@ -214,6 +262,8 @@ ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, con
   co.clock_mhz = clock.mhz;
   co.flow_area_um2 = eo.flow_area_um2;
   co.flow_fmax_mhz = eo.flow_fmax_mhz;
+  co.pairs = eo.pairs;
+  co.frame_evaluations = eo.frame_evaluations;
   s.recommendation = recommend(plan, co);
   return s;
 }
@@ -228,9 +278,29 @@ StabilityStep stability_step(const StepContext& sc, const Plan& plan) {
   return s;
 }
 
-std::vector<SphereStats> picture_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit) {
+std::vector<SphereStats> picture_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit,
+                                      const AssetFrame* af, ImageStep* image) {
   const RenderedSpheres pic = render_spheres(*unit.model(), sphere_materials(plan), 256);
   write_png((sc.dir / "spheres.png").string(), pic.image);
+  if (af) {
+    const bool cos_n = plan.cfg.lobe != Lobe::fmod;
+    const FramePicture fp = frame_picture(af->frame, af->values, plan.cfg.y_frac, cos_n ? "cos^n (double)" : "F(a) (double)");
+    write_png((sc.dir / "frame.png").string(), fp.image);
+    if (image) *image = {"frame.png", fp.vs_blinn, fp.vs_lobe_double};
+  } else if (image) {
+    // The sphere picture's own panels, over the pixels on the spheres.
+    std::vector<std::uint8_t> b, f, u;
+    for (std::size_t row = 0; row < pic.stats.size(); ++row)
+      for (int j = 0; j < pic.size; ++j)
+        for (int i = 0; i < pic.size; ++i)
+          if (pic.on_sphere(i, j)) {
+            const int r = static_cast<int>(row);
+            b.push_back(pic.pixel(r, kPanelBlinn, i, j).r);
+            f.push_back(pic.pixel(r, kPanelFMod, i, j).r);
+            u.push_back(pic.pixel(r, kPanelFixed, i, j).r);
+          }
+    *image = {"spheres.png", image_diff(u, b), image_diff(u, f)};
+  }
   return pic.stats;
 }
 
@@ -239,26 +309,41 @@ RunReport run_steps(const StepContext& sc, const Scene& scene, Steps& steps) {
   r.scene_file = scene.file;
   steps.begin(1, "plan", "planning the unit for " + scene.file);
   r.plan = plan_step(sc, scene);
-  steps.begin(2, "quantization error", "quantization error per material");
+  steps.begin(2, "quantization error", "quantization error per material" +
+                                          (scene.asset.empty() ? std::string()
+                                                               : " and on the frame of " + scene.asset + " (" +
+                                                                     std::to_string(scene.width) + " x " +
+                                                                     std::to_string(scene.height) + ", Embree)"));
   quant_step(sc, r.plan);
+  std::optional<AssetFrame> af;
+  if (!scene.asset.empty()) {
+    af = asset_frame_step(sc, r.plan, r.frame_info);
+  } else {
+    r.frame_info.width = scene.width;
+    r.frame_info.height = scene.height;
+    r.frame_info.lights = scene.lights;
+    r.frame_info.pixels_hit = static_cast<long long>(scene.width) * scene.height;
+    r.frame_info.evaluations = r.frame_info.pixels_hit * scene.lights;
+  }
+  const AssetFrame* afp = af ? &*af : nullptr;
   steps.begin(3, "co-simulation", "co-simulating the scene's unit (RTL verilated at run time)");
   const auto unit = verilate_step(sc, r.plan);
   r.cosim = cosim_step(sc, unit);
   steps.begin(4, "the frame on the RTL",
-              "the frame on the RTL: " + std::to_string(static_cast<long long>(scene.width) * scene.height * scene.lights) +
-                  " evaluations, cycles counted");
-  r.frame = frame_step(sc, scene, r.plan, *unit);
+              "the frame on the RTL: " + std::to_string(r.frame_info.evaluations) + " evaluations" +
+                  (afp ? " (the asset's pixels)" : "") + ", cycles counted");
+  r.frame = frame_step(sc, scene, r.plan, *unit, afp);
   if (sc.args.synth) {
     steps.begin(5, "synthesis", "synthesis: Yosys, synth_ice40, nextpnr-ice40 where it fits");
     r.synth = synth_step(sc, r.plan, *unit);
   }
   r.clock = choose_clock(sc.args, r.plan, r.synth);
   steps.begin(6, "error against run time", "error against run time (timed on this CPU)");
-  r.error_runtime = error_runtime_step(sc, r.plan, *unit, r.clock, r.synth);
+  r.error_runtime = error_runtime_step(sc, r.plan, *unit, r.clock, r.synth, afp, &r.frame_info);
   steps.begin(7, "stability", "stability on stiff and extreme cases");
   r.stability = stability_step(sc, r.plan);
-  steps.begin(8, "the picture", "rendering the sphere picture");
-  r.picture = picture_step(sc, r.plan, *unit);
+  steps.begin(8, "the picture", afp ? "rendering the sphere picture and the frame" : "rendering the sphere picture");
+  r.picture = picture_step(sc, r.plan, *unit, afp, &r.image);
   steps.after("writing the reports");
   // A disagreement of RTL and model (or of the cycle count and its estimate)
   // is the run's failure: every report is written, into DIR.failed/.

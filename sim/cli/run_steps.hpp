@@ -7,6 +7,9 @@
 #include <ostream>
 #include <string>
 
+#include "asset_load.hpp"
+#include "frame_build.hpp"
+#include "frame_eval.hpp"
 #include "run_report.hpp"
 #include "runtime_verilate.hpp"
 
@@ -54,24 +57,41 @@ class Steps {
 Plan plan_step(const StepContext& sc, const Scene& scene);
 // 2: the quantization error per material (quant.csv).
 void quant_step(const StepContext& sc, const Plan& plan);
+// An asset scene's frame: the asset, the frame rendered from it and the
+// plan's unit on its evaluations.
+struct AssetFrame {
+  LoadedAsset asset;
+  Frame frame;
+  FrameValues values;
+};
+// 2, for an asset scene: the frame (core/frame) and the quantization error
+// on its own pairs (frame_quant.csv); info describes it.
+AssetFrame asset_frame_step(const StepContext& sc, const Plan& plan, FrameInfo& info);
 // 3: the unit verilated at run time, co-simulated against the model
 // (cosim_mismatch.txt on a mismatch).
 std::shared_ptr<cosim::VerilatedUnit> verilate_step(const StepContext& sc, const Plan& plan);
 CosimStep cosim_step(const StepContext& sc, const std::shared_ptr<cosim::VerilatedUnit>& unit);
 // 4: every evaluation of the frame on the RTL, with and without
-// back-pressure, Verilator's cycles against the cost model's.
-FrameStep frame_step(const StepContext& sc, const Scene& scene, const Plan& plan, const cosim::VerilatedUnit& unit);
+// back-pressure, Verilator's cycles against the cost model's: an asset's
+// frame's own stream, else width x height x lights random vectors.
+FrameStep frame_step(const StepContext& sc, const Scene& scene, const Plan& plan, const cosim::VerilatedUnit& unit,
+                     const AssetFrame* af = nullptr);
 // 5: Yosys and nextpnr-ice40 on the co-simulated RTL (synth/).
 SynthStep synth_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit);
 ClockChoice choose_clock(const RunArgs& a, const Plan& plan, const std::optional<SynthStep>& synth);
 // 6: error against run time, the RTL's row included (error_runtime.*), its
 // hardware fronts (error_area.png, error_frame.png) and the recommendation.
+// On an asset scene every material is judged on its frame pixels' pairs (frame_samples).
 ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit,
-                                    const ClockChoice& clock, const std::optional<SynthStep>& synth);
+                                    const ClockChoice& clock, const std::optional<SynthStep>& synth,
+                                    const AssetFrame* af = nullptr, FrameInfo* info = nullptr);
 // 7: stiff and extreme cases (stability.csv).
 StabilityStep stability_step(const StepContext& sc, const Plan& plan);
-// 8: the sphere picture (spheres.png).
-std::vector<SphereStats> picture_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit);
+// 8: the sphere picture (spheres.png), and an asset's frame (frame.png);
+// image compares the unit's panel with Blinn's and its own lobe's (the
+// frame's, else the spheres').
+std::vector<SphereStats> picture_step(const StepContext& sc, const Plan& plan, const cosim::VerilatedUnit& unit,
+                                      const AssetFrame* af = nullptr, ImageStep* image = nullptr);
 
 // All eight in order into a RunReport, summary.json written last.
 RunReport run_steps(const StepContext& sc, const Scene& scene, Steps& steps);
