@@ -1,10 +1,12 @@
 // The asset frame's cost: the primary-ray pass alone (Embree, one core:
-// rays per second in packets of 16, beside one ray at a time), and the
+// rays per second in packets of 16, beside one ray at a time, and with the
+// hit buffer's pages fresh from the system as a run's one pass has them), and the
 // whole import + render + evaluation of a 1920 x 1080 frame of the example
 // asset scene (sim/scenes/asset-clearcoat.toml) through the batch model
 // (eval_batch), its plan made before the timing. The process's peak
 // resident memory (getrusage ru_maxrss) is a counter of every benchmark.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <cstdio>
@@ -61,6 +63,24 @@ void primary_rays(benchmark::State& state, FrameTracer::Rays rays) {
 }
 
 void BM_PrimaryRays(benchmark::State& state) { primary_rays(state, FrameTracer::Rays::packets16); }
+// The same pass as a run makes it once: its hit buffer fresh from the
+// system (malloc_trim between passes), its pages faulted in by the pass.
+void BM_PrimaryRaysCold(benchmark::State& state) {
+  const LoadedAsset& a = asset(static_cast<int>(state.range(0)));
+  const FrameTracer tracer(a);
+  const FrameView view = frame_view(a, kW, kH);
+  for (auto _ : state) {
+    {
+      const auto hits = tracer.trace(view);
+      benchmark::DoNotOptimize(hits.data());
+    }
+    state.PauseTiming();
+    malloc_trim(0);
+    state.ResumeTiming();
+  }
+  state.SetItemsProcessed(state.iterations() * kW * kH);
+  state.counters["peak_rss_MiB"] = peak_rss_mib();
+}
 void BM_PrimaryRaysSingle(benchmark::State& state) { primary_rays(state, FrameTracer::Rays::single); }
 
 void BM_ImportRenderEvaluate(benchmark::State& state) {
@@ -84,6 +104,7 @@ void BM_ImportRenderEvaluate(benchmark::State& state) {
 
 BENCHMARK(BM_PrimaryRaysSingle)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PrimaryRays)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PrimaryRaysCold)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 // Wall time: Assimp's first read runs in a child process (import_guard.hpp).
 BENCHMARK(BM_ImportRenderEvaluate)->Unit(benchmark::kMillisecond)->MinTime(3)->UseRealTime();
 
@@ -101,8 +122,10 @@ int main(int argc, char** argv) {
     std::snprintf(rays_name, sizeof rays_name, "BM_PrimaryRays/%d", i);
     const double one = rep.rate[one_name], rays = rep.rate[rays_name];
     if (one > 0 && rays > 0)
-      std::printf("%s: %.2f M rays/s in packets of 16 (goal 10), %.2f M rays/s one at a time: packets / single = %.2f\n",
-                  kAssets[i], rays * 1e-6, one * 1e-6, rays / one);
+      std::printf("%s: %.2f M rays/s in packets of 16 (goal 10; %.2f with a fresh hit buffer), %.2f M rays/s one at a "
+                  "time: packets / single = %.2f\n",
+                  kAssets[i], rays * 1e-6, rep.rate[std::string("BM_PrimaryRaysCold/") + char('0' + i)] * 1e-6,
+                  one * 1e-6, rays / one);
   }
   return 0;
 }

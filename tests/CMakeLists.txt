@@ -156,15 +156,22 @@ lobefx_test(test_asic_flow LINK lobefx_cli LABEL rtl SLOW "*AsicEveryUnit*" TIME
 # default unit at 250 MHz, minutes, and the Blinn scene's plan, 90 s, are slow).
 lobefx_test(test_pipeline_sta LINK lobefx_cli LABEL rtl SLOW "*Minimal*:*Default*:*BlinnScenePlan*" TIMEOUT 2400)
 
-# The layers' link graph keeps includes downward: a source linked to
-# lobefx_fixed that includes a report header does not compile. The target is
-# left out of the build; the test builds it and expects the missing header.
-add_library(layering_fixed_includes_report OBJECT EXCLUDE_FROM_ALL layering/fixed_includes_report.cpp)
-target_link_libraries(layering_fixed_includes_report PRIVATE lobefx_fixed)
-add_test(NAME layering_wrong_way_include_fails
-  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_fixed_includes_report)
-set_tests_properties(layering_wrong_way_include_fails PROPERTIES
-  PASS_REGULAR_EXPRESSION "error_runtime.hpp: No such file")
+# The layers' link graph keeps includes downward: a source linked to a
+# layer that includes a header of a layer above it does not compile. The
+# targets are left out of the build; each test builds one and expects the
+# missing header: lobefx_fixed including a report header, lobefx_asset a
+# frame one (Assimp's layer below Embree's).
+foreach(_case "wrong_way_include_fails;fixed_includes_report;fixed;error_runtime.hpp"
+              "asset_below_frame_fails;asset_includes_frame;asset;frame_build.hpp")
+  list(GET _case 0 _test)
+  list(GET _case 1 _src)
+  list(GET _case 2 _layer)
+  list(GET _case 3 _header)
+  add_library(layering_${_src} OBJECT EXCLUDE_FROM_ALL layering/${_src}.cpp)
+  target_link_libraries(layering_${_src} PRIVATE lobefx_${_layer})
+  add_test(NAME layering_${_test} COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_${_src})
+  set_tests_properties(layering_${_test} PROPERTIES PASS_REGULAR_EXPRESSION "${_header}: No such file")
+endforeach()
 
 # sim/tb/lobefx_tb.sv, the self-checking SystemVerilog bench, on golden
 # vectors (lobefx vectors) under Icarus Verilog and Verilator: the named

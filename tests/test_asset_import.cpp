@@ -18,12 +18,14 @@
 #include "import_scene.hpp"
 #include "material_map.hpp"
 #include "scene.hpp"
+#include "test_files_write.hpp"
 #include "texture_image.hpp"
 
 namespace lobefx {
 namespace {
 
 namespace fs = std::filesystem;
+using testing_files::write_png_grey;
 const std::string kModels = "/usr/share/assimp/models";
 
 nlohmann::json gltf_json(const std::string& path) {
@@ -48,15 +50,6 @@ std::pair<double, double> png_range(const std::string& path, int channel, int* w
   return {lo / 255.0, hi / 255.0};
 }
 
-void write_png_grey(const fs::path& p, int w, int h, const std::vector<std::uint8_t>& px) {
-  png_image img{};
-  img.version = PNG_IMAGE_VERSION;
-  img.width = static_cast<png_uint_32>(w);
-  img.height = static_cast<png_uint_32>(h);
-  img.format = PNG_FORMAT_GRAY;
-  ASSERT_TRUE(png_image_write_to_file(&img, p.c_str(), 0, px.data(), 0, nullptr));
-}
-
 const ImportedMaterial* find(const MaterialMapping& m, const std::string& name) {
   for (const auto& x : m.materials)
     if (x.name == name) return &x;
@@ -74,13 +67,6 @@ bool warned(const MaterialMapping& m, const std::vector<std::string>& parts) {
     if (all) return true;
   }
   return false;
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("lobefx_asset_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 // The brief's figures: roughness 0.44 -> 51.4, 0.6 -> 13.4, 0.841 -> 2.
@@ -325,7 +311,7 @@ TEST(AssetImport, ObjZeroSpecularIsLeftOut) {
 // texel), Ns below the minimum, above the maximum, Ks 0, a name the scene
 // format does not allow, and a mesh without normals.
 TEST(AssetImport, ObjShininessIsN) {
-  const fs::path d = temp_dir("obj");
+  const fs::path d = testing_files::fresh_dir("asset_obj");
   std::vector<std::uint8_t> px{64, 96, 128, 192};
   write_png_grey(d / "gloss.png", 2, 2, px);
   std::ofstream(d / "m.mtl") << "newmtl shiny\nKs 0.5 0.5 0.5\nNs 80\n"
@@ -392,7 +378,7 @@ TEST(AssetImport, ObjShininessIsN) {
 // black colour is no lobe; another factor keeps it.
 TEST(AssetImport, KhrMaterialsSpecularZero) {
   const std::string src = kModels + "/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/";
-  const fs::path d = temp_dir("specular");
+  const fs::path d = testing_files::fresh_dir("asset_specular");
   fs::copy_file(src + "AnimatedMorphCube.bin", d / "AnimatedMorphCube.bin");
   for (const auto& [tag, ext] : std::vector<std::pair<std::string, nlohmann::json>>{
            {"factor0", {{"specularFactor", 0}}},
@@ -484,7 +470,7 @@ TEST(AssetImport, BadAssetsAreErrorsNamingTheFile) {
 // NaN and infinite positions, face indices out of range, a texture that
 // does not decode, no file, a directory.
 TEST(AssetImport, OwnBrokenAssets) {
-  const fs::path d = temp_dir("broken");
+  const fs::path d = testing_files::fresh_dir("asset_broken");
   {
     std::ifstream in(kModels + "/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb", std::ios::binary);
     std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -11,6 +11,7 @@
 #include "cli_runner.hpp"
 #include "file_text.hpp"
 #include "scene.hpp"
+#include "test_files_write.hpp"
 
 namespace lobefx {
 namespace {
@@ -19,15 +20,8 @@ namespace fs = std::filesystem;
 const std::string kModels = "/usr/share/assimp/models";
 const std::string kClearCoat = kModels + "/glTF2/ClearCoat-glTF/ClearCoatTest.gltf";
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("lobefx_cli_import_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 TEST(CliImport, WritesASceneThatParses) {
-  const fs::path d = temp_dir("out");
+  const fs::path d = testing_files::fresh_dir("cli_import_out");
   const auto r = testing_cli::run({"import", kClearCoat, "--out", (d / "cc.toml").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("24 material lobes, 1 left out"), std::string::npos) << r.out;
@@ -65,7 +59,7 @@ TEST(CliImport, Json) {
 }
 
 TEST(CliImport, BadOrLobelessAssetsExitOneWritingNothing) {
-  const fs::path d = temp_dir("bad");
+  const fs::path d = testing_files::fresh_dir("cli_import_bad");
   for (const auto& [asset, piece] : std::vector<std::pair<std::string, std::string>>{
            {kModels + "/invalid/empty.obj", "Assimp cannot read it: OBJ-file is too small"},
            {kModels + "/glTF2/MissingBin/BoxTextured.gltf", "could not open referenced file"},

@@ -17,6 +17,7 @@
 #include "frame_trace.hpp"
 #include "frame_view.hpp"
 #include "scene.hpp"
+#include "test_files_write.hpp"
 
 namespace lobefx {
 namespace {
@@ -132,15 +133,6 @@ TEST(Frame, DefaultFramingAndLights) {
   for (const FrameEval& e : f.evals) check_eval(e, v, 160);
 }
 
-void write_png_grey(const fs::path& p, int w, int h, const std::vector<std::uint8_t>& px) {
-  png_image img{};
-  img.version = PNG_IMAGE_VERSION;
-  img.width = static_cast<png_uint_32>(w);
-  img.height = static_cast<png_uint_32>(h);
-  img.format = PNG_FORMAT_GRAY;
-  ASSERT_TRUE(png_image_write_to_file(&img, p.c_str(), 0, px.data(), 0, nullptr));
-}
-
 // A unit quad in z = 0 with uv = (x, y), its n from a 4 x 1 map: each
 // evaluation's n is Ns times the texel, bilinear between texel centres,
 // wrapped, clamped into the scene's range; texels below n = 1.5 no lobe.
@@ -149,7 +141,7 @@ TEST(Frame, PerPixelNFromTheTexture) {
   fs::remove_all(d);
   fs::create_directories(d);
   const std::vector<std::uint8_t> texels{0, 85, 170, 255};
-  write_png_grey(d / "g.png", 4, 1, texels);
+  testing_files::write_png_grey(d / "g.png", 4, 1, texels);
   std::ofstream(d / "q.mtl") << "newmtl gloss\nKs 1 1 1\nNs 200\nmap_Ns g.png\n";
   std::ofstream(d / "q.obj") << "mtllib q.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
                                 "vn 0 0 1\nusemtl gloss\nf 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n";

@@ -103,7 +103,8 @@ TEST(FrameEval, QuantFiguresOverTheFramesPairs) {
 
 TEST(FrameEval, SamplesAreTheLobesPairsSpreadOverTheAngle) {
   const Fixture& f = fixture();
-  const auto s = frame_samples(f.plan, f.frame, 50);
+  std::vector<std::size_t> count;
+  const auto s = frame_samples(f.plan, f.frame, 50, &count);
   ASSERT_EQ(s.size(), 1u);
   const PlannedMaterial& m = f.plan.materials[0];
   const double cut = 1.05 * gran(m.n, m.k, m.scale);
@@ -114,6 +115,7 @@ TEST(FrameEval, SamplesAreTheLobesPairsSpreadOverTheAngle) {
     if (x < cut) ++in_lobe, lo = std::min(lo, x), hi = std::max(hi, x);
   }
   ASSERT_GT(in_lobe, 50u);
+  EXPECT_EQ(count, std::vector<std::size_t>{in_lobe});
   ASSERT_EQ(s[0].size(), 50u);
   double prev = -1;
   for (const VectorPair& p : s[0]) {

@@ -13,19 +13,13 @@
 #include "cli_runner.hpp"
 #include "file_text.hpp"
 #include "scene.hpp"
+#include "test_files_write.hpp"
 
 namespace lobefx {
 namespace {
 
 namespace fs = std::filesystem;
 using testing_files::file_text;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("lobefx_run_asset_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 // A scene's text with its frame's size changed (the same plan: the frame is no part of it).
 fs::path with_frame(const fs::path& from, const fs::path& dir, int w, int h) {
@@ -50,7 +44,7 @@ bool is_png(const fs::path& p) {
 }
 
 TEST(RunAsset, TheFrameIsTheAssetsPixels) {
-  const fs::path d = temp_dir("example");
+  const fs::path d = testing_files::fresh_dir("run_asset_example");
   const fs::path scene = with_frame(fs::path(LOBEFX_SCENE_DIR) / "asset-clearcoat.toml", d, 240, 135);
   const auto r = testing_cli::run({"run", scene.string(), "--out", (d / "rep").string(), "--no-synth",
                                    "--cosim-vectors", "500", "--json"});
@@ -78,10 +72,14 @@ TEST(RunAsset, TheFrameIsTheAssetsPixels) {
   EXPECT_EQ(q.back()["material"], "(all)");
   EXPECT_EQ(q.back()["evaluations"], evals);
   for (const auto& m : q) EXPECT_LE(m["p999_ulp"].get<double>(), m["max_ulp"].get<double>());
-  // Step 6 judged every material the frame shows on the frame's pairs.
+  // Step 6 judged the materials whose lobe the frame shows on the frame's
+  // pairs; the coat (n = 1e6: no pixel centre within it) on the samples.
   ASSERT_EQ(f["judged_on"].size(), j["materials"].size());
-  for (std::size_t i = 0; i < f["judged_on"].size(); ++i)
-    EXPECT_EQ(f["judged_on"][i]["on"], q[i]["evaluations"].get<long long>() > 0 ? "frame" : "sampled (not in the frame)");
+  for (std::size_t i = 0; i < f["judged_on"].size(); ++i) {
+    const std::string on = f["judged_on"][i]["on"];
+    const bool coat = j["materials"][i]["name"] == "Simple_Coated (clearcoat)";
+    EXPECT_EQ(on.rfind(coat ? "sampled (none of its" : "frame (", 0), 0u) << on;
+  }
   // The picture: the unit within one 8-bit step of its own lobe in double.
   EXPECT_EQ(j["image"]["picture"], "frame.png");
   EXPECT_LE(j["image"]["vs_lobe_double"]["max_lsb"].get<int>(), 1);
@@ -97,7 +95,7 @@ TEST(RunAsset, TheFrameIsTheAssetsPixels) {
 // A broken asset: `run ASSET` stops before writing anything; a scene whose
 // asset is broken fails in step 2, its reports in DIR.failed, DIR untouched.
 TEST(RunAsset, BrokenAssetsFailAsRunsDo) {
-  const fs::path d = temp_dir("broken");
+  const fs::path d = testing_files::fresh_dir("run_asset_broken");
   {
     std::ifstream in("/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb", std::ios::binary);
     std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -122,7 +120,7 @@ TEST(RunAsset, BrokenAssetsFailAsRunsDo) {
 
 // lobefx run ASSET: the import, not written, run whole; the default 1920 x 1080 frame.
 TEST(RunAssetSlow, AnAssetDirectly) {
-  const fs::path d = temp_dir("direct");
+  const fs::path d = testing_files::fresh_dir("run_asset_direct");
   const std::string cube = "/usr/share/assimp/models/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf";
   const auto r = testing_cli::run({"run", cube, "--out", (d / "rep").string(), "--no-synth", "--samples", "300",
                                    "--cosim-vectors", "500", "--json"});

@@ -64,19 +64,26 @@ FrameView frame_view(const LoadedAsset& asset, int width, int height) {
     return v;
   }
   const Vec3 centre = 0.5 * (asset.lo + asset.hi);
-  const double radius = std::max(0.5 * norm(asset.hi - asset.lo), 1e-6);
-  const double yaw = 30 * M_PI / 180, pitch = 20 * M_PI / 180, yfov = 45 * M_PI / 180;
+  const double yaw = 20 * M_PI / 180, pitch = 15 * M_PI / 180, yfov = 45 * M_PI / 180;
   const Vec3 back{std::sin(yaw) * std::cos(pitch), std::sin(pitch), std::cos(yaw) * std::cos(pitch)};
-  const double aspect = static_cast<double>(width) / height;
-  const double half_narrow = std::min(yfov / 2, std::atan(std::tan(yfov / 2) * aspect));
-  const double dist = 1.1 * radius / std::sin(half_narrow);
-  v.eye = centre + dist * back;
   v.forward = -1 * back;
   basis(v, {0, 1, 0});
   v.tan_half_y = std::tan(yfov / 2);
+  // The least distance from the centre at which every corner of the box is
+  // inside the view, its field of view narrowed by 5 %.
+  const double ty = v.tan_half_y / 1.05, tx = ty * width / height;
+  double dist = 0;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 P{c & 1 ? asset.hi.x : asset.lo.x, c & 2 ? asset.hi.y : asset.lo.y, c & 4 ? asset.hi.z : asset.lo.z};
+    const Vec3 r = P - centre;
+    const double z = dot(r, back);
+    dist = std::max({dist, z + std::abs(dot(r, v.right)) / tx, z + std::abs(dot(r, v.up)) / ty, z + 1e-6});
+  }
+  dist = std::max(dist, 1e-6);
+  v.eye = centre + dist * back;
   std::snprintf(b, sizeof b,
-                "default framing (the asset has no camera): its bounding box's centre from 30 deg about +Y, 20 deg up, "
-                "vertical field of view 45 deg, at %.4g (1.1 x the bounding sphere's fit)",
+                "default framing (the asset has no camera): its bounding box's centre from 20 deg about +Y, 15 deg up, "
+                "vertical field of view 45 deg, at %.4g (the box's corners inside 95 %% of the view)",
                 dist);
   v.description = b;
   return v;

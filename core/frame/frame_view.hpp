@@ -5,9 +5,9 @@
 // sphere picture places its one (core/report/sphere_render.hpp).
 //
 // Default framing: the camera looks at the bounding box's centre from the
-// direction turned 30 degrees about +Y from +Z and raised 20 degrees, +Y up,
-// vertical field of view 45 degrees, at 1.1 times the distance at which the
-// bounding sphere fills the narrower field of view.
+// direction turned 20 degrees about +Y from +Z (glTF's front) and raised 15
+// degrees, +Y up, vertical field of view 45 degrees, at the least distance
+// that has every corner of the box inside 95 % of the view.
 // Default lights: directional, light i of L towards (0.35, 0.45, 1) in the
 // camera's frame (x right, y up, z back towards the viewer), turned by
 // 2 pi i / L about the view axis.

@@ -79,8 +79,9 @@ std::vector<FrameQuant> frame_quant(const Plan& plan, const Frame& frame, const 
   return out;
 }
 
-std::vector<std::vector<VectorPair>> frame_samples(const Plan& plan, const Frame& frame, std::size_t count) {
-  std::vector<std::vector<std::pair<double, std::size_t>>> in_lobe(plan.materials.size()), all(plan.materials.size());
+std::vector<std::vector<VectorPair>> frame_samples(const Plan& plan, const Frame& frame, std::size_t count,
+                                                   std::vector<std::size_t>* in_lobe_count) {
+  std::vector<std::vector<std::pair<double, std::size_t>>> in_lobe(plan.materials.size());
   std::vector<double> cut(plan.materials.size());
   for (std::size_t i = 0; i < plan.materials.size(); ++i) {
     const PlannedMaterial& m = plan.materials[i];
@@ -89,12 +90,15 @@ std::vector<std::vector<VectorPair>> frame_samples(const Plan& plan, const Frame
   for (std::size_t e = 0; e < frame.evals.size(); ++e) {
     const FrameEval& ev = frame.evals[e];
     const double x = angle_between(ev.N, ev.H);
-    all[ev.material].push_back({x, e});
     if (x < cut[ev.material]) in_lobe[ev.material].push_back({x, e});
   }
   std::vector<std::vector<VectorPair>> out(plan.materials.size());
+  if (in_lobe_count) {
+    in_lobe_count->clear();
+    for (const auto& v : in_lobe) in_lobe_count->push_back(v.size());
+  }
   for (std::size_t i = 0; i < plan.materials.size(); ++i) {
-    auto& from = in_lobe[i].empty() ? all[i] : in_lobe[i];
+    auto& from = in_lobe[i];
     std::sort(from.begin(), from.end());
     const std::size_t take = std::min(count, from.size());
     for (std::size_t j = 0; j < take; ++j) {

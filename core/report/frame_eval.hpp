@@ -37,7 +37,10 @@ std::vector<FrameQuant> frame_quant(const Plan& plan, const Frame& frame, const 
 // on: up to `count` of the frame's (N, H) for its pixels, those within its
 // lobe at the row's n (the angle below 1.05 times F(a)'s cutoff, or for a
 // Blinn or lut unit where cos^n rounds to zero), evenly spread over the
-// angle; the whole material's pairs where none are. Empty: not in the frame.
-std::vector<std::vector<VectorPair>> frame_samples(const Plan& plan, const Frame& frame, std::size_t count);
+// angle. Empty where none is (not in the frame, or no pixel within the
+// lobe, as a narrow one can be): that material is judged on lobe_samples.
+// in_lobe (if given): per material, how many of its pairs are within its lobe.
+std::vector<std::vector<VectorPair>> frame_samples(const Plan& plan, const Frame& frame, std::size_t count,
+                                                   std::vector<std::size_t>* in_lobe = nullptr);
 
 }  // namespace lobefx

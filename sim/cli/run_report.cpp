@@ -213,6 +213,10 @@ std::string to_screen(const RunReport& r) {
       }
       o << "\n";
     }
+    o << "  error against run time and the recommendation judged on:";
+    for (std::size_t i = 0; i < fi.judged.size() && i < plan.materials.size(); ++i)
+      o << (i ? "; " : " ") << plan.materials[i].name << ": " << fi.judged[i];
+    o << "\n";
   } else {
     std::snprintf(b, sizeof b,
                   "frame: %lld pixels x %d lights = %lld evaluations = %lld cycles at one per clock "

@@ -198,9 +198,15 @@ ErrorRuntimeStep error_runtime_step(const StepContext& sc, const Plan& plan, con
   ErrorRuntimeStep s;
   ErrorRuntimeOptions eo;
   if (af) {
-    eo.pairs = frame_samples(plan, af->frame, eo.samples);
+    std::vector<std::size_t> in_lobe;
+    eo.pairs = frame_samples(plan, af->frame, eo.samples, &in_lobe);
     if (info)
-      for (const auto& p : eo.pairs) info->judged.push_back(p.empty() ? "sampled (not in the frame)" : "frame");
+      for (std::size_t i = 0; i < eo.pairs.size(); ++i)
+        info->judged.push_back(in_lobe[i] ? "frame (" + std::to_string(in_lobe[i]) + " pairs within its lobe)"
+                               : af->frame.materials.at(i).evaluations
+                                   ? "sampled (none of its " + std::to_string(af->frame.materials[i].evaluations) +
+                                         " frame pairs within its lobe)"
+                                   : std::string("sampled (not in the frame)"));
   }
   if (synth && synth->asic && synth->asic->target == plan.timing.target) {  // the flow measured this very unit
     eo.flow_area_um2 = synth->asic->area_um2;
