@@ -1,5 +1,6 @@
 #include "import_guard.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -37,6 +38,9 @@ void write_all(int fd, const std::string& s) {
 }
 
 [[noreturn]] void child(int fd, const std::string& path, unsigned flags) {
+  // What the child says goes through the pipe; an allocator's report of the
+  // limit (a sanitizer's, say) is not the caller's output.
+  if (const int null = open("/dev/null", O_WRONLY); null >= 0) dup2(null, STDERR_FILENO);
   const std::size_t base = address_space_bytes();
   if (base > 0) {
     const rlimit as{base + AssetLimits::kImportMemoryBytes, base + AssetLimits::kImportMemoryBytes};
