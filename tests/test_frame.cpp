@@ -268,5 +268,20 @@ TEST(Frame, ClearCoatIsASecondLobe) {
   }
 }
 
+// A frame past FrameLimits is refused, naming the scene, before any ray.
+TEST(Frame, AFramePastTheLimitIsRefused) {
+  const std::string f = kModels + "/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf";
+  const LoadedAsset a = load_asset(f);
+  const Scene s = asset_scene(f, 16384, 16384, "[[material]]\nname = \"Material\"\nn = 30\nk = 2\n");
+  try {
+    build_frame(s, a);
+    ADD_FAILURE() << "built";
+  } catch (const std::length_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/tmp/frame_test.toml: [frame] width x height = 16384 x 16384"),
+              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::to_string(FrameLimits::kPixelsMax)), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace lobefx

@@ -72,13 +72,21 @@ TEST(RunAsset, TheFrameIsTheAssetsPixels) {
   EXPECT_EQ(q.back()["material"], "(all)");
   EXPECT_EQ(q.back()["evaluations"], evals);
   for (const auto& m : q) EXPECT_LE(m["p999_ulp"].get<double>(), m["max_ulp"].get<double>());
-  // Step 6 judged the materials whose lobe the frame shows on the frame's
-  // pairs; the coat (n = 1e6: no pixel centre within it) on the samples.
+  // Step 6 judged the materials of one n whose lobe the frame shows on the
+  // frame's pairs; the coat (n = 1e6: no pixel centre within it) on the
+  // samples; the textured one (its rows at its upper n, 5.8e5) on whichever
+  // the frame's size gives, said with its count of frame pairs.
   ASSERT_EQ(f["judged_on"].size(), j["materials"].size());
   for (std::size_t i = 0; i < f["judged_on"].size(); ++i) {
     const std::string on = f["judged_on"][i]["on"];
-    const bool coat = j["materials"][i]["name"] == "Simple_Coated (clearcoat)";
-    EXPECT_EQ(on.rfind(coat ? "sampled (none of its" : "frame (", 0), 0u) << on;
+    const std::string name = j["materials"][i]["name"];
+    if (name == "RoughVariations_Coating") {
+      const std::string pairs = std::to_string(q[i]["evaluations"].get<long long>());
+      EXPECT_TRUE(on.rfind("frame (", 0) == 0 || on == "sampled (none of its " + pairs + " frame pairs within its lobe)")
+          << on;
+    } else {
+      EXPECT_EQ(on.rfind(name == "Simple_Coated (clearcoat)" ? "sampled (none of its" : "frame (", 0), 0u) << on;
+    }
   }
   // The picture: the unit within one 8-bit step of its own lobe in double.
   EXPECT_EQ(j["image"]["picture"], "frame.png");

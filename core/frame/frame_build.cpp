@@ -54,6 +54,11 @@ Binding bind(const Scene& scene, const LoadedAsset& asset, Frame& f) {
 
 Frame build_frame(const Scene& scene, const LoadedAsset& asset) {
   if (scene.asset.empty()) throw std::invalid_argument("build_frame: the scene has no [frame] asset");
+  const std::size_t pixels = static_cast<std::size_t>(scene.width) * static_cast<std::size_t>(scene.height);
+  if (pixels > FrameLimits::kPixelsMax)
+    throw std::length_error(scene.file + ": [frame] width x height = " + std::to_string(scene.width) + " x " +
+                            std::to_string(scene.height) + " = " + std::to_string(pixels) +
+                            " pixels; allowed for an asset's frame: at most " + std::to_string(FrameLimits::kPixelsMax));
   Frame f;
   f.asset = asset.file;
   f.width = scene.width;
@@ -163,6 +168,11 @@ Frame build_frame(const Scene& scene, const LoadedAsset& asset) {
       const double lv = norm(LV);
       if (!(lv > 1e-12)) continue;  // L opposite V: no half-vector
       const Vec3 H = (1 / lv) * LV;
+      if (f.evals.size() + here.size() > FrameLimits::kEvaluationsMax)
+        throw std::length_error(scene.file + ": the frame of " + asset.file + " has more than " +
+                                std::to_string(FrameLimits::kEvaluationsMax) +
+                                " evaluations (pixels x lights x lobes); allowed: at most that many (a smaller "
+                                "[frame] width x height, or fewer lights)");
       for (const PixelLobe& pl : here) {
         f.evals.push_back({N, H, pl.n, static_cast<float>(ndl), static_cast<std::uint32_t>(p), pl.material,
                            static_cast<std::uint8_t>(li)});

@@ -55,8 +55,16 @@ struct Frame {
   std::size_t rays = 0;
 };
 
-// AssetError for a texture that does not decode or a UV set a texture needs
-// and a mesh lacks; std::invalid_argument for a scene without an asset.
+// An asset's frame holds a record per pixel and per evaluation: bounded so
+// that memory is (8K UHD fits; about 2.4 GB of evaluations at the most).
+struct FrameLimits {
+  static constexpr std::size_t kPixelsMax = std::size_t{1} << 25;
+  static constexpr std::size_t kEvaluationsMax = std::size_t{1} << 25;
+};
+
+// AssetError for a texture that does not decode; std::invalid_argument for a
+// scene without an asset; std::length_error naming the scene for a frame
+// past FrameLimits.
 Frame build_frame(const Scene& scene, const LoadedAsset& asset);
 
 }  // namespace lobefx
