@@ -34,6 +34,14 @@ constexpr int kW = 1920, kH = 1080;
 const char* const kAssets[] = {"/usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf",
                                "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"};
 
+// User + system CPU seconds of this process or of its waited-for children.
+double cpu_seconds(int who) {
+  rusage u{};
+  getrusage(who, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 double peak_rss_mib() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -90,6 +98,7 @@ void BM_ImportRenderEvaluate(benchmark::State& state) {
   const Plan plan = derive_plan(scene, {300, 1});
   const UnitModel unit(plan.cfg);
   std::size_t evals = 0;
+  const double self0 = cpu_seconds(RUSAGE_SELF), child0 = cpu_seconds(RUSAGE_CHILDREN);
   for (auto _ : state) {
     const LoadedAsset a = load_asset(scene.asset);
     const Frame f = build_frame(scene, a);
@@ -98,6 +107,12 @@ void BM_ImportRenderEvaluate(benchmark::State& state) {
     benchmark::DoNotOptimize(v.y.data());
   }
   state.SetItemsProcessed(state.iterations());
+  // The CPU time an iteration costs, Assimp's trial read in its child included
+  // (the CPU column counts this process only): the figure a loaded machine's
+  // wall time hides.
+  const double it = static_cast<double>(state.iterations());
+  state.counters["cpu_ms_self"] = 1e3 * (cpu_seconds(RUSAGE_SELF) - self0) / it;
+  state.counters["cpu_ms_child"] = 1e3 * (cpu_seconds(RUSAGE_CHILDREN) - child0) / it;
   state.counters["evaluations"] = static_cast<double>(evals);
   state.counters["peak_rss_MiB"] = peak_rss_mib();
 }

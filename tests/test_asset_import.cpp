@@ -108,12 +108,12 @@ TEST(AssetImport, ClearCoatMaterialsFollowTheFormulas) {
       ASSERT_NE(l, nullptr);
       EXPECT_NE(l->reason.find("below the scene's minimum"), std::string::npos) << l->reason;
       EXPECT_NE(l->reason.find(format_double(hi)), std::string::npos) << l->reason;
-      EXPECT_EQ(l->asset_index, i);
+      EXPECT_EQ(l->source_index, i);
       ++left;
     } else {
       const ImportedMaterial* im = find(m, name);
       ASSERT_NE(im, nullptr);
-      EXPECT_EQ(im->asset_index, i);
+      EXPECT_EQ(im->source_index, i);
       EXPECT_EQ(im->source_name, name);
       EXPECT_FALSE(im->clearcoat);
       EXPECT_NEAR(im->n, std::min(hi, SceneLimits::kNMax), 1e-9 * hi);
@@ -141,7 +141,7 @@ TEST(AssetImport, ClearCoatMaterialsFollowTheFormulas) {
       const ImportedMaterial* c = find(m, name + " (clearcoat)");
       ASSERT_NE(c, nullptr);
       EXPECT_TRUE(c->clearcoat);
-      EXPECT_EQ(c->asset_index, i);
+      EXPECT_EQ(c->source_index, i);
       if (cc.contains("clearcoatRoughnessTexture")) {
         const int tex = cc["clearcoatRoughnessTexture"]["index"];
         const std::string img = j["images"][j["textures"][tex]["source"].get<int>()]["uri"];
@@ -268,10 +268,17 @@ TEST(AssetImport, TextureTransformAssetHasNoLobe) {
   const auto j = gltf_json(f);
   const MaterialMapping m = map_materials(load_asset(f));
   EXPECT_TRUE(m.materials.empty());
-  std::size_t used = 0;
-  for (const auto& l : m.left_out) used += l.reason.find("roughnessFactor = 1") != std::string::npos;
-  EXPECT_GT(used, 0u);
-  EXPECT_EQ(m.left_out.size(), j["materials"].size());
+  // None gives a roughnessFactor or a metallicRoughnessTexture: glTF's
+  // default roughness 1, n = 2/1 - 2 = 0, every one left out as that.
+  ASSERT_EQ(m.left_out.size(), j["materials"].size());
+  for (std::size_t i = 0; i < m.left_out.size(); ++i) {
+    const auto& pbr = j["materials"][i]["pbrMetallicRoughness"];
+    EXPECT_FALSE(pbr.contains("roughnessFactor") || pbr.contains("metallicRoughnessTexture"));
+    const LeftOutMaterial* l = find_left(m, j["materials"][i]["name"]);
+    ASSERT_NE(l, nullptr) << j["materials"][i]["name"];
+    EXPECT_EQ(l->source_index, i);
+    EXPECT_NE(l->reason.find("roughnessFactor = 1 gives n = 0"), std::string::npos) << l->reason;
+  }
 }
 
 // The MTL's Ks and Ns: every material of the spider has Ks 0 0 0 and the
@@ -400,6 +407,39 @@ TEST(AssetImport, KhrMaterialsSpecularZero) {
       EXPECT_NE(m.left_out[0].reason.find("KHR_materials_specular"), std::string::npos) << m.left_out[0].reason;
     }
   }
+  fs::remove_all(d);
+}
+
+// Assimp numbers a glTF's materials in the order it reads them (the
+// texture-transform asset's "Rotation", materials[3], is its 6th): the
+// file's KHR_materials_specular and index go to the material they belong to.
+TEST(AssetImport, GltfMaterialsKeepTheFilesIndex) {
+  const std::string src = kModels + "/glTF2/textureTransform/";
+  const fs::path d = testing_files::fresh_dir("asset_order");
+  for (const char* f : {"TextureTransformTest.bin", "Arrow.png", "Correct.png", "Error.png", "NotSupported.png", "UV.png"})
+    fs::copy_file(src + f, d / f);
+  auto j = gltf_json(src + "TextureTransformTest.gltf");
+  ASSERT_EQ(j["materials"][3]["name"], "Rotation");
+  for (auto& m : j["materials"]) m["pbrMetallicRoughness"]["roughnessFactor"] = 0.5;  // n = 30
+  j["materials"][3]["extensions"]["KHR_materials_specular"] = {{"specularFactor", 0}};
+  j["extensionsUsed"] = {"KHR_materials_specular"};
+  std::ofstream(d / "t.gltf") << j.dump();
+  const LoadedAsset a = load_asset((d / "t.gltf").string());
+  ASSERT_EQ(a.materials.size(), j["materials"].size() + 1);
+  EXPECT_NE(a.materials[3].source_index, 3u);  // Assimp's order is not the file's
+  const MaterialMapping m = map_materials(a);
+  ASSERT_EQ(m.left_out.size(), 1u);
+  EXPECT_EQ(m.left_out[0].name, "Rotation");
+  EXPECT_EQ(m.left_out[0].source_index, 3u);
+  EXPECT_NE(m.left_out[0].reason.find("KHR_materials_specular"), std::string::npos) << m.left_out[0].reason;
+  ASSERT_EQ(m.materials.size(), j["materials"].size() - 1);
+  for (const ImportedMaterial& im : m.materials) {
+    EXPECT_EQ(j["materials"][im.source_index]["name"], im.name);
+    EXPECT_DOUBLE_EQ(im.n, 30);
+  }
+  // The import's provenance names the file's index.
+  const std::string toml = import_toml(a, m, "");
+  EXPECT_NE(toml.find("# source: material 6 \"Correct\""), std::string::npos) << toml;
   fs::remove_all(d);
 }
 

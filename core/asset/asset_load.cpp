@@ -145,7 +145,7 @@ std::optional<AssetTextureRef> texture_of(const aiMaterial* m, aiTextureType typ
 
 AssetMaterial read_material(const aiMaterial* m, unsigned index, bool gltf, unsigned count, const fs::path& dir) {
   AssetMaterial a;
-  a.index = index;
+  a.index = a.source_index = index;
   aiString nm;
   if (m->Get(AI_MATKEY_NAME, nm) == AI_SUCCESS) a.name = nm.C_Str();
   // Assimp adds a material of its own: glTF 2.0's unnamed last one, the
@@ -296,10 +296,21 @@ LoadedAsset load_asset(const std::string& path) {
   for (unsigned i = 0; i < s->mNumMaterials; ++i)
     a.materials.push_back(read_material(s->mMaterials[i], i, gltf, s->mNumMaterials, dir));
   if (gltf) {
-    const auto spec = gltf_material_specular(path);
-    for (std::size_t i = 0; i < spec.size() && i < a.materials.size(); ++i) {
-      a.materials[i].specular_factor = spec[i].factor;
-      a.materials[i].specular_colour_factor = spec[i].colour;
+    // Assimp's materials are the file's in the order it read them, then its
+    // own default: matched to the file's by that order, checked by name.
+    const auto file = gltf_materials_in_read_order(path);
+    bool match = file.size() + 1 == a.materials.size();
+    for (std::size_t i = 0; match && i < file.size(); ++i) match = file[i].name == a.materials[i].name;
+    if (match) {
+      for (std::size_t i = 0; i < file.size(); ++i) {
+        AssetMaterial& m = a.materials[i];
+        m.source_index = static_cast<std::uint32_t>(file[i].file_index);
+        m.specular_factor = file[i].specular.factor;
+        m.specular_colour_factor = file[i].specular.colour;
+      }
+    } else if (!file.empty()) {
+      a.warnings.push_back("the file's materials could not be matched to the " + std::to_string(a.materials.size() - 1) +
+                           " Assimp read: material numbers are Assimp's, and KHR_materials_specular is not read");
     }
   }
   std::size_t zero_normals = 0;

@@ -68,7 +68,8 @@ struct AssetTextureRef {
 // format does not give it).
 struct AssetMaterial {
   std::string name;  // as the asset names it ("" none)
-  std::uint32_t index = 0;
+  std::uint32_t index = 0;         // Assimp's (the meshes' material numbers)
+  std::uint32_t source_index = 0;  // the file's own (a glTF's materials[i]; Assimp's order differs)
   bool used = false;       // some mesh has it
   bool assimp_default = false;  // Assimp's own default material, not the file's
   // glTF 2.0

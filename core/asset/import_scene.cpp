@@ -68,7 +68,7 @@ std::string import_toml(const LoadedAsset& asset, const MaterialMapping& m, cons
     << "lights = 1  # the frame's lights when the asset has none (KHR_lights_punctual)"
     << (asset.lights.empty() ? "" : ": it has " + std::to_string(asset.lights.size())) << "\n";
   for (const ImportedMaterial& im : m.materials) {
-    o << "\n[[material]]\n# source: material " << im.asset_index << " "
+    o << "\n[[material]]\n# source: material " << im.source_index << " "
       << (im.source_name.empty() ? std::string("(unnamed)") : quoted(echo(im.source_name, 120)))
       << (im.clearcoat ? ", its clearcoat" : "") << ": " << im.field << " = " << format_double(im.value);
     if (im.clamped) o << "; n = " << format_double(im.n_unclamped) << " clamped";
@@ -116,7 +116,7 @@ nlohmann::ordered_json import_json(const LoadedAsset& asset, const MaterialMappi
                         {"wrap", {name(im.texture->ref.wrap_u), name(im.texture->ref.wrap_v)}}};
     else
       e["per_pixel"] = nullptr;
-    e["source"] = {{"index", im.asset_index}, {"name", im.source_name}, {"field", im.field}, {"value", im.value}};
+    e["source"] = {{"index", im.source_index}, {"name", im.source_name}, {"field", im.field}, {"value", im.value}};
     e["clearcoat"] = im.clearcoat;
     e["clamped"] = im.clamped;
     e["n_unclamped"] = im.n_unclamped;
@@ -125,7 +125,7 @@ nlohmann::ordered_json import_json(const LoadedAsset& asset, const MaterialMappi
   j["left_out"] = nlohmann::ordered_json::array();
   for (const auto& l : m.left_out)
     j["left_out"].push_back(
-        {{"name", l.name}, {"reason", l.reason}, {"source", {{"index", l.asset_index}, {"name", l.source_name}}}});
+        {{"name", l.name}, {"reason", l.reason}, {"source", {{"index", l.source_index}, {"name", l.source_name}}}});
   j["warnings"] = nlohmann::ordered_json::array();
   for (const auto& w : asset.warnings) j["warnings"].push_back(w);
   for (const auto& w : m.warnings) j["warnings"].push_back(w);

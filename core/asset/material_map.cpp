@@ -56,7 +56,7 @@ class Names {
   std::string make(const AssetMaterial& m, bool clearcoat) {
     const std::string suffix = clearcoat ? " (clearcoat)" : "";
     std::string base = valid_name(m.name, suffix.size() + 4);
-    if (base.empty()) base = "material " + std::to_string(m.index);
+    if (base.empty()) base = "material " + std::to_string(m.source_index);
     std::string name = base + suffix;
     for (int i = 2; used_.count(name); ++i) name = base + " " + std::to_string(i) + suffix;
     used_.insert(name);
@@ -115,7 +115,7 @@ std::vector<Lobe> lobes_of(const AssetMaterial& m, bool gltf) {
 }
 
 std::string material_label(const AssetMaterial& m) {
-  return "material " + std::to_string(m.index) + (m.name.empty() ? "" : " '" + echo(m.name) + "'");
+  return "material " + std::to_string(m.source_index) + (m.name.empty() ? "" : " '" + echo(m.name) + "'");
 }
 
 }  // namespace
@@ -131,7 +131,7 @@ MaterialMapping map_materials(const LoadedAsset& asset) {
       const std::string name = names.make(am, lobe.clearcoat);
       const std::string what = material_label(am) + (lobe.clearcoat ? " clearcoat" : "");
       auto leave = [&](const std::string& reason) {
-        out.left_out.push_back({name, am.name, am.index, lobe.clearcoat, reason});
+        out.left_out.push_back({name, am.name, am.index, am.source_index, lobe.clearcoat, reason});
       };
       if (!am.used) {
         leave("no mesh uses it");
@@ -145,6 +145,7 @@ MaterialMapping map_materials(const LoadedAsset& asset) {
       im.name = name;
       im.source_name = am.name;
       im.asset_index = am.index;
+      im.source_index = am.source_index;
       im.clearcoat = lobe.clearcoat;
       im.field = lobe.field;
       im.value = lobe.value;

@@ -47,7 +47,8 @@ struct ImportedTexture {
 struct ImportedMaterial {
   std::string name;         // valid and unique in the scene
   std::string source_name;  // as the asset names its material ("" none)
-  std::uint32_t asset_index = 0;
+  std::uint32_t asset_index = 0;   // AssetMaterial::index (Assimp's)
+  std::uint32_t source_index = 0;  // AssetMaterial::source_index (the file's), for provenance
   bool clearcoat = false;   // the material's clearcoat lobe
   std::string field;        // where n comes from: "roughnessFactor", "Ns" ...
   double value = 0;         // that field's value
@@ -63,6 +64,7 @@ struct LeftOutMaterial {
   std::string name;  // as the scene would have named it
   std::string source_name;
   std::uint32_t asset_index = 0;
+  std::uint32_t source_index = 0;
   bool clearcoat = false;
   std::string reason;
 };
