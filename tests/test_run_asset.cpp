@@ -101,7 +101,8 @@ TEST(RunAsset, TheFrameIsTheAssetsPixels) {
 }
 
 // A broken asset: `run ASSET` stops before writing anything; a scene whose
-// asset is broken fails in step 2, its reports in DIR.failed, DIR untouched.
+// asset or texture is broken fails in step 2, its reports in DIR.failed,
+// DIR untouched.
 TEST(RunAsset, BrokenAssetsFailAsRunsDo) {
   const fs::path d = testing_files::fresh_dir("run_asset_broken");
   {
@@ -123,6 +124,24 @@ TEST(RunAsset, BrokenAssetsFailAsRunsDo) {
   EXPECT_NE(r1.err.find("step 2 (quantization error): " + (d / "cut.glb").string()), std::string::npos) << r1.err;
   EXPECT_FALSE(fs::exists(d / "rep"));
   EXPECT_NE(file_text(d / "rep.failed" / "error.txt").find("Assimp cannot read it"), std::string::npos);
+
+  // A scene's per-pixel material whose texture does not decode: step 2 names it.
+  fs::remove_all(d / "rep.failed");
+  std::ofstream(d / "m.obj") << "mtllib t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 1\n"
+                                "usemtl m\nf 1/1/1 2/2/1 3/3/1\n";
+  std::ofstream(d / "t.mtl") << "newmtl m\nKs 1 1 1\nNs 50\n";
+  std::ofstream(d / "junk.png") << "this is not a PNG";
+  std::ofstream(d / "t.toml") << "[frame]\nasset = \"m.obj\"\nwidth = 32\nheight = 32\n"
+                                 "[[material]]\nname = \"m\"\nn = { per_pixel = [10, 100] }\ntexture = \"junk.png\"\n"
+                                 "channel = \"g\"\ntexel = \"ns\"\ntexel_factor = 100\nk = 3\n";
+  const auto r2 = testing_cli::run({"run", (d / "t.toml").string(), "--out", (d / "rep").string(), "--no-synth",
+                                    "--samples", "300"});
+  EXPECT_EQ(r2.code, 1);
+  EXPECT_NE(r2.err.find("step 2 (quantization error): " + (d / "junk.png").string() + ": texture does not decode"),
+            std::string::npos)
+      << r2.err;
+  EXPECT_FALSE(fs::exists(d / "rep"));
+  EXPECT_TRUE(fs::exists(d / "rep.failed" / "error.txt"));
   fs::remove_all(d);
 }
 
