@@ -332,7 +332,7 @@ void expect_batch_equals_scalar(const UnitModel& m, const BatchInputs& in, const
 
 // Every example scene's plan and the built-in scene's: each has the R table's
 // range cut, the gloss maps per-pixel n as well; the batch serves them all on
-// its AVX2 path.
+// its AVX2 path but the asset scene's (too wide for its lanes).
 TEST(UnitModel, BatchEqualsScalarForTheScenePlans) {
   std::vector<std::filesystem::path> scenes;
   for (const auto& e : std::filesystem::directory_iterator(LOBEFX_SCENE_DIR))
@@ -353,8 +353,13 @@ TEST(UnitModel, BatchEqualsScalarForTheScenePlans) {
     if (name == "glossmap" || name == "glossmap-mixed") {
       EXPECT_TRUE(m.config().per_pixel_n) << name;
     }
-    if (__builtin_cpu_supports("avx2")) {  // every planned unit, the lut one too
-      EXPECT_TRUE(m.batch_uses_avx2()) << name;
+    // Every planned unit on the AVX2 path, the lut one too, but the asset
+    // scene's: its n up to 1e6 (the clear coat) widens the datapath (N, H
+    // s27.26, s2 u41.21, theta2 u41.39) past what simd_fits admits for the
+    // kernel's 64-bit lanes, so its batch is the scalar one, checked equal
+    // below like the others'.
+    if (__builtin_cpu_supports("avx2")) {
+      EXPECT_EQ(m.batch_uses_avx2(), name != "asset-clearcoat") << name;
     }
     expect_batch_equals_scalar(m, batch_inputs(m, 6000, 41), name);
   }
