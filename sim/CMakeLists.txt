@@ -30,6 +30,7 @@ add_library(lobefx_cli
   cli/merge_fields.cpp
   cli/json_strict.cpp
   cli/cmd_vectors.cpp
+  cli/cmd_import.cpp
   cli/unit_rtl.cpp
   cli/gate_power.cpp
   cli/vectors_dir.cpp

@@ -90,11 +90,19 @@ lobefx_test(test_timing_model LINK lobefx_cli LABEL rtl SLOW "EveryUnit/*" TIMEO
 
 # core/plan
 lobefx_test(test_scene LINK lobefx_plan)
+lobefx_test(test_scene_asset LINK lobefx_plan)
 lobefx_test(test_plan LINK lobefx_plan SLOW "WithinTheLimitsSlow/*")
+
+# core/asset: imports of Debian's assimp-testmodels and of files the tests write
+lobefx_test(test_asset_import LINK lobefx_asset PNG::PNG)
+
+# core/frame: the frame's pixels, evaluations, lights and textures
+lobefx_test(test_frame LINK lobefx_frame PNG::PNG)
 
 # core/report
 lobefx_test(test_stability LINK lobefx_report)
 lobefx_test(test_sphere_render LINK lobefx_report PNG::PNG)
+lobefx_test(test_frame_eval LINK lobefx_report)
 
 # sim/cli
 lobefx_test(test_cli_reference LINK lobefx_cli)
@@ -135,6 +143,10 @@ add_test(NAME campaign_gnu_parallel
                  ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/gnu_parallel 2107152)
 set_tests_properties(campaign_gnu_parallel PROPERTIES LABELS rtl FIXTURES_REQUIRED vl_named)
 lobefx_test(test_run LINK lobefx_cli)
+lobefx_test(test_cli_import LINK lobefx_cli)
+# run on an asset's frame: the example asset scene's unit is the one its
+# cosim_scene test verilates; run ASSET verilates one of its own (slow).
+lobefx_test(test_run_asset LINK lobefx_cli LABEL rtl SLOW "RunAssetSlow.*" TIMEOUT 900 REQUIRES vl_asset-clearcoat)
 # The hardware front and the recommendation (the plan command in-process).
 lobefx_test(test_hardware_front LINK lobefx_cli)
 # run as a process too, to be sent SIGINT
@@ -206,15 +218,22 @@ endforeach()
 # default unit at 250 MHz, minutes, and the Blinn scene's plan, 90 s, are slow).
 lobefx_test(test_pipeline_sta LINK lobefx_cli LABEL rtl SLOW "*Minimal*:*Default*:*BlinnScenePlan*" TIMEOUT 2400)
 
-# The layers' link graph keeps includes downward: a source linked to
-# lobefx_fixed that includes a report header does not compile. The target is
-# left out of the build; the test builds it and expects the missing header.
-add_library(layering_fixed_includes_report OBJECT EXCLUDE_FROM_ALL layering/fixed_includes_report.cpp)
-target_link_libraries(layering_fixed_includes_report PRIVATE lobefx_fixed)
-add_test(NAME layering_wrong_way_include_fails
-  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_fixed_includes_report)
-set_tests_properties(layering_wrong_way_include_fails PROPERTIES
-  PASS_REGULAR_EXPRESSION "error_runtime.hpp: No such file")
+# The layers' link graph keeps includes downward: a source linked to a
+# layer that includes a header of a layer above it does not compile. The
+# targets are left out of the build; each test builds one and expects the
+# missing header: lobefx_fixed including a report header, lobefx_asset a
+# frame one (Assimp's layer below Embree's).
+foreach(_case "wrong_way_include_fails;fixed_includes_report;fixed;error_runtime.hpp"
+              "asset_below_frame_fails;asset_includes_frame;asset;frame_build.hpp")
+  list(GET _case 0 _test)
+  list(GET _case 1 _src)
+  list(GET _case 2 _layer)
+  list(GET _case 3 _header)
+  add_library(layering_${_src} OBJECT EXCLUDE_FROM_ALL layering/${_src}.cpp)
+  target_link_libraries(layering_${_src} PRIVATE lobefx_${_layer})
+  add_test(NAME layering_${_test} COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_${_src})
+  set_tests_properties(layering_${_test} PROPERTIES PASS_REGULAR_EXPRESSION "${_header}: No such file")
+endforeach()
 
 # sim/tb/lobefx_tb.sv, the self-checking SystemVerilog bench, on golden
 # vectors (lobefx vectors) under Icarus Verilog and Verilator: the named
