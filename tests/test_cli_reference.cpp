@@ -329,7 +329,7 @@ TEST(Cli, VersionSaysWhichToolsAreMissing) {
 
 TEST(Cli, UnknownSubcommandFails) { EXPECT_NE(run({"frobnicate"}).code, 0); }
 
-const char* kSubcommands[] = {"paper", "coef", "eval", "quant", "emit-rtl", "cosim", "plan", "run", "synth", "equiv", "merge", "vectors"};
+const char* kSubcommands[] = {"paper", "coef", "eval", "quant", "emit-rtl", "cosim", "plan", "run", "synth", "equiv", "merge", "vectors", "import"};
 
 TEST(Cli, UnknownOrMissingSubcommandListsThem) {
   const Result r = run({"frobnicate"});

@@ -37,7 +37,10 @@ void merge_scoreboard(const std::vector<MergeInput>& in, J& out) {
   for (const char* k : {"stage_mismatches", "output_mismatches"}) {
     if (!in[0].json.contains(k)) continue;
     std::uint64_t sum = 0;
-    for (const auto& m : in) sum += whole(m, m.json, k);
+    for (const auto& m : in) {
+      ShardFields(m, m.json).whole(k);
+      sum = add_count(sum, m, k);
+    }
     out[k] = sum;
   }
   if (in[0].json.contains("stages_checked")) {
@@ -49,7 +52,11 @@ void merge_scoreboard(const std::vector<MergeInput>& in, J& out) {
     J kinds = J::object();
     for (const auto& [k, v] : in[0].json["directed_kinds"].items()) {
       std::uint64_t sum = 0;
-      for (const auto& m : in) sum += whole(m, need(m, m.json, "directed_kinds", "an object of counts"), k);
+      for (const auto& m : in) {
+        const std::uint64_t x = ShardFields(m, m.json).sub("directed_kinds").whole(k);
+        if (__builtin_add_overflow(sum, x, &sum))
+          throw MergeError(m.file + ": \"directed_kinds." + k + "\" takes the files' sum past 2^64 - 1");
+      }
       kinds[k] = sum;
     }
     out["directed_kinds"] = kinds;
@@ -57,7 +64,8 @@ void merge_scoreboard(const std::vector<MergeInput>& in, J& out) {
   out.erase("hang");
   const J* hang = nullptr;
   for (const auto& m : in)
-    if (m.json.contains("hang") && (!hang || whole(m, m.json["hang"], "block") < (*hang)["block"].get<std::uint64_t>()))
+    if (m.json.contains("hang") &&
+        (!hang || ShardFields(m, m.json).sub("hang").whole("block") < (*hang)["block"].get<std::uint64_t>()))
       hang = &m.json["hang"];
   if (hang) out["hang"] = *hang;
 }

@@ -78,10 +78,11 @@ AssetFrame asset_frame_step(const StepContext& sc, const Plan& plan, FrameInfo& 
   info.trace_seconds = af.frame.trace_seconds;
   info.rays = af.frame.rays;
   info.quant = frame_quant(plan, af.frame, af.values);
-  auto f = open_report(sc.dir / "frame_quant.csv");
+  OutputFile f(sc.dir / "frame_quant.csv");
   f << "material,evaluations,max_ulp,p999_ulp,mean_ulp\n";
   for (const FrameQuant& q : info.quant)
     f << q.material << ',' << q.evaluations << ',' << q.max_ulp << ',' << q.p999_ulp << ',' << q.mean_ulp << '\n';
+  f.close();
   return af;
 }
 
