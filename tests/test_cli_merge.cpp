@@ -185,7 +185,8 @@ struct Hostile {
   std::function<void(std::vector<OJ>&)> edit;          // on the shards' JSON
   std::function<void(std::vector<std::string>&)> text;  // or on their text
   int code;
-  std::string message;  // on stderr; {0}, {1}: the shards' file names
+  std::string message;  // on stderr; {0}, {1}: the shards' file names; {D}: the directed
+                        // vectors (the datapath's edges), {B0}: block 0's vectors (262144 + D)
 };
 
 std::vector<std::string> true_shards(bool quant) {
@@ -224,7 +225,7 @@ const std::vector<Hostile>& hostile_cases() {
   static const std::vector<Hostile> cases = {
       {"TrueShards", false, [](std::vector<OJ>&) {}, {}, 0, ""},
       {"VectorsOne", false, set(0, "/vectors", 1), {}, 1,
-       "{0}: \"vectors\" = 1 does not add up: blocks 0..0 of the campaign hold 263454 (262144 random, 1310 directed)"},
+       "{0}: \"vectors\" = 1 does not add up: blocks 0..0 of the campaign hold {B0} (262144 random, {D} directed)"},
       {"VectorsOneTooMany", false, set(1, "/vectors", 1001), {}, 1,
        "{1}: \"vectors\" = 1001 does not add up: blocks 1..1 of the campaign hold 1000 (1000 random, 0 directed)"},
       {"VectorsMax", false, set(0, "/vectors", kMax64), {}, 1,
@@ -254,7 +255,7 @@ const std::vector<Hostile>& hostile_cases() {
       {"BlocksWrong", false, set_all("blocks", 3), {}, 1, "{0}: \"blocks\" = 3 does not add up: \"random_vectors\" = 263144 make 2 blocks of 262144"},
       {"BlockVectorsWrong", false, set_all("block_vectors", 1000), {}, 1, "{0}: \"block_vectors\" = 1000 is out of range; allowed: 262144 (the blocks of this version of lobefx)"},
       {"DirectedVectorsWrong", false, set(0, "/directed_vectors", 5), {}, 1,
-       "{0}: \"directed_vectors\" = 5 does not add up: blocks 0..0 hold 1310 of the campaign's 1310 directed corners"},
+       "{0}: \"directed_vectors\" = 5 does not add up: blocks 0..0 hold {D} of the campaign's {D} directed corners"},
       {"VectorsPerBlockWrong", false, set(1, "/shard/vectors_per_block/0/vectors", 999), {}, 1,
        "{1}: \"shard.vectors_per_block\" = [{\"blocks\":1,\"vectors\":999}] does not add up: blocks 1..1 hold "
        "[{\"blocks\":1,\"vectors\":1000}]"},
@@ -313,6 +314,12 @@ TEST_P(CliMergeHostile, ExitCodeAndMessage) {
   const Hostile& h = GetParam();
   const fs::path d = temp_dir("hostile_" + h.name);
   std::vector<std::string> texts = true_shards(h.quant);
+  std::string want = h.message;
+  if (!h.quant) {
+    const std::uint64_t d_all = OJ::parse(texts[0])["directed_corners"].get<std::uint64_t>();
+    while (want.find("{D}") != std::string::npos) want = replace_once(want, "{D}", std::to_string(d_all));
+    while (want.find("{B0}") != std::string::npos) want = replace_once(want, "{B0}", std::to_string(262144 + d_all));
+  }
   if (h.edit) {
     std::vector<OJ> j;
     for (const auto& t : texts) j.push_back(OJ::parse(t));
@@ -323,7 +330,6 @@ TEST_P(CliMergeHostile, ExitCodeAndMessage) {
   std::vector<std::string> files;
   for (std::size_t i = 0; i < texts.size(); ++i)
     files.push_back(write(d / ("s" + std::to_string(i) + ".json"), texts[i]));
-  std::string want = h.message;
   const std::string marks[2] = {"{0}", "{1}"};
   for (std::size_t i = 0; i < 2; ++i)
     while (want.find(marks[i]) != std::string::npos) want = replace_once(want, marks[i], files[i]);

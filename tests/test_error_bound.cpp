@@ -220,6 +220,10 @@ TEST_P(SceneBounds, NeverBelowThePlansSampledMaxima) {
   const Plan p = derive_plan(load_scene(GetParam().string()), o);
   ASSERT_EQ(p.bounds.size(), p.materials.size());
   for (std::size_t i = 0; i < p.materials.size(); ++i) {
+    if (!p.bounds[i].not_computed.empty()) {  // a texture's n range past the budget
+      EXPECT_GT(p.bounds[i].n_codes, o.bound_max_n_codes) << p.materials[i].name;
+      continue;
+    }
     expect_bounds_hold(p.stats[i], p.bounds[i], p.materials[i].name);
     EXPECT_EQ(p.bounds[i].n_codes, p.materials[i].per_pixel ? static_cast<std::uint64_t>(p.materials[i].n - p.materials[i].n_lo + 1) : 1u);
   }
@@ -234,6 +238,32 @@ TEST(ErrorBound, NoBoundsUnlessThePlanAsksForThem) {
   EXPECT_TRUE(derive_plan(default_scene(), o).bounds.empty());
   o.bounds = true;
   EXPECT_EQ(derive_plan(default_scene(), o).bounds.size(), default_scene().materials.size());
+}
+
+// A per-pixel material past the plan's budget of n codes has no bound, and
+// says why; a fixed material beside it keeps its bound.
+TEST(ErrorBound, ATexturePastTheBudgetHasNoBoundAndSaysWhy) {
+  PlanOptions o{300, 1};
+  o.bounds = true;
+  o.bound_max_n_codes = 1;
+  const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/glossmap-mixed.toml"), o);
+  ASSERT_EQ(p.bounds.size(), p.materials.size());
+  int skipped = 0, kept = 0;
+  for (std::size_t i = 0; i < p.materials.size(); ++i) {
+    if (p.materials[i].per_pixel) {
+      ++skipped;
+      EXPECT_NE(p.bounds[i].not_computed.find(std::to_string(p.bounds[i].n_codes) + " n codes, past the plan's budget of 1"),
+                std::string::npos)
+          << p.bounds[i].not_computed;
+      EXPECT_GT(p.bounds[i].n_codes, 1u);
+    } else {
+      ++kept;
+      EXPECT_TRUE(p.bounds[i].not_computed.empty()) << p.materials[i].name;
+      expect_bounds_hold(p.stats[i], p.bounds[i], p.materials[i].name);
+    }
+  }
+  EXPECT_GT(skipped, 0);
+  EXPECT_GT(kept, 0);
 }
 
 // The argument's slope a n / 2 against the lobe's own dF/dq, by central

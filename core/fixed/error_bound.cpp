@@ -186,6 +186,11 @@ bool y_monotone_in_q(const UnitModel& model, std::uint32_t mi) {
   return !K.blinn || 2 * C.back() >= C.front();
 }
 
+std::uint64_t bound_n_codes(const UnitModel& model, const MaterialSpec& m) {
+  if (!m.per_pixel) return 1;
+  return static_cast<std::uint64_t>(model.quantize_n(m.n) - model.quantize_n(m.n_lo) + 1);
+}
+
 ErrorBound bound_error(const UnitModel& base, const MaterialSpec& spec, BoundScan scan) {
   UnitModel model = base;
   const std::uint32_t mi = model.add_material(spec);

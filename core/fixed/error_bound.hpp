@@ -43,6 +43,7 @@
 //     run's y against F at the run's q codes widened by E1 and E_in (F
 //     monotone, so at the widened ends), tighter than the slope's product.
 #include <cstdint>
+#include <string>
 
 #include "unit_config.hpp"
 #include "unit_model.hpp"
@@ -67,7 +68,14 @@ struct ErrorBound {
   std::uint64_t n_codes = 1;       // n codes covered (1: a fixed material)
   std::uint64_t evaluated = 0;     // codes run through the batch path
   BoundScan scan = BoundScan::runs;
+  // Why there is no bound ("" when there is one): its n codes past the
+  // plan's budget (PlanOptions::bound_max_n_codes); the figures are then 0.
+  std::string not_computed;
 };
+
+// The n codes bound_error scans for m (1 for a fixed material; per pixel,
+// every code of its range, each costing a scan over the q codes).
+std::uint64_t bound_n_codes(const UnitModel& model, const MaterialSpec& m);
 
 // Whether y(q) of material mi is non-increasing in q (the runs scan's
 // premise): the tables' monotonicity, as argued above.

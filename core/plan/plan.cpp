@@ -315,7 +315,18 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     const UnitModel model(bare);
     for (const auto& m : p.materials) {
       poll();
-      p.bounds.push_back(bound_error(model, m.spec()));
+      const MaterialSpec spec = m.spec();
+      if (const std::uint64_t codes = bound_n_codes(model, spec); codes > opt.bound_max_n_codes) {
+        ErrorBound b;
+        b.n = spec.n;
+        b.k = spec.k;
+        b.n_codes = codes;
+        b.not_computed = "per-pixel n over " + std::to_string(codes) + " n codes, past the plan's budget of " +
+                         std::to_string(opt.bound_max_n_codes) + " (one scan of the q codes each)";
+        p.bounds.push_back(std::move(b));
+        continue;
+      }
+      p.bounds.push_back(bound_error(model, spec));
     }
   }
   {

@@ -122,6 +122,10 @@ struct PlanOptions {
   // The error bounds over every q code (Plan::bounds; empty when off): what
   // `plan` and `run` report, left out where only the unit is wanted.
   bool bounds = false;
+  // A per-pixel material whose n range spans more codes than this has no
+  // bound in the plan (ErrorBound::not_computed says so): each n code is a
+  // scan of its own, and a texture's range can hold 10^5 and more.
+  std::uint64_t bound_max_n_codes = 4096;
 };
 // The chosen widths are confirmed on this many times opt.samples, fresh samples.
 inline constexpr std::size_t kConfirmFactor = 8;

@@ -33,7 +33,11 @@ struct ImportArgs {
 // text into path, whole: a file beside it renamed over it.
 void write_whole(const fs::path& path, const std::string& text) {
   const fs::path tmp = path.string() + ".tmp-" + std::to_string(getpid());
-  write_file(tmp, text);  // checked; removed when it is not whole
+  try {
+    write_file(tmp, text);  // checked; removed when it is not whole
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot write " + path.string() + " (" + e.what() + ")");
+  }
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) {

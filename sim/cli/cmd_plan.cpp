@@ -44,6 +44,8 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
       std::snprintf(b, sizeof b, " %17.3f %8.3f", m["datapath_max_ulp_bound"].get<double>(),
                     m["e2e_max_ulp_bound"].get<double>());
       o << b;
+    } else if (m.contains("bound_not_computed")) {
+      o << "       (no bound: " << m["bound_not_computed"].get<std::string>() << ")";
     }
     o << "\n";
   }

@@ -82,7 +82,9 @@ nlohmann::ordered_json plan_json(const Plan& p) {
                               {"scale_fit", m.scale_fit.empty() ? "given" : m.scale_fit},
                               {"max_err_blinn", m.max_err_blinn},
                               {"max_err_blinn_paper", m.max_err_blinn_paper}});
-    if (i < p.bounds.size()) {  // beside the sampled maxima: the bounds over every q code
+    if (i < p.bounds.size() && !p.bounds[i].not_computed.empty()) {
+      j["materials"].back()["bound_not_computed"] = p.bounds[i].not_computed;
+    } else if (i < p.bounds.size()) {  // beside the sampled maxima: the bounds over every q code
       auto& jm = j["materials"].back();
       jm["datapath_max_ulp_bound"] = p.bounds[i].datapath_max_ulp_bound;
       jm["e2e_max_ulp_bound"] = p.bounds[i].e2e_max_ulp_bound;

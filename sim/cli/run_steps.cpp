@@ -50,8 +50,13 @@ void quant_step(const StepContext& sc, const Plan& plan) {
     const auto& s = plan.stats[i];
     f << m.name << ',' << m.n << ',' << m.k << ',' << s.datapath_max_ulp << ',' << s.arith_max_ulp << ','
       << s.arith_rms_ulp << ',' << s.e2e_max_ulp << ',' << s.e2e_rms_ulp << ',' << s.model_max_rel << ','
-      << s.norm_max_rel << ',' << plan.bounds.at(i).datapath_max_ulp_bound << ','
-      << plan.bounds.at(i).e2e_max_ulp_bound << '\n';
+      << s.norm_max_rel << ',';
+    // No bound (a texture's n range past the plan's budget): empty cells.
+    if (const ErrorBound& b = plan.bounds.at(i); b.not_computed.empty())
+      f << b.datapath_max_ulp_bound << ',' << b.e2e_max_ulp_bound;
+    else
+      f << ',';
+    f << '\n';
   }
   f.close();
 }
