@@ -226,6 +226,8 @@ Table make_c_table(const UnitConfig& cfg) {
   return t;
 }
 
+void release_thread_mpfr_caches() { mpfr_free_cache2(MPFR_FREE_LOCAL_CACHE); }
+
 double r_exact(double q) {
   Mp r, x;
   if (q == 0) return 1;

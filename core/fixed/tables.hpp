@@ -54,6 +54,10 @@ std::int64_t w_cut_code(const UnitConfig& cfg);
 
 // High-precision (MPFR) values of the tabulated functions, for tests and error
 // analysis: R(q) and C(w) rounded to double.
+// MPFR keeps its constants (pi, log 2) per thread: a worker thread that
+// built tables or materials calls this before it ends, or they leak.
+void release_thread_mpfr_caches();
+
 double r_exact(double q);
 double c_exact(double w);
 double lq_exact(double q);  // L(q)/q, q in [0, 2)

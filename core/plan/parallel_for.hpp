@@ -10,6 +10,8 @@
 #include <thread>
 #include <vector>
 
+#include "tables.hpp"
+
 namespace lobefx {
 
 template <class F>
@@ -25,7 +27,11 @@ void parallel_for(std::size_t count, F&& f) {
       }
   };
   std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  for (std::size_t t = 1; t < threads; ++t)
+    pool.emplace_back([&] {
+      work();
+      release_thread_mpfr_caches();
+    });
   work();
   for (auto& t : pool) t.join();
   for (const auto& e : errors)
