@@ -1,5 +1,9 @@
 include(GoogleTest)
 
+# Every test program's main: a private TMPDIR per process (private_tmpdir_main.cpp).
+add_library(lobefx_test_main STATIC private_tmpdir_main.cpp)
+target_link_libraries(lobefx_test_main PUBLIC GTest::gtest)
+
 if(LOBEFX_FUZZ)
   add_subdirectory(fuzz)
 endif()
@@ -17,7 +21,7 @@ endif()
 function(lobefx_test name)
   cmake_parse_arguments(T "" "LABEL;SLOW;SWEEP;TIMEOUT;REQUIRES" "LINK" ${ARGN})
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE ${T_LINK} GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LINK} lobefx_test_main)
   target_compile_definitions(${name} PRIVATE LOBEFX_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")
   set(props)
   if(T_LABEL)
