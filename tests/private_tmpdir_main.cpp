@@ -7,6 +7,8 @@
 // LOBEFX_KEEP_TEST_TMP is set, to look at after a failure).
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +22,9 @@ int main(int argc, char** argv) {
     std::perror(("lobefx tests: cannot make a private temp folder " + pattern).c_str());
     return 1;
   }
+  // As /tmp itself: a test that drops to another user (the read-only cache
+  // test runs its child as nobody) still reaches and uses the folder.
+  chmod(pattern.c_str(), 01777);
   setenv("TMPDIR", pattern.c_str(), 1);
   const int rc = RUN_ALL_TESTS();
   if (!std::getenv("LOBEFX_KEEP_TEST_TMP")) {
