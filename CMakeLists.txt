@@ -54,3 +54,5 @@ add_subdirectory(sim)
 add_subdirectory(tests)
 add_subdirectory(bench)
 include(cmake/lobefx_install.cmake)
+
+add_subdirectory(doc)

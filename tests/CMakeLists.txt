@@ -321,3 +321,8 @@ add_test(NAME install_consumer_project
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer "${_consumer_ld}")
 set_tests_properties(install_consumer_project PROPERTIES TIMEOUT 300)
+
+# doc/cli.md is generated from the binary's help (cmake --build build --target
+# docs); it fails when the page differs from what the built lobefx prints.
+add_test(NAME docs_cli_current
+         COMMAND bash ${PROJECT_SOURCE_DIR}/doc/gen/cli.sh --check $<TARGET_FILE:lobefx> ${PROJECT_SOURCE_DIR}/doc/cli.md)
