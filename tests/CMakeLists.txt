@@ -141,10 +141,10 @@ add_test(NAME campaign_slurm_cluster
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh $<TARGET_FILE:lobefx>
                  ${PROJECT_SOURCE_DIR}/sim/campaign/cosim_array.sbatch ${CMAKE_CURRENT_BINARY_DIR}/slurm_cluster)
 set_tests_properties(campaign_slurm_cluster PROPERTIES LABELS slow FIXTURES_REQUIRED vl_named TIMEOUT 300)
-# README's GNU parallel campaign line, run as written (9 blocks in 8 shards), merged equal the whole run.
+# doc/verification.md's GNU parallel campaign line, run as written (9 blocks in 8 shards), merged equal the whole run.
 add_test(NAME campaign_gnu_parallel
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gnu_parallel_test.sh $<TARGET_FILE:lobefx>
-                 ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/gnu_parallel 2107152)
+                 ${PROJECT_SOURCE_DIR}/doc/verification.md ${CMAKE_CURRENT_BINARY_DIR}/gnu_parallel 2107152)
 set_tests_properties(campaign_gnu_parallel PROPERTIES LABELS rtl FIXTURES_REQUIRED vl_named)
 lobefx_test(test_run LINK lobefx_cli)
 lobefx_test(test_cli_import LINK lobefx_cli)
