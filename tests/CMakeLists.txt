@@ -326,3 +326,6 @@ set_tests_properties(install_consumer_project PROPERTIES TIMEOUT 300)
 # docs); it fails when the page differs from what the built lobefx prints.
 add_test(NAME docs_cli_current
          COMMAND bash ${PROJECT_SOURCE_DIR}/doc/gen/cli.sh --check $<TARGET_FILE:lobefx> ${PROJECT_SOURCE_DIR}/doc/cli.md)
+# Every package bootstrap.sh installs has its row, with its reason, in README's Dependencies table.
+add_test(NAME docs_dependencies_listed
+         COMMAND bash ${PROJECT_SOURCE_DIR}/doc/gen/deps_check.sh ${PROJECT_SOURCE_DIR}/bootstrap.sh ${PROJECT_SOURCE_DIR}/README.md)
