@@ -61,7 +61,8 @@ lobefx_layer(rtl DEPENDS fixed SOURCES
   rtl/rtl_emit.cpp
   rtl/cost_model.cpp
   rtl/area_model.cpp
-  rtl/timing_model.cpp)
+  rtl/timing_model.cpp
+  rtl/timing_closure.cpp)
 target_compile_definitions(lobefx_rtl PRIVATE LOBEFX_HDL_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/hdl")
 
 # Plans: scene files and the planner.

@@ -23,6 +23,7 @@ add_library(lobefx_cli
   cli/std_streams.cpp
   cli/cosim_json.cpp
   cli/cmd_synth.cpp
+  cli/synth_closure.cpp
   cli/cmd_equiv.cpp
   cli/cmd_merge.cpp
   cli/merge.cpp

@@ -287,7 +287,7 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
           !taken(static_cast<Cut>(c.segs[i - 1].cut)))
         c.segs[i].ns *= t.chain_product;
   for (auto& c : out)
-    for (auto& g : c.segs) g.ns *= t.delay_scale;
+    for (auto& g : c.segs) g.ns *= t.delay_scale * t.stage_delay_factor[static_cast<int>(c.stage)];
   return out;
 }
 

@@ -72,6 +72,10 @@ struct TargetModel {
   // Each kind's measured area against its blocks' fits (area_model.hpp),
   // fitted to the stages of the named configurations and example plans.
   double area_factor[kAreaKinds] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
+  // Timing closure (timing_closure.hpp): each stage's logic delays times
+  // this, the measured delay of a stage in place of the model's; 1 in the
+  // calibrated model.
+  double stage_delay_factor[kPipeStages] = {1, 1, 1, 1, 1, 1};
 };
 
 // The targets with a model; std::invalid_argument naming the allowed ones.

@@ -28,6 +28,7 @@
 #include "gate_power.hpp"
 #include "plan_report.hpp"
 #include "rtl_emit.hpp"
+#include "synth_closure.hpp"
 #include "synth_report.hpp"
 #include "unit_rtl.hpp"
 
@@ -182,15 +183,6 @@ ordered_json asic_json(const ChosenUnit& u, const UnitCost& cost, const synth::A
   return j;
 }
 
-// Whether the model's stage (named by its place in the pipeline, as
-// core/rtl/timing_model.cpp names it) is the flow's stage instance: a Blinn
-// unit's stage 4 is the exp stage (u_exp), a lut unit's stage 2 the lut
-// stage (u_lut).
-bool model_stage_is(const std::string& model_name, const std::string& instance) {
-  return instance == "u_" + model_name || (model_name == "angle" && instance == "u_lut") ||
-         (model_name == "cos" && instance == "u_exp");
-}
-
 // The delay and area model's estimate (plan's, no synthesis) beside what the
 // flow measured: the stages' delays, fmax and area, each with its error.
 void print_model_beside(const ordered_json& j, std::ostream& o) {
@@ -299,7 +291,7 @@ void register_synth(CLI::App& app, Context& ctx) {
       "emit a unit's RTL and synthesise it: Yosys and nextpnr-ice40 beside the cost model (ice40-up5k), or "
       "Yosys and OpenSTA on standard cells (asic-osu018 ...)");
   struct Args {
-    std::string scene, config, out = "synth", target = "ice40-up5k";
+    std::string scene, config, out = "synth", target;  // target "": the scene's, else ice40-up5k
     bool json = false, no_pnr = false;
     double clock_mhz = 0;
     synth::SynthOptions opt;
@@ -317,12 +309,12 @@ void register_synth(CLI::App& app, Context& ctx) {
   cmd->add_flag("--json", a->json, "JSON output");
   add_choice(cmd, "--target", a->target,
              "ice40-up5k: Yosys, nextpnr-ice40 on an iCE40UP5K; asic-osu018 | asic-osu035 | asic-osu050: "
-             "Yosys onto that standard-cell library, OpenSTA",
-             targets)
-      ->capture_default_str();
+             "Yosys onto that standard-cell library, OpenSTA (default: the scene's [unit] target, else ice40-up5k)",
+             targets);
   add_real(cmd, "--clock-mhz", a->clock_mhz,
-           "pipeline the unit to this clock with the target's delay model; asic targets: report the worst "
-           "slack at it (default: the scene's clock_mhz, else none: the natural depth, fmax only)",
+           "pipeline the unit to this clock with the target's delay model; asic targets: close timing at it "
+           "(re-cut a stage that misses with its measured delay, until met or no cut is left) and report the "
+           "worst slack (default: the scene's clock_mhz, else none: the natural depth, fmax only)",
            SceneLimits::kClockMhzMin, SceneLimits::kClockMhzMax);
   cmd->add_flag("--no-pnr", a->no_pnr, "ice40-up5k: skip nextpnr-ice40");
   add_whole(cmd, "--seed", a->opt.seed, "ice40-up5k: nextpnr seed", 0, FlagLimits::kNextpnrSeedMax);
@@ -336,6 +328,14 @@ void register_synth(CLI::App& app, Context& ctx) {
   add_gate_power_flags(cmd, a->gate);
   cmd->callback([&ctx, a, cmd] {
     try {
+      // The flag's target, else the scene's [unit] target, else the iCE40 flow.
+      if (a->target.empty()) {
+        a->target = "ice40-up5k";
+        if (a->config.empty() && !a->scene.empty()) {
+          const Scene s = load_scene(a->scene);
+          if (s.target_given) a->target = s.target;
+        }
+      }
       const bool asic = synth::is_asic_target(a->target);
       // A flag of the other flow would be silently ignored: refuse it.
       for (const char* f : asic ? std::vector<const char*>{"--no-pnr", "--seed", "--pnr-timeout", "--nextpnr"}
@@ -345,7 +345,7 @@ void register_synth(CLI::App& app, Context& ctx) {
         if (cmd->count(f) > 0)
           throw std::invalid_argument(std::string(f) + " does not apply to --target " + a->target +
                                       (asic ? " (it is for ice40-up5k)" : " (it is for the asic-* targets)"));
-      const ChosenUnit u = choose_unit(a->scene, a->config, {a->clock_mhz, a->target});
+      ChosenUnit u = choose_unit(a->scene, a->config, {a->clock_mhz, a->target});
       if (asic) check_gate_power_flags(cmd, a->gate, u.scene.has_value());
       const Scene* scene = u.scene ? &*u.scene : nullptr;
       // The slack at the clock the unit was pipelined to (the flag's or the scene's).
@@ -362,12 +362,19 @@ void register_synth(CLI::App& app, Context& ctx) {
           model.emplace(u.cfg);
           stimulus = choose_stimulus(*model, scene, a->gate);
         }
-        write_rtl_dir(u, a->out);
-        const auto r = synth::synthesise_asic(
-            a->out, (std::filesystem::path(a->out) / "synth" / a->target).string(), a->target,
-            clock > 0 ? std::optional<double>(clock) : std::nullopt, a->asic);
+        ClosedSynth closed = synthesise_closed(std::move(u), a->out,
+                                               (std::filesystem::path(a->out) / "synth" / a->target).string(),
+                                               a->target, clock, a->asic);
+        u = std::move(closed.unit);
+        if (model) model.emplace(u.cfg);  // the pipeline closure chose
+        const auto& r = closed.report;
         const UnitCost cost = unit_cost(u.cfg, u.materials);
         auto j = asic_json(u, cost, r);
+        if (closed.closure) {
+          j["closure"] = closure_json(*closed.closure);
+          j["closure_met"] = closed.closure->met;
+          j["closure_limit"] = closed.closure->met ? ordered_json(nullptr) : ordered_json(closed.closure->limit);
+        }
         std::optional<GatePower> g;
         if (a->gate.enabled()) {
           // The hardware runs at the requested clock or at fmax, whichever is lower.
@@ -376,10 +383,14 @@ void register_synth(CLI::App& app, Context& ctx) {
           j["gate_level"] = g->gate_json();
           j["power"] = g->power_json();
         }
-        if (a->json)
+        if (a->json) {
           ctx.out << j.dump(2) << "\n";
-        else
+        } else {
           print_asic(j, ctx.out);
+          if (closed.closure) print_closure(*closed.closure, clock, ctx.out);
+        }
+        if (closed.closure && !closed.closure->met)
+          ctx.err << "lobefx synth: the clock is not met: " << closed.closure->limit << "\n";
         if (g) {
           if (!a->json) print_gate_power(*g, ctx.out);
           if (!g->gate.ok()) {
