@@ -45,6 +45,14 @@ find_package(verilator REQUIRED)
 find_package(assimp 5.2 CONFIG REQUIRED)
 find_package(embree 3 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
+# The calibration scripts (sim/synth/calibration) generate the delay and area
+# model's constants at build time. Debian's python3 (bootstrap.sh's) before
+# any other on the PATH: a version manager's shim costs a second a start.
+find_program(LOBEFX_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(LOBEFX_DEBIAN_PYTHON3 AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE ${LOBEFX_DEBIAN_PYTHON3})
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 

@@ -8,7 +8,7 @@ cd "$(dirname "$0")"
 
 # Every Debian package the build, the tests and the reports use; see README "Dependencies".
 packages=(
-  g++ cmake ninja-build pkg-config
+  g++ cmake ninja-build pkg-config python3
   libgtest-dev libbenchmark-dev
   libboost-dev libcli11-dev nlohmann-json3-dev libmpfr-dev libgmp-dev libtomlplusplus-dev
   libsystemc-dev

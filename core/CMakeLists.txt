@@ -64,6 +64,21 @@ lobefx_layer(rtl DEPENDS fixed SOURCES
   rtl/timing_model.cpp
   rtl/timing_closure.cpp)
 target_compile_definitions(lobefx_rtl PRIVATE LOBEFX_HDL_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/hdl")
+# The osu018 model's fit constants, generated from the calibration files in
+# the tree: the block fits (fit.py of cal.csv) and the per-kind area factors
+# (fit_units.py's area_factors.csv).
+set(LOBEFX_CALIBRATION_DIR ${PROJECT_SOURCE_DIR}/sim/synth/calibration)
+set(_fit_header ${CMAKE_CURRENT_BINARY_DIR}/generated/osu018_fit.hpp)
+add_custom_command(OUTPUT ${_fit_header}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+  COMMAND ${Python3_EXECUTABLE} ${LOBEFX_CALIBRATION_DIR}/constants.py ${_fit_header}
+          ${LOBEFX_CALIBRATION_DIR}/cal.csv ${LOBEFX_CALIBRATION_DIR}/area_factors.csv
+  DEPENDS ${LOBEFX_CALIBRATION_DIR}/constants.py ${LOBEFX_CALIBRATION_DIR}/fit.py
+          ${LOBEFX_CALIBRATION_DIR}/cal.csv ${LOBEFX_CALIBRATION_DIR}/area_factors.csv
+  COMMENT "osu018 fit constants from sim/synth/calibration"
+  VERBATIM)
+target_sources(lobefx_rtl PRIVATE ${_fit_header})
+target_include_directories(lobefx_rtl PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # Plans: scene files and the planner.
 lobefx_layer(plan DEPENDS rtl SOURCES

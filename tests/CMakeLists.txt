@@ -91,6 +91,16 @@ lobefx_test(test_cost_model LINK lobefx_rtl)
 # two); every other configuration and example plan at the natural depth (and
 # the built-in plan at 200 MHz) is slow: a minute or more a mapping.
 lobefx_test(test_timing_model LINK lobefx_cli LABEL rtl SLOW "EveryUnit/*" TIMEOUT 3600)
+# Timing closure against a stand-in flow (the model with slower stages): fast.
+lobefx_test(test_timing_closure LINK lobefx_rtl)
+# The osu018 model's constants against the calibration's fits (fit.py, fast);
+# fit_units.py's refit of the area factors runs `lobefx plan` on 21 units (slow).
+lobefx_test(test_calibration_constants LINK lobefx_rtl nlohmann_json::nlohmann_json
+            SLOW "CalibrationConstantsSlow.*" TIMEOUT 600)
+target_compile_definitions(test_calibration_constants PRIVATE
+  LOBEFX_CALIBRATION_DIR="${PROJECT_SOURCE_DIR}/sim/synth/calibration" LOBEFX_PYTHON="${Python3_EXECUTABLE}"
+  LOBEFX_BIN="$<TARGET_FILE:lobefx>")
+add_dependencies(test_calibration_constants lobefx)
 
 # core/plan
 lobefx_test(test_scene LINK lobefx_plan)

@@ -68,12 +68,13 @@ ClosureResult close_timing(const UnitConfig& cfg, std::size_t materials, const T
     double over_ns = 0;
     for (const auto& ms : m.stages) {
       if (ms.delay_ns <= period) continue;
+      const StageTiming* a = stage_of(calibrated, ms.stage);
       const StageTiming* b = stage_of(r.plan.estimate, ms.stage);
-      if (!b) continue;
+      if (!a || !b) continue;
       if (ms.delay_ns - period > over_ns)
         over_ns = ms.delay_ns - period,
         over = b->name + " (" + (ms.from.empty() ? worst_piece(*b) : ms.from + " -> " + ms.to) + ", " +
-               fmt("%.3f ns measured, %.3f ns in the model", ms.delay_ns, b->delay_ns, 0) + ")";
+               fmt("%.3f ns measured, %.3f ns in the calibrated model", ms.delay_ns, a->delay_ns, 0) + ")";
       const double logic_model = b->delay_ns - reg, logic_measured = ms.delay_ns - reg;
       if (logic_model <= 0 || logic_measured <= logic_model) continue;
       double& f = r.model.stage_delay_factor[static_cast<int>(ms.stage)];

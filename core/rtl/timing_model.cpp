@@ -2,54 +2,52 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 #include "datapath_shape.hpp"
+#include "osu018_fit.hpp"
 #include "tables.hpp"
 
 namespace lobefx {
 
 namespace {
 
-// The osu018 fits (sim/synth/calibration/fit.txt, from cal.csv: 76 blocks
-// mapped by the flow of sim/synth/asic_map.ys and timed by OpenSTA).
-// Regenerate: cd sim/synth/calibration && ./run.sh && python3 fit.py cal.csv > fit.txt
-// The ready chain's fit is from the stages' control paths of the default
-// unit (1.08 ns with one register to the output, 2.07 ns with nine); the
-// enable mux, the partial products' sum step and the ready chain's step
-// (3.41 ns through eighteen registers) from the pipelined units' STA.
+// The osu018 model: the block fits and the area factors generated at build
+// time from sim/synth/calibration (constants.py: fit.py of cal.csv,
+// fit_units.py's area_factors.csv). The rest is fitted to the stages of
+// pipelined units in STA, not to blocks: the load-enable mux, the power
+// stage's select, the ready chain (a base and a step per register), the
+// partial products' sum step and the share of q * r that adds after the R
+// table's read, and the planner's margin for the model's error.
 TargetModel osu018() {
+  namespace F = osu018_fit;
   TargetModel m{};
   m.target = "asic-osu018";
   m.description = "OSU 0.18 um cells, calibrated by OpenSTA on 76 blocks (sim/synth/calibration)";
-  m.mul_c0 = -0.4649, m.mul_c1 = 1.147;
-  m.smul_c0 = -0.6647, m.smul_c1 = 1.226;
-  m.add_c0 = 0.166, m.add_c1 = 0.3659;
-  m.cmpc_c0 = 0.1216, m.cmpc_c1 = 0.1664;
-  m.shr_c0 = -0.199, m.shr_c1 = 0.8773;  // the 4 shr blocks (cases.txt), fitted with the rest
-  m.rom_c0 = -0.1415, m.rom_ca = 0.1579, m.rom_cd = 0.1461;
-  m.romi_c0 = -1.044, m.romi_ca = 0.3729, m.romi_cd = 1.378;
-  m.t_reg = 0.321;
+  m.mul_c0 = F::mul_c0, m.mul_c1 = F::mul_c1;
+  m.smul_c0 = F::smul_c0, m.smul_c1 = F::smul_c1;
+  m.add_c0 = F::add_c0, m.add_c1 = F::add_c1;
+  m.cmpc_c0 = F::cmpc_c0, m.cmpc_c1 = F::cmpc_c1;
+  m.shr_c0 = F::shr_c0, m.shr_c1 = F::shr_c1;
+  m.rom_c0 = F::rom_c0, m.rom_ca = F::rom_ca, m.rom_cd = F::rom_cd;
+  m.romi_c0 = F::romi_c0, m.romi_ca = F::romi_ca, m.romi_cd = F::romi_cd;
+  m.t_reg = F::t_reg;
   m.t_enable = 0.25;
   m.power_mux = 0.3;
   m.ctrl_c0 = 0.96, m.ctrl_c1 = 0.135;
   m.plan_margin = 0.05;
   m.sum_step = 0.57;
-  m.chain_product = 0.7;  // narrow 0.4 .. minimal 0.9 at the natural depth: the least worst fmax error
-  m.mul_a2 = 221.3, m.mul_a1 = -173.3;
-  m.smul_a2 = 230.7, m.smul_a1 = -128.9;
-  m.add_a1 = 205.2;
-  m.cmpc_a1 = 49.74;
-  m.rom_a0 = 14.03, m.rom_ae = 0.711, m.rom_ad = 1.187;
-  m.romi_a0 = 337.6, m.romi_aa = 0.227, m.romi_ad = 0.749, m.romi_as = 0.981;
-  m.flop_area = 96 + 69;  // DFFPOSX1 and its load-enable mux
-  // Each kind's factor (sim/synth/calibration/fit_units.py, fitted to the
-  // stages of every named configuration and example plan on osu018,
-  // units/*.json; adders, comparisons and registers kept at their blocks').
-  auto f = [&](AreaKind k) -> double& { return m.area_factor[static_cast<int>(k)]; };
-  f(AreaKind::mul) = 0.827, f(AreaKind::cmul) = 0.940, f(AreaKind::smul) = 1.105, f(AreaKind::square) = 0.883;
-  f(AreaKind::interp) = 0.594, f(AreaKind::table) = 1.043;
-  f(AreaKind::adder) = f(AreaKind::compare) = f(AreaKind::reg) = 1;
+  m.chain_product = 0.7;
+  m.mul_a2 = F::mul_a2, m.mul_a1 = F::mul_a1;
+  m.smul_a2 = F::smul_a2, m.smul_a1 = F::smul_a1;
+  m.add_a1 = F::add_a1;
+  m.cmpc_a1 = F::cmpc_a1;
+  m.rom_a0 = F::rom_a0, m.rom_ae = F::rom_ae, m.rom_ad = F::rom_ad;
+  m.romi_a0 = F::romi_a0, m.romi_aa = F::romi_aa, m.romi_ad = F::romi_ad, m.romi_as = F::romi_as;
+  m.flop_area = F::flop_area;  // a flip-flop and its load-enable mux
+  static_assert(std::size(F::area_factor) == kAreaKinds);
+  std::copy(std::begin(F::area_factor), std::end(F::area_factor), m.area_factor);
   return m;
 }
 
@@ -545,10 +543,9 @@ PipelinePlan cut_to(const UnitConfig& base, std::size_t materials, const TargetM
     if (!t.block_regs) break;
     stuck.push_back({ws->stage, w0});
   }
-  // Control: skid buffers where the ready chain is too long.
-  // Within the chains the fit was measured on (up to eighteen registers):
-  // past it the ready chain grows faster (the default unit at 250 MHz,
-  // twenty-one registers: 4.04 ns in STA, 3.79 ns in the fit).
+  // Control: skid buffers where the ready chain is too long, and never
+  // longer than the chains the ready chain's fit holds for (past them it
+  // grows faster than the line).
   constexpr int kFittedChain = 16;
   const int max_chain = std::clamp(
       static_cast<int>(std::floor((period / t.delay_scale - t.ctrl_c0) / t.ctrl_c1)), 1, kFittedChain);

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""fit_units.py [--md] [--held a,b] LOBEFX [units/*.json] : the area model's per-kind factors
+"""fit_units.py [--md] [--held a,b] [--factors FILE] LOBEFX [units/*.json] : the area model's per-kind factors
 (core/rtl/area_model.hpp), fitted to the stages' areas the flow measured on
 every named configuration and example plan (units.sh), and the model
 against the flow for every unit.
@@ -16,7 +16,10 @@ area, least squares on the relative error (rows weighted 1 / area). Held
 out: each unit is predicted by the factors fitted to the other units'
 stages (leave one unit out, all its depths together), and by the factors
 fitted without any of the HELD units (--held a,b,...; default the plans
-glossmap-mixed, mixed, tuned)."""
+glossmap-mixed, mixed, tuned).
+--factors FILE: the factors fitted on all units written as CSV (kind,factor),
+the file the build generates the area model's factors from
+(area_factors.csv beside this script)."""
 import glob, json, math, os, subprocess, sys
 
 CONFIGS = ("default", "narrow", "minimal")
@@ -32,6 +35,9 @@ args = sys.argv[1:]
 md = "--md" in args
 if md: args.remove("--md")
 held = ["glossmap-mixed", "mixed", "tuned"]
+factors_out = None
+if "--factors" in args:
+    i = args.index("--factors"); factors_out = args[i + 1]; del args[i:i + 2]
 if "--held" in args:
     i = args.index("--held"); held = args[i + 1].split(","); del args[i:i + 2]
 lobefx = args[0]
@@ -133,6 +139,14 @@ names = sorted({u["name"] for u in units})
 loo = {n: fit([u for u in units if u["name"] != n]) for n in names}
 c_held = fit([u for u in units if u["name"] not in held])
 
+if factors_out:
+    with open(factors_out, "w") as out:
+        out.write("kind,factor\n")
+        for g, ci in zip(GROUPS, c_all):
+            for k in g:
+                out.write(f"{k},{ci:.3f}\n")
+        for k, v in FIXED.items():
+            out.write(f"{k},{v:.3f}\n")
 print("# factors (area_model.hpp kinds; measured stage area = sum factor * block fits), all units:")
 for g, ci in zip(GROUPS, c_all):
     print(f"  {'+'.join(g):16s} {ci:.4f}")
