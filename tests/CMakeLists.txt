@@ -208,6 +208,9 @@ lobefx_test(test_equiv LINK lobefx_cli LABEL rtl SLOW "Equiv.Narrow*:Equiv.Fails
 # (about 3 CPU minutes; the default unit alone 45 s to 2 min wall, with the
 # machine's load).
 lobefx_test(test_asic_flow LINK lobefx_cli LABEL rtl SLOW "*AsicEveryUnit*" TIMEOUT 900)
+# synth's timing closure: narrow met at once (one mapping, about 10 s); narrow
+# at 200 MHz, missed and re-cut (three mappings), is slow.
+lobefx_test(test_synth_closure LINK lobefx_cli LABEL rtl SLOW "SynthClosureSlow.*" TIMEOUT 900)
 # What the gate-level and power flows read of a liberty file and a mapped netlist.
 lobefx_test(test_synth_readers LINK lobefx_synth)
 # The gate-level and power tests share one mapping of narrow (a fixture,
