@@ -82,9 +82,14 @@ ClosureResult close_timing(const UnitConfig& cfg, std::size_t materials, const T
       corrected = true;
     }
     const std::string miss = fmt("misses the %.3f ns period (%.1f MHz) by %.3f ns", period, clock_mhz, -ci.slack_ns);
-    if (!corrected) {
+    const std::string no_cut = "; with the measured delay the planner has no cut left that shortens it";
+    if (over.empty()) {
       r.limit = "the worst path " + m.critical_from + " -> " + m.critical_to + " " + miss +
-                (over.empty() ? std::string(" and is in no stage the planner cuts") : ": " + over);
+                " and is in no stage the planner cuts";
+      return r;
+    }
+    if (!corrected) {  // the plan was made with the delays measured: it is as cut as it gets
+      r.limit = over + " " + miss + no_cut;
       return r;
     }
     if (it >= max_iterations) {
@@ -94,7 +99,7 @@ ClosureResult close_timing(const UnitConfig& cfg, std::size_t materials, const T
     }
     PipelinePlan next = plan_pipeline(cfg, materials, r.model, clock_mhz);
     if (next.pipeline == r.plan.pipeline) {
-      r.limit = over + " " + miss + "; with the measured delay the planner has no cut left that shortens it";
+      r.limit = over + " " + miss + no_cut;
       return r;
     }
     r.plan = std::move(next);

@@ -292,7 +292,7 @@ void register_synth(CLI::App& app, Context& ctx) {
       "Yosys and OpenSTA on standard cells (asic-osu018 ...)");
   struct Args {
     std::string scene, config, out = "synth", target;  // target "": the scene's, else ice40-up5k
-    bool json = false, no_pnr = false;
+    bool json = false, no_pnr = false, no_closure = false;
     double clock_mhz = 0;
     synth::SynthOptions opt;
     synth::AsicOptions asic;
@@ -317,6 +317,8 @@ void register_synth(CLI::App& app, Context& ctx) {
            "worst slack (default: the scene's clock_mhz, else none: the natural depth, fmax only)",
            SceneLimits::kClockMhzMin, SceneLimits::kClockMhzMax);
   cmd->add_flag("--no-pnr", a->no_pnr, "ice40-up5k: skip nextpnr-ice40");
+  cmd->add_flag("--no-closure", a->no_closure,
+                "asic targets: map the delay model's plan for the clock once, without re-cutting a stage that misses");
   add_whole(cmd, "--seed", a->opt.seed, "ice40-up5k: nextpnr seed", 0, FlagLimits::kNextpnrSeedMax);
   add_whole(cmd, "--pnr-timeout", a->opt.pnr_timeout_s, "ice40-up5k: seconds before nextpnr is stopped", 1,
             FlagLimits::kPnrTimeoutMax);
@@ -339,7 +341,8 @@ void register_synth(CLI::App& app, Context& ctx) {
       const bool asic = synth::is_asic_target(a->target);
       // A flag of the other flow would be silently ignored: refuse it.
       for (const char* f : asic ? std::vector<const char*>{"--no-pnr", "--seed", "--pnr-timeout", "--nextpnr"}
-                                : std::vector<const char*>{"--sta", "--liberty", "--gate-level", "--power", "--vectors",
+                                : std::vector<const char*>{"--sta", "--liberty", "--no-closure", "--gate-level",
+                                                           "--power", "--vectors",
                                                            "--vectors-seed", "--vectors-dir", "--frame-sample",
                                                            "--gate-sim", "--iverilog", "--verilator"})
         if (cmd->count(f) > 0)
@@ -364,7 +367,7 @@ void register_synth(CLI::App& app, Context& ctx) {
         }
         ClosedSynth closed = synthesise_closed(std::move(u), a->out,
                                                (std::filesystem::path(a->out) / "synth" / a->target).string(),
-                                               a->target, clock, a->asic);
+                                               a->target, clock, a->asic, !a->no_closure);
         u = std::move(closed.unit);
         if (model) model.emplace(u.cfg);  // the pipeline closure chose
         const auto& r = closed.report;

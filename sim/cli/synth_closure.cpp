@@ -31,11 +31,13 @@ MeasuredTiming measured(const synth::AsicReport& r) {
 }  // namespace
 
 ClosedSynth synthesise_closed(ChosenUnit u, const std::string& out_dir, const std::string& work_dir,
-                              const std::string& target, double clock_mhz, const synth::AsicOptions& opt) {
+                              const std::string& target, double clock_mhz, const synth::AsicOptions& opt,
+                              bool close) {
   ClosedSynth c;
-  if (!(clock_mhz > 0)) {
+  if (!(clock_mhz > 0) || !close) {
     write_rtl_dir(u, out_dir);
-    c.report = synth::synthesise_asic(out_dir, work_dir, target, std::nullopt, opt);
+    c.report = synth::synthesise_asic(out_dir, work_dir, target,
+                                      clock_mhz > 0 ? std::optional<double>(clock_mhz) : std::nullopt, opt);
     c.unit = std::move(u);
     return c;
   }

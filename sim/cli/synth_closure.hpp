@@ -21,9 +21,11 @@ struct ClosedSynth {
 };
 
 // The unit's RTL in out_dir (rewritten by every iteration), its mapping in
-// work_dir. clock_mhz 0: no clock, one mapping.
+// work_dir. clock_mhz 0: no clock, one mapping; close false: the unit's own
+// plan mapped once, timed at the clock (no closure).
 ClosedSynth synthesise_closed(ChosenUnit u, const std::string& out_dir, const std::string& work_dir,
-                              const std::string& target, double clock_mhz, const synth::AsicOptions& opt);
+                              const std::string& target, double clock_mhz, const synth::AsicOptions& opt,
+                              bool close = true);
 
 // The flow's stages as the model's (the lut unit's u_lut is the angle
 // stage, a Blinn unit's u_exp the cos stage).

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # units.sh LOBEFX [CLOCKS...] : measure every named configuration and example
-# plan on osu018 with the flow (lobefx synth --target asic-osu018 --json) at
+# plan on osu018 with the flow (lobefx synth --no-closure --target asic-osu018
+# --json: the delay model's own plan, which the fit is of) at
 # the natural depth ("natural") and pipelined to each clock in MHz, one JSON
 # per unit and depth in units/ (the flow's per-stage areas, delays and
 # registers beside the model's estimate and the pipeline it chose).
@@ -30,7 +31,7 @@ for u in $all; do
     f="$OUT/${name}_$c.json"
     [ -s "$f" ] && [ -z "${FORCE:-}" ] && continue
     s0=$(date +%s)
-    nice -n 19 "$LOBEFX" synth "${sel[@]}" "${clk[@]}" --target asic-osu018 --json --out "$WORK/${name}_$c" > "$f.tmp"
+    nice -n 19 "$LOBEFX" synth "${sel[@]}" "${clk[@]}" --no-closure --target asic-osu018 --json --out "$WORK/${name}_$c" > "$f.tmp"
     mv "$f.tmp" "$f"
     echo "$name $c: $(( $(date +%s) - s0 )) s"
   done
