@@ -20,6 +20,12 @@ int main(int argc, char** argv) {
     std::perror(("lobefx tests: cannot make a private temp folder " + pattern).c_str());
     return 1;
   }
+  // mkdtemp's folder is the owner's alone; a test run as root that drops to
+  // nobody (test_runtime_verilate's read-only cache) reads what it put there.
+  std::filesystem::permissions(pattern,
+                               std::filesystem::perms::owner_all | std::filesystem::perms::group_read |
+                                   std::filesystem::perms::group_exec | std::filesystem::perms::others_read |
+                                   std::filesystem::perms::others_exec);
   setenv("TMPDIR", pattern.c_str(), 1);
   const int rc = RUN_ALL_TESTS();
   if (!std::getenv("LOBEFX_KEEP_TEST_TMP")) {
