@@ -69,7 +69,7 @@ Scene bench_scene(const std::string& scene) {
   if (scene == "built-in") return default_scene();
   if (scene == "blinn-glossmap") {
     Scene s = load_scene(std::string(LOBEFX_SCENE_DIR) + "/glossmap.toml");
-    s.lobe = "blinn";
+    s.lobe = Lobe::blinn;
     return s;
   }
   return load_scene(std::string(LOBEFX_SCENE_DIR) + "/" + scene + ".toml");

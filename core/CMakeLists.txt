@@ -35,6 +35,10 @@ target_link_libraries(lobefx_reference PRIVATE Boost::headers PUBLIC Threads::Th
 # model (spec, batch and AVX2 paths, the stage outputs of a batch), the
 # directed vectors at its edges, its error analysis, the table peer.
 lobefx_layer(fixed DEPENDS reference SOURCES
+  fixed/unit_kind.cpp
+  fixed/kind_fmod.cpp
+  fixed/kind_blinn.cpp
+  fixed/kind_lut.cpp
   fixed/unit_config.cpp
   fixed/pipeline_config.cpp
   fixed/datapath_shape.cpp
@@ -68,6 +72,7 @@ target_compile_definitions(lobefx_rtl PRIVATE LOBEFX_HDL_DIR_DEFAULT="${PROJECT_
 lobefx_layer(plan DEPENDS rtl SOURCES
   plan/scene.cpp
   plan/plan.cpp
+  plan/kind_plan.cpp
   plan/width_search.cpp)
 target_link_libraries(lobefx_plan PRIVATE tomlplusplus::tomlplusplus)
 
@@ -94,6 +99,7 @@ target_link_libraries(lobefx_frame PRIVATE embree)
 lobefx_layer(report DEPENDS frame SOURCES
   report/stability.cpp
   report/error_runtime.cpp
+  report/replan.cpp
   report/hardware_front.cpp
   report/png_image.cpp
   report/pixel_font.cpp

@@ -96,6 +96,7 @@ lobefx_test(test_timing_model LINK lobefx_cli LABEL rtl SLOW "EveryUnit/*" TIMEO
 lobefx_test(test_scene LINK lobefx_plan)
 lobefx_test(test_scene_asset LINK lobefx_plan)
 lobefx_test(test_plan LINK lobefx_plan SLOW "WithinTheLimitsSlow/*")
+lobefx_test(test_unit_kind LINK lobefx_report)
 
 # core/asset: imports of Debian's assimp-testmodels and of files the tests write
 lobefx_test(test_asset_import LINK lobefx_asset PNG::PNG)

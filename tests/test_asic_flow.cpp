@@ -59,7 +59,7 @@ void expect_consistent(const synth::AsicReport& r, const cli::ChosenUnit& u) {
   // lut unit's stage 2 is the lut stage, and it has no stages 3 to 5.
   std::vector<std::string> expected =
       u.cfg.lobe == Lobe::blinn ? std::vector<std::string>{"u_q", "u_angle", "u_scale", "u_exp", "u_norm"} : kStages;
-  if (u.cfg.lut()) expected = {"u_q", "u_lut", "u_norm"};
+  if (u.cfg.table_lobe()) expected = {"u_q", "u_lut", "u_norm"};
   if (!u.cfg.normalise) expected.pop_back();
   EXPECT_EQ(names, expected);
   if (u.cfg.normalise) {

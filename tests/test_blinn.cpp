@@ -248,9 +248,9 @@ TEST(BlinnModel, BatchEqualsScalar) {
 // The scene key [unit] lobe and the Blinn materials' keys: errors name the
 // file, line, key, value and what is allowed.
 TEST(BlinnScene, LobeKeyAndItsErrors) {
-  EXPECT_EQ(default_scene().lobe, "fmod");
+  EXPECT_EQ(default_scene().lobe, Lobe::fmod);
   const Scene s = parse_scene("[unit]\nlobe = \"blinn\"\n[[material]]\nname = \"m\"\nn = 40\n", "s.toml");
-  EXPECT_EQ(s.lobe, "blinn");
+  EXPECT_EQ(s.lobe, Lobe::blinn);
   EXPECT_EQ(s.materials.at(0).k, 1);
   try {
     parse_scene("[unit]\nlobe = \"phong\"\n[[material]]\nname = \"m\"\nn = 40\nk = 1\n", "s.toml");
@@ -287,7 +287,7 @@ TEST(BlinnPlan, TheBuiltInMaterialsAsABlinnUnit) {
       "blinn");
   const Plan pb = derive_plan(bs, {300, 1});
   const Plan pf = derive_plan(fm, {300, 1});
-  EXPECT_TRUE(pb.cfg.blinn());
+  EXPECT_TRUE(pb.cfg.exp_stage());
   EXPECT_EQ(pb.cfg.k_max, 1);
   ASSERT_GE(pf.cfg.k_max, 2);
   bool power_left_out = false;

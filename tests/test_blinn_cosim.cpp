@@ -59,7 +59,7 @@ TEST(BlinnCosim, PerPixelNAtItsRangeEnds) {
 
 TEST(BlinnCosim, TheBlinnScenePlan) {
   const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/blinn.toml"), {300, 1});
-  ASSERT_TRUE(p.cfg.blinn());
+  ASSERT_TRUE(p.cfg.exp_stage());
   expect_bit_exact(p.cfg, "blinn.toml's plan");
 }
 

@@ -60,7 +60,7 @@ std::pair<std::int64_t, int> dropped(const UnitModel& m, const StageTrace& t, Ed
   const UnitConfig& c = m.config();
   const int F = c.input_bits - 1, QF = c.q_frac, RA = c.r_addr_bits, RF = c.r_frac, TF = c.theta2_frac;
   const int SF = c.s2_frac, WF = c.w_frac, CA = c.c_addr_bits, CF = c.c_frac, YF = c.y_frac;
-  const int rs = QF + 1 - c.r_range_bits - RA, cs = WF + (c.blinn() ? 0 : 2) - CA;
+  const int rs = QF + 1 - c.r_range_bits - RA, cs = WF + (c.exp_stage() ? 0 : 2) - CA;
   const int ps = c.n_frac_bits + c.n_int_bits;
   const MaterialConsts& mc = m.materials()[t.material];
   auto d = [&](i128 v, int s) { return s > 0 ? std::pair{low(v, s), s} : std::pair<std::int64_t, int>{0, 0}; };
@@ -72,8 +72,8 @@ std::pair<std::int64_t, int> dropped(const UnitModel& m, const StageTrace& t, Ed
     case EdgePoint::c_interp: return d(i128{t.c1 - t.c0} * t.f_c, cs);
     case EdgePoint::power_round: return d(i128{t.p[j - 2]} * t.c, CF);
     case EdgePoint::y_round:
-      if (c.lut()) return d(t.r, RF - YF);
-      if (c.blinn()) return d(t.c, CF - YF + static_cast<int>(t.e));
+      if (c.table_lobe()) return d(t.r, RF - YF);
+      if (c.exp_stage()) return d(t.c, CF - YF + static_cast<int>(t.e));
       return d(t.p[c.k_max - 1], CF - YF);
     case EdgePoint::out_round: return d(i128{t.coef} * t.y, c.coef_frac + YF - c.out_frac);
     case EdgePoint::s2_round: return d(i128{t.n_code} * mc.s2_slope, ps);
@@ -126,9 +126,9 @@ TEST(EdgeVectors, EveryRoundingOfEveryContextFromBothSides) {
     for (const EdgeContext& cx : edge_contexts(m)) {
       const MaterialConsts px = m.pixel_consts(m.materials()[cx.material], cx.n);
       std::vector<std::pair<EdgePoint, int>> points = {{EdgePoint::r_interp, 0}, {EdgePoint::y_round, 0}};
-      if (!c.lut()) {
+      if (!c.table_lobe()) {
         for (EdgePoint p : {EdgePoint::theta2_round, EdgePoint::w_round, EdgePoint::c_interp}) points.push_back({p, 0});
-        if (c.fmod())
+        if (c.lobe == Lobe::fmod)
           for (int j = 2; j <= px.k; ++j) points.push_back({EdgePoint::power_round, j});
       }
       if (c.normalise) points.push_back({EdgePoint::out_round, 0});
@@ -220,12 +220,12 @@ TEST(EdgeVectors, EveryTableIntervalHasBothEnds) {
           EXPECT_EQ(static_cast<std::int64_t>(ends[{cx.material, cx.n, EdgePoint::r_table, k}].size()), r_intervals)
               << u.name << " " << name(k);
         }
-        if (K.lut) continue;
+        if (K.table_lobe) continue;
         // C: every interval below the cut that some q lands in (w rises with q
         // in steps far below an interval in the wide units).
         const auto& cs = ends[{cx.material, cx.n, EdgePoint::c_table, k}];
         const std::int64_t span = std::int64_t{1} << K.cs;
-        const std::int64_t top = K.blinn ? std::min(K.w_cut, std::int64_t{1} << K.wf) : K.w_cut;
+        const std::int64_t top = K.exp_stage ? std::min(K.w_cut, std::int64_t{1} << K.wf) : K.w_cut;
         if (m.config().input_bits >= 16 && cx.n == 0 && !m.materials()[cx.material].per_pixel) {
           EXPECT_EQ(static_cast<std::int64_t>(cs.size()), (top + span - 1) / span) << u.name << " " << name(k);
         }
@@ -298,7 +298,7 @@ TEST(EdgeVectors, EveryClampFromBothSides) {
     }
     // Met from both sides wherever met at all; the cut and t <= 0 in every unit.
     for (const auto& [p, kinds] : seen) EXPECT_EQ(kinds.size(), 2u) << u.name << " " << name(p);
-    if (!c.lut()) {
+    if (!c.table_lobe()) {
       EXPECT_EQ(seen[EdgePoint::w_cut].size(), 2u) << u.name;
     }
     EXPECT_TRUE(seen[EdgePoint::t_le0].count(EdgeKind::clamp_inside)) << u.name;

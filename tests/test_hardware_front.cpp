@@ -175,14 +175,14 @@ TEST(UnitCandidates, AgreeWithTheRowsOfErrorAgainstRunTime) {
   ASSERT_EQ(cands.size(), 5u);
   const std::string equal = std::to_string((p.cost.r_table_bits + p.cost.c_table_bits) / 12) + "x12";
   const std::string plan_variant = "plan chord B=" + std::to_string(p.cfg.input_bits);
-  const Replanned bl = replan_blinn(p), mm = replan_minimax(p), lu = replan_lut(p);
+  const Replanned bl = replan_kind(p, Lobe::blinn), mm = replan_minimax(p), lu = replan_kind(p, Lobe::lut);
   ASSERT_TRUE(bl.plan) << bl.why;
   ASSERT_TRUE(mm.plan) << mm.why;
   ASSERT_TRUE(lu.plan) << lu.why;
-  EXPECT_TRUE(lu.plan->cfg.lut());
+  EXPECT_TRUE(lu.plan->cfg.table_lobe());
   const std::string lut_variant = "plan " + std::string(name(lu.plan->cfg.mode)) +
                                   " B=" + std::to_string(lu.plan->cfg.input_bits) + " lut";
-  EXPECT_TRUE(bl.plan->cfg.blinn());
+  EXPECT_TRUE(bl.plan->cfg.exp_stage());
   for (const auto& m : mm.plan->materials) EXPECT_EQ(m.scale_fit, "minimax") << m.name;
   const std::string blinn_variant = "plan chord B=" + std::to_string(bl.plan->cfg.input_bits) + " blinn";
   const std::string minimax_variant = "plan chord B=" + std::to_string(mm.plan->cfg.input_bits) + " minimax";
@@ -341,7 +341,7 @@ TEST(UnitCandidates, NoTablePeerForAPerPixelN) {
 // The shipped gloss-mapped scene: no lut unit, with the planner's reason.
 TEST(UnitCandidates, NoLutUnitForTheGlossMap) {
   const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/glossmap.toml"), {300, 1});
-  const Replanned lu = replan_lut(p);
+  const Replanned lu = replan_kind(p, Lobe::lut);
   EXPECT_FALSE(lu.plan);
   EXPECT_NE(lu.why.find("worn-paint"), std::string::npos) << lu.why;
   EXPECT_NE(lu.why.find("per-pixel"), std::string::npos) << lu.why;
@@ -356,7 +356,7 @@ TEST(UnitCandidates, NoLutUnitForTheGlossMap) {
 // config (it has no scale), and the Blinn re-plan is still offered.
 TEST(UnitCandidates, ALutScenesUnitIsTheLutCandidate) {
   const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/lut.toml"), {300, 1});
-  ASSERT_TRUE(p.cfg.lut());
+  ASSERT_TRUE(p.cfg.table_lobe());
   CandidateOptions co;
   co.samples = 200;
   std::vector<std::string> names;

@@ -75,7 +75,7 @@ TEST(LutCosim, EveryCutOfTheLutStageARangeCutAndNoNormalise) {
 
 TEST(LutCosim, TheLutScenePlan) {
   const Plan p = derive_plan(load_scene(std::string(LOBEFX_SCENE_DIR) + "/lut.toml"), {300, 1});
-  ASSERT_TRUE(p.cfg.lut());
+  ASSERT_TRUE(p.cfg.table_lobe());
   expect_bit_exact(p.cfg, "lut.toml's plan");
 }
 
@@ -86,7 +86,7 @@ TEST(LutCosim, TheLutScenePlanAt250MHz) {
   Scene s = load_scene(std::string(LOBEFX_SCENE_DIR) + "/lut.toml");
   s.clock_mhz = 250;
   const Plan p = derive_plan(s, {300, 1});
-  ASSERT_TRUE(p.cfg.lut());
+  ASSERT_TRUE(p.cfg.table_lobe());
   ASSERT_TRUE(p.pipeline.has_value());
   EXPECT_FALSE(p.cfg.pipeline.natural());
   EXPECT_GT(shape(p.cfg).latency, 3);

@@ -309,7 +309,7 @@ SceneError scene_error(const std::string& text) {
 
 TEST(LutScene, KeyAndRefusalsNameFileLineKeyValueAndAllowed) {
   const Scene s = parse_scene("[unit]\nlobe = \"lut\"\n[[material]]\nname = \"a\"\nn = 40\n");
-  EXPECT_EQ(s.lobe, "lut");
+  EXPECT_EQ(s.lobe, Lobe::lut);
   EXPECT_EQ(s.materials.at(0).k, 1);
   SceneError e = scene_error("[unit]\nlobe = \"table\"\n[[material]]\nname = \"a\"\nn = 40\n");
   EXPECT_EQ(e.key(), "unit.lobe");
@@ -336,7 +336,7 @@ TEST(LutScene, PlanMeetsTheAccuracyAgainstCosN) {
       "[unit]\noutput_bits = 8\naccuracy_ulps = 1\nlobe = \"lut\"\n"
       "[[material]]\nname = \"a\"\nn = 300\n[[material]]\nname = \"b\"\nn = 40\nnormalise = false\n");
   const Plan p = derive_plan(s, {300, 1});
-  ASSERT_TRUE(p.cfg.lut());
+  ASSERT_TRUE(p.cfg.table_lobe());
   EXPECT_EQ(p.cfg.k_max, 1);
   EXPECT_GE(p.cfg.r_frac, p.cfg.y_frac);
   EXPECT_EQ(p.cfg.r_range_bits, 2);  // n = 40 reaches 0 (2^-10) at q = 0.32 < 0.5

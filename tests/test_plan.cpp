@@ -359,7 +359,7 @@ TEST(Plan, MinimaxScaleBeatsThePaperForEveryExampleMaterial) {
   std::vector<Scene> scenes{default_scene()};
   for (const auto& f : testing_files::example_scene_files()) scenes.push_back(load_scene(f.string()));
   for (Scene sc : scenes) {
-    if (sc.lobe == "blinn" || sc.lobe == "lut") continue;  // cos^n itself: no angle scale to fit
+    if (datapath_of(sc.lobe).cos_power) continue;  // cos^n itself: no angle scale to fit
     for (SceneMaterial& m : sc.materials) m.scale_fit = "minimax";
     const Plan p = derive_plan(sc, {300, 1});
     for (const PlannedMaterial& m : p.materials) {

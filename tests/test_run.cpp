@@ -179,7 +179,7 @@ TEST(ErrorRuntime, AUnitBelowTheClockRunsAtItsOwnFmax) {
     return it != cands.end() ? *it : cands.front();
   };
   ASSERT_LT(cand("Blinn").fmax_mhz, opt.clock_mhz);  // so that the check means something
-  const Replanned lr = replan_lut(p);
+  const Replanned lr = replan_kind(p, Lobe::lut);
   ASSERT_TRUE(lr.plan) << lr.why;
   const std::string lut_row =
       "plan " + std::string(name(lr.plan->cfg.mode)) + " B=" + std::to_string(lr.plan->cfg.input_bits) + " lut";

@@ -142,7 +142,7 @@ Inputs blinn_inputs(const UnitModel& u, std::size_t count, std::uint64_t seed) {
 // without n codes (n = 0 everywhere); the inputs reach every shift e, both
 // sides of the zero cut and N.H <= 0 (and q past the table where it is cut).
 void expect_batch_equals_scalar(const UnitModel& u, const Inputs& in, const std::string& label) {
-  ASSERT_TRUE(u.config().blinn()) << label;
+  ASSERT_TRUE(u.config().exp_stage()) << label;
   const std::size_t total = in.codes.size();
   std::vector<UnitOutput> want(total);
   std::set<std::int64_t> es;
@@ -183,7 +183,7 @@ TEST(BlinnBatch, EqualsScalarForTheBlinnScenesPlan) {
 // glossmap.toml as a Blinn unit: the plan's per-pixel n input and its n range.
 TEST(BlinnBatch, EqualsScalarForAPlannedPerPixelNUnit) {
   Scene s = scene_file("glossmap.toml");
-  s.lobe = "blinn";
+  s.lobe = Lobe::blinn;
   const UnitModel u(derive_plan(s).cfg);
   ASSERT_TRUE(u.config().per_pixel_n);
   EXPECT_EQ(u.batch_uses_avx2(), cpu_avx2());  // its l saturates past the lobe: the kernel clamps it

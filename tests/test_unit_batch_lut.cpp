@@ -132,7 +132,7 @@ Inputs lut_inputs(const UnitModel& u, std::size_t count, std::uint64_t seed) {
 // inputs reach the interval ends (f_r = 0) and N.H <= 0 (and q past the
 // table where it is cut).
 void expect_batch_equals_scalar(const UnitModel& u, const Inputs& in, const std::string& label) {
-  ASSERT_TRUE(u.config().lut()) << label;
+  ASSERT_TRUE(u.config().table_lobe()) << label;
   const std::size_t total = in.codes.size();
   std::vector<UnitOutput> want(total);
   int ends = 0, kept = 0, le0 = 0, hi = 0;

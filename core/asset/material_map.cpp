@@ -26,7 +26,7 @@ double n_of_texel(const std::string& texel, double factor, double t) {
 namespace {
 
 // A lobe before its n is checked against the scene's range.
-struct Lobe {
+struct ImportedLobe {
   const AssetMaterial* m = nullptr;
   bool clearcoat = false;
   std::string field;
@@ -81,10 +81,10 @@ int import_k(double n_lo, bool per_pixel) {
   return best_k;
 }
 
-std::vector<Lobe> lobes_of(const AssetMaterial& m, bool gltf) {
-  std::vector<Lobe> out;
+std::vector<ImportedLobe> lobes_of(const AssetMaterial& m, bool gltf) {
+  std::vector<ImportedLobe> out;
   if (gltf) {
-    Lobe b;
+    ImportedLobe b;
     b.m = &m;
     if (m.glossiness) {
       b.field = "glossinessFactor", b.value = *m.glossiness, b.texel = "glossiness";
@@ -99,13 +99,13 @@ std::vector<Lobe> lobes_of(const AssetMaterial& m, bool gltf) {
       b.zero_specular = "KHR_materials_specular specularColorFactor = [0, 0, 0]: no specular lobe";
     out.push_back(b);
     if (m.clearcoat && *m.clearcoat > 0) {
-      Lobe c{&m, true, "clearcoatRoughnessFactor", m.clearcoat_roughness.value_or(0.0), "roughness",
+      ImportedLobe c{&m, true, "clearcoatRoughnessFactor", m.clearcoat_roughness.value_or(0.0), "roughness",
              m.clearcoat_roughness_texture, 'g', ""};
       out.push_back(c);
     }
     return out;
   }
-  Lobe p{&m, false, "Ns", m.shininess.value_or(0.0), "ns", m.shininess_texture, 'r', ""};
+  ImportedLobe p{&m, false, "Ns", m.shininess.value_or(0.0), "ns", m.shininess_texture, 'r', ""};
   if (m.specular_colour && norm(*m.specular_colour) == 0)
     p.zero_specular = "specular colour Ks = 0 0 0: no specular lobe";
   else if (!m.shininess)
@@ -127,7 +127,7 @@ MaterialMapping map_materials(const LoadedAsset& asset) {
   const double lo_n = SceneLimits::kNMin, hi_n = SceneLimits::kNMax;
   for (const AssetMaterial& am : asset.materials) {
     if (am.assimp_default && !am.used) continue;  // Assimp's, and nothing uses it
-    for (const Lobe& lobe : lobes_of(am, gltf)) {
+    for (const ImportedLobe& lobe : lobes_of(am, gltf)) {
       const std::string name = names.make(am, lobe.clearcoat);
       const std::string what = material_label(am) + (lobe.clearcoat ? " clearcoat" : "");
       auto leave = [&](const std::string& reason) {

@@ -17,8 +17,10 @@ struct DatapathShape {
   bool half_up = true;
   bool normalise = true;
   bool per_pixel_n = false;
-  bool blinn = false;  // lobe = blinn: stage 4 is the exp stage, no stage 5
-  bool lut = false;    // lobe = lut: stage 2 reads y from the material's table; no stages 3-5
+  // The kind's datapath (unit_kind.hpp): stage 4 is the exp stage, no stage 5
+  // (blinn); stage 2 reads y from the material's table, no stages 3-5 (lut).
+  bool exp_stage = false;
+  bool table_lobe = false;
   int k_max = 5;
 
   // Stage 1: N, H sB.F; q_full u(2B+3).2F; q = sat(rnd(q_full, qs)) uq_w.q_frac.
@@ -99,8 +101,8 @@ constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
   S.half_up = c.rounding == fx::Rounding::half_up;
   S.normalise = c.normalise;
   S.per_pixel_n = c.per_pixel_n;
-  S.blinn = c.blinn();
-  S.lut = c.lut();
+  S.exp_stage = c.exp_stage();
+  S.table_lobe = c.table_lobe();
   S.k_max = c.k_max;
 
   S.input_bits = c.input_bits;
@@ -129,10 +131,10 @@ constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
   S.ws = c.s2_frac + c.theta2_frac - c.w_frac;
   S.w_half = static_cast<std::uint64_t>(half(S.ws));
   S.w_cut = w_cut;
-  S.wr_w = c.s2_int + (c.blinn() ? c.l_int_bits() : 2) + c.w_frac;
+  S.wr_w = c.s2_int + (c.exp_stage() ? c.l_int_bits() : 2) + c.w_frac;
   S.w_w = c.w_fmt().width;
 
-  S.cs = c.w_frac + (c.blinn() ? 0 : 2) - c.c_addr_bits;
+  S.cs = c.w_frac + (c.exp_stage() ? 0 : 2) - c.c_addr_bits;
   S.wf = c.w_frac;
   S.f_mask = (std::int64_t{1} << c.w_frac) - 1;
   S.c_mask = (std::int64_t{1} << S.cs) - 1;
@@ -143,9 +145,9 @@ constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
 
   S.pf = c.c_frac;
   S.p_half = half(S.pf);
-  S.ys = c.lut() ? c.r_frac - c.y_frac : c.c_frac - c.y_frac;
+  S.ys = c.table_lobe() ? c.r_frac - c.y_frac : c.c_frac - c.y_frac;
   S.y_half = half(S.ys);
-  S.power_stages = c.blinn() || c.lut() ? 0 : (c.k_max > 1 ? c.k_max - 1 : 1);
+  S.power_stages = c.exp_stage() || c.table_lobe() ? 0 : (c.k_max > 1 ? c.k_max - 1 : 1);
   S.y_w = c.y_fmt().width;
 
   S.coef_w = c.coef_fmt().width;
@@ -156,7 +158,7 @@ constexpr DatapathShape shape_of(const UnitConfig& c, std::int64_t w_cut) {
 
   S.pipeline_cycles = c.pipeline.extra_cycles(S.power_stages);
   // lut: the q and lut stages' registers (no scale, cos or power stage).
-  S.latency = (c.lut() ? 2 : 4) + S.power_stages + (c.normalise ? 1 : 0) + S.pipeline_cycles;
+  S.latency = (c.table_lobe() ? 2 : 4) + S.power_stages + (c.normalise ? 1 : 0) + S.pipeline_cycles;
   return S;
 }
 

@@ -81,7 +81,7 @@ class EdgeBuilder {
     c.mi = mi, c.n = n;
     c.px = m_.pixel_consts(m_.materials()[mi], n);
     // The lobe's end: the cut (lut: where the material's table reaches 0).
-    c.qc = K_.lut ? first(0, K_.q_lim, [&](std::int64_t q) { return detail::stage_lut(K_, R_, c.px.s2, q) <= 0; })
+    c.qc = K_.table_lobe ? first(0, K_.q_lim, [&](std::int64_t q) { return detail::stage_lut(K_, R_, c.px.s2, q) <= 0; })
                   : first(0, K_.q_lim, [&](std::int64_t q) { return w_r(c, q) >= K_.w_cut; });
     c.qb = std::clamp<std::int64_t>(c.qc / 4, std::min<std::int64_t>(1, K_.q_lim), K_.q_lim);
     return c;

@@ -23,10 +23,10 @@ void EdgeBuilder::w_interval(const Ctx& c, std::int64_t wlo, std::int64_t whi, E
 
 void EdgeBuilder::c_table_ends(const Ctx& c) {
   const std::int64_t span = std::int64_t{1} << K_.cs;
-  const std::int64_t f_end = K_.blinn ? std::min(K_.w_cut, std::int64_t{1} << K_.wf) : K_.w_cut;  // e = 0
+  const std::int64_t f_end = K_.exp_stage ? std::min(K_.w_cut, std::int64_t{1} << K_.wf) : K_.w_cut;  // e = 0
   for (std::int64_t i = 0; i * span < f_end; ++i)
     w_interval(c, i * span, std::min((i + 1) * span, f_end) - 1, EdgePoint::c_table, i);
-  if (K_.blinn)
+  if (K_.exp_stage)
     for (std::int64_t e = 0; (e << K_.wf) < K_.w_cut; ++e)
       w_interval(c, e << K_.wf, std::min((e + 1) << K_.wf, K_.w_cut) - 1, EdgePoint::exp_shift, e);
 }
@@ -51,7 +51,7 @@ void EdgeBuilder::shared_clamps() {
         break;
       }
   }
-  if (!K_.lut) {
+  if (!K_.table_lobe) {
     auto raw = [&](std::int64_t q) {
       const u128 v = static_cast<u128>(q) * static_cast<u128>(detail::stage_r(K_, R_, q)) + K_.t_half;
       return v >> K_.ts > static_cast<u128>(K_.t_max);
@@ -69,11 +69,11 @@ void EdgeBuilder::shared_clamps() {
 }
 
 void EdgeBuilder::context_clamps(const Ctx& c) {
-  if (!K_.lut && c.qc <= K_.q_lim) {
+  if (!K_.table_lobe && c.qc <= K_.q_lim) {
     emit(c, reach(c.qc, K_.q_lim), EdgeKind::clamp_outside, EdgePoint::w_cut);
     emit(c, reach(c.qc - 1, 0), EdgeKind::clamp_inside, EdgePoint::w_cut);
   }
-  if (!K_.lut && !K_.blinn && c.qc >= 1) {
+  if (!K_.table_lobe && !K_.exp_stage && c.qc >= 1) {
     auto c_i = [&](std::int64_t q) { return S(c, q).c_i; };
     const std::int64_t top = c.qc - 1;
     if (c_i(top) < 0) {

@@ -43,15 +43,15 @@ Dropped dropped_bits(const UnitModel& m, const StageTrace& t, EdgePoint point, i
   switch (point) {
     case EdgePoint::q_round: return detail::low(t.q_full, K.qs);
     case EdgePoint::r_interp: return detail::low(i128{t.r1 - t.r0} * t.f_r, K.rs);
-    case EdgePoint::theta2_round: return K.lut ? Dropped{} : detail::low(i128{t.q} * t.r, K.ts);
-    case EdgePoint::w_round: return K.lut ? Dropped{} : detail::low(i128{t.s2} * t.theta2, K.ws);
-    case EdgePoint::c_interp: return K.lut ? Dropped{} : detail::low(i128{t.c1 - t.c0} * t.f_c, K.cs);
+    case EdgePoint::theta2_round: return K.table_lobe ? Dropped{} : detail::low(i128{t.q} * t.r, K.ts);
+    case EdgePoint::w_round: return K.table_lobe ? Dropped{} : detail::low(i128{t.s2} * t.theta2, K.ws);
+    case EdgePoint::c_interp: return K.table_lobe ? Dropped{} : detail::low(i128{t.c1 - t.c0} * t.f_c, K.cs);
     case EdgePoint::power_round:
-      if (K.lut || K.blinn || j < 2 || j > t.k || j > K.k_max) return {};
+      if (K.table_lobe || K.exp_stage || j < 2 || j > t.k || j > K.k_max) return {};
       return detail::low(i128{t.p[static_cast<std::size_t>(j - 2)]} * t.c, K.pf);
     case EdgePoint::y_round:
-      if (K.lut) return detail::low(t.r, K.ys);
-      if (K.blinn) return detail::low(t.c, K.ys + static_cast<int>(t.e));
+      if (K.table_lobe) return detail::low(t.r, K.ys);
+      if (K.exp_stage) return detail::low(t.c, K.ys + static_cast<int>(t.e));
       return detail::low(t.p[static_cast<std::size_t>(K.k_max - 1)], K.ys);
     case EdgePoint::out_round: return K.normalise ? detail::low(i128{t.coef} * t.y, K.os) : Dropped{};
     case EdgePoint::s2_round: return mc.per_pixel ? detail::low(i128{t.n_code} * mc.s2_slope, K.ps) : Dropped{};
@@ -70,11 +70,11 @@ StageTrace stages_of_q(const UnitModel& m, const MaterialConsts& px, std::int64_
   const std::int64_t* C = m.c_table().entries.data();
   StageTrace t;
   t.k = px.k, t.k_max = m.config().k_max, t.q = q, t.s2 = px.s2, t.coef = px.coef;
-  t.blinn = K.blinn, t.lut = K.lut;
+  t.blinn = K.exp_stage, t.lut = K.table_lobe;
   t.i_r = q >> K.rs, t.f_r = q & K.r_mask;
-  const std::int64_t base = K.lut ? px.s2 : 0;
+  const std::int64_t base = K.table_lobe ? px.s2 : 0;
   t.r0 = R[base + t.i_r], t.r1 = R[base + t.i_r + 1];
-  if (K.lut) {
+  if (K.table_lobe) {
     t.r = stage_lut(K, R, px.s2, q);
     t.y = t.y_pre = stage_lut_y(K, t.r);
   } else {
@@ -83,11 +83,11 @@ StageTrace stages_of_q(const UnitModel& m, const MaterialConsts& px, std::int64_
     t.w_r = stage_w(K, px.s2, t.theta2);
     t.cut = t.w_r >= K.w_cut;
     t.w = t.cut ? 0 : t.w_r;
-    const std::int64_t f = K.blinn ? (t.w & K.f_mask) : t.w;
-    t.e = K.blinn ? t.w >> K.wf : 0;
+    const std::int64_t f = K.exp_stage ? (t.w & K.f_mask) : t.w;
+    t.e = K.exp_stage ? t.w >> K.wf : 0;
     t.i_c = f >> K.cs, t.f_c = f & K.c_mask;
     t.c0 = C[t.i_c], t.c1 = C[t.i_c + 1];
-    if (K.blinn) {
+    if (K.exp_stage) {
       t.c_i = t.c = stage_exp_c(K, C, t.w);
       t.y_pre = stage_exp_y(K, t.c, t.w);
     } else {

@@ -12,7 +12,7 @@ std::vector<EdgeVector> EdgeBuilder::run() {
     const Ctx c = context(e.material, e.n);
     for (const auto& s : shared_) emit_codes(c, s);
     roundings(c);
-    if (!K_.lut) c_table_ends(c);
+    if (!K_.table_lobe) c_table_ends(c);
     context_clamps(c);
   }
   for (std::uint32_t mi = 0; mi < m_.materials().size(); ++mi)
@@ -67,7 +67,7 @@ void EdgeBuilder::roundings(const Ctx& c) {
       }
     select(c, EdgePoint::r_interp, 0, qs);
   }
-  if (K_.lut) {
+  if (K_.table_lobe) {
     std::vector<std::int64_t> qs = window(c.qb);
     by_value(qs, 0, K_.q_lim, b.r - kWindow, b.r + kWindow, [&](std::int64_t q) { return S(c, q).r; },
              [&](std::int64_t v) { return low(v, K_.ys); });
@@ -80,7 +80,7 @@ void EdgeBuilder::roundings(const Ctx& c) {
     select(c, EdgePoint::theta2_round, 0, qs);
     w_round(c, b);
     c_interp(c, b);
-    if (K_.blinn) {
+    if (K_.exp_stage) {
       blinn_y(c, b, lobe_hi);
     } else {
       const std::int64_t clo = std::max<std::int64_t>(0, b.c - kWindow), chi = std::min(K_.one, b.c + kWindow);
@@ -171,8 +171,8 @@ void EdgeBuilder::w_round(const Ctx& c, const StageTrace& b) {
 void EdgeBuilder::c_interp(const Ctx& c, const StageTrace& b) {
   std::vector<std::int64_t> qs = window(c.qb);
   if (!small_) {
-    const std::int64_t e = K_.blinn ? b.w >> K_.wf : 0;
-    const std::int64_t n_int = K_.blinn ? std::int64_t{1} << m_.config().c_addr_bits
+    const std::int64_t e = K_.exp_stage ? b.w >> K_.wf : 0;
+    const std::int64_t n_int = K_.exp_stage ? std::int64_t{1} << m_.config().c_addr_bits
                                         : static_cast<std::int64_t>(m_.c_table().entries.size()) - 1;
     // Every interval: w lands on a given value only at some q codes.
     for (std::int64_t i = 0; i < n_int; ++i) {

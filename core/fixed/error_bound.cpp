@@ -173,7 +173,7 @@ bool y_monotone_in_q(const UnitModel& model, std::uint32_t mi) {
   const DatapathShape& K = model.shape();
   const std::vector<std::int64_t>& R = model.r_table().entries;
   const std::vector<std::int64_t>& C = model.c_table().entries;
-  if (K.lut) {
+  if (K.table_lobe) {
     // The material's own table, from its base (its s2 field) on.
     const auto base = static_cast<std::size_t>(model.materials().at(mi).s2);
     const std::size_t count = (std::size_t{1} << model.config().r_addr_bits) + 1;
@@ -183,7 +183,7 @@ bool y_monotone_in_q(const UnitModel& model, std::uint32_t mi) {
   if (!non_increasing(C.data(), C.size())) return false;
   // Blinn: from the end of one step of e to the start of the next, 2^-f
   // doubles back no higher than the shift halves it.
-  return !K.blinn || 2 * C.back() >= C.front();
+  return !K.exp_stage || 2 * C.back() >= C.front();
 }
 
 std::uint64_t bound_n_codes(const UnitModel& model, const MaterialSpec& m) {

@@ -249,7 +249,7 @@ std::vector<MaterialSpec> quant_grid() {
 
 std::vector<MaterialSpec> quant_grid(Lobe lobe) {
   std::vector<MaterialSpec> g = quant_grid();
-  if (lobe != Lobe::fmod) std::erase_if(g, [](const MaterialSpec& m) { return m.k != 1; });
+  if (datapath_of(lobe).cos_power) std::erase_if(g, [](const MaterialSpec& m) { return m.k != 1; });
   return g;
 }
 

@@ -32,7 +32,7 @@ template <int kKMax, bool kOutputs>
   }
   std::int64_t *t2 = s.theta2 + base, *w = s.w + base, *c = s.c + base, *y = kOutputs ? s.y + base : nullptr;
   std::uint8_t* z3 = s.zero3 + base;
-  if (K.lut) {
+  if (K.table_lobe) {
     for (std::size_t i = 0; i < n; ++i) {
       t2[i] = w[i] = c[i] = 0;
       z3[i] = 0;
@@ -47,7 +47,7 @@ template <int kKMax, bool kOutputs>
       z3[i] = static_cast<std::uint8_t>(z1[i] | cut);
       w[i] = cut ? 0 : w_r;
     }
-    if (K.blinn) {
+    if (K.exp_stage) {
       for (std::size_t i = 0; i < n; ++i) {
         c[i] = stage_exp_c(K, C, w[i]);
         if constexpr (kOutputs) y[i] = stage_exp_y(K, c[i], w[i]) & (static_cast<std::int64_t>(z3[i]) - 1);

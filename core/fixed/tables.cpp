@@ -92,13 +92,14 @@ std::string formula(const char* fmt, int v) {
 
 }  // namespace
 
-std::int64_t w_cut_code(const UnitConfig& cfg) {
-  if (cfg.blinn()) return static_cast<std::int64_t>(cfg.y_frac + 2) << cfg.w_frac;
+std::int64_t w_cut_code(const UnitConfig& cfg) { return cfg.kind().w_cut(cfg); }
+
+std::int64_t quarter_pi_squared_code(int frac) {
   Mp v;
   mpfr_const_pi(v.v, MPFR_RNDN);
   mpfr_div_2ui(v.v, v.v, 1, MPFR_RNDN);
   mpfr_sqr(v.v, v.v, MPFR_RNDN);
-  return round_scaled(v, cfg.w_frac);
+  return round_scaled(v, frac);
 }
 
 namespace {
@@ -145,6 +146,13 @@ std::int64_t lut_entry_mpfr(long num, int sh, double n, int frac) {
 
 Table make_r_table(const UnitConfig& cfg) {
   cfg.validate();
+  return cfg.kind().r_table(cfg);
+}
+
+namespace {
+
+// The R slot's frame: name, formula, format and abscissae of the R table.
+Table r_frame(const UnitConfig& cfg) {
   Table t;
   t.name = "R";
   const int sh = cfg.r_addr_bits + cfg.r_range_bits - 1;  // q_i = i * 2^-sh
@@ -152,34 +160,49 @@ Table make_r_table(const UnitConfig& cfg) {
   t.fmt = cfg.r_fmt();
   t.addr_bits = cfg.r_addr_bits;
   t.step = std::ldexp(1.0, -sh);
+  t.entries.reserve((1L << cfg.r_addr_bits) + 1);
+  return t;
+}
+
+}  // namespace
+
+Table lut_r_table(const UnitConfig& cfg) {
+  Table t = r_frame(cfg);
+  const int sh = cfg.r_addr_bits + cfg.r_range_bits - 1;
+  t.name = "LUT";
+  t.formula = formula("cos^n = (1 - q/2)^n per material, 2^r_addr_bits + 1 entries each, q = i * 2^-%d", sh);
+  for (const MaterialSpec& m : cfg.materials) {
+    const std::vector<std::int64_t> e = make_lut_entries(cfg, m.n);
+    t.entries.insert(t.entries.end(), e.begin(), e.end());
+  }
+  return t;
+}
+
+Table lq_r_table(const UnitConfig& cfg) {
+  Table t = r_frame(cfg);
+  const int sh = cfg.r_addr_bits + cfg.r_range_bits - 1;
   const long count = (1L << cfg.r_addr_bits) + 1;
-  t.entries.reserve(count);
-  if (cfg.lut()) {
-    t.name = "LUT";
-    t.formula = formula("cos^n = (1 - q/2)^n per material, 2^r_addr_bits + 1 entries each, q = i * 2^-%d", sh);
-    for (const MaterialSpec& m : cfg.materials) {
-      const std::vector<std::int64_t> e = make_lut_entries(cfg, m.n);
-      t.entries.insert(t.entries.end(), e.begin(), e.end());
+  t.name = "LQ";
+  t.formula = formula("L(q)/q, L(q) = -log2(1 - q/2), saturated; q = i * 2^-%d", sh);
+  // L(q)/q grows without bound towards q = 2: entries saturate (only the
+  // one at q = 2 with r_addr_bits <= 15), and any sample there is cut.
+  const std::int64_t top = t.fmt.max_raw();
+  for (long i = 0; i < count; ++i) {
+    if (std::ldexp(static_cast<double>(i), -sh) >= 2) {
+      t.entries.push_back(top);
+      continue;
     }
-    return t;
+    Mp r;
+    lq_value(r, i, sh);
+    t.entries.push_back(std::min(round_scaled(r, cfg.r_frac), top));
   }
-  if (cfg.blinn()) {
-    t.name = "LQ";
-    t.formula = formula("L(q)/q, L(q) = -log2(1 - q/2), saturated; q = i * 2^-%d", sh);
-    // L(q)/q grows without bound towards q = 2: entries saturate (only the
-    // one at q = 2 with r_addr_bits <= 15), and any sample there is cut.
-    const std::int64_t top = t.fmt.max_raw();
-    for (long i = 0; i < count; ++i) {
-      if (std::ldexp(static_cast<double>(i), -sh) >= 2) {
-        t.entries.push_back(top);
-        continue;
-      }
-      Mp r;
-      lq_value(r, i, sh);
-      t.entries.push_back(std::min(round_scaled(r, cfg.r_frac), top));
-    }
-    return t;
-  }
+  return t;
+}
+
+Table angle_r_table(const UnitConfig& cfg) {
+  Table t = r_frame(cfg);
+  const int sh = cfg.r_addr_bits + cfg.r_range_bits - 1;
+  const long count = (1L << cfg.r_addr_bits) + 1;
   for (long i = 0; i < count; ++i) {
     Mp r;
     r_value(r, i, sh);
@@ -190,30 +213,47 @@ Table make_r_table(const UnitConfig& cfg) {
 
 Table make_c_table(const UnitConfig& cfg) {
   cfg.validate();
+  return cfg.kind().c_table(cfg);
+}
+
+namespace {
+
+Table c_frame(const UnitConfig& cfg) {
   Table t;
   t.name = "C";
   t.formula = formula("C(w) = cos(sqrt(w)), w = i * 2^-%d", cfg.c_addr_bits - 2);
   t.fmt = cfg.c_entry_fmt();
   t.addr_bits = cfg.c_addr_bits;
-  if (cfg.lut()) {
-    t.formula = "unused (lobe = lut)";
-    t.step = 1;
-    t.entries = {0, 0};
-    return t;
+  return t;
+}
+
+}  // namespace
+
+Table unused_c_table(const UnitConfig& cfg) {
+  Table t = c_frame(cfg);
+  t.formula = "unused (lobe = " + std::string(name(cfg.lobe)) + ")";
+  t.step = 1;
+  t.entries = {0, 0};
+  return t;
+}
+
+Table exp_c_table(const UnitConfig& cfg) {
+  Table t = c_frame(cfg);
+  // E(f) = 2^-f at f_i = i 2^-CA, i = 0 .. 2^CA: w's fraction in [0, 1).
+  t.name = "E";
+  t.formula = formula("E(f) = 2^-f, f = i * 2^-%d", cfg.c_addr_bits);
+  t.step = std::ldexp(1.0, -cfg.c_addr_bits);
+  for (long i = 0; i <= (1L << cfg.c_addr_bits); ++i) {
+    Mp e;
+    mpfr_set_si_2exp(e.v, -i, -cfg.c_addr_bits, MPFR_RNDN);
+    mpfr_exp2(e.v, e.v, MPFR_RNDN);
+    t.entries.push_back(round_scaled(e, cfg.c_frac));
   }
-  if (cfg.blinn()) {
-    // E(f) = 2^-f at f_i = i 2^-CA, i = 0 .. 2^CA: w's fraction in [0, 1).
-    t.name = "E";
-    t.formula = formula("E(f) = 2^-f, f = i * 2^-%d", cfg.c_addr_bits);
-    t.step = std::ldexp(1.0, -cfg.c_addr_bits);
-    for (long i = 0; i <= (1L << cfg.c_addr_bits); ++i) {
-      Mp e;
-      mpfr_set_si_2exp(e.v, -i, -cfg.c_addr_bits, MPFR_RNDN);
-      mpfr_exp2(e.v, e.v, MPFR_RNDN);
-      t.entries.push_back(round_scaled(e, cfg.c_frac));
-    }
-    return t;
-  }
+  return t;
+}
+
+Table cos_c_table(const UnitConfig& cfg) {
+  Table t = c_frame(cfg);
   t.step = std::ldexp(1.0, 2 - cfg.c_addr_bits);
   // The last interval is the one holding the largest w let through.
   const DatapathShape S = shape_of(cfg, w_cut_code(cfg));

@@ -40,6 +40,7 @@ struct Table {
   std::vector<std::int64_t> entries;
 };
 
+// The tables of cfg's kind (UnitKind::r_table, c_table); cfg is validated first.
 Table make_r_table(const UnitConfig& cfg);
 // One material's lut table (2^r_addr_bits + 1 entries, r_fmt()) for cos^n.
 // Entries come from double pow where its error bound decides the rounding,
@@ -47,10 +48,19 @@ Table make_r_table(const UnitConfig& cfg);
 std::vector<std::int64_t> make_lut_entries(const UnitConfig& cfg, double n);
 std::int64_t lut_entry_mpfr(long num, int sh, double n, int frac);  // q = num * 2^-sh
 Table make_c_table(const UnitConfig& cfg);
+// The tables the kinds choose from (above: R, LQ, LUT in the R slot; C, E
+// or none in the C slot); cfg is valid.
+Table angle_r_table(const UnitConfig& cfg);
+Table lq_r_table(const UnitConfig& cfg);
+Table lut_r_table(const UnitConfig& cfg);
+Table cos_c_table(const UnitConfig& cfg);
+Table exp_c_table(const UnitConfig& cfg);
+Table unused_c_table(const UnitConfig& cfg);
 
 // w_cut = round_half_up((pi/2)^2 * 2^w_frac): w >= w_cut means the lobe is 0
 // (Blinn: (y_frac + 2) 2^w_frac, where 2^-w rounds to 0).
 std::int64_t w_cut_code(const UnitConfig& cfg);
+std::int64_t quarter_pi_squared_code(int frac);  // rnd((pi/2)^2 2^frac)
 
 // High-precision (MPFR) values of the tabulated functions, for tests and error
 // analysis: R(q) and C(w) rounded to double.

@@ -86,7 +86,7 @@ bool lut_fits(const DatapathShape& K, const UnitConfig& c, const Table& r) {
 
 bool simd_fits(const DatapathShape& K, const UnitConfig& c, const Table& r, const Table& ct) {
   if (!__builtin_cpu_supports("avx2")) return false;
-  if (K.lut) return lut_fits(K, c, r);
+  if (K.table_lobe) return lut_fits(K, c, r);
   using U = unsigned __int128;
   const U two32 = U{1} << 32, two62 = U{1} << 62;
   const SimdShape S = simd_shape(K);
@@ -121,7 +121,7 @@ bool simd_fits(const DatapathShape& K, const UnitConfig& c, const Table& r, cons
   // kernel clamps it, from a product below 2^62.
   U tmax = ((qmax * static_cast<U>(rmax) + (static_cast<U>(K.t_half) << S.a)) >> 32);
   if (tmax > static_cast<U>(K.t_max)) {
-    if (!K.blinn || tmax >= two62) return false;
+    if (!K.exp_stage || tmax >= two62) return false;
     tmax = static_cast<U>(K.t_max);
   }
   const U s2max = (U{1} << (c.s2_int + c.s2_frac)) << S.b;
@@ -526,9 +526,9 @@ std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitC
   A.t_ = S.t;
   A.code_bias_ = std::uint32_t{1} << (cfg.input_bits - 1);
   A.code_bad_bits_ = ~((std::uint32_t{1} << cfg.input_bits) - 1);
-  if (shape.lut)
+  if (shape.table_lobe)
     A.fn_ = &batch_avx2_lut;
-  else if (shape.blinn)
+  else if (shape.exp_stage)
     A.fn_ = shape.per_pixel_n ? &batch_avx2<1, false, true, true> : &batch_avx2<1, false, false, true>;
   else
     A.fn_ = same_datapath(shape, kDefaultShape)
@@ -539,8 +539,8 @@ std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitC
   A.s2_slope_wide_ = cfg.s2_slope_fmt().width > 32;
   A.coef_slope_wide_ = cfg.coef_slope_fmt().width > 32;
   const int rsh = 32 - shape.rs - S.a + S.t, csh = 32 - shape.cs;
-  if (shape.lut) A.r_pair_ = r.entries;  // the tables as they are (the kernel reads T[a], T[a + 1])
-  for (std::size_t i = 0; !shape.lut && i + 1 < r.entries.size(); ++i)
+  if (shape.table_lobe) A.r_pair_ = r.entries;  // the tables as they are (the kernel reads T[a], T[a + 1])
+  for (std::size_t i = 0; !shape.table_lobe && i + 1 < r.entries.size(); ++i)
     A.r_pair_.push_back((r.entries[i] << 32) | ((r.entries[i + 1] - r.entries[i]) << rsh));
   for (std::size_t i = 0; i + 1 < c.entries.size(); ++i)
     A.c_pair_.push_back(static_cast<std::int64_t>(
@@ -552,7 +552,7 @@ std::optional<Avx2Batch> Avx2Batch::make(const DatapathShape& shape, const UnitC
 void Avx2Batch::add_material(const MaterialConsts& m) {
   // {k flags, s2 2^b}: bit j of the flags, from the top, is set when j + 2 <= k.
   // A per-pixel material's s2 field is 0: pass 2 adds rnd(n s2_slope) to it.
-  std::uint64_t e = K_.lut ? static_cast<std::uint64_t>(m.s2)  // lut: the table's base
+  std::uint64_t e = K_.table_lobe ? static_cast<std::uint64_t>(m.s2)  // lut: the table's base
                            : static_cast<std::uint64_t>(m.per_pixel ? 0 : m.s2) << b_;
   for (int j = 2; j <= K_.k_max; ++j)
     if (j <= m.k) e |= std::uint64_t{1} << (63 - (j - 2));

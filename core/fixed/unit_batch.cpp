@@ -208,11 +208,11 @@ void UnitModel::eval_batch(const InputBatch& b, std::int64_t* y, std::int64_t* o
     }
     if (done < n) {
       check_block(b, base + done, n - done);
-      if (shape_.lut)
+      if (shape_.table_lobe)
         batch_run<false, false, true>(shape_, R, C, mats_, P, b, base + done, n - done, y, out);
-      else if (shape_.blinn && per_pixel)
+      else if (shape_.exp_stage && per_pixel)
         batch_run<true, true>(shape_, R, C, mats_, P, b, base + done, n - done, y, out);
-      else if (shape_.blinn)
+      else if (shape_.exp_stage)
         batch_run<false, true>(shape_, R, C, mats_, P, b, base + done, n - done, y, out);
       else if (per_pixel)
         batch_run<true>(shape_, R, C, mats_, P, b, base + done, n - done, y, out);
@@ -230,9 +230,9 @@ void UnitModel::eval_q_batch(const std::int64_t* q, std::size_t count, std::uint
   for (std::size_t i = 0; i < count; ++i) check_q(q[i]);
   const std::int64_t* R = r_.entries.data();
   const std::int64_t* C = c_.entries.data();
-  if (shape_.lut)
+  if (shape_.table_lobe)
     q_batch_run<false, true>(shape_, R, C, m, q, count, y, out);
-  else if (shape_.blinn)
+  else if (shape_.exp_stage)
     q_batch_run<true, false>(shape_, R, C, m, q, count, y, out);
   else if (same_datapath(shape_, kDefaultShape))
     q_batch_run<false, false>(kDefaultShape, R, C, m, q, count, y, out);

@@ -23,15 +23,6 @@ AngleMode parse_angle_mode(const std::string& s) {
   throw DomainError("mode", std::string_view(s), "chord or dot");
 }
 
-const char* name(Lobe l) { return l == Lobe::fmod ? "fmod" : l == Lobe::blinn ? "blinn" : "lut"; }
-
-Lobe parse_lobe(const std::string& s) {
-  if (s == "fmod") return Lobe::fmod;
-  if (s == "blinn") return Lobe::blinn;
-  if (s == "lut") return Lobe::lut;
-  throw DomainError("lobe", std::string_view(s), "fmod, blinn or lut");
-}
-
 namespace {
 
 void need(bool ok, const char* field, double value, const std::string& allowed) {
@@ -52,26 +43,14 @@ void UnitConfig::validate() const {
   need(s2_frac >= 4 && s2_int >= 1 && s2_int + s2_frac <= 62, "s2_frac", s2_frac,
        "s2_int >= 1, s2_frac >= 4, s2_int + s2_frac <= 62");
   need(std::isfinite(n_max) && n_max >= 2, "n_max", n_max, "finite n_max >= 2");
-  if (blinn()) {
-    need(n_max < std::ldexp(1.0, s2_int), "n_max", n_max, "n_max < 2^s2_int (s2 = n must fit its format)");
-    need(k_max == 1, "k_max", k_max, "1 for lobe = blinn (no power stage)");
-    need(r_frac <= 58, "r_frac", r_frac, "8..58 for lobe = blinn (L/q entries u(r_frac+3))");
-  } else if (lut()) {
-    need(k_max == 1, "k_max", k_max, "1 for lobe = lut (no power stage)");
-    need(r_frac >= y_frac && r_frac <= 40, "r_frac", r_frac,
-         "y_frac..40 for lobe = lut (table entries u(r_frac+1).r_frac, rounded to y)");
-    need(!per_pixel_n, "per_pixel_n", 1, "off for lobe = lut (one table per fixed n)");
-  } else {
-    need(kModA * n_max < std::ldexp(1.0, s2_int), "n_max", n_max,
-         "0.95 n_max < 2^s2_int (s2 must fit its format)");
-  }
+  kind().validate(*this);
   need(w_frac >= 8 && w_frac <= 60, "w_frac", w_frac, "8..60");
-  const int wr_int = blinn() ? s2_int + l_int_bits() : s2_int + 2;
+  const int wr_int = exp_stage() ? s2_int + l_int_bits() : s2_int + 2;
   need(wr_int + w_frac <= 62, "w_frac", w_frac,
-       std::string(blinn() ? "s2_int + l_int_bits" : "s2_int + 2") + " + w_frac <= 62 (w_r width)");
-  if (blinn())
+       std::string(exp_stage() ? "s2_int + l_int_bits" : "s2_int + 2") + " + w_frac <= 62 (w_r width)");
+  if (exp_stage())
     need(c_addr_bits >= 3 && c_addr_bits <= 16 && c_addr_bits <= w_frac, "c_addr_bits", c_addr_bits,
-         "3..16 and <= w_frac (lobe = blinn: the 2^-f table over w's fraction)");
+         "3..16 and <= w_frac (lobe = " + std::string(name(lobe)) + ": the 2^-f table over w's fraction)");
   else
     need(c_addr_bits >= 3 && c_addr_bits <= 16 && c_addr_bits <= w_frac + 1, "c_addr_bits",
          c_addr_bits, "3..16 and <= w_frac + 1");
@@ -89,7 +68,8 @@ void UnitConfig::validate() const {
          "n_int_bits >= 1, n_frac_bits >= 0, n_int_bits + n_frac_bits <= 24");
   validate_pipeline();
   for (const auto& m : materials) {
-    if (lut()) need(!m.per_pixel, "per_pixel", 1, "off for lobe = lut (one table per fixed n)");
+    if (table_lobe())
+      need(!m.per_pixel, "per_pixel", 1, "off for lobe = " + std::string(name(lobe)) + " (one table per fixed n)");
     check_material(*this, m.n, m.k, m.scale);
     if (m.per_pixel) {
       need(per_pixel_n, "per_pixel", 1, "per_pixel_n on for a per-pixel material");
@@ -104,11 +84,11 @@ int UnitConfig::sliced_width(Mul m) const {
     case Mul::q_per_pixel: return per_pixel_n ? n_fmt().width : 0;
     case Mul::angle_interp: return q_frac + 1 - r_range_bits - r_addr_bits;
     // lut: stage 2 is the table read and its interpolation alone.
-    case Mul::angle_product: return lut() ? 0 : r_fmt().width;
-    case Mul::scale: return lut() ? 0 : theta2_fmt().width;
+    case Mul::angle_product: return table_lobe() ? 0 : r_fmt().width;
+    case Mul::scale: return table_lobe() ? 0 : theta2_fmt().width;
     // Blinn: the exp stage's 2^-f interpolation, f_c of w's fraction.
-    case Mul::cos_interp: return lut() ? 0 : w_frac + (blinn() ? 0 : 2) - c_addr_bits;
-    case Mul::power: return k_max >= 2 && !blinn() && !lut() ? c_fmt().width : 0;
+    case Mul::cos_interp: return table_lobe() ? 0 : w_frac + (exp_stage() ? 0 : 2) - c_addr_bits;
+    case Mul::power: return k_max >= 2 && !exp_stage() && !table_lobe() ? c_fmt().width : 0;
     case Mul::norm: return normalise ? y_fmt().width : 0;
   }
   return 0;
@@ -125,19 +105,9 @@ void UnitConfig::validate_pipeline() const {
       need(v == 0, field.c_str(), v, "0: with k_max = 1 the power stage has no multiplier");
     if ((c == Cut::norm_y || c == Cut::norm_partial || c == Cut::norm_sum) && !normalise)
       need(v == 0, field.c_str(), v, "0: the unit has no normalise stage");
-    // The lut unit's stage 2 is the angle stage's table read and interpolation.
-    if (lut() && (c == Cut::angle_partial || c == Cut::angle_sum || c == Cut::angle_product ||
-                  cut_info(c).stage == PipeStage::scale || cut_info(c).stage == PipeStage::cos ||
-                  cut_info(c).stage == PipeStage::power))
-      need(v == 0, field.c_str(), v, "0: lobe = lut has no q * r product, scale, cos or power stage");
+    if (const char* why = kind().lacks_cut(c)) need(v == 0, field.c_str(), v, why);
   }
-  if (blinn())
-    need(p.at(PipeStage::power) == Reg::reg, "pipeline.out.power", static_cast<int>(p.at(PipeStage::power)),
-         "1: lobe = blinn has no power stage");
-  if (lut())
-    for (PipeStage s : {PipeStage::scale, PipeStage::cos, PipeStage::power})
-      need(p.at(s) == Reg::reg, (std::string("pipeline.out.") + stage_info(s).name).c_str(),
-           static_cast<int>(p.at(s)), "1: lobe = lut has no scale, cos or power stage");
+  kind().validate_pipeline(*this);
   for (int i = 0; i < kPipeStages; ++i) {
     const std::string field = std::string("pipeline.out.") + stage_info(static_cast<PipeStage>(i)).name;
     const int v = static_cast<int>(p.out[i]);
@@ -164,8 +134,7 @@ void UnitConfig::validate_pipeline() const {
 
 std::string UnitConfig::describe() const {
   std::ostringstream o;
-  if (blinn()) o << "lobe = blinn  (cos^n = 2^(-n L(q)): L(q)/q table, 2^-f table and shift, no power stage)\n";
-  if (lut()) o << "lobe = lut  (cos^n from a table over q per material, interpolated; no stages 3 to 5)\n";
+  if (*kind_row(lobe).describe) o << kind_row(lobe).describe << "\n";
   o << "input_bits = " << input_bits << "  (N, H " << input_fmt().str() << ")\n"
     << "mode = " << name(mode) << "\n"
     << "q_frac = " << q_frac << "  (q " << q_fmt().str() << ")\n"
@@ -223,41 +192,13 @@ UnitConfig default_config() {
 }
 
 void check_material(const UnitConfig& cfg, double n, int k, double scale) {
-  if (cfg.lut()) {
-    check_n(n);
-    if (k != 1) throw DomainError("k", k, "1 for lobe = lut (its table holds cos^n, no power k)");
-    if (!(n >= kBlinnNMin)) throw DomainError("n", n, "n >= 2 for lobe = lut");
-    if (!(n <= cfg.n_max)) throw DomainError("n", n, "n <= n_max = " + format_double(cfg.n_max));
-    return;
-  }
-  if (cfg.blinn()) {
-    check_n(n);
-    if (k != 1) throw DomainError("k", k, "1 for lobe = blinn (cos^n has no power k)");
-    if (!(n >= kBlinnNMin)) throw DomainError("n", n, "n >= 2 for lobe = blinn");
-    if (!(n <= cfg.n_max)) throw DomainError("n", n, "n <= n_max = " + format_double(cfg.n_max));
-    if (!(n < std::ldexp(1.0, cfg.s2_int)))
-      throw DomainError("n", n, "n < 2^s2_int = " + format_double(std::ldexp(1.0, cfg.s2_int)) +
-                                    " (s2 = n must fit its format)");
-    return;
-  }
-  check_n(n);
-  check_k(k, n);
-  check_a(scale);
-  if (k > cfg.k_max) throw DomainError("k", k, "k <= k_max = " + std::to_string(cfg.k_max));
-  const std::string a = format_double(scale);
-  if (!(n * scale >= k))
-    throw DomainError("n", n, "n >= k / a = " + format_double(k / scale) + " (s2 = a n / k >= 1, a = " + a + ")");
-  if (!(n <= cfg.n_max))
-    throw DomainError("n", n, "n <= n_max = " + format_double(cfg.n_max));
-  if (!(scale * n / k < std::ldexp(1.0, cfg.s2_int)))
-    throw DomainError("scale", scale, "a n / k < 2^s2_int = " + format_double(std::ldexp(1.0, cfg.s2_int)) +
-                                          " (s2 must fit its format; n = " + format_double(n) + ")");
+  cfg.kind().check_material(cfg, n, k, scale);
 }
 
-namespace {
+namespace detail {
 
-// a n 2^frac / k, rounded half-up once (MPFR: exact up to the rounding; the
-// paper's a = 0.95 as the exact 95/100, not as the double nearest it).
+// MPFR: exact up to the rounding; the paper's a = 0.95 as the exact 95/100,
+// not as the double nearest it.
 std::int64_t scaled_s2(double n, int k, int frac, double a) {
   mpfr_t v;
   mpfr_init2(v, 160);
@@ -300,7 +241,8 @@ int UnitConfig::material_word_bits() const {
 
 MaterialConsts quantize_material(const UnitConfig& cfg, const MaterialSpec& spec) {
   if (!spec.per_pixel) return quantize_material(cfg, spec.n, spec.k, spec.normalise, spec.scale);
-  if (cfg.lut()) throw DomainError("per_pixel", 1, "off for lobe = lut (one table per fixed n)");
+  if (cfg.table_lobe())
+    throw DomainError("per_pixel", 1, "off for lobe = " + std::string(name(cfg.lobe)) + " (one table per fixed n)");
   if (!cfg.per_pixel_n)
     throw DomainError("per_pixel", 1, "a unit with per_pixel_n (an n input) for a per-pixel material");
   check_material(cfg, spec.n_lo, spec.k, spec.scale);
@@ -315,32 +257,7 @@ MaterialConsts quantize_material(const UnitConfig& cfg, const MaterialSpec& spec
   m.k = spec.k;
   m.per_pixel = true;
   m.scale = spec.scale;
-  if (cfg.blinn()) {
-    // s2 = n exactly; coef = n / (2 pi) + 1 / pi is a line: no fit error but its rounding.
-    m.s2_slope = std::int64_t{1} << cfg.s2_slope_fmt().frac;
-    if (cfg.normalise) {
-      const double slope = spec.normalise ? blinn_coef(-1) : 0.0;
-      const double offset = spec.normalise ? blinn_coef(0) : 1.0;
-      if (!(blinn_coef(spec.n) < std::ldexp(1.0, cfg.coef_int)))
-        throw DomainError("coef(n)", blinn_coef(spec.n), "< 2^coef_int = " + format_double(std::ldexp(1.0, cfg.coef_int)));
-      m.coef_slope = fx::from_double(slope, cfg.coef_slope_fmt(), fx::Rounding::half_up, fx::Overflow::saturate);
-      m.coef_offset = fx::from_double(offset, cfg.coef_offset_fmt(), fx::Rounding::half_up, fx::Overflow::saturate);
-    }
-    return m;
-  }
-  m.s2_slope = scaled_s2(1, spec.k, cfg.s2_slope_fmt().frac, spec.scale);
-  if (cfg.normalise) {
-    LinearCoefFit f{0.0, 1.0, 0.0, spec.n_lo};  // normalise = false: coef = 0 n + 1
-    if (spec.normalise) f = fit_coef_linear(spec.k, spec.n_lo, spec.n, spec.scale);
-    const double top = f.slope * spec.n + f.offset;
-    if (!(f.slope >= 0 && f.slope < 1))
-      throw DomainError("coef slope", f.slope, "0 <= slope < 1");
-    if (!(top < std::ldexp(1.0, cfg.coef_int) && std::abs(f.offset) < std::ldexp(1.0, cfg.coef_int)))
-      throw DomainError("coef(n, k)", top, "< 2^coef_int = " + format_double(std::ldexp(1.0, cfg.coef_int)));
-    m.coef_slope = fx::from_double(f.slope, cfg.coef_slope_fmt(), fx::Rounding::half_up, fx::Overflow::saturate);
-    m.coef_offset = fx::from_double(f.offset, cfg.coef_offset_fmt(), fx::Rounding::half_up, fx::Overflow::saturate);
-    m.fit_max_rel = f.max_rel;
-  }
+  cfg.kind().per_pixel_consts(cfg, spec.normalise, m);
   return m;
 }
 
@@ -350,8 +267,7 @@ MaterialConsts quantize_material(const UnitConfig& cfg, double n, int k, bool no
   m.n = n;
   m.k = k;
   m.scale = scale;
-  // lut: s2 carries the material's table base, set as UnitModel adds it.
-  m.s2 = cfg.lut() ? 0 : cfg.blinn() ? scaled_s2(n, 1, cfg.s2_frac, 1.0) : scaled_s2(n, k, cfg.s2_frac, scale);
+  m.s2 = cfg.kind().s2_code(cfg, n, k, scale);
   if (cfg.normalise) {
     const double c = normalise ? (cfg.cos_power() ? blinn_coef(n) : coef(n, k, scale)) : 1.0;
     const fx::Format f = cfg.coef_fmt();

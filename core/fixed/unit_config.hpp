@@ -51,6 +51,7 @@
 
 #include "fixed_point.hpp"
 #include "pipeline_config.hpp"
+#include "unit_kind.hpp"
 
 namespace lobefx {
 
@@ -58,14 +59,12 @@ enum class AngleMode : std::uint8_t { chord, dot };
 const char* name(AngleMode m);
 AngleMode parse_angle_mode(const std::string& s);  // "chord" | "dot", else DomainError
 
-// The lobe the unit computes: the paper's angle-based F(a) (stages 4 and 5:
-// C table and power chain) or exact Blinn cos^n = 2^(-n L(q)) (stage 4: the
-// 2^-f table and a shift; no power stage) or the table peer cos^n read from
-// one table over q per material (lut: stage 2 only, no stages 3 to 5).
-// unit_model.hpp specifies all three.
-enum class Lobe : std::uint8_t { fmod, blinn, lut };
-const char* name(Lobe l);
-Lobe parse_lobe(const std::string& s);  // "fmod" | "blinn" | "lut", else DomainError
+// The lobe the unit computes: the kind (unit_kind.hpp lists them). fmod:
+// the paper's angle-based F(a) (stages 4 and 5: C table and power chain);
+// blinn: exact Blinn cos^n = 2^(-n L(q)) (stage 4: the 2^-f table and a
+// shift; no power stage); lut: the table peer cos^n read from one table over
+// q per material (stage 2 only, no stages 3 to 5). unit_model.hpp specifies
+// all three.
 // A Blinn unit serves n >= kBlinnNMin: its L format holds L up to where
 // kBlinnNMin L passes the output's range (the zero cut).
 inline constexpr double kBlinnNMin = 2;
@@ -88,7 +87,7 @@ struct MaterialSpec {
 };
 
 struct UnitConfig {
-  Lobe lobe = Lobe::fmod;
+  Lobe lobe = kDefaultKind;
   int input_bits = 24;
   AngleMode mode = AngleMode::chord;
   int q_frac = 34;
@@ -127,12 +126,16 @@ struct UnitConfig {
   constexpr fx::Format input_fmt() const { return fx::sfmt(input_bits, input_bits - 1); }
   constexpr int qfull_frac() const { return 2 * (input_bits - 1); }
   constexpr fx::Format q_fmt() const { return fx::ufmt(q_frac + 1, q_frac); }
-  constexpr bool blinn() const { return lobe == Lobe::blinn; }
-  constexpr bool lut() const { return lobe == Lobe::lut; }
-  constexpr bool fmod() const { return lobe == Lobe::fmod; }
+  // What the kind's unit computes where (unit_kind.hpp), and its rules.
+  constexpr const KindDatapath& datapath() const { return datapath_of(lobe); }
+  const UnitKind& kind() const { return unit_kind(lobe); }
   // The unit evaluates Blinn's cos^n (exactly or from its tables): its
   // references are cos^n and its coef (n + 2) / (2 pi).
-  constexpr bool cos_power() const { return blinn() || lut(); }
+  constexpr bool cos_power() const { return datapath().cos_power; }
+  // Stage 4 is the exp stage (its L(q)/q, theta2 = L and w = n L formats).
+  constexpr bool exp_stage() const { return datapath().exp_stage; }
+  // Stage 2 reads y from the material's table; no stages 3 to 5.
+  constexpr bool table_lobe() const { return datapath().table_lobe; }
   // Blinn: L(q)/q < 8 up to q = 2 - 2^-14 (its entries saturate there); L <
   // 2^l_int_bits() > (y_frac + 2) / kBlinnNMin; w < W_CUT = (y_frac + 2) 2^w_frac.
   constexpr int l_int_bits() const {
@@ -145,12 +148,12 @@ struct UnitConfig {
     while ((1 << b) <= y_frac + 1) ++b;
     return b;
   }
-  constexpr fx::Format r_fmt() const { return fx::ufmt(r_frac + (blinn() ? 3 : 1), r_frac); }
+  constexpr fx::Format r_fmt() const { return fx::ufmt(r_frac + (exp_stage() ? 3 : 1), r_frac); }
   constexpr fx::Format theta2_fmt() const {
-    return fx::ufmt(theta2_frac + (blinn() ? l_int_bits() : 2), theta2_frac);
+    return fx::ufmt(theta2_frac + (exp_stage() ? l_int_bits() : 2), theta2_frac);
   }
   constexpr fx::Format s2_fmt() const { return fx::ufmt(s2_int + s2_frac, s2_frac); }
-  constexpr fx::Format w_fmt() const { return fx::ufmt(w_frac + (blinn() ? e_bits() : 2), w_frac); }
+  constexpr fx::Format w_fmt() const { return fx::ufmt(w_frac + (exp_stage() ? e_bits() : 2), w_frac); }
   constexpr fx::Format c_entry_fmt() const { return fx::sfmt(c_frac + 2, c_frac); }
   constexpr fx::Format c_fmt() const { return fx::ufmt(c_frac + 1, c_frac); }
   constexpr fx::Format y_fmt() const { return fx::ufmt(y_frac + 1, y_frac); }
@@ -167,7 +170,7 @@ struct UnitConfig {
   // than s2 and coef so that n times them keeps their precision.
   // Blinn: s2 = n, its slope exactly 1.0 (one integer bit).
   constexpr fx::Format s2_slope_fmt() const {
-    return fx::ufmt(s2_frac + n_int_bits + (blinn() ? 1 : 0), s2_frac + n_int_bits);
+    return fx::ufmt(s2_frac + n_int_bits + (exp_stage() ? 1 : 0), s2_frac + n_int_bits);
   }
   constexpr fx::Format coef_slope_fmt() const { return fx::ufmt(coef_frac + n_int_bits, coef_frac + n_int_bits); }
   constexpr fx::Format coef_offset_fmt() const { return fx::sfmt(coef_int + coef_frac + 1, coef_frac); }

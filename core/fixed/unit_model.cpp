@@ -27,7 +27,7 @@ std::int64_t max_step(const Table& t) { return max_step_of(t.entries); }
 }  // namespace
 
 void UnitModel::push_material(MaterialConsts m) {
-  if (cfg_.lut()) {
+  if (cfg_.table_lobe()) {
     // The material's table goes after the others'; its word carries the base.
     const std::int64_t base = static_cast<std::int64_t>(r_.entries.size());
     const std::vector<std::int64_t> e = make_lut_entries(cfg_, m.n);
@@ -49,7 +49,7 @@ void UnitModel::push_material(MaterialConsts m) {
 
 UnitModel::UnitModel(UnitConfig cfg) : cfg_(std::move(cfg)) {
   cfg_.validate();
-  if (cfg_.lut()) {
+  if (cfg_.table_lobe()) {
     // The tables arrive with the materials (push_material).
     UnitConfig none = cfg_;
     none.materials.clear();
@@ -64,7 +64,7 @@ UnitModel::UnitModel(UnitConfig cfg) : cfg_(std::move(cfg)) {
     throw DomainError("r_addr_bits", cfg_.r_addr_bits, "an R table whose steps times 2^rs fit 62 bits");
   if (max_step(c_) >= (std::int64_t{1} << (62 - shape_.cs)))
     throw DomainError("c_addr_bits", cfg_.c_addr_bits, "a C table whose steps times 2^cs fit 62 bits");
-  if (!cfg_.lut()) avx2_ = detail::Avx2Batch::make(shape_, cfg_, r_, c_);
+  if (!cfg_.table_lobe()) avx2_ = detail::Avx2Batch::make(shape_, cfg_, r_, c_);
   for (const auto& m : cfg_.materials) push_material(quantize_material(cfg_, m));
 }
 
@@ -147,7 +147,7 @@ UnitOutput UnitModel::run_from_q(std::int64_t q, bool t_le0, const MaterialConst
   const std::int64_t* R = r_.entries.data();
   const std::int64_t* C = c_.entries.data();
   const bool q_hi = clamp_q_range(K, q);  // output 0
-  if (K.lut) {
+  if (K.table_lobe) {
     const std::int64_t i = q >> K.rs;
     const std::int64_t y_full = stage_lut(K, R, m.s2, q);
     const std::int64_t y_pre = stage_lut_y(K, y_full);
@@ -169,7 +169,7 @@ UnitOutput UnitModel::run_from_q(std::int64_t q, bool t_le0, const MaterialConst
   const bool cut = w_r >= K.w_cut;
   const std::int64_t w = cut ? 0 : w_r;
   std::int64_t c_i, c, y_pre;
-  if (K.blinn) {
+  if (K.exp_stage) {
     c_i = c = stage_exp_c(K, C, w);
     y_pre = stage_exp_y(K, c, w);
   } else {
@@ -195,9 +195,9 @@ UnitOutput UnitModel::run_from_q(std::int64_t q, bool t_le0, const MaterialConst
     t->i_r = q >> K.rs, t->f_r = q & K.r_mask;
     t->r0 = R[t->i_r], t->r1 = R[t->i_r + 1], t->r = r, t->theta2 = theta2;
     t->s2 = m.s2, t->w_r = w_r, t->cut = cut, t->w = w;
-    t->blinn = K.blinn;
-    const std::int64_t f = K.blinn ? (w & K.f_mask) : w;
-    t->e = K.blinn ? w >> K.wf : 0;
+    t->blinn = K.exp_stage;
+    const std::int64_t f = K.exp_stage ? (w & K.f_mask) : w;
+    t->e = K.exp_stage ? w >> K.wf : 0;
     t->i_c = f >> K.cs, t->f_c = f & K.c_mask;
     t->c0 = C[t->i_c], t->c1 = C[t->i_c + 1], t->c_i = c_i, t->c = c;
     t->y_pre = y_pre, t->y = y, t->coef = m.coef, t->out = out;
@@ -208,14 +208,19 @@ UnitOutput UnitModel::run_from_q(std::int64_t q, bool t_le0, const MaterialConst
 std::int64_t UnitModel::r_interp(std::int64_t q) const {
   if (q < 0 || q > shape_.q_lim)
     throw DomainError("q code", static_cast<double>(q), "0.." + std::to_string(shape_.q_lim) + " (the R table's range)");
-  if (shape_.lut && mats_.empty()) throw DomainError("materials", 0, "at least one for a lut unit's table");
+  if (shape_.table_lobe && mats_.empty()) throw DomainError("materials", 0, "at least one for a lut unit's table");
   return stage_r(shape_, r_.entries.data(), q);
 }
 
 std::int64_t UnitModel::c_interp(std::int64_t w) const {
-  if (shape_.lut) throw DomainError("lobe", std::string_view("lut"), "fmod or blinn (a unit with a stage 4 table)");
+  if (shape_.table_lobe) {
+    std::string with_table;  // the kinds whose unit has a stage 4 table
+    for (const Lobe l : all_kinds())
+      if (!datapath_of(l).table_lobe) with_table += std::string(with_table.empty() ? "" : " or ") + name(l);
+    throw DomainError("lobe", std::string_view(name(cfg_.lobe)), with_table + " (a unit with a stage 4 table)");
+  }
   if (w < 0 || w >= shape_.w_cut) throw DomainError("w code", static_cast<double>(w), "0 <= w < w_cut");
-  if (shape_.blinn) return stage_exp_c(shape_, c_.entries.data(), w);
+  if (shape_.exp_stage) return stage_exp_c(shape_, c_.entries.data(), w);
   return clamp_c(shape_, stage_c_interp(shape_, c_.entries.data(), w));
 }
 

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "domain.hpp"
+#include "kind_plan.hpp"
 #include "models.hpp"
 #include "normalisation.hpp"
 #include "scale_fit.hpp"
@@ -47,8 +48,8 @@ UnitConfig sized_config(int output_bits, int guard, int input_bits, AngleMode mo
   c.n_max = n_max;
   c.y_frac = output_bits;
   const int f = output_bits + guard;  // precision carried through the datapath
-  // Blinn: s2 = n, and w = n L magnifies L's rounding by n as s2 does theta2's.
-  c.s2_int = lobe == Lobe::blinn ? bits_for(n_max) : bits_for(std::max(kModA * n_max, s2_max));
+  // The exp stage: s2 = n, and w = n L magnifies L's rounding by n as s2 does theta2's.
+  c.s2_int = datapath_of(lobe).exp_stage ? bits_for(n_max) : bits_for(std::max(kModA * n_max, s2_max));
   // w = s2 * theta2 magnifies theta2's rounding by s2: carry log2(s2) more bits.
   c.w_frac = f;
   c.theta2_frac = f + c.s2_int;
@@ -109,17 +110,6 @@ double blinn_error_of(const SceneMaterial& sm, int k, double a) {
   return e;
 }
 
-std::string per_pixel_names(const std::vector<PlannedMaterial>& ms) {
-  std::string s;
-  for (const auto& m : ms)
-    if (m.per_pixel) {
-      char b[160];
-      std::snprintf(b, sizeof b, "%s%s in [%g, %g], fit error %.3g %%", s.empty() ? "" : "; ",
-                    m.name.c_str(), m.n_lo, m.n, 100 * m.fit_max_rel);
-      s += b;
-    }
-  return s;
-}
 std::string fmt_g(double v) {  // 3 digits, whole numbers of ulps in full
   char b[32];
   std::snprintf(b, sizeof b, std::abs(v) >= 1000 && std::abs(v) < 1e9 ? "%.0f" : "%.3g", v);
@@ -151,10 +141,9 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
   Plan p;
   p.scene = scene;
   const AngleMode mode = parse_angle_mode(scene.angle);
-  const Lobe lobe = parse_lobe(scene.lobe);
-  const bool bl = lobe == Lobe::blinn;
-  // lut: the table peer evaluates cos^n too (k = 1, coef (n + 2)/(2 pi)).
-  const bool lut = lobe == Lobe::lut, cp = bl || lut;
+  const Lobe lobe = scene.lobe;
+  // cos^n (k = 1, coef (n + 2)/(2 pi)); a table per material.
+  const bool cp = datapath_of(lobe).cos_power, lut = datapath_of(lobe).table_lobe;
   int k_max = 1;
   bool any_normalise = false;
   double n_max = 2, coef_max = 1, s2_max = 0;
@@ -246,7 +235,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     }
     if (w.wide && !lut) {  // the most address bits the model takes
       c.r_addr_bits = std::min(16, c.q_frac - c.r_range_bits);
-      c.c_addr_bits = std::min(16, bl ? c.w_frac : c.w_frac + 1);
+      c.c_addr_bits = std::min(16, c.exp_stage() ? c.w_frac : c.w_frac + 1);
     }
     if (w.r_addr > 0) c.r_addr_bits = w.r_addr;
     if (w.c_addr > 0) c.c_addr_bits = w.c_addr;
@@ -283,13 +272,13 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     const double h = std::ldexp(1.0, 1 - r_range - 16);
     const double err = h * h * n_hi * (n_hi - 1) / 32 * std::ldexp(1.0, scene.output_bits);
     if (!(err > target - 0.5)) throw;  // 0.5: the output's rounding
-    throw PlanError(std::string(e.what()) + "; lobe = \"lut\": every material's table spans the widest lobe's range (n = " +
+    throw PlanError(std::string(e.what()) + "; lobe = \"" + name(lobe) + "\": every material's table spans the widest lobe's range (n = " +
                     format_double(n_lo) + ": q < 2^" + std::to_string(1 - r_range) + ") in at most 2^16 intervals, "
                     "where linear interpolation of cos^n at n = " + format_double(n_hi) + " errs by up to " + fmt_g(err) +
                     " ulp; allowed: " +
                     (n_hi > n_lo ? std::string("materials whose n lie closer together (one range for all their tables)")
                                  : "accuracy_ulps of at least 0.5 + that") +
-                    ", or lobe = \"fmod\" or \"blinn\"");
+                    ", or lobe = " + kind_names(true, lobe));
   }
   const Widths w = found.widths;
   p.trials = std::move(found.trials);
@@ -460,66 +449,7 @@ Plan derive_plan(const Scene& scene, const PlanOptions& opt) {
     }
   }
 
-  const bool one = p.materials.size() == 1;
-  if (lut) {
-    p.stages = {
-        {mode == AngleMode::chord ? "chord |N-H|^2" : "dot 2-2N.H", true, "always"},
-        {"lut cos^n from its table", true,
-         "lobe = lut: one table of cos^n = (1 - q/2)^n per material over q, interpolated (" +
-             std::to_string(p.materials.size() * ((std::size_t{1} << p.cfg.r_addr_bits) + 1)) + " entries)"},
-        {"scale, cos, power", false, "lobe = lut: the table holds cos^n itself"},
-        {"normalise coef*y", any_normalise,
-         !any_normalise ? "no material asks for energy conservation"
-                        : "coef = (n+2)/(2 pi), the paper's 1/(2 pi Int) with cos^n in Int"},
-        {"material table", true, "each material's table base and coef"},
-    };
-    return p;
-  }
-  if (bl) {
-    p.stages = {
-        {mode == AngleMode::chord ? "chord |N-H|^2" : "dot 2-2N.H", true, "always"},
-        {"angle L = q*(L(q)/q)", true, "lobe = blinn: L(q) = -log2(1 - q/2), cos^n = 2^(-n L)"},
-        {"scale w = n*L", true, "always; w >= output_bits + 2 means 0"},
-        {"exp 2^-w", true, "a table of 2^-f over w's fraction and a right shift by its integer part"},
-        {"power c^k", false, "lobe = blinn: cos^n needs no power stage"},
-        {"normalise coef*y", any_normalise,
-         !any_normalise ? "no material asks for energy conservation"
-                        : "coef = (n+2)/(2 pi), the paper's 1/(2 pi Int) with cos^n in Int"},
-        {"per-pixel s2, coef from n", n_pp_max > 0,
-         n_pp_max > 0 ? "n arrives with each pixel: s2 = n (its slope exactly 1) and coef = n/(2 pi) + 1/pi "
-                        "(exact line) in stage 1, " + std::string(any_normalise ? "2 multipliers" : "1 multiplier") +
-                            ", no extra cycle"
-                      : "every n is fixed: s2 = n and coef come from the material table"},
-        {"material table", !one,
-         one ? "one material: its s2 = n and coef are constants" : std::to_string(p.materials.size()) + " materials"},
-    };
-    return p;
-  }
-  p.stages = {
-      {mode == AngleMode::chord ? "chord |N-H|^2" : "dot 2-2N.H", true, "always"},
-      {"angle q*R(q)", true, "always"},
-      {"scale s2*theta2", true, "always"},
-      {"cos C(w)", true, "always"},
-      {"power c^k", k_max > 1,
-       k_max > 1 ? "k up to " + std::to_string(k_max) + ": " + std::to_string(k_max - 1) +
-                       " multiplier(s)"
-                 : "every material has k = 1: no multiplier"},
-      {"normalise coef*y", any_normalise,
-       !any_normalise ? "no material asks for energy conservation"
-       : std::all_of(p.materials.begin(), p.materials.end(),
-                     [](const PlannedMaterial& m) { return m.normalise; })
-           ? "every material asks for energy conservation"
-           : "some materials ask for energy conservation; the others pass through it "
-             "with coef = 1 (exact)"},
-      {"per-pixel s2, coef from n", n_pp_max > 0,
-       n_pp_max > 0 ? "n arrives with each pixel (" + per_pixel_names(p.materials) +
-                          "): s2 = n * a/k and coef = c n + d (minimax line) in stage 1, " +
-                          (any_normalise ? "2 multipliers" : "1 multiplier") + ", no extra cycle"
-                    : "every n is fixed: s2 and coef come from the material table"},
-      {"material table", !one,
-       one ? "one material: its k, s2, coef are constants" : std::to_string(p.materials.size()) +
-                                                                 " materials"},
-  };
+  p.stages = kind_stages(p.cfg.lobe, {p, mode, k_max, any_normalise, n_pp_max});
   return p;
 }
 

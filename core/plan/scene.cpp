@@ -158,8 +158,9 @@ const std::vector<std::string> kMaterialKeys{"name",    "n",       "k",     "max
                                              "texture", "channel", "texel", "texel_factor", "wrap"};
 
 SceneMaterial read_material(const std::string& file, const toml::table& t, std::size_t index,
-                            const std::string& lobe) {
-  const bool blinn = lobe == "blinn" || lobe == "lut";  // both evaluate cos^n
+                            Lobe kind) {
+  const KindRow& row = kind_row(kind);
+  const std::string lobe = row.name;
   const std::string prefix = "material[" + std::to_string(index + 1) + "].";
   Reader r(file, t, prefix, kMaterialKeys);
   SceneMaterial m;
@@ -207,16 +208,15 @@ SceneMaterial read_material(const std::string& file, const toml::table& t, std::
     m.n = m.n_lo = r.number_of("n", *n, lo, hi);
   }
 
-  if (blinn) {
+  if (row.datapath.cos_power) {
     // cos^n has no power k, no epicenter budget and no angle scale.
     for (const char* key : {"k", "max_delta", "scale"})
       if (const toml::node* x = r.find(key))
-        r.fail(key, *x, "no " + std::string(key) + " with lobe = \"" + lobe +
-                            (lobe == "lut" ? "\" (the unit's tables hold cos^n): leave it out"
-                                           : "\" (the unit computes cos^n exactly): leave it out"));
+        r.fail(key, *x, "no " + std::string(key) + " with lobe = \"" + lobe + "\" (" + row.cos_n_note +
+                            "): leave it out");
     if (m.n_lo < 2) r.fail("n", *n, "n >= 2 with lobe = \"" + lobe + "\"");
-    if (lobe == "lut" && m.per_pixel)
-      r.fail("n", *n, "a number with lobe = \"lut\" (one table per fixed n: no per-pixel n)");
+    if (row.datapath.table_lobe && m.per_pixel)
+      r.fail("n", *n, "a number with lobe = \"" + lobe + "\" (one table per fixed n: no per-pixel n)");
     m.k = 1;
     m.normalise = r.boolean("normalise").value_or(true);
     return m;
@@ -374,9 +374,13 @@ Scene parse_scene(std::string_view text, const std::string& file) {
     s.angle = u.string("angle").value_or(s.angle);
     if (s.angle != "chord" && s.angle != "dot")
       u.fail("angle", *u.find("angle"), "\"chord\" or \"dot\"");
-    s.lobe = u.string("lobe").value_or(s.lobe);
-    if (s.lobe != "fmod" && s.lobe != "blinn" && s.lobe != "lut")
-      u.fail("lobe", *u.find("lobe"), "\"fmod\", \"blinn\" or \"lut\"");
+    if (const auto lobe = u.string("lobe")) {
+      try {
+        s.lobe = parse_lobe(*lobe);
+      } catch (const DomainError&) {
+        u.fail("lobe", *u.find("lobe"), kind_names(true));
+      }
+    }
     s.clock_mhz = u.number("clock_mhz", SceneLimits::kClockMhzMin, SceneLimits::kClockMhzMax);
     s.max_err_blinn = u.number("max_err_blinn", SceneLimits::kMaxErrBlinnMin, SceneLimits::kMaxErrBlinnMax, true);
     s.target = u.string("target").value_or(s.target);

@@ -30,6 +30,8 @@
 #include <string_view>
 #include <vector>
 
+#include "unit_kind.hpp"
+
 namespace lobefx {
 
 // A bad scene file: the message names the file, line, key, value and what is allowed.
@@ -88,7 +90,7 @@ struct Scene {
   double accuracy_ulps = 1;
   std::optional<int> input_bits;
   std::string angle = "chord";
-  std::string lobe = "fmod";  // "fmod" | "blinn" | "lut"
+  Lobe lobe = kDefaultKind;  // the unit's kind (unit_kind.hpp)
   // The clock the RTL is pipelined to (none: the natural depth) on the
   // target whose delay model the plan uses (core/rtl/timing_model.hpp).
   std::optional<double> clock_mhz;

@@ -174,7 +174,7 @@ std::vector<ErrorRuntimeRow> error_runtime(const Plan& plan, const ErrorRuntimeO
     long long table_bits;
   };
   std::vector<Replan> replans;
-  for (const Replanned& r : {replan_blinn(plan), replan_minimax(plan), replan_lut(plan)}) {
+  for (const Replanned& r : lobefx::replans(plan)) {
     if (!r.plan) continue;
     const UnitConfig& c = r.plan->cfg;
     replans.push_back({"plan " + std::string(name(c.mode)) + " B=" + std::to_string(c.input_bits) + " " + r.variant,

@@ -8,10 +8,8 @@
 namespace lobefx {
 namespace {
 
-bool cos_power(const Plan& plan) { return plan.cfg.lobe == Lobe::blinn || plan.cfg.lobe == Lobe::lut; }
-
 double lobe_value(const Plan& plan, const PlannedMaterial& m, double x, double n) {
-  return cos_power(plan) ? blinn(x, n) : angle_based(x, n, m.k, m.scale);
+  return plan.cfg.cos_power() ? blinn(x, n) : angle_based(x, n, m.k, m.scale);
 }
 
 }  // namespace
@@ -85,7 +83,7 @@ std::vector<std::vector<VectorPair>> frame_samples(const Plan& plan, const Frame
   std::vector<double> cut(plan.materials.size());
   for (std::size_t i = 0; i < plan.materials.size(); ++i) {
     const PlannedMaterial& m = plan.materials[i];
-    cut[i] = 1.05 * (cos_power(plan) ? blinn_zero_angle(m.n, plan.cfg.y_frac) : gran(m.n, m.k, m.scale));
+    cut[i] = 1.05 * (plan.cfg.cos_power() ? blinn_zero_angle(m.n, plan.cfg.y_frac) : gran(m.n, m.k, m.scale));
   }
   for (std::size_t e = 0; e < frame.evals.size(); ++e) {
     const FrameEval& ev = frame.evals[e];

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "domain.hpp"
+#include "kind_report.hpp"
 #include "models.hpp"
 #include "peer_lut.hpp"
 #include "quant_error.hpp"
@@ -103,74 +104,6 @@ PeerEstimate estimate_peer_lut(int entries, int entry_bits, int input_bits, std:
 
 namespace {
 
-bool all_minimax(const Scene& s) {
-  return std::all_of(s.materials.begin(), s.materials.end(),
-                     [](const SceneMaterial& m) { return m.scale_fit == "minimax"; });
-}
-
-}  // namespace
-
-Replanned replan_blinn(const Plan& plan) {
-  Replanned r{"Blinn", "blinn", std::nullopt, ""};
-  if (plan.cfg.blinn()) {
-    r.why = "the plan's unit is a Blinn unit";
-    return r;
-  }
-  Scene s = plan.scene;
-  s.lobe = "blinn";
-  try {
-    r.plan = derive_plan(s);
-  } catch (const std::exception& e) {  // e.g. a clock the planner cannot pipeline a Blinn unit to
-    r.why = e.what();
-  }
-  return r;
-}
-
-Replanned replan_minimax(const Plan& plan) {
-  Replanned r{"F(a) minimax", "minimax", std::nullopt, ""};
-  if (plan.cfg.blinn()) {
-    r.why = "the plan's unit is a Blinn unit (no angle scale)";
-    return r;
-  }
-  if (all_minimax(plan.scene)) {
-    r.why = "every material has scale = \"minimax\" already (F(a) tuned)";
-    return r;
-  }
-  Scene s = plan.scene;
-  for (auto& m : s.materials) m.scale_fit = "minimax";
-  try {
-    r.plan = derive_plan(s);
-  } catch (const std::exception& e) {
-    r.why = e.what();
-  }
-  return r;
-}
-
-Replanned replan_lut(const Plan& plan) {
-  Replanned r{"lut unit", "lut", std::nullopt, ""};
-  if (plan.cfg.lut()) {
-    r.why = "the plan's unit is a lut unit";
-    return r;
-  }
-  // The scene's own check (parse_scene refuses a per-pixel n with lobe =
-  // "lut"), as a Scene built here does not pass through it.
-  for (const auto& m : plan.scene.materials)
-    if (m.per_pixel) {
-      r.why = "material '" + m.name + "': n: a number with lobe = \"lut\" (one table per fixed n: no per-pixel n)";
-      return r;
-    }
-  Scene s = plan.scene;
-  s.lobe = "lut";
-  try {
-    r.plan = derive_plan(s);
-  } catch (const std::exception& e) {  // e.g. a per-pixel n, which a table per fixed n cannot hold
-    r.why = e.what();
-  }
-  return r;
-}
-
-namespace {
-
 // A unit the bit-accurate model stands for: its configuration from the
 // plan's (nullopt: not a distinct candidate for this plan; with why set:
 // not a candidate, and why).
@@ -193,37 +126,47 @@ bool any_tuned(const Plan& p) {
                      [](const MaterialSpec& m) { return m.scale != kModA; });
 }
 
-// The whole units a scene could be built with, one line each.
+// The whole units a scene could be built with, one line each, in their
+// ranks' order (kind_report.hpp).
 const std::vector<ModelCandidateSpec>& model_candidates() {
-  static const std::vector<ModelCandidateSpec> c = {
-      {"F_mod a=0.95", "the plan's unit at the paper's scale a = 0.95 for every material",
-       [](const Plan& p, std::string&) -> std::optional<UnitConfig> {
-         if (!p.cfg.fmod()) return std::nullopt;  // the plan's unit is the Blinn or lut candidate
-         UnitConfig c = p.cfg;
-         for (auto& m : c.materials) m.scale = kModA;
-         return c;
-       }},
-      {"F(a) tuned", "the plan's unit at its tuned scales",
-       [](const Plan& p, std::string&) -> std::optional<UnitConfig> {
-         if (!p.cfg.fmod() || !any_tuned(p)) return std::nullopt;  // the same unit as the paper's
-         return p.cfg;
-       }},
-      {"Blinn", "the scene planned as a Blinn unit (lobe = \"blinn\": exact cos^n, no power stage)",
-       [](const Plan& p, std::string& why) -> std::optional<UnitConfig> {
-         if (p.cfg.blinn()) return p.cfg;
-         return replanned_config(replan_blinn(p), why);
-       }},
-      {"F(a) minimax", "the scene planned with scale = \"minimax\" for every material (fitted against Blinn)",
-       [](const Plan& p, std::string& why) -> std::optional<UnitConfig> {
-         if (!p.cfg.fmod() || all_minimax(p.scene)) return std::nullopt;  // none, or F(a) tuned is it
-         return replanned_config(replan_minimax(p), why);
-       }},
-      {"lut unit", "the scene planned as a lut unit (lobe = \"lut\": cos^n read from a table per material, interpolated)",
-       [](const Plan& p, std::string& why) -> std::optional<UnitConfig> {
-         if (p.cfg.lut()) return p.cfg;
-         return replanned_config(replan_lut(p), why);
-       }},
-  };
+  static const std::vector<ModelCandidateSpec> c = [] {
+    // The paper kind's unit at its scales; cos^n kinds have no angle scale.
+    std::vector<std::pair<int, ModelCandidateSpec>> v = {
+        {0,
+         {"F_mod a=0.95", "the plan's unit at the paper's scale a = 0.95 for every material",
+          [](const Plan& p, std::string&) -> std::optional<UnitConfig> {
+            if (p.cfg.cos_power()) return std::nullopt;  // the plan's unit is a kind's candidate
+            UnitConfig c = p.cfg;
+            for (auto& m : c.materials) m.scale = kModA;
+            return c;
+          }}},
+        {1,
+         {"F(a) tuned", "the plan's unit at its tuned scales",
+          [](const Plan& p, std::string&) -> std::optional<UnitConfig> {
+            if (p.cfg.cos_power() || !any_tuned(p)) return std::nullopt;  // the same unit as the paper's
+            return p.cfg;
+          }}},
+        {kMinimaxRank,
+         {"F(a) minimax", "the scene planned with scale = \"minimax\" for every material (fitted against Blinn)",
+          [](const Plan& p, std::string& why) -> std::optional<UnitConfig> {
+            if (p.cfg.cos_power() || all_minimax(p.scene)) return std::nullopt;  // none, or F(a) tuned is it
+            return replanned_config(replan_minimax(p), why);
+          }}},
+    };
+    for (const Lobe l : all_kinds()) {
+      const KindCandidate& k = kind_candidate(l);
+      if (!k.unit) continue;
+      v.push_back({k.rank,
+                   {k.unit, k.description, [l](const Plan& p, std::string& why) -> std::optional<UnitConfig> {
+                      if (p.cfg.lobe == l) return p.cfg;
+                      return replanned_config(replan_kind(p, l), why);
+                    }}});
+    }
+    std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<ModelCandidateSpec> out;
+    for (auto& [rank, spec] : v) out.push_back(std::move(spec));
+    return out;
+  }();
   return c;
 }
 

@@ -15,6 +15,7 @@
 
 #include "error_runtime.hpp"
 #include "plan.hpp"
+#include "replan.hpp"
 #include "timing_model.hpp"
 
 namespace lobefx {
@@ -63,22 +64,6 @@ struct UnitCandidate {
   bool plan_unit = false;      // the plan's own unit (the one run verilates)
 };
 
-// The plan's scene planned once more as another whole unit, for the
-// candidates and error_runtime's rows: "Blinn" (lobe = "blinn": cos^n
-// itself, no model error against Blinn) and "F(a) minimax" (every
-// material's scale = "minimax", the scale fitted against Blinn over the
-// lobe), "lut unit" (lobe = "lut": the table peer as a real unit, with its
-// RTL and the calibrated delay and area model). plan is empty, with why,
-// where the scene is that unit already or the planner refuses it.
-struct Replanned {
-  std::string unit;     // the candidate's name
-  std::string variant;  // error_runtime's row: "blinn", "minimax"
-  std::optional<Plan> plan;
-  std::string why;
-};
-Replanned replan_blinn(const Plan& plan);
-Replanned replan_minimax(const Plan& plan);
-Replanned replan_lut(const Plan& plan);
 
 struct CandidateOptions {
   std::size_t samples = 4000;  // vector pairs per material, error_runtime's
@@ -93,7 +78,7 @@ struct CandidateOptions {
 
 // The candidates: the plan's unit at the paper's scale, at the tuned scale
 // (when some material is tuned), the scene as a Blinn unit and at the
-// minimax scale and as a lut unit (replan_blinn, replan_minimax, replan_lut),
+// minimax scale and as a lut unit (replans(), replan.hpp),
 // the estimated table peer only where the lut unit is none; their errors on
 // error_runtime's samples, so that they equal its rows'.
 // A unit the model refuses for this plan's widths is no candidate: refused

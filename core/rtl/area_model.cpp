@@ -139,7 +139,7 @@ std::vector<StageArea> stage_areas(const UnitConfig& cfg, std::size_t materials,
     at(g.stage).register_bits_declared += g.flops_declared();
     put(g.stage, AreaKind::reg, t.flop_area * static_cast<double>(kept));
   }
-  if (S.lut) {
+  if (S.table_lobe) {
     // The lut unit: stage 2 is the table read, its interpolation and y's
     // rounding (an adder of y's width); no stages 3 to 5.
     std::erase_if(out, [](const StageArea& a) {

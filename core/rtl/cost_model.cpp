@@ -63,7 +63,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
     any_pp |= q.per_pixel;
   }
   // lut: s2 carries the material's table base m (2^r_addr_bits + 1).
-  if (cfg.lut())
+  if (cfg.table_lobe())
     for (std::size_t i = 0; i < s2s.size(); ++i) s2s[i] = i * ((std::uint64_t{1} << cfg.r_addr_bits) + 1);
   const PipelineConfig& pl = cfg.pipeline;
   // A multiplier a * b, b cut into the pipeline's slices for m; sa/sb: signed
@@ -99,7 +99,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
     // The slopes' columns that are 0 in every material are constants (as for s2 below).
     // Blinn: s2 = n, its slope the constant 1.0 in every material (or 0):
     // one column, wires after synthesis, not a multiplier.
-    if (!cfg.blinn())
+    if (!cfg.exp_stage())
       add_mul("per-pixel s2 = n * s2_slope", Mul::q_per_pixel, cfg.s2_slope_fmt().width, nb, false, false,
               any_pp ? s2s_span : cfg.s2_slope_fmt().width, nb);
     if (cfg.normalise)
@@ -109,7 +109,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   // With the R table's range cut, q's top r_range_bits are 0 past stage 1;
   // theta2 = q * r < 2^(1 - r_range_bits) * 2 then leaves theta2's top
   // r_range_bits - 1 bits 0.
-  const bool bl = cfg.blinn();
+  const bool bl = cfg.exp_stage();
   add_mul(bl ? "L/q interpolation" : "R interpolation", Mul::angle_interp, S.r_w + 1, S.rs, true, false, S.r_w + 1, S.rs);
   add_mul(bl ? "L = q * (L/q)" : "theta2 = q * R", Mul::angle_product, S.q_bits, S.r_w, false, false, S.q_bits, S.r_w);
   const int t_eff = S.t_w - std::max(0, cfg.r_range_bits - 1);
@@ -122,7 +122,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   const int coef_span = !coefs.empty() && !any_pp ? set_span(coefs) : S.coef_w;
   if (cfg.normalise) add_mul("normalise coef * y", Mul::norm, S.coef_w, S.y_w, false, false, coef_span, S.y_w);
 
-  if (cfg.lut()) {
+  if (cfg.table_lobe()) {
     // The lut unit: stage 1's products, the table's interpolation and the
     // normalise product only.
     std::erase_if(c.multipliers, [](const Multiplier& x) {
@@ -133,7 +133,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   }
   const Table r = make_r_table(cfg), ct = make_c_table(cfg);
   c.r_table_bits = static_cast<long long>(r.entries.size()) * r.fmt.width;
-  c.c_table_bits = cfg.lut() ? 0 : static_cast<long long>(ct.entries.size()) * ct.fmt.width;  // lut: no C ROM
+  c.c_table_bits = cfg.table_lobe() ? 0 : static_cast<long long>(ct.entries.size()) * ct.fmt.width;  // lut: no C ROM
   int word = cfg.k_bits() + cfg.s2_fmt().width + (cfg.normalise ? cfg.coef_fmt().width : 0);
   if (cfg.per_pixel_n)
     word += 1 + cfg.s2_slope_fmt().width +
@@ -141,7 +141,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   c.material_bits = static_cast<long long>(materials) * word;
   const int vr = varying_columns(words_of(r), r.fmt.width), vce = varying_columns(words_of(ct), ct.fmt.width);
   c.r_table_stored_bits = static_cast<long long>(r.entries.size()) * vr;
-  c.c_table_stored_bits = cfg.lut() ? 0 : static_cast<long long>(ct.entries.size()) * vce;
+  c.c_table_stored_bits = cfg.table_lobe() ? 0 : static_cast<long long>(ct.entries.size()) * vce;
 
   const int kb = cfg.k_bits(), s2w = S.s2_w, cw = S.coef_w;
   const int vk = varying_columns(ks, kb);
@@ -234,7 +234,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   // with the R table's range cut, q's top r_range_bits are 0.
   const int q_kept = qw - (qs < 0 ? -qs : 0) - cfg.r_range_bits;
   reg("q.out", PipeStage::q, pl.at(PipeStage::q), qw + 1 + kb + s2w + cw, q_kept + 1 + vk + vs2 + vc);
-  if (S.lut) {
+  if (S.table_lobe) {
     // Stage 2 of a lut unit (lobefx_stage_lut): {t_le0, coef} travel with
     // f_r and the table reads, then y_full; its output register {coef, y}.
     const int sbl_d = 1 + cw, sbl_k = 1 + vc, rw = S.r_w, rs = S.rs;
@@ -286,7 +286,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   // Blinn: s2 = n, an integer or a few fraction bits: its low columns are 0
   // in every material, and Yosys drops those (the product's low bits are 0).
   int s2_low0 = 0;
-  if (S.blinn && !any_pp && !s2s.empty()) {
+  if (S.exp_stage && !any_pp && !s2s.empty()) {
     std::uint64_t any = 0;
     for (std::uint64_t w : s2s) any |= w;
     while (s2_low0 < S.s2_w && !((any >> s2_low0) & 1)) ++s2_low0;
@@ -299,7 +299,7 @@ UnitCost unit_cost(const UnitConfig& cfg, std::size_t materials) {
   const int wr_d = s2w + tw + 1 - S.ws;
   cut(Cut::scale_product, sbs_d + wr_d, sbs_k + wr_d);
   reg("scale.out", PipeStage::scale, pl.at(PipeStage::scale), sbs_d + ww, sbs_k + ww);
-  if (S.blinn) {
+  if (S.exp_stage) {
     // Stage 4 of a Blinn unit, lobefx_stage_exp: the cos stage's cuts with
     // the side band {zero, e, coef} (e, w's integer part, for the shift at
     // the end; every column can vary), the interpolated c in C_W bits; the

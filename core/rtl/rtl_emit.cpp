@@ -75,8 +75,8 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
   b("CHORD", S.chord, "1: q = |N-H|^2, 0: q = 2 - 2 N.H");
   b("HALF_UP", S.half_up, "1: rnd adds half before the shift, 0: truncate");
   b("NORMALISE", S.normalise, "stage 6 present");
-  b("BLINN", S.blinn, "lobe = blinn: stage 4 is lobefx_stage_exp (2^-w), no power stage");
-  b("LUT", S.lut, "lobe = lut: stage 2 is lobefx_stage_lut (cos^n per material), no stages 3 to 5");
+  b("BLINN", S.exp_stage, "lobe = blinn: stage 4 is lobefx_stage_exp (2^-w), no power stage");
+  b("LUT", S.table_lobe, "lobe = lut: stage 2 is lobefx_stage_lut (cos^n per material), no stages 3 to 5");
   o << "  // stage 1\n";
   p("QFULL_W", S.qfull_w, "q_full held unsigned in 2B+3 bits (both modes)");
   p("QS", S.qs, "q = rnd(q_full, QS); QS < 0: exact left shift by -QS");
@@ -89,7 +89,7 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
   p("RE", c.r_range_bits, "r_range_bits: the R table covers q < 2^(1-RE)");
   p("RS", S.rs, "rs: f_r bits");
   p("R_ENTRIES", static_cast<long long>(model.r_table().entries.size()),
-    S.lut ? "2^RA + 1 per material (the LUT table, material m's from m (2^RA + 1))" : "2^RA + 1");
+    S.table_lobe ? "2^RA + 1 per material (the LUT table, material m's from m (2^RA + 1))" : "2^RA + 1");
   p("TF", c.theta2_frac, "theta2_frac");
   p("T_W", S.t_w, "theta2 uT_W.TF");
   p("TS", S.ts, "theta2 = sat(rnd(q * r, TS))");
@@ -102,7 +102,7 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
   p("WR_W", S.wr_w, "w_r width");
   p("WS", S.ws, "w_r = rnd(s2 * theta2, WS)");
   o << "  localparam logic [W_W-1:0] W_CUT = " << S.w_w << "'h"
-    << hex_word(S.w_cut, S.w_w) << (S.blinn ? ";  // (YF + 2) 2^WF: 2^-w rounds to 0 past it\n"
+    << hex_word(S.w_cut, S.w_w) << (S.exp_stage ? ";  // (YF + 2) 2^WF: 2^-w rounds to 0 past it\n"
                                             : ";  // rnd((pi/2)^2 2^WF)\n");
   o << "  // stage 4\n";
   p("CA", c.c_addr_bits, "c_addr_bits");
@@ -118,7 +118,7 @@ std::string rtl_package_text(const UnitModel& model, const std::string& config_n
   p("POWER_STAGES", S.power_stages, "register stages of the power chain");
   p("YF", c.y_frac, "y_frac");
   p("Y_W", S.y_w, "y uY_W.YF");
-  p("YS", S.ys, S.lut ? "y_pre = rnd(y_full, YS), YS = RF - YF" : "y_pre = rnd(p_K_MAX, YS)");
+  p("YS", S.ys, S.table_lobe ? "y_pre = rnd(y_full, YS), YS = RF - YF" : "y_pre = rnd(p_K_MAX, YS)");
   o << "  // stage 6\n";
   p("KI", c.coef_int, "coef_int");
   p("KF", c.coef_frac, "coef_frac");

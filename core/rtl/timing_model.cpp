@@ -216,7 +216,7 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     c.segs.push_back(tb(gsum(Mul::cos_interp, DW) + b.add(CE + 2), Cut::cos_interp));
     // F_mod: the clamp to [0, 1]; Blinn: y = rnd(c, YS + e), the rounding
     // add and the shift by e (lobefx_stage_exp), then y = 0 on the zero flag.
-    c.segs.push_back(end(S.blinn ? b.shr(S.c_w) : b.cmpc(CE + 2) + b.add(CE + 2)));
+    c.segs.push_back(end(S.exp_stage ? b.shr(S.c_w) : b.cmpc(CE + 2) + b.add(CE + 2)));
     out.push_back(c);
   }
   {  // power (one register stage of the chain; they are alike)
@@ -240,7 +240,7 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
     c.segs.push_back(end(gsum(Mul::norm, S.coef_w + S.y_w) + b.cmpc(S.out_w)));
     out.push_back(c);
   }
-  if (S.lut) {
+  if (S.table_lobe) {
     // The lut unit's stage 2: the angle stage's table read and interpolation
     // (the calibrated block of a table of 2^r_addr_bits intervals: the
     // materials' tables side by side add a mux level, which the fit's
@@ -270,7 +270,7 @@ std::vector<StageChain> chains(const UnitConfig& cfg, const TargetModel& t) {
   for (auto& c : out) {
     if ((c.stage != PipeStage::angle && c.stage != PipeStage::cos) || t.dsp_ns > 0) continue;
     const bool ang = c.stage == PipeStage::angle;
-    if (S.blinn && (taken(ang ? Cut::angle_tables : Cut::cos_tables) || taken(ang ? Cut::angle_diff : Cut::cos_diff)))
+    if (S.exp_stage && (taken(ang ? Cut::angle_tables : Cut::cos_tables) || taken(ang ? Cut::angle_diff : Cut::cos_diff)))
       continue;
     const int a = ang ? cfg.r_addr_bits : cfg.c_addr_bits, d = ang ? S.r_w : S.ce_w, s = ang ? S.rs : S.cs;
     const double read = b.rom(a, d) + b.add(d + 1), interp = b.smul(d + 1, s) + b.add(d + 2);
@@ -328,7 +328,7 @@ std::vector<ChainReg> chain_regs(const UnitConfig& cfg) {
     cuts_of(PipeStage::norm);
     r.push_back({-1, PipeStage::norm, true, p.at(PipeStage::norm)});
   }
-  if (cfg.lut())  // no scale or cos stage: their registers are not there
+  if (cfg.table_lobe())  // no scale or cos stage: their registers are not there
     std::erase_if(r, [](const ChainReg& x) { return x.stage == PipeStage::scale || x.stage == PipeStage::cos; });
   return r;
 }
@@ -436,7 +436,7 @@ PipelinePlan cut_to(const UnitConfig& base, std::size_t materials, const TargetM
   std::vector<int> block;  // cuts block_regs takes: plain registers (a skid buffer's mux would not pack)
   if (t.block_regs) {
     block = {static_cast<int>(Cut::angle_tables), static_cast<int>(Cut::cos_tables)};
-    if (base.lut()) block.pop_back();  // lut: no cos stage
+    if (base.table_lobe()) block.pop_back();  // lut: no cos stage
     for (const auto& c : chains(cfg, t))
       for (const auto& g : c.segs)
         if (g.mul >= 0 && g.cut >= 0) block.push_back(g.cut);

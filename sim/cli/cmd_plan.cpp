@@ -16,11 +16,8 @@ namespace {
 
 void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
   char b[256];
-  const std::string lobe = j.value("lobe", std::string("fmod"));
-  const bool blinn = lobe == "blinn" || lobe == "lut";  // both are cos^n
-  o << "Plan for " << j["scene"].get<std::string>() << "  (lobe "
-    << (lobe == "lut" ? "lut: cos^n from a table per material" : blinn ? "blinn: exact cos^n" : "fmod: the paper's F(a)")
-    << ")\n";
+  const KindRow& kind = kind_row(parse_lobe(j.value("lobe", std::string(name(kDefaultKind)))));
+  o << "Plan for " << j["scene"].get<std::string>() << "  (lobe " << kind.name << ": " << kind.summary << ")\n";
   if (!j["scene_defaults"].empty()) {
     o << "  defaults taken for what the scene leaves out:";
     const char* sep = " ";
@@ -49,13 +46,13 @@ void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
     }
     o << "\n";
   }
-  if (blinn)
-    o << "\n(lobe = " << lobe << ": the unit computes cos^n itself; its datapath error is against cos^n, its F(a) delta 0)\n";
+  if (kind.datapath.cos_power)
+    o << "\n(lobe = " << kind.name << ": the unit computes cos^n itself; its datapath error is against cos^n, its F(a) delta 0)\n";
   else
     o << "\nLobe against Blinn (max |F(a) - cos^n| over the whole lobe, lobe units)\n";
-  if (!blinn) o << "  name          scale a  chosen by   at a        at a = 0.95\n";
+  if (!kind.datapath.cos_power) o << "  name          scale a  chosen by   at a        at a = 0.95\n";
   for (const auto& m : j["materials"]) {
-    if (blinn) break;
+    if (kind.datapath.cos_power) break;
     std::snprintf(b, sizeof b, "  %-12s %8.4f  %-10s %9.4g  %11.4g\n", m["name"].get<std::string>().c_str(),
                   m["scale"].get<double>(), m["scale_fit"].get<std::string>().c_str(),
                   m["max_err_blinn"].get<double>(), m["max_err_blinn_paper"].get<double>());

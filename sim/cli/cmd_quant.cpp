@@ -26,7 +26,7 @@ struct QuantArgs {
   int k = 0;
   bool grid = false;
   std::string mode = "chord";
-  std::string lobe = "fmod";
+  std::string lobe = name(kDefaultKind);
   int input_bits = 0;  // 0: the default configuration's
   std::size_t samples = 100000;
   std::uint64_t seed = 1;
@@ -79,7 +79,7 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   cfg.mode = parse_angle_mode(a.mode);
   cfg.lobe = parse_lobe(a.lobe);
   if (cfg.cos_power()) cfg.k_max = 1;  // no power stage
-  if (cfg.lut()) cfg.r_addr_bits = 12;  // 2^12 intervals, the range cut at each n's zero (below)
+  if (cfg.table_lobe()) cfg.r_addr_bits = 12;  // 2^12 intervals, the range cut at each n's zero (below)
   if (a.input_bits) cfg.input_bits = a.input_bits;
   cfg.validate();
   if (a.samples < 1) throw DomainError("--samples", static_cast<double>(a.samples), ">= 1");
@@ -106,7 +106,7 @@ void run_quant(Context& ctx, const QuantArgs& a) {
   std::vector<ErrorBound> bounds;  // --exhaustive
   for (const auto& p : points) {
     std::optional<UnitModel> lut_model;
-    if (cfg.lut()) {
+    if (cfg.table_lobe()) {
       // lut: a table per n, over the range where its cos^n is not yet 0.
       UnitConfig c = cfg;
       c.r_range_bits = std::min(lut_range_bits(p.n, c.y_frac), c.q_frac - c.r_addr_bits);
@@ -211,10 +211,19 @@ void register_quant(CLI::App& app, Context& ctx) {
   og->excludes(on);
   og->excludes(ok);
   add_choice(cmd, "--mode", args->mode, "angle stage: chord (default) or dot", {"chord", "dot"});
+  // The kinds' names and what each computes (unit_kind.hpp); a cos^n kind's
+  // k is 1 (--grid: one point per n), a table kind's tables have 2^12
+  // intervals up to where cos^n is 0.
+  std::vector<std::string> kinds;
+  std::string help;
+  for (const Lobe l : all_kinds()) {
+    kinds.push_back(name(l));
+    help += std::string(help.empty() ? "" : "; ") + name(l) + (args->lobe == name(l) ? " (default)" : "") + ": " +
+            kind_row(l).summary;
+  }
   add_choice(cmd, "--lobe", args->lobe,
-             "fmod (default): the paper's F_mod unit; blinn: exact cos^n (k = 1; --grid: one point per n); "
-             "lut: cos^n from a table per n (2^12 intervals up to where cos^n is 0)",
-             {"fmod", "blinn", "lut"});
+             help + " (cos^n: k = 1, --grid one point per n; a table per n: 2^12 intervals up to where cos^n is 0)",
+             kinds);
   add_whole(cmd, "--input-bits", args->input_bits,
             "width B of each N, H component (sB.(B-1)); default 24", 4, 30);
   add_whole(cmd, "--samples", args->samples, "samples per (n, k); default 100000", std::size_t{1},

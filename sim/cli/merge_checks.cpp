@@ -131,8 +131,13 @@ void check_quant_point(const MergeInput& m, std::size_t at) {
   if (!m.json[at].is_object()) f.fail("\"[" + std::to_string(at) + "]\" is not a grid point (an object)");
   f.need("unit_hash", "lobefx quant --grid --json of this version writes it");
   const std::string lobe = f.text("lobe");
-  if (lobe != "fmod" && lobe != "blinn" && lobe != "lut")
-    f.refuse("lobe", "is out of range; allowed: \"fmod\", \"blinn\", \"lut\"");
+  std::string kinds;
+  bool known = false;
+  for (const Lobe l : all_kinds()) {
+    kinds += std::string(kinds.empty() ? "" : ", ") + "\"" + name(l) + "\"";
+    known |= lobe == name(l);
+  }
+  if (!known) f.refuse("lobe", "is out of range; allowed: " + kinds);
   const std::string mode = f.text("mode");
   if (mode != "chord" && mode != "dot") f.refuse("mode", "is out of range; allowed: \"chord\", \"dot\"");
   const std::vector<MaterialSpec> grid = quant_grid(parse_lobe(lobe));

@@ -311,7 +311,7 @@ std::vector<SphereStats> picture_step(const StepContext& sc, const Plan& plan, c
   const RenderedSpheres pic = render_spheres(*unit.model(), sphere_materials(plan), 256);
   write_png((sc.dir / "spheres.png").string(), pic.image);
   if (af) {
-    const bool cos_n = plan.cfg.lobe != Lobe::fmod;
+    const bool cos_n = plan.cfg.cos_power();
     const FramePicture fp = frame_picture(af->frame, af->values, plan.cfg.y_frac, cos_n ? "cos^n (double)" : "F(a) (double)");
     write_png((sc.dir / "frame.png").string(), fp.image);
     if (image) *image = {"frame.png", fp.vs_blinn, fp.vs_lobe_double};
