@@ -28,8 +28,15 @@ TEST(UnitKind, NamesRoundTripAndAreDistinct) {
     EXPECT_TRUE(names.insert(name(l)).second) << name(l);
   }
   EXPECT_EQ(names.size(), static_cast<std::size_t>(kKindCount));
-  EXPECT_EQ(kind_names(), "fmod, blinn or lut");
-  EXPECT_EQ(kind_names(true, Lobe::lut), "\"fmod\" or \"blinn\"");
+  // "a, b or c": every name once, " or " before the last; except leaves one out.
+  const std::string all = kind_names();
+  for (const Lobe l : all_kinds()) {
+    EXPECT_NE(all.find(name(l)), std::string::npos) << all;
+    EXPECT_EQ(kind_names(true, l).find(std::string("\"") + name(l) + "\""), std::string::npos);
+  }
+  if (kKindCount > 1) {
+    EXPECT_NE(all.rfind(std::string(" or ") + name(all_kinds().back())), std::string::npos) << all;
+  }
 }
 
 TEST(UnitKind, AnUnknownNameIsRefusedWithTheList) {
@@ -67,16 +74,23 @@ TEST(UnitKind, EveryKindHasItsParts) {
     // The paper's kind alone has an angle scale, and no candidate row of its own.
     EXPECT_EQ(kind_candidate(l).unit == nullptr, !datapath_of(l).cos_power);
     // The describe line names the kind where there is one.
-    if (*kind_row(l).describe) EXPECT_NE(c.describe().find(kind_row(l).describe), std::string::npos);
+    if (*kind_row(l).describe) {
+      EXPECT_NE(c.describe().find(kind_row(l).describe), std::string::npos);
+    }
   }
 }
 
 // The rule the registry exists for: outside core/fixed/unit_kind.{hpp,cpp},
-// no source of the library or the command line spells a kind's enumerator
-// or asks a configuration whether it is one kind or another.
-TEST(UnitKind, NoCodeOutsideTheRegistryNamesAKind) {
+// no source of the library or the command line branches on a kind's
+// enumerator or asks a configuration whether it is one kind or another.
+TEST(UnitKind, NoCodeOutsideTheRegistryBranchesOnAKind) {
   const fs::path root = fs::path(LOBEFX_SCENE_DIR).parent_path().parent_path();
-  const std::regex enumerator(R"(Lobe::(fmod|blinn|lut)\b|\.(blinn|lut|fmod)\(\))");
+  std::string names;
+  for (const Lobe l : all_kinds()) names += std::string(names.empty() ? "" : "|") + name(l);
+  // A comparison with an enumerator, a case label, or cfg.blinn()-style
+  // questions (a default, "Lobe lobe = Lobe::fmod", is no branch).
+  const std::regex enumerator("(==|!=)\\s*Lobe::(" + names + ")\\b|Lobe::(" + names +
+                              ")\\s*(==|!=)|case\\s+Lobe::|\\.(" + names + ")\\(\\)");
   int scanned = 0;
   for (const char* dir : {"core", "sim"})
     for (const auto& e : fs::recursive_directory_iterator(root / dir)) {

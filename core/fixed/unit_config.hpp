@@ -87,7 +87,7 @@ struct MaterialSpec {
 };
 
 struct UnitConfig {
-  Lobe lobe = kDefaultKind;
+  Lobe lobe = Lobe::fmod;
   int input_bits = 24;
   AngleMode mode = AngleMode::chord;
   int q_frac = 34;

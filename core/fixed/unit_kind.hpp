@@ -16,8 +16,6 @@ namespace lobefx {
 // The kinds, one enumerator each; kKinds below holds a row for each, in
 // this order.
 enum class Lobe : std::uint8_t { fmod, blinn, lut };
-// The kind a scene, a configuration or a command line gets when it names none.
-inline constexpr Lobe kDefaultKind = Lobe::fmod;
 
 // What a kind's unit computes where; every branch of the model, the RTL
 // and the models of cost, area and delay is on one of these, not on a kind.

@@ -139,7 +139,7 @@ int auto_k(double n, double max_delta, const std::string& material);
 // s2_max: the largest s2 = a n / k of the materials (0: 0.95 n_max).
 UnitConfig sized_config(int output_bits, int guard, int input_bits, AngleMode mode, int k_max,
                         bool normalise, double n_max, double coef_max, double s2_max = 0,
-                        Lobe lobe = kDefaultKind);
+                        Lobe lobe = Lobe::fmod);
 
 Plan derive_plan(const Scene& scene, const PlanOptions& opt = {});
 

@@ -90,7 +90,7 @@ struct Scene {
   double accuracy_ulps = 1;
   std::optional<int> input_bits;
   std::string angle = "chord";
-  Lobe lobe = kDefaultKind;  // the unit's kind (unit_kind.hpp)
+  Lobe lobe = Lobe::fmod;  // the unit's kind (unit_kind.hpp)
   // The clock the RTL is pipelined to (none: the natural depth) on the
   // target whose delay model the plan uses (core/rtl/timing_model.hpp).
   std::optional<double> clock_mhz;

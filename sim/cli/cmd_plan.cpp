@@ -16,7 +16,7 @@ namespace {
 
 void print_text(const nlohmann::ordered_json& j, std::ostream& o) {
   char b[256];
-  const KindRow& kind = kind_row(parse_lobe(j.value("lobe", std::string(name(kDefaultKind)))));
+  const KindRow& kind = kind_row(parse_lobe(j.value("lobe", std::string(name(Lobe::fmod)))));
   o << "Plan for " << j["scene"].get<std::string>() << "  (lobe " << kind.name << ": " << kind.summary << ")\n";
   if (!j["scene_defaults"].empty()) {
     o << "  defaults taken for what the scene leaves out:";

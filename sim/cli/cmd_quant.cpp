@@ -26,7 +26,7 @@ struct QuantArgs {
   int k = 0;
   bool grid = false;
   std::string mode = "chord";
-  std::string lobe = name(kDefaultKind);
+  std::string lobe = name(Lobe::fmod);
   int input_bits = 0;  // 0: the default configuration's
   std::size_t samples = 100000;
   std::uint64_t seed = 1;
