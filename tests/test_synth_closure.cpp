@@ -11,6 +11,7 @@
 #include <string>
 
 #include "cli_runner.hpp"
+#include "mapped_unit.hpp"
 
 namespace lobefx {
 namespace {
@@ -18,11 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("lobefx_test_closure_" + name);
-  fs::remove_all(d);
-  return d.string();
-}
+using testing_asic::fresh_dir;
 
 std::string scene_file(const std::string& name, const std::string& unit) {
   const fs::path p = fs::temp_directory_path() / (name + ".toml");
